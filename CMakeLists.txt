@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+project(auvform VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(AUVFORM_BUILD_TESTS "Build the Catch2/RapidCheck test suite" ON)
+option(AUVFORM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(AUVFORM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.71 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+
+# SPEC.md §9: interval code must be compiled with -frounding-math, otherwise g++ -O2 folds
+# 1/10 to a point. Every translation unit may instantiate the interval scalar through the
+# shared templates, so the flag is project-wide (it costs the double path very little).
+add_compile_options(-frounding-math -Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O2)
+endif()
+if(AUVFORM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Header-only scalar registry, interval layer and math shim.
+add_library(auvform_common INTERFACE)
+target_include_directories(auvform_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(auvform_common INTERFACE Eigen3::Eigen Boost::boost)
+
+add_subdirectory(model)
+add_subdirectory(controller)
+add_subdirectory(lyapunov)
+add_subdirectory(verification)
+add_subdirectory(reports)
+add_subdirectory(app)
+
+if(AUVFORM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(AUVFORM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

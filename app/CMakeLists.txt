@@ -1,0 +1,1 @@
+# app targets are added by their issues

@@ -1,0 +1,135 @@
+#pragma once
+/// @file
+/// The math shim (STYLE.md): templated code calls math::tanh, math::Select, math::Value,
+/// ... and never compares a scalar in a bare `if`, so the same source runs under double,
+/// the rigorous Interval and forward-mode AutoDiff.
+///
+/// Branches: `math::Greater(a, b)` returns a Tribool. For double and AutoDiff it is
+/// decided on the value (AutoDiff differentiates the branch taken, SPEC.md §7). For
+/// Interval it may be kUnknown; `math::Select` then returns the hull of both branches.
+
+#include <cmath>
+#include <type_traits>
+
+#include "common/scalar.hpp"
+
+namespace auvform {
+namespace math {
+
+template <class T>
+struct IsInterval : std::false_type {};
+template <>
+struct IsInterval<Interval> : std::true_type {};
+
+// ---- value extraction --------------------------------------------------------------
+inline double Value(double x) { return x; }
+inline double Value(const Interval& x) { return x.mid(); }
+template <class D>
+double Value(const Eigen::AutoDiffScalar<D>& x) { return x.value(); }
+
+/// The value with any derivative or width dropped, as the same scalar type.
+template <class T>
+T Constant(double x) { return T(x); }
+
+// ---- elementary functions ----------------------------------------------------------
+// One overload per scalar; AutoDiff applies the chain rule directly (value f(x),
+// derivatives f'(x)·dx), so no expression template escapes into the caller.
+#define AUVFORM_MATH_UNARY(NAME, DERIV)                                              \
+  inline double NAME(double x) { return std::NAME(x); }                              \
+  inline Interval NAME(const Interval& x) { return auvform::NAME(x); }               \
+  template <class D>                                                                 \
+  Eigen::AutoDiffScalar<D> NAME(const Eigen::AutoDiffScalar<D>& ad) {                \
+    const double x = ad.value();                                                     \
+    const double f = std::NAME(x);                                                   \
+    (void)f;                                                                         \
+    return Eigen::AutoDiffScalar<D>(std::NAME(x), ad.derivatives() * (DERIV));       \
+  }
+AUVFORM_MATH_UNARY(sin, std::cos(x))
+AUVFORM_MATH_UNARY(cos, -std::sin(x))
+AUVFORM_MATH_UNARY(exp, f)
+AUVFORM_MATH_UNARY(log, 1.0 / x)
+AUVFORM_MATH_UNARY(sqrt, 0.5 / f)
+AUVFORM_MATH_UNARY(tanh, 1.0 - f * f)
+AUVFORM_MATH_UNARY(atanh, 1.0 / (1.0 - x * x))
+AUVFORM_MATH_UNARY(acosh, 1.0 / std::sqrt(x * x - 1.0))
+AUVFORM_MATH_UNARY(cosh, std::sinh(x))
+AUVFORM_MATH_UNARY(expm1, f + 1.0)
+AUVFORM_MATH_UNARY(log1p, 1.0 / (1.0 + x))
+#undef AUVFORM_MATH_UNARY
+
+inline double abs(double x) { return std::fabs(x); }
+inline Interval abs(const Interval& x) { return auvform::abs(x); }
+template <class D>
+Eigen::AutoDiffScalar<D> abs(const Eigen::AutoDiffScalar<D>& ad) {
+  return ad.value() < 0 ? Eigen::AutoDiffScalar<D>(-ad.value(), -ad.derivatives()) : ad;
+}
+
+template <class T>
+T Square(const T& x) { return x * x; }
+inline Interval Square(const Interval& x) { return square(x); }
+
+inline double Sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+inline Interval Sigmoid(const Interval& x) { return auvform::Sigmoid(x); }
+template <class D>
+Eigen::AutoDiffScalar<D> Sigmoid(const Eigen::AutoDiffScalar<D>& x) {
+  const double s = 1.0 / (1.0 + std::exp(-x.value()));
+  return Eigen::AutoDiffScalar<D>(s, x.derivatives() * (s * (1.0 - s)));
+}
+
+/// ln cosh x, written to avoid overflow: |x| + log1p(e^{−2|x|}) − ln 2.
+inline double LogCosh(double x) {
+  const double a = std::fabs(x);
+  return a + std::log1p(std::exp(-2.0 * a)) - std::log(2.0);
+}
+inline Interval LogCosh(const Interval& x) {
+  // Even and increasing in |x|: evaluate on the magnitude range, rigorously.
+  const Interval ax = auvform::abs(x);
+  const Interval ln2 = auvform::log(Interval(2.0));
+  Interval r = ax + auvform::log1p(auvform::exp(Interval(-2.0) * ax)) - ln2;
+  return Interval(std::max(0.0, r.lower()), r.upper());
+}
+template <class D>
+Eigen::AutoDiffScalar<D> LogCosh(const Eigen::AutoDiffScalar<D>& x) {
+  return Eigen::AutoDiffScalar<D>(LogCosh(x.value()), x.derivatives() * std::tanh(x.value()));
+}
+
+// ---- comparisons and branches --------------------------------------------------------
+inline Tribool Greater(double a, double b) { return ToTribool(a > b); }
+inline Tribool Greater(const Interval& a, const Interval& b) { return Less(b, a); }
+template <class D>
+Tribool Greater(const Eigen::AutoDiffScalar<D>& a, const Eigen::AutoDiffScalar<D>& b) {
+  return ToTribool(a.value() > b.value());
+}
+template <class T>
+Tribool GreaterEqual(const T& a, const T& b) { return !Greater(b, a); }
+
+inline double Hull(double a, double b) { return a; }  // only reached with a decided branch
+inline Interval Hull(const Interval& a, const Interval& b) { return auvform::Hull(a, b); }
+
+/// `cond ? a : b`; an undecided interval condition gives the hull of both.
+template <class T>
+T Select(Tribool cond, const T& a, const T& b) {
+  if (cond == Tribool::kTrue) return a;
+  if (cond == Tribool::kFalse) return b;
+  if constexpr (IsInterval<T>::value) {
+    return auvform::Hull(a, b);
+  } else {
+    return a;  // unreachable: double and AutoDiff comparisons are always decided
+  }
+}
+
+/// Clamp to [lo, hi] (actuator saturation). AutoDiff differentiates the branch taken.
+template <class T>
+T Clamp(const T& x, double lo, double hi) {
+  if constexpr (IsInterval<T>::value) {
+    return auvform::min(auvform::max(x, Interval(lo)), Interval(hi));
+  } else {
+    const double v = Value(x);
+    if (v > hi) return T(hi);
+    if (v < lo) return T(lo);
+    return x;
+  }
+}
+
+}  // namespace math
+}  // namespace auvform

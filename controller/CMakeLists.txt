@@ -1,0 +1,4 @@
+add_library(auvform_controller
+  open_loop.cpp
+)
+target_link_libraries(auvform_controller PUBLIC auvform_model)

@@ -1,0 +1,113 @@
+#pragma once
+/// @file
+/// The closed loop of a fleet and a controller, as a System for model/simulator.hpp.
+///
+/// A Controller provides, per vehicle i:
+///   int StateSize(int i) const;  void InitState(int i, double* out) const;
+///   void PostStep(int i, double* state) const;       // e.g. rescale the NN estimates
+///   std::string StateName(int i, int k) const;
+///   template <class T> Torque<T> CalcVehicle(int i, double t, const VecX<T>& y,
+///       const FleetLayout& layout, VecX<T>* dy, VehicleProbe* probe) const;
+/// CalcVehicle returns the commanded torque τ_c and writes the controller-state
+/// derivatives of vehicle i into dy (when dy is non-null).
+
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include "model/auv_dynamics.hpp"
+#include "model/fleet.hpp"
+#include "model/fleet_layout.hpp"
+#include "model/simulator.hpp"
+
+namespace auvform {
+
+template <class Controller>
+class ClosedLoopSystem {
+ public:
+  ClosedLoopSystem(Fleet fleet, Controller controller)
+      : fleet_(std::move(fleet)), controller_(std::move(controller)) {
+    std::vector<int> sizes;
+    for (int i = 0; i < vehicle_count(); ++i) sizes.push_back(controller_.StateSize(i));
+    layout_ = FleetLayout::Make(sizes);
+  }
+
+  int size() const { return layout_.total; }
+  int vehicle_count() const { return static_cast<int>(fleet_.size()); }
+  int PlantOffset(int i) const { return layout_.PlantOffset(i); }
+  const FleetLayout& layout() const { return layout_; }
+  const Fleet& fleet() const { return fleet_; }
+  const Controller& controller() const { return controller_; }
+
+  Eigen::VectorXd InitialState() const {
+    Eigen::VectorXd y(size());
+    for (int i = 0; i < vehicle_count(); ++i) {
+      y.segment<kPlantSize>(PlantOffset(i)) = fleet_[static_cast<std::size_t>(i)].initial;
+      if (layout_.controller_size[static_cast<std::size_t>(i)] > 0) {
+        controller_.InitState(i, y.data() + layout_.ControllerOffset(i));
+      }
+    }
+    return y;
+  }
+
+  /// "vehicle 2 (auv2) state 'u'" for a flat index into y.
+  std::string StateName(int index) const {
+    std::ostringstream s;
+    if (index < kPlantSize * vehicle_count()) {
+      const int v = index / kPlantSize;
+      s << VehicleName(v) << " state '" << plant::kNames[index % kPlantSize] << "'";
+      return s.str();
+    }
+    for (int v = vehicle_count() - 1; v >= 0; --v) {
+      if (index >= layout_.ControllerOffset(v)) {
+        s << VehicleName(v) << " controller state '"
+          << controller_.StateName(v, index - layout_.ControllerOffset(v)) << "'";
+        return s.str();
+      }
+    }
+    return "state " + std::to_string(index);
+  }
+
+  std::string VehicleName(int v) const {
+    return "vehicle " + std::to_string(v) + " (" + fleet_[static_cast<std::size_t>(v)].name + ")";
+  }
+
+  /// ẏ = f(t, y): controller → saturation → plant, for every vehicle (SPEC.md §1, §4).
+  template <class T>
+  void CalcDerivative(double t, const VecX<T>& y, VecX<T>* dy, FleetProbe* probe) const {
+    if (dy->size() != y.size()) dy->resize(y.size());
+    for (int i = 0; i < vehicle_count(); ++i) {
+      const VehicleConfig& veh = fleet_[static_cast<std::size_t>(i)];
+      VehicleProbe* vp = probe ? &(*probe)[static_cast<std::size_t>(i)] : nullptr;
+      const Torque<T> tau_c = controller_.CalcVehicle(i, t, y, layout_, dy, vp);
+      const Torque<T> tau_s = Saturate(tau_c, veh.limits);
+      const DisturbanceVec<double> d = veh.disturbance.Eval(t);
+      const DisturbanceVec<T> tau_w = d.template cast<T>();
+      const PlantState<T> x = y.template segment<kPlantSize>(PlantOffset(i));
+      dy->template segment<kPlantSize>(PlantOffset(i)) =
+          CalcPlantDerivative(veh.params, x, tau_s, tau_w);
+      if (vp) {
+        for (int k = 0; k < 3; ++k) {
+          vp->tau_c[k] = math::Value(tau_c[k]);
+          vp->tau_s[k] = math::Value(tau_s[k]);
+        }
+        vp->tau_w = d;
+      }
+    }
+  }
+
+  void PostStep(Eigen::VectorXd* y) const {
+    for (int i = 0; i < vehicle_count(); ++i) {
+      if (layout_.controller_size[static_cast<std::size_t>(i)] > 0) {
+        controller_.PostStep(i, y->data() + layout_.ControllerOffset(i));
+      }
+    }
+  }
+
+ private:
+  Fleet fleet_;
+  Controller controller_;
+  FleetLayout layout_;
+};
+
+}  // namespace auvform

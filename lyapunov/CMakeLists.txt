@@ -1,0 +1,1 @@
+# lyapunov targets are added by their issues

@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// Parameters of the 5-DOF underactuated AUV (SPEC.md §1, paper eq. 3) and its actuator
+/// limits. A plain struct over the scalar with Cast<U>() so a double model becomes an
+/// Interval model whose masses may be ranges.
+
+#include <Eigen/Core>
+
+namespace auvform {
+
+/// Mass, damping and restoring parameters of one AUV (SI units). Defaults: SPEC.md §1.
+template <class T>
+struct AuvParams {
+  T m11{215.0};  ///< surge mass incl. added mass [kg]
+  T m22{265.0};  ///< sway mass [kg]
+  T m33{265.0};  ///< heave mass [kg]
+  T m55{80.0};   ///< pitch inertia [kg·m²]
+  T m66{80.0};   ///< yaw inertia [kg·m²]
+  T d11{70.0};   ///< linear surge damping [kg/s]
+  T d22{100.0};  ///< linear sway damping [kg/s]
+  T d33{100.0};  ///< linear heave damping [kg/s]
+  T d55{50.0};   ///< linear pitch damping [kg·m²/s]
+  T d66{50.0};   ///< linear yaw damping [kg·m²/s]
+  /// Optional quadratic damping d_ii,2 |x| x (default 0), order u, v, w, q, r.
+  T d11q{0.0}, d22q{0.0}, d33q{0.0}, d55q{0.0}, d66q{0.0};
+  T rho_g_nabla_gml{36.26};  ///< restoring coefficient ρ g ∇ GM_L [N·m]
+
+  template <class U>
+  AuvParams<U> Cast() const {
+    AuvParams<U> p;
+    p.m11 = U(m11); p.m22 = U(m22); p.m33 = U(m33); p.m55 = U(m55); p.m66 = U(m66);
+    p.d11 = U(d11); p.d22 = U(d22); p.d33 = U(d33); p.d55 = U(d55); p.d66 = U(d66);
+    p.d11q = U(d11q); p.d22q = U(d22q); p.d33q = U(d33q); p.d55q = U(d55q);
+    p.d66q = U(d66q);
+    p.rho_g_nabla_gml = U(rho_g_nabla_gml);
+    return p;
+  }
+};
+
+/// Actuator limits τ̄ (SPEC.md §1): |τ_u| ≤ tau_u [N], |τ_q| ≤ tau_q, |τ_r| ≤ tau_r [N·m].
+struct ActuatorLimits {
+  double tau_u{300.0};
+  double tau_q{150.0};
+  double tau_r{150.0};
+  Eigen::Vector3d AsVector() const { return {tau_u, tau_q, tau_r}; }
+};
+
+}  // namespace auvform

@@ -1,0 +1,86 @@
+#include "model/disturbance.hpp"
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace auvform {
+namespace {
+
+std::string Describe(double magnitude, double bound) {
+  std::ostringstream s;
+  s << "signal can reach |d| = " << magnitude << ", above its bound d_bar = " << bound;
+  return s.str();
+}
+
+/// Reflects x into [−b, b] (b > 0).
+double Reflect(double x, double b) {
+  const double period = 4.0 * b;
+  double y = std::fmod(x + b, period);
+  if (y < 0) y += period;
+  return y <= 2.0 * b ? y - b : 3.0 * b - y;
+}
+
+struct MagnitudeOf {
+  double operator()(const ConstantSignal& c) const { return std::fabs(c.value); }
+  double operator()(const SinusoidSignal& s) const {
+    double m = std::fabs(s.offset);
+    for (const auto& term : s.terms) m += std::fabs(term.amplitude);
+    return m;
+  }
+  double operator()(const PiecewiseLinearSignal<double>& p) const {
+    double m = 0.0;
+    for (double v : p.points) m = std::max(m, std::fabs(v));
+    return m;
+  }
+  double operator()(const GaussMarkovSignal&) const { return 0.0; }  // set after sampling
+};
+
+}  // namespace
+
+DisturbanceChannel::DisturbanceChannel(const SignalSpec& spec, double bound, double horizon)
+    : spec_(spec) {
+  if (const auto* gm = std::get_if<GaussMarkovSignal>(&spec_)) {
+    if (!(bound > 0) || !std::isfinite(bound)) {
+      throw std::invalid_argument("a Gauss-Markov current needs a finite bound d_bar > 0");
+    }
+    if (std::fabs(gm->initial) > bound || std::fabs(gm->mean) > bound) {
+      throw std::invalid_argument("Gauss-Markov initial value and mean must lie within the bound");
+    }
+    std::mt19937_64 rng(gm->seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const double a = std::exp(-gm->sample_dt / gm->time_constant);
+    const double b = gm->sigma * std::sqrt(1.0 - a * a);
+    const std::size_t n = static_cast<std::size_t>(std::ceil(horizon / gm->sample_dt)) + 2;
+    sampled_.knot_dt = gm->sample_dt;
+    sampled_.points.resize(n);
+    double x = gm->initial;
+    for (std::size_t k = 0; k < n; ++k) {
+      sampled_.points[k] = x;
+      x = Reflect(gm->mean + (x - gm->mean) * a + b * normal(rng), bound);
+    }
+    magnitude_ = MagnitudeOf{}(sampled_);
+  } else {
+    magnitude_ = std::visit(MagnitudeOf{}, spec_);
+  }
+  if (magnitude_ > bound) throw std::invalid_argument(Describe(magnitude_, bound));
+}
+
+double DisturbanceChannel::Eval(double t) const {
+  switch (spec_.index()) {
+    case 0:
+      return std::get<ConstantSignal>(spec_).value;
+    case 1: {
+      const auto& s = std::get<SinusoidSignal>(spec_);
+      double d = s.offset;
+      for (const auto& term : s.terms) d += term.amplitude * std::sin(term.frequency * t + term.phase);
+      return d;
+    }
+    case 2:
+      return std::get<PiecewiseLinearSignal<double>>(spec_).Eval(t);
+    default:
+      return sampled_.Eval(t);
+  }
+}
+
+}  // namespace auvform

@@ -1,0 +1,101 @@
+#pragma once
+/// @file
+/// Environmental disturbance classes of SPEC.md §1. Each channel (τ_wu, τ_wv, τ_ww, τ_wq,
+/// τ_wr) carries one signal and a bound d̄; every class is checked against its bound when
+/// it is built (Validate), and random classes are seeded.
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "model/auv_state.hpp"
+
+namespace auvform {
+
+/// d(t) = value.
+struct ConstantSignal {
+  double value{0.0};
+};
+
+/// d(t) = offset + Σ_j a_j sin(ω_j t + φ_j) (waves). Bounded by |offset| + Σ|a_j|.
+struct SinusoidSignal {
+  struct Term {
+    double amplitude{0.0};  ///< a_j [channel unit]
+    double frequency{0.0};  ///< ω_j [rad/s]
+    double phase{0.0};      ///< φ_j [rad]
+  };
+  double offset{0.0};
+  std::vector<Term> terms;
+};
+
+/// Piecewise-linear interpolation of control points p_k at knots t_k = k·knot_dt (the
+/// adversary's class, SPEC.md §7); held constant after the last knot. Templated on the
+/// control-point scalar so the adversary can differentiate through it.
+template <class T>
+struct PiecewiseLinearSignal {
+  double knot_dt{1.0};     ///< Δt_k [s]
+  std::vector<T> points;   ///< p_0 … p_K [channel unit]
+
+  T Eval(double t) const {
+    if (points.empty()) return T(0.0);
+    if (t <= 0.0) return points.front();
+    const double s = t / knot_dt;
+    const std::size_t k = static_cast<std::size_t>(s);
+    if (k + 1 >= points.size()) return points.back();
+    const double frac = s - static_cast<double>(k);
+    return points[k] * (1.0 - frac) + points[k + 1] * frac;
+  }
+};
+
+/// First-order Gauss–Markov current, sampled every sample_dt and linearly interpolated,
+/// reflected at ±bound so it stays bounded (SPEC.md §1):
+///   x_{k+1} = mean + (x_k − mean) e^{−Δ/τ} + σ √(1 − e^{−2Δ/τ}) ξ_k,  ξ_k ~ N(0, 1).
+struct GaussMarkovSignal {
+  double mean{0.0};
+  double sigma{1.0};          ///< stationary standard deviation [channel unit]
+  double time_constant{10.0}; ///< τ [s]
+  double sample_dt{0.1};      ///< [s]
+  double initial{0.0};
+  std::uint64_t seed{1};
+};
+
+using SignalSpec = std::variant<ConstantSignal, SinusoidSignal, PiecewiseLinearSignal<double>,
+                                GaussMarkovSignal>;
+
+/// A channel's signal ready to evaluate at any t in [0, horizon] (Gauss–Markov is
+/// generated once, up to the horizon, from its seed).
+class DisturbanceChannel {
+ public:
+  DisturbanceChannel() = default;
+  /// Builds the signal; throws std::invalid_argument if it can exceed `bound`.
+  DisturbanceChannel(const SignalSpec& spec, double bound, double horizon);
+
+  double Eval(double t) const;
+  /// A sound upper bound of |d(t)| over all t (what Validate compared with the bound).
+  double Magnitude() const { return magnitude_; }
+  const SignalSpec& spec() const { return spec_; }
+
+ private:
+  SignalSpec spec_{ConstantSignal{}};
+  PiecewiseLinearSignal<double> sampled_;  // Gauss–Markov realisation
+  double magnitude_{0.0};
+};
+
+/// The five channels of one vehicle with their bounds d̄ (N, N, N, N·m, N·m).
+struct VehicleDisturbance {
+  DisturbanceChannel channel[5];
+  DisturbanceVec<double> bound{DisturbanceVec<double>::Constant(
+      std::numeric_limits<double>::infinity())};
+
+  DisturbanceVec<double> Eval(double t) const {
+    DisturbanceVec<double> d;
+    for (int k = 0; k < 5; ++k) d[k] = channel[k].Eval(t);
+    return d;
+  }
+};
+
+}  // namespace auvform

@@ -1,0 +1,1 @@
+# reports targets are added by their issues

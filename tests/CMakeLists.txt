@@ -1,0 +1,25 @@
+find_package(Catch2 2 REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(Catch)
+
+# One Catch2 main shared by every test executable.
+add_library(auvform_test_main STATIC test_main.cpp)
+target_link_libraries(auvform_test_main PUBLIC Catch2::Catch2 rapidcheck rapidcheck_catch)
+
+# auvform_add_test(NAME SOURCES... LIBS ...): one executable, discovered by ctest.
+function(auvform_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE auvform_test_main ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    AUVFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    AUVFORM_BINARY="$<TARGET_FILE_DIR:auvform>/auvform")
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
+endfunction()
+
+# Each folder mirrors a source folder and owns its own list.
+foreach(dir common model controller lyapunov verification reports app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+# verification targets are added by their issues
