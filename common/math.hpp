@@ -31,6 +31,11 @@ double Value(const Eigen::AutoDiffScalar<D>& x) { return x.value(); }
 template <class T>
 T Constant(double x) { return T(x); }
 
+/// The plain (evaluated) AutoDiff type of a possibly expression-valued AutoDiffScalar<D>.
+template <class D>
+using PlainAutoDiff =
+    Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<D>::type::PlainObject>;
+
 // ---- elementary functions ----------------------------------------------------------
 // One overload per scalar; AutoDiff applies the chain rule directly (value f(x),
 // derivatives f'(x)·dx), so no expression template escapes into the caller.
@@ -38,11 +43,11 @@ T Constant(double x) { return T(x); }
   inline double NAME(double x) { return std::NAME(x); }                              \
   inline Interval NAME(const Interval& x) { return auvform::NAME(x); }               \
   template <class D>                                                                 \
-  Eigen::AutoDiffScalar<D> NAME(const Eigen::AutoDiffScalar<D>& ad) {                \
+  PlainAutoDiff<D> NAME(const Eigen::AutoDiffScalar<D>& ad) {                        \
     const double x = ad.value();                                                     \
     const double f = std::NAME(x);                                                   \
     (void)f;                                                                         \
-    return Eigen::AutoDiffScalar<D>(std::NAME(x), ad.derivatives() * (DERIV));       \
+    return PlainAutoDiff<D>(f, ad.derivatives() * (DERIV));                          \
   }
 AUVFORM_MATH_UNARY(sin, std::cos(x))
 AUVFORM_MATH_UNARY(cos, -std::sin(x))
@@ -53,6 +58,7 @@ AUVFORM_MATH_UNARY(tanh, 1.0 - f * f)
 AUVFORM_MATH_UNARY(atanh, 1.0 / (1.0 - x * x))
 AUVFORM_MATH_UNARY(acosh, 1.0 / std::sqrt(x * x - 1.0))
 AUVFORM_MATH_UNARY(cosh, std::sinh(x))
+AUVFORM_MATH_UNARY(sinh, std::cosh(x))
 AUVFORM_MATH_UNARY(expm1, f + 1.0)
 AUVFORM_MATH_UNARY(log1p, 1.0 / (1.0 + x))
 #undef AUVFORM_MATH_UNARY
@@ -60,8 +66,9 @@ AUVFORM_MATH_UNARY(log1p, 1.0 / (1.0 + x))
 inline double abs(double x) { return std::fabs(x); }
 inline Interval abs(const Interval& x) { return auvform::abs(x); }
 template <class D>
-Eigen::AutoDiffScalar<D> abs(const Eigen::AutoDiffScalar<D>& ad) {
-  return ad.value() < 0 ? Eigen::AutoDiffScalar<D>(-ad.value(), -ad.derivatives()) : ad;
+PlainAutoDiff<D> abs(const Eigen::AutoDiffScalar<D>& ad) {
+  if (ad.value() < 0) return PlainAutoDiff<D>(-ad.value(), -ad.derivatives());
+  return PlainAutoDiff<D>(ad.value(), ad.derivatives());
 }
 
 template <class T>
@@ -71,9 +78,9 @@ inline Interval Square(const Interval& x) { return square(x); }
 inline double Sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 inline Interval Sigmoid(const Interval& x) { return auvform::Sigmoid(x); }
 template <class D>
-Eigen::AutoDiffScalar<D> Sigmoid(const Eigen::AutoDiffScalar<D>& x) {
+PlainAutoDiff<D> Sigmoid(const Eigen::AutoDiffScalar<D>& x) {
   const double s = 1.0 / (1.0 + std::exp(-x.value()));
-  return Eigen::AutoDiffScalar<D>(s, x.derivatives() * (s * (1.0 - s)));
+  return PlainAutoDiff<D>(s, x.derivatives() * (s * (1.0 - s)));
 }
 
 /// ln cosh x, written to avoid overflow: |x| + log1p(e^{−2|x|}) − ln 2.
@@ -89,15 +96,15 @@ inline Interval LogCosh(const Interval& x) {
   return Interval(std::max(0.0, r.lower()), r.upper());
 }
 template <class D>
-Eigen::AutoDiffScalar<D> LogCosh(const Eigen::AutoDiffScalar<D>& x) {
-  return Eigen::AutoDiffScalar<D>(LogCosh(x.value()), x.derivatives() * std::tanh(x.value()));
+PlainAutoDiff<D> LogCosh(const Eigen::AutoDiffScalar<D>& x) {
+  return PlainAutoDiff<D>(LogCosh(x.value()), x.derivatives() * std::tanh(x.value()));
 }
 
 // ---- comparisons and branches --------------------------------------------------------
 inline Tribool Greater(double a, double b) { return ToTribool(a > b); }
 inline Tribool Greater(const Interval& a, const Interval& b) { return Less(b, a); }
-template <class D>
-Tribool Greater(const Eigen::AutoDiffScalar<D>& a, const Eigen::AutoDiffScalar<D>& b) {
+template <class D1, class D2>
+Tribool Greater(const Eigen::AutoDiffScalar<D1>& a, const Eigen::AutoDiffScalar<D2>& b) {
   return ToTribool(a.value() > b.value());
 }
 template <class T>

@@ -1,4 +1,6 @@
 add_library(auvform_controller
   open_loop.cpp
+  reference.cpp
+  formation_controller.cpp
 )
 target_link_libraries(auvform_controller PUBLIC auvform_model)

@@ -1,0 +1,124 @@
+#include "controller/formation_controller.hpp"
+
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace auvform {
+namespace {
+
+void Require(bool ok, int vehicle, const std::string& what) {
+  if (!ok) {
+    throw std::invalid_argument("vehicle " + std::to_string(vehicle) + ": " + what);
+  }
+}
+
+void ValidateVehicle(const VehicleControlConfig& v, int i, int n) {
+  Require(v.leader >= -1 && v.leader < n, i,
+          "leader index " + std::to_string(v.leader) + " does not exist (vehicles 0.." +
+              std::to_string(n - 1) + ")");
+  Require(v.leader != i, i, "a vehicle cannot be its own leader");
+  Require(v.L > 0, i, "L must be > 0 m");
+  for (int k = 0; k < 3; ++k) {
+    Require(v.kp[k] > 0 && v.kd[k] > 0 && v.lambda[k] > 0, i, "kp, kd and lambda must be > 0");
+  }
+  Require(v.epsilon > 0, i, "epsilon must be > 0");
+  if (v.nn_enabled) {
+    Require(v.hidden >= 1 && v.hidden <= kMaxHidden, i,
+            "hidden must be in 1.." + std::to_string(kMaxHidden) + " when the NN is on");
+    Require(v.gamma_w > 0 && v.gamma_v > 0 && v.w_max > 0 && v.v_max > 0, i,
+            "gamma_w, gamma_v, w_max and v_max must be > 0");
+    Require(v.kappa_w >= 0 && v.kappa_v >= 0, i, "kappa_w and kappa_v must be >= 0");
+  }
+  if (v.robust_enabled) {
+    Require(v.gamma_rho > 0 && v.rho_max > 0 && v.kappa_rho >= 0, i,
+            "gamma_rho and rho_max must be > 0, kappa_rho >= 0");
+  }
+}
+
+/// Rejects a cycle in the leader graph, naming it.
+void ValidateGraph(const std::vector<VehicleControlConfig>& vs) {
+  const int n = static_cast<int>(vs.size());
+  for (int start = 0; start < n; ++start) {
+    std::vector<int> path{start};
+    int cur = start;
+    while (vs[static_cast<std::size_t>(cur)].leader >= 0) {
+      cur = vs[static_cast<std::size_t>(cur)].leader;
+      if (cur == start || static_cast<int>(path.size()) > n) {
+        std::ostringstream s;
+        s << "the formation graph has a cycle: ";
+        for (int p : path) s << p << " -> ";
+        s << cur;
+        throw std::invalid_argument(s.str());
+      }
+      path.push_back(cur);
+    }
+  }
+}
+
+}  // namespace
+
+FormationController::FormationController(FormationConfig config, const Fleet& fleet)
+    : config_(std::move(config)) {
+  const int n = static_cast<int>(config_.vehicles.size());
+  if (n != static_cast<int>(fleet.size())) {
+    throw std::invalid_argument("formation controller configured for " + std::to_string(n) +
+                                " vehicles but the fleet has " + std::to_string(fleet.size()));
+  }
+  ValidateReference(config_.reference);
+  for (int i = 0; i < n; ++i) ValidateVehicle(config_.vehicles[static_cast<std::size_t>(i)], i, n);
+  ValidateGraph(config_.vehicles);
+  for (const auto& v : config_.vehicles) {
+    leader_L_.push_back(v.leader >= 0 ? config_.vehicles[static_cast<std::size_t>(v.leader)].L : 0.0);
+  }
+}
+
+int FormationController::StateSize(int i) const {
+  return NnSize(i) + (vehicle(i).robust_enabled ? 1 : 0);
+}
+
+void FormationController::InitState(int i, double* out) const {
+  const VehicleControlConfig& v = vehicle(i);
+  // Ŵ(0) = 0, V̂(0) ~ U[−0.5, 0.5] from the vehicle's seed, ρ̂(0) = 0 (SPEC.md §4).
+  std::fill(out, out + StateSize(i), 0.0);
+  if (v.nn_enabled) {
+    std::mt19937_64 rng(v.seed);
+    std::uniform_real_distribution<double> uniform(-0.5, 0.5);
+    double* V = out + VOffset(i);
+    for (int k = 0; k < kNnInputs * v.hidden; ++k) V[k] = uniform(rng);
+  }
+}
+
+void FormationController::PostStep(int i, double* state) const {
+  // Rescale any estimate past its bound after each step (SPEC.md §4).
+  const VehicleControlConfig& v = vehicle(i);
+  auto rescale = [](double* a, int n, double max) {
+    Eigen::Map<Eigen::VectorXd> v(a, n);
+    const double n2 = v.squaredNorm();
+    if (n2 > max * max) v *= max / std::sqrt(n2);
+  };
+  if (v.nn_enabled) {
+    rescale(state + WOffset(i), 3 * (v.hidden + 1), v.w_max);
+    rescale(state + VOffset(i), kNnInputs * v.hidden, v.v_max);
+  }
+  if (v.robust_enabled) {
+    double& rho = state[RhoOffset(i)];
+    rho = std::min(std::max(rho, 0.0), v.rho_max);
+  }
+}
+
+std::string FormationController::StateName(int i, int k) const {
+  const VehicleControlConfig& v = vehicle(i);
+  std::ostringstream s;
+  if (v.nn_enabled && k < VOffset(i)) {
+    s << "W_hat[" << k % (v.hidden + 1) << "," << k / (v.hidden + 1) << "]";
+  } else if (v.nn_enabled && k < NnSize(i)) {
+    const int j = k - VOffset(i);
+    s << "V_hat[" << j % kNnInputs << "," << j / kNnInputs << "]";
+  } else {
+    s << "rho_hat";
+  }
+  return s.str();
+}
+
+}  // namespace auvform
