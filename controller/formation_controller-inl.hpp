@@ -81,9 +81,23 @@ template <class T>
 Vec3<T> FormationController::CalcNnTerm(int i, const T* state,
                                         const Eigen::Matrix<T, kNnInputs, 1>& xbar,
                                         const Vec3<T>& r, T* dstate) const {
-  using HiddenVec = Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMaxHidden + 1, 1>;
-  using WMap = Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 3>>;
-  using VMap = Eigen::Map<const Eigen::Matrix<T, kNnInputs, Eigen::Dynamic>>;
+  // The SPEC.md §8 size N_h = 10 gets fixed-size matrices (unrolled, vectorised);
+  // every other size runs the same code with dynamic sizes on bounded storage.
+  if (vehicle(i).hidden == 10) return CalcNnTermSized<T, 10>(i, state, xbar, r, dstate);
+  return CalcNnTermSized<T, Eigen::Dynamic>(i, state, xbar, r, dstate);
+}
+
+template <class T, int NH>
+Vec3<T> FormationController::CalcNnTermSized(int i, const T* state,
+                                             const Eigen::Matrix<T, kNnInputs, 1>& xbar,
+                                             const Vec3<T>& r, T* dstate) const {
+  constexpr int kRowsW = NH == Eigen::Dynamic ? Eigen::Dynamic : NH + 1;
+  constexpr int kMaxRowsW = NH == Eigen::Dynamic ? kMaxHidden + 1 : NH + 1;
+  constexpr int kMaxNh = NH == Eigen::Dynamic ? kMaxHidden : NH;
+  using HiddenVec = Eigen::Matrix<T, NH, 1, 0, kMaxNh, 1>;
+  using HiddenBarVec = Eigen::Matrix<T, kRowsW, 1, 0, kMaxRowsW, 1>;
+  using WMap = Eigen::Map<const Eigen::Matrix<T, kRowsW, 3>>;
+  using VMap = Eigen::Map<const Eigen::Matrix<T, kNnInputs, NH>>;
   const VehicleControlConfig& cfg = vehicle(i);
   const int nh = cfg.hidden;
   const WMap W(state, nh + 1, 3);               // Ŵ, (N_h+1)×3
@@ -94,8 +108,9 @@ Vec3<T> FormationController::CalcNnTerm(int i, const T* state,
   const T sw = BallScale(w2, cfg.w_max);
   const T sv = BallScale(v2, cfg.v_max);
   // Hidden layer: z = V̂ᵀx̄, σ̄ = [1; σ(z)], σ̂′ = [0; diag(σ(1 − σ))].
-  HiddenVec z(nh), dsigma(nh), sigma_bar(nh + 1);
-  z.noalias() = V.transpose() * xbar;
+  HiddenVec z(nh), dsigma(nh);
+  HiddenBarVec sigma_bar(nh + 1);
+  z.noalias() = V.transpose().lazyProduct(xbar);
   z *= sv;
   sigma_bar[0] = T(1.0);
   for (int k = 0; k < nh; ++k) {
@@ -106,12 +121,13 @@ Vec3<T> FormationController::CalcNnTerm(int i, const T* state,
   if (dstate == nullptr) return out;
   // Ŵ law: Y_W = −γ_W [(σ̄ − σ̂′V̂ᵀx̄) rᵀ + κ_W Ŵ]; V̂ law: Y_V = −γ_V [x̄ rᵀŴᵀσ̂′ + κ_V V̂].
   const T w_sign(config_.flips.w_law ? -1.0 : 1.0);
-  HiddenVec a(nh + 1), b(nh);
+  HiddenBarVec a(nh + 1);
+  HiddenVec b(nh);
   a[0] = w_sign;
   a.tail(nh) = w_sign * (sigma_bar.tail(nh) - dsigma.cwiseProduct(z));
   b = sw * (W.bottomRows(nh) * r).cwiseProduct(dsigma);  // σ̂′ᵀ Ŵ r
-  Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 3>> dW(dstate, nh + 1, 3);
-  Eigen::Map<Eigen::Matrix<T, kNnInputs, Eigen::Dynamic>> dV(dstate + 3 * (nh + 1), kNnInputs, nh);
+  Eigen::Map<Eigen::Matrix<T, kRowsW, 3>> dW(dstate, nh + 1, 3);
+  Eigen::Map<Eigen::Matrix<T, kNnInputs, NH>> dV(dstate + 3 * (nh + 1), kNnInputs, nh);
   // Leakage first, then the rank-one term in place (no temporary for the outer product).
   dW = (T(-cfg.gamma_w * cfg.kappa_w) * sw) * W;
   dW.noalias() += (T(-cfg.gamma_w) * a) * r.transpose();

@@ -92,6 +92,9 @@ class FormationController {
   }
 
  private:
+  template <class T, int NH>
+  Vec3<T> CalcNnTermSized(int i, const T* state, const Eigen::Matrix<T, kNnInputs, 1>& xbar,
+                          const Vec3<T>& r, T* dstate) const;
   template <class T>
   Vec3<T> CalcNnTerm(int i, const T* state, const Eigen::Matrix<T, kNnInputs, 1>& xbar,
                      const Vec3<T>& r, T* dstate) const;

@@ -36,7 +36,10 @@ inline std::int64_t StepsPerOutput(const IntegratorSettings& st) {
 
 template <class System>
 void CheckState(const System& sys, const Eigen::VectorXd& y, double t, double theta_max) {
-  for (Eigen::Index i = 0; i < y.size(); ++i) {
+  // A NaN or inf makes the (vectorised) sum non-finite; only then scan to name the
+  // culprit (a finite sum that overflows merely triggers a scan that finds nothing).
+  const bool all_finite = std::isfinite(y.sum());
+  for (Eigen::Index i = 0; !all_finite && i < y.size(); ++i) {
     if (!std::isfinite(y[i])) {
       std::ostringstream s;
       s << "non-finite value " << y[i] << " in " << sys.StateName(static_cast<int>(i))
