@@ -113,7 +113,7 @@ Vec3<T> FormationController::CalcNnTermSized(int i, const T* state,
   z.noalias() = V.transpose().lazyProduct(xbar);
   z *= sv;
   sigma_bar[0] = T(1.0);
-  for (int k = 0; k < nh; ++k) {
+  for (int k = 0; k < z.size(); ++k) {
     sigma_bar[k + 1] = math::Sigmoid(z[k]);
     dsigma[k] = sigma_bar[k + 1] * (T(1.0) - sigma_bar[k + 1]);
   }
@@ -136,9 +136,10 @@ Vec3<T> FormationController::CalcNnTermSized(int i, const T* state,
   // Proj(Â, Y; A_M): remove the outward component on or past the boundary (SPEC.md §4).
   // The direction of Â is that of the clamped estimate, so tr(ÂᵀY)/‖Â‖² Â is the same.
   auto project = [](auto& dA, const auto& A, const T& norm2, double max) {
+    const Tribool outside = math::GreaterEqual(norm2, T(max * max));
+    if (outside == Tribool::kFalse) return;  // inside the ball: Y unchanged, skip tr(ÂᵀY)
     const T tr = A.cwiseProduct(dA).sum();
-    const Tribool on_boundary = math::GreaterEqual(norm2, T(max * max)) &&
-                                math::Greater(tr, T(0.0));
+    const Tribool on_boundary = outside && math::Greater(tr, T(0.0));
     if (on_boundary == Tribool::kFalse) return;
     const T f = tr / norm2;
     for (Eigen::Index k = 0; k < dA.size(); ++k) {
