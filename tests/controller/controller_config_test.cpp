@@ -1,0 +1,116 @@
+/// @file
+/// Bad controller configurations (issue 3) are rejected by the FormationController
+/// constructor with a std::invalid_argument that names the vehicle and the problem.
+
+#include <catch2/catch.hpp>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "tests/controller/default_scenario.hpp"
+
+namespace auvform {
+namespace {
+
+/// The message of the std::invalid_argument thrown by the constructor for the default
+/// scenario modified by `edit`; fails the test if none is thrown.
+std::string RejectionOf(const std::function<void(FormationConfig&)>& edit) {
+  test::FormationScenario sc = test::DefaultScenario(10.0);
+  edit(sc.formation);
+  try {
+    FormationController controller(sc.formation, sc.fleet);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  FAIL("the configuration was accepted");
+  return "";
+}
+
+using Catch::Matchers::Contains;
+
+TEST_CASE("the default configuration is accepted", "[controller][config]") {
+  const test::FormationScenario sc = test::DefaultScenario(10.0);
+  CHECK_NOTHROW(FormationController(sc.formation, sc.fleet));
+}
+
+TEST_CASE("negative or zero gains are rejected naming the vehicle and gain", "[controller][config]") {
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[2].kp[1] = -40.0; }),
+             Contains("vehicle 2") && Contains("kp"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[1].kd[0] = 0.0; }),
+             Contains("vehicle 1") && Contains("kd"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[3].lambda[2] = -0.4; }),
+             Contains("vehicle 3") && Contains("lambda"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[0].gamma_w = -20.0; }),
+             Contains("vehicle 0") && Contains("gamma_w"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[1].rho_max = -1.0; }),
+             Contains("vehicle 1") && Contains("rho_max"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[2].epsilon = 0.0; }),
+             Contains("vehicle 2") && Contains("epsilon"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[3].kappa_v = -0.01; }),
+             Contains("vehicle 3") && Contains("kappa_v"));
+}
+
+TEST_CASE("L = 0 is rejected", "[controller][config]") {
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[1].L = 0.0; }),
+             Contains("vehicle 1") && Contains("L must be > 0"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[0].L = -1.0; }),
+             Contains("vehicle 0") && Contains("L must be > 0"));
+}
+
+TEST_CASE("a hidden layer of size 0 with the NN on is rejected, with the NN off accepted", "[controller][config]") {
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[2].hidden = 0; }),
+             Contains("vehicle 2") && Contains("hidden"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[2].hidden = kMaxHidden + 1; }),
+             Contains("vehicle 2") && Contains("hidden"));
+  test::FormationScenario sc = test::DefaultScenario(10.0);
+  sc.formation.vehicles[2].hidden = 0;
+  sc.formation.vehicles[2].nn_enabled = false;
+  CHECK_NOTHROW(FormationController(sc.formation, sc.fleet));
+}
+
+TEST_CASE("a leader index that does not exist, or the vehicle itself, is rejected", "[controller][config]") {
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[3].leader = 4; }),
+             Contains("vehicle 3") && Contains("leader index 4 does not exist"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[1].leader = -2; }),
+             Contains("vehicle 1") && Contains("leader index -2 does not exist"));
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles[2].leader = 2; }),
+             Contains("vehicle 2") && Contains("own leader"));
+}
+
+TEST_CASE("a cycle in the formation graph is rejected naming it", "[controller][config]") {
+  CHECK_THAT(RejectionOf([](FormationConfig& c) {
+               c.vehicles[1].leader = 2;
+               c.vehicles[2].leader = 1;
+             }),
+             Contains("cycle") && Contains("1 -> 2 -> 1"));
+  // A longer cycle with vehicle 3 hanging off it (3 -> 1 -> 2 -> 0 -> 1), found from 0.
+  CHECK_THAT(RejectionOf([](FormationConfig& c) {
+               c.vehicles[0].leader = 1;
+               c.vehicles[1].leader = 2;
+               c.vehicles[2].leader = 0;
+               c.vehicles[3].leader = 1;
+             }),
+             Contains("cycle") && Contains("0 -> 1 -> 2 -> 0"));
+  // A chain without a cycle is fine: 3 -> 2 -> 1 -> 0 -> reference.
+  test::FormationScenario sc = test::DefaultScenario(10.0);
+  sc.formation.vehicles[2].leader = 1;
+  sc.formation.vehicles[3].leader = 2;
+  CHECK_NOTHROW(FormationController(sc.formation, sc.fleet));
+}
+
+TEST_CASE("a vehicle count that differs from the fleet's is rejected", "[controller][config]") {
+  CHECK_THAT(RejectionOf([](FormationConfig& c) { c.vehicles.pop_back(); }),
+             Contains("3 vehicles") && Contains("fleet has 4"));
+}
+
+TEST_CASE("an unusable waypoint reference is rejected", "[controller][config]") {
+  CHECK_THAT(RejectionOf([](FormationConfig& c) {
+               c.reference.kind = ReferenceConfig::Kind::kWaypoints;
+               c.reference.waypoints = {Eigen::Vector3d(0, 0, 5)};
+             }),
+             Contains("at least 2 points"));
+}
+
+}  // namespace
+}  // namespace auvform
