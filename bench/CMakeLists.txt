@@ -1,1 +1,14 @@
+# Google Benchmark programs. Speed targets live here, not in the test suite.
+find_package(benchmark REQUIRED)
 
+# auvform_add_bench(NAME SOURCES... LIBS ...): one benchmark executable, built with the
+# project's flags (Release, -frounding-math) and run by hand, e.g.
+#   build/bench/open_loop_bench --benchmark_min_time=0.5
+function(auvform_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARG_LIBS})
+endfunction()
+
+auvform_add_bench(open_loop_bench SOURCES open_loop_bench.cpp LIBS auvform_controller)
+auvform_add_bench(formation_bench SOURCES formation_bench.cpp LIBS auvform_controller)

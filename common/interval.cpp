@@ -1,6 +1,7 @@
 #include "common/interval.hpp"
 
 #include <cfenv>
+#include <cstdio>
 #include <cstdlib>
 #include <ostream>
 #include <sstream>
@@ -70,6 +71,22 @@ Interval Interval::Parse(const std::string& text) {
     return Interval(lo.lower(), hi.upper());
   }
   return FromDecimal(t);
+}
+
+std::string ShortestDecimal(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[40];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof(buf), "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+Interval EncloseDecimalAndBinary(double x) {
+  if (!std::isfinite(x)) return Interval(x);
+  return Hull(Interval(x), Interval::FromDecimal(ShortestDecimal(x)));
 }
 
 Interval sin(const Interval& a) {

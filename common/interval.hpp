@@ -60,8 +60,9 @@ class Interval {
   Interval() : iv_(0.0) {}
   /// A point interval holding exactly the given binary value. Use FromDecimal for a
   /// decimal constant such as 0.1, which has no exact binary value.
+  /// An integer beyond 2^53 that has no exact double is enclosed by its two neighbours.
   template <class U, std::enable_if_t<std::is_arithmetic_v<U>, int> = 0>
-  Interval(U value) : iv_(static_cast<double>(value)) {}  // NOLINT(runtime/explicit)
+  Interval(U value) : iv_(FromArithmetic(value)) {}  // NOLINT(runtime/explicit)
   /// [lo, hi]; throws std::invalid_argument when lo > hi or either is NaN.
   Interval(double lo, double hi) : iv_(CheckedBounds(lo, hi)) {}
   explicit Interval(const Base& base) : iv_(base) {}
@@ -103,6 +104,17 @@ class Interval {
   friend Interval operator/(const Interval& a, const Interval& b) { return Interval(a.iv_ / b.iv_); }
 
  private:
+  template <class U>
+  static Base FromArithmetic(U value) {
+    const double d = static_cast<double>(value);
+    if constexpr (std::is_integral_v<U>) {
+      if (static_cast<long double>(d) != static_cast<long double>(value)) {
+        return Base(std::nextafter(d, -std::numeric_limits<double>::infinity()),
+                    std::nextafter(d, std::numeric_limits<double>::infinity()));
+      }
+    }
+    return Base(d);
+  }
   static Base CheckedBounds(double lo, double hi) {
     if (!(lo <= hi)) {
       throw std::invalid_argument("Interval: lower bound " + std::to_string(lo) +
@@ -196,6 +208,10 @@ inline Interval acosh(const Interval& a) {
   return Interval(std::max(0.0, interval_detail::Down(std::acosh(lo))),
                   interval_detail::Up(std::acosh(a.upper())));
 }
+/// sinh, increasing (glibc: at most 2 ulp, widened by kTranscUlps).
+inline Interval sinh(const Interval& a) {
+  return interval_detail::Increasing(a, [](double x) { return std::sinh(x); });
+}
 /// cosh: decreasing on (-inf, 0], increasing on [0, inf).
 inline Interval cosh(const Interval& a) {
   const double hi = interval_detail::Up(std::max(std::cosh(a.lower()), std::cosh(a.upper())));
@@ -212,6 +228,14 @@ inline Interval Sigmoid(const Interval& a) {
   Interval r = one / (one + exp(-a));
   return Interval(std::max(0.0, r.lower()), std::min(1.0, r.upper()));
 }
+/// The hull of the binary double x and of the decimal number it prints as (its shortest
+/// round-trip decimal text). A gain typed as "0.4" in a scenario is stored as the double
+/// nearest 0.4; the enclosure holds both, so a bound is valid for the decimal the user
+/// wrote and for the value the simulator uses.
+Interval EncloseDecimalAndBinary(double x);
+/// The shortest decimal text that parses back to exactly x ("0.4", "1e-07", "inf").
+std::string ShortestDecimal(double x);
+
 inline Interval min(const Interval& a, const Interval& b) {
   return Interval(std::min(a.lower(), b.lower()), std::min(a.upper(), b.upper()));
 }

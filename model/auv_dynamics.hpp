@@ -63,13 +63,16 @@ Torque<T> Saturate(const Torque<T>& tau_c, const ActuatorLimits& lim) {
 }
 
 /// Kinetic plus restoring energy E + P (SPEC.md §1 energy identity) [J].
+/// P = ρg∇GM_L (1 − cθ) is evaluated as 2ρg∇GM_L sin²(θ/2), the same function without
+/// the cancellation of 1 − cθ near θ = 0 (which costs all relative accuracy there).
 template <class T, class TP>
 T CalcMechanicalEnergy(const AuvParams<TP>& p, const PlantState<T>& s) {
   using namespace plant;
   const T kinetic = T(0.5) * (T(p.m11) * s[kU] * s[kU] + T(p.m22) * s[kV] * s[kV] +
                               T(p.m33) * s[kW] * s[kW] + T(p.m55) * s[kQ] * s[kQ] +
                               T(p.m66) * s[kR] * s[kR]);
-  const T potential = T(p.rho_g_nabla_gml) * (T(1.0) - math::cos(s[kTheta]));
+  const T half_theta = T(0.5) * s[kTheta];
+  const T potential = T(2.0) * T(p.rho_g_nabla_gml) * math::Square(math::sin(half_theta));
   return kinetic + potential;
 }
 

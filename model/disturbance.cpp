@@ -1,5 +1,6 @@
 #include "model/disturbance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -9,8 +10,36 @@ namespace {
 
 std::string Describe(double magnitude, double bound) {
   std::ostringstream s;
-  s << "signal can reach |d| = " << magnitude << ", above its bound d_bar = " << bound;
+  if (std::isnan(magnitude) || std::isnan(bound)) {
+    s << "signal magnitude " << magnitude << " or bound d_bar = " << bound << " is not a number";
+  } else {
+    s << "signal can reach |d| = " << magnitude << ", above its bound d_bar = " << bound;
+  }
   return s.str();
+}
+
+void Require(bool ok, const char* what, double value) {
+  if (!ok) {
+    std::ostringstream s;
+    s << what << ", got " << value;
+    throw std::invalid_argument(s.str());
+  }
+}
+
+/// Parameters without which a signal cannot be evaluated (zero time steps, ...).
+void CheckParameters(const SignalSpec& spec, double horizon) {
+  if (const auto* p = std::get_if<PiecewiseLinearSignal<double>>(&spec)) {
+    Require(p->knot_dt > 0 && std::isfinite(p->knot_dt), "piecewise-linear knot_dt must be positive",
+            p->knot_dt);
+  }
+  if (const auto* g = std::get_if<GaussMarkovSignal>(&spec)) {
+    Require(g->sample_dt > 0 && std::isfinite(g->sample_dt), "Gauss-Markov sample_dt must be positive",
+            g->sample_dt);
+    Require(g->time_constant > 0 && std::isfinite(g->time_constant),
+            "Gauss-Markov time_constant must be positive", g->time_constant);
+    Require(g->sigma >= 0 && std::isfinite(g->sigma), "Gauss-Markov sigma must be non-negative", g->sigma);
+    Require(horizon >= 0 && std::isfinite(horizon), "Gauss-Markov horizon must be finite", horizon);
+  }
 }
 
 /// Reflects x into [−b, b] (b > 0).
@@ -18,7 +47,8 @@ double Reflect(double x, double b) {
   const double period = 4.0 * b;
   double y = std::fmod(x + b, period);
   if (y < 0) y += period;
-  return y <= 2.0 * b ? y - b : 3.0 * b - y;
+  const double reflected = y <= 2.0 * b ? y - b : 3.0 * b - y;
+  return std::min(b, std::max(-b, reflected));  // 3b − y may round an ulp past b
 }
 
 struct MagnitudeOf {
@@ -40,6 +70,7 @@ struct MagnitudeOf {
 
 DisturbanceChannel::DisturbanceChannel(const SignalSpec& spec, double bound, double horizon)
     : spec_(spec) {
+  CheckParameters(spec_, horizon);
   if (const auto* gm = std::get_if<GaussMarkovSignal>(&spec_)) {
     if (!(bound > 0) || !std::isfinite(bound)) {
       throw std::invalid_argument("a Gauss-Markov current needs a finite bound d_bar > 0");
@@ -63,7 +94,7 @@ DisturbanceChannel::DisturbanceChannel(const SignalSpec& spec, double bound, dou
   } else {
     magnitude_ = std::visit(MagnitudeOf{}, spec_);
   }
-  if (magnitude_ > bound) throw std::invalid_argument(Describe(magnitude_, bound));
+  if (!(magnitude_ <= bound)) throw std::invalid_argument(Describe(magnitude_, bound));  // NaN too
 }
 
 double DisturbanceChannel::Eval(double t) const {

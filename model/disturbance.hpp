@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/math.hpp"
 #include "model/auv_state.hpp"
 
 namespace auvform {
@@ -47,7 +48,21 @@ struct PiecewiseLinearSignal {
     const std::size_t k = static_cast<std::size_t>(s);
     if (k + 1 >= points.size()) return points.back();
     const double frac = s - static_cast<double>(k);
-    return points[k] * (1.0 - frac) + points[k + 1] * frac;
+    const T& a = points[k];
+    const T& b = points[k + 1];
+    const T value = a * (1.0 - frac) + b * frac;
+    if constexpr (math::IsInterval<T>::value) {
+      return value;  // an enclosure of the exact convex combination already
+    } else {
+      // Rounding can leave the segment by an ulp (a = b = d̄ gives d̄(1 + ε)); keep the
+      // value between the end points so |d(t)| ≤ max_k |p_k| holds exactly.
+      const bool rising = math::Value(a) < math::Value(b);
+      const T& upper = rising ? b : a;
+      const T& lower = rising ? a : b;
+      if (math::Value(value) > math::Value(upper)) return upper;
+      if (math::Value(value) < math::Value(lower)) return lower;
+      return value;
+    }
   }
 };
 

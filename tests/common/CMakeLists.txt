@@ -1,0 +1,2 @@
+auvform_add_test(common_interval_test SOURCES interval_test.cpp LIBS auvform_model)
+auvform_add_test(common_interval_functions_test SOURCES interval_functions_test.cpp LIBS auvform_model)
