@@ -10,6 +10,13 @@
 ///       const FleetLayout& layout, VecX<T>* dy, VehicleProbe* probe) const;
 /// CalcVehicle returns the commanded torque τ_c and writes the controller-state
 /// derivatives of vehicle i into dy (when dy is non-null).
+///
+/// A DisturbanceSource provides, per vehicle i with configuration `veh`:
+///   template <class T> DisturbanceVec<T> Eval(const VehicleConfig& veh, int i, double t) const;
+///   template <class T> <AuvParams<T> or const AuvParams<double>&>
+///       Params(const VehicleConfig& veh, int i) const;
+/// The default reads the fleet's own disturbances and parameters in double; the adversary
+/// of SPEC.md §7 supplies disturbances (and parameters) that depend on its decision vector.
 
 #include <sstream>
 #include <string>
@@ -22,11 +29,24 @@
 
 namespace auvform {
 
-template <class Controller>
+/// The default DisturbanceSource: each vehicle's scenario disturbance τ_w(t) (evaluated in
+/// double, a constant for every other scalar) and its nominal parameters.
+struct FleetDisturbanceSource {
+  template <class T>
+  DisturbanceVec<T> Eval(const VehicleConfig& veh, int, double t) const {
+    return veh.disturbance.Eval(t).template cast<T>();
+  }
+  template <class T>
+  const AuvParams<double>& Params(const VehicleConfig& veh, int) const {
+    return veh.params;
+  }
+};
+
+template <class Controller, class DisturbanceSource = FleetDisturbanceSource>
 class ClosedLoopSystem {
  public:
-  ClosedLoopSystem(Fleet fleet, Controller controller)
-      : fleet_(std::move(fleet)), controller_(std::move(controller)) {
+  ClosedLoopSystem(Fleet fleet, Controller controller, DisturbanceSource source = {})
+      : fleet_(std::move(fleet)), controller_(std::move(controller)), source_(std::move(source)) {
     std::vector<int> sizes;
     for (int i = 0; i < vehicle_count(); ++i) sizes.push_back(controller_.StateSize(i));
     layout_ = FleetLayout::Make(sizes);
@@ -38,6 +58,7 @@ class ClosedLoopSystem {
   const FleetLayout& layout() const { return layout_; }
   const Fleet& fleet() const { return fleet_; }
   const Controller& controller() const { return controller_; }
+  const DisturbanceSource& source() const { return source_; }
 
   Eigen::VectorXd InitialState() const {
     Eigen::VectorXd y(size());
@@ -81,17 +102,16 @@ class ClosedLoopSystem {
       VehicleProbe* vp = probe ? &(*probe)[static_cast<std::size_t>(i)] : nullptr;
       const Torque<T> tau_c = controller_.CalcVehicle(i, t, y, layout_, dy, vp);
       const Torque<T> tau_s = Saturate(tau_c, veh.limits);
-      const DisturbanceVec<double> d = veh.disturbance.Eval(t);
-      const DisturbanceVec<T> tau_w = d.template cast<T>();
+      const DisturbanceVec<T> tau_w = source_.template Eval<T>(veh, i, t);
       const PlantState<T> x = y.template segment<kPlantSize>(PlantOffset(i));
       dy->template segment<kPlantSize>(PlantOffset(i)) =
-          CalcPlantDerivative(veh.params, x, tau_s, tau_w);
+          CalcPlantDerivative(source_.template Params<T>(veh, i), x, tau_s, tau_w);
       if (vp) {
         for (int k = 0; k < 3; ++k) {
           vp->tau_c[k] = math::Value(tau_c[k]);
           vp->tau_s[k] = math::Value(tau_s[k]);
         }
-        vp->tau_w = d;
+        for (int k = 0; k < 5; ++k) vp->tau_w[k] = math::Value(tau_w[k]);
       }
     }
   }
@@ -107,6 +127,7 @@ class ClosedLoopSystem {
  private:
   Fleet fleet_;
   Controller controller_;
+  DisturbanceSource source_;
   FleetLayout layout_;
 };
 

@@ -1,1 +1,14 @@
-# lyapunov targets are added by their issues
+# The Lyapunov module (SPEC.md §5). bounds.cpp: the §5 constants for double and Interval
+# (used by the trajectory checks of issue 4 and by obligation O4 of issue 5).
+add_library(auvform_lyapunov
+  bounds.cpp
+  # Trajectory checks of issue 4 (SPEC.md §3, §5, O5).
+  assumptions.cpp
+  monitor_output.cpp
+  nn_features.cpp
+  point_check.cpp
+  second_order.cpp
+  trajectory_monitor.cpp
+)
+target_include_directories(auvform_lyapunov PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(auvform_lyapunov PUBLIC auvform_model auvform_controller nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 add_library(auvform_model
   ../common/interval.cpp
+  ../common/interrupt.cpp
   disturbance.cpp
 )
 target_include_directories(auvform_model PUBLIC ${PROJECT_SOURCE_DIR})

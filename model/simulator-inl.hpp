@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/interrupt.hpp"
 #include "model/simulator.hpp"
 
 namespace auvform {
@@ -36,6 +37,7 @@ inline std::int64_t StepsPerOutput(const IntegratorSettings& st) {
 
 template <class System>
 void CheckState(const System& sys, const Eigen::VectorXd& y, double t, double theta_max) {
+  ThrowIfInterrupted(t);  // Ctrl-C: every simulation stops here (common/interrupt.hpp)
   // A NaN or inf makes the (vectorised) sum non-finite; only then scan to name the
   // culprit (a finite sum that overflows merely triggers a scan that finds nothing).
   const bool all_finite = std::isfinite(y.sum());

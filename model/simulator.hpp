@@ -74,6 +74,7 @@ struct SimulationStats {
 };
 
 /// Checks finiteness and the pitch guard; throws SimulationError. Shared by both methods.
+/// Throws Interrupted (common/interrupt.hpp) first when the user pressed Ctrl-C.
 template <class System>
 void CheckState(const System& sys, const Eigen::VectorXd& y, double t, double theta_max);
 

@@ -18,7 +18,7 @@ function(auvform_add_test name)
 endfunction()
 
 # Each folder mirrors a source folder and owns its own list.
-foreach(dir common model controller lyapunov verification reports app)
+foreach(dir common model controller lyapunov verification reports app reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -1,0 +1,58 @@
+// Entry point of the command line: exception → exit code mapping (app/commands.hpp).
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "app/version.hpp"
+#include "common/interrupt.hpp"
+
+namespace auvform::cli {
+
+void Exit(int code) { throw CLI::RuntimeError(code); }
+
+Scenario LoadScenarioArgument(const std::string& path, std::optional<std::uint64_t> seed) {
+  return path.empty() ? LoadBuiltinScenario(seed) : LoadScenarioFile(path, seed);
+}
+
+namespace {
+
+int RunCommand(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+    return kExitOk;
+  } catch (const CLI::RuntimeError& e) {  // a command's own exit code
+    return e.get_exit_code();
+  } catch (const CLI::Success& e) {  // --help, --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "auvform: error: " << e.what() << " (see 'auvform --help')\n";
+    return kExitBadInput;
+  } catch (const ScenarioError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    std::cerr << "auvform: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const Interrupted& e) {  // a command without partial output of its own
+    std::cerr << "auvform: " << e.what() << "; stopped before writing its outputs\n";
+    return InterruptExitCode();
+  } catch (const std::exception& e) {
+    std::cerr << "auvform: error: " << e.what() << "\n";
+    return kExitError;
+  } catch (...) {
+    std::cerr << "auvform: error: unknown exception\n";
+    return kExitError;
+  }
+}
+
+}  // namespace
+
+int Run(CLI::App& app, int argc, char** argv) {
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(AuvformVersion()));
+  InstallInterruptHandlers();  // Ctrl-C: stop, write partial results, exit 130 (issue 8)
+  const int code = RunCommand(app, argc, argv);
+  // A command stopped by Ctrl-C (its partial outputs marked) ends with 128 + signal.
+  return InterruptRequested() && code != kExitBadInput ? InterruptExitCode() : code;
+}
+
+}  // namespace auvform::cli

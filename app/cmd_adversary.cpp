@@ -1,0 +1,208 @@
+// auvform adversary [SCENARIO] [--out DIR] [--starts N] [--budget SECONDS]
+//                   [--objective mean|terminal|peak] [--optimizer ipopt|random|neldermead|crs2|all]
+// The worst-case disturbance search of SPEC.md §7 and obligation O6 (issue 6).
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "app/scenario_adversary.hpp"
+#include "app/version.hpp"
+#include "common/atomic_file.hpp"
+#include "common/interrupt.hpp"
+#include "verification/adversary_report.hpp"
+#include "verification/adversary_witness.hpp"
+
+namespace auvform::cli {
+namespace {
+
+using namespace auvform::adversary;
+
+struct AdversaryArgs {
+  std::string scenario;
+  std::string out{"out/adversary"};
+  std::optional<int> starts;
+  std::optional<double> budget;
+  std::optional<std::uint64_t> seed;
+  std::string objective;
+  std::string optimizer{"all"};
+  bool no_gradient_check{false};
+};
+
+/// "adversary: ipopt start 2/4, best J = 0.22 m^2, 31 s elapsed, ETA 90 s" on stderr:
+/// rewritten in place on a terminal, one line per phase or start otherwise.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool tty) : tty_(tty) {}
+  ~ProgressPrinter() { Finish(); }
+  /// Clears the in-place line before other output.
+  void Finish() {
+    if (tty_ && shown_) std::fprintf(stderr, "\r\033[K");
+    shown_ = false;
+  }
+  void operator()(const Progress& p) {
+    const std::string key = p.phase + std::to_string(p.start);
+    if (!tty_ && key == last_) return;
+    last_ = key;
+    char where[64] = "";
+    if (p.starts > 0 && p.start > 0) std::snprintf(where, sizeof where, " start %d/%d", p.start, p.starts);
+    char best[48] = "-";
+    if (std::isfinite(p.best_J)) std::snprintf(best, sizeof best, "%.6g m^2", p.best_J);
+    std::fprintf(stderr, "%sadversary: %s%s, best J = %s, %.0f s elapsed, ETA %.0f s%s",
+                 tty_ ? "\r\033[K" : "", p.phase.c_str(), where, best, p.elapsed, p.eta,
+                 tty_ ? "" : "\n");
+    std::fflush(stderr);
+    shown_ = true;
+  }
+
+ private:
+  bool tty_;
+  bool shown_{false};
+  std::string last_;
+};
+
+std::vector<Optimizer> ParseOptimizers(const std::string& text) {
+  if (text == "all") {
+    return {Optimizer::kIpopt, Optimizer::kRandom, Optimizer::kNelderMead, Optimizer::kCrs2};
+  }
+  for (Optimizer o : {Optimizer::kIpopt, Optimizer::kRandom, Optimizer::kNelderMead,
+                      Optimizer::kCrs2}) {
+    if (text == OptimizerName(o)) return {o};
+  }
+  throw UsageError("--optimizer: '" + text + "' — expected ipopt, random, neldermead, crs2 or all");
+}
+
+SearchSettings MakeSettings(const AdversaryArgs& args, const AdversaryConfig& c) {
+  SearchSettings s;
+  s.optimizers = ParseOptimizers(args.optimizer);
+  s.starts = c.starts;
+  s.budget_seconds = c.budget;
+  s.seed = c.seed;
+  s.max_iter = c.max_iter;
+  s.gradient_check = c.gradient_check && !args.no_gradient_check;
+  s.log_stem = args.out + "/.ipopt-start";
+  return s;
+}
+
+void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6) {
+  std::printf("%s", FormatComparisonTable(r).c_str());
+  for (const IpoptStart& start : r.starts) {  // a start Ipopt ended without success
+    if (optim::IsSuccess(start.result.status)) continue;
+    std::printf("ipopt start %d/%zu: %s after %d iterations (its best point, J = %.6g m^2, is kept)\n",
+                start.index + 1, r.starts.size(), start.result.status_name.c_str(), start.result.iterations,
+                start.best_J);
+  }
+  char check[32] = "(not run)";
+  if (r.check.ran) std::snprintf(check, sizeof check, "%.3g", r.check.max_rel_error);
+  std::printf("gradient: %d AutoDiff pass(es) of 8 directions, %.1f simulations per gradient "
+              "(measured), check max rel error %s\n", r.autodiff_passes, r.gradient_cost, check);
+  std::printf("worst case: J* = %.10g m^2 by %s; witness run %s\n", w.J,
+              OptimizerName(r.best_method), w.saturated ? "saturated (H_sat void)" : "unsaturated");
+  std::printf("O6 %s: %s\n", verification::VerdictName(o6.verdict), o6.reason.c_str());
+}
+
+/// Ctrl-C stopped the search: the best point found so far becomes the witness (its J was
+/// evaluated, so `replay` reproduces it), without the witness run and O6; adversary.json
+/// is marked "partial": true, "interrupted": true (issue 8).
+int WriteInterrupted(const AdversaryArgs& args, const Scenario& sc, const AdversaryProblem& problem,
+                     const SearchSettings& settings, const SearchReport& report,
+                     const ReportContext& context) {
+  const bool has_best = std::isfinite(report.best_J);
+  WitnessRun witness;
+  witness.J = has_best ? report.best_J : 0.0;
+  O6Result o6;
+  o6.reason = "not evaluated: the search was interrupted";
+  nlohmann::ordered_json j = AdversaryJson(problem, settings, report, witness, o6, context);
+  j["status"] = "interrupted";
+  j["partial"] = true;
+  j["interrupted"] = true;
+  if (has_best) {
+    WriteFileAtomic(args.out + "/worst_disturbance.csv", WitnessCsv(problem, report.best_p));
+    const WitnessInfo info{sc.name, sc.hash, OptimizerName(report.best_method), report.best_J};
+    WriteFileAtomic(args.out + "/worst_disturbance.json",
+                    WitnessSidecar(problem, report.best_p, info).dump(2) + "\n");
+  } else {
+    j["witness"] = nullptr;
+  }
+  WriteFileAtomic(args.out + "/adversary.json", j.dump(2) + "\n");
+  for (int k = 0; k < settings.starts; ++k) {  // an Ipopt log left open by the interruption
+    std::remove((settings.log_stem + "-" + std::to_string(k) + ".log").c_str());
+  }
+  std::fprintf(stderr, "auvform: interrupted by %s after %.1f s: partial %s/adversary.json written "
+               "(\"partial\": true)%s\n", InterruptSignalName(), report.wall_time, args.out.c_str(),
+               has_best ? ", with the best disturbance so far in worst_disturbance.csv" : "");
+  return kExitInterrupted;
+}
+
+int Adversary(const AdversaryArgs& args) {
+  const Scenario sc = LoadScenarioArgument(args.scenario, std::nullopt);
+  AdversaryConfig config = AdversaryConfigOf(sc);
+  if (args.starts) config.starts = *args.starts;
+  if (args.budget) config.budget = *args.budget;
+  if (args.seed) config.seed = *args.seed;
+  if (!args.objective.empty()) config.objective = *ParseObjective(args.objective);
+  SearchSettings settings = MakeSettings(args, config);
+  EnsureWritableDirectory(args.out);
+  const AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
+  ProgressPrinter printer(::isatty(2));
+  settings.progress = [&printer](const Progress& p) { printer(p); };
+  const SearchReport report = RunSearch(problem, settings);
+  printer.Finish();
+  ReportContext context{sc.name, sc.display_path, sc.hash, std::string(AuvformVersion()),
+                        "worst_disturbance.csv", "worst_disturbance.json"};
+  if (report.interrupted) return WriteInterrupted(args, sc, problem, settings, report, context);
+  const WitnessRun witness = problem.RunWitness(report.best_p);
+  const O6Result o6 = EvaluateO6(problem, report.best_p, witness);
+  WriteFileAtomic(args.out + "/worst_disturbance.csv", WitnessCsv(problem, report.best_p));
+  const WitnessInfo info{sc.name, sc.hash, OptimizerName(report.best_method), witness.J};
+  WriteFileAtomic(args.out + "/worst_disturbance.json",
+                  WitnessSidecar(problem, report.best_p, info).dump(2) + "\n");
+  if (!report.ipopt_log.empty()) WriteFileAtomic(args.out + "/ipopt.log", report.ipopt_log);
+  WriteFileAtomic(args.out + "/adversary.json",
+                  AdversaryJson(problem, settings, report, witness, o6, context).dump(2) + "\n");
+  PrintSummary(report, witness, o6);
+  std::printf("wrote %s/adversary.json, %s/worst_disturbance.csv (+ .json sidecar)%s\n",
+              args.out.c_str(), args.out.c_str(),
+              report.ipopt_log.empty() ? "" : (", " + args.out + "/ipopt.log").c_str());
+  std::fprintf(stderr, "auvform adversary: %s, %d variables, %ld simulations + %ld gradients "
+               "in %.1f s wall\n", sc.name.c_str(), problem.size(), report.total_evaluations,
+               report.total_gradients, report.wall_time);
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterAdversary(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "adversary",
+      "Worst-case disturbance search (SPEC.md §7, O6): Ipopt with exact gradients vs random "
+      "search, Nelder-Mead and CRS2 at equal budget; writes DIR/adversary.json and "
+      "DIR/worst_disturbance.csv");
+  auto args = std::make_shared<AdversaryArgs>();
+  cmd->add_option("SCENARIO", args->scenario,
+                  "Scenario file (YAML) with an adversary section; default: the built-in "
+                  "scenarios/paper_default.yaml");
+  cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
+  cmd->add_option("--starts", args->starts, "Ipopt multi-start count (overrides adversary.starts)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--budget", args->budget,
+                  "Wall time of all Ipopt starts in s; each baseline gets the same number of "
+                  "simulations (overrides adversary.budget)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", args->seed, "Search seed (overrides adversary.seed)");
+  cmd->add_option("--objective", args->objective, "J of SPEC.md §7 (overrides adversary.objective)")
+      ->check(CLI::IsMember({"mean", "terminal", "peak"}));
+  cmd->add_option("--optimizer", args->optimizer, "Which search to run")
+      ->check(CLI::IsMember({"ipopt", "random", "neldermead", "crs2", "all"}))
+      ->capture_default_str();
+  cmd->add_flag("--no-gradient-check", args->no_gradient_check,
+                "Skip the AutoDiff vs central-difference check (saves 2n simulations)");
+  cmd->callback([args] {
+    const int code = Adversary(*args);
+    if (code != kExitOk) Exit(code);
+  });
+}
+
+}  // namespace auvform::cli

@@ -1,0 +1,115 @@
+// auvform lyapunov [SCENARIO] [--out DIR] [--seed N]: obligation O5 of SPEC.md §6 on one
+// run — the F and dV_e/dt identities, the §5 constants and the semi-global verdict, the
+// finite-time envelope, A0, saturation events, the late error against e_inf and the
+// a-posteriori assumptions (issue 4). Writes DIR/lyapunov.csv and DIR/lyapunov.json.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "app/run_scenario.hpp"
+#include "common/atomic_file.hpp"
+#include "lyapunov/monitor_output.hpp"
+
+namespace auvform::cli {
+namespace {
+
+struct LyapunovArgs {
+  std::string scenario;
+  std::string out{"out/lyapunov"};
+  std::optional<std::uint64_t> seed;
+  std::uint64_t seed_value{0};
+};
+
+nlohmann::ordered_json LyapunovJson(const Scenario& sc, const RunResult& run,
+                                    const lyapunov::MonitorResult& mr) {
+  const nlohmann::ordered_json summary = MakeSummary(sc, run);
+  nlohmann::ordered_json j;
+  for (const char* key : {"scenario", "scenario_file", "scenario_hash", "seed", "version",
+                          "status", "partial", "interrupted", "error", "integrator", "wall_time"}) {
+    j[key] = summary[key];
+  }
+  j["note"] = "SPEC.md §§2-8 (transformation, controller, Lyapunov analysis) are a "
+              "reconstruction of Shojaei 2016, not the paper's own text";
+  const nlohmann::ordered_json body = lyapunov::MonitorJson(mr);
+  for (const auto& item : body.items()) j[item.key()] = item.value();
+  return j;
+}
+
+std::string Fmt(double x, const char* format = "%.3g") {
+  if (!std::isfinite(x)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+
+void PrintTable(const lyapunov::MonitorResult& mr) {
+  std::printf("%-10s %9s %9s %14s %14s %9s %9s %9s %11s %9s\n", "vehicle", "F_res", "dV_res",
+              "semi_global", "envelope", "c", "lam*kp", "late|e|", "e_inf", "sat[s]");
+  for (const lyapunov::VehicleResult& v : mr.vehicles) {
+    const auto& b = v.semi_global.bounds;
+    const bool ok = v.semi_global.verdict == lyapunov::Verdict::kProved;
+    std::printf("%-10s %9s %9s %14s %14s %9s %9s %9s %11s %9s\n", v.name.c_str(),
+                Fmt(v.f_check.residual.value, "%.2e").c_str(),
+                Fmt(v.dvdt_check.residual.value, "%.2e").c_str(),
+                VerdictName(v.semi_global.verdict), VerdictName(v.envelope.verdict),
+                Fmt(b.c, "%.4g").c_str(), Fmt(b.threshold, "%.4g").c_str(),
+                Fmt(v.late_window_reached ? v.late_error_max : NAN).c_str(),
+                Fmt(ok ? b.e_inf.maxCoeff() : NAN).c_str(),
+                Fmt(v.saturation.time.sum(), "%.2f").c_str());
+  }
+}
+
+int Lyapunov(const LyapunovArgs& args) {
+  const Scenario sc = LoadScenarioArgument(args.scenario, args.seed);
+  if (sc.controller != ControllerKind::kFormation) {
+    throw UsageError("lyapunov needs a formation scenario; " + sc.display_path +
+                     " uses controller open_loop");
+  }
+  EnsureWritableDirectory(args.out);
+  lyapunov::TrajectoryMonitor monitor(sc.fleet, sc.formation, sc.integrator);
+  RunOptions options;
+  options.progress = true;
+  options.extra_observer = monitor.AsObserver();
+  const RunResult run = RunScenario(sc, options);
+  const lyapunov::MonitorResult mr = monitor.Finish(!run.failed);
+  WriteFileAtomic(args.out + "/lyapunov.csv", lyapunov::MonitorCsv(mr));
+  WriteFileAtomic(args.out + "/lyapunov.json", LyapunovJson(sc, run, mr).dump(2) + "\n");
+  PrintTable(mr);
+  std::printf("wrote %s/lyapunov.csv (%zu rows)\nwrote %s/lyapunov.json\n", args.out.c_str(),
+              mr.row_times.size(), args.out.c_str());
+  std::fflush(stdout);
+  if (run.interrupted) {  // Ctrl-C (common/interrupt.hpp)
+    std::cerr << "auvform: " << run.error << ": partial outputs written (status \"interrupted\")\n";
+    return kExitInterrupted;
+  }
+  if (run.failed) {
+    std::cerr << "auvform: simulation failed: " << run.error
+              << " (partial outputs written, status \"failed\")\n";
+    return kExitSimulationFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterLyapunov(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "lyapunov",
+      "Check the Lyapunov analysis (SPEC.md §5, O5) along a run; writes DIR/lyapunov.csv and "
+      "DIR/lyapunov.json");
+  auto args = std::make_shared<LyapunovArgs>();
+  cmd->add_option("SCENARIO", args->scenario,
+                  "Scenario file (YAML); default: the built-in scenarios/paper_default.yaml");
+  cmd->add_option("--out", args->out, "Output directory (created if missing)")
+      ->capture_default_str();
+  CLI::Option* seed = cmd->add_option("--seed", args->seed_value,
+                                      "Override the scenario's top-level seed (integer >= 0)");
+  cmd->callback([args, seed] {
+    if (seed->count() > 0) args->seed = args->seed_value;
+    const int code = Lyapunov(*args);
+    if (code != kExitOk) Exit(code);
+  });
+}
+
+}  // namespace auvform::cli

@@ -1,0 +1,72 @@
+// auvform replay SCENARIO DISTURBANCE.csv: re-simulates a witness of `auvform adversary`
+// (SPEC.md §7) and checks that it reproduces the recorded J to 1e-9 relative.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "app/scenario_adversary.hpp"
+#include "verification/adversary_witness.hpp"
+
+namespace auvform::cli {
+namespace {
+
+using namespace auvform::adversary;
+
+/// Relative tolerance of the replayed J (issue 6).
+constexpr double kReplayTolerance = 1e-9;
+
+int Replay(const std::string& scenario_path, const std::string& csv_path) {
+  const Scenario sc = LoadScenarioFile(scenario_path);
+  AdversaryConfig config = AdversaryConfigOf(sc);
+  Eigen::VectorXd p;
+  Sidecar sidecar;
+  try {
+    sidecar = ReadSidecar(SidecarPath(csv_path), sc.hash);
+    config.objective = sidecar.objective;
+    config.peak_exponent = sidecar.peak_exponent;
+    const AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
+    p = ReadWitness(problem, csv_path, sidecar);
+    const WitnessRun run = problem.RunWitness(p);
+    const double recorded = sidecar.info.J;
+    const double rel = std::fabs(run.J - recorded) / std::max(std::fabs(recorded), 1e-300);
+    const bool ok = rel <= kReplayTolerance;
+    std::printf("replay %s on %s: J = %.17g m^2 (%s), recorded %.17g m^2, relative difference "
+                "%.3g (tolerance %.0e): %s\n",
+                csv_path.c_str(), sc.name.c_str(), run.J, ObjectiveName(config.objective),
+                recorded, rel, kReplayTolerance, ok ? "reproduced" : "MISMATCH");
+    std::printf("witness run: %s, max |tau_w|/d_bar = %.6g, max |theta| = %.4g rad\n",
+                run.saturated ? "saturated" : "unsaturated", run.max_bound_ratio,
+                run.max_abs_theta);
+    std::fflush(stdout);
+    if (!ok) {
+      std::cerr << "auvform: replay: J differs from the recorded value by " << rel
+                << " relative (more than " << kReplayTolerance << ")\n";
+      return kExitError;
+    }
+  } catch (const WitnessError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterReplay(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "replay", "Re-simulate a worst-case witness of 'auvform adversary' and check its J");
+  auto scenario = std::make_shared<std::string>();
+  auto csv = std::make_shared<std::string>();
+  cmd->add_option("SCENARIO", *scenario, "The scenario file the witness was found for")
+      ->required();
+  cmd->add_option("DISTURBANCE", *csv,
+                  "worst_disturbance.csv (its sidecar worst_disturbance.json must sit next to it)")
+      ->required();
+  cmd->callback([scenario, csv] {
+    const int code = Replay(*scenario, *csv);
+    if (code != kExitOk) Exit(code);
+  });
+}
+
+}  // namespace auvform::cli

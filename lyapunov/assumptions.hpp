@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// The assumptions of the §5 theorem measured a posteriori on one run (SPEC.md §5, O5 of
+/// §6), labelled "sampled": ideal output weights W* fitted by linear least squares of the
+/// disturbance-free part of F on σ̄(V̂ᵀx̄) with V̂ frozen at its final value, the
+/// approximation error ε_N that fit achieves, ‖W*‖_F against W_M, the ρ that the
+/// residual plus the disturbances needed against ρ_M, and the fraction of samples
+/// inside Ω̄ = {|e_k| ≤ ē, |r_k| ≤ r̄}.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "controller/formation_config.hpp"
+#include "lyapunov/nn_features.hpp"
+
+namespace auvform {
+namespace lyapunov {
+
+/// One output sample of one vehicle.
+struct FitSample {
+  double t{0.0};
+  NnInput xbar{NnInput::Zero()};
+  Eigen::Vector3d f_model{Eigen::Vector3d::Zero()};  ///< F with the run's disturbances [N]
+  Eigen::Vector3d f_free{Eigen::Vector3d::Zero()};   ///< F with τ_w ≡ 0 [N]
+  Eigen::Vector3d e{Eigen::Vector3d::Zero()};        ///< [m]
+  Eigen::Vector3d r{Eigen::Vector3d::Zero()};        ///< [m/s]
+};
+
+/// The box Ω̄ the fraction is measured on, and where it came from.
+struct OmegaBox {
+  double e_bar{0.0};    ///< [m]
+  double r_bar{0.0};    ///< [m/s]
+  std::string source;   ///< "V_bar" (the invariant level) or "V_bar0" (no admissible V̄)
+};
+
+/// One fitted W and what it leaves over the samples.
+struct WeightFit {
+  Eigen::MatrixXd w;        ///< (N_h+1)×3
+  double frobenius{0.0};    ///< ‖W‖_F
+  double eps_n_inf{0.0};    ///< max over samples of ‖F_free − Wᵀσ̄‖_∞ [N]
+  double eps_n_2{0.0};      ///< max over samples of ‖F_free − Wᵀσ̄‖₂ [N]
+  /// max over samples of ‖F − Wᵀσ̄‖_∞ = ‖(F_free − Wᵀσ̄) + F_dist‖_∞ [N]
+  double rho_needed{0.0};
+  double rho_needed_time{0.0};  ///< the sample time of that maximum [s]
+  double rho_needed_late{0.0};  ///< the same maximum over samples with t ≥ late_start [N]
+};
+
+struct AssumptionCheck {
+  int samples{0};
+  bool nn_fitted{false};     ///< false when the NN is off (no σ̄ to fit on)
+  /// W*: the minimum-norm least-squares fit (SVD), SPEC.md §5's "ideal weights" on this run.
+  WeightFit w_star;
+  /// The least-squares fit subject to ‖W‖_F ≤ W_M (Tikhonov path, bisection on the
+  /// multiplier): equal to W* when ‖W*‖_F ≤ W_M. The ρ verdict uses this one, since it is
+  /// the best-fitting W that also satisfies the W assumption.
+  WeightFit w_bounded;
+  double condition_number{0.0};  ///< s_max/s_min of the σ̄ sample matrix
+  int rank{0};                   ///< its numerical rank (SVD default threshold)
+  double w_max{0.0};             ///< W_M
+  bool w_held{false};            ///< ‖W*‖_F ≤ W_M
+  double v_final_norm{0.0};      ///< ‖V̂(t_end)‖_F (the frozen V), ≤ V_M by the clamp
+  double v_max{0.0};             ///< V_M
+  /// NN on: w_bounded.rho_needed; NN off: max ‖F‖_∞ (all of F is left to ρ) [N].
+  double rho_needed{0.0};
+  double rho_needed_time{0.0};
+  double rho_needed_late{0.0};   ///< the same over t ≥ late_start [N]
+  double rho_max{0.0};           ///< ρ_M [N]
+  bool rho_held{false};          ///< ρ_needed ≤ ρ_M and the robust term is on
+  OmegaBox omega;
+  double omega_fraction{0.0};    ///< fraction of samples in Ω̄
+  bool omega_held{false};        ///< every sample in Ω̄
+};
+
+/// Fits W* and measures the assumptions over `samples` (at least one).
+/// @param v_hat_final V̂ at the end of the run (n_x × N_h), ignored when the NN is off
+/// @param late_start start of the late window (t_final/2) for rho_needed_late [s]
+AssumptionCheck CheckAssumptions(const std::vector<FitSample>& samples,
+                                 const VehicleControlConfig& gains,
+                                 const Eigen::MatrixXd& v_hat_final, const OmegaBox& omega,
+                                 double late_start);
+
+}  // namespace lyapunov
+}  // namespace auvform

@@ -1,0 +1,85 @@
+#pragma once
+/// @file
+/// What the report states, derived from its data (issue 7): the verdict rows of O1–O7, the
+/// ultimate bound to draw, the theorem's bounds against what simulation and the adversary
+/// found (tightness), and the assumptions measured on the run.
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "reports/report_model.hpp"
+
+namespace auvform {
+namespace report {
+
+/// "PROVED", "REFUTED", "INCONCLUSIVE" (SPEC.md §6) or "NOT RUN" (the stage is missing).
+inline constexpr const char* kNotRun = "NOT RUN";
+
+struct VerdictRow {
+  std::string group;       ///< "O1" … "O7"
+  std::string id;          ///< "O3.tau_u", "O5.envelope"
+  std::string verdict;
+  bool sampled{false};     ///< measured on this run, not proved for all runs
+  double margin{0.0};      ///< NaN when there is none
+  std::string margin_unit;
+  std::string method, arithmetic, hypothesis, statement;
+  double seconds{0.0};
+  std::string reason;      ///< INCONCLUSIVE / NOT RUN: why; REFUTED: what the witness shows
+  nlohmann::json witness;  ///< null, or the refuting point
+  std::string replay;      ///< REFUTED: the command that replays the witness
+};
+
+struct GroupVerdict {
+  std::string group, title, verdict;  ///< verdict: worst over the group's rows
+  int rows{0};
+};
+
+/// Every obligation row in the order O1 … O7.
+std::vector<VerdictRow> CollectVerdicts(const ReportData& data);
+/// One line per group O1 … O7 (REFUTED > INCONCLUSIVE > NOT RUN > PROVED).
+std::vector<GroupVerdict> SummariseGroups(const std::vector<VerdictRow>& rows);
+/// The description of group "O3" etc.
+std::string GroupTitle(const std::string& group);
+
+/// O4's ultimate error bound (upper ends of the certified e_∞), if it exists.
+struct UltimateBound {
+  bool available{false};
+  Eigen::Vector3d e_inf{Eigen::Vector3d::Zero()};  ///< [m]
+  double error_norm{0.0};                          ///< ‖e_∞‖₂ [m]
+  std::string reason;                              ///< why not, when unavailable
+};
+UltimateBound FindUltimateBound(const ReportData& data);
+
+/// A bound of the theory against the value measured or searched.
+struct TightnessRow {
+  std::string quantity;
+  std::string bound;     ///< the bound's value with unit, or why there is none
+  std::string found;     ///< the measured / searched value with unit
+  double ratio{0.0};     ///< found / bound; NaN without a bound
+  std::string source;    ///< where the two numbers come from
+};
+std::vector<TightnessRow> CollectTightness(const ReportData& data);
+
+/// One assumption measured on the run (SPEC.md §2 A0, §5 H_sat and the NN assumptions).
+struct AssumptionRow {
+  std::string vehicle, assumption, measured, required;
+  std::string status;  ///< "held", "violated" or "measured" (no requirement to compare with)
+};
+std::vector<AssumptionRow> CollectAssumptions(const ReportData& data);
+
+/// The obligations of the certificate with the given recipe, in order.
+std::vector<const nlohmann::json*> CertificateObligations(const ReportData& data,
+                                                          const std::string& recipe);
+
+/// The commands of the report's reproduction notes, e.g. "./auvform verify SCENARIO".
+std::string Command(const ReportData& data, const std::string& subcommand,
+                    const std::string& extra = "");
+/// DIR/relative, with DIR as the user gave it.
+std::string OutputPath(const ReportData& data, const std::string& relative);
+
+}  // namespace report
+}  // namespace auvform

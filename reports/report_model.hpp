@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// Everything the stability report (issue 7) shows, as produced by its stages: the runs of
+/// the ablation (the first is the full controller, observed by the Lyapunov monitor), the
+/// monitor's O5 result, the certificate of O1–O4 and O7, and the adversarial search (O6).
+/// A stage that did not run leaves its part empty and says why and which command makes it.
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/ablation.hpp"
+#include "app/scenario.hpp"
+#include "lyapunov/trajectory_monitor.hpp"
+
+namespace auvform {
+namespace report {
+
+struct ReportOptions {
+  std::string scenario_argument;  ///< as given on the command line; "" = the built-in default
+  std::string out_dir{"out/report"};
+  bool quick{false};              ///< shorter horizon and search budgets
+  double verify_budget{60.0};     ///< wall time of the interval searches [s]
+  /// Caps on the scenario's adversary.budget (Ipopt wall time [s]) and adversary.starts.
+  double adversary_budget{40.0};
+  int adversary_starts{4};
+};
+
+/// Why a part of the report is empty: the command that produces it and the reason.
+struct Absence {
+  std::string command;  ///< e.g. "auvform adversary"
+  std::string reason;   ///< e.g. "the scenario has no formation controller"
+};
+
+/// The worst-case disturbance search of SPEC.md §7 and its O6 verdict.
+struct AdversarySection {
+  nlohmann::json result;             ///< the search result (adversary.json body)
+  std::string witness_csv;           ///< worst_disturbance.csv
+  std::string witness_file{"worst_disturbance.csv"};
+  std::string witness_sidecar;       ///< worst_disturbance.json (needed by `auvform replay`)
+  std::string witness_sidecar_file{"worst_disturbance.json"};
+  /// Time series of the nominal and the worst case over [0, T_h] for the figure.
+  std::vector<double> t;                         ///< [s]
+  /// gnuplot enhanced text per searched channel, e.g. "leader τ_{w,u} [N]"
+  std::vector<std::string> channel_labels;
+  std::vector<std::vector<double>> nominal_channel, worst_channel;  ///< [channel][sample]
+  std::vector<double> channel_bounds;            ///< d̄ per searched channel
+  std::vector<double> nominal_error, worst_error;  ///< Σ_i ‖e_i‖² [m²]
+  double window_start{0.0}, horizon{0.0}, attack_start{0.0};  ///< [s]
+};
+
+struct StageTiming {
+  std::string name;
+  double seconds{0.0};
+  std::string status;  ///< "ok", "failed: ...", "skipped: ..."
+};
+
+struct ReportData {
+  Scenario scenario;  ///< as run (the --quick horizon applied)
+  ReportOptions options;
+  double original_t_final{0.0};  ///< the scenario file's horizon [s]
+  std::string reproduce_command;  ///< the exact `auvform report ...` command line
+  std::string gnuplot_version;
+
+  std::vector<AblationVariant> runs;  ///< [0] full controller; then NN off, NN+robust off
+  std::optional<lyapunov::MonitorResult> monitor;
+  Absence monitor_absence;
+  std::optional<nlohmann::json> certificate;  ///< certificate.json (O1–O4, O7)
+  Absence certificate_absence;
+  std::optional<AdversarySection> adversary;
+  Absence adversary_absence;
+  std::vector<StageTiming> timings;
+};
+
+}  // namespace report
+}  // namespace auvform

@@ -1,0 +1,285 @@
+// The verdict rows O1–O7 of the report (SPEC.md §6): O1–O4 and O7 from the certificate,
+// O5 from the Lyapunov monitor of the full run, O6 from the adversarial search.
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "reports/report_facts.hpp"
+#include "reports/report_text.hpp"
+
+namespace auvform {
+namespace report {
+
+using nlohmann::json;
+using lyapunov::VehicleResult;
+using verification::Verdict;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double JsonNumber(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j == "inf") return std::numeric_limits<double>::infinity();
+  if (j == "-inf") return -std::numeric_limits<double>::infinity();
+  return kNaN;
+}
+
+std::string Str(const json& o, const char* key) {
+  return o.contains(key) && o.at(key).is_string() ? o.at(key).get<std::string>() : "";
+}
+
+/// Why an obligation of the certificate is not PROVED, from its details and parts.
+std::string CertificateReason(const json& o) {
+  const json& d = o.value("details", json::object());
+  if (d.contains("reason") && d.at("reason").is_string()) return d.at("reason");
+  if (d.contains("blocking") && d.at("blocking").is_string()) return "blocking: " + d.at("blocking").get<std::string>();
+  if (d.contains("note") && d.at("note").is_string()) return d.at("note");
+  for (const json& p : o.value("parts", json::array())) {
+    if (p.contains("blocking")) return "blocking term: " + p.at("blocking").value("term", std::string());
+  }
+  return "";
+}
+
+VerdictRow FromCertificate(const ReportData& data, const json& o) {
+  VerdictRow row;
+  row.id = Str(o, "id");
+  row.group = row.id.substr(0, row.id.find('.'));
+  row.verdict = Str(o, "verdict");
+  row.margin = JsonNumber(o.value("margin", json()));
+  row.margin_unit = Str(o, "margin_unit");
+  row.method = Str(o, "method");
+  row.arithmetic = Str(o, "arithmetic");
+  row.hypothesis = Str(o, "hypothesis");
+  row.statement = Str(o, "statement");
+  row.seconds = o.value("seconds", 0.0);
+  if (row.verdict != "PROVED") row.reason = CertificateReason(o);
+  row.witness = o.value("witness", json());
+  if (row.verdict == "REFUTED") {
+    row.replay = "./auvform check-certificate " + ShellWord(OutputPath(data, "certificate.json")) +
+                 "   # re-checks every verdict and replays the witness; from scratch: " +
+                 Command(data, "verify");
+  }
+  return row;
+}
+
+VerdictRow NotRun(const std::string& group, const std::string& id, const Absence& absence) {
+  VerdictRow row;
+  row.group = group;
+  row.id = id;
+  row.verdict = kNotRun;
+  row.margin = kNaN;
+  row.reason = "not in this report: " + absence.reason + " (produced by `" + absence.command + "`)";
+  return row;
+}
+
+std::string Worst(const std::string& a, const std::string& b) {
+  auto rank = [](const std::string& v) {
+    return v == "REFUTED" ? 3 : v == "INCONCLUSIVE" ? 2 : v == kNotRun ? 1 : 0;
+  };
+  return rank(a) >= rank(b) ? a : b;
+}
+
+/// O5 row shared part: sampled on this run, floating point.
+VerdictRow O5Row(const std::string& id, const std::string& statement, const std::string& method) {
+  VerdictRow row;
+  row.group = "O5";
+  row.id = id;
+  row.sampled = true;
+  row.statement = statement;
+  row.method = method;
+  row.arithmetic = "floating point, sampled at every integrator step of this run";
+  row.verdict = "PROVED";
+  return row;
+}
+
+VerdictRow IdentityRow(const ReportData& data, bool force) {
+  const auto& m = *data.monitor;
+  VerdictRow row = O5Row(force ? "O5.F_identity" : "O5.dVe_identity",
+                         force ? "F_model (SPEC.md §3 formulas) equals F_sim = tau_zeta - M r_dot - M_dot r/2 "
+                                 "to rounding"
+                               : "dV_e/dt by AutoDiff equals the right-hand side of the §5 identity to rounding",
+                         "relative residual at every step against the tolerance "
+                         "1e-10 (forward-mode AutoDiff along the closed-loop vector field)");
+  double worst = 0.0;
+  for (const VehicleResult& v : m.vehicles) {
+    const auto& c = force ? v.f_check : v.dvdt_check;
+    if (c.residual.value >= worst) {
+      worst = c.residual.value;
+      if (c.verdict == Verdict::kRefuted) {
+        row.verdict = "REFUTED";
+        row.reason = v.name + " at t = " + Num(c.residual.t) + " s: residual " + Num(c.residual.value, 3);
+        row.witness = {{"vehicle", v.name}, {"t", c.residual.t}, {"relative_residual", c.residual.value}};
+        row.replay = Command(data, "lyapunov") + "   # lyapunov.json names the step and its state";
+      }
+    }
+  }
+  row.margin = lyapunov::kIdentityTolerance - worst;
+  row.margin_unit = "tolerance 1e-10 minus the max relative residual (" + Num(worst, 3) + ")";
+  return row;
+}
+
+VerdictRow EnvelopeRow(const ReportData& data) {
+  VerdictRow row = O5Row("O5.envelope", "V_e(t) <= V_env(t) of SPEC.md §5 along the run",
+                         "V_e at every step against the finite-time envelope of the chosen level V_bar");
+  row.hypothesis = "H_sat and the NN assumptions of §5";
+  row.margin = kNaN;
+  std::string verdict = "PROVED";
+  double worst_ratio = 0.0;
+  for (const VehicleResult& v : data.monitor->vehicles) {
+    verdict = Worst(verdict, verification::VerdictName(v.envelope.verdict));
+    if (v.envelope.verdict == Verdict::kInconclusive && row.reason.empty()) {
+      row.reason = v.name + ": " + v.envelope.reason;
+    }
+    if (v.envelope.verdict == Verdict::kRefuted && row.witness.is_null()) {
+      row.reason = v.name + ": V_e = " + Num(v.envelope.v_e_at) + " J > V_env = " + Num(v.envelope.v_env_at) +
+                   " J at t = " + Num(v.envelope.t_violation) + " s";
+      row.witness = {{"vehicle", v.name}, {"t", v.envelope.t_violation}, {"V_e", v.envelope.v_e_at},
+                     {"V_env", v.envelope.v_env_at}};
+      row.replay = Command(data, "lyapunov") + "   # lyapunov.json: envelope.first_violation";
+    }
+    if (v.envelope.verdict != Verdict::kInconclusive) worst_ratio = std::max(worst_ratio, v.envelope.max_ratio);
+  }
+  row.verdict = verdict;
+  if (row.verdict != "INCONCLUSIVE") {
+    row.margin = 1.0 - worst_ratio;
+    row.margin_unit = "1 - max V_e/V_env";
+  }
+  return row;
+}
+
+VerdictRow A0Row(const ReportData& data) {
+  VerdictRow row = O5Row("O5.A0", "standing assumption A0: |theta| < pi/2 and bounded v, w along the run",
+                         "max |theta|, |v|, |w| over every step");
+  double worst = 0.0;
+  for (const VehicleResult& v : data.monitor->vehicles) {
+    worst = std::max(worst, v.a0.theta.value);
+    if (!v.a0.held && row.verdict == "PROVED") {
+      row.verdict = "REFUTED";
+      row.reason = v.name + ": |theta| = " + Num(v.a0.theta.value) + " rad at t = " + Num(v.a0.theta.t) +
+                   " s (or the run stopped)";
+      row.witness = {{"vehicle", v.name}, {"t", v.a0.theta.t}, {"abs_theta", v.a0.theta.value}};
+      row.replay = Command(data, "simulate");
+    }
+  }
+  row.margin = 0.5 * M_PI - worst;
+  row.margin_unit = "rad (pi/2 - max |theta|)";
+  return row;
+}
+
+VerdictRow SaturationRow(const ReportData& data) {
+  VerdictRow row = O5Row("O5.saturation", "no commanded torque beyond its limit on this run (H_sat of §5)",
+                         "|tau_c,k| against tau_bar_k at every step: events and total time");
+  static const char* const kUnits[3] = {"N", "N*m", "N*m"};
+  row.margin = std::numeric_limits<double>::infinity();
+  int events = 0;
+  double time = 0.0;
+  for (const VehicleResult& v : data.monitor->vehicles) {
+    events += v.saturation.events.sum();
+    time += v.saturation.time.sum();
+    for (int k = 0; k < 3; ++k) {
+      const double slack = v.saturation.limit[k] - v.saturation.peak[k];
+      if (slack < row.margin) {
+        row.margin = slack;
+        row.margin_unit = std::string(kUnits[k]) + " (tau_bar - peak |tau_c," + "uqr"[k] + "| of " + v.name + ")";
+      }
+    }
+  }
+  if (events > 0) {
+    row.verdict = "INCONCLUSIVE";
+    row.reason = std::to_string(events) + " saturation events, " + Num(time) +
+                 " s saturated in total (summed over vehicles and channels): H_sat does not hold on "
+                 "this run, so §5's conclusions are void after the first event";
+  }
+  return row;
+}
+
+void AddO5(const ReportData& data, std::vector<VerdictRow>* rows) {
+  if (!data.monitor) {
+    rows->push_back(NotRun("O5", "O5", data.monitor_absence));
+    return;
+  }
+  rows->push_back(IdentityRow(data, true));
+  rows->push_back(IdentityRow(data, false));
+  rows->push_back(EnvelopeRow(data));
+  rows->push_back(A0Row(data));
+  rows->push_back(SaturationRow(data));
+}
+
+}  // namespace
+
+std::vector<VerdictRow> CollectAdversaryVerdicts(const ReportData& data);  // report_adversary.cpp
+
+std::string GroupTitle(const std::string& group) {
+  static const std::map<std::string, std::string> titles = {
+      {"O1", "scalar lemmas of the bound chain (§5)"},
+      {"O2", "output transformation over the attitude envelope (§2)"},
+      {"O3", "saturation bound: no commanded torque beyond its limit (§4)"},
+      {"O4", "ultimate bound of the Lyapunov analysis (§5)"},
+      {"O5", "trajectory checks on this run (§3, §5)"},
+      {"O6", "adversarial consistency of the worst case found (§7)"},
+      {"O7", "region certificate of the SIMPLIFIED core loop (§6)"}};
+  const auto it = titles.find(group);
+  return it == titles.end() ? group : it->second;
+}
+
+std::vector<const json*> CertificateObligations(const ReportData& data, const std::string& recipe) {
+  std::vector<const json*> out;
+  if (!data.certificate) return out;
+  for (const json& o : data.certificate->at("obligations")) {
+    if (o.value("recipe", std::string()) == recipe) out.push_back(&o);
+  }
+  return out;
+}
+
+std::vector<VerdictRow> CollectVerdicts(const ReportData& data) {
+  std::vector<VerdictRow> rows;
+  std::map<std::string, std::vector<VerdictRow>> certified;
+  if (data.certificate) {
+    for (const json& o : data.certificate->at("obligations")) {
+      VerdictRow row = FromCertificate(data, o);
+      certified[row.group].push_back(std::move(row));
+    }
+  }
+  for (const std::string group : {"O1", "O2", "O3", "O4", "O5", "O6", "O7"}) {
+    if (group == "O5") {
+      AddO5(data, &rows);
+    } else if (group == "O6") {
+      for (auto& row : CollectAdversaryVerdicts(data)) rows.push_back(std::move(row));
+    } else if (!data.certificate) {
+      rows.push_back(NotRun(group, group, data.certificate_absence));
+    } else {
+      for (auto& row : certified[group]) rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+std::vector<GroupVerdict> SummariseGroups(const std::vector<VerdictRow>& rows) {
+  std::vector<GroupVerdict> out;
+  for (const VerdictRow& row : rows) {
+    if (out.empty() || out.back().group != row.group) {
+      out.push_back({row.group, GroupTitle(row.group), "PROVED", 0});
+    }
+    GroupVerdict& g = out.back();
+    g.verdict = Worst(g.verdict, row.verdict);
+    g.rows++;
+  }
+  return out;
+}
+
+std::string OutputPath(const ReportData& data, const std::string& relative) {
+  std::string dir = data.options.out_dir;
+  while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+  return dir + "/" + relative;
+}
+
+std::string Command(const ReportData& data, const std::string& subcommand, const std::string& extra) {
+  std::string cmd = "./auvform " + subcommand;
+  if (!data.options.scenario_argument.empty()) cmd += " " + ShellWord(data.options.scenario_argument);
+  if (!extra.empty()) cmd += " " + extra;
+  return cmd;
+}
+
+}  // namespace report
+}  // namespace auvform

@@ -1,0 +1,143 @@
+// summary.md, the terminal summary and the key figures shared with index.html (issue 7).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "reports/html_page.hpp"
+#include "reports/report_text.hpp"
+
+namespace auvform {
+namespace report {
+namespace {
+
+using nlohmann::json;
+
+double LateMax(const AblationVariant& v) {
+  double m = NAN;
+  const auto& rec = *v.result.recorder;
+  for (std::size_t i = 0; i < rec.vehicle_names().size(); ++i) {
+    const auto& late = rec.stats(static_cast<int>(i)).late_error_max;
+    if (late) m = std::isnan(m) ? *late : std::max(m, *late);
+  }
+  return m;
+}
+
+std::string SemiGlobal(const ReportData& d) {
+  for (const json* o : CertificateObligations(d, "O4.ultimate_bound")) {
+    const json& c = o->at("claims");
+    const double cu = c.at("c")[1].get<double>(), th = c.at("threshold")[0].get<double>();
+    return "c ≤ " + Num(cu) + " W vs min λ·min k_p ≥ " + Num(th) + " W: " +
+           (c.at("criterion_c_below_threshold") == "true" ? "holds" : "FAILS (the theorem does not apply to these gains)");
+  }
+  if (d.monitor && !d.monitor->vehicles.empty()) {
+    const auto& b = d.monitor->vehicles.front().semi_global.bounds;
+    return "c = " + Num(b.c) + " W vs min λ·min k_p = " + Num(b.threshold) + " W: " +
+           (b.exists == Tribool::kTrue ? "holds" : "FAILS") + " (floating point)";
+  }
+  return "not computed (auvform verify / auvform lyapunov)";
+}
+
+std::string Pad(const std::string& s, std::size_t width) {
+  std::size_t chars = 0;
+  for (const unsigned char ch : s) chars += (ch & 0xC0) != 0x80;
+  return chars >= width ? s : s + std::string(width - chars, ' ');
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> KeyFigures(const ReportContent& c) {
+  const ReportData& d = *c.data;
+  std::vector<std::pair<std::string, std::string>> out;
+  const auto& full = d.runs.front();
+  const auto& rec = *full.result.recorder;
+  std::string per;
+  double settle = 0.0;
+  bool settled = true;
+  Eigen::Vector3d peak = Eigen::Vector3d::Zero();
+  double saturated = 0.0;
+  for (std::size_t i = 0; i < rec.vehicle_names().size(); ++i) {
+    const VehicleRunStats& s = rec.stats(static_cast<int>(i));
+    per += (i ? ", " : "") + rec.vehicle_names()[i] + " " + (s.late_error_max ? Num(*s.late_error_max, 3) : "n/a");
+    if (s.settle_time) settle = std::max(settle, *s.settle_time); else settled = false;
+    peak = peak.cwiseMax(s.peak_tau_commanded);
+    saturated += s.saturated_time.sum();
+  }
+  out.push_back({"late formation error max_i ‖e_i‖ (t ≥ " + Num(0.5 * d.scenario.integrator.t_final) + " s), full controller",
+                 Num(LateMax(full)) + " m (" + per + ")"});
+  for (std::size_t v = 1; v < d.runs.size(); ++v) {
+    out.push_back({"late formation error, " + d.runs[v].description, Num(LateMax(d.runs[v])) + " m"});
+  }
+  out.push_back({"settle time (every ‖e_i‖ < 0.5 m from then on)", settled ? Num(settle) + " s" : "not settled"});
+  const Eigen::Vector3d lim = d.scenario.fleet.front().limits.AsVector();
+  out.push_back({"peak commanded |τ_u|, |τ_q|, |τ_r| (limits)", Num(peak[0]) + " N, " + Num(peak[1]) + " N·m, " + Num(peak[2]) +
+                                                                  " N·m (" + Num(lim[0]) + " N, " + Num(lim[1]) + " N·m, " +
+                                                                  Num(lim[2]) + " N·m)"});
+  out.push_back({"time saturated (sum over vehicles and channels)", Num(saturated) + " s"});
+  if (d.monitor) {
+    double theta = 0.0;
+    for (const auto& v : d.monitor->vehicles) theta = std::max(theta, v.a0.theta.value);
+    out.push_back({"max |θ|", Num(theta) + " rad"});
+  }
+  out.push_back({"semi-global condition of §5", SemiGlobal(d)});
+  for (const json* o : CertificateObligations(d, "O3.box")) {
+    if (o->at("id").get<std::string>().find('/') != std::string::npos) continue;
+    const json& det = o->at("details");
+    out.push_back({"O3 certified sup |τ_c| (" + o->at("id").get<std::string>() + ")",
+                   Num(det.at("certified_sup").get<double>()) + " vs limit " + Num(det.at("tau_limit").get<double>())});
+  }
+  for (const json* o : CertificateObligations(d, "O7.core")) {
+    const json& m2 = o->at("claims").at("m2");
+    out.push_back({"O7 ultimate |e| of the simplified core loop (" + o->at("id").get<std::string>() + ")",
+                   m2.value("certified", false) ? Num(m2.at("error_bound").get<double>()) + " m" : "not certified"});
+  }
+  if (d.adversary) {
+    const json& r = d.adversary->result;
+    const json& numbers = r.at("O6").at("numbers");
+    out.push_back({"worst-case disturbance J* (O6, §7)",
+                   Num(numbers.value("J_star", NAN)) + " m² vs " + Num(r.value("nominal_J", NAN)) +
+                       " m² under the scenario's own disturbance; O6 bound " +
+                       (numbers.at("bound").is_number() ? Num(numbers.at("bound").get<double>()) + " m²" : "none")});
+  }
+  double total = 0.0;
+  for (const auto& t : d.timings) total += t.seconds;
+  out.push_back({"report wall time", Duration(total)});
+  return out;
+}
+
+std::string RenderSummaryMarkdown(const ReportContent& c) {
+  const ReportData& d = *c.data;
+  std::string m = "# Stability report: " + d.scenario.name + "\n\n";
+  m += "SPEC.md §§2–8 are a reconstruction of the paper (only its eqs. 1–6 survive).\n\n";
+  m += "Scenario `" + d.scenario.display_path + "`, SHA-256 `" + d.scenario.hash + "`, seed " + std::to_string(d.scenario.seed) +
+       (d.options.quick ? ", **--quick** (horizon " + Num(d.scenario.integrator.t_final) + " s)" : std::string()) + ".\n\n";
+  m += "## Verdicts\n\n| obligation | statement | verdict |\n|---|---|---|\n";
+  for (const GroupVerdict& g : c.groups) m += "| " + g.group + " | " + g.title + " | **" + g.verdict + "** |\n";
+  m += "\n| id | verdict | margin | method | time |\n|---|---|---|---|---|\n";
+  for (const VerdictRow& r : c.verdicts) {
+    m += "| `" + r.id + "` | **" + r.verdict + "**" + (r.sampled ? " (sampled)" : "") + " | " +
+         (std::isnan(r.margin) ? std::string("—") : Num(r.margin) + " " + r.margin_unit) + " | " + r.method + " | " +
+         (r.verdict == kNotRun ? std::string("—") : Duration(r.seconds)) + " |\n";
+  }
+  for (const VerdictRow& r : c.verdicts) {
+    if (r.verdict == "REFUTED") m += "\n**" + r.id + " REFUTED** — " + r.reason + "  \nReplay: `" + r.replay + "`\n";
+  }
+  m += "\n## Key figures\n\n| quantity | value |\n|---|---|\n";
+  for (const auto& [label, value] : KeyFigures(c)) m += "| " + label + " | " + value + " |\n";
+  m += "\nReproduce: `" + d.reproduce_command + "`\n";
+  return m;
+}
+
+std::string RenderTerminalSummary(const ReportContent& c, const std::string& index_path) {
+  std::string t = Pad("obligation", 26) + Pad("verdict", 24) + "margin\n";
+  for (const VerdictRow& r : c.verdicts) {
+    t += Pad(r.id, 26) + Pad(r.verdict + (r.sampled ? " (sampled)" : ""), 24) +
+         (std::isnan(r.margin) ? std::string("-") : Num(r.margin) + " " + r.margin_unit) + "\n";
+  }
+  t += "\n";
+  for (const auto& [label, value] : KeyFigures(c)) t += label + ": " + value + "\n";
+  t += "\nreport: " + index_path + "\n";
+  return t;
+}
+
+}  // namespace report
+}  // namespace auvform

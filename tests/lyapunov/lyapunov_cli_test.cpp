@@ -1,0 +1,92 @@
+// `auvform lyapunov [SCENARIO] [--out DIR]` (issue 4): the files, the JSON keys the issue
+// names, and the shipped scenarios/semi_global.yaml satisfying the semi-global condition.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "app/scenario.hpp"
+#include "tests/app/app_test_support.hpp"
+
+namespace auvform {
+namespace {
+
+using Json = nlohmann::json;
+
+/// A copy of a shipped scenario with t_final replaced (to keep the test short) and its
+/// optional top-level `adversary:` block dropped (its horizon must fit in t_final).
+std::string Shortened(const std::string& relative, const std::string& t_final) {
+  std::string text = test::ReadText(test::SourcePath(relative));
+  const std::string key = "t_final: 400";
+  const auto at = text.find(key);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, key.size(), "t_final: " + t_final);
+  const auto block = text.find("\nadversary:");
+  if (block != std::string::npos) {
+    std::size_t end = block + 1;
+    do {  // up to the next top-level key
+      end = text.find('\n', end);
+      if (end == std::string::npos) break;
+      ++end;
+    } while (end < text.size() && (text[end] == ' ' || text[end] == '#' || text[end] == '\n'));
+    text.erase(block + 1, end == std::string::npos ? std::string::npos : end - block - 1);
+  }
+  return text;
+}
+
+TEST_CASE("lyapunov writes lyapunov.csv and lyapunov.json with the per-vehicle verdicts", "[cli]") {
+  const test::TempDir dir;
+  test::WriteText(dir / "short.yaml", Shortened("scenarios/paper_default.yaml", "6"));
+  const test::CommandResult r =
+      test::RunAuvform("lyapunov '" + (dir / "short.yaml") + "' --out '" + (dir / "out") + "'", dir);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(test::ListDir(dir / "out") == std::vector<std::string>{"lyapunov.csv", "lyapunov.json"});
+  const Json j = Json::parse(test::ReadText(dir / "out/lyapunov.json"));
+  CHECK(j["status"] == "ok");
+  REQUIRE(j["vehicles"].size() == 4);
+  for (const Json& v : j["vehicles"]) {
+    for (const char* key : {"F_residual_max", "dVdt_residual_max", "envelope", "semi_global", "r_inf",
+                            "e_inf", "late_error_max", "tightness_ratio", "A0", "saturation",
+                            "assumptions"}) {
+      CHECK(v.contains(key));
+    }
+    CHECK(v["semi_global"]["verdict"] == "INCONCLUSIVE");  // c = 304.5 ≥ 16 at the §8 gains
+    CHECK(v["envelope"]["verdict"] == "INCONCLUSIVE");
+    CHECK(v["F_check"]["verdict"] == "PROVED");
+    CHECK(v["dVdt_check"]["verdict"] == "PROVED");
+    CHECK(v["assumptions"]["label"] == "sampled");
+  }
+  const auto lines = test::Lines(test::ReadText(dir / "out/lyapunov.csv"));
+  CHECK(lines.size() == 1 + 61);
+}
+
+TEST_CASE("scenarios/semi_global.yaml satisfies the semi-global condition", "[cli]") {
+  const test::TempDir dir;
+  test::WriteText(dir / "short.yaml", Shortened("scenarios/semi_global.yaml", "5"));
+  const test::CommandResult r =
+      test::RunAuvform("lyapunov '" + (dir / "short.yaml") + "' --out '" + (dir / "out") + "'", dir);
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const Json j = Json::parse(test::ReadText(dir / "out/lyapunov.json"));
+  for (const Json& v : j["vehicles"]) {
+    const Json& sg = v["semi_global"];
+    CHECK(sg["verdict"] == "PROVED");
+    CHECK(sg["c"].get<double>() < sg["threshold"].get<double>());
+    CHECK(v["r_inf"].is_number());
+    CHECK(v["envelope"]["verdict"] != "INCONCLUSIVE");
+  }
+}
+
+TEST_CASE("lyapunov rejects an open-loop scenario with exit 2", "[cli]") {
+  const test::TempDir dir;
+  const test::CommandResult r = test::RunAuvform(
+      "lyapunov '" + test::SourcePath("scenarios/open_loop_step.yaml") + "' --out '" + (dir / "out") + "'",
+      dir);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("formation scenario") != std::string::npos);
+}
+
+}  // namespace
+}  // namespace auvform

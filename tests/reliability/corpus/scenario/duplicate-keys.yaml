@@ -1,0 +1,4 @@
+name: a
+name: b
+controller: open_loop
+controller: formation

@@ -1,0 +1,2 @@
+name: &n [*n]
+controller: open_loop

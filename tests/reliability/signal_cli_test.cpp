@@ -1,0 +1,120 @@
+// Ctrl-C during long commands (issue 8), through the built binary started in the
+// background: after SIGINT the process ends within kStopLatency with exit code 130, and
+// what it wrote is whole, parses and says "partial": true, "interrupted": true; a second
+// SIGINT ends it at once. For `adversary` the signal lands inside Ipopt's callbacks (an
+// exception thrown there must come out of the solver), and the partial witness replays.
+#include <catch2/catch.hpp>
+
+#include "tests/reliability/reliability_support.hpp"
+
+namespace auvform {
+namespace {
+
+using Catch::Contains;
+using test::BackgroundAuvform;
+using test::TempDir;
+
+/// Sends SIGINT once `ready` shows on stderr and returns the exit code, checking the latency.
+int InterruptWhen(BackgroundAuvform* cli, const std::string& ready, double ready_within) {
+  REQUIRE(cli->WaitForStderr(ready, ready_within));
+  const auto sent = test::Clock::now();
+  cli->Signal(SIGINT);
+  const std::optional<int> code = cli->WaitForExit(60.0);
+  const double latency = test::SecondsSince(sent);
+  INFO("stderr:\n" << cli->err());
+  REQUIRE(code.has_value());
+  CHECK(latency <= test::kStopLatency);
+  CHECK_THAT(cli->err(), Contains("auvform: interrupted"));
+  return *code;
+}
+
+/// No temporary file of the atomic writer may be left in `dir`.
+void CheckNoTemporaries(const std::string& dir) {
+  for (const std::string& name : test::ListDir(dir)) {
+    INFO(name);
+    CHECK(name.find(".tmp-") == std::string::npos);
+  }
+}
+
+TEST_CASE("SIGINT during simulate: partial trajectory and summary, exit 130", "[reliability][signal]") {
+  TempDir dir;
+  test::WriteText(dir / "long.yaml", test::PaperDefaultWith("t_final: 400", "t_final: 40000"));
+  BackgroundAuvform cli({"simulate", dir / "long.yaml", "--out", dir / "o"}, dir);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const int code = InterruptWhen(&cli, "", 1.0);
+  CHECK(code == 130);
+  const auto s = test::ReadJsonFile(dir / "o/summary.json");
+  CHECK(s["status"] == "interrupted");
+  CHECK(s["partial"] == true);
+  CHECK(s["interrupted"] == true);
+  CHECK_THAT(s["error"].get<std::string>(), Contains("interrupted by SIGINT at t = "));
+  const std::vector<double> t = test::CheckCsvRows(test::ReadText(dir / "o/trajectory.csv"));
+  REQUIRE(t.size() >= 2);
+  CHECK(t.size() == s["trajectory_rows"].get<std::size_t>());
+  CHECK(t.back() <= s["integrator"]["t_end"].get<double>());
+  CHECK(t.back() < 40000.0);
+  CheckNoTemporaries(dir / "o");
+}
+
+TEST_CASE("a second SIGINT ends the process at once", "[reliability][signal]") {
+  TempDir dir;
+  test::WriteText(dir / "long.yaml", test::PaperDefaultWith("t_final: 400", "t_final: 40000"));
+  BackgroundAuvform cli({"verify", dir / "long.yaml", "--out", dir / "o"}, dir);
+  REQUIRE(cli.WaitForStderr("auvform verify: ", 120.0));
+  cli.Signal(SIGINT);
+  cli.Signal(SIGINT);
+  const auto sent = test::Clock::now();
+  const std::optional<int> code = cli.WaitForExit(60.0);
+  REQUIRE(code.has_value());
+  CHECK(*code == 130);
+  CHECK(test::SecondsSince(sent) <= test::kStopLatency);
+  CHECK_THAT(cli.err(), Contains("auvform: interrupted again: quitting at once"));
+}
+
+TEST_CASE("SIGINT during verify: a partial certificate that still re-checks, exit 130",
+          "[reliability][signal]") {
+  TempDir dir;
+  // Progress lines start once a search has run 2 s: the signal lands inside a search.
+  BackgroundAuvform cli({"verify", "--out", dir / "o"}, dir);
+  const int code = InterruptWhen(&cli, "auvform verify: ", 120.0);
+  CHECK(code == 130);
+  const auto c = test::ReadJsonFile(dir / "o/certificate.json");
+  CHECK(c["partial"] == true);
+  CHECK(c["interrupted"] == true);
+  CHECK(c["format"] == "auvform-certificate");
+  bool cut_short = false;
+  for (const auto& o : c["obligations"]) {
+    for (const auto& part : o["parts"]) {
+      cut_short = cut_short || part.value("blocking", std::string()) == "not evaluated (interrupted)";
+    }
+  }
+  CHECK(cut_short);
+  CheckNoTemporaries(dir / "o");
+  const auto check = test::RunAuvform("check-certificate '" + (dir / "o/certificate.json") + "'", dir);
+  INFO(check.out << check.err);
+  CHECK(check.exit_code == 0);
+}
+
+TEST_CASE("SIGINT inside Ipopt during adversary: partial result whose witness replays, exit 130",
+          "[reliability][signal]") {
+  TempDir dir;
+  BackgroundAuvform cli({"adversary", "--out", dir / "o"}, dir);
+  const int code = InterruptWhen(&cli, "adversary: ipopt start 1/", 180.0);
+  CHECK(code == 130);
+  const auto j = test::ReadJsonFile(dir / "o/adversary.json");
+  CHECK(j["status"] == "interrupted");
+  CHECK(j["partial"] == true);
+  CHECK(j["interrupted"] == true);
+  CHECK(j["O6"]["verdict"] == "INCONCLUSIVE");
+  CheckNoTemporaries(dir / "o");
+  for (const std::string& name : test::ListDir(dir / "o")) CHECK(name.find(".ipopt-start") == std::string::npos);
+  // The best point of the search so far (at least the gradient check's start) is the witness.
+  const std::string scenario = test::SourcePath("scenarios/paper_default.yaml");
+  const auto replay = test::RunAuvform("replay '" + scenario + "' '" + (dir / "o/worst_disturbance.csv") + "'", dir);
+  INFO(replay.out << replay.err);
+  CHECK(replay.exit_code == 0);
+  CHECK_THAT(replay.out, Contains("reproduced"));
+}
+
+}  // namespace
+}  // namespace auvform

@@ -1,0 +1,88 @@
+/// @file
+/// The attitude enclosures behind O2 and O3 (verification/attitude.hpp): the hand-written
+/// ∂T₁/∂θ, ∂T₁/∂ψ against central differences, the Jacobian columns against the project's
+/// CalcBodyTorque, and soundness of the mean-value enclosures (random boxes, random points:
+/// the floating value at the point lies in the box's enclosure).
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "tests/common/rc_support.hpp"
+#include "verification/attitude.hpp"
+
+namespace auvform {
+namespace verification {
+namespace {
+
+using test::Uniform;
+using test::Unit;
+
+TEST_CASE("dT1/dtheta and dT1/dpsi match central differences", "[verification][attitude]") {
+  const double h = 1e-6;
+  for (double theta : {-1.3, -0.4, 0.0, 0.7, 1.2}) {
+    for (double psi : {-3.0, -1.0, 0.3, 2.5}) {
+      const Mat3<double> dth = (CalcRotationT1(theta + h, psi) - CalcRotationT1(theta - h, psi)) / (2 * h);
+      const Mat3<double> dps = (CalcRotationT1(theta, psi + h) - CalcRotationT1(theta, psi - h)) / (2 * h);
+      CHECK((CalcRotationT1DTheta(theta, psi) - dth).cwiseAbs().maxCoeff() < 1e-8);
+      CHECK((CalcRotationT1DPsi(theta, psi) - dps).cwiseAbs().maxCoeff() < 1e-8);
+    }
+  }
+}
+
+TEST_CASE("Jacobian columns agree with CalcBodyTorque", "[verification][attitude]") {
+  const Mat3<double> t1 = CalcRotationT1(0.4, -2.1);
+  const double L = 0.7;
+  for (int j = 0; j < 3; ++j) {
+    const Torque<double> tau = CalcBodyTorque(t1, Vec3<double>(Vec3<double>::Unit(j)), L);
+    for (int k = 0; k < 3; ++k) CHECK(JacobianColumn(t1, k, L)[j] == Approx(tau[k]).margin(1e-15));
+  }
+}
+
+TEST_CASE("torque-bound and Gram enclosures contain the floating values", "[verification][attitude][rapidcheck]") {
+  test::FixedProp("soundness", [] {
+    const double theta = *Uniform(-1.5, 1.5), psi = *Uniform(-3.2, 3.2);
+    const double h = std::pow(10.0, *Uniform(-9.0, 0.0));
+    const Box box{Interval(theta - h, theta + h), Interval(psi - 2 * h, psi + 2 * h)};
+    const double t = theta + h * (2 * *Unit() - 1), p = psi + 2 * h * (2 * *Unit() - 1);
+    const int k = *rc::gen::inRange(0, 3);
+    const double L = *Uniform(0.2, 2.0);
+    const Eigen::Vector3d w(*Uniform(0.0, 900.0), *Uniform(0.0, 900.0), *Uniform(0.0, 900.0));
+    const double n = *Uniform(0.0, 700.0);
+    const Interval f = EncloseTorqueBound(box, k, L, Vec3<Interval>(Interval(w[0]), Interval(w[1]), Interval(w[2])),
+                                          Interval(n));
+    const double value = TorqueBound(t, p, k, L, w, n);
+    RC_ASSERT(f.lower() <= value * (1 + 1e-13) + 1e-12);
+    RC_ASSERT(value * (1 - 1e-13) - 1e-12 <= f.upper());
+    const Mat3<Interval> gram = EncloseGram(box);
+    const Mat3<double> t1 = CalcRotationT1(t, p);
+    const Mat3<double> g = t1.transpose() * t1;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        RC_ASSERT(gram(i, j).lower() <= g(i, j) + 1e-15);
+        RC_ASSERT(g(i, j) - 1e-15 <= gram(i, j).upper());
+        RC_ASSERT(gram(i, j).contains(i == j ? 1.0 : 0.0));
+      }
+    }
+  }, 500);
+}
+
+TEST_CASE("the mean-value form shrinks quadratically at a maximum", "[verification][attitude]") {
+  const Vec3<Interval> w(Interval(843.3), Interval(843.3), Interval(843.3));
+  const double t0 = std::atan(1 / std::sqrt(2.0)), p0 = M_PI / 4;
+  const double w1 = EncloseTorqueBound({Interval(t0 - 1e-2, t0 + 1e-2), Interval(p0 - 1e-2, p0 + 1e-2)}, 0, 1.0, w,
+                                       Interval(0.0)).width();
+  const double w2 = EncloseTorqueBound({Interval(t0 - 1e-3, t0 + 1e-3), Interval(p0 - 1e-3, p0 + 1e-3)}, 0, 1.0, w,
+                                       Interval(0.0)).width();
+  CHECK(w2 < w1 / 50);  // linear shrinking would give w1 / 10
+}
+
+TEST_CASE("tau_r is never split in theta", "[verification][attitude]") {
+  const Vec3<Interval> w(Interval(1.0), Interval(1.0), Interval(1.0));
+  CHECK(TorqueSplitDimension({Interval(-1.4, 1.4), Interval(0.1, 0.2)}, 2, 1.0, w) == 1);
+  CHECK(TorqueSplitDimension({Interval(-1.4, 1.4), Interval(0.1, 0.2)}, 0, 1.0, w) == 0);
+}
+
+}  // namespace
+}  // namespace verification
+}  // namespace auvform

@@ -1,0 +1,201 @@
+/// @file
+/// Obligations O1–O4, O7 on the default scenario (SPEC.md §8) against values computed here
+/// independently: the initial core states from the §8 numbers, the closed-form sup of the
+/// saturation bound, c of §5, and a dense sampling of the core loop's dV/dt ≥ 0 set.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "app/scenario.hpp"
+#include "verification/obligations.hpp"
+
+namespace auvform {
+namespace verification {
+namespace {
+
+const VerificationInputs& DefaultInputs() {
+  static const VerificationInputs in = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  }();
+  return in;
+}
+
+const Obligation& Find(const std::vector<Obligation>& list, const std::string& id) {
+  for (const auto& o : list) {
+    if (o.id == id) return o;
+  }
+  FAIL("no obligation " << id);
+  return list.front();
+}
+
+TEST_CASE("initial core states of the default scenario match SPEC.md §8 by hand", "[verification][inputs]") {
+  const VerificationInputs& in = DefaultInputs();
+  REQUIRE(in.groups.size() == 1);
+  const VehicleGroup& g = in.groups[0];
+  CHECK(in.theta_max == 1.4);
+  // ζ = centre + L[cψ, sψ, 0] (θ = 0); leader target ζ_r(0) = (20, 0, 10), followers ζ_0 + Δ.
+  const Eigen::Vector3d zr(20, 0, 10), z0 = zr + Eigen::Vector3d(3, -3, 2) + Eigen::Vector3d(1, 0, 0);
+  const Eigen::Vector3d offsets[3] = {{-6, 6, 0}, {-6, -6, 0}, {-12, 0, 3}};
+  const Eigen::Vector3d slot_offsets[3] = {{-4, 2, -1}, {2, 4, 1}, {-3, -3, -2}};
+  const double psi[3] = {0.8, 2.0, -0.5};
+  Eigen::Vector3d e_max = (z0 - zr).cwiseAbs();
+  // Leader: ė = −ζ̇_r(0) = −(0, 1, 0.05); followers start at rest behind a leader at rest.
+  const Eigen::Vector3d e_lead = z0 - zr;
+  Eigen::Vector3d r_max(std::fabs(0.4 * std::tanh(e_lead[0])), std::fabs(-1.0 + 0.4 * std::tanh(e_lead[1])),
+                        std::fabs(-0.05 + 0.4 * std::tanh(e_lead[2])));
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d centre = zr + offsets[i] + slot_offsets[i];
+    const Eigen::Vector3d e = centre + Eigen::Vector3d(std::cos(psi[i]), std::sin(psi[i]), 0) - (z0 + offsets[i]);
+    e_max = e_max.cwiseMax(e.cwiseAbs());
+    for (int k = 0; k < 3; ++k) r_max[k] = std::max(r_max[k], std::fabs(0.4 * std::tanh(e[k])));
+  }
+  for (int k = 0; k < 3; ++k) {
+    CHECK(g.e0_max[k] == Approx(e_max[k]).epsilon(1e-12));
+    CHECK(g.r0_max[k] == Approx(r_max[k]).epsilon(1e-12));
+  }
+  CHECK(g.e0_max[1] == Approx(7 + std::sin(2.0)));
+  // §3: ‖[15, 2/1 + 80·5/265, 2/1 + 80·5/265]‖ = 15.80 N.
+  const double side = 2.0 + 80.0 * 5.0 / 265.0;
+  const Interval d_bar = CalcDisturbanceForceBound(g);
+  CHECK(d_bar.contains(std::sqrt(225.0 + 2 * side * side)));
+  CHECK(d_bar.upper() == Approx(15.80).epsilon(1e-3));
+}
+
+TEST_CASE("O1 lemmas are PROVED with the known margins", "[verification][o1]") {
+  const std::vector<Obligation> o1 = RunO1General(BnbOptions{});
+  for (const auto& o : o1) CHECK(o.verdict == Verdict::kProved);
+  // True margin of the robust lemma: 0.2785 − max y(1 − tanh y), by golden section.
+  long double a = 0.5L, b = 0.8L;
+  auto f = [](long double y) { return y * (1 - std::tanh(y)); };
+  for (int i = 0; i < 200; ++i) {
+    const long double m1 = a + (b - a) * 0.382L, m2 = a + (b - a) * 0.618L;
+    (f(m1) < f(m2) ? a : b) = f(m1) < f(m2) ? m1 : m2;
+  }
+  const double true_margin = static_cast<double>(0.2785L - f(a));
+  CHECK(true_margin == Approx(3.5457e-5).epsilon(1e-3));
+  const Obligation& robust = Find(o1, "O1.robust");
+  CHECK(robust.margin <= true_margin);
+  CHECK(robust.margin >= 0.5 * true_margin);  // slack tightness 0.5
+  CHECK(Find(o1, "O1.lncosh").margin == 0.0);  // tight at x = 0
+  // The degenerate points are closed by the handlers, not left undecided.
+  CHECK(Find(o1, "O1.lncosh").parts[0].result.tangent > 0);
+  CHECK(Find(o1, "O1.xtanhx").parts[0].result.tangent > 0);
+
+  SectorBox box{15.8, 2.8, "test"};
+  for (const auto& o : RunO1Sectors(box, "", BnbOptions{})) {
+    CHECK(o.verdict == Verdict::kProved);
+    CHECK(o.parts[0].result.tangent >= 3);  // at 0 and at both ends
+  }
+}
+
+TEST_CASE("O2 transformation facts are PROVED", "[verification][o2]") {
+  const auto& in = DefaultInputs();
+  for (const auto& o : RunO2(in, in.groups[0], BnbOptions{})) {
+    INFO(o.id);
+    CHECK(o.verdict == Verdict::kProved);
+    CHECK(o.margin > 0.0);
+  }
+}
+
+TEST_CASE("O3 matches the closed-form sup at the defaults and is REFUTED", "[verification][o3]") {
+  const auto& in = DefaultInputs();
+  const std::vector<Obligation> o3 = RunO3(in, in.groups[0], BnbOptions{});
+  // θ_max = 1.4 exceeds atan(1/√2), so sup |τ_u| = √3 T, sup |τ_q| = √3 L T, sup |τ_r| = √2 L T.
+  const double T = 40 + 80 + 200 * std::sqrt(11.0) + 60;  // 843.3 N (SPEC.md §4)
+  const double B = 40 + 80 + 60, N = 200 * std::sqrt(11.0);
+  const double expect[6] = {std::sqrt(3.0) * T, std::sqrt(3.0) * T, std::sqrt(2.0) * T,
+                            std::sqrt(3.0) * B + N, std::sqrt(3.0) * B + N, std::sqrt(2.0) * B + N};
+  const double limit[6] = {300, 150, 150, 300, 150, 150};
+  CHECK(T == Approx(843.3).epsilon(1e-4));
+  REQUIRE(o3.size() == 6);
+  for (int i = 0; i < 6; ++i) {
+    const Obligation& o = o3[static_cast<std::size_t>(i)];
+    INFO(o.id);
+    const double sup = o.claims.at("certified_sup").get<double>();
+    CHECK(o.details.at("sup_certified").get<bool>());
+    CHECK(sup >= expect[i]);
+    CHECK(sup <= expect[i] * (1 + 1e-5));
+    CHECK(o.claims.at("attained").get<double>() == Approx(expect[i]).epsilon(1e-9));
+    CHECK(o.claims.at("attained_lower").get<double>() <= expect[i]);
+    CHECK(o.verdict == (expect[i] > limit[i] ? Verdict::kRefuted : Verdict::kProved));
+    CHECK(o.margin == Approx(limit[i] - o.claims.at("attained_lower").get<double>()));
+    CHECK(o.details.at("crude_closed_form").get<double>() >= expect[i] * (1 - 1e-12));
+  }
+}
+
+TEST_CASE("O4 at the defaults: c = 304.526 >= 16, INCONCLUSIVE", "[verification][o4]") {
+  const auto& g = DefaultInputs().groups[0];
+  const Obligation o = RunO4(g, false);
+  CHECK(o.verdict == Verdict::kInconclusive);
+  const double c = 0.5 * 0.01 * 200 * 200 + 0.5 * 0.01 * 30 * 30 + 0.5 * 0.05 * 60 * 60 + 0.8355 * 60 * 0.2;
+  CHECK(o.claims.at("c")[0].get<double>() <= c);
+  CHECK(o.claims.at("c")[1].get<double>() >= c);
+  CHECK(o.claims.at("threshold")[0].get<double>() <= 16.0);
+  CHECK(o.claims.at("criterion_c_below_threshold") == "false");
+  CHECK(o.margin == Approx(16.0 - c).epsilon(1e-9));
+  CHECK(o.hypothesis.find("O3 not proved") != std::string::npos);
+}
+
+TEST_CASE("O7 level agrees with a dense sampling of the dV/dt >= 0 set", "[verification][o7]") {
+  const auto& g = DefaultInputs().groups[0];
+  const std::vector<Obligation> o7 = RunO7(g, BnbOptions{});
+  REQUIRE(o7.size() == 1);  // equal gains on all axes
+  const Obligation& o = o7[0];
+  REQUIRE(o.verdict == Verdict::kProved);
+  const double level = o.claims.at("m2").at("level").get<double>();
+  const double m = 215.0, kp = 40, kd = 80, lam = 0.4, d = o.inputs.at("d_bar").get<double>();
+  double worst = 0.0;  // max V_core over sampled points with sup_d dV/dt >= 0
+  for (double e = -1.0; e <= 1.0; e += 1e-3) {
+    for (double r = -0.5; r <= 0.5; r += 5e-4) {
+      const double vdot = -kp * lam * std::pow(std::tanh(e), 2) - kd * r * std::tanh(r) + std::fabs(r) * d;
+      if (vdot >= 0) worst = std::max(worst, 0.5 * m * r * r + kp * std::log(std::cosh(e)));
+    }
+  }
+  CHECK(worst <= level);         // the certificate is not contradicted by sampling
+  CHECK(worst >= 0.98 * level);  // and the bisection got close to the best level
+  CHECK(o.claims.at("m2").at("error_bound").get<double>() ==
+        Approx(std::acosh(std::exp(level / kp))).epsilon(1e-12));
+  CHECK(o.claims.at("m1").at("level").get<double>() < level);  // lighter V_core, smaller level
+  // d̄ = 15.8 N is far below k_p + k_d tanh λ = 70.4 N: no divergence witness.
+  CHECK(o.witness.is_null());
+}
+
+}  // namespace
+}  // namespace verification
+}  // namespace auvform
+
+namespace auvform {
+namespace verification {
+namespace {
+
+TEST_CASE("O7 is REFUTED by a replayable divergence when d_bar > k_p + k_d tanh(lambda)", "[verification][o7]") {
+  VehicleGroup g = DefaultInputs().groups[0];
+  g.gains.kp.setConstant(10.0);  // 10 + 10 tanh 0.4 = 13.8 N < d_bar = 15.8 N
+  g.gains.kd.setConstant(10.0);
+  const std::vector<Obligation> o7 = RunO7(g, BnbOptions{});
+  REQUIRE(o7.size() == 1);
+  const Obligation& o = o7[0];
+  CHECK(o.verdict == Verdict::kRefuted);
+  REQUIRE(!o.witness.is_null());
+  const auto& replay = o.witness.at("replay");
+  CHECK(replay.at("e_final").get<double>() > o.inputs.at("e_box").get<double>());
+  // Independent replay of the constant-disturbance loop with explicit Euler at a finer step:
+  // e keeps growing at about r* − λ with r* = artanh((d̄ − k_p)/k_d).
+  const double d = o.inputs.at("d_bar").get<double>(), m = 215.0, lam = 0.4;
+  double e = replay.at("e0").get<double>(), r = 0.0;
+  for (int i = 0; i < 400000; ++i) {
+    const double de = r - lam * std::tanh(e), dr = (-10 * std::tanh(e) - 10 * std::tanh(r) + d) / m;
+    e += 0.0025 * de;
+    r += 0.0025 * dr;
+  }
+  const double r_star = std::atanh((d - 10.0) / 10.0);
+  CHECK(r == Approx(r_star).epsilon(1e-3));
+  CHECK(e > 2 * o.inputs.at("e_box").get<double>());
+  CHECK(o.details.at("divergence_threshold_kp_plus_kd_tanh_lambda").get<double>() == Approx(10 + 10 * std::tanh(0.4)));
+}
+
+}  // namespace
+}  // namespace verification
+}  // namespace auvform

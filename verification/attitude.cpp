@@ -1,0 +1,91 @@
+#include "verification/attitude.hpp"
+
+#include <cmath>
+
+namespace auvform {
+namespace verification {
+namespace {
+
+/// Index of the T₁ column behind J(:,k) and its scale ℓ_k (1, −L, L).
+int SourceColumn(int k) { return k == 0 ? 0 : k == 1 ? 2 : 1; }
+
+}  // namespace
+
+Mat3<Interval> EncloseGram(const Box& b) {
+  const Mat3<Interval> t1 = CalcRotationT1(b[0], b[1]);
+  const Mat3<Interval> natural = t1.transpose() * t1;
+  const Box m = MidBox(b);
+  const Mat3<Interval> t1m = CalcRotationT1(m[0], m[1]);
+  const Mat3<Interval> dth = CalcRotationT1DTheta(b[0], b[1]);
+  const Mat3<Interval> dps = CalcRotationT1DPsi(b[0], b[1]);
+  // ∂P = ∂T₁ᵀ T₁ + T₁ᵀ ∂T₁, evaluated over the box.
+  const Mat3<Interval> dp_th = dth.transpose() * t1 + t1.transpose() * dth;
+  const Mat3<Interval> dp_ps = dps.transpose() * t1 + t1.transpose() * dps;
+  const Interval d_th = b[0] - m[0], d_ps = b[1] - m[1];
+  const Mat3<Interval> mean_value = t1m.transpose() * t1m + dp_th * d_th + dp_ps * d_ps;
+  return IntersectAll(natural, mean_value);
+}
+
+Interval EncloseTorqueBound(const Box& b, int k, double L, const Vec3<Interval>& w,
+                            const Interval& n) {
+  const Mat3<Interval> t1 = CalcRotationT1(b[0], b[1]);
+  // Natural enclosure of the column through the project's own CalcBodyTorque: J_jk is
+  // component k of Jᵀe_j.
+  Vec3<Interval> column;
+  for (int j = 0; j < 3; ++j) {
+    column[j] = CalcBodyTorque(t1, Vec3<Interval>(Vec3<Interval>::Unit(j)), L)[k];
+  }
+  // Sign-definite entries enter a mean-value form of Σ s_j w_j J_jk; the rest stay natural.
+  const Box m = MidBox(b);
+  const Vec3<Interval> col_m = JacobianColumn(CalcRotationT1(m[0], m[1]), k, L);
+  const Vec3<Interval> col_th = JacobianColumn(CalcRotationT1DTheta(b[0], b[1]), k, L);
+  const Vec3<Interval> col_ps = JacobianColumn(CalcRotationT1DPsi(b[0], b[1]), k, L);
+  // The gradient of the smooth sum is accumulated before it multiplies the box offsets, so
+  // that it can be near 0 at a maximum (term-by-term products would not cancel).
+  Interval smooth_natural(0.0), at_mid(0.0), grad_th(0.0), grad_ps(0.0), rest(0.0);
+  for (int j = 0; j < 3; ++j) {
+    const Interval& c = column[j];
+    if (c.lower() > 0.0 || c.upper() < 0.0) {
+      const Interval sw = Interval(c.lower() > 0.0 ? 1.0 : -1.0) * w[j];
+      smooth_natural += sw * c;
+      at_mid += sw * col_m[j];
+      grad_th += sw * col_th[j];
+      grad_ps += sw * col_ps[j];
+    } else {
+      rest += w[j] * abs(c);
+    }
+  }
+  const Interval smooth_mv = at_mid + grad_th * (b[0] - m[0]) + grad_ps * (b[1] - m[1]);
+  const Interval smooth = Intersect(smooth_natural, smooth_mv);
+  const int i = SourceColumn(k);
+  const Interval scale = k == 0 ? Interval(1.0) : Interval(L);
+  const Mat3<Interval> gram = EncloseGram(b);
+  const Interval norm = scale * sqrt(gram(i, i));
+  return smooth + rest + n * norm;
+}
+
+int TorqueSplitDimension(const Box& b, int k, double L, const Vec3<Interval>& w) {
+  const Vec3<Interval> col_th = JacobianColumn(CalcRotationT1DTheta(b[0], b[1]), k, L);
+  const Vec3<Interval> col_ps = JacobianColumn(CalcRotationT1DPsi(b[0], b[1]), k, L);
+  double smear_th = 0.0, smear_ps = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    smear_th += w[j].mag() * col_th[j].mag() * b[0].width();
+    smear_ps += w[j].mag() * col_ps[j].mag() * b[1].width();
+  }
+  const int first = smear_th > smear_ps ? 0 : 1;
+  if (CanSplit(b, first)) return first;
+  return CanSplit(b, 1 - first) ? 1 - first : -1;
+}
+
+double TorqueBound(double theta, double psi, int k, double L, const Eigen::Vector3d& w, double n) {
+  const Mat3<double> t1 = CalcRotationT1(theta, psi);
+  double sum = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    sum += w[j] * std::fabs(CalcBodyTorque(t1, Vec3<double>(Vec3<double>::Unit(j)), L)[k]);
+  }
+  const double norm = JacobianColumn(t1, k, L).norm();
+  return sum + n * norm;
+}
+
+}  // namespace verification
+}  // namespace auvform

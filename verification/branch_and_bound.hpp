@@ -1,0 +1,116 @@
+#pragma once
+/// @file
+/// Generic interval branch-and-bound over an n-D box (SPEC.md §6, §9).
+///
+/// A predicate is evaluated in interval arithmetic on a box and answers kTrue (the claim
+/// holds at every point of the box), kFalse (it fails at every point) or kUnknown. Unknown
+/// boxes are offered to an optional tangent handler (a Taylor-form or monotonicity
+/// argument supplied by the obligation, for boxes holding a point where both sides of the
+/// inequality meet) and are otherwise bisected at the midpoint of one dimension, until
+/// every box is decided or a budget (depth, width, box count, wall time) runs out.
+///
+/// The result is a value: PROVED (every leaf kTrue), REFUTED (a witness point where the
+/// claim is false in floating point and, evaluated as a point interval, certainly false)
+/// or INCONCLUSIVE (undecided leaves, their volume and the blocking term). The split tree
+/// is returned as a compact preorder string (split_tree.hpp) from which anyone can
+/// rebuild every leaf box, so a certificate can be re-checked without a search.
+///
+/// Boxes of one depth are evaluated by a pool of std::threads pulling from a shared
+/// index; each result is stored at its box's slot, so the tree, the verdict and the
+/// margin do not depend on thread timing (only a wall-time budget that runs out can
+/// change them).
+
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/interval.hpp"
+#include "verification/split_tree.hpp"
+#include "verification/verdict.hpp"
+
+namespace auvform {
+namespace verification {
+
+using Point = std::vector<double>;
+
+/// The answer of a predicate on one box.
+struct BoxVerdict {
+  Tribool value{Tribool::kUnknown};
+  /// For kTrue: a certified lower bound of the claim's slack on the box (how far the
+  /// inequality is from failing, in the claim's unit); the obligation's margin is the
+  /// minimum over its leaves.
+  double slack{0.0};
+  /// For kUnknown / kFalse: the term that blocked, e.g. "V̇ upper bound 0.3 ≥ 0".
+  std::string blocking;
+};
+
+/// A claim over boxes.
+struct Predicate {
+  /// Interval evaluation on a box (required).
+  std::function<BoxVerdict(const Box&)> evaluate;
+  /// Degenerate-point argument; returns nullopt where it does not apply (optional).
+  std::function<std::optional<BoxVerdict>(const Box&)> tangent;
+  /// Floating-point slack at a point; negative means the claim fails there (optional;
+  /// without it witnesses are taken only from boxes the interval evaluation refutes).
+  std::function<double(const Point&)> point_slack;
+  /// Which dimension to bisect (optional; default: the widest relative to the domain).
+  std::function<int(const Box&)> split_dimension;
+};
+
+struct BnbOptions {
+  int max_depth{60};             ///< boxes at this depth are not split
+  double min_width{0.0};         ///< boxes whose every side is below this are not split
+  double time_budget{10.0};      ///< wall time [s]; boxes left then stay undecided
+  /// An absolute end shared by several runs (e.g. all of `auvform verify`), if set.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  long max_boxes{4'000'000};     ///< total boxes evaluated
+  int threads{2};
+  bool stop_on_refutation{true}; ///< stop at the first confirmed witness
+  /// A proved box whose certified slack is below this fraction of the floating slack at
+  /// its midpoint is split further (while the budgets allow), so the reported margin is
+  /// within that factor of the true one; 0 accepts any proved box.
+  double slack_tightness{0.0};
+  std::string label;             ///< shown in progress lines
+  double progress_after{2.0};    ///< print progress on stderr once a run is this long [s]
+};
+
+/// A point where the claim is false: in floating point (slack < 0) and confirmed by the
+/// interval evaluation of the point box (kFalse).
+struct Witness {
+  Point point;
+  double float_slack{0.0};
+  std::string reason;
+};
+
+struct BnbResult {
+  Verdict verdict{Verdict::kInconclusive};
+  Box domain;
+  std::string tree;            ///< preorder split tree (split_tree.hpp)
+  std::vector<Leaf> leaves;    ///< leaves in preorder, with kind and slack
+  std::optional<Witness> witness;
+  long proved{0}, tangent{0}, refuted{0}, undecided{0};
+  double undecided_volume{0.0};
+  std::string blocking;        ///< from the widest undecided leaf
+  Box blocking_box;
+  int max_depth{0};
+  long evaluations{0};
+  double seconds{0.0};
+  double margin{0.0};          ///< minimum slack over proved leaves (+inf if none)
+  bool budget_exhausted{false};
+};
+
+/// Runs the search over `domain` (every bound finite).
+BnbResult RunBranchAndBound(const Box& domain, const Predicate& predicate,
+                            const BnbOptions& options = {});
+
+/// Evaluates the predicate at a point as a point interval and, if it is certainly false
+/// there, returns the witness (used by the search and by obligations' own witnesses).
+std::optional<Witness> ConfirmWitness(const Predicate& predicate, const Point& point);
+
+/// Product of the widths.
+double Volume(const Box& box);
+
+}  // namespace verification
+}  // namespace auvform

@@ -1,0 +1,48 @@
+#pragma once
+/// @file
+/// certificate.json (issue 5): every obligation with its verdict, inputs, claims, split
+/// trees and boxes, plus the arithmetic it was computed with (rounding mode, library
+/// versions) and the scenario it belongs to — and its independent re-check.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "verification/run.hpp"
+
+namespace auvform {
+namespace verification {
+
+struct CertificateMeta {
+  std::string scenario_name;
+  std::string scenario_hash;   ///< SHA-256 of the scenario file
+  std::string auvform_version;
+  std::string created;         ///< ISO 8601 UTC
+};
+
+/// Leaf boxes are listed explicitly while an obligation has at most this many.
+inline constexpr long kExplicitBoxLimit = 4000;
+
+nlohmann::json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta,
+                               long explicit_box_limit = kExplicitBoxLimit);
+
+/// The current time as "2024-01-31T12:00:00Z".
+std::string UtcTimestamp();
+
+struct CheckReport {
+  bool malformed{false};                 ///< not a certificate at all (exit 2)
+  std::vector<std::string> problems;     ///< reasons for rejection, "id: reason"
+  std::vector<std::string> accepted;     ///< ids re-checked without problems
+  bool Accepted() const { return !malformed && problems.empty(); }
+};
+
+/// Re-checks a certificate without searching: rebuilds each obligation's predicates from
+/// its stored inputs, replays every split tree from its domain (so the leaves cover the
+/// domain by construction), compares any explicit box list with the leaves, re-evaluates
+/// each leaf (T: predicate true, H: tangent handler true, F: predicate false), and
+/// re-derives each verdict, margin and certified number.
+CheckReport CheckCertificate(const nlohmann::json& certificate);
+
+}  // namespace verification
+}  // namespace auvform

@@ -1,0 +1,137 @@
+#include "verification/inputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "common/math.hpp"
+#include "controller/formation_controller.hpp"
+#include "controller/transformation.hpp"
+
+namespace auvform {
+namespace verification {
+namespace {
+
+/// Same verification inputs: gains (not the formation graph or seed), masses, limits, d̄.
+bool SameInputs(const VehicleConfig& a, const VehicleControlConfig& ga, const VehicleConfig& b,
+                const VehicleControlConfig& gb) {
+  const auto& p = a.params;
+  const auto& q = b.params;
+  const bool params = p.m11 == q.m11 && p.m22 == q.m22 && p.m33 == q.m33 && p.m55 == q.m55 &&
+                      p.m66 == q.m66;
+  const bool limits = a.limits.tau_u == b.limits.tau_u && a.limits.tau_q == b.limits.tau_q &&
+                      a.limits.tau_r == b.limits.tau_r;
+  const bool gains =
+      ga.L == gb.L && ga.kp == gb.kp && ga.kd == gb.kd && ga.lambda == gb.lambda &&
+      ga.hidden == gb.hidden && ga.gamma_w == gb.gamma_w && ga.kappa_w == gb.kappa_w &&
+      ga.w_max == gb.w_max && ga.gamma_v == gb.gamma_v && ga.kappa_v == gb.kappa_v &&
+      ga.v_max == gb.v_max && ga.gamma_rho == gb.gamma_rho && ga.kappa_rho == gb.kappa_rho &&
+      ga.rho_max == gb.rho_max && ga.epsilon == gb.epsilon && ga.nn_enabled == gb.nn_enabled &&
+      ga.robust_enabled == gb.robust_enabled;
+  return params && limits && gains && a.disturbance.bound == b.disturbance.bound;
+}
+
+/// Upper end of the interval enclosure of V_e = ½rᵀMr + Σ k_pk ln cosh e_k (SPEC.md §5),
+/// evaluated with the controller's own error signals under Interval.
+double CalcComputableLyapunov(const FormationController& controller, int v,
+                              const VecX<double>& y, const FleetLayout& layout,
+                              const VehicleControlConfig& g, const AuvParams<double>& params) {
+  const VecX<Interval> yi = y.cast<Interval>();
+  const VehicleSignals<Interval> s = controller.CalcSignals<Interval>(v, 0.0, yi, layout);
+  const Vec3<Interval> lambda_m = CalcLambdaM<Interval>(params, g.L);
+  const Mat3<Interval> M = CalcInertiaM(s.T1, lambda_m);
+  const Vec3<Interval> Mr = M * s.r;
+  Interval v_e = Interval(0.5) * s.r.dot(Mr);
+  for (int k = 0; k < 3; ++k) v_e += EncloseDecimalAndBinary(g.kp[k]) * math::LogCosh(s.e[k]);
+  return v_e.upper();
+}
+
+}  // namespace
+
+std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
+                                                    const FormationConfig& formation) {
+  const FormationController controller(formation, fleet);
+  std::vector<int> sizes;
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    sizes.push_back(controller.StateSize(static_cast<int>(i)));
+  }
+  const FleetLayout layout = FleetLayout::Make(sizes);
+  VecX<double> y = VecX<double>::Zero(layout.total);
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    y.segment<kPlantSize>(layout.PlantOffset(static_cast<int>(i))) = fleet[i].initial;
+  }
+  std::vector<InitialCoreState> states;
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    const int v = static_cast<int>(i);
+    const VehicleSignals<double> s = controller.CalcSignals<double>(v, 0.0, y, layout);
+    const VehicleControlConfig& g = formation.vehicles[i];
+    InitialCoreState c{s.e, s.e_dot, s.r, CalcComputableLyapunov(controller, v, y, layout, g,
+                                                                 fleet[i].params)};
+    if (controller.VOffset(v) >= 0) {
+      std::vector<double> state(static_cast<std::size_t>(controller.StateSize(v)));
+      controller.InitState(v, state.data());
+      const Eigen::Map<const Eigen::VectorXd> vhat(state.data() + controller.VOffset(v),
+                                                   kNnInputs * g.hidden);
+      c.vhat_frobenius = vhat.norm();
+    }
+    states.push_back(c);
+  }
+  return states;
+}
+
+VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationConfig& formation,
+                                          double theta_max) {
+  if (fleet.empty() || fleet.size() != formation.vehicles.size()) {
+    throw std::invalid_argument("verification needs a formation scenario with one controller "
+                                "entry per vehicle (fleet has " + std::to_string(fleet.size()) +
+                                ", formation " + std::to_string(formation.vehicles.size()) + ")");
+  }
+  const std::vector<InitialCoreState> initial = CalcInitialCoreStates(fleet, formation);
+  VerificationInputs in;
+  in.theta_max = theta_max;
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    VehicleGroup* group = nullptr;
+    for (auto& g : in.groups) {
+      const auto first = static_cast<std::size_t>(g.vehicles.front());
+      if (SameInputs(fleet[first], formation.vehicles[first], fleet[i], formation.vehicles[i])) {
+        group = &g;
+      }
+    }
+    if (group == nullptr) {
+      in.groups.emplace_back();
+      group = &in.groups.back();
+      group->gains = formation.vehicles[i];
+      group->params = fleet[i].params;
+      group->limits = fleet[i].limits;
+      group->disturbance_bound = fleet[i].disturbance.bound;
+    }
+    group->vehicles.push_back(static_cast<int>(i));
+    group->e0_max = group->e0_max.cwiseMax(initial[i].e.cwiseAbs());
+    group->r0_max = group->r0_max.cwiseMax(initial[i].r.cwiseAbs());
+    group->v_e0_max = std::max(group->v_e0_max, initial[i].v_e);
+    group->vhat0_frobenius = std::max(group->vhat0_frobenius, initial[i].vhat_frobenius);
+  }
+  if (in.groups.size() > 1) {
+    for (auto& g : in.groups) {
+      for (int v : g.vehicles) {
+        g.tag += (g.tag.empty() ? "" : ",") + fleet[static_cast<std::size_t>(v)].name;
+      }
+    }
+  }
+  return in;
+}
+
+Interval CalcDisturbanceForceBound(const VehicleGroup& group) {
+  const auto& d = group.disturbance_bound;
+  const auto& p = group.params;
+  const Interval L = EncloseDecimalAndBinary(group.gains.L);
+  const Interval L2 = L * L;
+  auto lift = [](double x) { return EncloseDecimalAndBinary(x); };
+  const Interval surge = lift(d[0]);
+  const Interval sway = lift(d[4]) / L + lift(p.m66) * lift(d[1]) / (L2 * lift(p.m22));
+  const Interval heave = lift(d[3]) / L + lift(p.m55) * lift(d[2]) / (L2 * lift(p.m33));
+  return sqrt(square(surge) + square(sway) + square(heave));
+}
+
+}  // namespace verification
+}  // namespace auvform

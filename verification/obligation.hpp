@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// A proof obligation of SPEC.md §6 as a value: statement, section, method, verdict,
+/// margin, counts, time, the hypothesis it rests on, the inputs a checker needs to rebuild
+/// its predicates, the certified numbers it claims, its proof parts (split trees) and its
+/// witness; and its JSON form in certificate.json.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "verification/branch_and_bound.hpp"
+#include "verification/verdict.hpp"
+
+namespace auvform {
+namespace verification {
+
+/// One branch-and-bound run (or a single tail box) of an obligation.
+struct ProofPart {
+  std::string name;  ///< "core", "tail+", "m2", ...
+  BnbResult result;
+};
+
+struct Obligation {
+  std::string id;            ///< "O1.lncosh", "O3.tau_u", "O7.core/auv1,auv2"
+  std::string recipe;        ///< the checker's key to rebuild the predicates ("O3.box")
+  std::string statement;
+  std::string spec_section;  ///< "§5", "§2", ...
+  std::string method;
+  std::string arithmetic{"rigorous interval"};
+  std::string hypothesis;    ///< "none", or e.g. "rests on H_sat (O3 not proved)"
+  Verdict verdict{Verdict::kInconclusive};
+  double margin{0.0};        ///< certified slack of the claim (negative: by how much it fails)
+  std::string margin_unit;
+  double seconds{0.0};
+  nlohmann::json inputs = nlohmann::json::object();  ///< everything the predicates depend on
+  nlohmann::json claims = nlohmann::json::object();  ///< certified numbers (re-derived by the checker)
+  nlohmann::json witness;                            ///< null, or the refuting point
+  nlohmann::json details = nlohmann::json::object(); ///< extra figures for people
+  std::vector<ProofPart> parts;
+
+  long BoxCount() const;
+  int MaxDepth() const;
+};
+
+/// JSON of an obligation. Parts list their leaf boxes explicitly (17 significant digits)
+/// while their total stays within `explicit_box_limit`; beyond it only the split tree is
+/// written, from which the checker rebuilds every box.
+nlohmann::json ToJson(const Obligation& o, long explicit_box_limit);
+
+/// A double as JSON: finite values as numbers (17 significant digits, exact round trip),
+/// ±∞ as the strings "inf" / "-inf". NumberFrom inverts it and throws on anything else.
+nlohmann::json NumberJson(double x);
+double NumberFrom(const nlohmann::json& j);
+
+/// [[lo, hi], ...] per dimension.
+nlohmann::json BoxJson(const Box& box);
+Box BoxFrom(const nlohmann::json& j);
+
+/// The margin of the tightest leaf, or +∞ for none; shared by the search and the checker.
+double MinSlack(const std::vector<Leaf>& leaves);
+
+}  // namespace verification
+}  // namespace auvform

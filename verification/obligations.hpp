@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// The proof obligations O1–O4 and O7 of SPEC.md §6, each returned as Obligation values
+/// (verification/obligation.hpp) ready for certificate.json.
+
+#include <string>
+#include <vector>
+
+#include "verification/branch_and_bound.hpp"
+#include "verification/inputs.hpp"
+#include "verification/obligation.hpp"
+
+namespace auvform {
+namespace verification {
+
+/// The sector bounds of O1 need a box |e| ≤ ē, |r| ≤ r̄ and where it came from.
+struct SectorBox {
+  double e_bar{1.0};
+  double r_bar{1.0};
+  std::string source;  ///< "semi-global level V̄ of O4", "O7 box B", ...
+};
+
+/// O1 (§5/§6): x tanh x ≥ 0, ln cosh x ≥ ½tanh²x, |x| − x tanh(x/ϵ) ≤ 0.2785ϵ and the
+/// Frobenius-norm identity.
+std::vector<Obligation> RunO1General(const BnbOptions& options);
+
+/// O1 sector bounds tanh²e ≥ β(ē) ln cosh e on |e| ≤ ē and r tanh r ≥ (tanh r̄/r̄) r² on
+/// |r| ≤ r̄ for the box `sector`; ids get `suffix`.
+std::vector<Obligation> RunO1Sectors(const SectorBox& sector, const std::string& suffix,
+                                     const BnbOptions& options);
+
+/// O2 (§2): det J = L² ∌ 0, T₁ᵀT₁ = I, m₁I ≤ M ≤ m₂I over |θ| ≤ θ_max, ψ ∈ [−π, π].
+std::vector<Obligation> RunO2(const VerificationInputs& in, const VehicleGroup& group,
+                              const BnbOptions& options);
+
+/// O3 (§4): the saturation bound per channel u, q, r — the box variant of the SPEC
+/// (O3.tau_k) and the joint-NN variant (O3.joint_k).
+std::vector<Obligation> RunO3(const VerificationInputs& in, const VehicleGroup& group,
+                              const BnbOptions& options);
+
+/// O4 (§5): the certified constants, the semi-global condition and the ultimate bounds.
+/// `saturation_free`: O3 proved for every channel (H_sat certified).
+Obligation RunO4(const VehicleGroup& group, bool saturation_free);
+
+/// O7 (§6): region certificate of the saturated core loop (simplified loop, per axis).
+std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options);
+
+/// The default O7 box B = 2 × the smallest box holding the group's initial core states,
+/// per ζ axis: ē_k = 2 max|e_k(0)|, r̄_k = 2 max|r_k(0)| (at least 0.1 m, 0.1 m/s).
+void DefaultCoreBox(const VehicleGroup& group, Eigen::Vector3d* e_bar, Eigen::Vector3d* r_bar);
+
+/// Suffix "/tag" for groups of a multi-group scenario, "" otherwise.
+std::string GroupSuffix(const VehicleGroup& group);
+
+}  // namespace verification
+}  // namespace auvform

@@ -1,0 +1,233 @@
+// O3: the saturation bound of SPEC.md §4. τ_c = Jᵀτ_ζ,c is linear in τ_ζ,c, so over the box
+// |τ_ζ,c,j| ≤ w_j (⊕ a ball of radius n for the joint NN variant) the sup of |τ_c,k| at one
+// attitude is exactly Σ_j w_j |J_jk| + n ‖J(:,k)‖; its sup over the attitude envelope is
+// certified by interval branch and bound on (θ, ψ) and compared with τ̄_k.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <functional>
+
+#include "verification/attitude.hpp"
+#include "verification/obligations.hpp"
+#include "verification/predicate_util.hpp"
+#include "verification/recipes.hpp"
+
+namespace auvform {
+namespace verification {
+namespace {
+
+using nlohmann::json;
+const char* const kChannel[3] = {"u", "q", "r"};
+
+Box AttitudeDomain(const json& in) {
+  const double theta_max = in.at("theta_max").get<double>();
+  const double pi_up = Interval::Pi().upper();
+  return {Interval(-theta_max, theta_max), Interval(-pi_up, pi_up)};
+}
+
+/// Box weights w and ball radius n of τ_ζ,c (SPEC.md §4): T_j = k_pj + k_dj + W_M√(N_h+1)
+/// + ρ_M for the box variant; the joint variant moves W_M√(N_h+1) into the ball, since
+/// ‖Ŵᵀσ̄‖₂ ≤ ‖Ŵ‖_F ‖σ̄‖₂ ≤ W_M √(N_h+1). Disabled terms are left out.
+struct Weights {
+  Vec3<Interval> w;
+  Interval n{0.0};
+};
+Weights CalcWeights(const json& in) {
+  auto lift = [](const json& x) { return EncloseDecimalAndBinary(x.get<double>()); };
+  const bool nn = in.at("nn_enabled").get<bool>(), robust = in.at("robust_enabled").get<bool>();
+  const Interval nn_bound = nn ? lift(in.at("w_max")) * sqrt(Interval(in.at("hidden").get<int>() + 1))
+                               : Interval(0.0);
+  const Interval rho = robust ? lift(in.at("rho_max")) : Interval(0.0);
+  const bool joint = in.at("variant").get<std::string>() == "joint";
+  Weights out;
+  for (int j = 0; j < 3; ++j) {
+    out.w[j] = lift(in.at("kp")[j]) + lift(in.at("kd")[j]) + rho + (joint ? Interval(0.0) : nn_bound);
+  }
+  out.n = joint ? nn_bound : Interval(0.0);
+  return out;
+}
+
+Eigen::Vector3d Mid(const Vec3<Interval>& v) { return {v[0].mid(), v[1].mid(), v[2].mid()}; }
+
+std::vector<PartSpec> SupParts(const json& in, const json& claims) {
+  const Weights wt = CalcWeights(in);
+  const int k = in.at("channel").get<int>();
+  const double L = in.at("L").get<double>();
+  const Interval sup(NumberFrom(claims.at("certified_sup")));
+  const Eigen::Vector3d w_mid = Mid(wt.w);
+  const double n_mid = wt.n.mid(), sup_mid = sup.mid();
+  Predicate p;
+  p.evaluate = [wt, k, L, sup](const Box& b) {
+    return NonNegative(sup - EncloseTorqueBound(b, k, L, wt.w, wt.n), "sup - |tau_c,k| bound");
+  };
+  p.point_slack = [=](const Point& x) { return sup_mid - TorqueBound(x[0], x[1], k, L, w_mid, n_mid); };
+  p.split_dimension = [wt, k, L](const Box& b) { return TorqueSplitDimension(b, k, L, wt.w); };
+  return {{"attitude", AttitudeDomain(in), p}};
+}
+
+/// Rigorous lower end of the bound at one attitude (a point box).
+double AttainedLower(const json& in, double theta, double psi) {
+  const Weights wt = CalcWeights(in);
+  return EncloseTorqueBound({Interval(theta), Interval(psi)}, in.at("channel").get<int>(),
+                            in.at("L").get<double>(), wt.w, wt.n)
+      .lower();
+}
+
+/// Grid search then a coordinate pattern search from the best grid points.
+std::array<double, 3> FindAttained(const std::function<double(double, double)>& f, const Box& dom) {
+  const int nt = 41, np = 81;
+  std::vector<std::array<double, 3>> grid;
+  for (int i = 0; i < nt; ++i) {
+    for (int j = 0; j < np; ++j) {
+      const double t = dom[0].lower() + dom[0].width() * i / (nt - 1);
+      const double p = dom[1].lower() + dom[1].width() * j / (np - 1);
+      grid.push_back({t, p, f(t, p)});
+    }
+  }
+  std::sort(grid.begin(), grid.end(), [](const auto& a, const auto& b) { return a[2] > b[2]; });
+  std::array<double, 3> best = grid.front();
+  for (std::size_t s = 0; s < 6; ++s) {
+    std::array<double, 3> x = grid[s];
+    double step_t = dom[0].width() / (nt - 1), step_p = dom[1].width() / (np - 1);
+    while (step_t > 1e-13 || step_p > 1e-13) {
+      bool moved = false;
+      const std::array<std::array<double, 2>, 4> dirs{
+          {{step_t, 0.0}, {-step_t, 0.0}, {0.0, step_p}, {0.0, -step_p}}};
+      for (const auto& d : dirs) {
+        const double t = std::clamp(x[0] + d[0], dom[0].lower(), dom[0].upper());
+        const double p = std::clamp(x[1] + d[1], dom[1].lower(), dom[1].upper());
+        const double v = f(t, p);
+        if (v > x[2]) { x = {t, p, v}; moved = true; }
+      }
+      if (!moved) { step_t *= 0.5; step_p *= 0.5; }
+    }
+    if (x[2] > best[2]) best = x;
+  }
+  return best;
+}
+
+Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
+  Expectation e;
+  const json& in = ob.at("inputs");
+  const json& claims = ob.at("claims");
+  const double sup = NumberFrom(claims.at("certified_sup"));
+  const auto& att = claims.at("attained_attitude");
+  const double lower = AttainedLower(in, att[0].get<double>(), att[1].get<double>());
+  if (lower != NumberFrom(claims.at("attained_lower"))) {
+    e.problems.push_back("attained_lower does not match its re-evaluation at the stored attitude");
+  }
+  const Interval limit = EncloseDecimalAndBinary(in.at("tau_limit").get<double>());
+  const bool certified = !parts.empty() && parts.front().proved;
+  if (certified && sup <= limit.lower()) {
+    e.verdict = Verdict::kProved;
+  } else if (lower > limit.upper()) {
+    e.verdict = Verdict::kRefuted;
+  }
+  e.margin = e.verdict == Verdict::kRefuted ? limit.mid() - lower : limit.mid() - sup;
+  const json& w = ob.at("witness");
+  if (e.verdict == Verdict::kRefuted && w.is_null()) e.problems.push_back("REFUTED without a witness");
+  if (!w.is_null() && (w.at("attitude") != att || NumberFrom(w.at("attained_lower")) != lower)) {
+    e.problems.push_back("witness attitude or value differs from its re-evaluation");
+  }
+  return e;
+}
+
+json ChannelInputs(const VerificationInputs& in, const VehicleGroup& g, int k, const char* variant) {
+  const auto& c = g.gains;
+  const double limit[3] = {g.limits.tau_u, g.limits.tau_q, g.limits.tau_r};
+  return {{"theta_max", in.theta_max}, {"L", c.L}, {"channel", k}, {"variant", variant},
+          {"tau_limit", limit[k]}, {"kp", {c.kp[0], c.kp[1], c.kp[2]}},
+          {"kd", {c.kd[0], c.kd[1], c.kd[2]}}, {"w_max", c.w_max}, {"hidden", c.hidden},
+          {"rho_max", c.rho_max}, {"nn_enabled", c.nn_enabled}, {"robust_enabled", c.robust_enabled}};
+}
+
+/// Certifies sup f ≤ S for an S just above the attained value, retrying wider if needed.
+void CertifySup(const BnbOptions& options, std::array<double, 3>* attained, Obligation* o) {
+  const double gaps[] = {1e-6, 1e-4, 1e-2, 1e-1};
+  for (double gap : gaps) {
+    const double s = (*attained)[2] + std::max(gap * std::fabs((*attained)[2]), 1e-9);
+    o->claims["certified_sup"] = s;
+    RunParts(FindRecipe(o->recipe)->parts(o->inputs, o->claims), options, o);
+    if (o->verdict == Verdict::kProved) return;
+    if (!o->witness.is_null()) {  // a better attitude than the search found
+      const auto& p = o->witness.at("point");
+      const double t = p[0].get<double>(), q = p[1].get<double>();
+      *attained = {t, q, s - NumberFrom(o->witness.at("float_slack"))};
+    }
+  }
+}
+
+Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k, bool joint,
+                      const BnbOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  Obligation o;
+  const std::string ch = kChannel[k];
+  o.id = std::string(joint ? "O3.joint_" : "O3.tau_") + ch + GroupSuffix(g);
+  o.recipe = joint ? "O3.joint" : "O3.box";
+  o.spec_section = "§4, §6 (O3)";
+  o.statement = "sup over |theta| <= theta_max, psi in [-pi, pi] and " +
+                std::string(joint ? "|tau_zeta,j| <= k_pj + k_dj + rho_M plus the NN ball "
+                                    "||W^T sigma|| <= W_M sqrt(N_h+1)"
+                                  : "the box |tau_zeta,c,j| <= T_j = k_pj + k_dj + W_M sqrt(N_h+1) + rho_M") +
+                " of |tau_c," + ch + "| <= tau_bar_" + ch;
+  o.method = "exact sup over the tau_zeta set at fixed attitude (linearity), interval branch and "
+             "bound on the attitude (natural and mean-value forms); attained value by grid and "
+             "pattern search, confirmed as a point interval";
+  o.hypothesis = "clamped estimates (SPEC.md §4) and the attitude envelope (A0)";
+  o.margin_unit = k == 0 ? "N" : "N*m";
+  o.inputs = ChannelInputs(in, g, k, joint ? "joint" : "box");
+  const Weights wt = CalcWeights(o.inputs);
+  const Eigen::Vector3d w_mid = Mid(wt.w);
+  const double L = g.gains.L;
+  auto f = [&](double t, double p) { return TorqueBound(t, p, k, L, w_mid, wt.n.mid()); };
+  std::array<double, 3> best = FindAttained(f, AttitudeDomain(o.inputs));
+  CertifySup(options, &best, &o);
+  const double lower = AttainedLower(o.inputs, best[0], best[1]);
+  o.claims["attained_attitude"] = {best[0], best[1]};
+  o.claims["attained"] = best[2];
+  o.claims["attained_lower"] = lower;
+  const Mat3<double> t1 = CalcRotationT1(best[0], best[1]);
+  const Vec3<double> col = JacobianColumn(t1, k, L);
+  Eigen::Vector3d corner;
+  for (int j = 0; j < 3; ++j) {
+    corner[j] = (col[j] >= 0 ? 1.0 : -1.0) * w_mid[j] + wt.n.mid() * col[j] / col.norm();
+  }
+  const Expectation e = ExpectSup(ToJson(o, 0), {}, {{"attitude", {}, o.verdict == Verdict::kProved, 0}});
+  const bool certified = o.verdict == Verdict::kProved;
+  o.verdict = e.verdict;
+  o.margin = e.margin;
+  o.witness = nullptr;
+  if (o.verdict == Verdict::kRefuted) {
+    o.witness = {{"attitude", {best[0], best[1]}}, {"tau_zeta", {corner[0], corner[1], corner[2]}},
+                 {"tau_c", best[2]}, {"attained_lower", lower}};
+  }
+  const double tmax = std::max({wt.w[0].mid(), wt.w[1].mid(), wt.w[2].mid()});
+  const double scale = k == 0 ? 1.0 : L;
+  o.details = {{"tau_limit", o.inputs.at("tau_limit")}, {"sup_certified", certified},
+               {"certified_sup", o.claims.at("certified_sup")}, {"attained", best[2]},
+               {"tightness", best[2] / o.claims.at("certified_sup").get<double>()},
+               {"weights_T", {w_mid[0], w_mid[1], w_mid[2]}}, {"nn_ball", wt.n.mid()},
+               {"crude_closed_form", scale * std::sqrt(3.0) * tmax + scale * wt.n.mid()}};
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return o;
+}
+
+}  // namespace
+
+void AddO3Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
+  table->push_back({"O3.box", {SupParts, ExpectSup}});
+  table->push_back({"O3.joint", {SupParts, ExpectSup}});
+}
+
+std::vector<Obligation> RunO3(const VerificationInputs& in, const VehicleGroup& group,
+                              const BnbOptions& options) {
+  std::vector<Obligation> out;
+  for (bool joint : {false, true}) {
+    for (int k = 0; k < 3; ++k) out.push_back(RunChannel(in, group, k, joint, options));
+  }
+  return out;
+}
+
+}  // namespace verification
+}  // namespace auvform

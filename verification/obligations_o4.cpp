@@ -1,0 +1,153 @@
+// O4: the ultimate bound of SPEC.md §5 with outward rounding — c, the existence criterion
+// c < min λ·min k_p, V̄ = max(V̄₀, V̄*), α(V̄), r_∞ and e_∞ — from lyapunov/bounds.hpp under
+// Interval. No search: the checker recomputes every number from the stored inputs.
+#include <cmath>
+
+#include "lyapunov/bounds.hpp"
+#include "verification/obligations.hpp"
+#include "verification/recipes.hpp"
+
+namespace auvform {
+namespace verification {
+namespace {
+
+using nlohmann::json;
+
+json Pair(const Interval& x) { return {NumberJson(x.lower()), NumberJson(x.upper())}; }
+
+const char* TriboolName(Tribool t) {
+  return t == Tribool::kTrue ? "true" : t == Tribool::kFalse ? "false" : "unknown";
+}
+
+json GainsJson(const VehicleGroup& g, bool saturation_free) {
+  const auto& c = g.gains;
+  return {{"L", c.L}, {"kp", {c.kp[0], c.kp[1], c.kp[2]}}, {"kd", {c.kd[0], c.kd[1], c.kd[2]}},
+          {"lambda", {c.lambda[0], c.lambda[1], c.lambda[2]}}, {"gamma_w", c.gamma_w},
+          {"kappa_w", c.kappa_w}, {"w_max", c.w_max}, {"gamma_v", c.gamma_v},
+          {"kappa_v", c.kappa_v}, {"v_max", c.v_max}, {"gamma_rho", c.gamma_rho},
+          {"kappa_rho", c.kappa_rho}, {"rho_max", c.rho_max}, {"epsilon", c.epsilon},
+          {"hidden", c.hidden}, {"nn_enabled", c.nn_enabled}, {"robust_enabled", c.robust_enabled},
+          {"m11", g.params.m11}, {"m55", g.params.m55}, {"m66", g.params.m66},
+          {"v_e0_upper", g.v_e0_max}, {"vhat0_frobenius", g.vhat0_frobenius},
+          {"saturation_free", saturation_free}};
+}
+
+void GainsFrom(const json& in, VehicleControlConfig* c, AuvParams<double>* p) {
+  c->L = in.at("L").get<double>();
+  for (int k = 0; k < 3; ++k) {
+    c->kp[k] = in.at("kp")[k].get<double>();
+    c->kd[k] = in.at("kd")[k].get<double>();
+    c->lambda[k] = in.at("lambda")[k].get<double>();
+  }
+  c->gamma_w = in.at("gamma_w"); c->kappa_w = in.at("kappa_w"); c->w_max = in.at("w_max");
+  c->gamma_v = in.at("gamma_v"); c->kappa_v = in.at("kappa_v"); c->v_max = in.at("v_max");
+  c->gamma_rho = in.at("gamma_rho"); c->kappa_rho = in.at("kappa_rho");
+  c->rho_max = in.at("rho_max"); c->epsilon = in.at("epsilon");
+  c->hidden = in.at("hidden"); c->nn_enabled = in.at("nn_enabled");
+  c->robust_enabled = in.at("robust_enabled");
+  p->m11 = in.at("m11"); p->m55 = in.at("m55"); p->m66 = in.at("m66");
+}
+
+struct O4Result {
+  json claims;
+  Verdict verdict{Verdict::kInconclusive};
+  double margin{0.0};
+  lyapunov::SemiGlobalBounds<Interval> bounds;
+};
+
+/// Everything O4 certifies, from its stored inputs. ‖V̂(0)‖_F comes from a floating-point
+/// norm and is widened by 10⁻¹² relative (far above its rounding error ~n·2⁻⁵³).
+O4Result Compute(const json& in) {
+  VehicleControlConfig gains;
+  AuvParams<double> params;
+  GainsFrom(in, &gains, &params);
+  const auto bi = lyapunov::MakeBoundInputs<Interval>(gains, params);
+  const double vhat = in.at("vhat0_frobenius").get<double>();
+  const Interval vhat_iv(vhat * (1.0 - 1e-12), vhat * (1.0 + 1e-12));
+  O4Result r;
+  r.bounds = lyapunov::CalcSemiGlobalBounds<Interval>(bi, Interval(in.at("v_e0_upper").get<double>()), vhat_iv);
+  const auto& b = r.bounds;
+  r.claims = {{"c", Pair(b.c)}, {"threshold", Pair(b.threshold)},
+              {"criterion_c_below_threshold", TriboolName(b.exists)}, {"v_bar0", Pair(b.v_bar0)},
+              {"m1", Pair(bi.m1)}, {"m2", Pair(bi.m2)}};
+  const bool enabled = gains.nn_enabled && gains.robust_enabled;
+  if (b.exists == Tribool::kTrue) {
+    r.claims["v_bar_star"] = NumberJson(b.v_bar_star);
+    r.claims["v_bar"] = NumberJson(b.v_bar);
+    r.claims["level_certified"] = b.level_certified;
+  }
+  if (b.exists == Tribool::kTrue && b.level_certified) {
+    r.claims["alpha"] = Pair(b.alpha);
+    r.claims["e_bar"] = Pair(b.e_bar);
+    r.claims["r_bar"] = Pair(b.r_bar);
+    r.claims["r_inf"] = Pair(b.r_inf);
+    r.claims["e_inf"] = {Pair(b.e_inf[0]), Pair(b.e_inf[1]), Pair(b.e_inf[2])};
+    r.verdict = enabled ? Verdict::kProved : Verdict::kInconclusive;
+  }
+  r.margin = (b.threshold - b.c).lower();
+  return r;
+}
+
+Expectation ExpectO4(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
+  const O4Result r = Compute(ob.at("inputs"));
+  Expectation e{r.verdict, r.margin, {}};
+  for (const auto& item : r.claims.items()) {
+    if (!ob.at("claims").contains(item.key()) || ob.at("claims").at(item.key()) != item.value()) {
+      e.problems.push_back("claim '" + item.key() + "' does not match its recomputation " +
+                           item.value().dump());
+    }
+  }
+  if (ob.at("claims").size() != r.claims.size()) e.problems.push_back("unexpected extra claims");
+  return e;
+}
+
+}  // namespace
+
+void AddO4Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
+  table->push_back({"O4.ultimate_bound",
+                    {[](const json&, const json&) { return std::vector<PartSpec>{}; }, ExpectO4}});
+}
+
+Obligation RunO4(const VehicleGroup& group, bool saturation_free) {
+  Obligation o;
+  o.id = "O4.ultimate_bound" + GroupSuffix(group);
+  o.recipe = "O4.ultimate_bound";
+  o.spec_section = "§5, §6 (O4)";
+  o.statement = "the semi-global condition c < min lambda * min k_p holds, {V <= V_bar} is invariant "
+                "and |r| <= r_inf, |e_k| <= e_inf,k ultimately";
+  o.method = "outward-rounded evaluation of the §5 formulas (lyapunov/bounds.hpp under Interval); "
+             "V_bar* by bisection, certified by c <= alpha(V_bar) V_bar";
+  o.arithmetic = "rigorous interval";
+  o.margin_unit = "W (min lambda * min k_p - c)";
+  o.inputs = GainsJson(group, saturation_free);
+  const O4Result r = Compute(o.inputs);
+  o.claims = r.claims;
+  o.verdict = r.verdict;
+  o.margin = r.margin;
+  const std::string nn = "the NN assumptions of §5 (ideal weights with ||W||_F <= W_M, ||V||_F <= V_M, "
+                         "residual <= rho_M on Omega_x) and A0";
+  o.hypothesis = saturation_free ? "H_sat certified by O3; rests on " + nn
+                                 : "rests on H_sat (O3 not proved: the bounds hold only while the run "
+                                   "stays unsaturated) and on " + nn;
+  if (!group.gains.nn_enabled || !group.gains.robust_enabled) {
+    o.details["note"] = "§5 assumes the NN and the robust term are enabled; not PROVED without them";
+  }
+  if (r.bounds.exists != Tribool::kTrue) {
+    o.details["reason"] = "criterion fails: c = " + std::to_string(r.bounds.c.upper()) +
+                          " is not below min lambda * min k_p = " + std::to_string(r.bounds.threshold.lower());
+  }
+  VehicleControlConfig gains;
+  AuvParams<double> params;
+  GainsFrom(o.inputs, &gains, &params);
+  const auto d = lyapunov::CalcSemiGlobalBounds<double>(lyapunov::MakeBoundInputs<double>(gains, params),
+                                                        group.v_e0_max, group.vhat0_frobenius);
+  o.details["double"] = {{"c", d.c}, {"threshold", d.threshold}, {"v_bar0", d.v_bar0}};
+  if (d.exists == Tribool::kTrue) {
+    o.details["double"].update({{"v_bar", d.v_bar}, {"alpha", d.alpha}, {"r_inf", d.r_inf},
+                                {"e_inf", {d.e_inf[0], d.e_inf[1], d.e_inf[2]}}});
+  }
+  return o;
+}
+
+}  // namespace verification
+}  // namespace auvform

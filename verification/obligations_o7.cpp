@@ -1,0 +1,254 @@
+// O7: region certificate of the saturated core loop of SPEC.md §6 — a certificate for the
+// SIMPLIFIED loop (one ζ axis, nominal model, NN off, ρ̂ = 0, |d| ≤ d̄):
+//   ė = r − λ tanh e,  m ṙ = −k_p tanh e − k_d tanh r − d,  V_core = ½ m r² + k_p ln cosh e,
+//   sup_d V̇_core = −k_p λ tanh²e − k_d r tanh r + |r| d̄.
+// V̇_core < 0 is proved on {ℓ ≤ V_core ≤ ℓ_box} ∩ B by branch and bound, ℓ by bisection.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "lyapunov/bounds.hpp"
+#include "verification/obligations.hpp"
+#include "verification/predicate_util.hpp"
+#include "verification/recipes.hpp"
+#include "verification/split_tree.hpp"
+
+namespace auvform {
+namespace verification {
+namespace {
+
+using nlohmann::json;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct CoreLoop {
+  Interval kp, kd, lambda, d_bar;
+};
+
+CoreLoop LoopFrom(const json& in) {
+  auto lift = [&](const char* key) { return EncloseDecimalAndBinary(in.at(key).get<double>()); };
+  return {lift("kp"), lift("kd"), lift("lambda"), Interval(in.at("d_bar").get<double>())};
+}
+
+/// ℓ_box = min(½ m r̄², k_p ln cosh ē), rounded down: {V_core ≤ ℓ_box} ⊂ B.
+double LevelBox(const CoreLoop& loop, double m, double e_box, double r_box) {
+  const Interval by_r = Interval(0.5) * Interval(m) * square(Interval(r_box));
+  const Interval by_e = loop.kp * math::LogCosh(Interval(e_box));
+  return min(by_r, by_e).lower();
+}
+
+Predicate CorePredicate(const CoreLoop& loop, double m, double level, double level_box) {
+  Predicate p;
+  p.evaluate = [=](const Box& b) {
+    const Interval v = Interval(0.5) * Interval(m) * square(b[1]) + loop.kp * math::LogCosh(b[0]);
+    if (v.upper() < level || v.lower() > level_box) return BoxVerdict{Tribool::kTrue, kInf, {}};
+    // V̇ = A(e) + B(|r|) is separable; A and V are monotone in |e|, |r| (exact ranges), and
+    // B(u) = d̄u − k_d u tanh u gets natural ∩ mean-value enclosures.
+    const Interval u = abs(b[1]);
+    const Interval t = tanh(u);
+    const Interval c(SplitPoint(u.lower(), u.upper()));
+    const Interval b_natural = u * (loop.d_bar - loop.kd * t);
+    const Interval b_slope = loop.d_bar - loop.kd * (t + u * (Interval(1.0) - square(t)));
+    const Interval b_mv = c * (loop.d_bar - loop.kd * tanh(c)) + b_slope * (u - c);
+    const Interval vdot = -(loop.kp * loop.lambda * square(tanh(b[0]))) + Intersect(b_natural, b_mv);
+    BoxVerdict verdict = Positive(-vdot, "-sup_d Vdot_core");
+    const bool inside = v.lower() >= level && v.upper() <= level_box;
+    if (verdict.value == Tribool::kFalse && !inside) verdict.value = Tribool::kUnknown;
+    return verdict;
+  };
+  const double kp = loop.kp.mid(), kd = loop.kd.mid(), lam = loop.lambda.mid(), d = loop.d_bar.mid();
+  p.point_slack = [=](const Point& x) {
+    const double v = 0.5 * m * x[1] * x[1] + kp * math::LogCosh(x[0]);
+    if (v < level || v > level_box) return 1.0;
+    const double te = std::tanh(x[0]);
+    return kp * lam * te * te + kd * x[1] * std::tanh(x[1]) - std::fabs(x[1]) * d;
+  };
+  return p;
+}
+
+Box CoreDomain(const json& in) {
+  const double e = in.at("e_box").get<double>(), r = in.at("r_box").get<double>();
+  return {Interval(-e, e), Interval(-r, r)};
+}
+
+std::vector<PartSpec> CoreParts(const json& in, const json& claims) {
+  const CoreLoop loop = LoopFrom(in);
+  std::vector<PartSpec> parts;
+  for (const char* name : {"m2", "m1"}) {
+    const json& c = claims.at(name);
+    parts.push_back({name, CoreDomain(in),
+                     CorePredicate(loop, in.at(std::string("mass_") + name).get<double>(),
+                                   c.at("level").get<double>(), c.at("level_box").get<double>())});
+  }
+  return parts;
+}
+
+/// Divergence witness (SPEC.md §6): with d ≡ −d̄ and d̄ > k_p + k_d tanh λ, the loop drifts
+/// to e → ∞ (the quasi-equilibrium r* = artanh((d̄ − k_p)/k_d) exceeds λ). RK4 replay.
+json ReplayDivergence(const json& in, double e0, double r0, double dt, long steps) {
+  const double kp = in.at("kp"), kd = in.at("kd"), lam = in.at("lambda"), d = -in.at("d_bar").get<double>();
+  const double m = in.at("mass_m2");
+  auto f = [&](double e, double r, double* de, double* dr) {
+    *de = r - lam * std::tanh(e);
+    *dr = (-kp * std::tanh(e) - kd * std::tanh(r) - d) / m;
+  };
+  double e = e0, r = r0;
+  for (long i = 0; i < steps; ++i) {
+    double k1e, k1r, k2e, k2r, k3e, k3r, k4e, k4r;
+    f(e, r, &k1e, &k1r);
+    f(e + 0.5 * dt * k1e, r + 0.5 * dt * k1r, &k2e, &k2r);
+    f(e + 0.5 * dt * k2e, r + 0.5 * dt * k2r, &k3e, &k3r);
+    f(e + dt * k3e, r + dt * k3r, &k4e, &k4r);
+    e += dt / 6 * (k1e + 2 * k2e + 2 * k3e + k4e);
+    r += dt / 6 * (k1r + 2 * k2r + 2 * k3r + k4r);
+  }
+  return {{"e0", e0}, {"r0", r0}, {"d", d}, {"dt", dt}, {"steps", steps}, {"e_final", e}, {"r_final", r}};
+}
+
+/// d̄ > k_p + k_d tanh λ, certainly.
+bool DivergenceCondition(const CoreLoop& loop) {
+  return Less(loop.kp + loop.kd * tanh(loop.lambda), loop.d_bar) == Tribool::kTrue;
+}
+
+Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
+  Expectation e;
+  const json& in = ob.at("inputs");
+  const json& claims = ob.at("claims");
+  const CoreLoop loop = LoopFrom(in);
+  for (const char* name : {"m2", "m1"}) {
+    const json& c = claims.at(name);
+    const double box = LevelBox(loop, in.at(std::string("mass_") + name).get<double>(),
+                                in.at("e_box").get<double>(), in.at("r_box").get<double>());
+    if (box != c.at("level_box").get<double>()) e.problems.push_back(std::string(name) + ": level_box mismatch");
+    if (!(c.at("level").get<double>() < box)) e.problems.push_back(std::string(name) + ": level not below level_box");
+    const double bound = lyapunov::ArccoshExp(Interval(c.at("level").get<double>()) / loop.kp).upper();
+    if (bound != c.at("error_bound").get<double>()) e.problems.push_back(std::string(name) + ": error_bound mismatch");
+  }
+  for (const auto& part : parts) {
+    if (claims.at(part.name).at("certified").get<bool>() != part.proved) {
+      e.problems.push_back(part.name + ": 'certified' does not match the replayed boxes");
+    }
+  }
+  e.margin = parts.empty() ? 0.0 : parts.front().margin;
+  e.verdict = !parts.empty() && parts.front().proved ? Verdict::kProved : Verdict::kInconclusive;
+  const json& w = ob.at("witness");
+  if (!w.is_null()) {
+    const json& r = w.at("replay");
+    const json again = ReplayDivergence(in, r.at("e0"), r.at("r0"), r.at("dt"), r.at("steps"));
+    if (again != r || !DivergenceCondition(loop) || !(again.at("e_final").get<double>() > in.at("e_box").get<double>())) {
+      e.problems.push_back("the divergence witness does not replay");
+    } else {
+      e.verdict = Verdict::kRefuted;
+    }
+  }
+  return e;
+}
+
+/// Smallest provable ℓ by bisection (geometric once bracketed); fills the part's claims.
+ProofPart Bisect(const CoreLoop& loop, const json& in, const char* name, const BnbOptions& options,
+                 json* claims) {
+  const double m = in.at(std::string("mass_") + name).get<double>();
+  const double box = LevelBox(loop, m, in.at("e_box").get<double>(), in.at("r_box").get<double>());
+  const Box domain = CoreDomain(in);
+  BnbOptions opt = options;
+  opt.label = std::string("O7/") + name;
+  // The box cap, not the clock, normally ends a hopeless attempt, so the bisection (and
+  // the level it certifies) does not depend on the machine's load.
+  opt.max_boxes = std::min(options.max_boxes, 400'000L);
+  auto attempt = [&](double level) {
+    return RunBranchAndBound(domain, CorePredicate(loop, m, level, box), opt);
+  };
+  double hi = box * (1.0 - 1e-9), lo = 0.0;
+  BnbResult best = attempt(hi);
+  int tries = 1;
+  if (best.verdict == Verdict::kProved) {
+    while (tries < 60 && (lo == 0.0 ? hi > 1e-9 : hi > lo * 1.003)) {
+      const double mid = lo == 0.0 ? hi / 4.0 : std::sqrt(lo * hi);
+      BnbResult r = attempt(mid);
+      ++tries;
+      if (r.verdict == Verdict::kProved) { hi = mid; best = std::move(r); } else { lo = mid; }
+    }
+  }
+  const double bound = lyapunov::ArccoshExp(Interval(hi) / loop.kp).upper();
+  (*claims)[name] = {{"level", hi}, {"level_box", box}, {"error_bound", bound},
+                     {"unprovable_below", lo}, {"bisection_steps", tries}};
+  return {name, std::move(best)};
+}
+
+}  // namespace
+
+void AddO7Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
+  table->push_back({"O7.core", {CoreParts, ExpectO7}});
+}
+
+void DefaultCoreBox(const VehicleGroup& group, Eigen::Vector3d* e_bar, Eigen::Vector3d* r_bar) {
+  *e_bar = (2.0 * group.e0_max).cwiseMax(0.1);
+  *r_bar = (2.0 * group.r0_max).cwiseMax(0.1);
+}
+
+namespace {
+
+Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_box,
+                   const BnbOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto& g = group.gains;
+  const auto& p = group.params;
+  const double l2 = g.L * g.L;
+  const char* const names[4] = {"x", "y", "z", "all"};
+  const int k = axis < 3 ? axis : 0;
+  Obligation o;
+  o.id = std::string("O7.core") + (axis < 3 ? std::string("_") + names[axis] : "") + GroupSuffix(group);
+  o.recipe = "O7.core";
+  o.spec_section = "§6 (O7)";
+  o.statement = "SIMPLIFIED core loop (one zeta axis, nominal model, NN off, rho^ = 0, |d| <= d_bar): "
+                "sup_d dV_core/dt < 0 on {level <= V_core <= level_box} within B = {|e| <= e_box, "
+                "|r| <= r_box}, so {V_core <= level_box} is a region of attraction and ultimately "
+                "|e| <= arccosh(exp(level/k_p))";
+  o.method = "interval branch and bound on (e, r) for each level; smallest provable level by "
+             "bisection; V_core with m = m2 (part m2) and with m = m1 (part m1)";
+  o.hypothesis = "certificate for the simplified loop only (not the full closed loop)";
+  o.margin_unit = "W (min of -sup_d dV/dt over the region)";
+  o.inputs = {{"axis", names[axis]}, {"kp", g.kp[k]}, {"kd", g.kd[k]}, {"lambda", g.lambda[k]},
+              {"d_bar", CalcDisturbanceForceBound(group).upper()},
+              {"mass_m2", std::max({p.m11, p.m66 / l2, p.m55 / l2})},
+              {"mass_m1", std::min({p.m11, p.m66 / l2, p.m55 / l2})},
+              {"e_box", e_box}, {"r_box", r_box}};
+  const CoreLoop loop = LoopFrom(o.inputs);
+  o.parts.push_back(Bisect(loop, o.inputs, "m2", options, &o.claims));
+  o.parts.push_back(Bisect(loop, o.inputs, "m1", options, &o.claims));
+  for (const auto& part : o.parts) o.claims[part.name]["certified"] = part.result.verdict == Verdict::kProved;
+  if (DivergenceCondition(loop)) {
+    const json replay = ReplayDivergence(o.inputs, e_box, 0.0, 0.01, 100000);
+    if (replay.at("e_final").get<double>() > e_box) o.witness = {{"replay", replay}};
+  }
+  const bool proved = o.parts.front().result.verdict == Verdict::kProved;
+  o.verdict = !o.witness.is_null() ? Verdict::kRefuted : proved ? Verdict::kProved : Verdict::kInconclusive;
+  o.margin = o.parts.front().result.margin;
+  o.details = {{"divergence_threshold_kp_plus_kd_tanh_lambda", (loop.kp + loop.kd * tanh(loop.lambda)).lower()},
+               {"d_bar_source", "SPEC.md §3 bound of |F_dist,k|"}};
+  if (!proved) {
+    o.details["blocking"] = o.parts.front().result.blocking;
+  }
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return o;
+}
+
+}  // namespace
+
+std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options) {
+  Eigen::Vector3d e_bar, r_bar;
+  DefaultCoreBox(group, &e_bar, &r_bar);
+  const auto& g = group.gains;
+  const bool equal = g.kp.minCoeff() == g.kp.maxCoeff() && g.kd.minCoeff() == g.kd.maxCoeff() &&
+                     g.lambda.minCoeff() == g.lambda.maxCoeff();
+  std::vector<Obligation> out;
+  if (equal) {
+    out.push_back(RunAxis(group, 3, e_bar.maxCoeff(), r_bar.maxCoeff(), options));
+  } else {
+    for (int k = 0; k < 3; ++k) out.push_back(RunAxis(group, k, e_bar[k], r_bar[k], options));
+  }
+  return out;
+}
+
+}  // namespace verification
+}  // namespace auvform

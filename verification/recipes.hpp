@@ -1,0 +1,78 @@
+#pragma once
+/// @file
+/// How each obligation's predicates are rebuilt from its stored inputs — shared by
+/// `auvform verify` (which searches) and `auvform check-certificate` (which only replays
+/// the stored split trees), so both evaluate the very same interval predicates.
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "verification/branch_and_bound.hpp"
+#include "verification/obligation.hpp"
+
+namespace auvform {
+namespace verification {
+
+/// One part of an obligation: its domain and predicate. A domain with an infinite bound
+/// is a tail: it is never split, its predicate encodes a monotonicity/asymptotic argument.
+struct PartSpec {
+  std::string name;
+  Box domain;
+  Predicate predicate;
+};
+
+/// A stored part after replay: its leaves re-evaluated by the checker.
+struct ReplayedPart {
+  std::string name;
+  std::vector<Leaf> leaves;  ///< kinds as stored; slack recomputed
+  bool proved{false};        ///< every leaf T or H
+  double margin{0.0};        ///< recomputed minimum slack
+};
+
+/// What the checker expects the stored obligation to say.
+struct Expectation {
+  Verdict verdict{Verdict::kInconclusive};
+  double margin{0.0};
+  std::vector<std::string> problems;  ///< mismatches found by the recipe itself
+};
+
+struct Recipe {
+  std::function<std::vector<PartSpec>(const nlohmann::json& inputs, const nlohmann::json& claims)>
+      parts;
+  /// Verdict and margin re-derived from the inputs, claims, witness and replayed parts.
+  std::function<Expectation(const nlohmann::json& obligation, const std::vector<PartSpec>& specs,
+                            const std::vector<ReplayedPart>& replayed)>
+      expect;
+};
+
+/// The recipe registered under `name`, or nullptr.
+const Recipe* FindRecipe(const std::string& name);
+
+/// Expectation of an obligation whose claim is the conjunction of its parts: PROVED when
+/// every part is proved, REFUTED when the stored witness is confirmed on its part's
+/// predicate, else INCONCLUSIVE; margin = the minimum part margin.
+Expectation ExpectAllParts(const nlohmann::json& obligation, const std::vector<PartSpec>& specs,
+                           const std::vector<ReplayedPart>& replayed);
+
+/// Verify side: runs every part (branch and bound, or a single evaluation for a tail) and
+/// fills o->parts, verdict (as ExpectAllParts would), margin, witness and seconds.
+void RunParts(const std::vector<PartSpec>& specs, const BnbOptions& options, Obligation* o);
+
+/// A tail (or any box that is not split): one evaluation, tree "T"/"H"/"F"/"U".
+BnbResult EvaluateSingleBox(const Box& domain, const Predicate& predicate);
+
+/// Witness JSON {part, point, float_slack, reason}.
+nlohmann::json WitnessJson(const std::string& part, const Witness& w);
+
+// Registration hooks of the obligation files.
+void AddO1Recipes(std::vector<std::pair<std::string, Recipe>>* table);
+void AddO2Recipes(std::vector<std::pair<std::string, Recipe>>* table);
+void AddO3Recipes(std::vector<std::pair<std::string, Recipe>>* table);
+void AddO4Recipes(std::vector<std::pair<std::string, Recipe>>* table);
+void AddO7Recipes(std::vector<std::pair<std::string, Recipe>>* table);
+
+}  // namespace verification
+}  // namespace auvform

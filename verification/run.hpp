@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// Runs every obligation of SPEC.md §6 handled here (O1–O4, O7) on a scenario's inputs.
+
+#include <vector>
+
+#include "verification/inputs.hpp"
+#include "verification/obligation.hpp"
+
+namespace auvform {
+namespace verification {
+
+struct VerifyOptions {
+  double budget_seconds{60.0};  ///< total wall-time budget shared by the searches [s]
+  int threads{2};
+};
+
+struct VerifyResult {
+  std::vector<Obligation> obligations;
+  double seconds{0.0};
+};
+
+/// O2 and O3 per vehicle group, O4 (hypothesis from O3), O7, then O1 with the sector box
+/// of the first group: the semi-global level box of O4 when it exists, else O7's box B.
+VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions& options);
+
+}  // namespace verification
+}  // namespace auvform

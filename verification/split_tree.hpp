@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// The split tree of a branch-and-bound run as a compact, re-checkable string.
+///
+/// Preorder over the nodes: a split node is the digit of the bisected dimension
+/// ('0'..'9'), followed by its lower and then its upper child; a leaf is one letter:
+///   T  proved by the interval evaluation       H  proved by the tangent handler
+///   F  refuted on the whole box                U  undecided (budget, width or depth)
+/// Children are [lo, mid] and [mid, hi] with mid = SplitPoint(lo, hi), so rebuilding the
+/// leaves from the domain is exact and the leaves cover the domain by construction.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/interval.hpp"
+
+namespace auvform {
+namespace verification {
+
+using Box = std::vector<Interval>;
+
+enum class LeafKind : char { kProved = 'T', kTangent = 'H', kRefuted = 'F', kUndecided = 'U' };
+
+struct Leaf {
+  Box box;
+  LeafKind kind{LeafKind::kUndecided};
+  double slack{0.0};  ///< certified slack lower bound for T/H leaves
+  int depth{0};
+};
+
+inline constexpr int kMaxTreeDimensions = 10;
+
+/// The bisection point 0.5·lo + 0.5·hi in round-to-nearest (no overflow), identical in
+/// the search and in the checker.
+double SplitPoint(double lo, double hi);
+
+/// The two halves of `box` along `dim`. Throws std::invalid_argument if the side cannot
+/// be split (its midpoint equals an end).
+std::pair<Box, Box> SplitBox(const Box& box, int dim);
+
+/// True when the side `dim` of `box` has a midpoint strictly inside it.
+bool CanSplit(const Box& box, int dim);
+
+/// Rebuilds the leaves (box and kind; slack and depth filled with 0 / depth) from a tree.
+/// Throws std::invalid_argument naming the position for a malformed tree (unknown
+/// character, dimension out of range, truncated or trailing characters).
+std::vector<Leaf> ReplayTree(const Box& domain, const std::string& tree);
+
+}  // namespace verification
+}  // namespace auvform
