@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/commands.hpp"
+#include "common/interrupt.hpp"
 #include "reports/report_stages.hpp"
 #include "reports/report_writer.hpp"
 #include "reports/staging_dir.hpp"
@@ -30,6 +31,11 @@ int Report(const ReportArgs& args) {
   const report::WrittenReport written = report::WriteReport(data);
   std::fputs(written.terminal_summary.c_str(), stdout);
   std::fflush(stdout);
+  if (data.interrupted || InterruptRequested()) {
+    std::fprintf(stderr, "auvform: interrupted: partial report written to %s (report.json \"partial\": true; "
+                 "no figures)\n", written.directory.c_str());
+    return kExitInterrupted;
+  }
   return kExitOk;
 }
 

@@ -138,6 +138,10 @@ void RunAdversaryStage(const ReportOptions& options, ReportData* data) {
   std::string status = "ok";
   try {
     Search(options, data);
+  } catch (const ScenarioError& e) {  // no usable adversary: section: a skipped stage
+    data->adversary.reset();
+    data->adversary_absence = {"auvform adversary", std::string("the scenario has no usable adversary search: ") + e.what()};
+    status = std::string("skipped: ") + e.what();
   } catch (const std::exception& e) {
     data->adversary.reset();
     data->adversary_absence = {"auvform adversary", std::string("the adversarial search failed: ") + e.what()};

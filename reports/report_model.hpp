@@ -72,6 +72,9 @@ struct ReportData {
   std::optional<AdversarySection> adversary;
   Absence adversary_absence;
   std::vector<StageTiming> timings;
+  /// Ctrl-C cut the stages short (common/interrupt.hpp): the report is written from what
+  /// the stages have, marked "partial" and "interrupted", without its figures (issue 8).
+  bool interrupted{false};
 };
 
 }  // namespace report

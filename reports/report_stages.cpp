@@ -7,6 +7,7 @@
 
 #include "app/scenario_adversary.hpp"
 #include "app/version.hpp"
+#include "common/interrupt.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/report_text.hpp"
 #include "verification/certificate.hpp"
@@ -79,6 +80,7 @@ void RunVerificationStage(ReportData* data) {
     const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
     const verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp()};
     data->certificate = verification::MakeCertificate(result, meta);
+    (*data->certificate)["partial"] = (*data->certificate)["interrupted"] = InterruptRequested();
     Finish(data, name, start, "ok");
   } catch (const std::exception& e) {
     data->certificate_absence = {"auvform verify", std::string("the verification failed: ") + e.what()};
@@ -126,6 +128,7 @@ ReportData RunReportStages(const Scenario& scenario, const ReportOptions& option
   RunSimulationStages(&data);
   RunVerificationStage(&data);
   RunAdversaryStage(options, &data);
+  data.interrupted = InterruptRequested();
   return data;
 }
 

@@ -6,6 +6,7 @@
 
 #include "app/version.hpp"
 #include "common/atomic_file.hpp"
+#include "common/interrupt.hpp"
 #include "lyapunov/monitor_output.hpp"
 #include "reports/figures.hpp"
 #include "reports/gnuplot.hpp"
@@ -44,6 +45,7 @@ json VerdictsJson(const ReportContent& c) {
           {"scenario", {{"name", d.scenario.name}, {"file", d.scenario.display_path}, {"sha256", d.scenario.hash},
                         {"seed", d.scenario.seed}}},
           {"quick", d.options.quick}, {"t_final", d.scenario.integrator.t_final},
+          {"partial", d.interrupted || InterruptRequested()}, {"interrupted", d.interrupted || InterruptRequested()},
           {"note", "SPEC.md §§2-8 are a reconstruction of the paper (only its eqs. 1-6 survive)"},
           {"groups", groups}, {"obligations", rows}};
 }
@@ -80,11 +82,18 @@ WrittenReport WriteReport(const ReportData& data) {
   std::vector<FigureSlot> figures = MakeAllFigures(data);
   json manifest = json::array();
   Progress("drawing " + std::to_string(figures.size()) + " figures with " + GnuplotProgram() + " ...");
-  for (const FigureSlot& slot : figures) {
+  for (FigureSlot& slot : figures) {
+    if (data.interrupted || InterruptRequested()) {  // Ctrl-C: write at once, without gnuplot
+      slot.content = Absence{"auvform report", "not drawn: the report was interrupted (Ctrl-C)"};
+    }
     if (!slot.present()) continue;
     try {
       RenderFigure(std::get<Figure>(slot.content), figures_dir);
     } catch (const std::runtime_error& e) {
+      if (InterruptRequested()) {  // gnuplot got the terminal's Ctrl-C as well
+        slot.content = Absence{"auvform report", "not drawn: the report was interrupted (Ctrl-C)"};
+        continue;
+      }
       if (dynamic_cast<const GnuplotError*>(&e) != nullptr) throw;
       throw ReportWriteError(e.what());
     }

@@ -100,7 +100,7 @@ std::vector<std::pair<std::string, std::string>> KeyFigures(const ReportContent&
   }
   double total = 0.0;
   for (const auto& t : d.timings) total += t.seconds;
-  out.push_back({"report wall time", Duration(total)});
+  out.push_back({"wall time of the four stages (figures and files not included)", Duration(total)});
   return out;
 }
 

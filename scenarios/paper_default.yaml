@@ -75,10 +75,11 @@ vehicles:
     initial: {slot_offset: [-3, -3, -2], theta: 0, psi: -0.5, velocity: [0, 0, 0, 0, 0]}
 
 # Worst-case disturbance search of SPEC.md §7 (`auvform adversary`, obligation O6). The
-# default is sized to fit about 120 s on a 2-core machine, measured (issue 6): one double
-# simulation of the 12 s segment costs ~0.02-0.03 s; one AutoDiff pass (8 directions)
-# costs ~14-15 simulations, dominated by the NN estimates (253 states per vehicle carrying
-# 8 derivatives through the tuning laws). So the adversary acts where it matters: the
+# default is sized to fit 120 s on the 2-core machine, measured (issue 6): one double
+# simulation of the 12 s segment costs ~13 ms CPU; one AutoDiff pass (8 directions) ~14
+# simulations, ~90 % of it in the NN (253 estimate states per vehicle carrying 8
+# derivatives through the tuning laws); the whole run takes about 4 x budget + 5 s (the three
+# baselines get Ipopt's simulations). So the adversary acts where it matters: the
 # formation converges under the scenario's own disturbance until `start`, then the search's
 # piecewise-linear surge disturbance (the channel with the largest bound, 15 N of the
 # 15.8 N F_dist bound of SPEC.md §3) acts on every vehicle, 4 knots each (16 variables,

@@ -11,6 +11,8 @@ function(auvform_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE auvform_test_main ${ARG_LIBS})
+  # Test helpers are included as "tests/<dir>/..." from any test.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     AUVFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AUVFORM_BINARY="$<TARGET_FILE_DIR:auvform>/auvform")

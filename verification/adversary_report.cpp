@@ -125,6 +125,9 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
       {"simulation_time", r.simulation_time},
       {"gradient_time", r.gradient_time},
       {"cost_in_simulations", r.gradient_cost},
+      {"cost_definition", "mean thread CPU time of a gradient / mean thread CPU time of a "
+                          "simulation, measured in this run (simulation_time and "
+                          "gradient_time are mean wall times)"},
       {"switches", "saturation clip, projection, estimate rescale and rho_hat clamp are "
                    "differentiated along the branch taken at p (one-sided at a switch)"},
       {"check", {{"ran", r.check.ran},

@@ -207,8 +207,7 @@ void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, 
   if (ipopt.ran) RunIpopt(&tally, &report, &ipopt);
   report.simulation_time = tally.SimulationTime();
   report.gradient_time = tally.GradientTime();
-  report.gradient_cost =
-      report.simulation_time > 0 ? report.gradient_time / report.simulation_time : 0.0;
+  report.gradient_cost = tally.GradientCost();  // thread CPU time ratio
   if (ipopt.ran) {
     ipopt.simulations = static_cast<double>(ipopt.evaluations) +
                         static_cast<double>(ipopt.gradients) * report.gradient_cost;

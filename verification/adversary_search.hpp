@@ -7,8 +7,8 @@
 /// the scenario's own nominal disturbance.
 ///
 /// Budget accounting: one "simulation" is one double evaluation of J(p). A gradient costs
-/// (mean wall time of a gradient) / (mean wall time of a simulation) simulations, measured
-/// in this run. Ipopt runs for `budget_seconds` of wall time over all starts; each baseline
+/// (mean CPU time of a gradient) / (mean CPU time of a simulation) simulations, measured
+/// in this run on the calling thread (so other processes on the machine do not skew it). Ipopt runs for `budget_seconds` of wall time over all starts; each baseline
 /// then gets floor(what Ipopt used) evaluations. Without Ipopt the budget is
 /// budget_seconds / (time of one simulation).
 
@@ -88,7 +88,7 @@ struct SearchReport {
   double nominal_J{0.0};              ///< [m²]
   double simulation_time{0.0};        ///< mean wall time of one simulation [s]
   double gradient_time{0.0};          ///< mean wall time of one gradient [s]
-  double gradient_cost{0.0};          ///< gradient_time / simulation_time [simulations]
+  double gradient_cost{0.0};          ///< CPU-time ratio gradient / simulation [simulations]
   int autodiff_passes{0};             ///< ceil(n / 8) per gradient
   double budget_simulations{0.0};     ///< what each method may spend
   GradientCheck check;

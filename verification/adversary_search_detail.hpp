@@ -3,6 +3,8 @@
 /// Internals of the search (adversary_search.cpp, adversary_baselines.cpp): the shared
 /// tally of simulations, wall time and the best point seen by any method. Not a public API.
 
+#include <time.h>
+
 #include <chrono>
 #include <cstdint>
 #include <limits>
@@ -20,6 +22,14 @@ inline double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
+/// CPU time of the calling thread [s]: the cost of a simulation or a gradient, unaffected
+/// by other processes sharing the machine (wall time is what the budget and ETA use).
+inline double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 class Tally {
  public:
   Tally(const AdversaryProblem& problem, const SearchSettings& settings)
@@ -28,6 +38,7 @@ class Tally {
   /// J(p) in double, counted for `method`; a SimulationError is counted and rethrown.
   double Evaluate(const Eigen::VectorXd& p, MethodResult* method) {
     const auto t0 = Clock::now();
+    const double c0 = ThreadCpuSeconds();
     evaluations_++;
     if (method) method->evaluations++;
     double J = 0.0;
@@ -38,6 +49,7 @@ class Tally {
       throw;
     }
     evaluation_time_ += Seconds(t0);
+    evaluation_cpu_ += ThreadCpuSeconds() - c0;
     timed_evaluations_++;
     if (method && J > method->best_J) {  // methods start at best_J = −∞
       method->best_J = J;
@@ -54,8 +66,10 @@ class Tally {
   /// J with the scenario's own disturbance, counted and timed like any simulation.
   double EvaluateNominal() {
     const auto t0 = Clock::now();
+    const double c0 = ThreadCpuSeconds();
     const double J = problem_.EvaluateNominal();
     evaluation_time_ += Seconds(t0);
+    evaluation_cpu_ += ThreadCpuSeconds() - c0;
     timed_evaluations_++;
     evaluations_++;
     return J;
@@ -64,9 +78,11 @@ class Tally {
   /// ∇J by AutoDiff (value returned), counted and timed.
   double Gradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad, MethodResult* method) {
     const auto t0 = Clock::now();
+    const double c0 = ThreadCpuSeconds();
     auto f = [this](const VecX<AutoDiff>& x) { return problem_.Evaluate<AutoDiff>(x); };
     const double value = optim::AutoDiffGradient(f, p, grad);
     gradient_time_ += Seconds(t0);
+    gradient_cpu_ += ThreadCpuSeconds() - c0;
     gradients_++;
     if (method) method->gradients++;
     return value;
@@ -90,6 +106,13 @@ class Tally {
   }
   double GradientTime() const {
     return gradients_ ? gradient_time_ / static_cast<double>(gradients_) : 0.0;
+  }
+  /// (CPU time of a gradient) / (CPU time of a simulation): the measured gradient cost in
+  /// simulations (0 before both were measured).
+  double GradientCost() const {
+    if (!gradients_ || !timed_evaluations_ || evaluation_cpu_ <= 0) return 0.0;
+    return (gradient_cpu_ / static_cast<double>(gradients_)) /
+           (evaluation_cpu_ / static_cast<double>(timed_evaluations_));
   }
 
   /// A uniform point of the box from generator `rng`.
@@ -116,7 +139,8 @@ class Tally {
   const SearchSettings& settings_;
   Clock::time_point start_;
   long evaluations_{0}, timed_evaluations_{0}, gradients_{0};
-  double evaluation_time_{0.0}, gradient_time_{0.0};
+  double evaluation_time_{0.0}, gradient_time_{0.0};  // wall [s]
+  double evaluation_cpu_{0.0}, gradient_cpu_{0.0};    // thread CPU [s]
   double best_J_{-std::numeric_limits<double>::infinity()};
   Eigen::VectorXd best_p_;
   Optimizer best_method_{Optimizer::kIpopt};

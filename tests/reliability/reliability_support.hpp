@@ -56,20 +56,27 @@ class BackgroundAuvform {
     posix_spawn_file_actions_addopen(&actions, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addopen(&actions, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_addchdir_np(&actions, scratch.path().c_str());
-    const int rc = posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
+    // Its own process group, as a terminal job: Signal() reaches the children too (gnuplot).
+    posix_spawnattr_t attributes;
+    posix_spawnattr_init(&attributes);
+    posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attributes, 0);
+    const int rc = posix_spawn(&pid_, argv[0], &actions, &attributes, argv.data(), environ);
+    posix_spawnattr_destroy(&attributes);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) throw std::runtime_error("posix_spawn failed");
   }
   ~BackgroundAuvform() {
     if (!status_) {  // a failed test must not leave the process running
-      ::kill(pid_, SIGKILL);
+      ::kill(-pid_, SIGKILL);
       ::waitpid(pid_, nullptr, 0);
     }
   }
   BackgroundAuvform(const BackgroundAuvform&) = delete;
   BackgroundAuvform& operator=(const BackgroundAuvform&) = delete;
 
-  void Signal(int signal_number) const { ::kill(pid_, signal_number); }
+  /// Sends the signal to the process group, as Ctrl-C in a terminal does.
+  void Signal(int signal_number) const { ::kill(-pid_, signal_number); }
 
   /// Waits until stderr contains `needle` or the process ended or `seconds` passed.
   bool WaitForStderr(const std::string& needle, double seconds) {

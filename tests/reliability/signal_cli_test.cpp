@@ -85,7 +85,9 @@ TEST_CASE("SIGINT during verify: a partial certificate that still re-checks, exi
   bool cut_short = false;
   for (const auto& o : c["obligations"]) {
     for (const auto& part : o["parts"]) {
-      cut_short = cut_short || part.value("blocking", std::string()) == "not evaluated (interrupted)";
+      const auto blocking = part.find("blocking");
+      cut_short = cut_short || (blocking != part.end() && blocking->is_object() &&
+                                blocking->value("term", std::string()) == "not evaluated (interrupted)");
     }
   }
   CHECK(cut_short);
@@ -95,25 +97,56 @@ TEST_CASE("SIGINT during verify: a partial certificate that still re-checks, exi
   CHECK(check.exit_code == 0);
 }
 
+/// paper_default over 3 s with a search whose two Ipopt starts share 16 s of wall time.
+std::string LongSearch() {
+  std::string text = test::PaperDefaultWith("t_final: 400", "t_final: 3");
+  text = text.substr(0, text.find("\nadversary:\n") + 1);
+  return text + "adversary: {start: 2, horizon: 3, knot_dt: 0.5, window: 0.5, channels: [u], starts: 2, "
+                "budget: 16, max_iter: 1000}\n";
+}
+
 TEST_CASE("SIGINT inside Ipopt during adversary: partial result whose witness replays, exit 130",
           "[reliability][signal]") {
   TempDir dir;
-  BackgroundAuvform cli({"adversary", "--out", dir / "o"}, dir);
-  const int code = InterruptWhen(&cli, "adversary: ipopt start 1/", 180.0);
+  const std::string scenario = dir / "search.yaml";
+  test::WriteText(scenario, LongSearch());
+  BackgroundAuvform cli({"adversary", scenario, "--out", dir / "o"}, dir);
+  // Start 2 begins after start 1 has evaluated points: the best J so far is finite, and
+  // the signal lands inside Ipopt's callbacks (the exception must come out of the solver).
+  const int code = InterruptWhen(&cli, "adversary: ipopt start 2/", 240.0);
   CHECK(code == 130);
   const auto j = test::ReadJsonFile(dir / "o/adversary.json");
   CHECK(j["status"] == "interrupted");
   CHECK(j["partial"] == true);
   CHECK(j["interrupted"] == true);
   CHECK(j["O6"]["verdict"] == "INCONCLUSIVE");
+  CHECK(j["ipopt_starts"].size() == 1);  // start 1 finished, start 2 was cut
   CheckNoTemporaries(dir / "o");
   for (const std::string& name : test::ListDir(dir / "o")) CHECK(name.find(".ipopt-start") == std::string::npos);
-  // The best point of the search so far (at least the gradient check's start) is the witness.
-  const std::string scenario = test::SourcePath("scenarios/paper_default.yaml");
   const auto replay = test::RunAuvform("replay '" + scenario + "' '" + (dir / "o/worst_disturbance.csv") + "'", dir);
   INFO(replay.out << replay.err);
   CHECK(replay.exit_code == 0);
   CHECK_THAT(replay.out, Contains("reproduced"));
+  CHECK(j["witness"]["J"] == test::ReadJsonFile(dir / "o/worst_disturbance.json")["J"]);
+}
+
+TEST_CASE("SIGINT during report: the partial report is complete and marked, exit 130",
+          "[reliability][signal]") {
+  TempDir dir;
+  BackgroundAuvform cli({"report", "--quick", "--out", dir / "report"}, dir);
+  // During the interval verification (stage 3 of 4): the adversarial stage is then cut
+  // at once and no figure is drawn.
+  const int code = InterruptWhen(&cli, "auvform report: [3/4]", 240.0);
+  CHECK(code == 130);
+  const auto r = test::ReadJsonFile(dir / "report/report.json");
+  CHECK(r["partial"] == true);
+  CHECK(r["interrupted"] == true);
+  const auto c = test::ReadJsonFile(dir / "report/certificate.json");
+  CHECK(c["interrupted"] == true);
+  CHECK(test::ReadJsonFile(dir / "report/summary.json")["status"] == "ok");  // stage 1 had finished
+  CHECK_THAT(test::ReadText(dir / "report/index.html"), Contains("not drawn: the report was interrupted"));
+  CheckNoTemporaries(dir);
+  CheckNoTemporaries(dir / "report");
 }
 
 }  // namespace

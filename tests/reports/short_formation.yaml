@@ -1,8 +1,10 @@
-# A short formation scenario for the report tests (tests/reports/): the SPEC.md §8 gains,
-# disturbances and reference (a reconstruction, not the paper's own setup), two AUVs and an
-# 80 s horizon so that the default adversary window [68, 80] s fits. Units: SI, rad.
+# A short formation scenario for the report tests (tests/reports/): the SPEC.md §8 setup (a
+# reconstruction, not the paper's own) with two AUVs, an 80 s horizon so that the default
+# adversary window [68, 80] s fits, and smaller NN/robust bounds W_M, V_M, rho_M (kappa_V
+# larger) so that the semi-global condition c < min lambda * min k_p of §5 holds and the
+# report draws the envelope and the ultimate bound. Units: SI, rad.
 name: report_short
-description: "tests/reports: the SPEC.md §8 setup with 2 AUVs and an 80 s horizon"
+description: "tests/reports: 2 AUVs, 80 s, gains for which the semi-global condition holds"
 seed: 1
 controller: formation
 theta_max: 1.4                 # rad, pitch guard of SPEC.md §1
@@ -47,13 +49,13 @@ defaults:
     hidden: 10                 # N_h
     gamma_w: 20
     kappa_w: 0.01
-    w_max: 200                 # W_M
+    w_max: 10                  # W_M: c = 5.16 W < min lambda * min k_p = 16 W
     gamma_v: 1
-    kappa_v: 0.01
-    v_max: 30                  # V_M
+    kappa_v: 0.1
+    v_max: 8                   # V_M
     gamma_rho: 5               # gamma
     kappa_rho: 0.05
-    rho_max: 60                # rho_M, N
+    rho_max: 5                 # rho_M, N
     epsilon: 0.2               # m/s
     nn: true
     robust: true

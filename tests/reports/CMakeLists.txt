@@ -1,0 +1,48 @@
+# Tests of the stability report (issue 7). Two ctest fixtures run the real command once
+# each; the tests that read a finished report require them:
+#   report_quick    auvform report short_formation.yaml --quick (every stage runs)
+#   report_refuted  auvform report refuted_core.yaml --quick (O7 REFUTED, no adversary)
+# The browser test keeps its screenshot in build/test-artifacts/report.png.
+set(report_artifacts ${CMAKE_BINARY_DIR}/test-artifacts)
+set(report_quick_dir ${report_artifacts}/report)
+set(report_refuted_dir ${report_artifacts}/report-refuted)
+
+add_test(NAME report_generate_quick
+         COMMAND $<TARGET_FILE:auvform> report ${CMAKE_CURRENT_SOURCE_DIR}/short_formation.yaml
+                 --quick --out ${report_quick_dir})
+add_test(NAME report_generate_refuted
+         COMMAND $<TARGET_FILE:auvform> report ${CMAKE_CURRENT_SOURCE_DIR}/refuted_core.yaml
+                 --quick --out ${report_refuted_dir})
+set_tests_properties(report_generate_quick PROPERTIES FIXTURES_SETUP report_quick TIMEOUT 300)
+set_tests_properties(report_generate_refuted PROPERTIES FIXTURES_SETUP report_refuted TIMEOUT 300)
+
+add_library(auvform_report_test_support STATIC report_test_support.cpp)
+target_link_libraries(auvform_report_test_support PUBLIC Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_compile_definitions(auvform_report_test_support PUBLIC
+  AUVFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AUVFORM_BINARY="$<TARGET_FILE:auvform>"
+  AUVFORM_TEST_ARTIFACT_DIR="${report_artifacts}"
+  AUVFORM_TEST_REPORT_DIR="${report_quick_dir}"
+  AUVFORM_TEST_REFUTED_REPORT_DIR="${report_refuted_dir}")
+
+# report_test(NAME SOURCES... [FIXTURES f...]): like auvform_add_test, plus the fixtures
+# its discovered test cases require.
+function(report_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;FIXTURES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE auvform_test_main auvform_report_test_support auvform_stability_report)
+  add_dependencies(${name} auvform)
+  set(props TIMEOUT 300)
+  if(ARG_FIXTURES)
+    list(JOIN ARG_FIXTURES ";" fixtures)
+    list(APPEND props FIXTURES_REQUIRED "${fixtures}")
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${props})
+endfunction()
+
+report_test(report_units_test SOURCES gnuplot_test.cpp staging_dir_test.cpp text_test.cpp)
+report_test(report_write_test SOURCES report_write_test.cpp)
+report_test(report_cli_test SOURCES report_cli_test.cpp)
+report_test(report_output_test SOURCES report_output_test.cpp FIXTURES report_quick)
+report_test(report_refuted_test SOURCES report_refuted_test.cpp FIXTURES report_refuted)
+report_test(report_browser_test SOURCES report_browser_test.cpp FIXTURES report_quick)
