@@ -98,6 +98,8 @@ void Search(const ReportOptions& options, ReportData* data) {
   if (const auto problem = adv::CheckConfig(config, sc.fleet, sc.integrator)) {
     throw std::invalid_argument("adversary." + problem->key + ": " + problem->message);
   }
+  std::fprintf(stderr, "auvform report:       search of [%g, %g] s: Ipopt budget %g s, %d starts, then the baselines\n",
+               config.start, config.horizon, config.budget, config.starts);
   const adv::AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
   adv::SearchSettings settings;
   settings.starts = config.starts;
@@ -133,8 +135,7 @@ void Search(const ReportOptions& options, ReportData* data) {
 void RunAdversaryStage(const ReportOptions& options, ReportData* data) {
   const auto start = Clock::now();
   const std::string name = "adversarial search O6";
-  std::fprintf(stderr, "auvform report: [4/4] %s (budget %s s, %d starts) ...\n", name.c_str(),
-               Num(options.adversary_budget).c_str(), options.adversary_starts);
+  std::fprintf(stderr, "auvform report: [4/4] %s ...\n", name.c_str());
   std::string status = "ok";
   try {
     Search(options, data);
