@@ -21,7 +21,7 @@ namespace auvform {
 
 /// A bad scenario: what() is one line starting with "FILE:LINE:COL: ". Control characters
 /// of echoed keys and values are escaped ("\n", "\x01"), so a multi-line YAML value cannot
-/// break the line (found by fuzz/scenario_fuzzer.cpp, issue 8).
+/// break the line (issue 8: tests/reliability/corpus/scenario/multiline-value.yaml).
 class ScenarioError : public std::runtime_error {
  public:
   explicit ScenarioError(const std::string& message);

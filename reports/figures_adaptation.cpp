@@ -64,11 +64,11 @@ FigureSlot MakeLyapunovFigure(const ReportData& data) {
   }
   f.script = "set title " + Enh(f.title) + " font ',12'\nset xlabel 't [s]'\nset ylabel " +
              Enh(any_envelope ? "V_e, V_{env} [J]" : "V_e [J]") +
-             "\nset logscale y\nset format y '10^{%L}'\nset grid\nset key outside right top box opaque\n";
+             "\nset logscale y\nset format y '10^{%L}'\nset grid\nset key at screen 0.5, screen 0.015 center bottom horizontal box opaque\nset bmargin 6\n";
   if (!any_envelope) {
     f.axis_labels = {"t [s]", "V_e [J]"};
-    f.script += "set bmargin 6\nset label 1 " + Enh(NoEnvelopeNote(m.vehicles.front())) +
-                " at screen 0.01, screen 0.03 front font ',11' tc rgb '#8a4b00'\n";
+    f.script += "set tmargin 5\nset title offset 0,1.5\nset label 1 " + Enh(NoEnvelopeNote(m.vehicles.front())) +
+                " at graph 0, graph 1.04 left front font ',11' tc rgb '#8a4b00'\n";
   }
   f.script += "plot " + plot + "\n";
   f.caption = "Solid lines: the computable part V_e of the Lyapunov function of SPEC.md §5 along the "

@@ -92,26 +92,20 @@ std::vector<TightnessRow> CollectAdversaryTightness(const ReportData& data) {
   return rows;
 }
 
-FigureSlot MakeDisturbanceFigure(const ReportData& data) {
-  FigureSlot slot{"disturbance", "Worst-case disturbance next to the nominal one, and the errors they cause", Absence{}};
-  if (!data.adversary) {
-    slot.content = data.adversary_absence;
-    return slot;
-  }
-  const AdversarySection& a = *data.adversary;
-  Figure f;
-  f.id = slot.id;
-  f.title = "Worst-case disturbance found by the adversary (SPEC.md §7) and the errors it causes";
+namespace {
+
+/// "N", "N·m" or "N or N·m" for the searched channels.
+std::string ChannelUnit(const AdversarySection& a) {
   bool all_force = true, all_moment = true;
   for (const auto& label : a.channel_labels) {
     all_force = all_force && label.find("[N]") != std::string::npos;
     all_moment = all_moment && label.find("[N·m]") != std::string::npos;
   }
-  const std::string unit = all_force ? "N" : all_moment ? "N·m" : "N or N·m";
-  const std::string ylabel = "τ_w [" + unit + "]";
-  f.axis_labels = {"t [s]", ylabel, "Σ_i ‖e_i‖^2 [m^2]"};
-  f.width = 1000;
-  f.height = 860;
+  return all_force ? "N" : all_moment ? "N·m" : "N or N·m";
+}
+
+/// t, then per channel nominal and worst value, then Σ_i‖e_i‖² nominal and worst.
+std::string DisturbanceData(const AdversarySection& a) {
   DataWriter w("t[s] then per channel nominal, worst; then sum_i||e_i||^2[m^2] nominal, worst");
   for (std::size_t r = 0; r < a.t.size(); ++r) {
     std::vector<double> row{a.t[r]};
@@ -123,23 +117,48 @@ FigureSlot MakeDisturbanceFigure(const ReportData& data) {
     row.push_back(std::max(a.worst_error[r], 1e-12));
     w.Row(row);
   }
-  f.data_files.push_back({"disturbance.dat", w.text()});
+  return w.text();
+}
+
+/// Nominal (dotted) and worst (solid) per channel, and the bounds ±d̄.
+std::string ChannelPlots(const AdversarySection& a, double bound, const std::string& unit) {
+  std::string top;
+  for (std::size_t c = 0; c < a.channel_labels.size(); ++c) {
+    const std::string color = VehicleColor(static_cast<int>(c));
+    top += std::string(c ? ", \\\n  " : "") + "'disturbance.dat' using 1:" + std::to_string(2 + 2 * c) +
+           " with lines lw 1 dt 3 lc rgb '" + color + "' title 'nominal " + a.channel_labels[c] +
+           "', \\\n  'disturbance.dat' using 1:" + std::to_string(3 + 2 * c) + " with lines lw 2 lc rgb '" + color +
+           "' title 'worst case " + a.channel_labels[c] + "'";
+  }
+  return top + ", \\\n  " + Num(bound, 10) + " with lines lw 1.2 dt 2 lc rgb '#b2182b' title " +
+         Enh("bounds ±d̄ = ±" + Num(bound) + " " + unit) + ", \\\n  " + Num(-bound, 10) +
+         " with lines lw 1.2 dt 2 lc rgb '#b2182b' notitle";
+}
+
+}  // namespace
+
+FigureSlot MakeDisturbanceFigure(const ReportData& data) {
+  FigureSlot slot{"disturbance", "Worst-case disturbance next to the nominal one, and the errors they cause", Absence{}};
+  if (!data.adversary) {
+    slot.content = data.adversary_absence;
+    return slot;
+  }
+  const AdversarySection& a = *data.adversary;
+  Figure f;
+  f.id = slot.id;
+  f.title = "Worst-case disturbance found by the adversary (SPEC.md §7) and the errors it causes";
+  const std::string unit = ChannelUnit(a);
+  const std::string ylabel = "τ_w [" + unit + "]";
+  f.axis_labels = {"t [s]", ylabel, "Σ_i ‖e_i‖^2 [m^2]"};
+  f.width = 1000;
+  f.height = 860;
+  f.data_files.push_back({"disturbance.dat", DisturbanceData(a)});
   const std::size_t nc = a.channel_labels.size();
   const std::string window = "set object 1 rect from " + Num(a.window_start, 8) + ", graph 0 to " + Num(a.horizon, 8) +
                              ", graph 1 behind fc rgb '#e8e8e8' fs solid 1.0 noborder\n";
-  std::string top;
   double bound = 0.0;
-  for (std::size_t c = 0; c < nc; ++c) {
-    const std::string col = std::to_string(2 + 2 * c);
-    const std::string color = VehicleColor(static_cast<int>(c));
-    top += std::string(c ? ", \\\n  " : "") + "'disturbance.dat' using 1:" + col + " with lines lw 1 dt 3 lc rgb '" + color +
-           "' title 'nominal " + a.channel_labels[c] + "', \\\n  'disturbance.dat' using 1:" +
-           std::to_string(3 + 2 * c) + " with lines lw 2 lc rgb '" + color + "' title 'worst case " +
-           a.channel_labels[c] + "'";
-    bound = std::max(bound, a.channel_bounds[c]);
-  }
-  top += ", \\\n  " + Num(bound, 10) + " with lines lw 1.2 dt 2 lc rgb '#b2182b' title " + Enh("bounds ±d̄ = ±" + Num(bound) + " " + unit) +
-         ", \\\n  " + Num(-bound, 10) + " with lines lw 1.2 dt 2 lc rgb '#b2182b' notitle";
+  for (const double b : a.channel_bounds) bound = std::max(bound, b);
+  const std::string top = ChannelPlots(a, bound, unit);
   const std::string e0 = std::to_string(2 + 2 * nc), e1 = std::to_string(3 + 2 * nc);
   // From as long before the attack as the attack lasts (at least 20 s shown).
   const double x0 = std::max(0.0, std::min(a.attack_start - (a.horizon - a.attack_start), a.horizon - 20.0));

@@ -36,6 +36,32 @@ std::string FormationLinks(const ReportData& data, const TraceView& view) {
   return links.text();
 }
 
+/// One data file per vehicle (ζ and ζ_d), the start points, and their splot clauses; the
+/// first vehicle that follows the reference is returned in `reference_vehicle`.
+std::string VehiclePaths(const ReportData& data, const TraceView& view, Figure* f, int* reference_vehicle) {
+  const auto rows = SampleRows(view.rows(), kMaxPoints);
+  std::string plot;
+  DataWriter starts("x[m] y[m] z[m]: zeta_i(0)");
+  for (int i = 0; i < view.vehicles(); ++i) {
+    DataWriter w("t[s] zeta_x[m] zeta_y[m] zeta_z[m] zeta_d_x[m] zeta_d_y[m] zeta_d_z[m] of " + view.name(i));
+    const int zx = view.Index(i, "zeta_x", "m"), dx = view.Index(i, "zeta_d_x", "m");
+    for (const std::size_t r : rows) {
+      w.Row({view.Time(r), view.At(r, zx), view.At(r, zx + 1), view.At(r, zx + 2), view.At(r, dx), view.At(r, dx + 1),
+             view.At(r, dx + 2)});
+    }
+    starts.Row({view.At(0, zx), view.At(0, zx + 1), view.At(0, zx + 2)});
+    const std::string file = "trajectories-" + std::to_string(i) + ".dat";
+    f->data_files.push_back({file, w.text()});
+    plot += ", \\\n  '" + file + "' using 2:3:4 with lines lw 1.6 lc rgb '" + VehicleColor(i) + "' title " +
+            Quoted(view.name(i));
+    if (*reference_vehicle < 0 && data.scenario.formation.vehicles[static_cast<std::size_t>(i)].leader < 0) {
+      *reference_vehicle = i;
+    }
+  }
+  f->data_files.push_back({"trajectories-start.dat", starts.text()});
+  return plot;
+}
+
 }  // namespace
 
 FigureSlot MakeTrajectoryFigure(const ReportData& data) {
@@ -51,28 +77,8 @@ FigureSlot MakeTrajectoryFigure(const ReportData& data) {
   f.axis_labels = {"x [m]", "y [m]", "z [m] (positive down)"};
   f.width = 1000;
   f.height = 720;
-  const auto rows = SampleRows(view.rows(), kMaxPoints);
-  std::string plot;
   int reference_vehicle = -1;
-  DataWriter starts("x[m] y[m] z[m]: zeta_i(0)");
-  for (int i = 0; i < view.vehicles(); ++i) {
-    DataWriter w("t[s] zeta_x[m] zeta_y[m] zeta_z[m] zeta_d_x[m] zeta_d_y[m] zeta_d_z[m] of " +
-                 view.name(i));
-    const int zx = view.Index(i, "zeta_x", "m"), dx = view.Index(i, "zeta_d_x", "m");
-    for (const std::size_t r : rows) {
-      w.Row({view.Time(r), view.At(r, zx), view.At(r, zx + 1), view.At(r, zx + 2), view.At(r, dx),
-             view.At(r, dx + 1), view.At(r, dx + 2)});
-    }
-    starts.Row({view.At(0, zx), view.At(0, zx + 1), view.At(0, zx + 2)});
-    const std::string file = "trajectories-" + std::to_string(i) + ".dat";
-    f.data_files.push_back({file, w.text()});
-    plot += ", \\\n  '" + file + "' using 2:3:4 with lines lw 1.6 lc rgb '" + VehicleColor(i) +
-            "' title " + Quoted(view.name(i));
-    if (reference_vehicle < 0 && data.scenario.formation.vehicles[static_cast<std::size_t>(i)].leader < 0) {
-      reference_vehicle = i;
-    }
-  }
-  f.data_files.push_back({"trajectories-start.dat", starts.text()});
+  const std::string plot = VehiclePaths(data, view, &f, &reference_vehicle);
   f.data_files.push_back({"trajectories-links.dat", FormationLinks(data, view)});
   std::string ref;
   if (reference_vehicle >= 0) {
@@ -130,13 +136,13 @@ FigureSlot MakeErrorFigure(const ReportData& data) {
   const UltimateBound bound = FindUltimateBound(data);
   f.script = "set title " + Enh(f.title) + "\nset xlabel 't [s]'\nset ylabel '‖e_i‖ [m]'\n"
              "set logscale y\nset format y '10^{%L}'\nset grid xtics ytics mytics\n"
-             "set key outside right top box opaque\nset mytics 10\n";
+             "set key at screen 0.5, screen 0.015 center bottom horizontal box opaque\nset bmargin 6\nset mytics 10\n";
   if (bound.available) {
     plot += ", \\\n  " + Num(bound.error_norm, 8) + " with lines dt 2 lw 2 lc rgb '#000000' title " +
             Enh("O4 ultimate bound ‖e‖ ≤ " + Num(bound.error_norm) + " m (t → ∞)");
   } else {
-    f.script += "set bmargin 6\nset label 1 " + Enh("No ultimate bound drawn: " + EnhancedLiteral(bound.reason)) +
-                " at screen 0.01, screen 0.03 front font ',11' tc rgb '#8a4b00'\n";
+    f.script += "set tmargin 5\nset title offset 0,1.5\nset label 1 " + Enh("No ultimate bound drawn: " + EnhancedLiteral(bound.reason)) +
+                " at graph 0, graph 1.04 left front font ',11' tc rgb '#8a4b00'\n";
   }
   f.script += "plot " + plot + "\n";
   f.caption = "The distance of each vehicle's output point from its slot in the formation, on a "

@@ -79,7 +79,95 @@ std::vector<ver::Leaf> Leaves(const json& part) {
   return leaves;
 }
 
-FigureSlot O7Figure(const ReportData& data, const json& o, int index) {
+/// The boxes by category as data files and plot clauses; counts[k] boxes of category k.
+/// Category 1 (outside the annulus, most leaves) is the complement of the others in B and
+/// is drawn as B's background with a key entry, not box by box.
+std::string BoxPlots(const std::vector<ver::Leaf>& leaves, const CoreLevels& c, Figure* f, std::vector<int>* counts) {
+  std::vector<DataWriter> blocks;
+  for (const Category& cat : kCategories) blocks.emplace_back(std::string("x y xlow xhigh ylow yhigh: ") + cat.name);
+  const bool all = leaves.size() <= kMaxBoxes;
+  counts->assign(5, 0);
+  for (const auto& leaf : leaves) {
+    const int k = Classify(leaf, c);
+    if (k == 1 || all || k >= 3) (*counts)[static_cast<std::size_t>(k)]++;
+    if (k == 1 || (!all && k < 3)) continue;
+    const Interval& e = leaf.box[0];
+    const Interval& r = leaf.box[1];
+    blocks[static_cast<std::size_t>(k)].Row({0.5 * (e.lower() + e.upper()), 0.5 * (r.lower() + r.upper()), e.lower(),
+                                             e.upper(), r.lower(), r.upper()});
+  }
+  std::string plot;
+  if ((*counts)[1] > 0) {
+    plot += "keyentry with boxes fs solid " + Num(kCategories[1].density) + " fc rgb '" + kCategories[1].color +
+            "' title " + Enh(std::string(kCategories[1].name) + " (" + std::to_string((*counts)[1]) + " boxes, shown as the background)");
+  }
+  for (int k = 0; k < 5; ++k) {
+    const int n = (*counts)[static_cast<std::size_t>(k)];
+    if (k == 1 || n == 0) continue;
+    const std::string file = f->id + "-" + std::to_string(k) + ".dat";
+    f->data_files.push_back({file, blocks[static_cast<std::size_t>(k)].text()});
+    plot += std::string(plot.empty() ? "" : ", \\\n  ") + "'" + file + "' using 1:2:3:4:5:6 with boxxyerror fs solid " +
+            Num(kCategories[k].density) + " border lc rgb '#ffffff' lw 0.3 fc rgb '" + kCategories[k].color +
+            "' title " + Enh(std::string(kCategories[k].name) + " (" + std::to_string(n) + ")");
+  }
+  if (!all) f->caption += " Only undecided and refuted boxes are drawn one by one (too many boxes for one figure).";
+  return plot;
+}
+
+/// The level curves ℓ_box and ℓ and the divergence witness, as plot clauses.
+std::string LevelPlots(const json& o, const CoreLevels& c, Figure* f) {
+  const json& claims = o.at("claims").at("m2");
+  f->data_files.push_back({f->id + "-levelbox.dat", LevelCurve(c, c.level_box)});
+  std::string plot = ", \\\n  '" + f->id + "-levelbox.dat' using 1:2 with lines lw 2.2 lc rgb '#000000' title " +
+                     Enh("V_{core} = ℓ_{box} = " + Num(c.level_box) + " J: " +
+                         (o.at("verdict") == "PROVED" ? "certified region of attraction" : "largest level set in B (not certified)"));
+  if (claims.value("certified", false)) {
+    f->data_files.push_back({f->id + "-level.dat", LevelCurve(c, c.level)});
+    plot += ", \\\n  '" + f->id + "-level.dat' using 1:2 with lines lw 2.2 dt 2 lc rgb '#000000' title " +
+            Enh("V_{core} = ℓ = " + Num(c.level) + " J: ultimately |e| ≤ " + Num(claims.at("error_bound").get<double>()) + " m");
+  }
+  const json& w = o.value("witness", json());
+  if (w.is_object() && w.contains("replay")) {
+    const json& rp = w.at("replay");
+    f->data_files.push_back({f->id + "-witness.dat", DataWriter("e0[m] r0[m/s] of the divergence witness")
+                                                         .Row({rp.at("e0").get<double>(), rp.at("r0").get<double>()})
+                                                         .text()});
+    plot += ", \\\n  '" + f->id + "-witness.dat' using 1:2 with points pt 9 ps 2.5 lc rgb '#67001f' title " +
+            Enh("divergence witness start (d ≡ " + Num(rp.at("d").get<double>()) + " N diverges)");
+  }
+  return plot;
+}
+
+std::string Ranges(double e, double r) {
+  return "set xrange [" + Num(-1.02 * e, 8) + ":" + Num(1.02 * e, 8) + "]\nset yrange [" + Num(-1.02 * r, 8) + ":" +
+         Num(1.02 * r, 8) + "]\n";
+}
+
+/// The whole box B, and a second panel enlarging the ultimate set {V_core ≤ ℓ} when it is
+/// small in B.
+std::string O7Script(const json& o, const CoreLevels& c, const std::string& plot, bool background, Figure* f) {
+  const json& in = o.at("inputs");
+  const double e_box = in.at("e_box").get<double>(), r_box = in.at("r_box").get<double>();
+  std::string s = "set multiplot title " + Enh(f->title) + " font ',12'\nset xlabel 'e [m]'\nset ylabel 'r [m/s]'\nset grid front\n";
+  if (background) {
+    s += "set object 1 rect from " + Num(-e_box, 10) + "," + Num(-r_box, 10) + " to " + Num(e_box, 10) + "," +
+         Num(r_box, 10) + " behind fc rgb '" + kCategories[1].color + "' fs solid " + Num(kCategories[1].density) +
+         " noborder\n";
+  }
+  const double e_zoom = std::min(e_box, 3.0 * std::acosh(std::exp(c.level / c.kp)));
+  const double r_zoom = std::min(r_box, 3.0 * std::sqrt(2.0 * c.level / c.m));
+  if (o.at("claims").at("m2").value("certified", false) && e_zoom < 0.3 * e_box) {
+    f->width = 1400;
+    return s + "set origin 0, 0.2\nset size 0.5, 0.74\nset title 'the whole box B' font ',11'\n" + Ranges(e_box, r_box) +
+           "set key at screen 0.5, screen 0.19 center top box opaque font ',10' maxrows 3\nplot " + plot +
+           "\nset origin 0.5, 0.2\nset size 0.5, 0.74\nunset key\n"
+           "set title 'enlarged: the ultimate set V_{core} ≤ ℓ (dashed)' font ',11'\n" + Ranges(e_zoom, r_zoom) +
+           "plot " + plot + "\nunset multiplot\n";
+  }
+  return s + Ranges(e_box, r_box) + "set key outside below box opaque font ',10' maxrows 4\nplot " + plot + "\nunset multiplot\n";
+}
+
+FigureSlot O7Figure(const json& o, int index) {
   const std::string id = "o7_boxes" + (index ? "-" + std::to_string(index) : std::string());
   FigureSlot slot{id, "O7: decided and undecided boxes in the (e, r) plane (" + o.at("id").get<std::string>() + ")", Absence{}};
   const json* part = nullptr;
@@ -94,101 +182,24 @@ FigureSlot O7Figure(const ReportData& data, const json& o, int index) {
   const json& claims = o.at("claims").at("m2");
   const CoreLevels c{in.at("kp").get<double>(), in.at("mass_m2").get<double>(), claims.at("level").get<double>(),
                      claims.at("level_box").get<double>()};
-  const std::vector<ver::Leaf> leaves = Leaves(*part);
   Figure f;
   f.id = id;
   const std::string axis = in.value("axis", std::string("?"));
   f.title = "O7 (SIMPLIFIED core loop, " + (axis == "all" ? std::string("every ζ axis (equal gains)") : "ζ axis " + axis) +
-            ", m = m_2 = " + Num(c.m) +
-            " kg): branch-and-bound boxes — " + o.at("verdict").get<std::string>();
+            ", m = m_2 = " + Num(c.m) + " kg): branch-and-bound boxes — " + o.at("verdict").get<std::string>();
   f.axis_labels = {"e [m]", "r [m/s]"};
   f.width = 1100;
   f.height = 720;
-  std::vector<DataWriter> blocks;
-  std::vector<int> counts(5, 0);
-  for (const Category& cat : kCategories) blocks.emplace_back(std::string("x y xlow xhigh ylow yhigh: ") + cat.name);
-  // Boxes outside the annulus are the complement of the others in B: drawn as B's
-  // background, not one by one (they are most of the leaves).
-  const bool all = leaves.size() <= kMaxBoxes;
-  for (const auto& leaf : leaves) {
-    const int k = Classify(leaf, c);
-    if (k == 1) {
-      counts[1]++;
-      continue;
-    }
-    if (!all && k < 3) continue;
-    const Interval& e = leaf.box[0];
-    const Interval& r = leaf.box[1];
-    blocks[static_cast<std::size_t>(k)].Row({0.5 * (e.lower() + e.upper()), 0.5 * (r.lower() + r.upper()), e.lower(),
-                                             e.upper(), r.lower(), r.upper()});
-    counts[static_cast<std::size_t>(k)]++;
-  }
-  std::string plot;
-  if (counts[1] > 0) {
-    plot += "keyentry with boxes fs solid " + Num(kCategories[1].density) + " fc rgb '" + kCategories[1].color +
-            "' title " + Enh(std::string(kCategories[1].name) + " (" + std::to_string(counts[1]) + " boxes, shown as the background)");
-  }
-  for (int k = 0; k < 5; ++k) {
-    if (k == 1 || counts[static_cast<std::size_t>(k)] == 0) continue;
-    const std::string file = id + "-" + std::to_string(k) + ".dat";
-    f.data_files.push_back({file, blocks[static_cast<std::size_t>(k)].text()});
-    plot += std::string(plot.empty() ? "" : ", \\\n  ") + "'" + file + "' using 1:2:3:4:5:6 with boxxyerror fs solid " +
-            Num(kCategories[k].density) + " border lc rgb '#ffffff' lw 0.3 fc rgb '" + kCategories[k].color +
-            "' title " + Enh(std::string(kCategories[k].name) + " (" + std::to_string(counts[static_cast<std::size_t>(k)]) + ")");
-  }
-  f.data_files.push_back({id + "-levelbox.dat", LevelCurve(c, c.level_box)});
-  plot += ", \\\n  '" + id + "-levelbox.dat' using 1:2 with lines lw 2.2 lc rgb '#000000' title " +
-          Enh("V_{core} = ℓ_{box} = " + Num(c.level_box) + " J: " +
-              (o.at("verdict") == "PROVED" ? "certified region of attraction" : "largest level set in B (not certified)"));
-  if (claims.value("certified", false)) {
-    f.data_files.push_back({id + "-level.dat", LevelCurve(c, c.level)});
-    plot += ", \\\n  '" + id + "-level.dat' using 1:2 with lines lw 2.2 dt 2 lc rgb '#000000' title " +
-            Enh("V_{core} = ℓ = " + Num(c.level) + " J: ultimately |e| ≤ " + Num(claims.at("error_bound").get<double>()) + " m");
-  }
-  const json& w = o.value("witness", json());
-  if (w.is_object() && w.contains("replay")) {
-    const json& rp = w.at("replay");
-    f.data_files.push_back({id + "-witness.dat", DataWriter("e0[m] r0[m/s] of the divergence witness")
-                                                     .Row({rp.at("e0").get<double>(), rp.at("r0").get<double>()})
-                                                     .text()});
-    plot += ", \\\n  '" + id + "-witness.dat' using 1:2 with points pt 9 ps 2.5 lc rgb '#67001f' title " +
-            Enh("divergence witness start (d ≡ " + Num(rp.at("d").get<double>()) + " N diverges)");
-  }
-  const double e_box = in.at("e_box").get<double>(), r_box = in.at("r_box").get<double>();
-  const std::string background =
-      counts[1] > 0 ? "set object 1 rect from " + Num(-e_box, 10) + "," + Num(-r_box, 10) + " to " + Num(e_box, 10) + "," +
-                          Num(r_box, 10) + " behind fc rgb '" + kCategories[1].color + "' fs solid " +
-                          Num(kCategories[1].density) + " noborder\n"
-                    : std::string();
-  auto ranges = [](double e, double r) {
-    return "set xrange [" + Num(-1.02 * e, 8) + ":" + Num(1.02 * e, 8) + "]\nset yrange [" + Num(-1.02 * r, 8) + ":" +
-           Num(1.02 * r, 8) + "]\n";
-  };
-  // A second panel enlarges the ultimate set {V_core ≤ ℓ} when it is small in B.
-  const double e_zoom = std::min(e_box, 3.0 * std::acosh(std::exp(c.level / c.kp)));
-  const double r_zoom = std::min(r_box, 3.0 * std::sqrt(2.0 * c.level / c.m));
-  const bool zoom = claims.value("certified", false) && e_zoom < 0.3 * e_box;
-  f.script = "set multiplot title " + Enh(f.title) + " font ',12'\nset xlabel 'e [m]'\nset ylabel 'r [m/s]'\n"
-             "set grid front\n" + background;
-  if (zoom) {
-    f.width = 1400;
-    f.script += "set origin 0, 0.2\nset size 0.5, 0.74\nset title 'the whole box B' font ',11'\n" + ranges(e_box, r_box) +
-                "set key at screen 0.5, screen 0.19 center top box opaque font ',10' maxrows 3\nplot " + plot +
-                "\nset origin 0.5, 0.2\nset size 0.5, 0.74\nunset key\n"
-                "set title 'enlarged: the ultimate set V_{core} ≤ ℓ (dashed)' font ',11'\n" + ranges(e_zoom, r_zoom) +
-                "plot " + plot + "\n";
-  } else {
-    f.script += ranges(e_box, r_box) + "set key outside below box opaque font ',10' maxrows 4\nplot " + plot + "\n";
-  }
-  f.script += "unset multiplot\n";
   f.caption = "The box B = {|e| ≤ ē, |r| ≤ r̄} of the simplified core loop of O7 (one ζ axis, nominal "
               "model, NN off, ρ̂ = 0, the worst disturbance |d| ≤ d̄ — not the full closed loop), split "
               "by the interval branch and bound of the final bisection step. Green boxes are where "
               "sup_d dV_core/dt < 0 was proved, grey ones lie outside the annulus ℓ ≤ V_core ≤ ℓ_box "
               "that needs proving, orange ones stayed undecided. Solid curve: the largest level set "
               "inside B; dashed: the smallest level ℓ certified (the ultimate set), enlarged in the right "
-              "panel when it is small." +
-              std::string(all ? "" : " Only undecided and refuted boxes are drawn one by one (too many boxes for one figure).");
+              "panel when it is small.";
+  std::vector<int> counts;
+  const std::string plot = BoxPlots(Leaves(*part), c, &f, &counts) + LevelPlots(o, c, &f);
+  f.script = O7Script(o, c, plot, counts[1] > 0, &f);
   f.source = "certificate.json: " + HtmlEscape(o.at("id").get<std::string>()) + ", part m2, its boxes or split tree";
   slot.content = std::move(f);
   return slot;
@@ -203,7 +214,7 @@ std::vector<FigureSlot> MakeO7Figures(const ReportData& data) {
     return out;
   }
   int index = 0;
-  for (const json* o : CertificateObligations(data, "O7.core")) out.push_back(O7Figure(data, *o, index++));
+  for (const json* o : CertificateObligations(data, "O7.core")) out.push_back(O7Figure(*o, index++));
   if (out.empty()) {
     out.push_back({"o7_boxes", "O7: decided and undecided boxes in the (e, r) plane",
                    Absence{"auvform verify", "the certificate has no O7 obligation"}});

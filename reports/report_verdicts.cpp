@@ -41,6 +41,24 @@ std::string CertificateReason(const json& o) {
   return "";
 }
 
+/// What a certificate witness shows, in one sentence.
+std::string WitnessSummary(const json& o) {
+  const json& w = o.at("witness");
+  if (w.contains("tau_c") && w.contains("attitude")) {
+    const json& d = o.value("details", json::object());
+    return "the control law can command |tau_c| = " + Num(w.at("tau_c").get<double>()) + " at (theta, psi) = (" +
+           Num(w.at("attitude").at(0).get<double>()) + ", " + Num(w.at("attitude").at(1).get<double>()) +
+           ") rad with tau_zeta,c at a corner of its box, beyond the limit " + Num(d.value("tau_limit", NAN));
+  }
+  if (w.contains("replay")) {
+    const json& r = w.at("replay");
+    return "the core loop with the constant disturbance d = " + Num(r.at("d").get<double>()) + " from e = " +
+           Num(r.at("e0").get<double>()) + " m reaches e = " + Num(r.at("e_final").get<double>()) + " m after " +
+           Num(r.at("steps").get<double>() * r.at("dt").get<double>()) + " s (it diverges)";
+  }
+  return "see the witness";
+}
+
 VerdictRow FromCertificate(const ReportData& data, const json& o) {
   VerdictRow row;
   row.id = Str(o, "id");
@@ -53,8 +71,12 @@ VerdictRow FromCertificate(const ReportData& data, const json& o) {
   row.hypothesis = Str(o, "hypothesis");
   row.statement = Str(o, "statement");
   row.seconds = o.value("seconds", 0.0);
-  if (row.verdict != "PROVED") row.reason = CertificateReason(o);
   row.witness = o.value("witness", json());
+  if (row.verdict == "REFUTED" && row.witness.is_object()) {
+    row.reason = WitnessSummary(o);
+  } else if (row.verdict != "PROVED") {
+    row.reason = CertificateReason(o);
+  }
   if (row.verdict == "REFUTED") {
     row.replay = "./auvform check-certificate " + ShellWord(OutputPath(data, "certificate.json")) +
                  "   # re-checks every verdict and replays the witness; from scratch: " +

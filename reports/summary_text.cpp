@@ -37,6 +37,17 @@ std::string SemiGlobal(const ReportData& d) {
   return "not computed (auvform verify / auvform lyapunov)";
 }
 
+/// Text for a Markdown table cell: | escaped, no line breaks.
+std::string Cell(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
 std::string Pad(const std::string& s, std::size_t width) {
   std::size_t chars = 0;
   for (const unsigned char ch : s) chars += (ch & 0xC0) != 0x80;
@@ -111,18 +122,20 @@ std::string RenderSummaryMarkdown(const ReportContent& c) {
   m += "Scenario `" + d.scenario.display_path + "`, SHA-256 `" + d.scenario.hash + "`, seed " + std::to_string(d.scenario.seed) +
        (d.options.quick ? ", **--quick** (horizon " + Num(d.scenario.integrator.t_final) + " s)" : std::string()) + ".\n\n";
   m += "## Verdicts\n\n| obligation | statement | verdict |\n|---|---|---|\n";
-  for (const GroupVerdict& g : c.groups) m += "| " + g.group + " | " + g.title + " | **" + g.verdict + "** |\n";
+  for (const GroupVerdict& g : c.groups) m += "| " + g.group + " | " + Cell(g.title) + " | **" + g.verdict + "** |\n";
   m += "\n| id | verdict | margin | method | time |\n|---|---|---|---|---|\n";
   for (const VerdictRow& r : c.verdicts) {
     m += "| `" + r.id + "` | **" + r.verdict + "**" + (r.sampled ? " (sampled)" : "") + " | " +
-         (std::isnan(r.margin) ? std::string("—") : Num(r.margin) + " " + r.margin_unit) + " | " + r.method + " | " +
+         Cell(std::isnan(r.margin) ? std::string("—") : Num(r.margin) + " " + r.margin_unit) + " | " + Cell(r.method) + " | " +
          (r.verdict == kNotRun ? std::string("—") : Duration(r.seconds)) + " |\n";
   }
   for (const VerdictRow& r : c.verdicts) {
-    if (r.verdict == "REFUTED") m += "\n**" + r.id + " REFUTED** — " + r.reason + "  \nReplay: `" + r.replay + "`\n";
+    if (r.verdict != "REFUTED") continue;
+    m += "\n**" + r.id + " REFUTED** — " + r.reason + "  \nWitness: `" + (r.witness.is_null() ? "-" : r.witness.dump()) +
+         "`  \nReplay: `" + r.replay + "`\n";
   }
   m += "\n## Key figures\n\n| quantity | value |\n|---|---|\n";
-  for (const auto& [label, value] : KeyFigures(c)) m += "| " + label + " | " + value + " |\n";
+  for (const auto& [label, value] : KeyFigures(c)) m += "| " + Cell(label) + " | " + Cell(value) + " |\n";
   m += "\nReproduce: `" + d.reproduce_command + "`\n";
   return m;
 }

@@ -31,6 +31,13 @@ std::string Short(double v) {
   throw WitnessError(file + ":" + std::to_string(line) + ":" + std::to_string(col) + ": " + what);
 }
 
+/// j[key] if it is a string, "" if absent; json::value() would throw a type_error for a
+/// key of another type, which is no one-line WitnessError (issue 8, tests/reliability/corpus/witness/).
+std::string StringOr(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
 bool Close(double a, double b) { return std::fabs(a - b) <= 1e-9 * std::max(1.0, std::fabs(b)); }
 
 /// The fields of one CSV line and the 1-based character column where each starts.
@@ -188,7 +195,7 @@ Sidecar ReadSidecar(const std::string& path, const std::string& scenario_hash) {
   } catch (const nlohmann::json::parse_error& e) {
     Fail(path, 1, static_cast<long>(e.byte), std::string("not valid JSON: ") + e.what());
   }
-  if (!s.json.is_object() || s.json.value("format", "") != kFormat) {
+  if (!s.json.is_object() || StringOr(s.json, "format") != kFormat) {
     Fail(path, 1, 1, std::string("not a witness sidecar (expected \"format\": \"") + kFormat + "\")");
   }
   s.info.scenario_hash = Require(s.json, "scenario_hash", false, path).get<std::string>();
@@ -197,8 +204,8 @@ Sidecar ReadSidecar(const std::string& path, const std::string& scenario_hash) {
                          "... does not match the scenario given (" + scenario_hash.substr(0, 12) +
                          "...): this witness was found for another scenario file");
   }
-  s.info.scenario = s.json.value("scenario", "");
-  s.info.optimizer = s.json.value("optimizer", "");
+  s.info.scenario = StringOr(s.json, "scenario");
+  s.info.optimizer = StringOr(s.json, "optimizer");
   s.info.J = Require(s.json, "J", true, path).get<double>();
   const std::string objective = Require(s.json, "objective", false, path).get<std::string>();
   const auto kind = ParseObjective(objective);

@@ -136,11 +136,19 @@ void CheckObligation(const json& ob, CheckReport* report) {
   if (problems.empty()) report->accepted.push_back(id);
 }
 
+/// j[key] if j is an object holding a string there, else `fallback`: json::value() throws
+/// for another type, which must not escape the checker (issue 8, tests/reliability/corpus/certificate/).
+std::string StringOr(const json& j, const char* key, const std::string& fallback) {
+  if (!j.is_object()) return fallback;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
 }  // namespace
 
 CheckReport CheckCertificate(const json& certificate) {
   CheckReport report;
-  if (!certificate.is_object() || certificate.value("format", "") != "auvform-certificate" ||
+  if (StringOr(certificate, "format", "") != "auvform-certificate" ||
       !certificate.contains("obligations") || !certificate.at("obligations").is_array()) {
     report.malformed = true;
     report.problems.push_back("not an auvform certificate (format / obligations missing)");
@@ -151,7 +159,7 @@ CheckReport CheckCertificate(const json& certificate) {
       CheckObligation(ob, &report);
     } catch (const std::exception& e) {
       report.malformed = true;
-      report.problems.push_back(ob.value("id", std::string("?")) + ": malformed entry: " + e.what());
+      report.problems.push_back(StringOr(ob, "id", "?") + ": malformed entry: " + e.what());
     }
   }
   if (certificate.at("obligations").empty()) report.problems.push_back("no obligations");

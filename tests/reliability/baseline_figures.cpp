@@ -130,12 +130,10 @@ Tolerance DefaultTolerance(const std::string& name) {
       (Contains(name, "O4.") && !EndsWith(name, ".verdict"))) {
     return {1e-12, 1e-9, "closed-form values of the scenario's constants, or a point evaluation"};
   }
-  if (EndsWith(name, ".certified_sup")) {
-    return {0.0, 2e-2, "a certified upper bound from a search cut by the wall-time budget; it tightens with "
-                       "time (O3.tau_r: 1192.8 at 60 s, 1204.6 at 2 s on 2 busy cores)"};
-  }
-  if (EndsWith(name, ".level") || EndsWith(name, ".error_bound")) {
-    return {0.0, 1e-2, "a bisection whose steps are budgeted interval searches (O7)"};
+  if (EndsWith(name, ".certified_sup") || EndsWith(name, ".level") || EndsWith(name, ".error_bound")) {
+    return {0.0, 1e-9, "an interval search that ends well inside its wall-time budget (O3 < 0.1 s, O7 ~1 s "
+                       "of 5 s on 2 cores), so its bound is reproducible; a machine slow enough to hit the "
+                       "budget certifies a looser bound, which is flagged"};
   }
   return {0.0, 1e-9, "default"};
 }

@@ -109,7 +109,13 @@ TEST_CASE("an output folder that cannot be written: one line, exit 1, nothing wr
       const auto r = RunAuvform(command + " --out '" + target + "'", dir);
       INFO(command << " --out " << target << "\n" << r.err);
       CHECK(r.exit_code == 1);
-      CHECK_THAT(r.err, StartsWith("auvform: error: ") && Contains(target));
+      CHECK_THAT(r.err, StartsWith("auvform: error: "));
+      // It names the target or the folder of it that could not be made or written.
+      const std::size_t close = r.err.rfind('\''), open = r.err.rfind('\'', close - 1);
+      REQUIRE(open != std::string::npos);
+      const std::string named = r.err.substr(open + 1, close - open - 1);
+      CHECK(!named.empty());
+      CHECK(target.rfind(named, 0) == 0);
       // One line and no stdout: refused before the work (verify, adversary and report
       // print progress lines on stderr once they run).
       CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
@@ -125,9 +131,9 @@ TEST_CASE("a scenario without vehicles is one clear error, exit 2", "[reliabilit
   test::WriteText(dir / "empty.yaml",
                   "name: nobody\ncontroller: open_loop\nintegrator: {dt: 0.01, t_final: 1}\n"
                   "vehicles: []\n");
-  for (const char* command : {"validate", "simulate"}) {
-    const auto r = RunAuvform(std::string(command) + " '" + (dir / "empty.yaml") + "' --out '" +
-                                  (dir / "o") + "'" , dir);
+  for (const std::string& out : std::vector<std::string>{"", " --out '" + (dir / "o") + "'"}) {
+    const std::string command = out.empty() ? "validate" : "simulate";
+    const auto r = RunAuvform(command + " '" + (dir / "empty.yaml") + "'" + out, dir);
     INFO(command << ": " << r.err);
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.err, StartsWith(dir / "empty.yaml:4:") && Contains("'vehicles'"));

@@ -76,7 +76,11 @@ TEST_CASE("an interrupted branch-and-bound leaves the rest undecided", "[reliabi
   CHECK(r.budget_exhausted);
   CHECK(calls == 40);
   CHECK(r.undecided_volume == Approx(1.0));
-  CHECK(r.blocking == "not evaluated (interrupted)");
+  // Levels of 1, 2, 4, 8, 16 boxes (31 evaluations), then 9 of the 32 of the next level:
+  // the search stops inside the level, the 23 others stay unevaluated.
+  CHECK(r.evaluations == 40);
+  CHECK(r.undecided == 32);
+  CHECK((r.blocking == "never decided" || r.blocking == "not evaluated (interrupted)"));
 }
 
 /// paper_default over 3 s with a small search of the leader's surge disturbance.

@@ -125,19 +125,20 @@ inline std::vector<double> CheckCsvRows(const std::string& text) {
   };
   const std::size_t width = fields(lines[0]);
   std::vector<double> t;
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    INFO("row " << i << ": " << lines[i].substr(0, 80));
-    REQUIRE(fields(lines[i]) == width);
+  std::string problem;  // the first bad row, checked once below (millions of fields)
+  for (std::size_t i = 1; i < lines.size() && problem.empty(); ++i) {
+    if (fields(lines[i]) != width) problem = "row " + std::to_string(i) + " has another width";
     const char* p = lines[i].c_str();
-    for (std::size_t k = 0; k < width; ++k) {
+    for (std::size_t k = 0; k < width && problem.empty(); ++k) {
       char* end = nullptr;
       const double v = std::strtod(p, &end);
-      REQUIRE(end != p);
-      REQUIRE(std::isfinite(v));
+      if (end == p || !std::isfinite(v)) problem = "row " + std::to_string(i) + ", field " + std::to_string(k);
       if (k == 0) t.push_back(v);
       p = *end == ',' ? end + 1 : end;
     }
   }
+  INFO(problem);
+  REQUIRE(problem.empty());
   return t;
 }
 

@@ -5,6 +5,8 @@
 // exception thrown there must come out of the solver), and the partial witness replays.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+
 #include "tests/reliability/reliability_support.hpp"
 
 namespace auvform {
@@ -56,27 +58,60 @@ TEST_CASE("SIGINT during simulate: partial trajectory and summary, exit 130", "[
   CheckNoTemporaries(dir / "o");
 }
 
+/// paper_default with 30 vehicles of 30 different k_p: `verify` checks 30 vehicle groups,
+/// which takes its whole 60 s budget (the default scenario's one group takes ~2 s).
+std::string ThirtyGroups() {
+  std::string text = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
+  text = text.substr(0, text.find("\nvehicles:\n") + 1) +
+         "vehicles:\n  - name: leader\n    control: {leader: reference}\n    initial: {slot_offset: [3, -3, 2]}\n";
+  for (int i = 1; i < 30; ++i) {
+    text += "  - name: f" + std::to_string(i) + "\n    control: {leader: 0, offset: [" + std::to_string(-3 * i) +
+            ", " + std::to_string(2 * i) + ", 0], kp: " + std::to_string(40 + i) +
+            "}\n    initial: {slot_offset: [1, 1, 0]}\n";
+  }
+  return text;
+}
+
+/// A leader and 199 followers over `t_final` s: its partial trajectory.csv is tens of MB,
+/// so writing it after the first SIGINT takes a while.
+std::string TwoHundredVehicles(double t_final) {
+  std::string s = "name: fleet200\ncontroller: formation\nintegrator: {method: rk4, dt: 0.01, t_final: " +
+                  std::to_string(t_final) + "}\nreference: {type: helix}\nvehicles:\n  - name: leader\n"
+                  "    control: {leader: reference}\n    initial: {slot_offset: [1, -1, 0.5]}\n";
+  for (int i = 1; i < 200; ++i) {
+    s += "  - name: f" + std::to_string(i) + "\n    control: {leader: 0, offset: [" +
+         std::to_string(-5 * (i / 10 + 1)) + ", " + std::to_string(5 * (i % 10) - 22) +
+         ", 0]}\n    initial: {slot_offset: [0.5, 0.5, -0.5]}\n";
+  }
+  return s;
+}
+
 TEST_CASE("a second SIGINT ends the process at once", "[reliability][signal]") {
   TempDir dir;
-  test::WriteText(dir / "long.yaml", test::PaperDefaultWith("t_final: 400", "t_final: 40000"));
-  BackgroundAuvform cli({"verify", dir / "long.yaml", "--out", dir / "o"}, dir);
-  REQUIRE(cli.WaitForStderr("auvform verify: ", 120.0));
+  test::WriteText(dir / "fleet200.yaml", TwoHundredVehicles(1000));
+  BackgroundAuvform cli({"simulate", dir / "fleet200.yaml", "--out", dir / "o"}, dir);
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
   cli.Signal(SIGINT);
-  cli.Signal(SIGINT);
+  REQUIRE(cli.WaitForStderr("auvform: interrupted: stopping", 10.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));  // the handler has run: not merged
+  cli.Signal(SIGINT);  // while the partial trajectory is being written
   const auto sent = test::Clock::now();
   const std::optional<int> code = cli.WaitForExit(60.0);
   REQUIRE(code.has_value());
   CHECK(*code == 130);
   CHECK(test::SecondsSince(sent) <= test::kStopLatency);
   CHECK_THAT(cli.err(), Contains("auvform: interrupted again: quitting at once"));
+  // Whatever was renamed into place is whole (atomic writes); no half file is visible.
+  if (std::filesystem::exists(dir / "o/summary.json")) CHECK_NOTHROW(test::ReadJsonFile(dir / "o/summary.json"));
 }
 
 TEST_CASE("SIGINT during verify: a partial certificate that still re-checks, exit 130",
           "[reliability][signal]") {
   TempDir dir;
-  // Progress lines start once a search has run 2 s: the signal lands inside a search.
-  BackgroundAuvform cli({"verify", "--out", dir / "o"}, dir);
-  const int code = InterruptWhen(&cli, "auvform verify: ", 120.0);
+  test::WriteText(dir / "groups.yaml", ThirtyGroups());
+  BackgroundAuvform cli({"verify", dir / "groups.yaml", "--out", dir / "o"}, dir);
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));  // inside the searches
+  const int code = InterruptWhen(&cli, "", 1.0);
   CHECK(code == 130);
   const auto c = test::ReadJsonFile(dir / "o/certificate.json");
   CHECK(c["partial"] == true);
@@ -133,10 +168,13 @@ TEST_CASE("SIGINT inside Ipopt during adversary: partial result whose witness re
 TEST_CASE("SIGINT during report: the partial report is complete and marked, exit 130",
           "[reliability][signal]") {
   TempDir dir;
-  BackgroundAuvform cli({"report", "--quick", "--out", dir / "report"}, dir);
-  // During the interval verification (stage 3 of 4): the adversarial stage is then cut
-  // at once and no figure is drawn.
-  const int code = InterruptWhen(&cli, "auvform report: [3/4]", 240.0);
+  test::WriteText(dir / "groups.yaml", ThirtyGroups());
+  BackgroundAuvform cli({"report", dir / "groups.yaml", "--quick", "--out", dir / "report"}, dir);
+  // During the interval verification of the 30 groups (stage 3 of 4, its whole budget):
+  // the adversarial stage is then cut at once and no figure is drawn.
+  REQUIRE(cli.WaitForStderr("auvform report: [3/4]", 240.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const int code = InterruptWhen(&cli, "", 1.0);
   CHECK(code == 130);
   const auto r = test::ReadJsonFile(dir / "report/report.json");
   CHECK(r["partial"] == true);
@@ -145,7 +183,7 @@ TEST_CASE("SIGINT during report: the partial report is complete and marked, exit
   CHECK(c["interrupted"] == true);
   CHECK(test::ReadJsonFile(dir / "report/summary.json")["status"] == "ok");  // stage 1 had finished
   CHECK_THAT(test::ReadText(dir / "report/index.html"), Contains("not drawn: the report was interrupted"));
-  CheckNoTemporaries(dir);
+  CheckNoTemporaries(dir.path());
   CheckNoTemporaries(dir / "report");
 }
 
