@@ -22,7 +22,7 @@ int CheckCertificateFile(const std::string& path) {
   nlohmann::json cert;
   try {
     cert = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     std::cerr << "auvform: error: " << path << " is not valid JSON: " << e.what() << "\n";
     return kExitBadInput;
   }

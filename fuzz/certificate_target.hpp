@@ -4,7 +4,8 @@
 /// of `auvform check-certificate` (nlohmann::json::parse + CheckCertificate), shared with
 /// the regression test of tests/reliability (issue 8).
 ///
-/// Text that is not JSON is a parse_error (exit 2 "is not valid JSON"). Any JSON value goes
+/// Text that is not JSON is a json::exception from parse (parse_error, or out_of_range for a
+/// number beyond double): exit 2 "is not valid JSON". Any JSON value goes
 /// through CheckCertificate, which never throws (verification/certificate.hpp): a document
 /// that is no certificate, or an obligation entry of the wrong shape, sets `malformed` with
 /// a reason (exit 2); a wrong claim is a rejection (exit 1). An exception out of
@@ -54,10 +55,10 @@ inline std::optional<std::string> CheckCertificateInput(std::string_view text) {
   nlohmann::json certificate;
   try {
     certificate = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::parse_error&) {
+  } catch (const nlohmann::json::exception&) {  // parse_error, or out_of_range 406 (a number beyond double)
     return std::nullopt;
   } catch (const std::exception& e) {
-    return std::string("json::parse threw a non-parse_error: ") + e.what();
+    return std::string("json::parse threw a non-json exception: ") + e.what();
   }
   try {
     const verification::CheckReport report = verification::CheckCertificate(certificate);

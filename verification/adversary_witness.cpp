@@ -194,6 +194,10 @@ Sidecar ReadSidecar(const std::string& path, const std::string& scenario_hash) {
     s.json = nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
     Fail(path, 1, static_cast<long>(e.byte), std::string("not valid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range 406, a number beyond double (found by fuzz_witness, issue 8:
+    // tests/reliability/corpus/witness/sidecar-number-overflow)
+    Fail(path, 1, 1, std::string("not valid JSON: ") + e.what());
   }
   if (!s.json.is_object() || StringOr(s.json, "format") != kFormat) {
     Fail(path, 1, 1, std::string("not a witness sidecar (expected \"format\": \"") + kFormat + "\")");
