@@ -66,6 +66,7 @@ VerdictRow FromCertificate(const ReportData& data, const json& o) {
   row.verdict = Str(o, "verdict");
   row.margin = JsonNumber(o.value("margin", json()));
   row.margin_unit = Str(o, "margin_unit");
+  if (row.margin_unit == "1") row.margin_unit = "(dimensionless)";  // "0 1" reads as two numbers
   row.method = Str(o, "method");
   row.arithmetic = Str(o, "arithmetic");
   row.hypothesis = Str(o, "hypothesis");

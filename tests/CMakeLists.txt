@@ -19,14 +19,9 @@ function(auvform_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
 endfunction()
 
-# Each folder mirrors a source folder and owns its own list.
-# The report (issue 7) and reliability (issue 8) suites are still being finished and were
-# not run green on a clean clone yet; they are built only when asked for.
-option(AUVFORM_TESTS_IN_PROGRESS "Also build the report and reliability test suites" OFF)
-set(auvform_test_dirs common model controller lyapunov verification app)
-if(AUVFORM_TESTS_IN_PROGRESS)
-  list(APPEND auvform_test_dirs reports reliability)
-endif()
+# Each folder mirrors a source folder and owns its own list; reports (issue 7) and
+# reliability (issue 8) test the CLI end to end.
+set(auvform_test_dirs common model controller lyapunov verification app reports reliability)
 foreach(dir ${auvform_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -2,8 +2,14 @@
 # helpers (default_scenario.hpp, trajectory_samples.hpp) build SPEC.md §8 in C++.
 # no_malloc_test defines EIGEN_RUNTIME_NO_MALLOC before any Eigen include, so it must
 # stay a separate executable.
-foreach(name transformation projection formation_scenario controller_scalars
-        controller_config no_malloc)
+# It replaces the global operator new/delete, which AddressSanitizer interposes itself (ASan
+# then reports alloc-dealloc-mismatch on Catch's own objects), so the sanitizer tree leaves
+# it out; it runs in the Release tree.
+set(controller_tests transformation projection formation_scenario controller_scalars controller_config)
+if(NOT AUVFORM_SANITIZE)
+  list(APPEND controller_tests no_malloc)
+endif()
+foreach(name ${controller_tests})
   string(REGEX REPLACE "^controller_" "" short ${name})
   auvform_add_test(controller_${short}_test SOURCES ${name}_test.cpp LIBS auvform_controller)
 endforeach()
