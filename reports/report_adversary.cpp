@@ -3,6 +3,7 @@
 // disturbance figure (the witness re-simulated with the trajectory recorder).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -98,8 +99,8 @@ void Search(const ReportOptions& options, ReportData* data) {
   if (const auto problem = adv::CheckConfig(config, sc.fleet, sc.integrator)) {
     throw std::invalid_argument("adversary." + problem->key + ": " + problem->message);
   }
-  std::fprintf(stderr, "auvform report:       search of [%g, %g] s: Ipopt budget %g s, %d starts, then the baselines\n",
-               config.start, config.horizon, config.budget, config.starts);
+  std::fprintf(stderr, "auvform report:       search of [%g, %g] s: Ipopt budget %g s, %d start%s, then the baselines\n",
+               config.start, config.horizon, config.budget, config.starts, config.starts == 1 ? "" : "s");
   const adv::AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
   adv::SearchSettings settings;
   settings.starts = config.starts;
@@ -111,8 +112,10 @@ void Search(const ReportOptions& options, ReportData* data) {
   settings.progress = [last](const adv::Progress& p) {  // a line per phase and every 5 s
     if (p.phase == last->first && p.elapsed < last->second + 5.0) return;
     *last = {p.phase, p.elapsed};
-    std::fprintf(stderr, "auvform report:       search: %s, best J %.4g m^2 so far, %.0f s (about %.0f s left)\n",
-                 p.phase.c_str(), p.best_J, p.elapsed, p.eta);
+    char best[40] = "none yet";
+    if (std::isfinite(p.best_J)) std::snprintf(best, sizeof best, "%.4g m^2", p.best_J);
+    std::fprintf(stderr, "auvform report:       search: %s, best J %s so far, %.0f s (about %.0f s left)\n",
+                 p.phase.c_str(), best, p.elapsed, p.eta);
   };
   const adv::SearchReport search = adv::RunSearch(problem, settings);
   if (search.interrupted) throw std::runtime_error("the search was interrupted");

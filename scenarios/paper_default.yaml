@@ -76,24 +76,28 @@ vehicles:
 
 # Worst-case disturbance search of SPEC.md §7 (`auvform adversary`, obligation O6). The
 # default is sized to fit 120 s on the 2-core machine, measured (issue 6): one double
-# simulation of the 12 s segment costs ~13 ms CPU; one AutoDiff pass (8 directions) ~14
+# simulation of the 12 s segment costs ~13 ms CPU; one AutoDiff pass (8 directions) ~11-14
 # simulations, ~90 % of it in the NN (253 estimate states per vehicle carrying 8
 # derivatives through the tuning laws); the whole run takes about 4 x budget + 5 s (the three
 # baselines get Ipopt's simulations). So the adversary acts where it matters: the
 # formation converges under the scenario's own disturbance until `start`, then the search's
 # piecewise-linear surge disturbance (the channel with the largest bound, 15 N of the
-# 15.8 N F_dist bound of SPEC.md §3) acts on every vehicle, 4 knots each (16 variables,
-# 2 AutoDiff passes per gradient), and J averages sum_i |e_i|^2 over the last 6 s.
+# 15.8 N F_dist bound of SPEC.md §3) acts on every vehicle, and J averages sum_i |e_i|^2
+# over the last 6 s. Knots every 1 s (13 per vehicle, 52 variables, 7 AutoDiff passes per
+# gradient): the worst case switches sign at every knot, and 1 s knots find J* = 0.29 m^2
+# where 4 s knots (16 variables) reach at most 0.225 m^2 (their maximum: 3 of 4 converged
+# Ipopt starts end at the same corner). One start: at this budget a single start
+# (17 iterations) found 0.293 m^2, two starts (7 iterations each) 0.274 m^2.
 adversary:
   start: 68                    # s, the search's disturbance acts on [start, horizon]
   horizon: 80                  # s, T_h (<= integrator.t_final)
-  knot_dt: 4                   # s, control points at 68, 72, 76, 80 s, |p| <= d_bar
+  knot_dt: 1                   # s, control points at 68, 69, ..., 80 s, |p| <= d_bar
   window: 6                    # s, T_w: J = (1/T_w) int_{T_h-T_w}^{T_h} sum_i |e_i|^2 dt
   vehicles: all                # or a list of names / indices
   channels: [u]                # among u, v, w, q, r; the others keep the scenario's disturbance
   objective: mean              # mean | terminal | peak (smooth p-norm over the window's steps)
   peak_exponent: 8             # p of the smooth peak
-  starts: 2                    # seeded Ipopt starts
+  starts: 1                    # seeded Ipopt starts (more: --starts N)
   budget: 22                   # s of wall time for all Ipopt starts; each baseline (random,
                                #   Nelder-Mead, CRS2) then gets the same measured simulations
   max_iter: 60                 # Ipopt iterations per start

@@ -18,7 +18,8 @@ namespace {
 void ReportEvery(Tally* tally, const char* phase, long done, long budget) {
   const long step = std::max<long>(1, budget / 20);
   if (done % step != 0) return;
-  tally->Report(phase, 0, 0, static_cast<double>(budget - done) * tally->SimulationTime());
+  tally->Report(phase, 0, 0,
+                static_cast<double>(budget - done + tally->later_simulations()) * tally->SimulationTime());
 }
 
 /// What NLopt's callback needs; a failed simulation scores −1e300 (worse than any J).

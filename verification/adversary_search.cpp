@@ -219,11 +219,14 @@ void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, 
   }
   const long budget = static_cast<long>(std::floor(report.budget_simulations));
   const Eigen::VectorXd x0 = StartPoint(problem, settings.seed, 0);
+  long baselines_left = 0;
+  for (Optimizer o : settings.optimizers) baselines_left += o == Optimizer::kIpopt ? 0 : 1;
   for (Optimizer o : settings.optimizers) {
     if (o == Optimizer::kIpopt) {
       report.methods.push_back(ipopt);
       continue;
     }
+    tally.set_later_simulations(--baselines_left * budget);  // the ETA covers them too
     MethodResult m = NewMethod(o);
     const auto t0 = Clock::now();
     if (o == Optimizer::kRandom) detail::RunRandomSearch(&tally, budget, &m);

@@ -127,6 +127,9 @@ class Tally {
 
   const AdversaryProblem& problem() const { return problem_; }
   const SearchSettings& settings() const { return settings_; }
+  /// Simulations of the baselines still to run after the current one (for the ETA).
+  void set_later_simulations(long n) { later_simulations_ = n; }
+  long later_simulations() const { return later_simulations_; }
   double elapsed() const { return Seconds(start_); }
   long evaluations() const { return evaluations_; }
   long gradients() const { return gradients_; }
@@ -139,6 +142,7 @@ class Tally {
   const SearchSettings& settings_;
   Clock::time_point start_;
   long evaluations_{0}, timed_evaluations_{0}, gradients_{0};
+  long later_simulations_{0};
   double evaluation_time_{0.0}, gradient_time_{0.0};  // wall [s]
   double evaluation_cpu_{0.0}, gradient_cpu_{0.0};    // thread CPU [s]
   double best_J_{-std::numeric_limits<double>::infinity()};
