@@ -1,19 +1,22 @@
 # shellcheck shell=bash
 # Shared set-up of ./auvform and scripts/test (sourced, not run):
-#   auvform_install_packages  installs the missing packages of scripts/packages.txt (apt-get)
+#   auvform_install_packages [test]  installs the missing packages of scripts/packages.txt
+#                             (and with "test" those of scripts/packages-test.txt) (apt-get)
 #   auvform_build TARGET...   configures build/ (CMake, Release) once, then builds quietly;
 #                             the log is build/build.log, its tail is shown on failure.
 
 AUVFORM_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 AUVFORM_BUILD_DIR="${AUVFORM_BUILD_DIR:-${AUVFORM_ROOT}/build}"  # override for a second tree
 
-auvform_packages() {
-  grep -v -e '^[[:space:]]*#' -e '^[[:space:]]*$' "${AUVFORM_ROOT}/scripts/packages.txt"
+auvform_packages() {  # [test]
+  local -a lists=("${AUVFORM_ROOT}/scripts/packages.txt")
+  [[ "${1:-}" == test ]] && lists+=("${AUVFORM_ROOT}/scripts/packages-test.txt")
+  grep -h -v -e '^[[:space:]]*#' -e '^[[:space:]]*$' "${lists[@]}"
 }
 
-auvform_install_packages() {
+auvform_install_packages() {  # [test]
   local -a all missing=() sudo=()
-  mapfile -t all < <(auvform_packages)
+  mapfile -t all < <(auvform_packages "${1:-}")
   if dpkg -s "${all[@]}" >/dev/null 2>&1; then
     return 0
   fi

@@ -29,7 +29,7 @@ std::string Runnable(const std::string& command) {
 }
 
 TEST_CASE("every figure exists, is well-formed SVG, and has a title and axes labelled with units") {
-  REQUIRE(RunShell("command -v xmllint").exit_code == 0);  // Debian libxml2-utils (scripts/packages.txt)
+  REQUIRE(RunShell("command -v xmllint").exit_code == 0);  // Debian libxml2-utils (scripts/packages-test.txt)
   const nlohmann::json manifest = ReadJson(kDir + "/figures/manifest.json");
   REQUIRE(manifest.size() >= 10);
   for (const auto& f : manifest) {
