@@ -146,6 +146,12 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
 
 std::string FormatComparisonTable(const SearchReport& r) {
   const MethodResult* random = r.Find(Optimizer::kRandom);
+  // J over the random search's best, or "-" when random search did not run (--optimizer).
+  const auto ratio = [random](double J) {
+    char text[32] = "-";
+    if (random && random->best_J > 0) std::snprintf(text, sizeof text, "%.3f", J / random->best_J);
+    return std::string(text);
+  };
   std::string out;
   char line[200];
   std::snprintf(line, sizeof line, "%-11s %14s %10s %12s %8s %8s %9s\n", "optimizer", "best J [m^2]",
@@ -153,15 +159,13 @@ std::string FormatComparisonTable(const SearchReport& r) {
   out += line;
   for (const MethodResult& m : r.methods) {
     if (!m.ran) continue;
-    const double ratio = random && random->best_J > 0 ? m.best_J / random->best_J : NAN;
-    std::snprintf(line, sizeof line, "%-11s %14.6g %10.3f %12.1f %8ld %8ld %9.2f\n",
-                  OptimizerName(m.optimizer), m.best_J, ratio, m.simulations, m.evaluations,
-                  m.gradients, m.wall_time);
+    std::snprintf(line, sizeof line, "%-11s %14.6g %10s %12.1f %8ld %8ld %9.2f\n",
+                  OptimizerName(m.optimizer), m.best_J, ratio(m.best_J).c_str(), m.simulations,
+                  m.evaluations, m.gradients, m.wall_time);
     out += line;
   }
-  const double ratio = random && random->best_J > 0 ? r.nominal_J / random->best_J : NAN;
-  std::snprintf(line, sizeof line, "%-11s %14.6g %10.3f %12d %8d %8d %9s\n", "nominal", r.nominal_J,
-                ratio, 1, 1, 0, "-");
+  std::snprintf(line, sizeof line, "%-11s %14.6g %10s %12d %8d %8d %9s\n", "nominal", r.nominal_J,
+                ratio(r.nominal_J).c_str(), 1, 1, 0, "-");
   out += line;
   return out;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "tests/controller/default_scenario.hpp"
+#include "verification/adversary_report.hpp"
 #include "verification/adversary_search.hpp"
 
 namespace auvform {
@@ -112,6 +113,38 @@ TEST_CASE("without Ipopt the budget is the wall-time budget in simulations") {
   REQUIRE(r.Find(Optimizer::kRandom));
   CHECK(r.Find(Optimizer::kRandom)->evaluations == static_cast<long>(std::floor(r.budget_simulations)));
   CHECK(r.Find(Optimizer::kIpopt) == nullptr);
+}
+
+
+TEST_CASE("the comparison table divides by the random search's J, or shows '-' without it") {
+  SearchReport r;
+  r.nominal_J = 0.15;
+  MethodResult ipopt;
+  ipopt.optimizer = Optimizer::kIpopt;
+  ipopt.ran = true;
+  ipopt.best_J = 0.3;
+  r.methods.push_back(ipopt);
+  const auto row = [](const std::string& table, const std::string& name) {
+    const std::size_t at = table.find("\n" + name);
+    REQUIRE(at != std::string::npos);
+    return table.substr(at + 1, table.find('\n', at + 1) - at - 1);
+  };
+  SECTION("Ipopt alone (--optimizer ipopt): no ratio, not 'nan'") {
+    const std::string t = FormatComparisonTable(r);
+    CHECK(t.find("nan") == std::string::npos);
+    CHECK_THAT(row(t, "ipopt"), Catch::Contains("0.3 ") && Catch::Contains(" - "));
+  }
+  SECTION("with random search: J over random's best") {
+    MethodResult random;
+    random.optimizer = Optimizer::kRandom;
+    random.ran = true;
+    random.best_J = 0.2;
+    r.methods.push_back(random);
+    const std::string t = FormatComparisonTable(r);
+    CHECK_THAT(row(t, "ipopt"), Catch::Contains("1.500"));
+    CHECK_THAT(row(t, "random"), Catch::Contains("1.000"));
+    CHECK_THAT(row(t, "nominal"), Catch::Contains("0.750"));
+  }
 }
 
 }  // namespace
