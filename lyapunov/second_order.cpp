@@ -102,5 +102,36 @@ Eigen::Vector3d CalcDisturbanceForce(const AuvParams<double>& p, double L,
                               -d[3] / L + p.m55 * d[2] / (l2 * p.m33));
 }
 
+std::vector<Eigen::Vector3d> CalcDisturbancePartsOfF(
+    const std::vector<AuvParams<double>>& params, const std::vector<VehicleControlConfig>& vehicles,
+    const std::vector<PlantState<double>>& x, const std::vector<DisturbanceVec<double>>& tau_w) {
+  const std::size_t n = vehicles.size();
+  std::vector<Eigen::Matrix3d> T1(n);
+  std::vector<Eigen::Vector3d> lambda_m(n), own(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    T1[i] = CalcRotationT1(x[i][plant::kTheta], x[i][plant::kPsi]);
+    lambda_m[i] = CalcLambdaM<double>(params[i], vehicles[i].L);
+    own[i] = CalcDisturbanceForce(params[i], vehicles[i].L, T1[i], tau_w[i]);
+  }
+  std::vector<Eigen::Vector3d> parts(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    parts[i] = own[i];
+    if (vehicles[i].leader < 0) continue;
+    const auto j = static_cast<std::size_t>(vehicles[i].leader);
+    const Eigen::Matrix3d M_i = CalcInertiaM(T1[i], lambda_m[i]);
+    // M_j⁻¹ = T₁,j Λ_M,j⁻¹ T₁,jᵀ (T₁ orthonormal, SPEC.md §2).
+    const Eigen::Vector3d leader_acc =
+        T1[j] * (T1[j].transpose() * own[j]).cwiseQuotient(lambda_m[j]);
+    parts[i] -= M_i * leader_acc;
+    if (vehicles[i].rotating_offset) {
+      // The plant has m66 ṙ = … − τ_wr (model/auv_dynamics.hpp), so ψ̈_j carries −τ_wr,j/(m66 cθ_j).
+      const double yaw_acc = -tau_w[j][4] / (params[j].m66 * std::cos(x[j][plant::kTheta]));
+      const Eigen::Vector3d rot = RotateYaw(x[j][plant::kPsi], vehicles[i].offset);
+      parts[i] += M_i * (yaw_acc * Eigen::Vector3d(-rot[1], rot[0], 0.0));
+    }
+  }
+  return parts;
+}
+
 }  // namespace lyapunov
 }  // namespace auvform

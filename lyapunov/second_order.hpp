@@ -8,6 +8,8 @@
 /// the ψ̈_j terms of a rotating offset). Double precision; the independent route
 /// F_sim = τ_ζ − Mṙ − ½Ṁr is in lyapunov/point_check.hpp.
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "controller/formation_controller.hpp"
@@ -60,6 +62,18 @@ SecondOrderModel CalcSecondOrderModel(const AuvParams<double>& params,
 Eigen::Vector3d CalcDisturbanceForce(const AuvParams<double>& params, double L,
                                      const Eigen::Matrix3d& T1,
                                      const DisturbanceVec<double>& tau_w);
+
+/// The whole disturbance-driven part of every vehicle's F at one instant [N]. SPEC.md §3
+/// calls F_dist "the disturbance-driven part of F", which holds only for a vehicle that
+/// tracks the reference. A follower i of j has ζ̈_d = ζ̈_j, and ζ̈_j carries −M_j⁻¹F_dist,j,
+/// so its part is F_dist,i − M_i M_j⁻¹ F_dist,j; with a rotating offset ζ̈_d also carries
+/// ψ̈_j S R_z(ψ_j)Δᵇ, whose disturbance part is −τ_wr,j/(m66,j cθ_j) (plant eq. of ṙ_j), so
+/// −M_i τ_wr,j/(m66,j cθ_j) S R_z(ψ_j)Δᵇ is added. F is affine in the τ_w of all vehicles,
+/// so this equals F − F(τ_w ≡ 0) exactly (tests/lyapunov/identity_test.cpp checks it).
+/// Indexed like the fleet; `vehicles[i].leader` must be < 0 or a valid index.
+std::vector<Eigen::Vector3d> CalcDisturbancePartsOfF(
+    const std::vector<AuvParams<double>>& params, const std::vector<VehicleControlConfig>& vehicles,
+    const std::vector<PlantState<double>>& x, const std::vector<DisturbanceVec<double>>& tau_w);
 
 }  // namespace lyapunov
 }  // namespace auvform

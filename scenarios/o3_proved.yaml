@@ -7,11 +7,16 @@
 #   sup |tau_r| = sqrt(2) L T = 116.8 N·m <= 150
 # (theta_max = 1.4 rad exceeds atan(1/sqrt 2), so the sqrt(3) attitude factor is attained).
 # tau_q is the binding channel (L = 1 m): T must stay below 150/sqrt(3) = 86.6 N. rho_M = 16
-# N just covers the F_dist bound of SPEC.md §3 (15.8 N); W_M = 5 caps the NN output at
+# N covers the leader's F_dist bound of SPEC.md §3 (15.8 N) but not the followers' whole
+# disturbance part of F (35.9 N: their leader's disturbance enters through its
+# acceleration), so for the followers the rho assumption of §5 is not covered by the
+# disturbance bounds alone; the assumption check measures what the run needs. W_M = 5 caps the NN output at
 # 16.6 N. Lambda = 1 (not in T) with V_M = 10, gamma_V = 10, gamma = 20 also makes the
 # semi-global condition of §5 hold: c = 9.70 < min lambda * min k_p = 25 (O4 PROVED; its
 # certified ultimate bound is loose, because alpha is set at the initial level V_bar_0).
 # The price is control authority: about 83 N per zeta axis instead of 843 N.
+# O7 (the core-loop region certificate) is INCONCLUSIVE here: with the followers' whole
+# disturbance bound (35.9 N > k_d = 25 N) V_core has no provable level inside its box.
 name: o3_proved
 description: "SPEC.md §8 with gains for which O3 (no saturation) is certified"
 seed: 1

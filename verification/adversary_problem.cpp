@@ -35,6 +35,10 @@ void Record(const AdversarialSystem<double>& sys, const std::vector<SelectedChan
     d->max_rho_hat.assign(n, 0.0);
     d->needed_rho_lower_bound.assign(n, 0.0);
   }
+  std::vector<AuvParams<double>> params(n);
+  std::vector<VehicleControlConfig> configs(n);
+  std::vector<PlantState<double>> states(n);
+  std::vector<DisturbanceVec<double>> tau_w(n);
   for (std::size_t i = 0; i < n; ++i) {
     const VehicleProbe& vp = probe[i];
     const Eigen::Vector3d limit = sys.fleet()[i].limits.AsVector();
@@ -44,13 +48,18 @@ void Record(const AdversarialSystem<double>& sys, const std::vector<SelectedChan
     d->saturated = d->saturated || saturated;
     d->max_rho_hat[i] = std::max(d->max_rho_hat[i], vp.rho_hat);
     const int off = sys.PlantOffset(static_cast<int>(i));
-    const double theta = y[off + plant::kTheta];
-    d->max_abs_theta = std::max(d->max_abs_theta, std::fabs(theta));
-    const Eigen::Matrix3d T1 = CalcRotationT1(theta, y[off + plant::kPsi]);
-    const Eigen::Vector3d f_dist = lyapunov::CalcDisturbanceForce(
-        sys.source().params[i], sys.controller().vehicle(static_cast<int>(i)).L, T1, vp.tau_w);
+    states[i] = y.segment<kPlantSize>(off);
+    d->max_abs_theta = std::max(d->max_abs_theta, std::fabs(states[i][plant::kTheta]));
+    params[i] = sys.source().params[i];
+    configs[i] = sys.controller().vehicle(static_cast<int>(i));
+    tau_w[i] = vp.tau_w;
+  }
+  // The whole disturbance part of each F: a follower's carries its leader's F_dist too.
+  const std::vector<Eigen::Vector3d> parts =
+      lyapunov::CalcDisturbancePartsOfF(params, configs, states, tau_w);
+  for (std::size_t i = 0; i < n; ++i) {
     d->needed_rho_lower_bound[i] =
-        std::max(d->needed_rho_lower_bound[i], f_dist.lpNorm<Eigen::Infinity>());
+        std::max(d->needed_rho_lower_bound[i], parts[i].lpNorm<Eigen::Infinity>());
   }
   for (const SelectedChannel& c : channels) {
     const double w = probe[static_cast<std::size_t>(c.vehicle)].tau_w[c.channel];

@@ -58,8 +58,9 @@ struct WitnessRun {
   bool saturated{false};           ///< some |τ_c,k| > τ̄_k at a step (H_sat violated)
   std::vector<long> saturated_steps;  ///< steps with a saturated channel, per vehicle
   std::vector<double> max_rho_hat;    ///< max ρ̂ over the steps [N]
-  /// max over the steps of ‖F_dist‖_∞ (the vehicle's own disturbance, SPEC.md §3): a
-  /// sampled lower bound of the ρ the §5 hypothesis needs [N].
+  /// max over the steps of the ∞-norm of the disturbance part of F
+  /// (lyapunov::CalcDisturbancePartsOfF: F_dist for the leader, plus the leader's term for
+  /// a follower): the sampled size of what the §5 hypothesis asks ρ to cover [N].
   std::vector<double> needed_rho_lower_bound;
   double max_abs_theta{0.0};       ///< [rad]
   /// max over steps and selected channels of |τ_w,k| / d̄_k (≤ 1 when the bounds hold).

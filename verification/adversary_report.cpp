@@ -81,8 +81,9 @@ Json WitnessJson(const AdversaryProblem& problem, const SearchReport& r, const W
           {"bounds_respected", w.max_bound_ratio <= 1.0},
           {"vehicles", per_vehicle},
           {"note", "diagnostics over the whole run [0, T_h] sampled at every RK4 step; "
-                   "needed_rho_lower_bound = max ||F_dist||_inf of the vehicle's own "
-                   "disturbance (SPEC.md §3)"}};
+                   "needed_rho_lower_bound = max ||disturbance part of F||_inf: F_dist "
+                   "(SPEC.md §3) for the leader, F_dist,i - M_i M_j^-1 F_dist,j for a "
+                   "follower i of j"}};
 }
 
 }  // namespace

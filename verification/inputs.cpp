@@ -110,6 +110,12 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
     group->r0_max = group->r0_max.cwiseMax(initial[i].r.cwiseAbs());
     group->v_e0_max = std::max(group->v_e0_max, initial[i].v_e);
     group->vhat0_frobenius = std::max(group->vhat0_frobenius, initial[i].vhat_frobenius);
+    const Interval part = CalcDisturbancePartBound(fleet, formation, static_cast<int>(i), theta_max);
+    group->f_dist_bound = std::max(group->f_dist_bound, part.upper());
+    const bool follower = formation.vehicles[i].leader >= 0;
+    if (group->f_dist_bound_source.empty() || follower) {
+      group->f_dist_bound_source = follower ? "follower" : "leader";
+    }
   }
   if (in.groups.size() > 1) {
     for (auto& g : in.groups) {
@@ -121,16 +127,46 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
   return in;
 }
 
-Interval CalcDisturbanceForceBound(const VehicleGroup& group) {
-  const auto& d = group.disturbance_bound;
-  const auto& p = group.params;
-  const Interval L = EncloseDecimalAndBinary(group.gains.L);
+Interval CalcDisturbanceForceBound(const AuvParams<double>& p, double L_value,
+                                   const Eigen::Matrix<double, 5, 1>& d) {
+  const Interval L = EncloseDecimalAndBinary(L_value);
   const Interval L2 = L * L;
   auto lift = [](double x) { return EncloseDecimalAndBinary(x); };
   const Interval surge = lift(d[0]);
   const Interval sway = lift(d[4]) / L + lift(p.m66) * lift(d[1]) / (L2 * lift(p.m22));
   const Interval heave = lift(d[3]) / L + lift(p.m55) * lift(d[2]) / (L2 * lift(p.m33));
   return sqrt(square(surge) + square(sway) + square(heave));
+}
+
+Interval CalcDisturbancePartBound(const Fleet& fleet, const FormationConfig& formation, int i,
+                                  double theta_max) {
+  auto lift = [](double x) { return EncloseDecimalAndBinary(x); };
+  const auto iu = static_cast<std::size_t>(i);
+  const VehicleControlConfig& gi = formation.vehicles.at(iu);
+  const Interval own = CalcDisturbanceForceBound(fleet.at(iu).params, gi.L, fleet[iu].disturbance.bound);
+  if (gi.leader < 0) return own;
+  const auto j = static_cast<std::size_t>(gi.leader);
+  const AuvParams<double>& pj = fleet.at(j).params;
+  const auto& dj = fleet[j].disturbance.bound;
+  const Interval Lj = lift(formation.vehicles.at(j).L), Lj2 = Lj * Lj;
+  // ‖Λ_M,j⁻¹ b̄_j‖₂ with Λ_M = diag(m11, m66/L², m55/L²) (SPEC.md §2).
+  const Interval b_surge = lift(dj[0]);
+  const Interval b_sway = lift(dj[4]) / Lj + lift(pj.m66) * lift(dj[1]) / (Lj2 * lift(pj.m22));
+  const Interval b_heave = lift(dj[3]) / Lj + lift(pj.m55) * lift(dj[2]) / (Lj2 * lift(pj.m33));
+  Interval leader_acc = sqrt(square(b_surge / lift(pj.m11)) + square(b_sway * Lj2 / lift(pj.m66)) +
+                             square(b_heave * Lj2 / lift(pj.m55)));
+  if (gi.rotating_offset) {
+    const Interval cos_min(cos(Interval(theta_max)).lower());
+    if (!(cos_min.lower() > 0.0)) {
+      throw std::invalid_argument("the rotating-offset disturbance bound needs theta_max < pi/2 rad");
+    }
+    leader_acc += lift(dj[4]) * sqrt(square(lift(gi.offset[0])) + square(lift(gi.offset[1]))) /
+                  (lift(pj.m66) * cos_min);
+  }
+  const AuvParams<double>& pi = fleet[iu].params;
+  const Interval Li = lift(gi.L), Li2 = Li * Li;
+  const Interval m2 = max(lift(pi.m11), max(lift(pi.m55) / Li2, lift(pi.m66) / Li2));
+  return own + m2 * leader_acc;
 }
 
 }  // namespace verification

@@ -27,6 +27,11 @@ struct VehicleGroup {
   Eigen::Vector3d r0_max{0, 0, 0};     ///< max of |r_k(0)| [m/s]
   double v_e0_max{0.0};                ///< max of V_e(0) = ½rᵀMr + Σ k_p ln cosh e [J]
   double vhat0_frobenius{0.0};         ///< max of ‖V̂(0)‖_F from the controller's initial state
+  /// max over the group of the upper end of CalcDisturbancePartBound: the d̄ of O7 [N]
+  double f_dist_bound{0.0};
+  /// "leader" when every member tracks the reference, else "follower" (its leader's
+  /// disturbances enter its F too) — the source of f_dist_bound, for the certificate
+  std::string f_dist_bound_source;
 };
 
 struct VerificationInputs {
@@ -52,9 +57,20 @@ std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
 VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationConfig& formation,
                                           double theta_max);
 
-/// The §3 bound of every component of F_dist:
-/// ‖[d̄_u, d̄_r/L + m66 d̄_v/(L²m22), d̄_q/L + m55 d̄_w/(L²m33)]‖₂, outward-rounded [N].
-Interval CalcDisturbanceForceBound(const VehicleGroup& group);
+/// The §3 bound of every component of a vehicle's own F_dist:
+/// ‖b̄‖₂, b̄ = [d̄_u, d̄_r/L + m66 d̄_v/(L²m22), d̄_q/L + m55 d̄_w/(L²m33)], outward-rounded [N].
+Interval CalcDisturbanceForceBound(const AuvParams<double>& params, double L,
+                                   const Eigen::Matrix<double, 5, 1>& d_bar);
+
+/// Bound of every component of the whole disturbance part of vehicle i's F
+/// (lyapunov::CalcDisturbancePartsOfF), over |θ| ≤ θ_max, outward-rounded [N]. SPEC.md §3
+/// gives only ‖b̄_i‖ (F_dist), which is the whole part only for a vehicle on the reference.
+/// A follower i of j also carries −M_i M_j⁻¹F_dist,j, whose norm is at most
+/// m₂,i ‖Λ_M,j⁻¹ b̄_j‖₂ (M_j⁻¹F_dist,j = T₁,jΛ_M,j⁻¹[body part], ‖M_i‖ = m₂,i), and with a
+/// rotating offset M_i τ_wr,j/(m66,j cθ_j) S R_z Δᵇ, at most
+/// m₂,i d̄_r,j ‖(Δᵇ_x, Δᵇ_y)‖₂ / (m66,j cos θ_max). The sum bounds every component.
+Interval CalcDisturbancePartBound(const Fleet& fleet, const FormationConfig& formation, int i,
+                                  double theta_max);
 
 }  // namespace verification
 }  // namespace auvform

@@ -209,7 +209,7 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
   o.hypothesis = "certificate for the simplified loop only (not the full closed loop)";
   o.margin_unit = "W (min of -sup_d dV/dt over the region)";
   o.inputs = {{"axis", names[axis]}, {"kp", g.kp[k]}, {"kd", g.kd[k]}, {"lambda", g.lambda[k]},
-              {"d_bar", CalcDisturbanceForceBound(group).upper()},
+              {"d_bar", group.f_dist_bound},
               {"mass_m2", std::max({p.m11, p.m66 / l2, p.m55 / l2})},
               {"mass_m1", std::min({p.m11, p.m66 / l2, p.m55 / l2})},
               {"e_box", e_box}, {"r_box", r_box}};
@@ -225,7 +225,13 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
   o.verdict = !o.witness.is_null() ? Verdict::kRefuted : proved ? Verdict::kProved : Verdict::kInconclusive;
   o.margin = o.parts.front().result.margin;
   o.details = {{"divergence_threshold_kp_plus_kd_tanh_lambda", (loop.kp + loop.kd * tanh(loop.lambda)).lower()},
-               {"d_bar_source", "SPEC.md §3 bound of |F_dist,k|"}};
+               {"d_bar_source",
+                group.f_dist_bound_source == "follower"
+                    ? "max over the group of the bound of the disturbance part of F_k; a "
+                      "follower's F also carries -M_i M_j^-1 F_dist,j of its leader j (SPEC.md "
+                      "§3 names only F_dist, which is the whole part for the leader alone)"
+                    : "SPEC.md §3 bound of |F_dist,k| (the whole disturbance part of F for a "
+                      "vehicle on the reference)"}};
   if (!proved) {
     o.details["blocking"] = o.parts.front().result.blocking;
   }

@@ -3,6 +3,7 @@
 // or the J̇ term is wrong.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -145,32 +146,86 @@ TEST_CASE("a wrong sign of the J-dot term in F_model makes the F check fail") {
   }
 }
 
-TEST_CASE("the disturbance part of F: F_dist for the leader, F_dist,i - M_i M_j^-1 F_dist,j for a follower") {
-  const test::FormationScenario sc = test::DefaultScenario(kHorizon);
+/// Runs `sc` and compares, at every output instant, lyapunov::CalcDisturbancePartsOfF with
+/// F_model − F_model(τ_w ≡ 0) of every vehicle; returns the largest relative mismatch and
+/// counts the comparisons in *checked.
+double MaxDisturbancePartMismatch(const test::FormationScenario& sc, int* checked) {
   const lyapunov::PointEvaluator ev(sc.fleet, sc.formation);
   const test::FormationSystem sys = test::MakeSystem(sc);
-  int checked = 0;
+  std::vector<AuvParams<double>> params;
+  for (const auto& v : sc.fleet) params.push_back(v.params);
+  double worst = 0.0;
   auto observe = [&](double t, const Eigen::VectorXd& y, const FleetProbe& probe, bool output) {
     if (!output) return;
     const lyapunov::InstantInputs in = ev.Prepare(t, y, probe);
-    std::vector<lyapunov::PointCheck> pc;
-    std::vector<Eigen::Vector3d> f_dist;
-    for (int i = 0; i < 4; ++i) {
-      pc.push_back(ev.Evaluate(i, in));
-      f_dist.push_back(lyapunov::CalcDisturbanceForce(sc.fleet[i].params, 1.0, pc.back().signals.T1,
-                                                      probe[static_cast<std::size_t>(i)].tau_w));
+    std::vector<PlantState<double>> x;
+    std::vector<DisturbanceVec<double>> tau_w;
+    for (std::size_t i = 0; i < sc.fleet.size(); ++i) {
+      x.push_back(y.segment<kPlantSize>(ev.layout().PlantOffset(static_cast<int>(i))));
+      tau_w.push_back(probe[i].tau_w);
     }
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector3d part = pc[i].f_model - pc[i].f_free;
-      const Eigen::Vector3d expected =
-          i == 0 ? f_dist[0] : Eigen::Vector3d(f_dist[i] - pc[i].M * pc[0].M.inverse() * f_dist[0]);
-      CHECK((part - expected).norm() <= 1e-11 * (1.0 + expected.norm()));
-      ++checked;
+    const std::vector<Eigen::Vector3d> parts =
+        lyapunov::CalcDisturbancePartsOfF(params, sc.formation.vehicles, x, tau_w);
+    for (std::size_t i = 0; i < sc.fleet.size(); ++i) {
+      const lyapunov::PointCheck pc = ev.Evaluate(static_cast<int>(i), in);
+      const Eigen::Vector3d part = pc.f_model - pc.f_free;
+      worst = std::max(worst, (part - parts[i]).norm() / (1.0 + part.norm()));
+      ++*checked;
     }
   };
   Eigen::VectorXd y = sys.InitialState();
-  Simulate(sys, &y, test::ShortIntegrator(kHorizon), observe);
+  try {
+    Simulate(sys, &y, test::ShortIntegrator(kHorizon), observe);
+  } catch (const SimulationError&) {
+    // a random scenario may leave the envelope; the instants before it were compared
+  }
+  return worst;
+}
+
+TEST_CASE("the disturbance part of F: F_dist for the leader, F_dist,i - M_i M_j^-1 F_dist,j for a follower") {
+  const test::FormationScenario sc = test::DefaultScenario(kHorizon);
+  int checked = 0;
+  CHECK(MaxDisturbancePartMismatch(sc, &checked) <= 1e-11);
   CHECK(checked == 4 * 51);
+
+  // The same formula by hand at one attitude, for the leader and one follower: the
+  // follower's part is not its own F_dist (SPEC.md §3 names F_dist only).
+  std::vector<AuvParams<double>> params(2, sc.fleet[0].params);
+  std::vector<VehicleControlConfig> cfg(2, sc.formation.vehicles[1]);
+  cfg[0].leader = -1;
+  cfg[1].leader = 0;
+  std::vector<PlantState<double>> x(2, PlantState<double>::Zero());
+  x[0][plant::kTheta] = 0.3;
+  x[0][plant::kPsi] = 0.7;
+  x[1][plant::kTheta] = -0.2;
+  x[1][plant::kPsi] = -1.1;
+  std::vector<DisturbanceVec<double>> w(2);
+  w[0] << 15, -5, 5, 2, -2;
+  w[1] << -15, 5, 5, -2, 2;
+  const auto parts = lyapunov::CalcDisturbancePartsOfF(params, cfg, x, w);
+  const Eigen::Matrix3d T0 = CalcRotationT1(0.3, 0.7), T1 = CalcRotationT1(-0.2, -1.1);
+  const Eigen::Vector3d lm = CalcLambdaM<double>(params[0], cfg[0].L);
+  const Eigen::Matrix3d M0 = CalcInertiaM(T0, lm), M1 = CalcInertiaM(T1, lm);
+  const Eigen::Vector3d f0 = lyapunov::CalcDisturbanceForce(params[0], 1.0, T0, w[0]);
+  const Eigen::Vector3d f1 = lyapunov::CalcDisturbanceForce(params[1], 1.0, T1, w[1]);
+  CHECK((parts[0] - f0).norm() <= 1e-12 * f0.norm());
+  const Eigen::Vector3d expected = f1 - M1 * M0.inverse() * f0;
+  CHECK((parts[1] - expected).norm() <= 1e-12 * expected.norm());
+  CHECK((parts[1] - f1).norm() > 1.0);
+}
+
+TEST_CASE("the disturbance part of F matches F - F(tau_w = 0) with rotating offsets and chains") {
+  test::FixedProp(
+      "random scenarios, rotating offsets and a chain of leaders",
+      [] {
+        const RandomScenario r = *GenScenario();
+        int checked = 0;
+        const double worst = MaxDisturbancePartMismatch(r.Build(), &checked);
+        RC_LOG() << "rotating " << r.rotating << ", chain " << r.chain << ": " << worst << "\n";
+        RC_ASSERT(checked > 0);
+        RC_ASSERT(worst <= 1e-10);
+      },
+      8);
 }
 
 }  // namespace

@@ -17,6 +17,8 @@ auvform_add_test(verification_attitude_test SOURCES attitude_test.cpp
                  LIBS auvform_verification)
 auvform_add_test(verification_obligations_test SOURCES obligations_test.cpp
                  LIBS auvform_verification auvform_app)
+auvform_add_test(verification_disturbance_bound_test SOURCES disturbance_bound_test.cpp
+                 LIBS auvform_verification auvform_app)
 auvform_add_test(verification_certificate_test SOURCES certificate_test.cpp
                  LIBS auvform_verification auvform_app)
 auvform_add_test(verification_verify_cli_test SOURCES verify_cli_test.cpp

@@ -56,11 +56,9 @@ TEST_CASE("initial core states of the default scenario match SPEC.md §8 by hand
     CHECK(g.r0_max[k] == Approx(r_max[k]).epsilon(1e-12));
   }
   CHECK(g.e0_max[1] == Approx(7 + std::sin(2.0)));
-  // §3: ‖[15, 2/1 + 80·5/265, 2/1 + 80·5/265]‖ = 15.80 N.
-  const double side = 2.0 + 80.0 * 5.0 / 265.0;
-  const Interval d_bar = CalcDisturbanceForceBound(g);
-  CHECK(d_bar.contains(std::sqrt(225.0 + 2 * side * side)));
-  CHECK(d_bar.upper() == Approx(15.80).epsilon(1e-3));
+  // O7's d̄ is the followers' bound of the disturbance part of F (35.87 N; the leader's
+  // is SPEC §3's 15.80 N): tests/verification/disturbance_bound_test.cpp.
+  CHECK(g.f_dist_bound == Approx(35.87).epsilon(1e-3));
 }
 
 TEST_CASE("O1 lemmas are PROVED with the known margins", "[verification][o1]") {
@@ -158,7 +156,7 @@ TEST_CASE("O7 level agrees with a dense sampling of the dV/dt >= 0 set", "[verif
   CHECK(o.claims.at("m2").at("error_bound").get<double>() ==
         Approx(std::acosh(std::exp(level / kp))).epsilon(1e-12));
   CHECK(o.claims.at("m1").at("level").get<double>() < level);  // lighter V_core, smaller level
-  // d̄ = 15.8 N is far below k_p + k_d tanh λ = 70.4 N: no divergence witness.
+  // d̄ = 35.9 N is below k_p + k_d tanh λ = 70.4 N: no divergence witness.
   CHECK(o.witness.is_null());
 }
 
@@ -172,8 +170,9 @@ namespace {
 
 TEST_CASE("O7 is REFUTED by a replayable divergence when d_bar > k_p + k_d tanh(lambda)", "[verification][o7]") {
   VehicleGroup g = DefaultInputs().groups[0];
-  g.gains.kp.setConstant(10.0);  // 10 + 10 tanh 0.4 = 13.8 N < d_bar = 15.8 N
-  g.gains.kd.setConstant(10.0);
+  // 20 + 20 tanh 0.4 = 27.6 N < d_bar = 35.9 N < k_p + k_d = 40 N (so r settles at r*)
+  g.gains.kp.setConstant(20.0);
+  g.gains.kd.setConstant(20.0);
   const std::vector<Obligation> o7 = RunO7(g, BnbOptions{});
   REQUIRE(o7.size() == 1);
   const Obligation& o = o7[0];
@@ -186,14 +185,14 @@ TEST_CASE("O7 is REFUTED by a replayable divergence when d_bar > k_p + k_d tanh(
   const double d = o.inputs.at("d_bar").get<double>(), m = 215.0, lam = 0.4;
   double e = replay.at("e0").get<double>(), r = 0.0;
   for (int i = 0; i < 400000; ++i) {
-    const double de = r - lam * std::tanh(e), dr = (-10 * std::tanh(e) - 10 * std::tanh(r) + d) / m;
+    const double de = r - lam * std::tanh(e), dr = (-20 * std::tanh(e) - 20 * std::tanh(r) + d) / m;
     e += 0.0025 * de;
     r += 0.0025 * dr;
   }
-  const double r_star = std::atanh((d - 10.0) / 10.0);
+  const double r_star = std::atanh((d - 20.0) / 20.0);
   CHECK(r == Approx(r_star).epsilon(1e-3));
   CHECK(e > 2 * o.inputs.at("e_box").get<double>());
-  CHECK(o.details.at("divergence_threshold_kp_plus_kd_tanh_lambda").get<double>() == Approx(10 + 10 * std::tanh(0.4)));
+  CHECK(o.details.at("divergence_threshold_kp_plus_kd_tanh_lambda").get<double>() == Approx(20 + 20 * std::tanh(0.4)));
 }
 
 }  // namespace
