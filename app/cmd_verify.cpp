@@ -80,8 +80,14 @@ int Verify(const VerifyArgs& args) {
   std::fprintf(stderr, "auvform verify: %s, %zu obligations in %.2f s\n", sc.name.c_str(),
                result.obligations.size(), result.seconds);
   if (interrupted) {
+    std::string skipped;
+    if (!result.groups_not_evaluated.empty()) {
+      skipped = "; " + std::to_string(result.groups_not_evaluated.size()) +
+                " vehicle groups not evaluated, listed in \"groups_not_evaluated\"";
+    }
     std::fprintf(stderr, "auvform: interrupted by %s: partial certificate written to %s (\"partial\": true; "
-                 "searches cut short are INCONCLUSIVE)\n", InterruptSignalName(), path.c_str());
+                 "searches cut short are INCONCLUSIVE%s)\n", InterruptSignalName(), path.c_str(),
+                 skipped.c_str());
     return kExitInterrupted;
   }
   return kExitOk;

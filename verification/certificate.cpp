@@ -43,7 +43,7 @@ std::string UtcTimestamp() {
 json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, long explicit_box_limit) {
   json obligations = json::array();
   for (const auto& o : result.obligations) obligations.push_back(ToJson(o, explicit_box_limit));
-  return {
+  json cert = {
       {"format", "auvform-certificate"},
       {"format_version", 1},
       {"auvform_version", meta.auvform_version},
@@ -69,6 +69,11 @@ json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, lo
       {"total_seconds", result.seconds},
       {"summary", Summary(result.obligations)},
       {"obligations", obligations}};
+  if (!result.groups_not_evaluated.empty()) {
+    cert["groups_not_evaluated"] = result.groups_not_evaluated;
+    cert["groups_not_evaluated_reason"] = "interrupted before their obligations ran";
+  }
+  return cert;
 }
 
 }  // namespace verification

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/interrupt.hpp"
 #include "lyapunov/bounds.hpp"
 #include "verification/obligations.hpp"
 #include "verification/predicate_util.hpp"
@@ -158,20 +159,39 @@ ProofPart Bisect(const CoreLoop& loop, const json& in, const char* name, const B
   auto attempt = [&](double level) {
     return RunBranchAndBound(domain, CorePredicate(loop, m, level, box), opt);
   };
+  // An attempt the clock or Ctrl-C ended says nothing about its level: it must not raise
+  // "unprovable_below". The bisection stops there and says so; the level proved so far
+  // stays a valid (looser) certificate.
+  auto cut_by_clock = [&](const BnbResult& r) -> std::string {
+    if (!r.budget_exhausted) return "";
+    if (InterruptRequested()) return "interrupted";
+    const bool deadline = opt.deadline && std::chrono::steady_clock::now() >= *opt.deadline;
+    if (deadline || r.seconds >= opt.time_budget) return "time budget";
+    return "";  // the box cap: the attempt failed within its budget
+  };
   double hi = box * (1.0 - 1e-9), lo = 0.0;
   BnbResult best = attempt(hi);
   int tries = 1;
+  std::string cut_short;
   if (best.verdict == Verdict::kProved) {
     while (tries < 60 && (lo == 0.0 ? hi > 1e-9 : hi > lo * 1.003)) {
       const double mid = lo == 0.0 ? hi / 4.0 : std::sqrt(lo * hi);
       BnbResult r = attempt(mid);
       ++tries;
-      if (r.verdict == Verdict::kProved) { hi = mid; best = std::move(r); } else { lo = mid; }
+      if (r.verdict == Verdict::kProved) {
+        hi = mid;
+        best = std::move(r);
+      } else if (cut_short = cut_by_clock(r); !cut_short.empty()) {
+        break;
+      } else {
+        lo = mid;
+      }
     }
   }
   const double bound = lyapunov::ArccoshExp(Interval(hi) / loop.kp).upper();
   (*claims)[name] = {{"level", hi}, {"level_box", box}, {"error_bound", bound},
                      {"unprovable_below", lo}, {"bisection_steps", tries}};
+  if (!cut_short.empty()) (*claims)[name]["bisection_cut_short"] = cut_short;
   return {name, std::move(best)};
 }
 
@@ -234,6 +254,13 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
                       "vehicle on the reference)"}};
   if (!proved) {
     o.details["blocking"] = o.parts.front().result.blocking;
+  }
+  for (const char* part : {"m2", "m1"}) {
+    if (o.claims.at(part).contains("bisection_cut_short")) {
+      o.details[std::string("level_not_minimised_") + part] =
+          "bisection cut short (" + o.claims.at(part).at("bisection_cut_short").get<std::string>() +
+          "): the level is certified but a smaller one was not tried";
+    }
   }
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return o;

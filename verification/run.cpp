@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "common/interrupt.hpp"
 #include "verification/obligations.hpp"
 
 namespace auvform {
@@ -46,6 +47,14 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
   };
   add(RunO1General(bnb));
   for (const VehicleGroup& group : in.groups) {
+    // After Ctrl-C every further search would end at once, but 30 groups of O2–O7 set-up
+    // still cost about a second: stop here and say which groups were left (issue 8).
+    if (InterruptRequested()) {
+      std::string vehicles;
+      for (int v : group.vehicles) vehicles += (vehicles.empty() ? "" : ",") + std::to_string(v);
+      result.groups_not_evaluated.push_back(group.tag.empty() ? "vehicles " + vehicles : group.tag);
+      continue;
+    }
     add(RunO2(in, group, bnb));
     std::vector<Obligation> o3 = RunO3(in, group, bnb);
     bool box_free = true, joint_free = true;

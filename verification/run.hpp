@@ -2,6 +2,7 @@
 /// @file
 /// Runs every obligation of SPEC.md §6 handled here (O1–O4, O7) on a scenario's inputs.
 
+#include <string>
 #include <vector>
 
 #include "verification/inputs.hpp"
@@ -18,6 +19,9 @@ struct VerifyOptions {
 struct VerifyResult {
   std::vector<Obligation> obligations;
   double seconds{0.0};
+  /// Vehicle groups whose obligations were not run because Ctrl-C arrived first (the
+  /// searches already started end at once with their boxes undecided); their vehicles.
+  std::vector<std::string> groups_not_evaluated;
 };
 
 /// O2 and O3 per vehicle group, O4 (hypothesis from O3), O7, then O1 with the sector box

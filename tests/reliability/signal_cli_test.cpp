@@ -117,6 +117,8 @@ TEST_CASE("SIGINT during verify: a partial certificate that still re-checks, exi
   CHECK(c["partial"] == true);
   CHECK(c["interrupted"] == true);
   CHECK(c["format"] == "auvform-certificate");
+  // The search running when the signal came says it was cut short: undecided boxes
+  // "not evaluated (interrupted)", or O7's level bisection stopped ("bisection_cut_short").
   bool cut_short = false;
   for (const auto& o : c["obligations"]) {
     for (const auto& part : o["parts"]) {
@@ -124,8 +126,17 @@ TEST_CASE("SIGINT during verify: a partial certificate that still re-checks, exi
       cut_short = cut_short || (blocking != part.end() && blocking->is_object() &&
                                 blocking->value("term", std::string()) == "not evaluated (interrupted)");
     }
+    if (o["recipe"] == "O7.core") {
+      for (const char* part : {"m2", "m1"}) {
+        cut_short = cut_short || o["claims"][part].value("bisection_cut_short", std::string()) == "interrupted";
+      }
+    }
   }
   CHECK(cut_short);
+  // The groups not reached are named, not silently missing (3 s into a 60 s search).
+  REQUIRE(c.contains("groups_not_evaluated"));
+  CHECK(c["groups_not_evaluated"].size() >= 1);
+  CHECK_THAT(cli.err(), Contains("vehicle groups not evaluated, listed in \"groups_not_evaluated\""));
   CheckNoTemporaries(dir / "o");
   const auto check = test::RunAuvform("check-certificate '" + (dir / "o/certificate.json") + "'", dir);
   INFO(check.out << check.err);
@@ -181,6 +192,7 @@ TEST_CASE("SIGINT during report: the partial report is complete and marked, exit
   CHECK(r["interrupted"] == true);
   const auto c = test::ReadJsonFile(dir / "report/certificate.json");
   CHECK(c["interrupted"] == true);
+  CHECK(c.contains("groups_not_evaluated"));  // 1 s into a 15 s stage: groups were left
   CHECK(test::ReadJsonFile(dir / "report/summary.json")["status"] == "ok");  // stage 1 had finished
   CHECK_THAT(test::ReadText(dir / "report/index.html"), Contains("not drawn: the report was interrupted"));
   CheckNoTemporaries(dir.path());
