@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "common/one_line.hpp"
 #include "verification/certificate.hpp"
 
 namespace auvform::cli {
@@ -27,8 +28,9 @@ int CheckCertificateFile(const std::string& path) {
     return kExitBadInput;
   }
   const verification::CheckReport report = verification::CheckCertificate(cert);
-  for (const auto& id : report.accepted) std::cout << "ok        " << id << "\n";
-  for (const auto& p : report.problems) std::cout << "REJECTED  " << p << "\n";
+  // One line per obligation, whatever its (untrusted) id and values contain.
+  for (const auto& id : report.accepted) std::cout << "ok        " << OneLine(id) << "\n";
+  for (const auto& p : report.problems) std::cout << "REJECTED  " << OneLine(p) << "\n";
   if (report.malformed) {
     std::cerr << "auvform: error: " << path << " is malformed\n";
     return kExitBadInput;

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "common/one_line.hpp"
+
 namespace auvform {
 namespace {
 
@@ -112,31 +114,6 @@ std::string NodeReader::ValueText() const {
   if (text.size() > 60) text = text.substr(0, 57) + "...";
   return text;
 }
-
-namespace {
-
-/// `text` with every control character escaped: one line whatever a scenario contains.
-std::string OneLine(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    const auto byte = static_cast<unsigned char>(c);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (byte < 0x20 || byte == 0x7f) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "\\x%02x", byte);
-      out += hex;
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 ScenarioError::ScenarioError(const std::string& message) : std::runtime_error(OneLine(message)) {}
 

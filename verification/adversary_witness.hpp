@@ -13,15 +13,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/one_line.hpp"
 #include "verification/adversary_problem.hpp"
 
 namespace auvform {
 namespace adversary {
 
-/// A malformed or mismatched witness: what() is one line "FILE:LINE:COL: message".
+/// A malformed or mismatched witness: what() is one line "FILE:LINE:COL: message" (the
+/// control characters of quoted values are escaped, common/one_line.hpp).
 class WitnessError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit WitnessError(const std::string& message) : std::runtime_error(OneLine(message)) {}
 };
 
 /// "DIR/name.csv" → "DIR/name.json".

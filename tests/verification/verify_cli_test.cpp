@@ -38,6 +38,16 @@ TEST_CASE("verify writes a certificate that check-certificate accepts", "[verifi
   CHECK(tampered.exit_code == 1);
   CHECK(tampered.out.find("REJECTED  O1.robust: margin") != std::string::npos);
 
+  // An id holding a newline is printed escaped: one line per obligation (issue 8).
+  for (auto& o : cert.at("obligations")) {
+    if (o.at("id") == "O1.robust") o["id"] = "O1.robust\nok        forged";
+  }
+  test::WriteText(dir / "newline.json", cert.dump());
+  const auto newline = RunAuvform("check-certificate '" + dir / "newline.json" + "'", dir);
+  CHECK(newline.exit_code == 1);
+  CHECK(newline.out.find("O1.robust\\nok        forged: margin") != std::string::npos);
+  CHECK(newline.out.find("\nok        forged") == std::string::npos);
+
   test::WriteText(dir / "garbage.json", "{not json");
   CHECK(RunAuvform("check-certificate '" + dir / "garbage.json" + "'", dir).exit_code == 2);
   CHECK(RunAuvform("check-certificate '" + dir / "missing.json" + "'", dir).exit_code == 2);
