@@ -35,8 +35,6 @@ void Record(const AdversarialSystem<double>& sys, const std::vector<SelectedChan
     d->max_rho_hat.assign(n, 0.0);
     d->needed_rho_lower_bound.assign(n, 0.0);
   }
-  std::vector<AuvParams<double>> params(n);
-  std::vector<VehicleControlConfig> configs(n);
   std::vector<PlantState<double>> states(n);
   std::vector<DisturbanceVec<double>> tau_w(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -50,13 +48,12 @@ void Record(const AdversarialSystem<double>& sys, const std::vector<SelectedChan
     const int off = sys.PlantOffset(static_cast<int>(i));
     states[i] = y.segment<kPlantSize>(off);
     d->max_abs_theta = std::max(d->max_abs_theta, std::fabs(states[i][plant::kTheta]));
-    params[i] = sys.source().params[i];
-    configs[i] = sys.controller().vehicle(static_cast<int>(i));
     tau_w[i] = vp.tau_w;
   }
   // The whole disturbance part of each F: a follower's carries its leader's F_dist too.
   const std::vector<Eigen::Vector3d> parts =
-      lyapunov::CalcDisturbancePartsOfF(params, configs, states, tau_w);
+      lyapunov::CalcDisturbancePartsOfF(sys.source().params, sys.controller().config().vehicles,
+                                        states, tau_w);
   for (std::size_t i = 0; i < n; ++i) {
     d->needed_rho_lower_bound[i] =
         std::max(d->needed_rho_lower_bound[i], parts[i].lpNorm<Eigen::Infinity>());

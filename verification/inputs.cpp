@@ -1,6 +1,7 @@
 #include "verification/inputs.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -44,6 +45,30 @@ double CalcComputableLyapunov(const FormationController& controller, int v,
   Interval v_e = Interval(0.5) * s.r.dot(Mr);
   for (int k = 0; k < 3; ++k) v_e += EncloseDecimalAndBinary(g.kp[k]) * math::LogCosh(s.e[k]);
   return v_e.upper();
+}
+
+Interval Lift(double x) { return EncloseDecimalAndBinary(x); }
+
+Interval Norm(const Interval& a, const Interval& b, const Interval& c) {
+  return sqrt(square(a) + square(b) + square(c));
+}
+
+/// One vehicle's body-frame bounds, decimal inputs enclosed: b̄ = [d̄_u,
+/// d̄_r/L + m66 d̄_v/(L²m22), d̄_q/L + m55 d̄_w/(L²m33)] (SPEC.md §3) and
+/// Λ_M = diag(m11, m66/L², m55/L²) (§2).
+struct BodyBounds {
+  std::array<Interval, 3> b, lambda_m;
+};
+
+BodyBounds CalcBodyBounds(const AuvParams<double>& p, double L_value,
+                          const Eigen::Matrix<double, 5, 1>& d) {
+  const Interval L = Lift(L_value);
+  const Interval L2 = L * L;
+  BodyBounds v;
+  v.b = {Lift(d[0]), Lift(d[4]) / L + Lift(p.m66) * Lift(d[1]) / (L2 * Lift(p.m22)),
+         Lift(d[3]) / L + Lift(p.m55) * Lift(d[2]) / (L2 * Lift(p.m33))};
+  v.lambda_m = {Lift(p.m11), Lift(p.m66) / L2, Lift(p.m55) / L2};
+  return v;
 }
 
 }  // namespace
@@ -127,45 +152,33 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
   return in;
 }
 
-Interval CalcDisturbanceForceBound(const AuvParams<double>& p, double L_value,
-                                   const Eigen::Matrix<double, 5, 1>& d) {
-  const Interval L = EncloseDecimalAndBinary(L_value);
-  const Interval L2 = L * L;
-  auto lift = [](double x) { return EncloseDecimalAndBinary(x); };
-  const Interval surge = lift(d[0]);
-  const Interval sway = lift(d[4]) / L + lift(p.m66) * lift(d[1]) / (L2 * lift(p.m22));
-  const Interval heave = lift(d[3]) / L + lift(p.m55) * lift(d[2]) / (L2 * lift(p.m33));
-  return sqrt(square(surge) + square(sway) + square(heave));
+Interval CalcDisturbanceForceBound(const AuvParams<double>& p, double L,
+                                   const Eigen::Matrix<double, 5, 1>& d_bar) {
+  const BodyBounds v = CalcBodyBounds(p, L, d_bar);
+  return Norm(v.b[0], v.b[1], v.b[2]);
 }
 
 Interval CalcDisturbancePartBound(const Fleet& fleet, const FormationConfig& formation, int i,
                                   double theta_max) {
-  auto lift = [](double x) { return EncloseDecimalAndBinary(x); };
   const auto iu = static_cast<std::size_t>(i);
   const VehicleControlConfig& gi = formation.vehicles.at(iu);
-  const Interval own = CalcDisturbanceForceBound(fleet.at(iu).params, gi.L, fleet[iu].disturbance.bound);
+  const BodyBounds vi = CalcBodyBounds(fleet.at(iu).params, gi.L, fleet[iu].disturbance.bound);
+  const Interval own = Norm(vi.b[0], vi.b[1], vi.b[2]);
   if (gi.leader < 0) return own;
   const auto j = static_cast<std::size_t>(gi.leader);
-  const AuvParams<double>& pj = fleet.at(j).params;
-  const auto& dj = fleet[j].disturbance.bound;
-  const Interval Lj = lift(formation.vehicles.at(j).L), Lj2 = Lj * Lj;
-  // ‖Λ_M,j⁻¹ b̄_j‖₂ with Λ_M = diag(m11, m66/L², m55/L²) (SPEC.md §2).
-  const Interval b_surge = lift(dj[0]);
-  const Interval b_sway = lift(dj[4]) / Lj + lift(pj.m66) * lift(dj[1]) / (Lj2 * lift(pj.m22));
-  const Interval b_heave = lift(dj[3]) / Lj + lift(pj.m55) * lift(dj[2]) / (Lj2 * lift(pj.m33));
-  Interval leader_acc = sqrt(square(b_surge / lift(pj.m11)) + square(b_sway * Lj2 / lift(pj.m66)) +
-                             square(b_heave * Lj2 / lift(pj.m55)));
+  const BodyBounds vj = CalcBodyBounds(fleet.at(j).params, formation.vehicles.at(j).L, fleet[j].disturbance.bound);
+  // ‖Λ_M,j⁻¹ b̄_j‖₂
+  Interval leader_acc = Norm(vj.b[0] / vj.lambda_m[0], vj.b[1] / vj.lambda_m[1], vj.b[2] / vj.lambda_m[2]);
   if (gi.rotating_offset) {
     const Interval cos_min(cos(Interval(theta_max)).lower());
     if (!(cos_min.lower() > 0.0)) {
       throw std::invalid_argument("the rotating-offset disturbance bound needs theta_max < pi/2 rad");
     }
-    leader_acc += lift(dj[4]) * sqrt(square(lift(gi.offset[0])) + square(lift(gi.offset[1]))) /
-                  (lift(pj.m66) * cos_min);
+    const auto& dj = fleet[j].disturbance.bound;
+    leader_acc += Lift(dj[4]) * sqrt(square(Lift(gi.offset[0])) + square(Lift(gi.offset[1]))) /
+                  (Lift(fleet[j].params.m66) * cos_min);
   }
-  const AuvParams<double>& pi = fleet[iu].params;
-  const Interval Li = lift(gi.L), Li2 = Li * Li;
-  const Interval m2 = max(lift(pi.m11), max(lift(pi.m55) / Li2, lift(pi.m66) / Li2));
+  const Interval m2 = max(vi.lambda_m[0], max(vi.lambda_m[1], vi.lambda_m[2]));
   return own + m2 * leader_acc;
 }
 
