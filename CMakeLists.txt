@@ -9,8 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(AUVFORM_BUILD_TESTS "Build the Catch2/RapidCheck test suite" ON)
-option(AUVFORM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Off by default: ./auvform builds the main job only; scripts/test turns both on.
+option(AUVFORM_BUILD_TESTS "Build the Catch2/RapidCheck test suite" OFF)
+option(AUVFORM_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(AUVFORM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(AUVFORM_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 
@@ -21,7 +22,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
 
-# SPEC.md §9: interval code must be compiled with -frounding-math, otherwise g++ -O2 folds
+# docs/theory.md §9: interval code must be compiled with -frounding-math, otherwise g++ -O2 folds
 # 1/10 to a point. Every translation unit may instantiate the interval scalar through the
 # shared templates, so the flag is project-wide (it costs the double path very little).
 add_compile_options(-frounding-math -Wall -Wextra -Wno-unused-parameter)
@@ -36,15 +37,17 @@ if(AUVFORM_BUILD_FUZZERS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_flags.cmake)  # coverage + sanitizers on every project target
 endif()
 
-# Header-only scalar registry, interval layer and math shim.
-add_library(auvform_common INTERFACE)
-target_include_directories(auvform_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(auvform_common INTERFACE Eigen3::Eigen Boost::boost)
-
+# The layers, bottom up; each folder only includes the ones before it
+# (scripts/check-layers, run as a test): common → model → controller → lyapunov →
+# verification | optim → adversary → scenario → reports → app.
+add_subdirectory(common)
 add_subdirectory(model)
 add_subdirectory(controller)
 add_subdirectory(lyapunov)
 add_subdirectory(verification)
+add_subdirectory(optim)
+add_subdirectory(adversary)
+add_subdirectory(scenario)
 add_subdirectory(reports)
 add_subdirectory(app)
 

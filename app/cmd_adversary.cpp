@@ -1,6 +1,6 @@
 // auvform adversary [SCENARIO] [--out DIR] [--starts N] [--budget SECONDS]
 //                   [--objective mean|terminal|peak] [--optimizer ipopt|random|neldermead|crs2|all]
-// The worst-case disturbance search of SPEC.md §7 and obligation O6 (issue 6).
+// The worst-case disturbance search of theory §7 and obligation O6 (issue 6).
 #include <unistd.h>
 
 #include <cmath>
@@ -8,12 +8,12 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "app/scenario_adversary.hpp"
-#include "app/version.hpp"
+#include "scenario/scenario_adversary.hpp"
+#include "scenario/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
-#include "verification/adversary_report.hpp"
-#include "verification/adversary_witness.hpp"
+#include "adversary/report.hpp"
+#include "adversary/witness.hpp"
 
 namespace auvform::cli {
 namespace {
@@ -100,7 +100,7 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
               "(measured), check max rel error %s\n", r.autodiff_passes, r.gradient_cost, check);
   std::printf("worst case: J* = %.10g m^2 by %s; witness run %s\n", w.J,
               OptimizerName(r.best_method), w.saturated ? "saturated (H_sat void)" : "unsaturated");
-  std::printf("O6 %s: %s\n", verification::VerdictName(o6.verdict), o6.reason.c_str());
+  std::printf("O6 %s: %s\n", VerdictName(o6.verdict), o6.reason.c_str());
 }
 
 /// Ctrl-C stopped the search: the best point found so far becomes the witness (its J was
@@ -177,7 +177,7 @@ int Adversary(const AdversaryArgs& args) {
 void RegisterAdversary(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "adversary",
-      "Worst-case disturbance search (SPEC.md §7, O6): Ipopt with exact gradients vs random "
+      "Worst-case disturbance search (docs/theory.md §7, O6): Ipopt with exact gradients vs random "
       "search, Nelder-Mead and CRS2 at equal budget; writes DIR/adversary.json and "
       "DIR/worst_disturbance.csv");
   auto args = std::make_shared<AdversaryArgs>();
@@ -192,7 +192,7 @@ void RegisterAdversary(CLI::App& app) {
                   "simulations (overrides adversary.budget)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "Search seed (overrides adversary.seed)");
-  cmd->add_option("--objective", args->objective, "J of SPEC.md §7 (overrides adversary.objective)")
+  cmd->add_option("--objective", args->objective, "J of docs/theory.md §7 (overrides adversary.objective)")
       ->check(CLI::IsMember({"mean", "terminal", "peak"}));
   cmd->add_option("--optimizer", args->optimizer, "Which search to run")
       ->check(CLI::IsMember({"ipopt", "random", "neldermead", "crs2", "all"}))

@@ -1,4 +1,4 @@
-// auvform lyapunov [SCENARIO] [--out DIR] [--seed N]: obligation O5 of SPEC.md §6 on one
+// auvform lyapunov [SCENARIO] [--out DIR] [--seed N]: obligation O5 of theory §6 on one
 // run — the F and dV_e/dt identities, the §5 constants and the semi-global verdict, the
 // finite-time envelope, A0, saturation events, the late error against e_inf and the
 // a-posteriori assumptions (issue 4). Writes DIR/lyapunov.csv and DIR/lyapunov.json.
@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "app/run_scenario.hpp"
+#include "scenario/run_scenario.hpp"
 #include "common/atomic_file.hpp"
 #include "lyapunov/monitor_output.hpp"
 
@@ -29,7 +29,7 @@ nlohmann::ordered_json LyapunovJson(const Scenario& sc, const RunResult& run,
                           "status", "partial", "interrupted", "error", "integrator", "wall_time"}) {
     j[key] = summary[key];
   }
-  j["note"] = "SPEC.md §§2-8 (transformation, controller, Lyapunov analysis) are a "
+  j["note"] = "docs/theory.md §§2-8 (transformation, controller, Lyapunov analysis) are a "
               "reconstruction of Shojaei 2016, not the paper's own text";
   const nlohmann::ordered_json body = lyapunov::MonitorJson(mr);
   for (const auto& item : body.items()) j[item.key()] = item.value();
@@ -48,7 +48,7 @@ void PrintTable(const lyapunov::MonitorResult& mr) {
               "semi_global", "envelope", "c", "lam*kp", "late|e|", "e_inf", "sat[s]");
   for (const lyapunov::VehicleResult& v : mr.vehicles) {
     const auto& b = v.semi_global.bounds;
-    const bool ok = v.semi_global.verdict == lyapunov::Verdict::kProved;
+    const bool ok = v.semi_global.verdict == Verdict::kProved;
     std::printf("%-10s %9s %9s %14s %14s %9s %9s %9s %11s %9s\n", v.name.c_str(),
                 Fmt(v.f_check.residual.value, "%.2e").c_str(),
                 Fmt(v.dvdt_check.residual.value, "%.2e").c_str(),
@@ -96,7 +96,7 @@ int Lyapunov(const LyapunovArgs& args) {
 void RegisterLyapunov(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "lyapunov",
-      "Check the Lyapunov analysis (SPEC.md §5, O5) along a run; writes DIR/lyapunov.csv and "
+      "Check the Lyapunov analysis (docs/theory.md §5, O5) along a run; writes DIR/lyapunov.csv and "
       "DIR/lyapunov.json");
   auto args = std::make_shared<LyapunovArgs>();
   cmd->add_option("SCENARIO", args->scenario,

@@ -1,12 +1,12 @@
 // auvform replay SCENARIO DISTURBANCE.csv: re-simulates a witness of `auvform adversary`
-// (SPEC.md §7) and checks that it reproduces the recorded J to 1e-9 relative.
+// (theory §7) and checks that it reproduces the recorded J to 1e-9 relative.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "app/scenario_adversary.hpp"
-#include "verification/adversary_witness.hpp"
+#include "scenario/scenario_adversary.hpp"
+#include "adversary/witness.hpp"
 
 namespace auvform::cli {
 namespace {

@@ -3,10 +3,11 @@
 #include <cstdio>
 #include <iostream>
 
-#include "app/ablation.hpp"
+#include "scenario/ablation.hpp"
 #include "app/commands.hpp"
-#include "app/run_scenario.hpp"
+#include "scenario/run_scenario.hpp"
 #include "common/atomic_file.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform::cli {
 namespace {

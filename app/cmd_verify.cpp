@@ -1,10 +1,10 @@
 // auvform verify [SCENARIO] [--out DIR] [--budget SECONDS]: the proof obligations O1–O4, O7
-// of SPEC.md §6 in rigorous interval arithmetic; writes DIR/certificate.json.
+// of theory §6 in rigorous interval arithmetic; writes DIR/certificate.json.
 #include <cstdio>
 #include <memory>
 
 #include "app/commands.hpp"
-#include "app/version.hpp"
+#include "scenario/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "verification/certificate.hpp"
@@ -97,7 +97,7 @@ int Verify(const VerifyArgs& args) {
 
 void RegisterVerify(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
-      "verify", "Check the proof obligations O1-O4, O7 (SPEC.md §6) rigorously; writes DIR/certificate.json");
+      "verify", "Check the proof obligations O1-O4, O7 (docs/theory.md §6) rigorously; writes DIR/certificate.json");
   auto args = std::make_shared<VerifyArgs>();
   cmd->add_option("SCENARIO", args->scenario,
                   "Scenario file (YAML); default: the built-in scenarios/paper_default.yaml");

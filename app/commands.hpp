@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "app/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace auvform::cli {
 
@@ -42,7 +42,7 @@ void RegisterLyapunov(CLI::App& app);
 void RegisterVerify(CLI::App& app);
 void RegisterCheckCertificate(CLI::App& app);
 void RegisterReport(CLI::App& app);
-void RegisterAdversary(CLI::App& app);  // app/cmd_adversary.cpp (SPEC.md §7, issue 6)
+void RegisterAdversary(CLI::App& app);  // app/cmd_adversary.cpp (theory §7, issue 6)
 void RegisterReplay(CLI::App& app);     // app/cmd_replay.cpp
 
 /// Parses argv, runs the chosen subcommand and returns the exit code. Never throws.

@@ -1,5 +1,5 @@
 /// @file
-/// Cost of the worst-case disturbance search of SPEC.md §7 on its default problem
+/// Cost of the worst-case disturbance search of theory §7 on its default problem
 /// (scenarios/paper_default.yaml `adversary:`: 4 AUVs, surge channel, knots at 68, 72, 76,
 /// 80 s, window 6 s; the state at 67.99 s is cached): one simulation J(p) in double, one
 /// AutoDiff pass of 8 directions, and one full gradient (2 passes for the 16 variables).
@@ -10,8 +10,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "tests/controller/default_scenario.hpp"
-#include "verification/adversary_search.hpp"
+#include "adversary/search.hpp"
+#include "scenario/scenario.hpp"
 
 namespace auvform {
 namespace adversary {
@@ -19,9 +19,10 @@ namespace {
 
 const AdversaryProblem& DefaultProblem() {
   static const AdversaryProblem problem = [] {
-    const test::FormationScenario sc = test::DefaultScenario(80.0);
-    return AdversaryProblem(sc.fleet, sc.formation, test::DefaultIntegrator(80.0),
-                            AdversaryConfig{});
+    const Scenario sc = LoadBuiltinScenario();
+    IntegratorSettings integrator = sc.integrator;
+    integrator.t_final = 80.0;
+    return AdversaryProblem(sc.fleet, sc.formation, integrator, AdversaryConfig{});
   }();
   return problem;
 }

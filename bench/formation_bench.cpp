@@ -1,5 +1,5 @@
 /// @file
-/// Wall time of the SPEC.md §8 default run under the formation controller of SPEC.md §4:
+/// Wall time of the theory §8 default run under the formation controller of theory §4:
 /// 4 AUVs, fixed-step RK4, dt = 0.01 s, 400 s, single thread (issue 3 target: < 0.3 s per
 /// run on the 2-core reference machine), and the same run with the NN off.
 ///
@@ -7,24 +7,28 @@
 /// seconds_per_run (the same figure as a counter), real_time_factor = simulated seconds
 /// per wall second and items_per_second = integrator steps per wall second.
 ///
-/// The scenario is the C++ build of SPEC.md §8 shared with the tests
-/// (tests/controller/default_scenario.hpp), so the benchmark does not depend on the YAML
-/// loader.
+/// The scenario is the built-in default (scenarios/paper_default.yaml, loaded once before
+/// timing), so the benchmark times exactly what `auvform simulate` runs.
 
 #include <benchmark/benchmark.h>
 
-#include "tests/controller/default_scenario.hpp"
+#include "controller/closed_loop.hpp"
+#include "controller/formation_controller.hpp"
+#include "scenario/scenario.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace {
 
-constexpr double kHorizon = 400.0;  // s (SPEC.md §8)
+constexpr double kHorizon = 400.0;  // s (theory §8)
 
 void RunDefault(benchmark::State& state, bool nn_enabled) {
-  test::FormationScenario sc = test::DefaultScenario(kHorizon);
+  Scenario sc = LoadBuiltinScenario();
   for (auto& v : sc.formation.vehicles) v.nn_enabled = nn_enabled;
-  const test::FormationSystem sys = test::MakeSystem(sc);
-  IntegratorSettings settings = test::DefaultIntegrator(kHorizon);
+  const ClosedLoopSystem<FormationController> sys(
+      sc.fleet, FormationController(sc.formation, sc.fleet));
+  IntegratorSettings settings = sc.integrator;
+  settings.t_final = kHorizon;
   settings.output_dt = 0.1;
   std::int64_t steps = 0, runs = 0;
   for (auto _ : state) {

@@ -1,5 +1,5 @@
 /// @file
-/// Speed of the open-loop simulator (SPEC.md §1 plant, fixed-step RK4, dt = 0.01 s) for a
+/// Speed of the open-loop simulator (theory §1 plant, fixed-step RK4, dt = 0.01 s) for a
 /// fleet of 1 and 16 AUVs under sinusoidal torques and wave disturbances.
 ///
 /// Reported per benchmark: items_per_second = integrator steps per wall second (one step
@@ -13,6 +13,7 @@
 #include "controller/closed_loop.hpp"
 #include "controller/open_loop.hpp"
 #include "model/simulator.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace {

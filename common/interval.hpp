@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// Outward-rounded interval scalar for rigorous enclosures (SPEC.md §9).
+/// Outward-rounded interval scalar for rigorous enclosures (theory §9).
 ///
 /// Arithmetic (+ − × ÷, sqrt) comes from Boost.Interval with its default policy for
-/// double, `save_state<rounded_arith_opp<double>>`, which SPEC.md §9 found correct under
+/// double, `save_state<rounded_arith_opp<double>>`, which theory §9 found correct under
 /// g++ -O2 with -frounding-math. Boost's transcendental functions are NOT rigorous, so this
 /// file evaluates them with libm in round-to-nearest and then widens each endpoint outward
 /// by kTranscUlps units in the last place (nextafter). glibc documents a maximal error of
@@ -12,7 +12,7 @@
 /// evaluated at the endpoints; sin and cos are period-aware (an enclosed extremum adds ±1).
 ///
 /// The wrapper type exists because raw boost intervals make
-/// `Eigen::Matrix<interval> * vector` ambiguous (SPEC.md §9): its converting constructor
+/// `Eigen::Matrix<interval> * vector` ambiguous (theory §9): its converting constructor
 /// accepts only arithmetic types, and Eigen::NumTraits is specialised for it below.
 ///
 /// Comparisons never return a plain bool: they return a Tribool, and the caller decides
@@ -29,26 +29,9 @@
 #include <string>
 #include <type_traits>
 
+#include "common/tribool.hpp"
+
 namespace auvform {
-
-/// Three-valued truth for comparisons on intervals.
-enum class Tribool { kFalse = 0, kTrue = 1, kUnknown = 2 };
-
-inline Tribool operator!(Tribool a) {
-  if (a == Tribool::kUnknown) return a;
-  return a == Tribool::kTrue ? Tribool::kFalse : Tribool::kTrue;
-}
-inline Tribool operator&&(Tribool a, Tribool b) {
-  if (a == Tribool::kFalse || b == Tribool::kFalse) return Tribool::kFalse;
-  if (a == Tribool::kTrue && b == Tribool::kTrue) return Tribool::kTrue;
-  return Tribool::kUnknown;
-}
-inline Tribool operator||(Tribool a, Tribool b) {
-  if (a == Tribool::kTrue || b == Tribool::kTrue) return Tribool::kTrue;
-  if (a == Tribool::kFalse && b == Tribool::kFalse) return Tribool::kFalse;
-  return Tribool::kUnknown;
-}
-inline Tribool ToTribool(bool b) { return b ? Tribool::kTrue : Tribool::kFalse; }
 
 /// Ulps of outward widening applied to every libm endpoint (see file comment).
 inline constexpr int kTranscUlps = 4;

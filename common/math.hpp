@@ -5,7 +5,7 @@
 /// the rigorous Interval and forward-mode AutoDiff.
 ///
 /// Branches: `math::Greater(a, b)` returns a Tribool. For double and AutoDiff it is
-/// decided on the value (AutoDiff differentiates the branch taken, SPEC.md §7). For
+/// decided on the value (AutoDiff differentiates the branch taken, theory §7). For
 /// Interval it may be kUnknown; `math::Select` then returns the hull of both branches.
 
 #include <cmath>
@@ -135,6 +135,39 @@ T Clamp(const T& x, double lo, double hi) {
     if (v > hi) return T(hi);
     if (v < lo) return T(lo);
     return x;
+  }
+}
+
+// ---- vector updates of the RK4 step (model/rk4.hpp) ----------------------------------
+template <class T>
+using Column = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
+/// out = y + a·k, a a plain coefficient.
+template <class T>
+void Axpy(const Column<T>& y, double a, const Column<T>& k, Column<T>* out) {
+  *out = y + T(a) * k;
+}
+/// AutoDiff: values and derivatives separately (a has no derivative, so no product rule).
+inline void Axpy(const Column<AutoDiff>& y, double a, const Column<AutoDiff>& k,
+                 Column<AutoDiff>* out) {
+  out->resize(y.size());
+  for (Eigen::Index j = 0; j < y.size(); ++j) {
+    (*out)[j].value() = y[j].value() + a * k[j].value();
+    (*out)[j].derivatives() = y[j].derivatives() + a * k[j].derivatives();
+  }
+}
+
+/// y += w (k₀ + 2k₁ + 2k₂ + k₃), summed in that order.
+template <class T>
+void Rk4Combine(double w, const Column<T> k[4], Column<T>* y) {
+  *y += T(w) * (k[0] + T(2.0) * k[1] + T(2.0) * k[2] + k[3]);
+}
+inline void Rk4Combine(double w, const Column<AutoDiff> k[4], Column<AutoDiff>* y) {
+  for (Eigen::Index j = 0; j < y->size(); ++j) {
+    (*y)[j].value() += w * (k[0][j].value() + 2.0 * k[1][j].value() + 2.0 * k[2][j].value() +
+                            k[3][j].value());
+    (*y)[j].derivatives() += w * (k[0][j].derivatives() + 2.0 * k[1][j].derivatives() +
+                                  2.0 * k[2][j].derivatives() + k[3][j].derivatives());
   }
 }
 

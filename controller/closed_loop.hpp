@@ -3,20 +3,24 @@
 /// The closed loop of a fleet and a controller, as a System for model/simulator.hpp.
 ///
 /// A Controller provides, per vehicle i:
+/// @code
 ///   int StateSize(int i) const;  void InitState(int i, double* out) const;
 ///   void PostStep(int i, double* state) const;       // e.g. rescale the NN estimates
 ///   std::string StateName(int i, int k) const;
 ///   template <class T> Torque<T> CalcVehicle(int i, double t, const VecX<T>& y,
 ///       const FleetLayout& layout, VecX<T>* dy, VehicleProbe* probe) const;
+/// @endcode
 /// CalcVehicle returns the commanded torque τ_c and writes the controller-state
 /// derivatives of vehicle i into dy (when dy is non-null).
 ///
 /// A DisturbanceSource provides, per vehicle i with configuration `veh`:
+/// @code
 ///   template <class T> DisturbanceVec<T> Eval(const VehicleConfig& veh, int i, double t) const;
 ///   template <class T> <AuvParams<T> or const AuvParams<double>&>
 ///       Params(const VehicleConfig& veh, int i) const;
+/// @endcode
 /// The default reads the fleet's own disturbances and parameters in double; the adversary
-/// of SPEC.md §7 supplies disturbances (and parameters) that depend on its decision vector.
+/// of theory §7 supplies disturbances (and parameters) that depend on its decision vector.
 
 #include <sstream>
 #include <string>
@@ -32,19 +36,24 @@ namespace auvform {
 /// The default DisturbanceSource: each vehicle's scenario disturbance τ_w(t) (evaluated in
 /// double, a constant for every other scalar) and its nominal parameters.
 struct FleetDisturbanceSource {
+  /// τ_w(t) of the vehicle's scenario disturbance, cast to T [N, N, N, N·m, N·m].
   template <class T>
   DisturbanceVec<T> Eval(const VehicleConfig& veh, int, double t) const {
     return veh.disturbance.Eval(t).template cast<T>();
   }
+  /// The vehicle's nominal parameters (double, whatever T).
   template <class T>
   const AuvParams<double>& Params(const VehicleConfig& veh, int) const {
     return veh.params;
   }
 };
 
+/// Fleet plus controller plus disturbance source as one System (model/simulator.hpp): the
+/// stacked state y holds every plant state, then every controller state (FleetLayout).
 template <class Controller, class DisturbanceSource = FleetDisturbanceSource>
 class ClosedLoopSystem {
  public:
+  /// Takes the vehicles, the controller and the disturbance source; lays out y.
   ClosedLoopSystem(Fleet fleet, Controller controller, DisturbanceSource source = {})
       : fleet_(std::move(fleet)), controller_(std::move(controller)), source_(std::move(source)) {
     std::vector<int> sizes;
@@ -52,14 +61,22 @@ class ClosedLoopSystem {
     layout_ = FleetLayout::Make(sizes);
   }
 
+  /// Length of the stacked state y.
   int size() const { return layout_.total; }
+  /// Number of vehicles.
   int vehicle_count() const { return static_cast<int>(fleet_.size()); }
+  /// Index in y of vehicle i's plant state x.
   int PlantOffset(int i) const { return layout_.PlantOffset(i); }
+  /// Where each vehicle's states sit in y.
   const FleetLayout& layout() const { return layout_; }
+  /// The vehicles.
   const Fleet& fleet() const { return fleet_; }
+  /// The controller.
   const Controller& controller() const { return controller_; }
+  /// The disturbance source.
   const DisturbanceSource& source() const { return source_; }
 
+  /// y(0): each vehicle's initial plant state and its controller's initial state.
   Eigen::VectorXd InitialState() const {
     Eigen::VectorXd y(size());
     for (int i = 0; i < vehicle_count(); ++i) {
@@ -89,11 +106,12 @@ class ClosedLoopSystem {
     return "state " + std::to_string(index);
   }
 
+  /// "vehicle 2 (auv2)": index and name of vehicle v, for messages.
   std::string VehicleName(int v) const {
     return "vehicle " + std::to_string(v) + " (" + fleet_[static_cast<std::size_t>(v)].name + ")";
   }
 
-  /// ẏ = f(t, y): controller → saturation → plant, for every vehicle (SPEC.md §1, §4).
+  /// ẏ = f(t, y): controller → saturation → plant, for every vehicle (theory §1, §4).
   template <class T>
   void CalcDerivative(double t, const VecX<T>& y, VecX<T>* dy, FleetProbe* probe) const {
     if (dy->size() != y.size()) dy->resize(y.size());
@@ -116,6 +134,8 @@ class ClosedLoopSystem {
     }
   }
 
+  /// After each accepted step: the controller's PostStep on every vehicle's controller
+  /// states (e.g. the projection of the NN estimates, docs/theory.md §4).
   void PostStep(Eigen::VectorXd* y) const {
     for (int i = 0; i < vehicle_count(); ++i) {
       if (layout_.controller_size[static_cast<std::size_t>(i)] > 0) {

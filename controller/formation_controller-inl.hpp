@@ -1,5 +1,5 @@
 #pragma once
-// Templated implementation of controller/formation_controller.hpp (SPEC.md §§3–4).
+// Templated implementation of controller/formation_controller.hpp (theory §§3–4).
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +22,62 @@ T BallScale(const T& norm2, double max) {
 }
 
 template <class T>
+void RescaleToBall(T* a, int n, double max) {
+  Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, 1>> v(a, n);
+  const T norm2 = v.squaredNorm();
+  if (math::Value(norm2) <= max * max) return;
+  const T factor = T(max) / math::sqrt(norm2);
+  v *= factor;
+}
+
+template <class T>
+void FormationController::ProjectEstimates(int i, T* state) const {
+  const VehicleControlConfig& v = vehicle(i);
+  const EstimateLayout l = Layout(i);
+  if (l.nn) {
+    RescaleToBall(state + l.w_offset(), l.w_size(), v.w_max);
+    RescaleToBall(state + l.v_offset(), l.v_size(), v.v_max);
+  }
+  if (l.robust) {
+    T& rho = state[l.rho_offset()];
+    rho = math::Clamp(rho, 0.0, v.rho_max);
+  }
+}
+
+template <class VMatrix, class T, class Hidden, class HiddenBar>
+void EvalHiddenLayer(const Eigen::MatrixBase<VMatrix>& v_hat, const T& v_scale,
+                     const Eigen::Matrix<T, kNnInputs, 1>& xbar, Hidden* z,
+                     HiddenBar* sigma_bar, Hidden* dsigma) {
+  // z = s_V V̂ᵀx̄, σ̄ = [1; σ(z)], σ̂′ = [0; diag(σ(1 − σ))].
+  z->noalias() = v_hat.transpose().lazyProduct(xbar);
+  *z *= v_scale;
+  (*sigma_bar)[0] = T(1.0);
+  for (Eigen::Index k = 0; k < z->size(); ++k) {
+    (*sigma_bar)[k + 1] = math::Sigmoid((*z)[k]);
+    (*dsigma)[k] = (*sigma_bar)[k + 1] * (T(1.0) - (*sigma_bar)[k + 1]);
+  }
+}
+
+template <class T>
+Eigen::Matrix<T, kNnInputs, 1> BuildNnInput(const VehicleSignals<T>& s, const PlantState<T>& x,
+                                            const Eigen::Vector3d& a_ff) {
+  Eigen::Matrix<T, kNnInputs, 1> xbar;
+  xbar[0] = T(1.0);
+  for (int k = 0; k < 3; ++k) {
+    xbar[1 + k] = s.tanh_e[k];
+    xbar[4 + k] = s.e_dot[k];
+    xbar[7 + k] = s.target.velocity[k];
+    xbar[10 + k] = T(a_ff[k]);
+  }
+  xbar[13] = -s.T1(2, 0);  // sθ
+  xbar[14] = s.T1(2, 2);   // cθ
+  xbar[15] = -s.T1(0, 1);  // sψ
+  xbar[16] = s.T1(1, 1);   // cψ
+  for (int k = 0; k < 5; ++k) xbar[17 + k] = x[plant::kU + k];
+  return xbar;
+}
+
+template <class T>
 FormationTarget<T> FormationController::CalcTarget(int i, const ReferenceSample& ref,
                                                    const VecX<T>& y,
                                                    const FleetLayout& layout) const {
@@ -37,7 +93,7 @@ FormationTarget<T> FormationController::CalcTarget(int i, const ReferenceSample&
     target.position += cfg.offset.template cast<T>();
     return target;
   }
-  // Rotating offset Δ(t) = R_z(ψ_j) Δᵇ, Δ̇ = (r_j / cθ_j) R_z(ψ_j) S Δᵇ (SPEC.md §3);
+  // Rotating offset Δ(t) = R_z(ψ_j) Δᵇ, Δ̇ = (r_j / cθ_j) R_z(ψ_j) S Δᵇ (theory §3);
   // cψ = T₁(1,1), sψ = −T₁(0,1), cθ = T₁(2,2).
   const T& cp = T1j(1, 1);
   const T sp = -T1j(0, 1);
@@ -60,7 +116,7 @@ VehicleSignals<T> FormationController::CalcSignals(int i, const ReferenceSample&
   s.zeta = CalcOutputPoint(s.T1, x, cfg.L);
   s.zeta_dot = CalcOutputVelocity(s.T1, x, cfg.L);
   s.target = CalcTarget(i, ref, y, layout);
-  // Errors of SPEC.md §3 with s = tanh at unit scale.
+  // Errors of theory §3 with s = tanh at unit scale.
   s.e = s.zeta - s.target.position;
   s.e_dot = s.zeta_dot - s.target.velocity;
   for (int k = 0; k < 3; ++k) {
@@ -68,7 +124,7 @@ VehicleSignals<T> FormationController::CalcSignals(int i, const ReferenceSample&
     s.r[k] = s.e_dot[k] + T(cfg.lambda[k]) * s.tanh_e[k];
     s.tanh_r[k] = math::tanh(s.r[k]);
   }
-  // τ_ζ,c without the adaptive terms (SPEC.md §4); the NN and robust terms are added by
+  // τ_ζ,c without the adaptive terms (theory §4); the NN and robust terms are added by
   // CalcVehicle, which owns the estimates.
   const double kd_sign = config_.flips.kd ? -1.0 : 1.0;
   for (int k = 0; k < 3; ++k) {
@@ -81,7 +137,7 @@ template <class T>
 Vec3<T> FormationController::CalcNnTerm(int i, const T* state,
                                         const Eigen::Matrix<T, kNnInputs, 1>& xbar,
                                         const Vec3<T>& r, T* dstate) const {
-  // The SPEC.md §8 size N_h = 10 gets fixed-size matrices (unrolled, vectorised);
+  // The theory §8 size N_h = 10 gets fixed-size matrices (unrolled, vectorised);
   // every other size runs the same code with dynamic sizes on bounded storage.
   if (vehicle(i).hidden == 10) return CalcNnTermSized<T, 10>(i, state, xbar, r, dstate);
   return CalcNnTermSized<T, Eigen::Dynamic>(i, state, xbar, r, dstate);
@@ -100,23 +156,17 @@ Vec3<T> FormationController::CalcNnTermSized(int i, const T* state,
   using VMap = Eigen::Map<const Eigen::Matrix<T, kNnInputs, NH>>;
   const VehicleControlConfig& cfg = vehicle(i);
   const int nh = cfg.hidden;
-  const WMap W(state, nh + 1, 3);               // Ŵ, (N_h+1)×3
-  const VMap V(state + 3 * (nh + 1), kNnInputs, nh);  // V̂, n_x×N_h
-  // Clamp both estimates to their balls for this evaluation (SPEC.md §4).
+  const EstimateLayout l = Layout(i);
+  const WMap W(state + l.w_offset(), nh + 1, 3);  // Ŵ, (N_h+1)×3
+  const VMap V(state + l.v_offset(), kNnInputs, nh);  // V̂, n_x×N_h
+  // Clamp both estimates to their balls for this evaluation (theory §4).
   const T w2 = W.squaredNorm();
   const T v2 = V.squaredNorm();
   const T sw = BallScale(w2, cfg.w_max);
   const T sv = BallScale(v2, cfg.v_max);
-  // Hidden layer: z = V̂ᵀx̄, σ̄ = [1; σ(z)], σ̂′ = [0; diag(σ(1 − σ))].
   HiddenVec z(nh), dsigma(nh);
   HiddenBarVec sigma_bar(nh + 1);
-  z.noalias() = V.transpose().lazyProduct(xbar);
-  z *= sv;
-  sigma_bar[0] = T(1.0);
-  for (int k = 0; k < z.size(); ++k) {
-    sigma_bar[k + 1] = math::Sigmoid(z[k]);
-    dsigma[k] = sigma_bar[k + 1] * (T(1.0) - sigma_bar[k + 1]);
-  }
+  EvalHiddenLayer(V, sv, xbar, &z, &sigma_bar, &dsigma);
   const Vec3<T> out = sw * (W.transpose() * sigma_bar);
   if (dstate == nullptr) return out;
   // Ŵ law: Y_W = −γ_W [(σ̄ − σ̂′V̂ᵀx̄) rᵀ + κ_W Ŵ]; V̂ law: Y_V = −γ_V [x̄ rᵀŴᵀσ̂′ + κ_V V̂].
@@ -126,14 +176,14 @@ Vec3<T> FormationController::CalcNnTermSized(int i, const T* state,
   a[0] = w_sign;
   a.tail(nh) = w_sign * (sigma_bar.tail(nh) - dsigma.cwiseProduct(z));
   b = sw * (W.bottomRows(nh) * r).cwiseProduct(dsigma);  // σ̂′ᵀ Ŵ r
-  Eigen::Map<Eigen::Matrix<T, kRowsW, 3>> dW(dstate, nh + 1, 3);
-  Eigen::Map<Eigen::Matrix<T, kNnInputs, NH>> dV(dstate + 3 * (nh + 1), kNnInputs, nh);
+  Eigen::Map<Eigen::Matrix<T, kRowsW, 3>> dW(dstate + l.w_offset(), nh + 1, 3);
+  Eigen::Map<Eigen::Matrix<T, kNnInputs, NH>> dV(dstate + l.v_offset(), kNnInputs, nh);
   // Leakage first, then the rank-one term in place (no temporary for the outer product).
   dW = (T(-cfg.gamma_w * cfg.kappa_w) * sw) * W;
   dW.noalias() += (T(-cfg.gamma_w) * a) * r.transpose();
   dV = (T(-cfg.gamma_v * cfg.kappa_v) * sv) * V;
   dV.noalias() += xbar * (T(-cfg.gamma_v) * b).transpose();
-  // Proj(Â, Y; A_M): remove the outward component on or past the boundary (SPEC.md §4).
+  // Proj(Â, Y; A_M): remove the outward component on or past the boundary (theory §4).
   // The direction of Â is that of the clamped estimate, so tr(ÂᵀY)/‖Â‖² Â is the same.
   auto project = [](auto& dA, const auto& A, const T& norm2, double max) {
     const Tribool outside = math::GreaterEqual(norm2, T(max * max));
@@ -157,7 +207,7 @@ T FormationController::CalcRobustRate(int i, const T& rho_used, const T& rho_raw
                                       const Vec3<T>& r, const Vec3<T>& tanh_r_eps) const {
   const VehicleControlConfig& cfg = vehicle(i);
   const T rt = r.dot(tanh_r_eps);
-  // ρ̂̇ = γ [rᵀ tanh(r/ϵ) − κ_ρ ρ̂], zero when it would leave [0, ρ_M] (SPEC.md §4).
+  // ρ̂̇ = γ [rᵀ tanh(r/ϵ) − κ_ρ ρ̂], zero when it would leave [0, ρ_M] (theory §4).
   const T rate = T(cfg.gamma_rho) * (rt - T(cfg.kappa_rho) * rho_used);
   const Tribool up_blocked = math::GreaterEqual(rho_raw, T(cfg.rho_max)) &&
                              math::Greater(rate, T(0.0));
@@ -167,44 +217,55 @@ T FormationController::CalcRobustRate(int i, const T& rho_used, const T& rho_raw
 }
 
 template <class T>
+AdaptiveTerms<T> FormationController::CalcAdaptive(int i, const ReferenceSample& ref,
+                                                   const VecX<T>& y, const FleetLayout& layout,
+                                                   const VehicleSignals<T>& s,
+                                                   T* dstate) const {
+  const VehicleControlConfig& cfg = vehicle(i);
+  const EstimateLayout l = Layout(i);
+  const T* state = y.data() + (l.size() > 0 ? layout.ControllerOffset(i) : 0);
+  AdaptiveTerms<T> out;
+  if (l.nn) {
+    const PlantState<T> x = y.template segment<kPlantSize>(layout.PlantOffset(i));
+    out.xbar = BuildNnInput(s, x, ref.acceleration);
+    out.nn_output = CalcNnTerm(i, state, out.xbar, s.r, dstate);
+  }
+  if (l.robust) {
+    const int off = l.rho_offset();
+    out.rho_hat = math::Clamp(state[off], 0.0, cfg.rho_max);
+    for (int k = 0; k < 3; ++k) out.tanh_r_eps[k] = math::tanh(s.r[k] / T(cfg.epsilon));
+    if (dstate) dstate[off] = CalcRobustRate(i, out.rho_hat, state[off], s.r, out.tanh_r_eps);
+  }
+  return out;
+}
+
+template <class T>
+AdaptiveTerms<T> FormationController::CalcAdaptiveTerms(int i, const ReferenceSample& ref,
+                                                        const VecX<T>& y,
+                                                        const FleetLayout& layout,
+                                                        const VehicleSignals<T>& s) const {
+  return CalcAdaptive<T>(i, ref, y, layout, s, nullptr);
+}
+
+template <class T>
 Torque<T> FormationController::CalcVehicle(int i, double t, const VecX<T>& y,
                                            const FleetLayout& layout, VecX<T>* dy,
                                            VehicleProbe* probe) const {
   const VehicleControlConfig& cfg = vehicle(i);
   const ReferenceSample ref = EvalReference(config_.reference, t);
   VehicleSignals<T> s = CalcSignals(i, ref, y, layout);
-  const T* state = y.data() + (StateSize(i) > 0 ? layout.ControllerOffset(i) : 0);
-  T* dstate = (dy && StateSize(i) > 0) ? dy->data() + layout.ControllerOffset(i) : nullptr;
-  if (cfg.nn_enabled) {
-    // x̄ = [1; s(e); ė; ζ̇_d; a_ff; sθ; cθ; sψ; cψ; u; v; w; q; r] (SPEC.md §4).
-    const PlantState<T> x = y.template segment<kPlantSize>(layout.PlantOffset(i));
-    const Eigen::Vector3d& a_ff = ref.acceleration;
-    Eigen::Matrix<T, kNnInputs, 1> xbar;
-    xbar[0] = T(1.0);
-    for (int k = 0; k < 3; ++k) {
-      xbar[1 + k] = s.tanh_e[k];
-      xbar[4 + k] = s.e_dot[k];
-      xbar[7 + k] = s.target.velocity[k];
-      xbar[10 + k] = T(a_ff[k]);
-    }
-    xbar[13] = -s.T1(2, 0);  // sθ
-    xbar[14] = s.T1(2, 2);   // cθ
-    xbar[15] = -s.T1(0, 1);  // sψ
-    xbar[16] = s.T1(1, 1);   // cψ
-    for (int k = 0; k < 5; ++k) xbar[17 + k] = x[plant::kU + k];
-    s.nn_output = CalcNnTerm(i, state, xbar, s.r, dstate);
+  const EstimateLayout l = Layout(i);
+  const T* state = y.data() + (l.size() > 0 ? layout.ControllerOffset(i) : 0);
+  T* dstate = (dy && l.size() > 0) ? dy->data() + layout.ControllerOffset(i) : nullptr;
+  const AdaptiveTerms<T> adaptive = CalcAdaptive(i, ref, y, layout, s, dstate);
+  if (l.nn) {
+    s.nn_output = adaptive.nn_output;
     const double sign = config_.flips.nn_output ? -1.0 : 1.0;
     s.tau_zeta_c += T(sign) * s.nn_output;
   }
-  if (cfg.robust_enabled) {
-    const int off = RhoOffset(i);
-    s.rho_hat = math::Clamp(state[off], 0.0, cfg.rho_max);
-    Vec3<T> tanh_r_eps;
-    for (int k = 0; k < 3; ++k) {
-      tanh_r_eps[k] = math::tanh(s.r[k] / T(cfg.epsilon));
-      s.tau_zeta_c[k] -= s.rho_hat * tanh_r_eps[k];
-    }
-    if (dstate) dstate[off] = CalcRobustRate(i, s.rho_hat, state[off], s.r, tanh_r_eps);
+  if (l.robust) {
+    s.rho_hat = adaptive.rho_hat;
+    for (int k = 0; k < 3; ++k) s.tau_zeta_c[k] -= s.rho_hat * adaptive.tanh_r_eps[k];
   }
   s.tau_c = CalcBodyTorque(s.T1, s.tau_zeta_c, cfg.L);
   if (probe) {
@@ -216,11 +277,10 @@ Torque<T> FormationController::CalcVehicle(int i, double t, const VecX<T>& y,
     }
     probe->rho_hat = math::Value(s.rho_hat);
     probe->w_norm = probe->v_norm = 0.0;
-    if (cfg.nn_enabled) {
-      const int nw = 3 * (cfg.hidden + 1), nv = kNnInputs * cfg.hidden;
+    if (l.nn) {
       double w2 = 0.0, v2 = 0.0;
-      for (int k = 0; k < nw; ++k) w2 += math::Square(math::Value(state[k]));
-      for (int k = 0; k < nv; ++k) v2 += math::Square(math::Value(state[nw + k]));
+      for (int k = 0; k < l.w_size(); ++k) w2 += math::Square(math::Value(state[l.w_offset() + k]));
+      for (int k = 0; k < l.v_size(); ++k) v2 += math::Square(math::Value(state[l.v_offset() + k]));
       probe->w_norm = std::sqrt(w2);
       probe->v_norm = std::sqrt(v2);
     }

@@ -73,37 +73,15 @@ FormationController::FormationController(FormationConfig config, const Fleet& fl
   }
 }
 
-int FormationController::StateSize(int i) const {
-  return NnSize(i) + (vehicle(i).robust_enabled ? 1 : 0);
-}
-
 void FormationController::InitState(int i, double* out) const {
   const VehicleControlConfig& v = vehicle(i);
-  // Ŵ(0) = 0, V̂(0) ~ U[−0.5, 0.5] from the vehicle's seed, ρ̂(0) = 0 (SPEC.md §4).
+  // Ŵ(0) = 0, V̂(0) ~ U[−0.5, 0.5] from the vehicle's seed, ρ̂(0) = 0 (theory §4).
   std::fill(out, out + StateSize(i), 0.0);
   if (v.nn_enabled) {
     std::mt19937_64 rng(v.seed);
     std::uniform_real_distribution<double> uniform(-0.5, 0.5);
     double* V = out + VOffset(i);
     for (int k = 0; k < kNnInputs * v.hidden; ++k) V[k] = uniform(rng);
-  }
-}
-
-void FormationController::PostStep(int i, double* state) const {
-  // Rescale any estimate past its bound after each step (SPEC.md §4).
-  const VehicleControlConfig& v = vehicle(i);
-  auto rescale = [](double* a, int n, double max) {
-    Eigen::Map<Eigen::VectorXd> v(a, n);
-    const double n2 = v.squaredNorm();
-    if (n2 > max * max) v *= max / std::sqrt(n2);
-  };
-  if (v.nn_enabled) {
-    rescale(state + WOffset(i), 3 * (v.hidden + 1), v.w_max);
-    rescale(state + VOffset(i), kNnInputs * v.hidden, v.v_max);
-  }
-  if (v.robust_enabled) {
-    double& rho = state[RhoOffset(i)];
-    rho = std::min(std::max(rho, 0.0), v.rho_max);
   }
 }
 

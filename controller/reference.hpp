@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The leader's reference ζ_r(t) and its first two derivatives (SPEC.md §3, §8): helix,
+/// The leader's reference ζ_r(t) and its first two derivatives (theory §3, §8): helix,
 /// straight line, or a waypoint polyline with smooth (C²) velocity.
 
 #include <Eigen/Core>
@@ -9,6 +9,7 @@
 
 namespace auvform {
 
+/// The leader's reference at one instant (earth frame; docs/theory.md §3).
 struct ReferenceSample {
   Eigen::Vector3d position;      ///< ζ_r [m]
   Eigen::Vector3d velocity;      ///< ζ̇_r [m/s]

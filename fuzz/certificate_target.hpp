@@ -18,8 +18,8 @@
 #include <string>
 #include <string_view>
 
-#include "app/scenario.hpp"
-#include "app/version.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/version.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "verification/certificate.hpp"
 

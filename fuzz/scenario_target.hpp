@@ -18,7 +18,7 @@
 #include <string>
 #include <string_view>
 
-#include "app/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "controller/closed_loop.hpp"
 #include "controller/formation_controller.hpp"
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The contract the witness fuzzer checks (fuzz/witness_fuzzer.cpp): the reader of
-/// `auvform replay` (verification/adversary_witness.hpp, ReadSidecar + ReadWitness), shared
+/// `auvform replay` (adversary/witness.hpp, ReadSidecar + ReadWitness), shared
 /// with the regression test of tests/reliability (issue 8).
 ///
 /// Input layout: byte 0 picks the problem (bit 0 clear: the built-in scenario's adversary
@@ -20,10 +20,10 @@
 #include <string>
 #include <string_view>
 
-#include "app/scenario.hpp"
-#include "app/scenario_adversary.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/scenario_adversary.hpp"
 #include "fuzz/fuzz_support.hpp"
-#include "verification/adversary_witness.hpp"
+#include "adversary/witness.hpp"
 
 namespace auvform::fuzz {
 namespace witness_detail {

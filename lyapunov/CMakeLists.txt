@@ -1,8 +1,8 @@
-# The Lyapunov module (SPEC.md §5). bounds.cpp: the §5 constants for double and Interval
+# The Lyapunov module (docs/theory.md §5). bounds.cpp: the §5 constants for double and Interval
 # (used by the trajectory checks of issue 4 and by obligation O4 of issue 5).
 add_library(auvform_lyapunov
   bounds.cpp
-  # Trajectory checks of issue 4 (SPEC.md §3, §5, O5).
+  # Trajectory checks of issue 4 (docs/theory.md §3, §5, O5).
   assumptions.cpp
   monitor_output.cpp
   nn_features.cpp
@@ -10,5 +10,4 @@ add_library(auvform_lyapunov
   second_order.cpp
   trajectory_monitor.cpp
 )
-target_include_directories(auvform_lyapunov PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(auvform_lyapunov PUBLIC auvform_model auvform_controller nlohmann_json::nlohmann_json)

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The assumptions of the §5 theorem measured a posteriori on one run (SPEC.md §5, O5 of
+/// The assumptions of the §5 theorem measured a posteriori on one run (theory §5, O5 of
 /// §6), labelled "sampled": ideal output weights W* fitted by linear least squares of the
 /// disturbance-free part of F on σ̄(V̂ᵀx̄) with V̂ frozen at its final value, the
 /// approximation error ε_N that fit achieves, ‖W*‖_F against W_M, the ρ that the
@@ -50,7 +50,7 @@ struct WeightFit {
 struct AssumptionCheck {
   int samples{0};
   bool nn_fitted{false};     ///< false when the NN is off (no σ̄ to fit on)
-  /// W*: the minimum-norm least-squares fit (SVD), SPEC.md §5's "ideal weights" on this run.
+  /// W*: the minimum-norm least-squares fit (SVD), theory §5's "ideal weights" on this run.
   WeightFit w_star;
   /// The least-squares fit subject to ‖W‖_F ≤ W_M (Tikhonov path, bisection on the
   /// multiplier): equal to W* when ‖W*‖_F ≤ W_M. The ρ verdict uses this one, since it is

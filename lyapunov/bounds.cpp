@@ -31,7 +31,7 @@ bool CertainlyNonNegative(const T& x) {
 inline double UpperEnd(double x) { return x; }
 inline double UpperEnd(const Interval& x) { return x.upper(); }
 
-/// α(V̄)V̄ − c, increasing in V̄ (SPEC.md §5).
+/// α(V̄)V̄ − c, increasing in V̄ (theory §5).
 template <class T>
 T LevelExcess(const BoundInputs<T>& in, const T& c, double v_bar) {
   return CalcRateAtLevel(in, v_bar) * T(v_bar) - c;

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The constants and bounds of the Lyapunov analysis, SPEC.md §5 (reconstruction [R]),
+/// The constants and bounds of the Lyapunov analysis, theory §5 (reconstruction [R]),
 /// as templates over the scalar: `double` for the Lyapunov module's trajectory checks and
-/// `Interval` for the certified values of obligation O4 (SPEC.md §6). Instantiated for
+/// `Interval` for the certified values of obligation O4 (theory §6). Instantiated for
 /// both in bounds.cpp.
 ///
 /// Everything here is conditional on hypothesis H_sat (no saturation, §5) and on the NN
@@ -25,11 +25,11 @@ template <class T>
 T Lift(double x);
 
 /// arccosh(exp(a)) for a ≥ 0, as a + log1p(√(−expm1(−2a))): no overflow for large a,
-/// no cancellation for small a (SPEC.md §5). Increasing in a.
+/// no cancellation for small a (theory §5). Increasing in a.
 template <class T>
 T ArccoshExp(const T& a);
 
-/// β(ē) = tanh²ē / ln cosh ē, strictly decreasing on (0, ∞), β(0⁺) = 2 (SPEC.md §5).
+/// β(ē) = tanh²ē / ln cosh ē, strictly decreasing on (0, ∞), β(0⁺) = 2 (theory §5).
 template <class T>
 T Beta(const T& e_bar);
 
@@ -48,7 +48,7 @@ struct BoundInputs {
 template <class T>
 BoundInputs<T> MakeBoundInputs(const VehicleControlConfig& gains, const AuvParams<double>& params);
 
-/// c = ½κ_W W_M² + ½κ_V V_M² + ½κ_ρ ρ_M² + 3·0.2785 ρ_M ϵ (SPEC.md §5; 3·0.2785 = 0.8355,
+/// c = ½κ_W W_M² + ½κ_V V_M² + ½κ_ρ ρ_M² + 3·0.2785 ρ_M ϵ (theory §5; 3·0.2785 = 0.8355,
 /// one 0.2785ϵ per ζ channel from lemma O1.robust).
 template <class T>
 T CalcConstantC(const BoundInputs<T>& in);

@@ -51,7 +51,7 @@ Json SemiGlobalJson(const SemiGlobalResult& sg) {
           {"e_bar", ok ? Num(b.e_bar) : Json(nullptr)},
           {"r_bar", ok ? Num(b.r_bar) : Json(nullptr)},
           {"arithmetic", "floating point (the rigorous interval version is obligation O4)"},
-          {"conditional_on", Json::array({"H_sat", "NN approximation assumptions of SPEC.md §5"})}};
+          {"conditional_on", Json::array({"H_sat", "NN approximation assumptions of docs/theory.md §5"})}};
 }
 
 Json EnvelopeJson(const VehicleResult& v) {
@@ -72,10 +72,10 @@ Json EnvelopeJson(const VehicleResult& v) {
           {"max_ratio_V_e_over_V_env", applies ? Num(e.max_ratio) : Json(nullptr)},
           {"max_ratio_t", applies ? Json(e.max_ratio_t) : Json(nullptr)},
           {"arithmetic", "floating point, every integrator step"},
-          {"conditional_on", Json::array({"H_sat", "NN approximation assumptions of SPEC.md §5"})},
+          {"conditional_on", Json::array({"H_sat", "NN approximation assumptions of docs/theory.md §5"})},
           {"hypotheses_not_met_on_this_run", voided},
           {"note", "a violation while a hypothesis is not met refutes the hypothesis on this run, "
-                   "not the algebra of SPEC.md §5"}};
+                   "not the algebra of docs/theory.md §5"}};
 }
 
 Json A0Json(const A0Result& a) {
@@ -96,7 +96,7 @@ Json SaturationJson(const SaturationResult& s) {
           {"total_time", s.time.sum()},
           {"peak_tau_c", Channels(s.peak)},
           {"limit", Channels(s.limit)},
-          {"H_sat", s.any() ? "violated: every conclusion of SPEC.md §5 is void on this run "
+          {"H_sat", s.any() ? "violated: every conclusion of docs/theory.md §5 is void on this run "
                               "from the first saturation event on"
                             : "held on this run (no commanded torque beyond its limit)"}};
 }
@@ -208,7 +208,7 @@ nlohmann::ordered_json MonitorJson(const MonitorResult& r) {
                        "J^-T tau_s - M r_dot - M_dot r / 2 with r_dot, M_dot by forward-mode AD "
                        "along the closed-loop vector field plus the exact reference time part"},
         {"dVdt_residual", "|dV_e/dt(AD) - identity RHS| / max(|dV_e/dt(AD)|, sum of |RHS terms|, "
-                          "1e-12 W); RHS of SPEC.md §5 with F_model and the correct control law"},
+                          "1e-12 W); RHS of docs/theory.md §5 with F_model and the correct control law"},
         {"tightness_ratio", "max_k late |e_k| / e_inf,k over t >= t_final/2"},
         {"V_e", "r^T M r / 2 + sum_k k_pk ln cosh e_k"}}},
       {"steps_observed", r.steps},
@@ -216,7 +216,7 @@ nlohmann::ordered_json MonitorJson(const MonitorResult& r) {
       {"completed", r.completed},
       {"H_sat", {{"held", !saturated},
                  {"note", saturated ? "at least one vehicle commanded torque beyond its limit: "
-                                      "SPEC.md §5 assumes tau_s = tau_c, so its conclusions "
+                                      "docs/theory.md §5 assumes tau_s = tau_c, so its conclusions "
                                       "are void on this run after the first event"
                                     : "no saturation on this run"}}},
       {"vehicles", vehicles},

@@ -88,11 +88,11 @@ void PointEvaluator::EvaluateAutoDiff(int i, const InstantInputs& in, PointCheck
       m_dot(a, b) = Derivative(M(a, b));
     }
   }
-  // F_sim = τ_ζ − Mṙ − ½Ṁr with τ_ζ = J⁻ᵀτ_s, the applied torque (SPEC.md §3).
+  // F_sim = τ_ζ − Mṙ − ½Ṁr with τ_ζ = J⁻ᵀτ_s, the applied torque (theory §3).
   const VehicleProbe& p = (*in.probe)[static_cast<std::size_t>(i)];
   const Eigen::Vector3d tau_zeta = CalcOutputForce(out->signals.T1, p.tau_s, cfg.L);
   out->f_sim = tau_zeta - m_val * r_dot - 0.5 * m_dot * r_val;
-  // dV_e/dt along f, V_e = ½rᵀMr + Σ k_pk ln cosh e_k (SPEC.md §5).
+  // dV_e/dt along f, V_e = ½rᵀMr + Σ k_pk ln cosh e_k (theory §5).
   AutoDiff v_e(0.0);
   for (int a = 0; a < 3; ++a) {
     for (int b = 0; b < 3; ++b) {
@@ -129,7 +129,7 @@ PointCheck PointEvaluator::Evaluate(int i, const InstantInputs& in) const {
   const Eigen::VectorXd& y = *in.y;
   PointCheck pc;
   pc.signals = controller().CalcSignals<double>(i, in.ref, y, layout());
-  pc.adaptive = EvalAdaptiveTerms(controller(), i, pc.signals, in.ref.acceleration, y, layout());
+  pc.adaptive = EvalAdaptiveTerms(controller(), i, in.ref, pc.signals, y, layout());
   const int off = layout().PlantOffset(i);
   const PlantState<double> x = y.segment<kPlantSize>(off);
   const VehicleProbe& p = (*in.probe)[static_cast<std::size_t>(i)];

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The pointwise checks of SPEC.md §3, §5 (obligation O5 of §6) at one instant (t, y) of a
+/// The pointwise checks of theory §3, §5 (obligation O5 of §6) at one instant (t, y) of a
 /// closed-loop formation run, for one vehicle:
 ///  * F two ways: F_model from the formulas (lyapunov/second_order.hpp) and
 ///    F_sim = τ_ζ − Mṙ − ½Ṁr, where ṙ and Ṁ are forward-mode AutoDiff directional
@@ -9,7 +9,7 @@
 ///    ∂ζ̇_d/∂t = ζ̈_r), added exactly — no finite differences.
 ///  * dV_e/dt two ways: the AutoDiff directional derivative of
 ///    V_e = ½rᵀMr + Σ k_pk ln cosh e_k (plus its explicit time part), and the right-hand
-///    side of the identity of SPEC.md §5 evaluated with F_model and the control law's
+///    side of the identity of theory §5 evaluated with F_model and the control law's
 ///    correct signs.
 
 #include <Eigen/Core>
@@ -55,7 +55,7 @@ struct IdentityTerms {
 /// The result for one vehicle at one instant.
 struct PointCheck {
   VehicleSignals<double> signals;  ///< e, ė, r, ζ, ζ_d, ... as the controller computes them
-  AdaptiveTerms adaptive;          ///< Ŵᵀσ̄̂, ρ̂, x̄ as used
+  AdaptiveTerms<double> adaptive;  ///< Ŵᵀσ̄̂, ρ̂, x̄ as used
   Eigen::Matrix3d M;               ///< M [kg]
   double v_e{0.0};                 ///< V_e [J]
   Eigen::Vector3d f_model, f_sim;  ///< F two ways [N]
@@ -87,7 +87,7 @@ class PointEvaluator {
   /// The checks of vehicle i at the prepared instant.
   PointCheck Evaluate(int i, const InstantInputs& in) const;
 
-  /// V_e of vehicle i at (t, y) (SPEC.md §5) [J].
+  /// V_e of vehicle i at (t, y) (theory §5) [J].
   double CalcVe(int i, double t, const Eigen::VectorXd& y) const;
 
  private:

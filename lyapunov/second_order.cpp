@@ -8,7 +8,7 @@ namespace auvform {
 namespace lyapunov {
 namespace {
 
-/// J̇ν + δ̇ = Ṫ₁g + T₁[0, v̇, ẇ]ᵀ (SPEC.md §2), with the test-only sign fault on Ṫ₁g.
+/// J̇ν + δ̇ = Ṫ₁g + T₁[0, v̇, ẇ]ᵀ (theory §2), with the test-only sign fault on Ṫ₁g.
 Eigen::Vector3d CalcAccelerationBias(const Eigen::Matrix3d& T1, const PlantState<double>& x,
                                      const PlantState<double>& x_dot, double L,
                                      double jdot_sign) {
@@ -29,7 +29,7 @@ Eigen::Vector3d RotateYaw(double psi, const Eigen::Vector3d& d) {
 Eigen::Vector3d CalcOutputAcceleration(const PlantState<double>& x,
                                        const PlantState<double>& x_dot, double L) {
   const Eigen::Matrix3d T1 = CalcRotationT1(x[plant::kTheta], x[plant::kPsi]);
-  // B_L ν̇ = [u̇, L ṙ, −L q̇]ᵀ (SPEC.md §2).
+  // B_L ν̇ = [u̇, L ṙ, −L q̇]ᵀ (theory §2).
   const Eigen::Vector3d bl_nu_dot(x_dot[plant::kU], L * x_dot[plant::kR], -L * x_dot[plant::kQ]);
   return T1 * bl_nu_dot + CalcAccelerationBias(T1, x, x_dot, L, 1.0);
 }
@@ -45,7 +45,7 @@ Eigen::Vector3d CalcTargetAcceleration(const FormationController& ctl, int i,
   Eigen::Vector3d acc = CalcOutputAcceleration(xj, xj_dot, ctl.vehicle(j).L);
   if (!cfg.rotating_offset) return acc;
   // Δ(t) = R_z(ψ_j)Δᵇ: Δ̈ = ψ̈_j S R_zΔᵇ + ψ̇_j² S² R_zΔᵇ, with ψ̇ = r/cθ and
-  // ψ̈ = ṙ/cθ + r q sθ/cθ² (SPEC.md §1, §3).
+  // ψ̈ = ṙ/cθ + r q sθ/cθ² (theory §1, §3).
   const double ct = std::cos(xj[plant::kTheta]), st = std::sin(xj[plant::kTheta]);
   const double yaw_rate = xj[plant::kR] / ct;
   const double yaw_acc = xj_dot[plant::kR] / ct + xj[plant::kR] * xj_dot[plant::kTheta] * st / (ct * ct);
@@ -66,7 +66,7 @@ SecondOrderModel CalcSecondOrderModel(const AuvParams<double>& p, const VehicleC
   using namespace plant;
   const double L = cfg.L;
   const double u = x[kU], v = x[kV], w = x[kW], q = x[kQ], r = x[kR];
-  // Paper eq. (6) in the order ν = [u, q, r] (SPEC.md §1).
+  // Paper eq. (6) in the order ν = [u, q, r] (theory §1).
   const Torque<double> coriolis(-p.m22 * v * r + p.m33 * w * q, -(p.m33 - p.m11) * u * w,
                                 -(p.m11 - p.m22) * u * v);
   const Torque<double> damping(Damping(p.d11, p.d11q, u), Damping(p.d55, p.d55q, q),
@@ -80,10 +80,10 @@ SecondOrderModel CalcSecondOrderModel(const AuvParams<double>& p, const VehicleC
   m.M_dot = CalcInertiaMDot(s.T1, lambda_m, omega);
   const double jdot_sign = faults.flip_jdot_term ? -1.0 : 1.0;
   const Eigen::Vector3d bias = CalcAccelerationBias(s.T1, x, x_dot, L, jdot_sign);
-  // h = J⁻ᵀ(C₁ν + D₁ν + G₁ + τ_w1) − M(J̇ν + δ̇) − ½Ṁζ̇ (SPEC.md §3).
+  // h = J⁻ᵀ(C₁ν + D₁ν + G₁ + τ_w1) − M(J̇ν + δ̇) − ½Ṁζ̇ (theory §3).
   m.h = CalcOutputForce(s.T1, Torque<double>(coriolis + damping + gravity + tau_w1), L) -
         m.M * bias - 0.5 * m.M_dot * s.zeta_dot;
-  // F = h + ½Ṁ(ζ̇_d − Λs(e)) + Mζ̈_d − MΛs′(e)ė, s′ = 1 − tanh² (SPEC.md §3).
+  // F = h + ½Ṁ(ζ̇_d − Λs(e)) + Mζ̈_d − MΛs′(e)ė, s′ = 1 − tanh² (theory §3).
   const Eigen::Vector3d lambda_s = cfg.lambda.cwiseProduct(s.tanh_e);
   Eigen::Vector3d lambda_ds_edot;
   for (int k = 0; k < 3; ++k) {
@@ -119,7 +119,7 @@ std::vector<Eigen::Vector3d> CalcDisturbancePartsOfF(
     if (vehicles[i].leader < 0) continue;
     const auto j = static_cast<std::size_t>(vehicles[i].leader);
     const Eigen::Matrix3d M_i = CalcInertiaM(T1[i], lambda_m[i]);
-    // M_j⁻¹ = T₁,j Λ_M,j⁻¹ T₁,jᵀ (T₁ orthonormal, SPEC.md §2).
+    // M_j⁻¹ = T₁,j Λ_M,j⁻¹ T₁,jᵀ (T₁ orthonormal, theory §2).
     const Eigen::Vector3d leader_acc =
         T1[j] * (T1[j].transpose() * own[j]).cwiseQuotient(lambda_m[j]);
     parts[i] -= M_i * leader_acc;

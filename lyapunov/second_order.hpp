@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The second-order model of SPEC.md §3 evaluated from its formulas ("F_model"):
+/// The second-order model of theory §3 evaluated from its formulas ("F_model"):
 ///   h = J⁻ᵀ(C₁ν + D₁ν + G₁ + τ_w1) − M(J̇ν + δ̇) − ½Ṁζ̇,
 ///   F = h + ½Ṁ(ζ̇_d − Λs(e)) + Mζ̈_d − MΛs′(e)ė,
 /// with ζ̈_d the true acceleration of the target (the reference's ζ̈_r for a vehicle
@@ -18,17 +18,17 @@ namespace auvform {
 namespace lyapunov {
 
 /// Test-only switches that break the formulas on purpose, to show that the F check of
-/// SPEC.md §3 can fail. Never set outside tests.
+/// theory §3 can fail. Never set outside tests.
 struct ModelFaults {
-  bool flip_jdot_term{false};  ///< use −Ṫ₁g instead of +Ṫ₁g in J̇ν + δ̇ (SPEC.md §2)
+  bool flip_jdot_term{false};  ///< use −Ṫ₁g instead of +Ṫ₁g in J̇ν + δ̇ (theory §2)
 };
 
-/// ζ̈ of a vehicle's output point from its plant state x and derivative ẋ (SPEC.md §2):
+/// ζ̈ of a vehicle's output point from its plant state x and derivative ẋ (theory §2):
 /// ζ̈ = Jν̇ + J̇ν + δ̇ = T₁(B_L ν̇ + [Ω]×g + [0, v̇, ẇ]ᵀ) [m/s²].
 Eigen::Vector3d CalcOutputAcceleration(const PlantState<double>& x,
                                        const PlantState<double>& x_dot, double L);
 
-/// ζ̈_d of vehicle i (SPEC.md §3). `y_dot` holds the plant derivatives of every vehicle
+/// ζ̈_d of vehicle i (theory §3). `y_dot` holds the plant derivatives of every vehicle
 /// at (t, y) in the plant slots of the stacked layout (the controller slots are unused).
 Eigen::Vector3d CalcTargetAcceleration(const FormationController& controller, int i,
                                        const ReferenceSample& ref, const Eigen::VectorXd& y,
@@ -42,7 +42,7 @@ struct SecondOrderModel {
   Eigen::Vector3d F;       ///< F [N]
 };
 
-/// h and F of SPEC.md §3 for one vehicle.
+/// h and F of theory §3 for one vehicle.
 /// @param x, x_dot  the vehicle's plant state and derivative (x_dot with the same τ_w)
 /// @param tau_w     the disturbance [τ_wu, τ_wv, τ_ww, τ_wq, τ_wr] used in x_dot
 /// @param target_acceleration ζ̈_d [m/s²]
@@ -56,14 +56,14 @@ SecondOrderModel CalcSecondOrderModel(const AuvParams<double>& params,
                                       const ModelFaults& faults = {});
 
 /// F_dist = T₁[τ_wu, τ_wr/L + m66τ_wv/(L²m22), −τ_wq/L + m55τ_ww/(L²m33)]ᵀ, the
-/// disturbance part of h (SPEC.md §3) [N]. For a follower F also carries its leader's
+/// disturbance part of h (theory §3) [N]. For a follower F also carries its leader's
 /// disturbances through ζ̈_j; the checks take the disturbance-free part of F as F
 /// evaluated with τ_w ≡ 0 on every vehicle instead (exact, F is affine in τ_w).
 Eigen::Vector3d CalcDisturbanceForce(const AuvParams<double>& params, double L,
                                      const Eigen::Matrix3d& T1,
                                      const DisturbanceVec<double>& tau_w);
 
-/// The whole disturbance-driven part of every vehicle's F at one instant [N]. SPEC.md §3
+/// The whole disturbance-driven part of every vehicle's F at one instant [N]. theory §3
 /// calls F_dist "the disturbance-driven part of F", which holds only for a vehicle that
 /// tracks the reference. A follower i of j has ζ̈_d = ζ̈_j, and ζ̈_j carries −M_j⁻¹F_dist,j,
 /// so its part is F_dist,i − M_i M_j⁻¹ F_dist,j; with a rotating offset ζ̈_d also carries

@@ -22,7 +22,7 @@ void JudgeSemiGlobal(const VehicleControlConfig& cfg, SemiGlobalResult* sg) {
   const SemiGlobalBounds<double>& b = sg->bounds;
   if (!cfg.nn_enabled || !cfg.robust_enabled) {
     sg->verdict = Verdict::kInconclusive;
-    sg->reason = "the theorem of SPEC.md §5 is stated for the full controller (NN and robust "
+    sg->reason = "the theorem of docs/theory.md §5 is stated for the full controller (NN and robust "
                  "term on); this vehicle has one of them switched off";
   } else if (b.exists != Tribool::kTrue) {
     sg->verdict = Verdict::kInconclusive;
@@ -37,7 +37,7 @@ void JudgeSemiGlobal(const VehicleControlConfig& cfg, SemiGlobalResult* sg) {
     sg->verdict = Verdict::kProved;
     sg->reason = "c = " + Number(b.c) + " < min lambda * min k_p = " + Number(b.threshold) +
                  " (floating point); {V <= V_bar} is invariant, conditional on H_sat and the "
-                 "NN approximation assumptions of SPEC.md §5";
+                 "NN approximation assumptions of docs/theory.md §5";
   }
 }
 
@@ -143,7 +143,7 @@ void TrajectoryMonitor::ObserveVehicle(int i, double t, const PointCheck& pc,
   res.dvdt_check.residual.Update(pc.dvdt_residual, t, x);
   const double v_env = EnvelopeAt(i, t);
   if (!std::isnan(v_env)) UpdateEnvelope(t, pc.v_e, v_env, x, &res.envelope);
-  // A0 (SPEC.md §2): |θ| < π/2, v, w bounded.
+  // A0 (theory §2): |θ| < π/2, v, w bounded.
   res.a0.theta.Update(std::fabs(x[plant::kTheta]), t, x);
   res.a0.v.Update(std::fabs(x[plant::kV]), t, x);
   res.a0.w.Update(std::fabs(x[plant::kW]), t, x);
@@ -172,7 +172,7 @@ void TrajectoryMonitor::ObserveVehicle(int i, double t, const PointCheck& pc,
 
 void TrajectoryMonitor::UpdateEnvelope(double t, double v_e, double v_env,
                                        const PlantState<double>& x, EnvelopeResult* env) {
-  // Finite-time envelope V_e(t) ≤ V_env(t) of SPEC.md §5.
+  // Finite-time envelope V_e(t) ≤ V_env(t) of theory §5.
   const double ratio = v_e / v_env;
   if (ratio > env->max_ratio) {
     env->max_ratio = ratio;

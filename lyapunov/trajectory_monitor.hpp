@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Obligation O5 of SPEC.md §6 on one formation run: a StepObserver that evaluates, at
+/// Obligation O5 of theory §6 on one formation run: a StepObserver that evaluates, at
 /// every integrator step and for every vehicle, the F and dV_e/dt identities
 /// (lyapunov/point_check.hpp), the finite-time envelope V_e(t) ≤ V_env(t) of §5, the
 /// standing assumption A0, saturation events and the late formation error; at every
@@ -17,12 +17,11 @@
 #include "lyapunov/bounds.hpp"
 #include "lyapunov/point_check.hpp"
 #include "model/simulator.hpp"
-#include "verification/verdict.hpp"
+#include "common/verdict.hpp"
 
 namespace auvform {
 namespace lyapunov {
 
-using verification::Verdict;
 
 /// Relative residual above which an identity check is REFUTED: rounding level with room
 /// for the ~10³ operations of one evaluation (observed maxima are ~10⁻¹⁴).

@@ -1,7 +1,2 @@
-add_library(auvform_model
-  ../common/interval.cpp
-  ../common/interrupt.cpp
-  disturbance.cpp
-)
-target_include_directories(auvform_model PUBLIC ${PROJECT_SOURCE_DIR})
+add_library(auvform_model disturbance.cpp)
 target_link_libraries(auvform_model PUBLIC auvform_common)

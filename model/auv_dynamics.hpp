@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// 5-DOF underactuated AUV kinematics and dynamics (SPEC.md §1, paper eqs. 1–3 with the
+/// 5-DOF underactuated AUV kinematics and dynamics (theory §1, paper eqs. 1–3 with the
 /// τ_ww correction in heave) and actuator saturation. Templates over the scalar T.
 
 #include "common/math.hpp"
@@ -15,7 +15,7 @@ T Damping(const T& d, const T& d_quad, const T& x) {
   return d * x + d_quad * math::abs(x) * x;
 }
 
-/// Time derivative of the plant state (SPEC.md §1).
+/// Time derivative of the plant state (theory §1).
 /// @param tau_applied applied torques τ_s = [τ_u, τ_q, τ_r] (N, N·m, N·m)
 /// @param tau_w disturbance [τ_wu, τ_wv, τ_ww, τ_wq, τ_wr] (N, N, N, N·m, N·m)
 /// Kinematics ψ̇ = r / cos θ is singular at |θ| = π/2; the simulator stops at θ_max first.
@@ -41,7 +41,7 @@ PlantState<T> CalcPlantDerivative(const AuvParams<TP>& p, const PlantState<T>& s
   ds[kZ] = -sth * u + cth * w;
   ds[kTheta] = q;
   ds[kPsi] = r / cth;
-  // Dynamics, eq. (3), heave driven by τ_ww (SPEC.md §1 correction of the excerpt).
+  // Dynamics, eq. (3), heave driven by τ_ww (theory §1 correction of the excerpt).
   const T m11 = T(p.m11), m22 = T(p.m22), m33 = T(p.m33), m55 = T(p.m55), m66 = T(p.m66);
   ds[kU] = (m22 * v * r - m33 * w * q - Damping(T(p.d11), T(p.d11q), u) + tau_applied[0] -
             tau_w[0]) / m11;
@@ -54,7 +54,7 @@ PlantState<T> CalcPlantDerivative(const AuvParams<TP>& p, const PlantState<T>& s
   return ds;
 }
 
-/// Applied torque τ_s = sat(τ_c), componentwise (SPEC.md §1).
+/// Applied torque τ_s = sat(τ_c), componentwise (theory §1).
 template <class T>
 Torque<T> Saturate(const Torque<T>& tau_c, const ActuatorLimits& lim) {
   return Torque<T>(math::Clamp(tau_c[0], -lim.tau_u, lim.tau_u),
@@ -62,7 +62,7 @@ Torque<T> Saturate(const Torque<T>& tau_c, const ActuatorLimits& lim) {
                    math::Clamp(tau_c[2], -lim.tau_r, lim.tau_r));
 }
 
-/// Kinetic plus restoring energy E + P (SPEC.md §1 energy identity) [J].
+/// Kinetic plus restoring energy E + P (theory §1 energy identity) [J].
 /// P = ρg∇GM_L (1 − cθ) is evaluated as 2ρg∇GM_L sin²(θ/2), the same function without
 /// the cancellation of 1 − cθ near θ = 0 (which costs all relative accuracy there).
 template <class T, class TP>
@@ -76,7 +76,7 @@ T CalcMechanicalEnergy(const AuvParams<TP>& p, const PlantState<T>& s) {
   return kinetic + potential;
 }
 
-/// Right-hand side of the energy identity d(E+P)/dt (SPEC.md §1) [W]: input power minus
+/// Right-hand side of the energy identity d(E+P)/dt (theory §1) [W]: input power minus
 /// damping dissipation minus disturbance power.
 template <class T, class TP>
 T CalcEnergyRate(const AuvParams<TP>& p, const PlantState<T>& s, const Torque<T>& tau_s,

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Parameters of the 5-DOF underactuated AUV (SPEC.md §1, paper eq. 3) and its actuator
+/// Parameters of the 5-DOF underactuated AUV (theory §1, paper eq. 3) and its actuator
 /// limits. A plain struct over the scalar with Cast<U>() so a double model becomes an
 /// Interval model whose masses may be ranges.
 
@@ -8,7 +8,7 @@
 
 namespace auvform {
 
-/// Mass, damping and restoring parameters of one AUV (SI units). Defaults: SPEC.md §1.
+/// Mass, damping and restoring parameters of one AUV (SI units). Defaults: theory §1.
 template <class T>
 struct AuvParams {
   T m11{215.0};  ///< surge mass incl. added mass [kg]
@@ -21,10 +21,13 @@ struct AuvParams {
   T d33{100.0};  ///< linear heave damping [kg/s]
   T d55{50.0};   ///< linear pitch damping [kg·m²/s]
   T d66{50.0};   ///< linear yaw damping [kg·m²/s]
+  ///@{
   /// Optional quadratic damping d_ii,2 |x| x (default 0), order u, v, w, q, r.
   T d11q{0.0}, d22q{0.0}, d33q{0.0}, d55q{0.0}, d66q{0.0};
+  ///@}
   T rho_g_nabla_gml{36.26};  ///< restoring coefficient ρ g ∇ GM_L [N·m]
 
+  /// The same parameters converted to the scalar U (e.g. double → Interval).
   template <class U>
   AuvParams<U> Cast() const {
     AuvParams<U> p;
@@ -37,11 +40,15 @@ struct AuvParams {
   }
 };
 
-/// Actuator limits τ̄ (SPEC.md §1): |τ_u| ≤ tau_u [N], |τ_q| ≤ tau_q, |τ_r| ≤ tau_r [N·m].
+/// Actuator limits τ̄ (theory §1): |τ_u| ≤ tau_u [N], |τ_q| ≤ tau_q, |τ_r| ≤ tau_r [N·m].
 struct ActuatorLimits {
+  /// Surge force limit τ̄_u [N].
   double tau_u{300.0};
+  /// Pitch torque limit τ̄_q [N·m].
   double tau_q{150.0};
+  /// Yaw torque limit τ̄_r [N·m].
   double tau_r{150.0};
+  /// The limits as [τ̄_u, τ̄_q, τ̄_r] (N, N·m, N·m).
   Eigen::Vector3d AsVector() const { return {tau_u, tau_q, tau_r}; }
 };
 

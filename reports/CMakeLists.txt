@@ -1,15 +1,18 @@
-# Outputs of a run: the trajectory recorder (trajectory.csv, summary statistics) and the
-# atomic file writer shared by every command that writes files.
-add_library(auvform_reports
-  ../common/atomic_file.cpp
-  trajectory_recorder.cpp
-)
-target_include_directories(auvform_reports PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(auvform_reports PUBLIC auvform_model nlohmann_json::nlohmann_json)
-
 # The stability report of issue 7 (`auvform report`): its stages, the gnuplot figures,
 # index.html, summary.md and the staged write of the report folder.
+# docs/theory.md, embedded so that every report folder carries the account of the
+# mathematics its verdicts refer to (index.html links it).
+set(theory_doc ${PROJECT_SOURCE_DIR}/docs/theory.md)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/theory_text.cpp
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${theory_doc} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/theory_text.cpp
+          -DSYMBOL=kTheoryMarkdown -P ${PROJECT_SOURCE_DIR}/scenario/embed_text.cmake
+  DEPENDS ${theory_doc} ${PROJECT_SOURCE_DIR}/scenario/embed_text.cmake
+  COMMENT "Embedding docs/theory.md"
+  VERBATIM)
+
 add_library(auvform_stability_report
+  ${CMAKE_CURRENT_BINARY_DIR}/theory_text.cpp
   figure.cpp
   figures.cpp
   figures_adaptation.cpp
@@ -34,7 +37,7 @@ add_library(auvform_stability_report
 target_include_directories(auvform_stability_report PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(CLI11 REQUIRED)
 target_link_libraries(auvform_stability_report
-  PUBLIC auvform_app auvform_lyapunov auvform_verification auvform_adversary CLI11::CLI11)
+  PUBLIC auvform_scenario auvform_lyapunov auvform_verification auvform_adversary CLI11::CLI11)
 # Versions shown in the report's provenance (Ipopt is linked only by auvform_ipopt).
 target_compile_definitions(auvform_stability_report PRIVATE
   AUVFORM_IPOPT_VERSION="${IPOPT_VERSION}" AUVFORM_YAML_CPP_VERSION="${yaml-cpp_VERSION}")

@@ -1,5 +1,5 @@
 // The Lyapunov function against the theorem's envelope, and the adaptive estimates
-// against their bounds (issue 7; SPEC.md §4 projection, §5 envelope).
+// against their bounds (issue 7; theory §4 projection, §5 envelope).
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -36,7 +36,7 @@ FigureSlot MakeLyapunovFigure(const ReportData& data) {
   f.id = slot.id;
   f.title = "Computable Lyapunov part V_e(t) = ½rᵀMr + Σ_k k_{p,k} ln cosh e_k and the §5 envelope V_{env}(t)";
   bool any_envelope = false;
-  for (const auto& v : m.vehicles) any_envelope = any_envelope || v.envelope.verdict != verification::Verdict::kInconclusive;
+  for (const auto& v : m.vehicles) any_envelope = any_envelope || v.envelope.verdict != Verdict::kInconclusive;
   if (!any_envelope) f.title = "Computable Lyapunov part V_e(t) = ½rᵀMr + Σ_k k_{p,k} ln cosh e_k (no §5 envelope exists: see the note)";
   f.axis_labels = {"t [s]", "V_e, V_{env} [J]"};
   DataWriter w("t[s] then per vehicle V_e[J] V_env[J] (NaN: no envelope)");
@@ -57,7 +57,7 @@ FigureSlot MakeLyapunovFigure(const ReportData& data) {
     const std::string color = VehicleColor(static_cast<int>(i));
     plot += std::string(i ? ", \\\n  " : "") + "'lyapunov.dat' using 1:" + std::to_string(2 + 2 * i) +
             " with lines lw 1.5 lc rgb '" + color + "' title " + Enh("V_e of " + EnhancedLiteral(v.name));
-    if (v.envelope.verdict != verification::Verdict::kInconclusive) {
+    if (v.envelope.verdict != Verdict::kInconclusive) {
       plot += ", \\\n  'lyapunov.dat' using 1:" + std::to_string(3 + 2 * i) + " with lines dt 2 lw 2 lc rgb '" +
               color + "' title " + Enh("envelope V_{env} of " + EnhancedLiteral(v.name));
     }
@@ -71,7 +71,7 @@ FigureSlot MakeLyapunovFigure(const ReportData& data) {
                 " at graph 0, graph 1.04 left front font ',11' tc rgb '#8a4b00'\n";
   }
   f.script += "plot " + plot + "\n";
-  f.caption = "Solid lines: the computable part V_e of the Lyapunov function of SPEC.md §5 along the "
+  f.caption = "Solid lines: the computable part V_e of the Lyapunov function of docs/theory.md §5 along the "
               "run, per vehicle (log scale). " +
               std::string(any_envelope
                               ? "Dashed lines: the finite-time envelope V_env(t) = V̄e^{−αt} + (c/α)(1 − e^{−αt}); "
@@ -136,7 +136,7 @@ FigureSlot MakeAdaptationFigure(const ReportData& data) {
   f.script += "unset multiplot\n";
   f.caption = "The Frobenius norms of the NN output weights Ŵ and input weights V̂, and the robust "
               "gain estimate ρ̂, per vehicle; the red dashed lines are the projection bounds W_M, "
-              "V_M and ρ_M of SPEC.md §4 (the estimates are kept inside them). Ŵ multiplies the "
+              "V_M and ρ_M of docs/theory.md §4 (the estimates are kept inside them). Ŵ multiplies the "
               "dimensionless σ̄ to give a force, hence its unit N; V̂ has mixed units (shown as -).";
   f.source = "trajectory.csv (NAME.W_norm, NAME.V_norm, NAME.rho_hat) of the full controller";
   slot.content = std::move(f);

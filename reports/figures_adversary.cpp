@@ -1,4 +1,4 @@
-// The adversarial part of the report (SPEC.md §7, O6): its verdict row, its tightness rows
+// The adversarial part of the report (theory §7, O6): its verdict row, its tightness rows
 // and the figure of the worst-case disturbance next to the nominal one.
 #include <algorithm>
 #include <cmath>
@@ -146,7 +146,7 @@ FigureSlot MakeDisturbanceFigure(const ReportData& data) {
   const AdversarySection& a = *data.adversary;
   Figure f;
   f.id = slot.id;
-  f.title = "Worst-case disturbance found by the adversary (SPEC.md §7) and the errors it causes";
+  f.title = "Worst-case disturbance found by the adversary (docs/theory.md §7) and the errors it causes";
   const std::string unit = ChannelUnit(a);
   const std::string ylabel = "τ_w [" + unit + "]";
   f.axis_labels = {"t [s]", ylabel, "Σ_i ‖e_i‖^2 [m^2]"};
@@ -173,7 +173,7 @@ FigureSlot MakeDisturbanceFigure(const ReportData& data) {
              "plot 'disturbance.dat' using 1:" + e0 + " with lines lw 1.5 lc rgb '#0072B2' title 'nominal disturbance', \\\n"
              "  'disturbance.dat' using 1:" + e1 + " with lines lw 2 lc rgb '#b2182b' title 'worst case found'\nunset multiplot\n";
   const double j_star = a.result.at("O6").at("numbers").value("J_star", kNaN);
-  f.caption = "Top: the disturbance channels the adversary searched (SPEC.md §7), the scenario's own signal "
+  f.caption = "Top: the disturbance channels the adversary searched (docs/theory.md §7), the scenario's own signal "
               "(dotted) and the worst case found (solid, piecewise linear between its control points, "
               "within ±d̄). Bottom: the sum over vehicles of the squared formation error under each. The "
               "objective J is the mean of that sum over the grey window; J* = " + Num(j_star) +

@@ -1,5 +1,5 @@
 // The verification figures of the report (issue 7): O3's torque sup over the attitude
-// envelope (SPEC.md §4) and O7's boxes in the (e, r) plane (SPEC.md §6).
+// envelope (theory §4) and O7's boxes in the (e, r) plane (theory §6).
 #include <algorithm>
 #include <cmath>
 
@@ -17,14 +17,14 @@ using nlohmann::json;
 constexpr int kThetaPoints = 57, kPsiPoints = 121;
 const char* const kUnit[3] = {"N", "N·m", "N·m"};
 
-/// T_j = k_pj + k_dj + W_M √(N_h+1) + ρ_M (SPEC.md §4, the terms that are switched on).
+/// T_j = k_pj + k_dj + W_M √(N_h+1) + ρ_M (theory §4, the terms that are switched on).
 Eigen::Vector3d BoxWeights(const VehicleControlConfig& g) {
   const double nn = g.nn_enabled ? g.w_max * std::sqrt(g.hidden + 1.0) : 0.0;
   const double rho = g.robust_enabled ? g.rho_max : 0.0;
   return g.kp + g.kd + Eigen::Vector3d::Constant(nn + rho);
 }
 
-/// sup over |τ_ζ,c,j| ≤ T_j of |τ_c,k| = Σ_j |J_jk| T_j, with J = T₁B_L (SPEC.md §2, §4).
+/// sup over |τ_ζ,c,j| ≤ T_j of |τ_c,k| = Σ_j |J_jk| T_j, with J = T₁B_L (theory §2, §4).
 double TorqueSup(double theta, double psi, int k, double L, const Eigen::Vector3d& T) {
   const Mat3<double> J = CalcJacobian(CalcRotationT1(theta, psi), L);
   return J.col(k).cwiseAbs().dot(T);
@@ -98,7 +98,7 @@ FigureSlot MakeO3HeatmapFigure(const ReportData& data) {
   f.script += "unset multiplot\n";
   f.caption = "For each pitch θ and yaw ψ of the attitude envelope |θ| ≤ θ_max, the largest commanded "
               "body torque the control law can ask for when every ζ-space component is at its "
-              "saturation-bound T_j = k_p + k_d + W_M√(N_h+1) + ρ_M (SPEC.md §4): sup |τ_c,k| = "
+              "saturation-bound T_j = k_p + k_d + W_M√(N_h+1) + ρ_M (docs/theory.md §4): sup |τ_c,k| = "
               "Σ_j |J_jk| T_j, computed from J = T₁B_L on a " + std::to_string(kThetaPoints) + " × " +
               std::to_string(kPsiPoints) + " grid (independently of O3's interval search, whose "
               "certified sup is quoted in each panel title). The colour scale starts at 0 and the "

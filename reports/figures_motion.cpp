@@ -102,7 +102,7 @@ FigureSlot MakeTrajectoryFigure(const ReportData& data) {
                 "lc rgb '#333333' title 'formation at t_{end} (leader–follower links)'";
   }
   f.script += "\n";
-  f.caption = "Each coloured line is the path of one vehicle's output point ζ_i (SPEC.md §2, a "
+  f.caption = "Each coloured line is the path of one vehicle's output point ζ_i (docs/theory.md §2, a "
               "distance L ahead of its centre); the dashed black line is the leader's reference "
               "ζ_r(t). Grey dots mark the starts, the dotted segments join each follower to its "
               "leader at the last sample, i.e. the formation shape reached. The z axis points down "
@@ -189,7 +189,7 @@ FigureSlot MakeAblationFigure(const ReportData& data) {
   f.script = "set title " + Enh(f.title) + "\nset xlabel 't [s]'\nset ylabel 'max_i ‖e_i‖ [m]'\n"
              "set logscale y\nset format y '10^{%L}'\nset mytics 10\nset grid xtics ytics\n"
              "set key inside right top box opaque\nplot " + plot + "\n";
-  f.caption = "The same scenario run three times: with the full controller of SPEC.md §4, with the "
+  f.caption = "The same scenario run three times: with the full controller of docs/theory.md §4, with the "
               "neural network switched off, and with both the network and the robust term off. "
               "Each line is the worst vehicle's formation error at each time; the gap between the "
               "lines late in the run is what the adaptive terms buy.";

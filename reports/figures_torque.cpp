@@ -1,5 +1,5 @@
 // Commanded vs applied torques per channel, with the limits and the saturated intervals
-// (issue 7; SPEC.md §1 actuators, §3 τ_c vs τ_s).
+// (issue 7; theory §1 actuators, §3 τ_c vs τ_s).
 #include <algorithm>
 #include <cmath>
 
@@ -125,7 +125,7 @@ std::vector<FigureSlot> MakeTorqueFigures(const ReportData& data) {
       if (zoom > 0) f.script += Panel(view, i, {k, limits[k], 0.0, zoom, zoom_file, &sat[k]}, &f);
     }
     f.script += "unset multiplot\n";
-    f.caption = "Blue: the torque the controller commands (τ_c, SPEC.md §4); black dashed: the torque "
+    f.caption = "Blue: the torque the controller commands (τ_c, docs/theory.md §4); black dashed: the torque "
                 "the actuator applies, τ_s = sat(τ_c); red lines: the limits ±τ̄. Orange bands mark "
                 "the output samples at which |τ_c| exceeded its limit — there τ_s ≠ τ_c and the "
                 "no-saturation hypothesis H_sat of §5 fails." +

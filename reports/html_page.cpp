@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <ctime>
 
-#include "app/version.hpp"
+#include "scenario/version.hpp"
 #include "reports/report_text.hpp"
 
 namespace auvform {
@@ -57,10 +57,12 @@ std::string ProvenanceSection(const ReportContent& c) {
   const ReportData& d = *c.data;
   const Scenario& sc = d.scenario;
   std::string h = "<h2 id=\"provenance\">Scenario and provenance</h2>\n"
-                  "<p class=\"warn\"><strong>SPEC.md §§2–8 are a reconstruction of the paper (only its eqs. 1–6 "
+                  "<p class=\"warn\"><strong>docs/theory.md §§2–8 are a reconstruction of the paper (only its eqs. 1–6 "
                   "survive).</strong> The transformation, controller, tuning laws, Lyapunov analysis and default "
                   "scenario checked here are the project's reconstruction of K. Shojaei, Neurocomputing 194 (2016) "
-                  "372–384, not the paper's own text.</p>\n<table>\n";
+                  "372–384, not the paper's own text. The mathematics, every hypothesis and what each verdict means "
+                  "are written out in <a href=\"theory.md\">theory.md</a> (a copy of the project's docs/theory.md; "
+                  "§10 lists the corrections this project found).</p>\n<table>\n";
   h += Row2("scenario", HtmlEscape(sc.name) + " (" + HtmlEscape(sc.display_path) + ")");
   h += Row2("scenario SHA-256", "<code>" + HtmlEscape(sc.hash) + "</code>");
   h += Row2("seed", std::to_string(sc.seed));

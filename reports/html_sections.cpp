@@ -49,11 +49,19 @@ std::string HtmlVerdictBadge(const std::string& verdict, bool sampled) {
          (sampled ? "<span class=\"sampled\">sampled on this run</span>" : "");
 }
 
+/// "theory.md §6.N" for obligation group "ON", linked to the copy of docs/theory.md that
+/// the report folder carries; empty for any other group name.
+std::string TheoryLink(const std::string& group) {
+  if (group.size() != 2 || group[0] != 'O' || group[1] < '1' || group[1] > '9') return "";
+  return "<br><small>statement, method and verdict meaning: <a href=\"theory.md\">theory.md</a> §6." +
+         group.substr(1) + "</small>";
+}
+
 std::string HtmlVerdictSection(const ReportContent& c) {
   std::string h = "<h2 id=\"verdicts\">Verdicts O1–O7</h2>\n<table><tr><th>obligation</th><th>what it states</th>"
                   "<th>verdict</th><th>checks</th></tr>\n";
   for (const GroupVerdict& g : c.groups) {
-    h += "<tr><td><strong>" + g.group + "</strong></td><td>" + HtmlEscape(g.title) + "</td><td>" +
+    h += "<tr><td><strong>" + g.group + "</strong></td><td>" + HtmlEscape(g.title) + TheoryLink(g.group) + "</td><td>" +
          HtmlVerdictBadge(g.verdict, false) + "</td><td class=\"num\">" + std::to_string(g.rows) + "</td></tr>\n";
   }
   h += "</table>\n<p>A group is REFUTED if any of its checks is, INCONCLUSIVE if any is inconclusive (and no check "

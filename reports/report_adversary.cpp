@@ -1,4 +1,4 @@
-// The adversarial stage of the report (SPEC.md §7, O6 of §6): a budgeted search for the
+// The adversarial stage of the report (theory §7, O6 of §6): a budgeted search for the
 // worst-case disturbance, its witness files, and the nominal and worst time series of the
 // disturbance figure (the witness re-simulated with the trajectory recorder).
 #include <algorithm>
@@ -7,17 +7,18 @@
 #include <cstdio>
 #include <memory>
 
-#include "app/scenario_adversary.hpp"
-#include "app/version.hpp"
+#include "scenario/scenario_adversary.hpp"
+#include "scenario/version.hpp"
 #include "controller/formation_controller.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/report_stages.hpp"
 #include "reports/report_text.hpp"
-#include "verification/adversary_o6.hpp"
-#include "verification/adversary_report.hpp"
-#include "verification/adversary_search.hpp"
-#include "verification/adversary_simulation.hpp"
-#include "verification/adversary_witness.hpp"
+#include "adversary/o6.hpp"
+#include "adversary/report.hpp"
+#include "adversary/search.hpp"
+#include "adversary/simulation.hpp"
+#include "adversary/witness.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace report {

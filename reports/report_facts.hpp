@@ -16,7 +16,7 @@
 namespace auvform {
 namespace report {
 
-/// "PROVED", "REFUTED", "INCONCLUSIVE" (SPEC.md §6) or "NOT RUN" (the stage is missing).
+/// "PROVED", "REFUTED", "INCONCLUSIVE" (theory §6) or "NOT RUN" (the stage is missing).
 inline constexpr const char* kNotRun = "NOT RUN";
 
 struct VerdictRow {
@@ -64,7 +64,7 @@ struct TightnessRow {
 };
 std::vector<TightnessRow> CollectTightness(const ReportData& data);
 
-/// One assumption measured on the run (SPEC.md §2 A0, §5 H_sat and the NN assumptions).
+/// One assumption measured on the run (theory §2 A0, §5 H_sat and the NN assumptions).
 struct AssumptionRow {
   std::string vehicle, assumption, measured, required;
   std::string status;  ///< "held", "violated" or "measured" (no requirement to compare with)

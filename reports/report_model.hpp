@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "app/ablation.hpp"
-#include "app/scenario.hpp"
+#include "scenario/ablation.hpp"
+#include "scenario/scenario.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
 
 namespace auvform {
@@ -34,7 +34,7 @@ struct Absence {
   std::string reason;   ///< e.g. "the scenario has no formation controller"
 };
 
-/// The worst-case disturbance search of SPEC.md §7 and its O6 verdict.
+/// The worst-case disturbance search of theory §7 and its O6 verdict.
 struct AdversarySection {
   nlohmann::json result;             ///< the search result (adversary.json body)
   std::string witness_csv;           ///< worst_disturbance.csv

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "app/scenario_adversary.hpp"
-#include "app/version.hpp"
+#include "scenario/scenario_adversary.hpp"
+#include "scenario/version.hpp"
 #include "common/interrupt.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/report_text.hpp"

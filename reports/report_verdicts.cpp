@@ -1,4 +1,4 @@
-// The verdict rows O1–O7 of the report (SPEC.md §6): O1–O4 and O7 from the certificate,
+// The verdict rows O1–O7 of the report (theory §6): O1–O4 and O7 from the certificate,
 // O5 from the Lyapunov monitor of the full run, O6 from the adversarial search.
 #include <cmath>
 #include <limits>
@@ -12,7 +12,6 @@ namespace report {
 
 using nlohmann::json;
 using lyapunov::VehicleResult;
-using verification::Verdict;
 
 namespace {
 
@@ -119,7 +118,7 @@ VerdictRow O5Row(const std::string& id, const std::string& statement, const std:
 VerdictRow IdentityRow(const ReportData& data, bool force) {
   const auto& m = *data.monitor;
   VerdictRow row = O5Row(force ? "O5.F_identity" : "O5.dVe_identity",
-                         force ? "F_model (SPEC.md §3 formulas) equals F_sim = tau_zeta - M r_dot - M_dot r/2 "
+                         force ? "F_model (docs/theory.md §3 formulas) equals F_sim = tau_zeta - M r_dot - M_dot r/2 "
                                  "to rounding"
                                : "dV_e/dt by AutoDiff equals the right-hand side of the §5 identity to rounding",
                          "relative residual at every step against the tolerance "
@@ -143,14 +142,14 @@ VerdictRow IdentityRow(const ReportData& data, bool force) {
 }
 
 VerdictRow EnvelopeRow(const ReportData& data) {
-  VerdictRow row = O5Row("O5.envelope", "V_e(t) <= V_env(t) of SPEC.md §5 along the run",
+  VerdictRow row = O5Row("O5.envelope", "V_e(t) <= V_env(t) of docs/theory.md §5 along the run",
                          "V_e at every step against the finite-time envelope of the chosen level V_bar");
   row.hypothesis = "H_sat and the NN assumptions of §5";
   row.margin = kNaN;
   std::string verdict = "PROVED";
   double worst_ratio = 0.0;
   for (const VehicleResult& v : data.monitor->vehicles) {
-    verdict = Worst(verdict, verification::VerdictName(v.envelope.verdict));
+    verdict = Worst(verdict, VerdictName(v.envelope.verdict));
     if (v.envelope.verdict == Verdict::kInconclusive && row.reason.empty()) {
       row.reason = v.name + ": " + v.envelope.reason;
     }

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "app/version.hpp"
+#include "scenario/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "lyapunov/monitor_output.hpp"
@@ -14,6 +14,9 @@
 #include "reports/staging_dir.hpp"
 
 namespace auvform {
+/// docs/theory.md, embedded at build time (reports/CMakeLists.txt): the report folder carries it.
+extern const char kTheoryMarkdown[];
+
 namespace report {
 namespace {
 
@@ -46,7 +49,7 @@ json VerdictsJson(const ReportContent& c) {
                         {"seed", d.scenario.seed}}},
           {"quick", d.options.quick}, {"t_final", d.scenario.integrator.t_final},
           {"partial", d.interrupted || InterruptRequested()}, {"interrupted", d.interrupted || InterruptRequested()},
-          {"note", "SPEC.md §§2-8 are a reconstruction of the paper (only its eqs. 1-6 survive)"},
+          {"note", "docs/theory.md §§2-8 are a reconstruction of the paper (only its eqs. 1-6 survive)"},
           {"groups", groups}, {"obligations", rows}};
 }
 
@@ -106,6 +109,7 @@ WrittenReport WriteReport(const ReportData& data) {
   Write(staging.path(), "report.json", VerdictsJson(content).dump(2) + "\n");
   Write(staging.path(), "summary.md", RenderSummaryMarkdown(content));
   Write(staging.path(), "index.html", RenderIndexHtml(content));
+  Write(staging.path(), "theory.md", kTheoryMarkdown);
   staging.Commit();
   WrittenReport out;
   out.directory = data.options.out_dir;

@@ -118,7 +118,7 @@ std::vector<std::pair<std::string, std::string>> KeyFigures(const ReportContent&
 std::string RenderSummaryMarkdown(const ReportContent& c) {
   const ReportData& d = *c.data;
   std::string m = "# Stability report: " + d.scenario.name + "\n\n";
-  m += "SPEC.md §§2–8 are a reconstruction of the paper (only its eqs. 1–6 survive).\n\n";
+  m += "docs/theory.md §§2–8 are a reconstruction of the paper (only its eqs. 1–6 survive).\n\n";
   m += "Scenario `" + d.scenario.display_path + "`, SHA-256 `" + d.scenario.hash + "`, seed " + std::to_string(d.scenario.seed) +
        (d.options.quick ? ", **--quick** (horizon " + Num(d.scenario.integrator.t_final) + " s)" : std::string()) + ".\n\n";
   m += "## Verdicts\n\n| obligation | statement | verdict |\n|---|---|---|\n";

@@ -1,13 +1,13 @@
-# A certified saturation-free variant of the SPEC.md §8 default (issue 5): same vehicles,
+# A certified saturation-free variant of the docs/theory.md §8 default (issue 5): same vehicles,
 # reference, disturbances and actuator limits (300 N, 150 N·m, 150 N·m); only the gains
-# change, chosen with the saturation bound of SPEC.md §4 so that `auvform verify` PROVES O3:
+# change, chosen with the saturation bound of docs/theory.md §4 so that `auvform verify` PROVES O3:
 #   |tau_zeta,c,k| <= T = k_p + k_d + W_M sqrt(N_h+1) + rho_M = 25 + 25 + 5 sqrt(11) + 16
 #                  = 82.58 N per axis,
 #   sup |tau_u| = sqrt(3) T = 143.0 N <= 300,  sup |tau_q| = sqrt(3) L T = 143.0 N·m <= 150,
 #   sup |tau_r| = sqrt(2) L T = 116.8 N·m <= 150
 # (theta_max = 1.4 rad exceeds atan(1/sqrt 2), so the sqrt(3) attitude factor is attained).
 # tau_q is the binding channel (L = 1 m): T must stay below 150/sqrt(3) = 86.6 N. rho_M = 16
-# N covers the leader's F_dist bound of SPEC.md §3 (15.8 N) but not the followers' whole
+# N covers the leader's F_dist bound of docs/theory.md §3 (15.8 N) but not the followers' whole
 # disturbance part of F (35.9 N: their leader's disturbance enters through its
 # acceleration), so for the followers the rho assumption of §5 is not covered by the
 # disturbance bounds alone; the assumption check measures what the run needs. W_M = 5 caps the NN output at
@@ -18,18 +18,18 @@
 # O7 (the core-loop region certificate) is INCONCLUSIVE here: with the followers' whole
 # disturbance bound (35.9 N > k_d = 25 N) V_core has no provable level inside its box.
 name: o3_proved
-description: "SPEC.md §8 with gains for which O3 (no saturation) is certified"
+description: "docs/theory.md §8 with gains for which O3 (no saturation) is certified"
 seed: 1
 controller: formation
-theta_max: 1.4                 # rad, pitch guard of SPEC.md §1
+theta_max: 1.4                 # rad, pitch guard of docs/theory.md §1
 
-integrator:                    # SPEC.md §8: RK4, dt = 0.01 s, 400 s
+integrator:                    # docs/theory.md §8: RK4, dt = 0.01 s, 400 s
   method: rk4
   dt: 0.01                     # s
   t_final: 400                 # s
   output_dt: 0.1               # s, trajectory.csv sample interval
 
-# Leader reference zeta_r(t) = [20 cos 0.05t, 20 sin 0.05t, 10 + 0.05t] m (SPEC.md §8).
+# Leader reference zeta_r(t) = [20 cos 0.05t, 20 sin 0.05t, 10 + 0.05t] m (docs/theory.md §8).
 reference:
   type: helix
   center: [0, 0, 10]           # m, [c_x, c_y, z0]
@@ -39,13 +39,13 @@ reference:
   climb_rate: 0.05             # m/s
 
 defaults:
-  # Do-Pan 5-DOF parameters of SPEC.md §1.
+  # Do-Pan 5-DOF parameters of docs/theory.md §1.
   params: {m11: 215, m22: 265, m33: 265, m55: 80, m66: 80,
            d11: 70, d22: 100, d33: 100, d55: 50, d66: 50,
            d11q: 0, d22q: 0, d33q: 0, d55q: 0, d66q: 0,
            rho_g_nabla_gml: 36.26}            # kg, kg·m², kg/s, kg·m²/s, N·m
-  limits: {tau_u: 300, tau_q: 150, tau_r: 150}  # N, N·m, N·m (SPEC.md §1)
-  # SPEC.md §8: tau_wu = 10 + 5 sin 0.2t, tau_wv = 5 sin 0.1t, tau_ww = 5 cos 0.1t,
+  limits: {tau_u: 300, tau_q: 150, tau_r: 150}  # N, N·m, N·m (docs/theory.md §1)
+  # docs/theory.md §8: tau_wu = 10 + 5 sin 0.2t, tau_wv = 5 sin 0.1t, tau_ww = 5 cos 0.1t,
   # tau_wq = 2 sin 0.2t, tau_wr = 2 cos 0.2t; bounds d_bar = (15, 5, 5, 2, 2).
   disturbance:
     bound: [15, 5, 5, 2, 2]    # N, N, N, N·m, N·m
@@ -74,7 +74,7 @@ defaults:
     nn: true
     robust: true
 
-# SPEC.md §8: offsets Delta_1..3 in the earth frame, leader of all = vehicle 0; initial
+# docs/theory.md §8: offsets Delta_1..3 in the earth frame, leader of all = vehicle 0; initial
 # centres eta_1,i(0) = slot_i + slot_offset_i with slot_i = zeta_r(0) + Delta_i.
 vehicles:
   - name: leader
@@ -90,14 +90,14 @@ vehicles:
     control: {leader: 0, offset: [-12, 0, 3]}
     initial: {slot_offset: [-3, -3, -2], theta: 0, psi: -0.5, velocity: [0, 0, 0, 0, 0]}
 
-# Worst-case disturbance search of SPEC.md §7 (`auvform adversary`, obligation O6). The
+# Worst-case disturbance search of docs/theory.md §7 (`auvform adversary`, obligation O6). The
 # default is sized to fit about 120 s on a 2-core machine, measured (issue 6): one double
 # simulation of the 12 s segment costs ~0.02-0.03 s; one AutoDiff pass (8 directions)
 # costs ~14-15 simulations, dominated by the NN estimates (253 states per vehicle carrying
 # 8 derivatives through the tuning laws). So the adversary acts where it matters: the
 # formation converges under the scenario's own disturbance until `start`, then the search's
 # piecewise-linear surge disturbance (the channel with the largest bound, 15 N of the
-# 15.8 N F_dist bound of SPEC.md §3) acts on every vehicle, 4 knots each (16 variables,
+# 15.8 N F_dist bound of docs/theory.md §3) acts on every vehicle, 4 knots each (16 variables,
 # 2 AutoDiff passes per gradient), and J averages sum_i |e_i|^2 over the last 6 s.
 adversary:
   start: 68                    # s, the search's disturbance acts on [start, horizon]

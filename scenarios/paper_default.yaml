@@ -1,19 +1,19 @@
-# The default scenario of SPEC.md §8 (a reconstruction, not the paper's own setup: only
+# The default scenario of docs/theory.md §8 (a reconstruction, not the paper's own setup: only
 # eqs. 1-6 of Shojaei 2016 survive). `auvform simulate` without a file runs this one
 # (it is embedded into the binary at build time). Units: SI, angles in rad; see README.md.
 name: paper_default
-description: "SPEC.md §8: 4 AUVs, helix reference, NN adaptive robust formation control"
+description: "docs/theory.md §8: 4 AUVs, helix reference, NN adaptive robust formation control"
 seed: 1
 controller: formation
-theta_max: 1.4                 # rad, pitch guard of SPEC.md §1
+theta_max: 1.4                 # rad, pitch guard of docs/theory.md §1
 
-integrator:                    # SPEC.md §8: RK4, dt = 0.01 s, 400 s
+integrator:                    # docs/theory.md §8: RK4, dt = 0.01 s, 400 s
   method: rk4
   dt: 0.01                     # s
   t_final: 400                 # s
   output_dt: 0.1               # s, trajectory.csv sample interval
 
-# Leader reference zeta_r(t) = [20 cos 0.05t, 20 sin 0.05t, 10 + 0.05t] m (SPEC.md §8).
+# Leader reference zeta_r(t) = [20 cos 0.05t, 20 sin 0.05t, 10 + 0.05t] m (docs/theory.md §8).
 reference:
   type: helix
   center: [0, 0, 10]           # m, [c_x, c_y, z0]
@@ -23,13 +23,13 @@ reference:
   climb_rate: 0.05             # m/s
 
 defaults:
-  # Do-Pan 5-DOF parameters of SPEC.md §1.
+  # Do-Pan 5-DOF parameters of docs/theory.md §1.
   params: {m11: 215, m22: 265, m33: 265, m55: 80, m66: 80,
            d11: 70, d22: 100, d33: 100, d55: 50, d66: 50,
            d11q: 0, d22q: 0, d33q: 0, d55q: 0, d66q: 0,
            rho_g_nabla_gml: 36.26}            # kg, kg·m², kg/s, kg·m²/s, N·m
-  limits: {tau_u: 300, tau_q: 150, tau_r: 150}  # N, N·m, N·m (SPEC.md §1)
-  # SPEC.md §8: tau_wu = 10 + 5 sin 0.2t, tau_wv = 5 sin 0.1t, tau_ww = 5 cos 0.1t,
+  limits: {tau_u: 300, tau_q: 150, tau_r: 150}  # N, N·m, N·m (docs/theory.md §1)
+  # docs/theory.md §8: tau_wu = 10 + 5 sin 0.2t, tau_wv = 5 sin 0.1t, tau_ww = 5 cos 0.1t,
   # tau_wq = 2 sin 0.2t, tau_wr = 2 cos 0.2t; bounds d_bar = (15, 5, 5, 2, 2).
   disturbance:
     bound: [15, 5, 5, 2, 2]    # N, N, N, N·m, N·m
@@ -38,7 +38,7 @@ defaults:
     w: {type: sinusoids, terms: [{amplitude: 5, frequency: 0.1, phase: 1.5707963267948966}]}
     q: {type: sinusoids, terms: [{amplitude: 2, frequency: 0.2, phase: 0}]}
     r: {type: sinusoids, terms: [{amplitude: 2, frequency: 0.2, phase: 1.5707963267948966}]}
-  # Gains of SPEC.md §8 (controller of SPEC.md §4).
+  # Gains of docs/theory.md §8 (controller of docs/theory.md §4).
   control:
     L: 1                       # m
     kp: 40                     # N   (K_p = 40 I)
@@ -58,7 +58,7 @@ defaults:
     nn: true
     robust: true
 
-# SPEC.md §8: offsets Delta_1..3 in the earth frame, leader of all = vehicle 0; initial
+# docs/theory.md §8: offsets Delta_1..3 in the earth frame, leader of all = vehicle 0; initial
 # centres eta_1,i(0) = slot_i + slot_offset_i with slot_i = zeta_r(0) + Delta_i.
 vehicles:
   - name: leader
@@ -74,7 +74,7 @@ vehicles:
     control: {leader: 0, offset: [-12, 0, 3]}
     initial: {slot_offset: [-3, -3, -2], theta: 0, psi: -0.5, velocity: [0, 0, 0, 0, 0]}
 
-# Worst-case disturbance search of SPEC.md §7 (`auvform adversary`, obligation O6). The
+# Worst-case disturbance search of docs/theory.md §7 (`auvform adversary`, obligation O6). The
 # default is sized to fit 120 s on the 2-core machine, measured (issue 6): one double
 # simulation of the 12 s segment costs ~13 ms CPU; one AutoDiff pass (8 directions) ~11-14
 # simulations, ~90 % of it in the NN (253 estimate states per vehicle carrying 8
@@ -82,7 +82,7 @@ vehicles:
 # baselines get Ipopt's simulations). So the adversary acts where it matters: the
 # formation converges under the scenario's own disturbance until `start`, then the search's
 # piecewise-linear surge disturbance (the channel with the largest bound, 15 N of the
-# 15.8 N F_dist bound of SPEC.md §3) acts on every vehicle, and J averages sum_i |e_i|^2
+# 15.8 N F_dist bound of docs/theory.md §3) acts on every vehicle, and J averages sum_i |e_i|^2
 # over the last 6 s. Knots every 1 s (13 per vehicle, 52 variables, 7 AutoDiff passes per
 # gradient): the worst case switches sign at every knot, and 1 s knots find J* = 0.29 m^2
 # where 4 s knots (16 variables) reach at most 0.225 m^2 (their maximum: 3 of 4 converged

@@ -1,5 +1,5 @@
-# A variant of scenarios/paper_default.yaml (SPEC.md §8, a reconstruction) whose gains make
-# the semi-global condition of SPEC.md §5 hold: c < min lambda * min k_p, with
+# A variant of scenarios/paper_default.yaml (docs/theory.md §8, a reconstruction) whose gains make
+# the semi-global condition of docs/theory.md §5 hold: c < min lambda * min k_p, with
 #   c = kappa_W W_M^2/2 + kappa_V V_M^2/2 + kappa_rho rho_M^2/2 + 0.8355 rho_M epsilon
 #     = 4.5 + 5 + 2.5 + 1.671 = 13.671 W  <  0.6 * 30 = 18 W.
 # Everything except the `control:` block is the default scenario. How the gains were found:
@@ -12,18 +12,18 @@
 # kept the candidate with no saturation and the smallest late error. `auvform lyapunov
 # scenarios/semi_global.yaml` reports the resulting verdicts and bounds.
 name: semi_global
-description: "SPEC.md §8 scenario with gains for which the §5 semi-global condition holds"
+description: "docs/theory.md §8 scenario with gains for which the §5 semi-global condition holds"
 seed: 1
 controller: formation
-theta_max: 1.4                 # rad, pitch guard of SPEC.md §1
+theta_max: 1.4                 # rad, pitch guard of docs/theory.md §1
 
-integrator:                    # SPEC.md §8: RK4, dt = 0.01 s, 400 s
+integrator:                    # docs/theory.md §8: RK4, dt = 0.01 s, 400 s
   method: rk4
   dt: 0.01                     # s
   t_final: 400                 # s
   output_dt: 0.1               # s, trajectory.csv sample interval
 
-# Leader reference zeta_r(t) = [20 cos 0.05t, 20 sin 0.05t, 10 + 0.05t] m (SPEC.md §8).
+# Leader reference zeta_r(t) = [20 cos 0.05t, 20 sin 0.05t, 10 + 0.05t] m (docs/theory.md §8).
 reference:
   type: helix
   center: [0, 0, 10]           # m, [c_x, c_y, z0]
@@ -33,13 +33,13 @@ reference:
   climb_rate: 0.05             # m/s
 
 defaults:
-  # Do-Pan 5-DOF parameters of SPEC.md §1.
+  # Do-Pan 5-DOF parameters of docs/theory.md §1.
   params: {m11: 215, m22: 265, m33: 265, m55: 80, m66: 80,
            d11: 70, d22: 100, d33: 100, d55: 50, d66: 50,
            d11q: 0, d22q: 0, d33q: 0, d55q: 0, d66q: 0,
            rho_g_nabla_gml: 36.26}            # kg, kg·m², kg/s, kg·m²/s, N·m
-  limits: {tau_u: 300, tau_q: 150, tau_r: 150}  # N, N·m, N·m (SPEC.md §1)
-  # SPEC.md §8: tau_wu = 10 + 5 sin 0.2t, tau_wv = 5 sin 0.1t, tau_ww = 5 cos 0.1t,
+  limits: {tau_u: 300, tau_q: 150, tau_r: 150}  # N, N·m, N·m (docs/theory.md §1)
+  # docs/theory.md §8: tau_wu = 10 + 5 sin 0.2t, tau_wv = 5 sin 0.1t, tau_ww = 5 cos 0.1t,
   # tau_wq = 2 sin 0.2t, tau_wr = 2 cos 0.2t; bounds d_bar = (15, 5, 5, 2, 2).
   disturbance:
     bound: [15, 5, 5, 2, 2]    # N, N, N, N·m, N·m
@@ -48,7 +48,7 @@ defaults:
     w: {type: sinusoids, terms: [{amplitude: 5, frequency: 0.1, phase: 1.5707963267948966}]}
     q: {type: sinusoids, terms: [{amplitude: 2, frequency: 0.2, phase: 0}]}
     r: {type: sinusoids, terms: [{amplitude: 2, frequency: 0.2, phase: 1.5707963267948966}]}
-  # Gains for the semi-global condition (see the header); the controller of SPEC.md §4.
+  # Gains for the semi-global condition (see the header); the controller of docs/theory.md §4.
   control:
     L: 1                       # m
     kp: 30                     # N   (K_p = 30 I)
@@ -68,7 +68,7 @@ defaults:
     nn: true
     robust: true
 
-# SPEC.md §8: offsets Delta_1..3 in the earth frame, leader of all = vehicle 0; initial
+# docs/theory.md §8: offsets Delta_1..3 in the earth frame, leader of all = vehicle 0; initial
 # centres eta_1,i(0) = slot_i + slot_offset_i with slot_i = zeta_r(0) + Delta_i.
 vehicles:
   - name: leader
@@ -84,14 +84,14 @@ vehicles:
     control: {leader: 0, offset: [-12, 0, 3]}
     initial: {slot_offset: [-3, -3, -2], theta: 0, psi: -0.5, velocity: [0, 0, 0, 0, 0]}
 
-# Worst-case disturbance search of SPEC.md §7 (`auvform adversary`, obligation O6). The
+# Worst-case disturbance search of docs/theory.md §7 (`auvform adversary`, obligation O6). The
 # default is sized to fit about 120 s on a 2-core machine, measured (issue 6): one double
 # simulation of the 12 s segment costs ~0.02-0.03 s; one AutoDiff pass (8 directions)
 # costs ~14-15 simulations, dominated by the NN estimates (253 states per vehicle carrying
 # 8 derivatives through the tuning laws). So the adversary acts where it matters: the
 # formation converges under the scenario's own disturbance until `start`, then the search's
 # piecewise-linear surge disturbance (the channel with the largest bound, 15 N of the
-# 15.8 N F_dist bound of SPEC.md §3) acts on every vehicle, 4 knots each (16 variables,
+# 15.8 N F_dist bound of docs/theory.md §3) acts on every vehicle, 4 knots each (16 variables,
 # 2 AutoDiff passes per gradient), and J averages sum_i |e_i|^2 over the last 6 s.
 adversary:
   start: 68                    # s, the search's disturbance acts on [start, horizon]

@@ -21,9 +21,27 @@ endfunction()
 
 # Each folder mirrors a source folder and owns its own list; reports (issue 7) and
 # reliability (issue 8) test the CLI end to end.
-set(auvform_test_dirs common model controller lyapunov verification app reports reliability)
+set(auvform_test_dirs common model controller lyapunov verification optim adversary scenario app
+    reports reliability)
 foreach(dir ${auvform_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The layer rule (scripts/check-layers): the tree passes, planted upward includes fail.
+add_test(NAME scripts_check_layers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layers_test.sh ${PROJECT_SOURCE_DIR})
+
+# The API reference (scripts/docs, docs/Doxyfile): fails on an undocumented public
+# function or member of model/, controller/, verification/. Only where doxygen is installed.
+find_program(DOXYGEN_EXECUTABLE doxygen)
+if(DOXYGEN_EXECUTABLE)
+  add_test(NAME docs_api_reference COMMAND ${PROJECT_SOURCE_DIR}/scripts/docs)
+  set_tests_properties(docs_api_reference PROPERTIES
+    ENVIRONMENT "AUVFORM_DOCS_DIR=${CMAKE_BINARY_DIR}/docs")
+endif()
+# Tree rules (tests/scripts/tree_rules_test.sh): docs/theory.md is the only account of the
+# mathematics referred to; every RapidCheck property has a fixed seed.
+add_test(NAME scripts_tree_rules
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/tree_rules_test.sh ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Interval enclosures over attitude boxes (θ, ψ) for O2 and O3 (SPEC.md §2, §4): the
+/// Interval enclosures over attitude boxes (θ, ψ) for O2 and O3 (theory §2, §4): the
 /// partial derivatives of T₁ = R_z(ψ)R_y(θ), the columns of J = T₁B_L, and mean-value
 /// forms F(m) + ∂_θF(X)(Θ − m_θ) + ∂_ψF(X)(Ψ − m_ψ) intersected with the natural
 /// enclosure (both contain the true range, so the intersection does too; the mean-value
@@ -67,7 +67,7 @@ Eigen::Matrix<Interval, R, C> IntersectAll(const Eigen::Matrix<Interval, R, C>& 
 Mat3<Interval> EncloseGram(const Box& b);
 
 /// Enclosure of Σ_j w_j |J_jk| + n·‖J(:,k)‖₂ over an attitude box, for weights w ≥ 0 and
-/// n ≥ 0: the sup of |τ_c,k| over τ_ζ,c ∈ box(w) ⊕ ball(n) (SPEC.md §4, O3). The norm is
+/// n ≥ 0: the sup of |τ_c,k| over τ_ζ,c ∈ box(w) ⊕ ball(n) (theory §4, O3). The norm is
 /// taken from EncloseGram (‖J(:,k)‖² = ℓ_k² P_ii), not from the identity P = I.
 Interval EncloseTorqueBound(const Box& b, int k, double L, const Vec3<Interval>& w,
                             const Interval& n);

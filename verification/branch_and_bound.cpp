@@ -105,6 +105,7 @@ class Search {
   std::vector<Node> nodes_;
   std::optional<Witness> witness_;
   long evaluations_{0};
+  int parallel_levels_{0};
   bool exhausted_{false};
   double last_progress_{0.0};
 };
@@ -125,6 +126,7 @@ void Search::EvaluateLevel(const std::vector<int>& level) {
   const int threads = level.size() < 16 ? 1 : std::max(1, options_.threads);
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  if (threads > 1) ++parallel_levels_;
   worker();
   for (auto& th : pool) th.join();
   if (out_of_time) exhausted_ = true;
@@ -244,6 +246,7 @@ BnbResult Search::Collect() {
   }
   r.witness = witness_;
   r.evaluations = evaluations_;
+  r.parallel_levels = parallel_levels_;
   r.budget_exhausted = exhausted_;
   r.seconds = Seconds(start_);
   if (witness_) {

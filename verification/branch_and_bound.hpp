@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Generic interval branch-and-bound over an n-D box (SPEC.md §6, §9).
+/// Generic interval branch-and-bound over an n-D box (theory §6, §9).
 ///
 /// A predicate is evaluated in interval arithmetic on a box and answers kTrue (the claim
 /// holds at every point of the box), kFalse (it fails at every point) or kUnknown. Unknown
@@ -28,15 +28,17 @@
 
 #include "common/interval.hpp"
 #include "verification/split_tree.hpp"
-#include "verification/verdict.hpp"
+#include "common/verdict.hpp"
 
 namespace auvform {
 namespace verification {
 
+/// A point of the search domain, one coordinate per box dimension.
 using Point = std::vector<double>;
 
 /// The answer of a predicate on one box.
 struct BoxVerdict {
+  /// kTrue: the claim holds on the whole box; kFalse: it fails on the whole box; else kUnknown.
   Tribool value{Tribool::kUnknown};
   /// For kTrue: a certified lower bound of the claim's slack on the box (how far the
   /// inequality is from failing, in the claim's unit); the obligation's margin is the
@@ -59,6 +61,7 @@ struct Predicate {
   std::function<int(const Box&)> split_dimension;
 };
 
+/// Budgets and settings of one branch-and-bound run (docs/theory.md §6, §9).
 struct BnbOptions {
   int max_depth{60};             ///< boxes at this depth are not split
   double min_width{0.0};         ///< boxes whose every side is below this are not split
@@ -66,6 +69,7 @@ struct BnbOptions {
   /// An absolute end shared by several runs (e.g. all of `auvform verify`), if set.
   std::optional<std::chrono::steady_clock::time_point> deadline;
   long max_boxes{4'000'000};     ///< total boxes evaluated
+  /// Worker threads that evaluate the boxes of one depth (one for a depth of < 16 boxes).
   int threads{2};
   bool stop_on_refutation{true}; ///< stop at the first confirmed witness
   /// A proved box whose certified slack is below this fraction of the floating slack at
@@ -79,25 +83,47 @@ struct BnbOptions {
 /// A point where the claim is false: in floating point (slack < 0) and confirmed by the
 /// interval evaluation of the point box (kFalse).
 struct Witness {
+  /// The refuting point.
   Point point;
+  /// The claim's floating-point slack there (negative).
   double float_slack{0.0};
+  /// Why it refutes (the blocking term of the point box).
   std::string reason;
 };
 
+/// Outcome of one branch-and-bound run: verdict, split tree, leaves, counts and margin.
 struct BnbResult {
+  /// PROVED (every leaf T or H), REFUTED (a confirmed witness) or INCONCLUSIVE.
   Verdict verdict{Verdict::kInconclusive};
+  /// The box that was searched.
   Box domain;
   std::string tree;            ///< preorder split tree (split_tree.hpp)
   std::vector<Leaf> leaves;    ///< leaves in preorder, with kind and slack
+  /// The confirmed counterexample, if one was found.
   std::optional<Witness> witness;
+  /// @var proved
+  /// Leaves proved by the interval evaluation (T).
+  /// @var tangent
+  /// Leaves proved by the tangent handler (H).
+  /// @var refuted
+  /// Leaves refuted on the whole box (F).
+  /// @var undecided
+  /// Leaves left undecided (U).
   long proved{0}, tangent{0}, refuted{0}, undecided{0};
+  /// Total volume of the undecided leaves (product of widths, in the domain's units).
   double undecided_volume{0.0};
   std::string blocking;        ///< from the widest undecided leaf
+  /// The widest undecided leaf (the one `blocking` comes from).
   Box blocking_box;
+  /// Deepest node of the split tree (the root is depth 0).
   int max_depth{0};
+  /// Boxes evaluated by the predicate.
   long evaluations{0};
+  int parallel_levels{0};      ///< depths whose boxes were shared among several threads
+  /// Wall time of the run [s].
   double seconds{0.0};
   double margin{0.0};          ///< minimum slack over proved leaves (+inf if none)
+  /// Whether a budget (time, boxes, deadline) ran out before every box was decided.
   bool budget_exhausted{false};
 };
 

@@ -49,7 +49,7 @@ json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, lo
       {"auvform_version", meta.auvform_version},
       {"created", meta.created},
       {"scenario", {{"name", meta.scenario_name}, {"sha256", meta.scenario_hash}}},
-      {"note", "SPEC.md §§2-8 are a reconstruction of Shojaei (2016); O7 certifies a simplified loop"},
+      {"note", "docs/theory.md §§2-8 are a reconstruction of Shojaei (2016); O7 certifies a simplified loop"},
       {"arithmetic",
        {{"rounding_mode_outside_interval_ops", RoundingModeName()},
         {"interval_policy", "boost::numeric::interval<double> default policy "

@@ -14,9 +14,12 @@
 namespace auvform {
 namespace verification {
 
+/// What certificate.json records about its origin besides the obligations.
 struct CertificateMeta {
+  /// Name of the scenario the obligations were derived from.
   std::string scenario_name;
   std::string scenario_hash;   ///< SHA-256 of the scenario file
+  /// Version of the auvform that wrote the certificate.
   std::string auvform_version;
   std::string created;         ///< ISO 8601 UTC
 };
@@ -24,16 +27,20 @@ struct CertificateMeta {
 /// Leaf boxes are listed explicitly while an obligation has at most this many.
 inline constexpr long kExplicitBoxLimit = 4000;
 
+/// certificate.json of a verify run (docs/theory.md §6.8): format, origin, arithmetic and
+/// library versions, summary and every obligation (ToJson with `explicit_box_limit`).
 nlohmann::json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta,
                                long explicit_box_limit = kExplicitBoxLimit);
 
 /// The current time as "2024-01-31T12:00:00Z".
 std::string UtcTimestamp();
 
+/// Outcome of CheckCertificate.
 struct CheckReport {
   bool malformed{false};                 ///< not a certificate at all (exit 2)
   std::vector<std::string> problems;     ///< reasons for rejection, "id: reason"
   std::vector<std::string> accepted;     ///< ids re-checked without problems
+  /// True when the file is a certificate and no problem was found.
   bool Accepted() const { return !malformed && problems.empty(); }
 };
 

@@ -32,7 +32,7 @@ bool SameInputs(const VehicleConfig& a, const VehicleControlConfig& ga, const Ve
   return params && limits && gains && a.disturbance.bound == b.disturbance.bound;
 }
 
-/// Upper end of the interval enclosure of V_e = ½rᵀMr + Σ k_pk ln cosh e_k (SPEC.md §5),
+/// Upper end of the interval enclosure of V_e = ½rᵀMr + Σ k_pk ln cosh e_k (theory §5),
 /// evaluated with the controller's own error signals under Interval.
 double CalcComputableLyapunov(const FormationController& controller, int v,
                               const VecX<double>& y, const FleetLayout& layout,
@@ -54,7 +54,7 @@ Interval Norm(const Interval& a, const Interval& b, const Interval& c) {
 }
 
 /// One vehicle's body-frame bounds, decimal inputs enclosed: b̄ = [d̄_u,
-/// d̄_r/L + m66 d̄_v/(L²m22), d̄_q/L + m55 d̄_w/(L²m33)] (SPEC.md §3) and
+/// d̄_r/L + m66 d̄_v/(L²m22), d̄_q/L + m55 d̄_w/(L²m33)] (theory §3) and
 /// Λ_M = diag(m11, m66/L², m55/L²) (§2).
 struct BodyBounds {
   std::array<Interval, 3> b, lambda_m;

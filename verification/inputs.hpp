@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// What the obligations need from a scenario (SPEC.md §6): the attitude envelope, and per
+/// What the obligations need from a scenario (theory §6): the attitude envelope, and per
 /// group of vehicles that share gains, masses, limits and disturbance bounds, those
 /// values plus the initial core states (e(0), r(0), V_e(0)) of §3 and §5.
 
@@ -20,7 +20,9 @@ struct VehicleGroup {
   std::vector<int> vehicles;           ///< indices into the fleet
   std::string tag;                     ///< "" for a single group, else "auv1,auv2"
   VehicleControlConfig gains;          ///< of the first vehicle (all equal)
+  /// Masses, damping and restoring coefficient (all members equal).
   AuvParams<double> params;
+  /// Actuator limits τ̄ (all members equal).
   ActuatorLimits limits;
   Eigen::Matrix<double, 5, 1> disturbance_bound;  ///< d̄ (u, v, w, q, r) [N, N, N, N·m, N·m]
   Eigen::Vector3d e0_max{0, 0, 0};     ///< max over the group of |e_k(0)| per ζ axis [m]
@@ -34,15 +36,25 @@ struct VehicleGroup {
   std::string f_dist_bound_source;
 };
 
+/// Everything the obligations O1–O4, O7 read from a scenario (docs/theory.md §6).
 struct VerificationInputs {
   double theta_max{1.4};               ///< attitude envelope |θ| ≤ θ_max [rad] (A0, §2)
+  /// The vehicle groups; O2, O3, O4 and O7 run once per group.
   std::vector<VehicleGroup> groups;
 };
 
-/// The initial core state of one vehicle (SPEC.md §3): e = ζ − ζ_d, ė = ζ̇ − ζ̇_d,
+/// The initial core state of one vehicle (theory §3): e = ζ − ζ_d, ė = ζ̇ − ζ̇_d,
 /// r = ė + Λ tanh e, and V_e(0) (§5).
 struct InitialCoreState {
+  /// @var e
+  /// e(0) = ζ(0) − ζ_d(0), earth frame [m].
+  /// @var e_dot
+  /// ė(0) = ζ̇(0) − ζ̇_d(0) [m/s].
+  /// @var r
+  /// r(0) = ė(0) + Λ tanh e(0) [m/s].
   Eigen::Vector3d e, e_dot, r;
+  /// Upper end of an interval enclosure of V_e(0) = ½rᵀMr + Σ_k k_p,k ln cosh e_k [J]
+  /// (docs/theory.md §5).
   double v_e{0.0};
   double vhat_frobenius{0.0};  ///< ‖V̂(0)‖_F (0 when the NN is off)
 };
@@ -63,7 +75,7 @@ Interval CalcDisturbanceForceBound(const AuvParams<double>& params, double L,
                                    const Eigen::Matrix<double, 5, 1>& d_bar);
 
 /// Bound of every component of the whole disturbance part of vehicle i's F
-/// (lyapunov::CalcDisturbancePartsOfF), over |θ| ≤ θ_max, outward-rounded [N]. SPEC.md §3
+/// (lyapunov::CalcDisturbancePartsOfF), over |θ| ≤ θ_max, outward-rounded [N]. theory §3
 /// gives only ‖b̄_i‖ (F_dist), which is the whole part only for a vehicle on the reference.
 /// A follower i of j also carries −M_i M_j⁻¹F_dist,j, whose norm is at most
 /// m₂,i ‖Λ_M,j⁻¹ b̄_j‖₂ (M_j⁻¹F_dist,j = T₁,jΛ_M,j⁻¹[body part], ‖M_i‖ = m₂,i), and with a

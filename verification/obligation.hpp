@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// A proof obligation of SPEC.md §6 as a value: statement, section, method, verdict,
+/// A proof obligation of theory §6 as a value: statement, section, method, verdict,
 /// margin, counts, time, the hypothesis it rests on, the inputs a checker needs to rebuild
 /// its predicates, the certified numbers it claims, its proof parts (split trees) and its
 /// witness; and its JSON form in certificate.json.
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "verification/branch_and_bound.hpp"
-#include "verification/verdict.hpp"
+#include "common/verdict.hpp"
 
 namespace auvform {
 namespace verification {
@@ -19,28 +19,39 @@ namespace verification {
 /// One branch-and-bound run (or a single tail box) of an obligation.
 struct ProofPart {
   std::string name;  ///< "core", "tail+", "m2", ...
+  /// The run's verdict, split tree, leaves and counts.
   BnbResult result;
 };
 
+/// One proof obligation (docs/theory.md §6.1–§6.7) and everything certificate.json says of it.
 struct Obligation {
   std::string id;            ///< "O1.lncosh", "O3.tau_u", "O7.core/auv1,auv2"
   std::string recipe;        ///< the checker's key to rebuild the predicates ("O3.box")
+  /// The claim in words (with its formula).
   std::string statement;
-  std::string spec_section;  ///< "§5", "§2", ...
+  std::string spec_section;  ///< where docs/theory.md states it, e.g. "docs/theory.md §6.1 (O1)"
+  /// How it is decided (e.g. interval branch and bound, outward-rounded formulas).
   std::string method;
+  /// The arithmetic used ("rigorous interval" unless set otherwise).
   std::string arithmetic{"rigorous interval"};
   std::string hypothesis;    ///< "none", or e.g. "rests on H_sat (O3 not proved)"
+  /// PROVED, REFUTED or INCONCLUSIVE.
   Verdict verdict{Verdict::kInconclusive};
   double margin{0.0};        ///< certified slack of the claim (negative: by how much it fails)
+  /// Unit of `margin` (e.g. "N", "N*m").
   std::string margin_unit;
+  /// Wall time spent on it [s].
   double seconds{0.0};
   nlohmann::json inputs = nlohmann::json::object();  ///< everything the predicates depend on
   nlohmann::json claims = nlohmann::json::object();  ///< certified numbers (re-derived by the checker)
   nlohmann::json witness;                            ///< null, or the refuting point
   nlohmann::json details = nlohmann::json::object(); ///< extra figures for people
+  /// Its branch-and-bound runs (one per domain part).
   std::vector<ProofPart> parts;
 
+  /// Number of leaf boxes over all parts.
   long BoxCount() const;
+  /// Deepest split-tree node over all parts.
   int MaxDepth() const;
 };
 
@@ -52,10 +63,12 @@ nlohmann::json ToJson(const Obligation& o, long explicit_box_limit);
 /// A double as JSON: finite values as numbers (17 significant digits, exact round trip),
 /// ±∞ as the strings "inf" / "-inf". NumberFrom inverts it and throws on anything else.
 nlohmann::json NumberJson(double x);
+/// Inverse of NumberJson: a JSON number, or "inf" / "-inf"; throws std::invalid_argument otherwise.
 double NumberFrom(const nlohmann::json& j);
 
 /// [[lo, hi], ...] per dimension.
 nlohmann::json BoxJson(const Box& box);
+/// Inverse of BoxJson; throws std::invalid_argument for anything but a list of [lo, hi].
 Box BoxFrom(const nlohmann::json& j);
 
 /// The margin of the tightest leaf, or +∞ for none; shared by the search and the checker.

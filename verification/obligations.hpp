@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The proof obligations O1–O4 and O7 of SPEC.md §6, each returned as Obligation values
+/// The proof obligations O1–O4 and O7 of theory §6, each returned as Obligation values
 /// (verification/obligation.hpp) ready for certificate.json.
 
 #include <string>
@@ -15,7 +15,9 @@ namespace verification {
 
 /// The sector bounds of O1 need a box |e| ≤ ē, |r| ≤ r̄ and where it came from.
 struct SectorBox {
+  /// ē, bound of each |e_k| [m].
   double e_bar{1.0};
+  /// r̄, bound of each |r_k| [m/s].
   double r_bar{1.0};
   std::string source;  ///< "semi-global level V̄ of O4", "O7 box B", ...
 };
@@ -33,7 +35,7 @@ std::vector<Obligation> RunO1Sectors(const SectorBox& sector, const std::string&
 std::vector<Obligation> RunO2(const VerificationInputs& in, const VehicleGroup& group,
                               const BnbOptions& options);
 
-/// O3 (§4): the saturation bound per channel u, q, r — the box variant of the SPEC
+/// O3 (theory §4.8, §6.3): the saturation bound per channel u, q, r — the box variant
 /// (O3.tau_k) and the joint-NN variant (O3.joint_k).
 std::vector<Obligation> RunO3(const VerificationInputs& in, const VehicleGroup& group,
                               const BnbOptions& options);

@@ -1,4 +1,4 @@
-// O1: the scalar lemmas of SPEC.md §5/§6, proved by interval branch and bound over a
+// O1: the scalar lemmas of theory §5/§6, proved by interval branch and bound over a
 // bounded core, with tails |x| ≥ X closed by monotonicity and the degenerate points
 // (where both sides vanish or meet) closed by Taylor-form or monotonicity handlers.
 #include <cmath>
@@ -184,7 +184,7 @@ Obligation Make(const std::string& id, const std::string& statement, const std::
   o.id = id;
   o.recipe = id;
   o.statement = statement;
-  o.spec_section = "§5, §6 (O1)";
+  o.spec_section = "docs/theory.md §5.4, §6.1 (O1)";
   o.method = method;
   o.hypothesis = "none";
   o.margin_unit = unit;

@@ -1,4 +1,4 @@
-// O2: the transformation facts of SPEC.md §2 over the attitude envelope |θ| ≤ θ_max,
+// O2: the transformation facts of theory §2 over the attitude envelope |θ| ≤ θ_max,
 // ψ ∈ [−π, π], by interval branch and bound on (θ, ψ).
 #include <algorithm>
 #include <cmath>
@@ -116,7 +116,7 @@ Obligation Make(const std::string& id, const std::string& statement, const std::
   o.id = id + suffix;
   o.recipe = id;
   o.statement = statement;
-  o.spec_section = "§2, §6 (O2)";
+  o.spec_section = "docs/theory.md §2.7, §6.2 (O2)";
   o.method = method;
   o.hypothesis = "attitude inside the envelope |theta| <= theta_max (A0; the simulator stops beyond it)";
   o.margin_unit = unit;

@@ -1,4 +1,4 @@
-// O3: the saturation bound of SPEC.md §4. τ_c = Jᵀτ_ζ,c is linear in τ_ζ,c, so over the box
+// O3: the saturation bound of theory §4. τ_c = Jᵀτ_ζ,c is linear in τ_ζ,c, so over the box
 // |τ_ζ,c,j| ≤ w_j (⊕ a ball of radius n for the joint NN variant) the sup of |τ_c,k| at one
 // attitude is exactly Σ_j w_j |J_jk| + n ‖J(:,k)‖; its sup over the attitude envelope is
 // certified by interval branch and bound on (θ, ψ) and compared with τ̄_k.
@@ -26,7 +26,7 @@ Box AttitudeDomain(const json& in) {
   return {Interval(-theta_max, theta_max), Interval(-pi_up, pi_up)};
 }
 
-/// Box weights w and ball radius n of τ_ζ,c (SPEC.md §4): T_j = k_pj + k_dj + W_M√(N_h+1)
+/// Box weights w and ball radius n of τ_ζ,c (theory §4): T_j = k_pj + k_dj + W_M√(N_h+1)
 /// + ρ_M for the box variant; the joint variant moves W_M√(N_h+1) into the ball, since
 /// ‖Ŵᵀσ̄‖₂ ≤ ‖Ŵ‖_F ‖σ̄‖₂ ≤ W_M √(N_h+1). Disabled terms are left out.
 struct Weights {
@@ -165,7 +165,7 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   const std::string ch = kChannel[k];
   o.id = std::string(joint ? "O3.joint_" : "O3.tau_") + ch + GroupSuffix(g);
   o.recipe = joint ? "O3.joint" : "O3.box";
-  o.spec_section = "§4, §6 (O3)";
+  o.spec_section = "docs/theory.md §4.8, §4.9, §6.3 (O3)";
   o.statement = "sup over |theta| <= theta_max, psi in [-pi, pi] and " +
                 std::string(joint ? "|tau_zeta,j| <= k_pj + k_dj + rho_M plus the NN ball "
                                     "||W^T sigma|| <= W_M sqrt(N_h+1)"
@@ -174,7 +174,7 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   o.method = "exact sup over the tau_zeta set at fixed attitude (linearity), interval branch and "
              "bound on the attitude (natural and mean-value forms); attained value by grid and "
              "pattern search, confirmed as a point interval";
-  o.hypothesis = "clamped estimates (SPEC.md §4) and the attitude envelope (A0)";
+  o.hypothesis = "clamped estimates (docs/theory.md §4) and the attitude envelope (A0)";
   o.margin_unit = k == 0 ? "N" : "N*m";
   o.inputs = ChannelInputs(in, g, k, joint ? "joint" : "box");
   const Weights wt = CalcWeights(o.inputs);

@@ -1,4 +1,4 @@
-// O4: the ultimate bound of SPEC.md §5 with outward rounding — c, the existence criterion
+// O4: the ultimate bound of theory §5 with outward rounding — c, the existence criterion
 // c < min λ·min k_p, V̄ = max(V̄₀, V̄*), α(V̄), r_∞ and e_∞ — from lyapunov/bounds.hpp under
 // Interval. No search: the checker recomputes every number from the stored inputs.
 #include <cmath>
@@ -112,7 +112,7 @@ Obligation RunO4(const VehicleGroup& group, bool saturation_free) {
   Obligation o;
   o.id = "O4.ultimate_bound" + GroupSuffix(group);
   o.recipe = "O4.ultimate_bound";
-  o.spec_section = "§5, §6 (O4)";
+  o.spec_section = "docs/theory.md §5.5–§5.7, §6.4 (O4)";
   o.statement = "the semi-global condition c < min lambda * min k_p holds, {V <= V_bar} is invariant "
                 "and |r| <= r_inf, |e_k| <= e_inf,k ultimately";
   o.method = "outward-rounded evaluation of the §5 formulas (lyapunov/bounds.hpp under Interval); "

@@ -1,4 +1,4 @@
-// O7: region certificate of the saturated core loop of SPEC.md §6 — a certificate for the
+// O7: region certificate of the saturated core loop of theory §6 — a certificate for the
 // SIMPLIFIED loop (one ζ axis, nominal model, NN off, ρ̂ = 0, |d| ≤ d̄):
 //   ė = r − λ tanh e,  m ṙ = −k_p tanh e − k_d tanh r − d,  V_core = ½ m r² + k_p ln cosh e,
 //   sup_d V̇_core = −k_p λ tanh²e − k_d r tanh r + |r| d̄.
@@ -84,7 +84,7 @@ std::vector<PartSpec> CoreParts(const json& in, const json& claims) {
   return parts;
 }
 
-/// Divergence witness (SPEC.md §6): with d ≡ −d̄ and d̄ > k_p + k_d tanh λ, the loop drifts
+/// Divergence witness (theory §6): with d ≡ −d̄ and d̄ > k_p + k_d tanh λ, the loop drifts
 /// to e → ∞ (the quasi-equilibrium r* = artanh((d̄ − k_p)/k_d) exceeds λ). RK4 replay.
 json ReplayDivergence(const json& in, double e0, double r0, double dt, long steps) {
   const double kp = in.at("kp"), kd = in.at("kd"), lam = in.at("lambda"), d = -in.at("d_bar").get<double>();
@@ -219,7 +219,7 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
   Obligation o;
   o.id = std::string("O7.core") + (axis < 3 ? std::string("_") + names[axis] : "") + GroupSuffix(group);
   o.recipe = "O7.core";
-  o.spec_section = "§6 (O7)";
+  o.spec_section = "docs/theory.md §6.7 (O7)";
   o.statement = "SIMPLIFIED core loop (one zeta axis, nominal model, NN off, rho^ = 0, |d| <= d_bar): "
                 "sup_d dV_core/dt < 0 on {level <= V_core <= level_box} within B = {|e| <= e_box, "
                 "|r| <= r_box}, so {V_core <= level_box} is a region of attraction and ultimately "
@@ -248,9 +248,9 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
                {"d_bar_source",
                 group.f_dist_bound_source == "follower"
                     ? "max over the group of the bound of the disturbance part of F_k; a "
-                      "follower's F also carries -M_i M_j^-1 F_dist,j of its leader j (SPEC.md "
+                      "follower's F also carries -M_i M_j^-1 F_dist,j of its leader j (docs/theory.md "
                       "§3 names only F_dist, which is the whole part for the leader alone)"
-                    : "SPEC.md §3 bound of |F_dist,k| (the whole disturbance part of F for a "
+                    : "docs/theory.md §3 bound of |F_dist,k| (the whole disturbance part of F for a "
                       "vehicle on the reference)"}};
   if (!proved) {
     o.details["blocking"] = o.parts.front().result.blocking;

@@ -2,7 +2,7 @@
 /// @file
 /// Small helpers shared by the obligation files: turning an interval slack into a box
 /// verdict, lifting points to boxes, and the rigorous Taylor enclosures used by the
-/// tangent handlers of O1 (SPEC.md §6: points where both sides vanish).
+/// tangent handlers of O1 (theory §6: points where both sides vanish).
 
 #include <cmath>
 #include <cstdio>
@@ -14,6 +14,7 @@
 namespace auvform {
 namespace verification {
 
+/// "term in [lo, hi]" with the ends of s (6 significant digits), for BoxVerdict::blocking.
 inline std::string Describe(const char* term, const Interval& s) {
   char buf[160];
   std::snprintf(buf, sizeof(buf), "%s in [%.6g, %.6g]", term, s.lower(), s.upper());
@@ -51,6 +52,7 @@ inline Interval LogCoshOverX2(double delta) {
   return Interval(std::max(0.0, lo.lower()), 0.5);
 }
 
+/// True when 0 ∈ x.
 inline bool ContainsZero(const Interval& x) { return x.lower() <= 0.0 && 0.0 <= x.upper(); }
 
 /// The part of x in [0, ∞) and the mirror of its part in (−∞, 0], as one interval

@@ -19,13 +19,17 @@ namespace verification {
 /// One part of an obligation: its domain and predicate. A domain with an infinite bound
 /// is a tail: it is never split, its predicate encodes a monotonicity/asymptotic argument.
 struct PartSpec {
+  /// The part's name in the certificate ("core", "tail+", ...).
   std::string name;
+  /// The box the part's claim is proved over.
   Box domain;
+  /// The claim on boxes of the domain.
   Predicate predicate;
 };
 
 /// A stored part after replay: its leaves re-evaluated by the checker.
 struct ReplayedPart {
+  /// The part's name, as stored.
   std::string name;
   std::vector<Leaf> leaves;  ///< kinds as stored; slack recomputed
   bool proved{false};        ///< every leaf T or H
@@ -34,12 +38,16 @@ struct ReplayedPart {
 
 /// What the checker expects the stored obligation to say.
 struct Expectation {
+  /// The verdict the stored obligation must state.
   Verdict verdict{Verdict::kInconclusive};
+  /// The margin it must state (in its margin_unit).
   double margin{0.0};
   std::vector<std::string> problems;  ///< mismatches found by the recipe itself
 };
 
+/// How to rebuild and judge one kind of obligation (looked up by Obligation::recipe).
 struct Recipe {
+  /// The parts (domains and predicates) rebuilt from the stored inputs and claims.
   std::function<std::vector<PartSpec>(const nlohmann::json& inputs, const nlohmann::json& claims)>
       parts;
   /// Verdict and margin re-derived from the inputs, claims, witness and replayed parts.
@@ -68,11 +76,15 @@ BnbResult EvaluateSingleBox(const Box& domain, const Predicate& predicate);
 nlohmann::json WitnessJson(const std::string& part, const Witness& w);
 
 // Registration hooks of the obligation files.
+/// Each adds the recipes of its obligation (O1, O2, O3, O4, O7; defined in
+/// obligations_oN.cpp) to `table`, keyed by recipe name.
+///@{
 void AddO1Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO2Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO3Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO4Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO7Recipes(std::vector<std::pair<std::string, Recipe>>* table);
+///@}
 
 }  // namespace verification
 }  // namespace auvform

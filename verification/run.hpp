@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Runs every obligation of SPEC.md §6 handled here (O1–O4, O7) on a scenario's inputs.
+/// Runs every obligation of theory §6 handled here (O1–O4, O7) on a scenario's inputs.
 
 #include <string>
 #include <vector>
@@ -11,13 +11,18 @@
 namespace auvform {
 namespace verification {
 
+/// Budget and threads of `auvform verify`.
 struct VerifyOptions {
   double budget_seconds{60.0};  ///< total wall-time budget shared by the searches [s]
+  /// Worker threads of each branch-and-bound search.
   int threads{2};
 };
 
+/// Every obligation that was run, with the total time.
 struct VerifyResult {
+  /// The obligations, in the order they ran.
   std::vector<Obligation> obligations;
+  /// Total wall time [s].
   double seconds{0.0};
   /// Vehicle groups whose obligations were not run because Ctrl-C arrived first (the
   /// searches already started end at once with their boxes undecided); their vehicles.

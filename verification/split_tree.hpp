@@ -18,17 +18,24 @@
 namespace auvform {
 namespace verification {
 
+/// An n-D box: one interval per dimension.
 using Box = std::vector<Interval>;
 
+/// How a leaf was decided; the value is its letter in the split tree (T, H, F, U).
 enum class LeafKind : char { kProved = 'T', kTangent = 'H', kRefuted = 'F', kUndecided = 'U' };
 
+/// One leaf of a split tree.
 struct Leaf {
+  /// Its box.
   Box box;
+  /// How it was decided.
   LeafKind kind{LeafKind::kUndecided};
   double slack{0.0};  ///< certified slack lower bound for T/H leaves
+  /// Number of splits from the domain to it.
   int depth{0};
 };
 
+/// Most dimensions a split tree can have (a split is one digit '0'..'9').
 inline constexpr int kMaxTreeDimensions = 10;
 
 /// The bisection point 0.5·lo + 0.5·hi in round-to-nearest (no overflow), identical in

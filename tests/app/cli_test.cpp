@@ -2,7 +2,7 @@
 // scenario, output files and their headers, partial outputs of a failed run.
 #include <nlohmann/json.hpp>
 
-#include "app_test_support.hpp"
+#include "tests/common/cli_support.hpp"
 
 namespace auvform {
 namespace {

@@ -1,2 +1,3 @@
 auvform_add_test(common_interval_test SOURCES interval_test.cpp LIBS auvform_model)
 auvform_add_test(common_interval_functions_test SOURCES interval_functions_test.cpp LIBS auvform_model)
+auvform_add_test(common_atomic_file_test SOURCES atomic_file_test.cpp LIBS auvform_common)

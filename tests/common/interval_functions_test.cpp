@@ -1,6 +1,6 @@
 /// @file
 /// Soundness of the outward-widened elementary functions of common/interval.hpp and of
-/// math::Sigmoid / math::LogCosh (SPEC.md §9). For random boxes B (near 0, large
+/// math::Sigmoid / math::LogCosh (theory §9). For random boxes B (near 0, large
 /// arguments, boxes crossing kπ/2, near domain edges), random sub-boxes S ⊆ B and random
 /// points x ∈ S: the long double libm value f(x) — about 2^11 times more accurate than
 /// the double path, so a good stand-in for the true value — lies in F(S), F(S) ⊆ F(B)

@@ -1,5 +1,5 @@
 /// @file
-/// Canary tests of the outward-rounded interval (SPEC.md §9): they fail when the build
+/// Canary tests of the outward-rounded interval (theory §9): they fail when the build
 /// loses -frounding-math (g++ -O2 then folds 1/10 to a point), when the rounding policy
 /// collapses a quotient, or when decimal parsing is not outward. Also the Tribool
 /// comparisons and math::Select hulls.

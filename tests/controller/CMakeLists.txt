@@ -1,5 +1,5 @@
 # Formation-controller tests (issue 3). One executable per concept; the default-scenario
-# helpers (default_scenario.hpp, trajectory_samples.hpp) build SPEC.md §8 in C++.
+# helpers (default_scenario.hpp, trajectory_samples.hpp) build docs/theory.md §8 in C++.
 # no_malloc_test defines EIGEN_RUNTIME_NO_MALLOC before any Eigen include, so it must
 # stay a separate executable.
 # It replaces the global operator new/delete, which AddressSanitizer interposes itself (ASan

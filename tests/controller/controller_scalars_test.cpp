@@ -1,5 +1,5 @@
 /// @file
-/// The closed loop of the formation controller (SPEC.md §§2–4) under every scalar: the
+/// The closed loop of the formation controller (theory §§2–4) under every scalar: the
 /// AutoDiff value equals the double one to rounding and its derivatives w.r.t. plant
 /// states (own and leader's) and NN/robust estimates match central differences; the
 /// Interval vector field of a box (or a point) around states near the trajectory

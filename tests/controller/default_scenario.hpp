@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The default scenario of SPEC.md §8 built directly in C++ (independent of the YAML
+/// The default scenario of theory §8 built directly in C++ (independent of the YAML
 /// loader), and a runner that reduces one closed-loop simulation to the figures the
 /// formation tests and the benchmark check: late formation error, settle time, peak
 /// commanded torques and time spent saturated, per vehicle.
@@ -15,6 +15,7 @@
 #include "controller/closed_loop.hpp"
 #include "controller/formation_controller.hpp"
 #include "model/simulator.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace test {
@@ -27,7 +28,7 @@ struct FormationScenario {
   FormationConfig formation;
 };
 
-/// One sinusoid offset + a sin(ω t + φ) (SPEC.md §1 wave class).
+/// One sinusoid offset + a sin(ω t + φ) (theory §1 wave class).
 inline SinusoidSignal Wave(double offset, double amplitude, double omega, double phase) {
   SinusoidSignal s;
   s.offset = offset;
@@ -35,7 +36,7 @@ inline SinusoidSignal Wave(double offset, double amplitude, double omega, double
   return s;
 }
 
-/// SPEC.md §8 disturbances: τ_wu = 10 + 5 sin 0.2t, τ_wv = 5 sin 0.1t, τ_ww = 5 cos 0.1t,
+/// theory §8 disturbances: τ_wu = 10 + 5 sin 0.2t, τ_wv = 5 sin 0.1t, τ_ww = 5 cos 0.1t,
 /// τ_wq = 2 sin 0.2t, τ_wr = 2 cos 0.2t, bounds d̄ = (15, 5, 5, 2, 2) (N, N, N, N·m, N·m).
 inline VehicleDisturbance DefaultDisturbance(double horizon) {
   const double half_pi = 0.5 * M_PI;
@@ -48,7 +49,7 @@ inline VehicleDisturbance DefaultDisturbance(double horizon) {
   return d;
 }
 
-/// The SPEC.md §8 scenario: 4 AUVs, L = 1 m, helix reference (ReferenceConfig defaults),
+/// The theory §8 scenario: 4 AUVs, L = 1 m, helix reference (ReferenceConfig defaults),
 /// earth-frame offsets Δ₁ = (−6, 6, 0), Δ₂ = (−6, −6, 0), Δ₃ = (−12, 0, 3) m from the
 /// leader 0, initial centres slot_i + (3,−3,2), (−4,2,−1), (2,4,1), (−3,−3,−2) m with
 /// slot_i = ζ_r(0) + Δ_i, ψ(0) = (0, 0.8, 2.0, −0.5) rad, default gains, seeds 1 + i.
@@ -81,7 +82,7 @@ inline FormationSystem MakeSystem(const FormationScenario& sc) {
   return FormationSystem(sc.fleet, FormationController(sc.formation, sc.fleet));
 }
 
-/// RK4 with dt = 0.01 s (SPEC.md §8).
+/// RK4 with dt = 0.01 s (theory §8).
 inline IntegratorSettings DefaultIntegrator(double t_final) {
   IntegratorSettings st;
   st.method = IntegratorSettings::Method::kRk4;

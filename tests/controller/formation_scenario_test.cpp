@@ -1,5 +1,5 @@
 /// @file
-/// The default scenario of SPEC.md §8 (issue 3): every vehicle's ‖e‖ below 0.5 m from
+/// The default scenario of theory §8 (issue 3): every vehicle's ‖e‖ below 0.5 m from
 /// t = 100 s to 400 s; the NN-off ablation clearly worse; each test-only sign flip (K_d
 /// term, NN output, Ŵ law) clearly worse or divergent; and runs are bit-reproducible.
 
@@ -10,11 +10,12 @@
 #include <sstream>
 
 #include "tests/controller/default_scenario.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace {
 
-constexpr double kHorizon = 400.0;  // s (SPEC.md §8)
+constexpr double kHorizon = 400.0;  // s (theory §8)
 /// A wrong controller must be at least this many times worse in late error (issue 3).
 constexpr double kClearlyWorse = 3.0;
 
@@ -60,7 +61,7 @@ TEST_CASE("default scenario: every vehicle holds its slot within 0.5 m from t = 
   for (std::size_t i = 0; i < f.vehicles.size(); ++i) {
     const test::VehicleFigures& v = f.vehicles[i];
     CAPTURE(i);
-    CHECK(v.initial_error > 5.0);  // the run starts far from the formation (SPEC.md §8)
+    CHECK(v.initial_error > 5.0);  // the run starts far from the formation (theory §8)
     CHECK(v.error_after_100 < test::kFormationTolerance);
     CHECK(v.late_error < test::kFormationTolerance);
     CHECK(v.late_error <= v.error_after_100);

@@ -1,6 +1,6 @@
 /// @file
 /// The double control law allocates nothing on the heap: the closed-loop derivative
-/// (controller of SPEC.md §4, saturation, plant) evaluated on preallocated vectors with
+/// (controller of theory §4, saturation, plant) evaluated on preallocated vectors with
 /// Eigen's run-time malloc guard armed and with global operator new counted.
 ///
 /// EIGEN_RUNTIME_NO_MALLOC and an always-on eigen_assert must precede every Eigen
@@ -61,6 +61,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 #include <sstream>
 
 #include "tests/controller/default_scenario.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace {

@@ -1,5 +1,5 @@
 /// @file
-/// The projection of the tuning laws (SPEC.md §4): with adaptation gains 100× the
+/// The projection of the tuning laws (theory §4): with adaptation gains 100× the
 /// defaults and small bounds, ‖Ŵ‖_F ≤ W_M, ‖V̂‖_F ≤ V_M and 0 ≤ ρ̂ ≤ ρ_M at every step of
 /// the default scenario, with each bound actually reached; and the control law clamps an
 /// estimate outside its ball to the ball before using it. Without the post-step rescale
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "tests/controller/default_scenario.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace {
@@ -106,7 +107,7 @@ TEST_CASE("the estimates stay in their balls at every step with large adaptation
   }
 }
 
-/// The formation controller with its post-step rescale removed (SPEC.md §4 asks for it).
+/// The formation controller with its post-step rescale removed (theory §4 asks for it).
 struct WithoutRescale {
   FormationController inner;
   int StateSize(int i) const { return inner.StateSize(i); }

@@ -1,13 +1,14 @@
 #pragma once
 /// @file
-/// States of the default closed loop (SPEC.md §8) at chosen times, and short RK4 moves
+/// States of the default closed loop (theory §8) at chosen times, and short RK4 moves
 /// along the closed-loop vector field from such a state, for the finite-difference tests
-/// of the transformation (SPEC.md §2) and the cross-scalar tests of the controller.
+/// of the transformation (theory §2) and the cross-scalar tests of the controller.
 
 #include <cmath>
 #include <vector>
 
 #include "tests/controller/default_scenario.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace test {

@@ -1,7 +1,7 @@
 /// @file
-/// The output transformation of SPEC.md §2: J = T₁B_L with det J = L² and its closed-form
+/// The output transformation of theory §2: J = T₁B_L with det J = L² and its closed-form
 /// inverse; M = J⁻ᵀM₁J⁻¹ symmetric positive definite with eigenvalues {m11, m66/L²,
-/// m55/L²}; and, along the simulated closed loop of SPEC.md §8, Ṁ, ζ̇ and
+/// m55/L²}; and, along the simulated closed loop of theory §8, Ṁ, ζ̇ and
 /// ζ̈ = J̇ν + δ̇ + Jν̇ against central differences of M, ζ and ζ̇.
 
 #include <catch2/catch.hpp>
@@ -36,7 +36,7 @@ TEST_CASE("J = T1 B_L has det L^2 and the closed-form inverse at random attitude
     const double scale = std::max(1.0, L * L);
     RC_LOG() << "det J = " << J.determinant() << ", L^2 = " << L * L << "\n";
     RC_ASSERT(std::fabs(J.determinant() - L * L) <= 1e-14 * scale);
-    // J⁻¹ = B_L⁻¹ T₁ᵀ, B_L⁻¹ = [[1,0,0],[0,0,−1/L],[0,1/L,0]] (SPEC.md §2).
+    // J⁻¹ = B_L⁻¹ T₁ᵀ, B_L⁻¹ = [[1,0,0],[0,0,−1/L],[0,1/L,0]] (theory §2).
     Eigen::Matrix3d BLinv = Eigen::Matrix3d::Zero();
     BLinv(0, 0) = 1.0;
     BLinv(1, 2) = -1.0 / L;
@@ -44,7 +44,7 @@ TEST_CASE("J = T1 B_L has det L^2 and the closed-form inverse at random attitude
     const Eigen::Matrix3d Jinv = BLinv * T1.transpose();
     RC_ASSERT((Jinv * J - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-14);
     RC_ASSERT((J * Jinv - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-14);
-    // τ_c = Jᵀτ_ζ and τ_ζ = J⁻ᵀτ (SPEC.md §3–4) are the matrix products.
+    // τ_c = Jᵀτ_ζ and τ_ζ = J⁻ᵀτ (theory §3–4) are the matrix products.
     const Eigen::Vector3d f(*test::Uniform(-500, 500), *test::Uniform(-500, 500), *test::Uniform(-500, 500));
     RC_ASSERT((CalcBodyTorque(T1, f, L) - J.transpose() * f).norm() <= 1e-12 * scale * f.norm());
     RC_ASSERT((CalcOutputForce(T1, f, L) - Jinv.transpose() * f).norm() <= 1e-12 * f.norm() / std::min(1.0, L));
@@ -124,7 +124,7 @@ TEST_CASE("Mdot, zeta_dot and zeta_ddot match central differences along the clos
                  "Mdot", s.t, i);
       CheckClose((CalcOutputPoint(xp, L) - CalcOutputPoint(xm, L)) / (2 * kStep),
                  CalcOutputVelocity(T1, x, L), "zeta_dot", s.t, i);
-      // ζ̈ = J̇ν + δ̇ + Jν̇ with v̇, ẇ, ν̇ = (u̇, q̇, ṙ) of the closed loop (SPEC.md §2).
+      // ζ̈ = J̇ν + δ̇ + Jν̇ with v̇, ẇ, ν̇ = (u̇, q̇, ṙ) of the closed loop (theory §2).
       const PlantState<double> xdot = dy.segment<kPlantSize>(sys.PlantOffset(i));
       const Eigen::Vector3d nu_dot(xdot[plant::kU], xdot[plant::kQ], xdot[plant::kR]);
       const Eigen::Vector3d zeta_ddot =

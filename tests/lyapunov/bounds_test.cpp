@@ -1,6 +1,6 @@
 /// @file
 /// The §5 constants of lyapunov/bounds.hpp against values computed here step by step with
-/// plain double formulas (SPEC.md §5), and the Interval instantiation against the double
+/// plain double formulas (theory §5), and the Interval instantiation against the double
 /// one (it must enclose it).
 
 #include <catch2/catch.hpp>
@@ -14,7 +14,7 @@ namespace auvform {
 namespace lyapunov {
 namespace {
 
-VehicleControlConfig DefaultGains() { return VehicleControlConfig{}; }  // SPEC.md §8
+VehicleControlConfig DefaultGains() { return VehicleControlConfig{}; }  // theory §8
 
 /// A configuration for which the semi-global condition holds (c < min λ · min k_p).
 VehicleControlConfig SmallGains() {
@@ -77,7 +77,7 @@ TEST_CASE("beta decreases from 2", "[lyapunov][bounds]") {
   CHECK(Beta(15.8) == Approx(std::pow(std::tanh(15.8), 2) / std::log(std::cosh(15.8))));
 }
 
-TEST_CASE("the masses m1 and m2 of SPEC.md §2", "[lyapunov][bounds]") {
+TEST_CASE("the masses m1 and m2 of docs/theory.md §2", "[lyapunov][bounds]") {
   VehicleControlConfig g = DefaultGains();
   const auto in = MakeBoundInputs<double>(g, AuvParams<double>{});
   CHECK(in.m1 == 80.0);   // min(215, 80/1, 80/1)

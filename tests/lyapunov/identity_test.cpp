@@ -1,4 +1,4 @@
-// The two identities of O5 (SPEC.md §3, §5): F_model = F_sim and dV_e/dt (AutoDiff) = the
+// The two identities of O5 (theory §3, §5): F_model = F_sim and dV_e/dt (AutoDiff) = the
 // §5 right-hand side, to rounding on random scenarios, and failing when the control law
 // or the J̇ term is wrong.
 #include <catch2/catch.hpp>
@@ -10,16 +10,16 @@
 #include "lyapunov/point_check.hpp"
 #include "tests/common/rc_support.hpp"
 #include "tests/lyapunov/lyapunov_fixtures.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace {
 
-using lyapunov::Verdict;
 constexpr double kHorizon = 5.0;  // s
 
 constexpr int kNumbers = 4 * (10 + 5 * 5);
 
-/// Disturbance bounds of SPEC.md §8 (N, N, N, N·m, N·m).
+/// Disturbance bounds of theory §8 (N, N, N, N·m, N·m).
 const double kBound[5] = {15, 5, 5, 2, 2};
 
 /// Maps uniform numbers in [0, 1] to a random scenario: initial conditions, sinusoidal
@@ -189,7 +189,7 @@ TEST_CASE("the disturbance part of F: F_dist for the leader, F_dist,i - M_i M_j^
   CHECK(checked == 4 * 51);
 
   // The same formula by hand at one attitude, for the leader and one follower: the
-  // follower's part is not its own F_dist (SPEC.md §3 names F_dist only).
+  // follower's part is not its own F_dist (theory §3 names F_dist only).
   std::vector<AuvParams<double>> params(2, sc.fleet[0].params);
   std::vector<VehicleControlConfig> cfg(2, sc.formation.vehicles[1]);
   cfg[0].leader = -1;

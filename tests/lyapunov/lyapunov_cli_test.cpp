@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "app/scenario.hpp"
-#include "tests/app/app_test_support.hpp"
+#include "scenario/scenario.hpp"
+#include "tests/common/cli_support.hpp"
 
 namespace auvform {
 namespace {

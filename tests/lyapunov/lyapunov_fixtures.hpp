@@ -7,6 +7,7 @@
 
 #include "lyapunov/trajectory_monitor.hpp"
 #include "tests/controller/default_scenario.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace test {

@@ -1,6 +1,6 @@
 // The O5 verdicts of one run and their JSON/CSV plumbing (issue 4): the semi-global
 // verdict with its numbers, the envelope (PROVED / REFUTED / INCONCLUSIVE), saturation
-// events, A0 and the CSV columns, checked against the SPEC.md §5 formulas written out here.
+// events, A0 and the CSV columns, checked against the theory §5 formulas written out here.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -11,11 +11,11 @@
 
 #include "lyapunov/monitor_output.hpp"
 #include "tests/lyapunov/lyapunov_fixtures.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace {
 
-using lyapunov::Verdict;
 using Json = nlohmann::ordered_json;
 
 std::vector<std::vector<std::string>> ParseCsv(const std::string& text) {
@@ -37,7 +37,7 @@ double RelErr(double a, double b) { return std::fabs(a - b) / std::max({std::fab
 TEST_CASE("default gains: the semi-global condition fails, so there is no envelope") {
   const test::MonitoredRun run = test::RunMonitored(test::DefaultScenario(5.0), 5.0);
   const Json j = lyapunov::MonitorJson(run.result);
-  // c = ½κ_W W_M² + ½κ_V V_M² + ½κ_ρ ρ_M² + 0.8355 ρ_M ϵ at the §8 gains (SPEC.md §5).
+  // c = ½κ_W W_M² + ½κ_V V_M² + ½κ_ρ ρ_M² + 0.8355 ρ_M ϵ at the §8 gains (theory §5).
   const double c = 0.5 * 0.01 * 200 * 200 + 0.5 * 0.01 * 30 * 30 + 0.5 * 0.05 * 60 * 60 + 0.8355 * 60 * 0.2;
   for (const Json& v : j["vehicles"]) {
     INFO(v["name"].get<std::string>());
@@ -64,12 +64,12 @@ TEST_CASE("default gains: the semi-global condition fails, so there is no envelo
   }
 }
 
-TEST_CASE("semi-global gains: the JSON numbers satisfy the SPEC.md §5 formulas") {
+TEST_CASE("semi-global gains: the JSON numbers satisfy the docs/theory.md §5 formulas") {
   const test::MonitoredRun run = test::RunMonitored(test::SemiGlobalScenario(5.0), 5.0);
   REQUIRE_FALSE(run.failed);
   const Json j = lyapunov::MonitorJson(run.result);
   const double c = 0.5 * 0.01 * 30 * 30 + 0.5 * 0.1 * 10 * 10 + 0.5 * 0.05 * 10 * 10 + 0.8355 * 10 * 0.2;
-  const double m1 = 80.0, m2 = 215.0;  // min/max of (m11, m66/L², m55/L²), L = 1 (SPEC.md §2)
+  const double m1 = 80.0, m2 = 215.0;  // min/max of (m11, m66/L², m55/L²), L = 1 (theory §2)
   const auto rows = ParseCsv(lyapunov::MonitorCsv(run.result));
   for (std::size_t i = 0; i < 4; ++i) {
     const Json& v = j["vehicles"][i];

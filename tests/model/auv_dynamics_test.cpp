@@ -1,5 +1,5 @@
 /// @file
-/// The plant of SPEC.md §1 under every scalar: the three instantiations agree at a point,
+/// The plant of theory §1 under every scalar: the three instantiations agree at a point,
 /// the Interval dynamics of a box encloses the double dynamics at every point of it, and
 /// AutoDiff derivatives match central differences.
 

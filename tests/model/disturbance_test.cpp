@@ -1,5 +1,5 @@
 /// @file
-/// Disturbance classes of SPEC.md §1: each respects its bound d̄ on a dense time grid,
+/// Disturbance classes of theory §1: each respects its bound d̄ on a dense time grid,
 /// a signal that can exceed its bound is refused, and the Gauss–Markov current is
 /// reproducible from its seed with plausible statistics.
 
@@ -92,7 +92,7 @@ TEST_CASE("piecewise-linear and sinusoid values computed by hand", "[model][dist
 }
 
 TEST_CASE("piecewise-linear control points differentiate and enclose (adversary path)", "[model][disturbance]") {
-  // SPEC.md §7 differentiates the disturbance with respect to its control points.
+  // theory §7 differentiates the disturbance with respect to its control points.
   PiecewiseLinearSignal<AutoDiff> p;
   p.knot_dt = 2.0;
   for (int k = 0; k < 3; ++k) {
@@ -153,7 +153,7 @@ TEST_CASE("the Gauss-Markov current is reproducible from its seed", "[model][dis
 
 TEST_CASE("Gauss-Markov sample statistics are plausible", "[model][disturbance]") {
   // d̄ = 100σ: reflection practically never happens, so the stationary law N(mean, σ²)
-  // and the autocorrelation e^{−lag/τ} of SPEC.md §1 apply. 10^5 samples over 10^4 s with
+  // and the autocorrelation e^{−lag/τ} of theory §1 apply. 10^5 samples over 10^4 s with
   // τ = 1 s and lag-one correlation ρ = e^{−0.1}: the standard error of the mean is
   // σ√((1+ρ)/((1−ρ)n)) ≈ 0.014σ, that of σ̂ ≈ 0.007σ, of the lag-τ correlation ≈ 0.008
   // (Bartlett). The limits below are 7 standard errors: no false alarms, yet a wrong noise

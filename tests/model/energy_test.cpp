@@ -1,5 +1,5 @@
 /// @file
-/// The energy identity of SPEC.md §1: d(E+P)/dt = input power − dissipation −
+/// The energy identity of theory §1: d(E+P)/dt = input power − dissipation −
 /// disturbance power, pointwise (the Coriolis terms cancel exactly) and along open-loop
 /// runs; with zero input and zero disturbance E+P never increases.
 

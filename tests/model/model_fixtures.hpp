@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Shared fixtures of the model tests: random plant states and inputs, smooth open-loop
-/// runs (sinusoidal torques and disturbances, SPEC.md §1) and a trajectory recorder.
+/// runs (sinusoidal torques and disturbances, theory §1) and a trajectory recorder.
 
 #include <rapidcheck.h>
 
@@ -14,13 +14,14 @@
 #include "model/auv_dynamics.hpp"
 #include "model/simulator.hpp"
 #include "tests/common/rc_support.hpp"
+#include "model/simulate.hpp"
 
 namespace auvform {
 namespace test {
 
 using OpenLoopSystem = ClosedLoopSystem<OpenLoopController>;
 
-/// Default parameters of SPEC.md §1 with the optional quadratic damping switched on.
+/// Default parameters of theory §1 with the optional quadratic damping switched on.
 inline AuvParams<double> QuadraticDampingParams() {
   AuvParams<double> p;
   p.d11q = 40.0; p.d22q = 120.0; p.d33q = 110.0; p.d55q = 30.0; p.d66q = 25.0;
@@ -71,7 +72,7 @@ inline SinusoidSignal Sine(double offset, double amplitude, double omega, double
   return s;
 }
 
-/// Smooth sinusoidal disturbances (SPEC.md §1 wave class), `scale` times a base level.
+/// Smooth sinusoidal disturbances (theory §1 wave class), `scale` times a base level.
 inline VehicleDisturbance SineDisturbance(double scale, double horizon) {
   const SinusoidSignal channels[5] = {Sine(8 * scale, 6 * scale, 0.31), Sine(0, 10 * scale, 0.45, 0.2),
                                       Sine(-3 * scale, 7 * scale, 0.27, 1.0), Sine(0, 4 * scale, 0.6, 0.5),

@@ -1,6 +1,6 @@
 # Reliability (issue 8): fault handling of the CLI, Ctrl-C, the fuzzers' contracts on saved
 # inputs, determinism, and the regression baseline of the default scenario.
-set(reliability_libs auvform_app auvform_verification auvform_adversary)
+set(reliability_libs auvform_scenario auvform_verification auvform_adversary)
 
 auvform_add_test(reliability_interrupt_test SOURCES interrupt_test.cpp LIBS ${reliability_libs})
 auvform_add_test(reliability_fuzz_regression_test SOURCES fuzz_regression_test.cpp LIBS ${reliability_libs})
@@ -28,6 +28,6 @@ catch_discover_tests(reliability_baseline_test TEST_PREFIX "reliability_baseline
 add_dependencies(reliability_baseline_test auvform)
 
 add_executable(auvform_baseline baseline_tool.cpp)
-target_link_libraries(auvform_baseline PRIVATE auvform_baseline_figures auvform_reports)
+target_link_libraries(auvform_baseline PRIVATE auvform_baseline_figures auvform_scenario)
 target_compile_definitions(auvform_baseline PRIVATE AUVFORM_BINARY="$<TARGET_FILE_DIR:auvform>/auvform")
 add_dependencies(auvform_baseline auvform)

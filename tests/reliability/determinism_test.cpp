@@ -10,8 +10,8 @@
 
 #include <cmath>
 
-#include "app/scenario.hpp"
-#include "app/version.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/version.hpp"
 #include "tests/reliability/reliability_support.hpp"
 #include "verification/certificate.hpp"
 #include "verification/recipes.hpp"

@@ -9,7 +9,7 @@
 #include "fuzz/certificate_target.hpp"
 #include "fuzz/scenario_target.hpp"
 #include "fuzz/witness_target.hpp"
-#include "tests/app/app_test_support.hpp"
+#include "tests/common/cli_support.hpp"
 
 namespace auvform {
 namespace {

@@ -7,12 +7,12 @@
 
 #include <signal.h>
 
-#include "app/run_scenario.hpp"
-#include "app/scenario.hpp"
-#include "app/scenario_adversary.hpp"
+#include "scenario/run_scenario.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/scenario_adversary.hpp"
 #include "common/interrupt.hpp"
-#include "tests/app/app_test_support.hpp"
-#include "verification/adversary_search.hpp"
+#include "tests/common/cli_support.hpp"
+#include "adversary/search.hpp"
 #include "verification/branch_and_bound.hpp"
 
 namespace auvform {
@@ -72,7 +72,7 @@ TEST_CASE("an interrupted branch-and-bound leaves the rest undecided", "[reliabi
   options.time_budget = 1e9;
   const verification::Box domain{Interval(0.0, 1.0), Interval(0.0, 1.0)};
   const verification::BnbResult r = verification::RunBranchAndBound(domain, undecidable, options);
-  CHECK(r.verdict == verification::Verdict::kInconclusive);
+  CHECK(r.verdict == Verdict::kInconclusive);
   CHECK(r.budget_exhausted);
   CHECK(calls == 40);
   CHECK(r.undecided_volume == Approx(1.0));

@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-#include "tests/app/app_test_support.hpp"
+#include "tests/common/cli_support.hpp"
 
 extern char** environ;
 

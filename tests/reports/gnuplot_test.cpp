@@ -1,7 +1,7 @@
 // gnuplot as a subprocess and the figure writer (reports/gnuplot.hpp, reports/figure.hpp).
 #include <stdlib.h>
 
-#include <rapidcheck/catch.h>
+#include "tests/common/rc_support.hpp"
 
 #include "report_test_support.hpp"
 #include "reports/figure.hpp"
@@ -91,7 +91,7 @@ TEST_CASE("DataWriter writes round-trip numbers, NaN for non-finite values, and 
 }
 
 TEST_CASE("plain text survives EnhancedLiteral: the drawn text is what was escaped") {
-  rc::prop("PlainText(EnhancedLiteral(s)) == s, and no quote escapes the literal", [] {
+  ::auvform::test::FixedProp("PlainText(EnhancedLiteral(s)) == s, and no quote escapes the literal", [] {
     const std::string s = *rc::gen::container<std::string>(rc::gen::elementOf(
         std::string("abc_^{}@&~\\' x1[]")));
     const std::string lit = EnhancedLiteral(s);

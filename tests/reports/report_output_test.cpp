@@ -95,7 +95,7 @@ TEST_CASE("the page's provenance matches the scenario file and the binary") {
   CHECK(html.find(sha.out.substr(0, 64)) != std::string::npos);
   const CommandResult version = RunShell("'" + Binary() + "' --version");
   CHECK(html.find(Collapse(version.out)) != std::string::npos);
-  CHECK(html.find("SPEC.md §§2–8 are a reconstruction of the paper (only its eqs. 1–6 survive)") != std::string::npos);
+  CHECK(html.find("docs/theory.md §§2–8 are a reconstruction of the paper (only its eqs. 1–6 survive)") != std::string::npos);
   for (const char* section : {"provenance", "verdicts", "key-figures", "figures", "bounds", "assumptions", "reproduce"}) {
     CHECK(html.find(std::string("<h2 id=\"") + section + "\"") != std::string::npos);
   }

@@ -1,5 +1,5 @@
 // Text helpers of the report (reports/report_text.hpp).
-#include <rapidcheck/catch.h>
+#include "tests/common/rc_support.hpp"
 
 #include "report_test_support.hpp"
 #include "reports/report_text.hpp"
@@ -18,7 +18,7 @@ TEST_CASE("numbers, durations and HTML escapes") {
 }
 
 TEST_CASE("a shell word reads back as the same text in sh") {
-  rc::prop("echo WORD prints the text", [] {
+  ::auvform::test::FixedProp("echo WORD prints the text", [] {
     const std::string s = *rc::gen::container<std::string>(rc::gen::elementOf(std::string("ab/._- '\"$`\\;&|*?")));
     RC_PRE(!s.empty());
     const auto r = report_test::RunShell("printf '%s' " + ShellWord(s));

@@ -52,6 +52,18 @@ Predicate Tangent(bool with_handler) {
   return p;
 }
 
+/// x² − 2xy + y² ≥ 0, i.e. (x − y)² ≥ 0 written so that interval evaluation cannot see it:
+/// every box on the diagonal x = y stays undecided, so each level of the search keeps a
+/// few hundred boxes at depth 16 (enough to be shared among threads).
+Predicate Diagonal() {
+  Predicate p;
+  p.evaluate = [](const Box& b) {
+    return AtLeastZero(b[0] * b[0] - Interval(2.0) * b[0] * b[1] + b[1] * b[1]);
+  };
+  p.point_slack = [](const Point& x) { return (x[0] - x[1]) * (x[0] - x[1]); };
+  return p;
+}
+
 double TotalVolume(const std::vector<Leaf>& leaves) {
   double v = 0;
   for (const auto& l : leaves) v += Volume(l.box);
@@ -129,13 +141,23 @@ TEST_CASE("a wall-time budget that runs out leaves boxes undecided, never proved
 }
 
 TEST_CASE("the tree and verdict do not depend on the thread count", "[verification][bnb]") {
+  // The diagonal keeps hundreds of boxes per level, so the levels are shared among threads
+  // (the tangent case decides its root box at once and would never start a thread).
   const Box domain{Interval(-2.0, 2.0), Interval(-1.0, 1.0)};
   BnbOptions one, two;
   one.threads = 1;
   two.threads = 2;
-  const BnbResult a = RunBranchAndBound(domain, Tangent(true), one);
-  const BnbResult b = RunBranchAndBound(domain, Tangent(true), two);
+  one.max_depth = two.max_depth = 16;
+  one.time_budget = two.time_budget = 60.0;
+  const BnbResult a = RunBranchAndBound(domain, Diagonal(), one);
+  const BnbResult b = RunBranchAndBound(domain, Diagonal(), two);
+  CHECK(a.parallel_levels == 0);
+  CHECK(b.parallel_levels > 0);
+  REQUIRE_FALSE(a.budget_exhausted);
+  REQUIRE_FALSE(b.budget_exhausted);
   CHECK(a.tree == b.tree);
+  CHECK(a.proved == b.proved);
+  CHECK(a.undecided == b.undecided);
   CHECK(a.margin == b.margin);
   CHECK(a.verdict == b.verdict);
 }

@@ -7,7 +7,7 @@
 
 #include <functional>
 
-#include "app/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "verification/certificate.hpp"
 #include "verification/obligations.hpp"
 

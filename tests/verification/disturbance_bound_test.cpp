@@ -2,7 +2,7 @@
 /// The bound of the disturbance part of F (verification::CalcDisturbancePartBound, the d̄ of
 /// O7) against the exact part (lyapunov::CalcDisturbancePartsOfF) sampled over attitudes
 /// and disturbance vertices: no sample exceeds it, and a follower's samples exceed the
-/// SPEC.md §3 F_dist bound that the follower's F was once given.
+/// theory §3 F_dist bound that the follower's F was once given.
 
 #include <catch2/catch.hpp>
 
@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "app/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "lyapunov/second_order.hpp"
 #include "verification/inputs.hpp"
 
@@ -90,7 +90,7 @@ TEST_CASE("no sampled disturbance part of F exceeds its bound; followers exceed 
     if (i == 0) {
       CHECK(worst[i] >= 0.9 * bound);  // the leader's bound is nearly attained
     } else {
-      CHECK(worst[i] > 1.2 * own);  // the follower's F needs more than SPEC §3's F_dist bound
+      CHECK(worst[i] > 1.2 * own);  // the follower's F needs more than theory §3's F_dist bound
       CHECK(worst[i] >= attained * bound);  // and the bound is not loose
     }
   }

@@ -1,5 +1,5 @@
 /// @file
-/// Obligations O1–O4, O7 on the default scenario (SPEC.md §8) against values computed here
+/// Obligations O1–O4, O7 on the default scenario (theory §8) against values computed here
 /// independently: the initial core states from the §8 numbers, the closed-form sup of the
 /// saturation bound, c of §5, and a dense sampling of the core loop's dV/dt ≥ 0 set.
 
@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "app/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "verification/obligations.hpp"
 
 namespace auvform {
@@ -30,7 +30,7 @@ const Obligation& Find(const std::vector<Obligation>& list, const std::string& i
   return list.front();
 }
 
-TEST_CASE("initial core states of the default scenario match SPEC.md §8 by hand", "[verification][inputs]") {
+TEST_CASE("initial core states of the default scenario match docs/theory.md §8 by hand", "[verification][inputs]") {
   const VerificationInputs& in = DefaultInputs();
   REQUIRE(in.groups.size() == 1);
   const VehicleGroup& g = in.groups[0];
@@ -57,7 +57,7 @@ TEST_CASE("initial core states of the default scenario match SPEC.md §8 by hand
   }
   CHECK(g.e0_max[1] == Approx(7 + std::sin(2.0)));
   // O7's d̄ is the followers' bound of the disturbance part of F (35.87 N; the leader's
-  // is SPEC §3's 15.80 N): tests/verification/disturbance_bound_test.cpp.
+  // is theory §3's 15.80 N): tests/verification/disturbance_bound_test.cpp.
   CHECK(g.f_dist_bound == Approx(35.87).epsilon(1e-3));
 }
 
@@ -101,7 +101,7 @@ TEST_CASE("O3 matches the closed-form sup at the defaults and is REFUTED", "[ver
   const auto& in = DefaultInputs();
   const std::vector<Obligation> o3 = RunO3(in, in.groups[0], BnbOptions{});
   // θ_max = 1.4 exceeds atan(1/√2), so sup |τ_u| = √3 T, sup |τ_q| = √3 L T, sup |τ_r| = √2 L T.
-  const double T = 40 + 80 + 200 * std::sqrt(11.0) + 60;  // 843.3 N (SPEC.md §4)
+  const double T = 40 + 80 + 200 * std::sqrt(11.0) + 60;  // 843.3 N (theory §4)
   const double B = 40 + 80 + 60, N = 200 * std::sqrt(11.0);
   const double expect[6] = {std::sqrt(3.0) * T, std::sqrt(3.0) * T, std::sqrt(2.0) * T,
                             std::sqrt(3.0) * B + N, std::sqrt(3.0) * B + N, std::sqrt(2.0) * B + N};

@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "tests/app/app_test_support.hpp"
+#include "tests/common/cli_support.hpp"
 
 namespace auvform {
 namespace {

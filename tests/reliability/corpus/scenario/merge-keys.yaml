@@ -1,5 +1,5 @@
 # One AUV driven by step torques, no disturbance (issue 2): a plain check of the 5-DOF
-# model of SPEC.md §1 against other implementations. Units: SI, angles in rad.
+# model of docs/theory.md §1 against other implementations. Units: SI, angles in rad.
 name: open_loop_step
 seed: 1
 controller: open_loop
@@ -13,7 +13,7 @@ integrator:
 common: &c {position: [0, 0, 0]}
 vehicles:
   - name: auv0
-    # params and limits: the SPEC.md §1 defaults
+    # params and limits: the docs/theory.md §1 defaults
     initial:
       <<: *c
       theta: 0                 # rad

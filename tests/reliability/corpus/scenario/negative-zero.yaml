@@ -1,5 +1,5 @@
 # One AUV driven by step torques, no disturbance (issue 2): a plain check of the 5-DOF
-# model of SPEC.md §1 against other implementations. Units: SI, angles in rad.
+# model of docs/theory.md §1 against other implementations. Units: SI, angles in rad.
 name: open_loop_step
 seed: 1
 controller: open_loop
@@ -12,7 +12,7 @@ integrator:
 
 vehicles:
   - name: auv0
-    # params and limits: the SPEC.md §1 defaults
+    # params and limits: the docs/theory.md §1 defaults
     initial:
       position: [0, 0, 0]      # m
       theta: 0                 # rad

@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// Settings of the worst-case disturbance search of theory §7 (the `adversary:` section of
+/// a scenario). Defaults are the documented default search of scenarios/paper_default.yaml:
+/// the formation is left to converge under the scenario's own disturbance until `start`,
+/// then the adversary's piecewise-linear surge disturbance acts on every vehicle until the
+/// horizon T_h, and J averages Σ_i ‖e_i‖² over the last `window` seconds.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/fleet.hpp"
+#include "model/simulator.hpp"
+
+namespace auvform {
+namespace adversary {
+
+/// J of theory §7 [m²]: windowed mean of Σ_i‖e_i‖², its value at T_h, or a smooth peak.
+enum class ObjectiveKind { kMean, kTerminal, kPeak };
+
+/// "mean", "terminal", "peak".
+const char* ObjectiveName(ObjectiveKind kind);
+/// Inverse of ObjectiveName; std::nullopt for any other text.
+std::optional<ObjectiveKind> ParseObjective(const std::string& text);
+
+struct AdversaryConfig {
+  double start{68.0};     ///< the adversary acts on [start, horizon] [s]
+  double horizon{80.0};   ///< T_h [s], ≤ integrator.t_final
+  double knot_dt{4.0};    ///< Δt_k: control points at start + jΔt_k, j = 0..K [s]
+  double window{6.0};    ///< T_w: J uses [T_h − T_w, T_h] ⊂ [start, T_h] [s]
+  std::vector<int> vehicles;      ///< selected vehicles; empty: all
+  std::vector<int> channels{0};   ///< selected channels, 0..4 = u, v, w, q, r
+  ObjectiveKind objective{ObjectiveKind::kMean};
+  int peak_exponent{8};           ///< p of the smooth peak (integer)
+  int starts{2};                  ///< Ipopt multi-start count
+  double budget{22.0};            ///< wall time of all Ipopt starts [s]
+  int max_iter{60};               ///< Ipopt iterations per start
+  std::uint64_t seed{1};          ///< multi-start and baseline seed
+  /// Optional extra decision variables (theory §7), 0 = off: offsets of each selected
+  /// vehicle's initial centre, |δη₁,k| ≤ initial_offset [m]; relative perturbations of its
+  /// masses and linear dampings, |δ| ≤ parameter_perturbation [-].
+  double initial_offset{0.0};
+  double parameter_perturbation{0.0};
+  bool gradient_check{true};      ///< check ∇J against central differences once
+
+  /// The selected vehicles (all when `vehicles` is empty).
+  std::vector<int> SelectedVehicles(int vehicle_count) const;
+  /// K + 1 control points per selected channel.
+  int KnotCount() const;
+};
+
+/// A problem with a configuration: the key it concerns ("adversary.horizon") and why.
+struct ConfigProblem {
+  std::string key;
+  std::string message;
+};
+
+/// Checks a configuration against the scenario it runs on (RK4 grid, t_final, finite
+/// bounds d̄ on the selected channels, ranges). std::nullopt when it is usable.
+std::optional<ConfigProblem> CheckConfig(const AdversaryConfig& config, const Fleet& fleet,
+                                         const IntegratorSettings& integrator);
+
+/// Channel names u, v, w, q, r and units N, N, N, N*m, N*m (model/auv_state.hpp).
+int ChannelIndex(const std::string& name);  ///< −1 if unknown
+
+}  // namespace adversary
+}  // namespace auvform

@@ -1,0 +1,294 @@
+// The decision vector and J(p) of the worst-case disturbance search (theory §7).
+#include "adversary/problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "controller/transformation.hpp"
+#include "lyapunov/second_order.hpp"
+#include "adversary/simulation.hpp"
+#include "model/simulate.hpp"
+
+namespace auvform {
+namespace adversary {
+
+const char* const kPerturbedParameters[10] = {"m11", "m22", "m33", "m55", "m66",
+                                              "d11", "d22", "d33", "d55", "d66"};
+
+namespace {
+
+template <class T>
+T& PerturbedField(AuvParams<T>& a, int j) {
+  T* const fields[10] = {&a.m11, &a.m22, &a.m33, &a.m55, &a.m66,
+                         &a.d11, &a.d22, &a.d33, &a.d55, &a.d66};
+  return *fields[j];
+}
+
+long StepOf(double t, double dt) { return std::llround(t / dt); }
+
+/// Folds the signals at step (t, y) into the O6 diagnostics.
+void Record(const AdversarialSystem<double>& sys, const std::vector<SelectedChannel>& channels,
+            const Eigen::VectorXd& y, const FleetProbe& probe, WitnessRun* d) {
+  const auto n = static_cast<std::size_t>(sys.vehicle_count());
+  if (d->saturated_steps.size() != n) {
+    d->saturated_steps.assign(n, 0);
+    d->max_rho_hat.assign(n, 0.0);
+    d->needed_rho_lower_bound.assign(n, 0.0);
+  }
+  std::vector<PlantState<double>> states(n);
+  std::vector<DisturbanceVec<double>> tau_w(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const VehicleProbe& vp = probe[i];
+    const Eigen::Vector3d limit = sys.fleet()[i].limits.AsVector();
+    bool saturated = false;
+    for (int k = 0; k < 3; ++k) saturated = saturated || std::fabs(vp.tau_c[k]) > limit[k];
+    d->saturated_steps[i] += saturated ? 1 : 0;
+    d->saturated = d->saturated || saturated;
+    d->max_rho_hat[i] = std::max(d->max_rho_hat[i], vp.rho_hat);
+    const int off = sys.PlantOffset(static_cast<int>(i));
+    states[i] = y.segment<kPlantSize>(off);
+    d->max_abs_theta = std::max(d->max_abs_theta, std::fabs(states[i][plant::kTheta]));
+    tau_w[i] = vp.tau_w;
+  }
+  // The whole disturbance part of each F: a follower's carries its leader's F_dist too.
+  const std::vector<Eigen::Vector3d> parts =
+      lyapunov::CalcDisturbancePartsOfF(sys.source().params, sys.controller().config().vehicles,
+                                        states, tau_w);
+  for (std::size_t i = 0; i < n; ++i) {
+    d->needed_rho_lower_bound[i] =
+        std::max(d->needed_rho_lower_bound[i], parts[i].lpNorm<Eigen::Infinity>());
+  }
+  for (const SelectedChannel& c : channels) {
+    const double w = probe[static_cast<std::size_t>(c.vehicle)].tau_w[c.channel];
+    d->max_bound_ratio = std::max(d->max_bound_ratio, std::fabs(w) / c.bound);
+  }
+  d->steps++;
+}
+
+/// One RK4 step, after-step rescale and state check in double: model/simulator.hpp's own
+/// arithmetic. With `diagnostics`, the signals at (t, y) are recorded first.
+void Step(const AdversarialSystem<double>& sys, const std::vector<SelectedChannel>& channels,
+          double t, double dt, double theta_max, VecX<double>* y, VecX<double> k[4],
+          VecX<double>* tmp, FleetProbe* probe, WitnessRun* diagnostics) {
+  if (diagnostics) {
+    sys.CalcDerivative(t, *y, &k[0], probe);
+    Record(sys, channels, *y, *probe, diagnostics);
+    Rk4FinishStep(sys, t, dt, y, k, tmp);
+  } else {
+    Rk4Step(sys, t, dt, y, k, tmp);
+  }
+  sys.PostStep(y);
+  CheckState(sys, *y, t + dt, theta_max);
+}
+
+/// The same in AutoDiff (PostStepAll differentiates the branch taken).
+void Step(const AdversarialSystem<AutoDiff>& sys, const std::vector<SelectedChannel>&, double t,
+          double dt, double theta_max, VecX<AutoDiff>* y, VecX<AutoDiff> k[4],
+          VecX<AutoDiff>* tmp, FleetProbe*, WitnessRun*) {
+  Rk4Step(sys, t, dt, y, k, tmp);
+  PostStepAll(sys.controller(), sys.layout(), y);
+  Eigen::VectorXd values(y->size());
+  for (Eigen::Index j = 0; j < y->size(); ++j) values[j] = (*y)[j].value();
+  CheckState(sys, values, t + dt, theta_max);
+}
+
+/// Integrates steps n_from..n_to, adding E(t_n) of every window step to `objective`.
+template <class T>
+void Integrate(const AdversarialSystem<T>& sys, const std::vector<SelectedChannel>& channels,
+               const IntegratorSettings& in, long n_from, long n_to, VecX<T>* y,
+               WindowObjective<T>* objective, WitnessRun* diagnostics) {
+  VecX<T> k[4], tmp;
+  for (auto& ki : k) ki.resize(y->size());
+  tmp.resize(y->size());
+  FleetProbe probe(static_cast<std::size_t>(sys.vehicle_count()));
+  for (long n = n_from;; ++n) {
+    const double t = static_cast<double>(n) * in.dt;
+    if (objective && objective->InWindow(n)) {
+      objective->Add(n, CalcSquaredFormationError(sys, t, *y));
+    }
+    if (n == n_to) break;
+    Step(sys, channels, t, in.dt, in.theta_max, y, k, &tmp, &probe, diagnostics);
+  }
+}
+
+}  // namespace
+
+AdversaryProblem::AdversaryProblem(Fleet fleet, FormationConfig formation,
+                                   IntegratorSettings integrator, AdversaryConfig config)
+    : fleet_(std::move(fleet)),
+      formation_(std::move(formation)),
+      integrator_(integrator),
+      config_(std::move(config)) {
+  if (const auto problem = CheckConfig(config_, fleet_, integrator_)) {
+    throw std::invalid_argument(problem->key + ": " + problem->message);
+  }
+  const double dt = integrator_.dt;
+  start_step_ = StepOf(config_.start, dt);
+  horizon_step_ = StepOf(config_.horizon, dt);
+  window_first_step_ = StepOf(config_.horizon - config_.window, dt);
+  BuildVariables();
+  cache_prefix_ = config_.initial_offset == 0.0 && config_.parameter_perturbation == 0.0;
+  if (cache_prefix_) {
+    // p acts from `start` on: y one step earlier is the same for every p.
+    const AdversarialSystem<double> sys(fleet_, FormationController(formation_, fleet_),
+                                        MakeSource<double>(Eigen::VectorXd(), true));
+    cached_step_ = std::max(0L, start_step_ - 1);
+    cached_state_ = sys.InitialState();
+    Integrate<double>(sys, channels_, integrator_, 0, cached_step_, &cached_state_, nullptr,
+                      nullptr);
+  }
+}
+
+void AdversaryProblem::BuildVariables() {
+  const int n = static_cast<int>(fleet_.size());
+  const std::vector<int> selected = config_.SelectedVehicles(n);
+  const int knots = config_.KnotCount();
+  for (int v : selected) {
+    const VehicleConfig& veh = fleet_[static_cast<std::size_t>(v)];
+    for (int k : config_.channels) {
+      const double bound = veh.disturbance.bound[k];
+      channels_.push_back({v, k, bound, size()});
+      for (int j = 0; j < knots; ++j) {
+        variables_.push_back({Variable::Kind::kKnot, v, k, j,
+                              veh.name + "." + kDisturbanceNames[k] + "[" + std::to_string(j) + "]",
+                              kDisturbanceUnits[k], -bound, bound});
+      }
+    }
+  }
+  offset_first_ = size();
+  if (config_.initial_offset > 0) {
+    const char* axes[3] = {"dx0", "dy0", "dz0"};
+    for (int v : selected) {
+      for (int a = 0; a < 3; ++a) {
+        variables_.push_back({Variable::Kind::kInitialOffset, v, a, 0,
+                              fleet_[static_cast<std::size_t>(v)].name + "." + axes[a], "m",
+                              -config_.initial_offset, config_.initial_offset});
+      }
+    }
+  }
+  parameter_first_ = size();
+  if (config_.parameter_perturbation > 0) {
+    for (int v : selected) {
+      for (int j = 0; j < 10; ++j) {
+        variables_.push_back({Variable::Kind::kParameter, v, j, 0,
+                              fleet_[static_cast<std::size_t>(v)].name + "." +
+                                  kPerturbedParameters[j] + "_rel",
+                              "-", -config_.parameter_perturbation,
+                              config_.parameter_perturbation});
+      }
+    }
+  }
+}
+
+Eigen::VectorXd AdversaryProblem::Lower() const {
+  Eigen::VectorXd l(size());
+  for (int j = 0; j < size(); ++j) l[j] = variables_[static_cast<std::size_t>(j)].lower;
+  return l;
+}
+
+Eigen::VectorXd AdversaryProblem::Upper() const {
+  Eigen::VectorXd u(size());
+  for (int j = 0; j < size(); ++j) u[j] = variables_[static_cast<std::size_t>(j)].upper;
+  return u;
+}
+
+Eigen::VectorXd AdversaryProblem::Project(const Eigen::VectorXd& p) const {
+  return p.cwiseMax(Lower()).cwiseMin(Upper());
+}
+
+template <class T>
+AdversarySource<T> AdversaryProblem::MakeSource(const VecX<T>& p, bool nominal) const {
+  AdversarySource<T> s;
+  s.start = config_.start;
+  s.slot.assign(fleet_.size(), {-1, -1, -1, -1, -1});
+  for (const VehicleConfig& veh : fleet_) s.params.push_back(veh.params.template Cast<T>());
+  if (nominal) return s;
+  const int knots = config_.KnotCount();
+  for (const SelectedChannel& c : channels_) {
+    s.slot[static_cast<std::size_t>(c.vehicle)][static_cast<std::size_t>(c.channel)] =
+        static_cast<int>(s.signals.size());
+    PiecewiseLinearSignal<T> signal;
+    signal.knot_dt = config_.knot_dt;
+    signal.points.assign(p.data() + c.offset, p.data() + c.offset + knots);
+    s.signals.push_back(std::move(signal));
+  }
+  for (int j = parameter_first_; j < size(); ++j) {
+    const Variable& v = variables_[static_cast<std::size_t>(j)];
+    T& field = PerturbedField(s.params[static_cast<std::size_t>(v.vehicle)], v.index);
+    field = field * (T(1.0) + p[j]);
+  }
+  return s;
+}
+
+template <class T>
+T AdversaryProblem::Run(const VecX<T>& p, bool nominal, WitnessRun* diagnostics) const {
+  if (!nominal && p.size() != size()) {
+    throw std::invalid_argument("adversary: decision vector of size " + std::to_string(p.size()) +
+                                ", expected " + std::to_string(size()));
+  }
+  const AdversarialSystem<T> sys(fleet_, FormationController(formation_, fleet_),
+                                 MakeSource<T>(p, nominal));
+  WindowObjective<T> objective(config_.objective, config_.peak_exponent, window_first_step_,
+                               horizon_step_, integrator_.dt);
+  VecX<T> y;
+  long n0 = 0;
+  if (cache_prefix_ && diagnostics == nullptr) {
+    y = cached_state_.template cast<T>();
+    n0 = cached_step_;
+  } else {
+    y = sys.InitialState().template cast<T>();
+    for (int j = offset_first_; j < parameter_first_; ++j) {
+      const Variable& v = variables_[static_cast<std::size_t>(j)];
+      y[sys.PlantOffset(v.vehicle) + v.index] += p[j];
+    }
+  }
+  Integrate<T>(sys, channels_, integrator_, n0, horizon_step_, &y, &objective, diagnostics);
+  return objective.Result();
+}
+
+template <class T>
+T AdversaryProblem::Evaluate(const VecX<T>& p) const {
+  return Run<T>(p, false, nullptr);
+}
+
+double AdversaryProblem::EvaluateNominal() const {
+  return Run<double>(Eigen::VectorXd::Zero(size()), true, nullptr);
+}
+
+WitnessRun AdversaryProblem::RunWitness(const Eigen::VectorXd& p) const {
+  WitnessRun w;
+  w.J = Run<double>(p, false, &w);
+  return w;
+}
+
+Fleet AdversaryProblem::WitnessFleet(const Eigen::VectorXd& p) const {
+  Fleet fleet = fleet_;
+  for (int j = offset_first_; j < size(); ++j) {
+    const Variable& v = variables_[static_cast<std::size_t>(j)];
+    VehicleConfig& veh = fleet[static_cast<std::size_t>(v.vehicle)];
+    if (v.kind == Variable::Kind::kInitialOffset) {
+      veh.initial[v.index] += p[j];
+    } else {
+      PerturbedField(veh.params, v.index) *= 1.0 + p[j];
+    }
+  }
+  return fleet;
+}
+
+double AdversaryProblem::ChannelValue(const Eigen::VectorXd& p, int c, double t) const {
+  const SelectedChannel& ch = channels_[static_cast<std::size_t>(c)];
+  if (t < config_.start) {
+    return fleet_[static_cast<std::size_t>(ch.vehicle)].disturbance.channel[ch.channel].Eval(t);
+  }
+  PiecewiseLinearSignal<double> signal;
+  signal.knot_dt = config_.knot_dt;
+  signal.points.assign(p.data() + ch.offset, p.data() + ch.offset + config_.KnotCount());
+  return signal.Eval(t - config_.start);
+}
+
+template double AdversaryProblem::Evaluate<double>(const VecX<double>&) const;
+template AutoDiff AdversaryProblem::Evaluate<AutoDiff>(const VecX<AutoDiff>&) const;
+
+}  // namespace adversary
+}  // namespace auvform

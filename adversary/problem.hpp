@@ -1,0 +1,134 @@
+#pragma once
+/// @file
+/// The decision vector of the worst-case disturbance search and J(p) (theory §7).
+///
+/// p = [control points | initial offsets | parameter perturbations]:
+///  * for each selected vehicle i and channel k, K+1 control points of a piecewise-linear
+///    τ_w,k at t = start + jΔt_k, bounded by |p| ≤ d̄_k,i (so the signal respects d̄: it is
+///    a convex combination of the points); from `start` on they replace the scenario's own
+///    disturbance on that channel, which acts everywhere else;
+///  * optionally, per selected vehicle, the offsets δx, δy, δz of its initial centre [m];
+///  * optionally, per selected vehicle, relative perturbations δ of m11, m22, m33, m55, m66,
+///    d11, d22, d33, d55, d66 (the plant uses m(1+δ); the controller does not know them).
+/// J(p) runs the closed loop of theory §§1–4 with fixed-step RK4 from t = 0 to T_h. When
+/// p only acts from `start` on, the state one step before `start` (the last RK4 stage of
+/// the step ending at `start` already sees p) does not depend on p and is computed once. Evaluate<double> gives J, Evaluate<AutoDiff> J with exact derivatives; saturation
+/// (clip) and projection/rescale switches are differentiated along the branch taken.
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+#include "controller/formation_config.hpp"
+#include "model/fleet.hpp"
+#include "model/simulator.hpp"
+#include "adversary/config.hpp"
+
+namespace auvform {
+namespace adversary {
+
+template <class TP>
+struct AdversarySource;  // adversary/simulation.hpp
+
+/// One entry of p.
+struct Variable {
+  enum class Kind { kKnot, kInitialOffset, kParameter };
+  Kind kind{Kind::kKnot};
+  int vehicle{0};
+  int index{0};       ///< channel (knot), axis x/y/z (offset) or parameter number
+  int knot{0};        ///< knot number j (kKnot only)
+  std::string name;   ///< "leader.u[3]", "follower1.dx0", "follower2.m11_rel"
+  std::string unit;   ///< "N", "N*m", "m", "-"
+  double lower{0.0}, upper{0.0};
+};
+
+/// A selected (vehicle, channel) pair and where its control points sit in p.
+struct SelectedChannel {
+  int vehicle{0};
+  int channel{0};
+  double bound{0.0};  ///< d̄ [N or N·m]
+  int offset{0};      ///< index of its first control point in p
+};
+
+/// Measured along the witness run (double), from t = 0 to T_h, for O6 (theory §6).
+/// Per-vehicle entries are indexed like the fleet.
+struct WitnessRun {
+  double J{0.0};                   ///< [m²]
+  bool saturated{false};           ///< some |τ_c,k| > τ̄_k at a step (H_sat violated)
+  std::vector<long> saturated_steps;  ///< steps with a saturated channel, per vehicle
+  std::vector<double> max_rho_hat;    ///< max ρ̂ over the steps [N]
+  /// max over the steps of the ∞-norm of the disturbance part of F
+  /// (lyapunov::CalcDisturbancePartsOfF: F_dist for the leader, plus the leader's term for
+  /// a follower): the sampled size of what the §5 hypothesis asks ρ to cover [N].
+  std::vector<double> needed_rho_lower_bound;
+  double max_abs_theta{0.0};       ///< [rad]
+  /// max over steps and selected channels of |τ_w,k| / d̄_k (≤ 1 when the bounds hold).
+  double max_bound_ratio{0.0};
+  long steps{0};                   ///< steps integrated
+};
+
+class AdversaryProblem {
+ public:
+  /// Throws std::invalid_argument if CheckConfig reports a problem, or the controller
+  /// rejects the configuration.
+  AdversaryProblem(Fleet fleet, FormationConfig formation, IntegratorSettings integrator,
+                   AdversaryConfig config);
+
+  int size() const { return static_cast<int>(variables_.size()); }
+  const std::vector<Variable>& variables() const { return variables_; }
+  const std::vector<SelectedChannel>& channels() const { return channels_; }
+  Eigen::VectorXd Lower() const;
+  Eigen::VectorXd Upper() const;
+  /// Clamps p into [Lower, Upper].
+  Eigen::VectorXd Project(const Eigen::VectorXd& p) const;
+
+  /// J(p) [m²]. Throws SimulationError when the run stops (pitch guard, non-finite state).
+  template <class T>
+  T Evaluate(const VecX<T>& p) const;
+  /// J with the scenario's own disturbance on every channel (p ignored) [m²].
+  double EvaluateNominal() const;
+  /// J(p) again from t = 0 with the diagnostics of O6 (same arithmetic as Evaluate).
+  WitnessRun RunWitness(const Eigen::VectorXd& p) const;
+
+  /// The fleet as p sets it up: perturbed parameters and offset initial centres (the
+  /// disturbances stay the scenario's).
+  Fleet WitnessFleet(const Eigen::VectorXd& p) const;
+  /// The value of channel `c` at time t for p [N or N·m].
+  double ChannelValue(const Eigen::VectorXd& p, int c, double t) const;
+  /// True when p reaches the state at `start` (offsets or parameters are searched).
+  bool SearchesFromZero() const { return !cache_prefix_; }
+
+  const AdversaryConfig& config() const { return config_; }
+  const Fleet& fleet() const { return fleet_; }
+  const FormationConfig& formation() const { return formation_; }
+  const IntegratorSettings& integrator() const { return integrator_; }
+  long start_step() const { return start_step_; }
+  long window_first_step() const { return window_first_step_; }
+  long horizon_step() const { return horizon_step_; }
+
+ private:
+  void BuildVariables();
+  template <class T>
+  AdversarySource<T> MakeSource(const VecX<T>& p, bool nominal) const;
+  template <class T>
+  T Run(const VecX<T>& p, bool nominal, WitnessRun* diagnostics) const;
+
+  Fleet fleet_;
+  FormationConfig formation_;
+  IntegratorSettings integrator_;
+  AdversaryConfig config_;
+  std::vector<Variable> variables_;
+  std::vector<SelectedChannel> channels_;
+  int offset_first_{0}, parameter_first_{0};  ///< where the optional blocks start in p
+  long start_step_{0}, window_first_step_{0}, horizon_step_{0};
+  bool cache_prefix_{true};
+  long cached_step_{0};          ///< max(0, start_step − 1)
+  Eigen::VectorXd cached_state_; ///< y at cached_step under the scenario's disturbance
+};
+
+/// Names of the parameters a perturbation acts on, in the order of p.
+extern const char* const kPerturbedParameters[10];
+
+}  // namespace adversary
+}  // namespace auvform

@@ -1,0 +1,175 @@
+// adversary.json and the terminal table of the worst-case disturbance search.
+#include "adversary/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace auvform {
+namespace adversary {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json OrNull(const MethodResult* m) { return m ? Json(m->best_J) : Json(nullptr); }
+
+Json ConfigJson(const AdversaryProblem& problem, const SearchSettings& settings) {
+  const AdversaryConfig& c = problem.config();
+  Json vehicles = Json::array(), channels = Json::array();
+  for (int v : c.SelectedVehicles(static_cast<int>(problem.fleet().size()))) {
+    vehicles.push_back(problem.fleet()[static_cast<std::size_t>(v)].name);
+  }
+  for (int k : c.channels) channels.push_back(kDisturbanceNames[k]);
+  Json optimizers = Json::array();
+  for (Optimizer o : settings.optimizers) optimizers.push_back(OptimizerName(o));
+  return {{"start", c.start}, {"horizon", c.horizon}, {"knot_dt", c.knot_dt},
+          {"window", c.window}, {"knots_per_channel", c.KnotCount()}, {"vehicles", vehicles},
+          {"channels", channels}, {"objective", ObjectiveName(c.objective)},
+          {"peak_exponent", c.peak_exponent}, {"starts", settings.starts},
+          {"budget_seconds", settings.budget_seconds}, {"max_iter", settings.max_iter},
+          {"seed", settings.seed}, {"initial_offset", c.initial_offset},
+          {"parameter_perturbation", c.parameter_perturbation}, {"optimizers", optimizers},
+          {"decision_variables", problem.size()},
+          {"prefix_cached", !problem.SearchesFromZero()}};
+}
+
+Json MethodJson(const MethodResult& m, double random_best) {
+  return {{"optimizer", OptimizerName(m.optimizer)},
+          {"best_J", m.best_J},
+          {"J_over_random", random_best > 0 ? Json(m.best_J / random_best) : Json(nullptr)},
+          {"simulations", m.simulations},
+          {"evaluations", m.evaluations},
+          {"gradients", m.gradients},
+          {"iterations", m.iterations},
+          {"failures", m.failures},
+          {"wall_time", m.wall_time},
+          {"status", m.status}};
+}
+
+Json StartsJson(const SearchReport& r) {
+  Json starts = Json::array();
+  for (const IpoptStart& s : r.starts) {
+    starts.push_back({{"start", s.index + 1},
+                      {"status", s.result.status_name},
+                      {"success", optim::IsSuccess(s.result.status)},
+                      {"best_J", s.best_J},
+                      {"iterations", s.result.iterations},
+                      {"objective_evaluations", s.result.objective_evaluations},
+                      {"gradient_evaluations", s.result.gradient_evaluations},
+                      {"failed_evaluations", s.result.failed_evaluations},
+                      {"wall_time", s.result.wall_time}});
+  }
+  return starts;
+}
+
+Json WitnessJson(const AdversaryProblem& problem, const SearchReport& r, const WitnessRun& w,
+                 const ReportContext& c) {
+  Json per_vehicle = Json::array();
+  for (std::size_t i = 0; i < problem.fleet().size() && i < w.saturated_steps.size(); ++i) {
+    per_vehicle.push_back({{"vehicle", problem.fleet()[i].name},
+                           {"saturated_steps", w.saturated_steps[i]},
+                           {"max_rho_hat", w.max_rho_hat[i]},
+                           {"needed_rho_lower_bound", w.needed_rho_lower_bound[i]}});
+  }
+  return {{"optimizer", OptimizerName(r.best_method)},
+          {"J", w.J},
+          {"J_search", r.best_J},
+          {"csv", c.witness_csv},
+          {"sidecar", c.witness_json},
+          {"saturated", w.saturated},
+          {"max_abs_theta", w.max_abs_theta},
+          {"max_bound_ratio", w.max_bound_ratio},
+          {"bounds_respected", w.max_bound_ratio <= 1.0},
+          {"vehicles", per_vehicle},
+          {"note", "diagnostics over the whole run [0, T_h] sampled at every RK4 step; "
+                   "needed_rho_lower_bound = max ||disturbance part of F||_inf: F_dist "
+                   "(docs/theory.md §3) for the leader, F_dist,i - M_i M_j^-1 F_dist,j for a "
+                   "follower i of j"}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const SearchSettings& settings,
+                                     const SearchReport& r, const WitnessRun& witness,
+                                     const O6Result& o6, const ReportContext& context) {
+  const MethodResult* random = r.Find(Optimizer::kRandom);
+  const double random_best = random ? random->best_J : 0.0;
+  Json table = Json::array();
+  for (const MethodResult& m : r.methods) table.push_back(MethodJson(m, random_best));
+  table.push_back({{"optimizer", "nominal"}, {"best_J", r.nominal_J}, {"simulations", 1}});
+  const MethodResult* ipopt = r.Find(Optimizer::kIpopt);
+  long simulations = r.total_evaluations;
+  Json j = {{"scenario", context.scenario},
+            {"scenario_file", context.scenario_file},
+            {"scenario_hash", context.scenario_hash},
+            {"version", context.version},
+            {"spec", "docs/theory.md §7 (reconstruction [R] of Shojaei 2016 after eq. 6), O6 of §6"},
+            {"config", ConfigJson(problem, settings)},
+            {"ipopt_best_J", OrNull(ipopt)},
+            {"random_best_J", OrNull(random)},
+            {"neldermead_best_J", OrNull(r.Find(Optimizer::kNelderMead))},
+            {"crs2_best_J", OrNull(r.Find(Optimizer::kCrs2))},
+            {"nominal_J", r.nominal_J},
+            {"budget_simulations", r.budget_simulations},
+            {"gradient_check_max_rel_error",
+             r.check.ran ? Json(r.check.max_rel_error) : Json(nullptr)},
+            {"gradient_cost_in_simulations", r.gradient_cost},
+            {"wall_time", r.wall_time},
+            {"iterations", ipopt ? ipopt->iterations : 0},
+            {"simulations", simulations},
+            {"gradients", r.total_gradients},
+            {"comparison", table}};
+  j["ipopt_starts"] = StartsJson(r);
+  j["gradient"] = {
+      {"method", "forward-mode AutoDiff (Eigen AutoDiffScalar, fixed 8-direction chunks) "
+                 "through the fixed-step RK4 closed loop"},
+      {"autodiff_passes", r.autodiff_passes},
+      {"simulation_time", r.simulation_time},
+      {"gradient_time", r.gradient_time},
+      {"cost_in_simulations", r.gradient_cost},
+      {"cost_definition", "mean thread CPU time of a gradient / mean thread CPU time of a "
+                          "simulation, measured in this run (simulation_time and "
+                          "gradient_time are mean wall times)"},
+      {"switches", "saturation clip, projection, estimate rescale and rho_hat clamp are "
+                   "differentiated along the branch taken at p (one-sided at a switch)"},
+      {"check", {{"ran", r.check.ran},
+                 {"definition", "max_j |AD_j - CD_j| / ||AD||_inf, central differences with "
+                                "h_j = relative_step * d_bar_j"},
+                 {"relative_step", r.check.relative_step},
+                 {"max_rel_error", r.check.ran ? Json(r.check.max_rel_error) : Json(nullptr)},
+                 {"wall_time", r.check.wall_time}}}};
+  j["witness"] = WitnessJson(problem, r, witness, context);
+  j["O6"] = O6Json(o6);
+  j["units"] = {{"J", "m^2 (sum over vehicles of |e_i|^2, e = zeta - zeta_d)"},
+                {"wall_time", "s"}, {"budget", "simulations: double evaluations of J; one "
+                                               "gradient counts as gradient_cost_in_simulations"}};
+  return j;
+}
+
+std::string FormatComparisonTable(const SearchReport& r) {
+  const MethodResult* random = r.Find(Optimizer::kRandom);
+  // J over the random search's best, or "-" when random search did not run (--optimizer).
+  const auto ratio = [random](double J) {
+    char text[32] = "-";
+    if (random && random->best_J > 0) std::snprintf(text, sizeof text, "%.3f", J / random->best_J);
+    return std::string(text);
+  };
+  std::string out;
+  char line[200];
+  std::snprintf(line, sizeof line, "%-11s %14s %10s %12s %8s %8s %9s\n", "optimizer", "best J [m^2]",
+                "J/random", "simulations", "evals", "grads", "wall [s]");
+  out += line;
+  for (const MethodResult& m : r.methods) {
+    if (!m.ran) continue;
+    std::snprintf(line, sizeof line, "%-11s %14.6g %10s %12.1f %8ld %8ld %9.2f\n",
+                  OptimizerName(m.optimizer), m.best_J, ratio(m.best_J).c_str(), m.simulations,
+                  m.evaluations, m.gradients, m.wall_time);
+    out += line;
+  }
+  std::snprintf(line, sizeof line, "%-11s %14.6g %10s %12d %8d %8d %9s\n", "nominal", r.nominal_J,
+                ratio(r.nominal_J).c_str(), 1, 1, 0, "-");
+  out += line;
+  return out;
+}
+
+}  // namespace adversary
+}  // namespace auvform

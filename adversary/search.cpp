@@ -1,0 +1,262 @@
+// Multi-start Ipopt, the gradient check and the budget accounting of the search (theory §7).
+#include "adversary/search.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "common/interrupt.hpp"
+#include "adversary/search_detail.hpp"
+
+namespace auvform {
+namespace adversary {
+
+using detail::Clock;
+using detail::Seconds;
+using detail::Tally;
+
+const char* OptimizerName(Optimizer o) {
+  switch (o) {
+    case Optimizer::kIpopt: return "ipopt";
+    case Optimizer::kRandom: return "random";
+    case Optimizer::kNelderMead: return "neldermead";
+    case Optimizer::kCrs2: return "crs2";
+  }
+  return "ipopt";
+}
+
+const MethodResult* SearchReport::Find(Optimizer o) const {
+  for (const MethodResult& m : methods) {
+    if (m.optimizer == o && m.ran) return &m;
+  }
+  return nullptr;
+}
+
+Eigen::VectorXd StartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k) {
+  std::mt19937_64 rng = detail::Generator(seed, 1000 + static_cast<std::uint64_t>(k));
+  const Eigen::VectorXd lo = problem.Lower(), hi = problem.Upper();
+  Eigen::VectorXd p(lo.size());
+  for (Eigen::Index j = 0; j < p.size(); ++j) {
+    p[j] = std::uniform_real_distribution<double>(lo[j], hi[j])(rng);
+  }
+  return p;
+}
+
+namespace {
+
+GradientCheck Check(Tally* tally, const Eigen::VectorXd& point, double relative_step) {
+  const AdversaryProblem& problem = tally->problem();
+  GradientCheck c;
+  const auto t0 = Clock::now();
+  c.ran = true;
+  c.point = point;
+  c.relative_step = relative_step;
+  tally->Gradient(point, &c.autodiff, nullptr);
+  const Eigen::VectorXd half = 0.5 * (problem.Upper() - problem.Lower());
+  c.central.resize(point.size());
+  for (Eigen::Index j = 0; j < point.size(); ++j) {
+    const double h = relative_step * half[j];
+    Eigen::VectorXd plus = point, minus = point;
+    plus[j] += h;
+    minus[j] -= h;
+    c.central[j] = (tally->Evaluate(plus, nullptr) - tally->Evaluate(minus, nullptr)) / (2.0 * h);
+  }
+  const double scale = c.autodiff.lpNorm<Eigen::Infinity>();
+  c.max_rel_error = scale > 0 ? (c.autodiff - c.central).lpNorm<Eigen::Infinity>() / scale
+                              : (c.autodiff - c.central).lpNorm<Eigen::Infinity>();
+  c.wall_time = Seconds(t0);
+  return c;
+}
+
+std::string TakeLog(const std::string& path, int start) {
+  std::ifstream in(path);
+  if (!in) return "";
+  std::ostringstream s;
+  s << "===== Ipopt start " << start << " =====\n" << in.rdbuf();
+  in.close();
+  std::remove(path.c_str());
+  return s.str();
+}
+
+/// Ipopt works on z ∈ [−1, 1]ⁿ with p = mid + half ∘ z and minimises −J(p)/scale, where
+/// scale makes the largest z-gradient component 1 at a reference point: the barrier and
+/// the objective then have comparable sizes.
+struct Scaling {
+  Eigen::VectorXd mid, half;
+  double scale{1.0};
+  Eigen::VectorXd ToP(const Eigen::VectorXd& z, const AdversaryProblem& problem) const {
+    return problem.Project(mid + half.cwiseProduct(z));
+  }
+};
+
+/// One Ipopt start maximising J.
+IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& scaling,
+                         const std::function<double()>& eta, MethodResult* method,
+                         std::string* log) {
+  const AdversaryProblem& problem = tally->problem();
+  const SearchSettings& s = tally->settings();
+  IpoptStart start;
+  start.index = k;
+  start.x0 = StartPoint(problem, s.seed, k);
+  optim::Problem nlp;
+  nlp.lower = Eigen::VectorXd::Constant(problem.size(), -1.0);
+  nlp.upper = Eigen::VectorXd::Constant(problem.size(), 1.0);
+  nlp.x0 = (start.x0 - scaling.mid).cwiseQuotient(scaling.half);
+  nlp.objective.value = [&](const Eigen::VectorXd& z) {
+    try {
+      return -tally->Evaluate(scaling.ToP(z, problem), method) / scaling.scale;
+    } catch (const SimulationError& e) {
+      throw optim::EvaluationFailure(e.what());
+    }
+  };
+  nlp.objective.gradient = [&](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
+    try {
+      const double value = tally->Gradient(scaling.ToP(z, problem), g, method);
+      *g = -g->cwiseProduct(scaling.half) / scaling.scale;
+      return -value / scaling.scale;
+    } catch (const SimulationError& e) {
+      throw optim::EvaluationFailure(e.what());
+    }
+  };
+  optim::Options options;
+  options.max_iter = s.max_iter;
+  options.max_wall_time = wall_limit;
+  options.tol = 1e-7;
+  options.string_options.push_back({"mu_strategy", "adaptive"});
+  if (!s.log_stem.empty()) options.output_file = s.log_stem + "-" + std::to_string(k) + ".log";
+  options.on_iteration = [&](int, double) { tally->Report("ipopt", k + 1, s.starts, eta()); };
+  start.result = optim::Solve(nlp, options);
+  start.best_J = start.result.has_best ? -start.result.best_objective * scaling.scale : 0.0;
+  if (!options.output_file.empty()) *log += TakeLog(options.output_file, k + 1);
+  return start;
+}
+
+void RunIpopt(Tally* tally, SearchReport* report, MethodResult* method) {
+  const SearchSettings& s = tally->settings();
+  const AdversaryProblem& problem = tally->problem();
+  const auto t0 = Clock::now();
+  Scaling scaling;
+  scaling.mid = 0.5 * (problem.Upper() + problem.Lower());
+  scaling.half = 0.5 * (problem.Upper() - problem.Lower());
+  Eigen::VectorXd reference = report->check.autodiff;  // ∇J at start 0's point
+  if (!report->check.ran) tally->Gradient(StartPoint(problem, s.seed, 0), &reference, method);
+  const double largest = reference.cwiseProduct(scaling.half).lpNorm<Eigen::Infinity>();
+  scaling.scale = largest > 0 && std::isfinite(largest) ? largest : 1.0;
+  // Each baseline gets Ipopt's simulations, so it takes about as long again.
+  const double baselines = static_cast<double>(s.optimizers.size()) - 1.0;
+  const std::function<double()> eta = [&] {
+    return std::max(0.0, s.budget_seconds - Seconds(t0)) + baselines * s.budget_seconds;
+  };
+  double best = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < s.starts; ++k) {
+    const double remaining = s.budget_seconds - Seconds(t0);
+    if (remaining <= 0) break;
+    tally->Report("ipopt", k + 1, s.starts, eta());
+    IpoptStart start = RunIpoptStart(tally, k, remaining / (s.starts - k), scaling, eta,
+                                     method, &report->ipopt_log);
+    method->iterations += start.result.iterations;
+    if (start.result.has_best && start.best_J > best) {
+      best = start.best_J;
+      method->status = start.result.status_name;
+    }
+    report->starts.push_back(std::move(start));
+  }
+  method->wall_time = Seconds(t0);
+}
+
+MethodResult NewMethod(Optimizer o) {
+  MethodResult m;
+  m.optimizer = o;
+  m.ran = true;
+  m.best_J = -std::numeric_limits<double>::infinity();
+  return m;
+}
+
+bool Wants(const SearchSettings& s, Optimizer o) {
+  for (Optimizer x : s.optimizers) {
+    if (x == o) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+GradientCheck CheckGradient(const AdversaryProblem& problem, const Eigen::VectorXd& point,
+                            double relative_step) {
+  const SearchSettings settings;
+  Tally tally(problem, settings);
+  return Check(&tally, point, relative_step);
+}
+
+namespace {
+
+/// The phases of the search (nominal, gradient check, Ipopt, the baselines) into *report.
+void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, Tally& tally,
+               SearchReport& report) {
+  const int n = problem.size();
+  report.autodiff_passes = (n + kAutoDiffChunk - 1) / kAutoDiffChunk;
+  tally.Report("nominal", 0, settings.starts, 0.0);
+  report.nominal_J = tally.EvaluateNominal();
+  if (settings.gradient_check) {
+    tally.Report("gradient check", 0, settings.starts, 0.0);
+    report.check = Check(&tally, StartPoint(problem, settings.seed, 0), 1e-3);
+  }
+  MethodResult ipopt = NewMethod(Optimizer::kIpopt);
+  ipopt.ran = Wants(settings, Optimizer::kIpopt);
+  if (ipopt.ran) RunIpopt(&tally, &report, &ipopt);
+  report.simulation_time = tally.SimulationTime();
+  report.gradient_time = tally.GradientTime();
+  report.gradient_cost = tally.GradientCost();  // thread CPU time ratio
+  if (ipopt.ran) {
+    ipopt.simulations = static_cast<double>(ipopt.evaluations) +
+                        static_cast<double>(ipopt.gradients) * report.gradient_cost;
+    report.budget_simulations = ipopt.simulations;
+  } else {
+    report.budget_simulations = report.simulation_time > 0
+                                    ? settings.budget_seconds / report.simulation_time
+                                    : 0.0;
+  }
+  const long budget = static_cast<long>(std::floor(report.budget_simulations));
+  const Eigen::VectorXd x0 = StartPoint(problem, settings.seed, 0);
+  long baselines_left = 0;
+  for (Optimizer o : settings.optimizers) baselines_left += o == Optimizer::kIpopt ? 0 : 1;
+  for (Optimizer o : settings.optimizers) {
+    if (o == Optimizer::kIpopt) {
+      report.methods.push_back(ipopt);
+      continue;
+    }
+    tally.set_later_simulations(--baselines_left * budget);  // the ETA covers them too
+    MethodResult m = NewMethod(o);
+    const auto t0 = Clock::now();
+    if (o == Optimizer::kRandom) detail::RunRandomSearch(&tally, budget, &m);
+    if (o == Optimizer::kNelderMead) detail::RunNelderMead(&tally, budget, x0, &m);
+    if (o == Optimizer::kCrs2) detail::RunCrs2(&tally, budget, x0, &m);
+    m.wall_time = Seconds(t0);
+    m.simulations = static_cast<double>(m.evaluations);
+    report.methods.push_back(std::move(m));
+  }
+}
+
+}  // namespace
+
+SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& settings) {
+  Tally tally(problem, settings);
+  SearchReport report;
+  try {
+    RunPhases(problem, settings, tally, report);
+  } catch (const Interrupted&) {  // Ctrl-C: keep the best point seen so far (issue 8)
+    report.interrupted = true;
+  }
+  const Eigen::VectorXd x0 = StartPoint(problem, settings.seed, 0);
+  report.best_method = tally.best_method();
+  report.best_J = tally.best_J();
+  report.best_p = tally.best_p().size() ? problem.Project(tally.best_p()) : x0;
+  report.wall_time = tally.elapsed();
+  report.total_evaluations = tally.evaluations();
+  report.total_gradients = tally.gradients();
+  return report;
+}
+
+}  // namespace adversary
+}  // namespace auvform

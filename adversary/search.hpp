@@ -1,0 +1,123 @@
+#pragma once
+/// @file
+/// The worst-case disturbance search of theory §7: seeded multi-start Ipopt with exact
+/// AutoDiff gradients, and at the same measured budget of simulations the baselines that
+/// falsification tools use — uniform random search, NLopt's Nelder–Mead (LN_NELDERMEAD,
+/// restarted from a new seeded point while budget is left) and CRS2 (GN_CRS2_LM) — plus
+/// the scenario's own nominal disturbance.
+///
+/// Budget accounting: one "simulation" is one double evaluation of J(p). A gradient costs
+/// (mean CPU time of a gradient) / (mean CPU time of a simulation) simulations, measured
+/// in this run on the calling thread (so other processes on the machine do not skew it). Ipopt runs for `budget_seconds` of wall time over all starts; each baseline
+/// then gets floor(what Ipopt used) evaluations. Without Ipopt the budget is
+/// budget_seconds / (time of one simulation).
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "adversary/problem.hpp"
+#include "optim/ipopt_adapter.hpp"
+
+namespace auvform {
+namespace adversary {
+
+enum class Optimizer { kIpopt, kRandom, kNelderMead, kCrs2 };
+/// "ipopt", "random", "neldermead", "crs2".
+const char* OptimizerName(Optimizer o);
+
+/// A line of progress: phase ("ipopt", "random", ...), start k of N (Ipopt), best J so
+/// far over every method [m²], elapsed and estimated remaining wall time [s].
+struct Progress {
+  std::string phase;
+  int start{0}, starts{0};
+  double best_J{0.0};
+  double elapsed{0.0}, eta{0.0};
+};
+
+struct SearchSettings {
+  std::vector<Optimizer> optimizers{Optimizer::kIpopt, Optimizer::kRandom,
+                                    Optimizer::kNelderMead, Optimizer::kCrs2};
+  int starts{2};
+  double budget_seconds{22.0};
+  std::uint64_t seed{1};
+  int max_iter{60};
+  bool gradient_check{true};
+  /// Ipopt's log of start k goes to log_stem + "-k.log"; empty: no logs.
+  std::string log_stem;
+  std::function<void(const Progress&)> progress;
+};
+
+/// One method's row of the comparison table.
+struct MethodResult {
+  Optimizer optimizer{Optimizer::kRandom};
+  bool ran{false};
+  double best_J{0.0};             ///< [m²]
+  Eigen::VectorXd best_p;
+  long evaluations{0};            ///< simulations (double evaluations of J)
+  long gradients{0};              ///< AutoDiff gradients (Ipopt)
+  double simulations{0.0};        ///< evaluations + gradients × measured gradient cost
+  int failures{0};                ///< runs stopped by a SimulationError
+  int iterations{0};              ///< Ipopt iterations over all starts; NM restarts
+  double wall_time{0.0};          ///< [s]
+  std::string status;             ///< Ipopt: status of the best start; NLopt: result code
+};
+
+/// One Ipopt start.
+struct IpoptStart {
+  int index{0};
+  Eigen::VectorXd x0;
+  optim::Result result;
+  double best_J{0.0};  ///< best J evaluated in this start [m²]
+};
+
+/// ∇J by AutoDiff against central differences at one point.
+struct GradientCheck {
+  bool ran{false};
+  Eigen::VectorXd point, autodiff, central;
+  double relative_step{1e-3};   ///< h_j = relative_step · (upper_j − lower_j) / 2
+  /// max_j |AD_j − CD_j| / ‖AD‖_∞.
+  double max_rel_error{0.0};
+  double wall_time{0.0};        ///< [s]
+};
+
+struct SearchReport {
+  double nominal_J{0.0};              ///< [m²]
+  double simulation_time{0.0};        ///< mean wall time of one simulation [s]
+  double gradient_time{0.0};          ///< mean wall time of one gradient [s]
+  double gradient_cost{0.0};          ///< CPU-time ratio gradient / simulation [simulations]
+  int autodiff_passes{0};             ///< ceil(n / 8) per gradient
+  double budget_simulations{0.0};     ///< what each method may spend
+  GradientCheck check;
+  std::vector<IpoptStart> starts;
+  std::vector<MethodResult> methods;  ///< in the order of SearchSettings::optimizers
+  Optimizer best_method{Optimizer::kIpopt};
+  double best_J{0.0};                 ///< the worst case found [m²]
+  Eigen::VectorXd best_p;             ///< inside the bounds
+  double wall_time{0.0};              ///< the whole search [s]
+  long total_evaluations{0};          ///< every simulation of the search
+  long total_gradients{0};
+  std::string ipopt_log;              ///< the starts' logs, concatenated
+  /// Ctrl-C stopped the search (common/interrupt.hpp): `methods` holds the methods that
+  /// finished, best_J / best_p the best point evaluated by any method so far.
+  bool interrupted{false};
+
+  const MethodResult* Find(Optimizer o) const;
+};
+
+/// Runs the search. Exceptions other than SimulationError (counted as failures)
+/// propagate, except Interrupted: the search then returns what it has, interrupted = true.
+SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& settings);
+
+/// The check alone (also used by the tests).
+GradientCheck CheckGradient(const AdversaryProblem& problem, const Eigen::VectorXd& point,
+                            double relative_step);
+
+/// The seeded starting point of Ipopt start k (uniform in the box).
+Eigen::VectorXd StartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k);
+
+}  // namespace adversary
+}  // namespace auvform

@@ -1,0 +1,168 @@
+#pragma once
+/// @file
+/// Internals of the search (adversary/search.cpp, adversary/baselines.cpp): the shared
+/// tally of simulations, wall time and the best point seen by any method. Not a public API.
+
+#include <time.h>
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <random>
+
+#include "adversary/search.hpp"
+
+namespace auvform {
+namespace adversary {
+namespace detail {
+
+using Clock = std::chrono::steady_clock;
+
+inline double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+/// CPU time of the calling thread [s]: the cost of a simulation or a gradient, unaffected
+/// by other processes sharing the machine (wall time is what the budget and ETA use).
+inline double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+class Tally {
+ public:
+  Tally(const AdversaryProblem& problem, const SearchSettings& settings)
+      : problem_(problem), settings_(settings), start_(Clock::now()) {}
+
+  /// J(p) in double, counted for `method`; a SimulationError is counted and rethrown.
+  double Evaluate(const Eigen::VectorXd& p, MethodResult* method) {
+    const auto t0 = Clock::now();
+    const double c0 = ThreadCpuSeconds();
+    evaluations_++;
+    if (method) method->evaluations++;
+    double J = 0.0;
+    try {
+      J = problem_.Evaluate<double>(p);
+    } catch (const SimulationError&) {
+      if (method) method->failures++;
+      throw;
+    }
+    evaluation_time_ += Seconds(t0);
+    evaluation_cpu_ += ThreadCpuSeconds() - c0;
+    timed_evaluations_++;
+    if (method && J > method->best_J) {  // methods start at best_J = −∞
+      method->best_J = J;
+      method->best_p = p;
+    }
+    if (method && J > best_J_) {  // gradient-check points are not a method's result
+      best_J_ = J;
+      best_p_ = p;
+      best_method_ = method->optimizer;
+    }
+    return J;
+  }
+
+  /// J with the scenario's own disturbance, counted and timed like any simulation.
+  double EvaluateNominal() {
+    const auto t0 = Clock::now();
+    const double c0 = ThreadCpuSeconds();
+    const double J = problem_.EvaluateNominal();
+    evaluation_time_ += Seconds(t0);
+    evaluation_cpu_ += ThreadCpuSeconds() - c0;
+    timed_evaluations_++;
+    evaluations_++;
+    return J;
+  }
+
+  /// ∇J by AutoDiff (value returned), counted and timed.
+  double Gradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad, MethodResult* method) {
+    const auto t0 = Clock::now();
+    const double c0 = ThreadCpuSeconds();
+    auto f = [this](const VecX<AutoDiff>& x) { return problem_.Evaluate<AutoDiff>(x); };
+    const double value = optim::AutoDiffGradient(f, p, grad);
+    gradient_time_ += Seconds(t0);
+    gradient_cpu_ += ThreadCpuSeconds() - c0;
+    gradients_++;
+    if (method) method->gradients++;
+    return value;
+  }
+
+  void Report(const std::string& phase, int start, int starts, double eta) const {
+    if (!settings_.progress) return;
+    Progress p;
+    p.phase = phase;
+    p.start = start;
+    p.starts = starts;
+    p.best_J = best_J_;
+    p.elapsed = Seconds(start_);
+    p.eta = eta;
+    settings_.progress(p);
+  }
+
+  /// Mean wall time of a simulation and of a gradient so far [s].
+  double SimulationTime() const {
+    return timed_evaluations_ ? evaluation_time_ / static_cast<double>(timed_evaluations_) : 0.0;
+  }
+  double GradientTime() const {
+    return gradients_ ? gradient_time_ / static_cast<double>(gradients_) : 0.0;
+  }
+  /// (CPU time of a gradient) / (CPU time of a simulation): the measured gradient cost in
+  /// simulations (0 before both were measured).
+  double GradientCost() const {
+    if (!gradients_ || !timed_evaluations_ || evaluation_cpu_ <= 0) return 0.0;
+    return (gradient_cpu_ / static_cast<double>(gradients_)) /
+           (evaluation_cpu_ / static_cast<double>(timed_evaluations_));
+  }
+
+  /// A uniform point of the box from generator `rng`.
+  Eigen::VectorXd RandomPoint(std::mt19937_64* rng) const {
+    const Eigen::VectorXd lo = problem_.Lower(), hi = problem_.Upper();
+    Eigen::VectorXd p(lo.size());
+    for (Eigen::Index j = 0; j < p.size(); ++j) {
+      p[j] = std::uniform_real_distribution<double>(lo[j], hi[j])(*rng);
+    }
+    return p;
+  }
+
+  const AdversaryProblem& problem() const { return problem_; }
+  const SearchSettings& settings() const { return settings_; }
+  /// Simulations of the baselines still to run after the current one (for the ETA).
+  void set_later_simulations(long n) { later_simulations_ = n; }
+  long later_simulations() const { return later_simulations_; }
+  double elapsed() const { return Seconds(start_); }
+  long evaluations() const { return evaluations_; }
+  long gradients() const { return gradients_; }
+  double best_J() const { return best_J_; }
+  const Eigen::VectorXd& best_p() const { return best_p_; }
+  Optimizer best_method() const { return best_method_; }
+
+ private:
+  const AdversaryProblem& problem_;
+  const SearchSettings& settings_;
+  Clock::time_point start_;
+  long evaluations_{0}, timed_evaluations_{0}, gradients_{0};
+  long later_simulations_{0};
+  double evaluation_time_{0.0}, gradient_time_{0.0};  // wall [s]
+  double evaluation_cpu_{0.0}, gradient_cpu_{0.0};    // thread CPU [s]
+  double best_J_{-std::numeric_limits<double>::infinity()};
+  Eigen::VectorXd best_p_;
+  Optimizer best_method_{Optimizer::kIpopt};
+};
+
+/// A generator for purpose `salt` of the search seed (SplitMix64 of both).
+inline std::mt19937_64 Generator(std::uint64_t seed, std::uint64_t salt) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (salt + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return std::mt19937_64(z ^ (z >> 31));
+}
+
+/// The baselines (adversary/baselines.cpp), each spending at most `budget` simulations.
+void RunRandomSearch(Tally* tally, long budget, MethodResult* out);
+void RunNelderMead(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out);
+void RunCrs2(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out);
+
+}  // namespace detail
+}  // namespace adversary
+}  // namespace auvform

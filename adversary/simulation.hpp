@@ -1,0 +1,127 @@
+#pragma once
+/// @file
+/// The pieces of the adversary's differentiable simulation (theory §7), templated over the
+/// scalar of the decision vector (double for values, AutoDiff for exact gradients):
+///  * AdversarySource — the DisturbanceSource of controller/closed_loop.hpp that replaces
+///    the selected channels by piecewise-linear control points from `start` on, and may
+///    carry perturbed plant parameters;
+///  * PostStepAll — the controller's own after-step projection of Ŵ, V̂ and ρ̂
+///    (theory §4) for every vehicle, in any scalar;
+///  * WindowObjective — J of §7 accumulated on the steps of the window.
+
+#include <array>
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
+#include "common/math.hpp"
+#include "controller/closed_loop.hpp"
+#include "controller/formation_controller.hpp"
+#include "model/disturbance.hpp"
+#include "adversary/config.hpp"
+
+namespace auvform {
+namespace adversary {
+
+/// Disturbance and parameters of every vehicle for one decision vector.
+template <class TP>
+struct AdversarySource {
+  double start{0.0};                               ///< the signals act for t ≥ start [s]
+  std::vector<std::array<int, 5>> slot;            ///< [vehicle][channel] → signal, or −1
+  std::vector<PiecewiseLinearSignal<TP>> signals;  ///< knot times relative to start
+  std::vector<AuvParams<TP>> params;               ///< per vehicle (nominal unless perturbed)
+
+  template <class T>
+  DisturbanceVec<T> Eval(const VehicleConfig& veh, int i, double t) const {
+    static_assert(std::is_same<T, TP>::value, "evaluate the source in its own scalar");
+    DisturbanceVec<T> d;
+    const std::array<int, 5>& s = slot[static_cast<std::size_t>(i)];
+    for (int k = 0; k < 5; ++k) {
+      if (s[static_cast<std::size_t>(k)] >= 0 && t >= start) {
+        d[k] = signals[static_cast<std::size_t>(s[static_cast<std::size_t>(k)])].Eval(t - start);
+      } else {
+        d[k] = T(veh.disturbance.channel[k].Eval(t));
+      }
+    }
+    return d;
+  }
+
+  template <class T>
+  const AuvParams<TP>& Params(const VehicleConfig&, int i) const {
+    return params[static_cast<std::size_t>(i)];
+  }
+};
+
+template <class TP>
+using AdversarialSystem = ClosedLoopSystem<FormationController, AdversarySource<TP>>;
+
+/// FormationController::ProjectEstimates (the after-step projection of theory §4) for
+/// every vehicle, in any scalar; AutoDiff differentiates the branch taken.
+template <class T>
+void PostStepAll(const FormationController& c, const FleetLayout& layout, VecX<T>* y) {
+  for (int i = 0; i < layout.vehicle_count(); ++i) {
+    if (c.StateSize(i) > 0) c.ProjectEstimates(i, y->data() + layout.ControllerOffset(i));
+  }
+}
+
+/// J of theory §7 over the window steps n_first..n_last (E_n = Σ_i ‖e_i(t_n)‖² [m²]):
+///   mean:     (1/T_w) Σ_n w_n E_n dt, trapezoid weights (½ at both ends);
+///   terminal: E at n_last;
+///   peak:     ((1/N) Σ_n E_n^p)^{1/p}, a smooth lower bound of max_n E_n (N samples).
+template <class T>
+class WindowObjective {
+ public:
+  WindowObjective(ObjectiveKind kind, int exponent, long n_first, long n_last, double dt)
+      : kind_(kind), exponent_(exponent), first_(n_first), last_(n_last), dt_(dt) {}
+
+  bool InWindow(long n) const { return n >= first_ && n <= last_; }
+
+  void Add(long n, const T& e2) {
+    if (!InWindow(n)) return;
+    if (kind_ == ObjectiveKind::kMean) {
+      const double w = (n == first_ || n == last_) ? 0.5 * dt_ : dt_;
+      sum_ += T(w) * e2;
+    } else if (kind_ == ObjectiveKind::kTerminal) {
+      if (n == last_) sum_ = e2;
+    } else {
+      // Scaled by the first sample's value s (a constant): J = s ((1/N) Σ (E/s)^p)^{1/p}.
+      if (n == first_) scale_ = math::Value(e2) > 0 ? math::Value(e2) : 1.0;
+      const T ratio = e2 / T(scale_);
+      T power = ratio;
+      for (int k = 1; k < exponent_; ++k) power = power * ratio;
+      sum_ += power;
+    }
+  }
+
+  T Result() const {
+    const double count = static_cast<double>(last_ - first_ + 1);
+    if (kind_ == ObjectiveKind::kMean) return sum_ / T(dt_ * static_cast<double>(last_ - first_));
+    if (kind_ == ObjectiveKind::kTerminal) return sum_;
+    const T mean = sum_ / T(count);
+    if (math::Value(mean) <= 0) return T(0.0);
+    return T(scale_) * math::exp(math::log(mean) / T(static_cast<double>(exponent_)));
+  }
+
+ private:
+  ObjectiveKind kind_;
+  int exponent_;
+  long first_, last_;
+  double dt_;
+  double scale_{1.0};
+  T sum_{0.0};
+};
+
+/// E = Σ_i ‖e_i‖² at (t, y) over every vehicle of the formation [m²].
+template <class T, class System>
+T CalcSquaredFormationError(const System& sys, double t, const VecX<T>& y) {
+  T e2(0.0);
+  const ReferenceSample ref = EvalReference(sys.controller().config().reference, t);
+  for (int i = 0; i < sys.vehicle_count(); ++i) {
+    const VehicleSignals<T> s = sys.controller().CalcSignals(i, ref, y, sys.layout());
+    e2 += s.e.squaredNorm();
+  }
+  return e2;
+}
+
+}  // namespace adversary
+}  // namespace auvform

@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// The `adversary:` section of a scenario (theory §7 worst-case disturbance search; keys
+/// in README.md and scenarios/paper_default.yaml), read with the checked NodeReader so
+/// every problem is one line "FILE:LINE:COL: key 'adversary.horizon': ...".
+
+#include "scenario/node_reader.hpp"
+#include "adversary/config.hpp"
+
+namespace auvform {
+
+struct Scenario;
+
+namespace scenario_detail {
+
+/// Reads and validates the section against the scenario read so far (fleet, integrator).
+/// Needs a formation scenario.
+adversary::AdversaryConfig ReadAdversary(const NodeReader& node, const Scenario& scenario);
+
+}  // namespace scenario_detail
+
+/// The scenario's search settings: its section, or the defaults checked against it.
+/// Throws ScenarioError naming the file when the defaults do not fit the scenario, or the
+/// scenario is not a formation scenario.
+adversary::AdversaryConfig AdversaryConfigOf(const Scenario& scenario);
+
+}  // namespace auvform

@@ -1,0 +1,145 @@
+// `auvform adversary` and `auvform replay` end to end (issue 6): outputs, the replayed J,
+// rejected witnesses (exit 2, one line naming file, line and column), and the checked
+// `adversary:` section of a scenario.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/common/cli_support.hpp"
+
+namespace auvform {
+namespace {
+
+using Catch::Contains;
+using test::RunAuvform;
+using test::TempDir;
+
+/// A 3 s version of scenarios/paper_default.yaml with a small search.
+std::string Scenario(const std::string& adversary) {
+  return R"(name: adversary_small
+seed: 1
+controller: formation
+integrator: {method: rk4, dt: 0.01, t_final: 3}
+reference: {type: helix, center: [0, 0, 10], radius: 20, angular_rate: 0.05, climb_rate: 0.05}
+defaults:
+  disturbance:
+    bound: [15, 5, 5, 2, 2]
+    u: {type: sinusoids, offset: 10, terms: [{amplitude: 5, frequency: 0.2, phase: 0}]}
+vehicles:
+  - name: leader
+    control: {leader: reference, offset: [0, 0, 0]}
+    initial: {slot_offset: [3, -3, 2]}
+  - name: follower1
+    control: {leader: 0, offset: [-6, 6, 0]}
+    initial: {slot_offset: [-4, 2, -1], psi: 0.8}
+)" + adversary;
+}
+
+const std::string kSearch = R"(adversary:
+  start: 2
+  horizon: 3
+  knot_dt: 0.5
+  window: 0.5
+  vehicles: [leader, 1]
+  channels: [u, r]
+  starts: 1
+  budget: 2
+  max_iter: 6
+)";
+
+TEST_CASE("adversary writes its outputs and replay reproduces the witness") {
+  TempDir dir;
+  const std::string scenario = dir / "small.yaml";
+  test::WriteText(scenario, Scenario(kSearch));
+  const auto run = RunAuvform("adversary '" + scenario + "' --out '" + dir.path() + "/out'", dir);
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.out, Contains("ipopt") && Contains("neldermead") && Contains("crs2") &&
+                          Contains("nominal") && Contains("O6 INCONCLUSIVE"));
+  CHECK_THAT(run.err, Contains("adversary: ipopt start 1/1"));
+  const auto j = nlohmann::json::parse(test::ReadText(dir / "out/adversary.json"));
+  for (const char* key : {"ipopt_best_J", "random_best_J", "neldermead_best_J", "crs2_best_J",
+                          "nominal_J", "budget_simulations", "gradient_check_max_rel_error",
+                          "gradient_cost_in_simulations", "wall_time", "iterations",
+                          "simulations"}) {
+    INFO(key);
+    CHECK(j.contains(key));
+    CHECK(j[key].is_number());
+  }
+  CHECK(j["O6"]["verdict"] == "INCONCLUSIVE");
+  CHECK(j["gradient_check_max_rel_error"].get<double>() < 1e-6);
+  CHECK(j["config"]["decision_variables"] == 2 * 2 * 3);
+  const std::string csv = dir / "out/worst_disturbance.csv";
+  const auto replay = RunAuvform("replay '" + scenario + "' '" + csv + "'", dir);
+  INFO(replay.err);
+  CHECK(replay.exit_code == 0);
+  CHECK_THAT(replay.out, Contains("reproduced") && Contains("relative difference 0 "));
+
+  SECTION("a value over d_bar is rejected with file, line and column") {
+    auto lines = test::Lines(test::ReadText(csv));
+    lines[1] = "2,15.5" + lines[1].substr(lines[1].find(',', 2));
+    std::string text;
+    for (const auto& l : lines) text += l + "\n";
+    test::WriteText(csv, text);
+    const auto bad = RunAuvform("replay '" + scenario + "' '" + csv + "'", dir);
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.err, Contains("worst_disturbance.csv:2:3: leader.u[N] = 15.5 exceeds its bound"));
+  }
+  SECTION("a witness of another scenario is rejected") {
+    test::WriteText(scenario, Scenario(kSearch) + "# edited\n");
+    const auto bad = RunAuvform("replay '" + scenario + "' '" + csv + "'", dir);
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.err, Contains("worst_disturbance.json:1:1: scenario_hash") &&
+                            Contains("another scenario file"));
+  }
+  SECTION("a missing sidecar is named") {
+    std::filesystem::remove(dir / "out/worst_disturbance.json");
+    const auto bad = RunAuvform("replay '" + scenario + "' '" + csv + "'", dir);
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.err, Contains("worst_disturbance.json:1:1: cannot open the witness sidecar"));
+  }
+}
+
+TEST_CASE("the --optimizer option runs one method at the wall-time budget") {
+  TempDir dir;
+  const std::string scenario = dir / "small.yaml";
+  test::WriteText(scenario, Scenario(kSearch));
+  const auto run = RunAuvform("adversary '" + scenario + "' --optimizer random --budget 0.5 "
+                              "--objective peak --no-gradient-check --out '" + dir.path() + "/o'", dir);
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const auto j = nlohmann::json::parse(test::ReadText(dir / "o/adversary.json"));
+  CHECK(j["ipopt_best_J"].is_null());
+  CHECK(j["random_best_J"].is_number());
+  CHECK(j["config"]["objective"] == "peak");
+  const auto replay = RunAuvform("replay '" + scenario + "' '" + dir.path() + "/o/worst_disturbance.csv'", dir);
+  CHECK(replay.exit_code == 0);
+  CHECK_THAT(replay.out, Contains("(peak)"));
+}
+
+TEST_CASE("the adversary section is checked key by key") {
+  TempDir dir;
+  const std::string scenario = dir / "bad.yaml";
+  test::WriteText(scenario, Scenario("adversary:\n  start: 2\n  horizon: 5\n"));
+  auto run = RunAuvform("validate '" + scenario + "'", dir);
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Contains("bad.yaml:") && Contains("key 'adversary.horizon'") &&
+                          Contains("integrator.t_final = 3 s"));
+  test::WriteText(scenario, Scenario("adversary:\n  channels: [u, x]\n"));
+  run = RunAuvform("validate '" + scenario + "'", dir);
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Contains("adversary.channels[1]"));
+  test::WriteText(scenario, Scenario("adversary:\n  budgte: 3\n"));
+  run = RunAuvform("validate '" + scenario + "'", dir);
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Contains("budgte"));
+  // No section: the defaults (horizon 80 s) do not fit a 3 s scenario.
+  test::WriteText(scenario, Scenario(""));
+  run = RunAuvform("adversary '" + scenario + "' --out '" + dir.path() + "/x'", dir);
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Contains("bad.yaml:1:1: no 'adversary:' section") &&
+                          Contains("adversary.horizon"));
+}
+
+}  // namespace
+}  // namespace auvform

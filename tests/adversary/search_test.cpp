@@ -1,0 +1,152 @@
+// The search (adversary/search.hpp, theory §7): equal measured budgets,
+// bounds respected by every returned disturbance, an Ipopt failure status reported with
+// the best point kept, and the report's best point reproducing its J.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "tests/controller/default_scenario.hpp"
+#include "adversary/report.hpp"
+#include "adversary/search.hpp"
+
+namespace auvform {
+namespace adversary {
+namespace {
+
+AdversaryProblem SmallProblem() {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  AdversaryConfig c;
+  c.start = 2.0;
+  c.horizon = 3.0;
+  c.knot_dt = 0.5;
+  c.window = 0.5;
+  c.vehicles = {0, 1};
+  c.channels = {0};
+  return AdversaryProblem(sc.fleet, sc.formation, test::DefaultIntegrator(3.0), c);
+}
+
+/// Every channel of p within d̄ at every step time and half step of [0, T_h].
+void CheckWithinBounds(const AdversaryProblem& problem, const Eigen::VectorXd& p) {
+  REQUIRE(p.size() == problem.size());
+  const double dt = problem.integrator().dt;
+  for (long n = 0; n <= 2 * problem.horizon_step(); ++n) {
+    const double t = 0.5 * dt * static_cast<double>(n);
+    for (int c = 0; c < static_cast<int>(problem.channels().size()); ++c) {
+      REQUIRE(std::fabs(problem.ChannelValue(p, c, t)) <= problem.channels()[c].bound);
+    }
+  }
+}
+
+TEST_CASE("every method spends the same measured budget and returns points within d_bar") {
+  const AdversaryProblem problem = SmallProblem();
+  SearchSettings s;
+  s.starts = 2;
+  s.budget_seconds = 3.0;
+  s.max_iter = 8;
+  s.seed = 4;
+  const SearchReport r = RunSearch(problem, s);
+  REQUIRE(r.methods.size() == 4);
+  const MethodResult* ipopt = r.Find(Optimizer::kIpopt);
+  REQUIRE(ipopt);
+  CHECK(ipopt->gradients > 0);
+  CHECK(r.gradient_cost > 1.0);  // a gradient costs more than one simulation
+  CHECK(ipopt->simulations ==
+        Approx(ipopt->evaluations + ipopt->gradients * r.gradient_cost).epsilon(1e-12));
+  CHECK(r.budget_simulations == ipopt->simulations);
+  const long budget = static_cast<long>(std::floor(r.budget_simulations));
+  CHECK(r.Find(Optimizer::kRandom)->evaluations == budget);
+  CHECK(r.Find(Optimizer::kCrs2)->evaluations <= budget);
+  CHECK(r.Find(Optimizer::kNelderMead)->evaluations <= budget);
+  CHECK(r.Find(Optimizer::kNelderMead)->evaluations > budget - problem.size() - 2);
+  double best = -1.0;
+  for (const MethodResult& m : r.methods) {
+    INFO(OptimizerName(m.optimizer));
+    CHECK(m.ran);
+    CheckWithinBounds(problem, m.best_p);
+    CHECK(problem.Evaluate<double>(m.best_p) == m.best_J);
+    best = std::max(best, m.best_J);
+  }
+  CHECK(r.best_J == best);
+  CheckWithinBounds(problem, r.best_p);
+  const WitnessRun w = problem.RunWitness(r.best_p);
+  CHECK(w.J == r.best_J);
+  CHECK(w.max_bound_ratio <= 1.0);
+  CHECK(r.check.ran);
+  CHECK(r.check.max_rel_error < 1e-6);
+  // Each Ipopt start improves on (or keeps) its starting point, which Ipopt may first push
+  // 1 % of the range away from a bound (bound_push).
+  for (const IpoptStart& start : r.starts) {
+    const double J0 = problem.Evaluate<double>(start.x0);
+    CHECK(start.best_J >= J0 - 1e-3 * std::fabs(J0));
+  }
+}
+
+TEST_CASE("an Ipopt iteration limit is reported as such, with the best point kept") {
+  const AdversaryProblem problem = SmallProblem();
+  SearchSettings s;
+  s.optimizers = {Optimizer::kIpopt};
+  s.starts = 1;
+  s.max_iter = 1;
+  s.gradient_check = false;
+  const SearchReport r = RunSearch(problem, s);
+  REQUIRE(r.starts.size() == 1);
+  const optim::Result& result = r.starts[0].result;
+  CHECK(result.status == optim::Status::kMaximumIterationsExceeded);
+  CHECK(result.status_name == "Maximum_Iterations_Exceeded");
+  REQUIRE(result.has_best);
+  CHECK(r.Find(Optimizer::kIpopt)->status == "Maximum_Iterations_Exceeded");
+  CHECK(r.best_J == r.starts[0].best_J);
+  const double J0 = problem.Evaluate<double>(r.starts[0].x0);
+  CHECK(r.best_J >= J0 - 1e-3 * std::fabs(J0));
+  CHECK(problem.Evaluate<double>(r.best_p) == r.best_J);
+  CheckWithinBounds(problem, r.best_p);
+}
+
+TEST_CASE("without Ipopt the budget is the wall-time budget in simulations") {
+  const AdversaryProblem problem = SmallProblem();
+  SearchSettings s;
+  s.optimizers = {Optimizer::kRandom};
+  s.budget_seconds = 0.5;
+  s.gradient_check = false;
+  const SearchReport r = RunSearch(problem, s);
+  CHECK(r.starts.empty());
+  REQUIRE(r.Find(Optimizer::kRandom));
+  CHECK(r.Find(Optimizer::kRandom)->evaluations == static_cast<long>(std::floor(r.budget_simulations)));
+  CHECK(r.Find(Optimizer::kIpopt) == nullptr);
+}
+
+
+TEST_CASE("the comparison table divides by the random search's J, or shows '-' without it") {
+  SearchReport r;
+  r.nominal_J = 0.15;
+  MethodResult ipopt;
+  ipopt.optimizer = Optimizer::kIpopt;
+  ipopt.ran = true;
+  ipopt.best_J = 0.3;
+  r.methods.push_back(ipopt);
+  const auto row = [](const std::string& table, const std::string& name) {
+    const std::size_t at = table.find("\n" + name);
+    REQUIRE(at != std::string::npos);
+    return table.substr(at + 1, table.find('\n', at + 1) - at - 1);
+  };
+  SECTION("Ipopt alone (--optimizer ipopt): no ratio, not 'nan'") {
+    const std::string t = FormatComparisonTable(r);
+    CHECK(t.find("nan") == std::string::npos);
+    CHECK_THAT(row(t, "ipopt"), Catch::Contains("0.3 ") && Catch::Contains(" - "));
+  }
+  SECTION("with random search: J over random's best") {
+    MethodResult random;
+    random.optimizer = Optimizer::kRandom;
+    random.ran = true;
+    random.best_J = 0.2;
+    r.methods.push_back(random);
+    const std::string t = FormatComparisonTable(r);
+    CHECK_THAT(row(t, "ipopt"), Catch::Contains("1.500"));
+    CHECK_THAT(row(t, "random"), Catch::Contains("1.000"));
+    CHECK_THAT(row(t, "nominal"), Catch::Contains("0.750"));
+  }
+}
+
+}  // namespace
+}  // namespace adversary
+}  // namespace auvform

@@ -1,0 +1,238 @@
+// Scenario loader: every kind of bad input gives one line with file:line:col, the key, the
+// value and what was expected (issue 2, issue 3); good input maps to the right structs.
+#include "scenario/scenario.hpp"
+
+#include "tests/common/cli_support.hpp"
+
+namespace auvform {
+namespace {
+
+using test::LineOf;
+
+// A small valid formation scenario, one key per line so each error has its own line.
+const std::string kBase = R"(name: test
+controller: formation
+integrator:
+  method: rk4
+  dt: 0.01
+  t_final: 1
+  output_dt: 0.1
+reference:
+  type: helix
+vehicles:
+  - name: lead
+    initial:
+      position: [0, 0, 0]
+    control:
+      kp: 40
+      L: 1
+  - name: wing
+    initial:
+      slot_offset: [1, 0, 0]
+    control:
+      leader: 0
+      offset: [-6, 6, 0]
+)";
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  REQUIRE(pos != std::string::npos);
+  return text.replace(pos, from.size(), to);
+}
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    LoadScenarioText(text, "t.yaml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+/// The error must start at line `line` of t.yaml and mention `key` and `expected`.
+void CheckError(const std::string& text, int line, const std::string& key,
+                const std::string& expected) {
+  const std::string msg = ErrorOf(text);
+  INFO(msg);
+  REQUIRE(line > 0);
+  CHECK(msg.rfind("t.yaml:" + std::to_string(line) + ":", 0) == 0);
+  CHECK(msg.find("'" + key + "'") != std::string::npos);
+  CHECK(msg.find(expected) != std::string::npos);
+  CHECK(msg.find('\n') == std::string::npos);
+}
+
+TEST_CASE("the base scenario loads", "[scenario]") {
+  const Scenario sc = LoadScenarioText(kBase, "t.yaml");
+  REQUIRE(sc.fleet.size() == 2);
+  CHECK(sc.controller == ControllerKind::kFormation);
+  CHECK(sc.fleet[1].name == "wing");
+  CHECK(sc.formation.vehicles[0].leader == -1);
+  CHECK(sc.formation.vehicles[1].leader == 0);
+  // Slot of theory §8: ζ_r(0) of the default helix is (20, 0, 10); slot_1 = ζ_r(0) + Δ_1.
+  const Eigen::Vector3d expected(20.0 - 6.0 + 1.0, 0.0 + 6.0, 10.0);
+  CHECK((sc.fleet[1].initial.head<3>() - expected).norm() < 1e-12);
+  CHECK(sc.fleet[0].initial.head<3>().norm() == 0.0);
+}
+
+TEST_CASE("unknown keys are rejected with the allowed ones", "[scenario]") {
+  const std::string text = Replace(kBase, "  t_final: 1\n", "  t_final: 1\n  t_finl: 2\n");
+  CheckError(text, LineOf(text, "t_finl"), "integrator.t_finl",
+             "expected one of: method, dt, t_final, output_dt, rtol, atol");
+  const std::string top = Replace(kBase, "name: test\n", "name: test\nvehicle: []\n");
+  CheckError(top, 2, "vehicle", "unknown key");
+}
+
+TEST_CASE("wrong types are rejected", "[scenario]") {
+  const std::string text = Replace(kBase, "dt: 0.01", "dt: fast");
+  CheckError(text, LineOf(text, "dt: fast"), "integrator.dt",
+             "value 'fast' — expected a positive number (s)");
+  const std::string quoted = Replace(kBase, "dt: 0.01", "dt: \"0.01\"");
+  CheckError(quoted, LineOf(quoted, "dt: \""), "integrator.dt", "a positive number (s)");
+  const std::string vec = Replace(kBase, "offset: [-6, 6, 0]", "offset: [-6, 6]");
+  CheckError(vec, LineOf(vec, "offset: [-6, 6]"), "vehicles[1].control.offset",
+             "a list of 3 numbers");
+  const std::string boolean = Replace(kBase, "      L: 1\n", "      L: 1\n      nn: maybe\n");
+  CheckError(boolean, LineOf(boolean, "nn: maybe"), "vehicles[0].control.nn", "true or false");
+}
+
+TEST_CASE("out-of-range values are rejected", "[scenario]") {
+  const std::string theta = Replace(kBase, "controller: formation\n",
+                                    "controller: formation\ntheta_max: 2\n");
+  CheckError(theta, 3, "theta_max", "value '2' — expected a number in (0, 1.5708) (rad)");
+  const std::string kp = Replace(kBase, "kp: 40", "kp: -3");
+  CheckError(kp, LineOf(kp, "kp: -3"), "vehicles[0].control.kp",
+             "value '-3' — expected a positive number (N)");
+  const std::string L = Replace(kBase, "L: 1", "L: 0");
+  CheckError(L, LineOf(L, "L: 0"), "vehicles[0].control.L", "expected a positive number (m)");
+  const std::string pitch =
+      Replace(kBase, "      position: [0, 0, 0]\n", "      position: [0, 0, 0]\n      theta: 1.4\n");
+  CheckError(pitch, LineOf(pitch, "theta: 1.4"), "vehicles[0].initial.theta", "(-1.4, 1.4)");
+}
+
+TEST_CASE("missing required keys name the key and what was expected", "[scenario]") {
+  const std::string text = Replace(kBase, "  t_final: 1\n", "");
+  CheckError(text, LineOf(text, "integrator:"), "integrator.t_final",
+             "missing required key 'integrator.t_final' — expected a positive number (s)");
+  const std::string no_integrator =
+      Replace(kBase, "integrator:\n  method: rk4\n  dt: 0.01\n  t_final: 1\n  output_dt: 0.1\n", "");
+  CheckError(no_integrator, 1, "integrator", "missing required key 'integrator'");
+  const std::string no_initial = Replace(kBase, "    initial:\n      position: [0, 0, 0]\n", "");
+  CheckError(no_initial, LineOf(no_initial, "  - name: lead"), "vehicles[0].initial",
+             "missing required key");
+  CheckError("name: x\ncontroller: open_loop\nintegrator: {dt: 0.01, t_final: 1}\nvehicles: []\n",
+             4, "vehicles", "at least one vehicle");
+}
+
+TEST_CASE("bad formation graphs are rejected", "[scenario]") {
+  const std::string range = Replace(kBase, "leader: 0", "leader: 5");
+  CheckError(range, LineOf(range, "leader: 5"), "vehicles[1].control.leader",
+             "'reference' or the index of another vehicle (0..1)");
+  const std::string self = Replace(kBase, "leader: 0", "leader: 1");
+  CheckError(self, LineOf(self, "leader: 1"), "vehicles[1].control.leader",
+             "cannot follow itself");
+  const std::string cycle = Replace(kBase, "      kp: 40\n", "      kp: 40\n      leader: 1\n");
+  CheckError(cycle, LineOf(cycle, "leader: 1"), "vehicles[0].control.leader",
+             "found the cycle lead -> wing -> lead");
+}
+
+TEST_CASE("NN size 0 needs nn: false", "[scenario]") {
+  const std::string on = Replace(kBase, "      L: 1\n", "      L: 1\n      hidden: 0\n");
+  CheckError(on, LineOf(on, "hidden: 0"), "vehicles[0].control.hidden", "1..64");
+  const std::string off =
+      Replace(kBase, "      L: 1\n", "      L: 1\n      nn: false\n      hidden: 0\n");
+  const Scenario sc = LoadScenarioText(off, "t.yaml");
+  CHECK(sc.formation.vehicles[0].hidden == 0);
+  CHECK_FALSE(sc.formation.vehicles[0].nn_enabled);
+}
+
+TEST_CASE("a disturbance above its bound is rejected", "[scenario]") {
+  const std::string over = Replace(kBase, "  - name: wing\n",
+                                   "    disturbance:\n      bound: [1, 1, 1, 1, 1]\n"
+                                   "      u: {type: constant, value: 2}\n  - name: wing\n");
+  CheckError(over, LineOf(over, "u: {type"), "vehicles[0].disturbance.u", "within its bound");
+  const std::string no_bound = Replace(kBase, "  - name: wing\n",
+                                       "    disturbance:\n      u: {type: constant, value: 2}\n"
+                                       "  - name: wing\n");
+  CheckError(no_bound, LineOf(no_bound, "disturbance:"), "vehicles[0].disturbance.bound",
+             "missing required key");
+}
+
+TEST_CASE("output_dt and t_final must be multiples of the RK4 step", "[scenario]") {
+  const std::string out = Replace(kBase, "output_dt: 0.1", "output_dt: 0.015");
+  CheckError(out, LineOf(out, "output_dt"), "integrator.output_dt", "multiple of dt = 0.01 s");
+  const std::string fin = Replace(kBase, "t_final: 1", "t_final: 1.005");
+  CheckError(fin, LineOf(fin, "t_final"), "integrator.t_final", "multiple of dt");
+  const std::string adaptive = Replace(out, "method: rk4", "method: adaptive");
+  CHECK(LoadScenarioText(adaptive, "t.yaml").integrator.output_dt == 0.015);
+}
+
+TEST_CASE("sections of the other controller are rejected", "[scenario]") {
+  const std::string text = Replace(kBase, "      kp: 40\n",
+                                   "      kp: 40\n    open_loop:\n      tau_u: {type: constant, value: 1}\n");
+  CheckError(text, LineOf(text, "open_loop:"), "vehicles[0].open_loop", "controller: open_loop");
+  const std::string both = Replace(kBase, "      slot_offset: [1, 0, 0]\n",
+                                   "      slot_offset: [1, 0, 0]\n      position: [0, 0, 0]\n");
+  CheckError(both, LineOf(both, "slot_offset"), "vehicles[1].initial.slot_offset", "exactly one");
+}
+
+TEST_CASE("YAML syntax errors and unreadable files are one line", "[scenario]") {
+  const std::string msg = ErrorOf("name: [a\n");
+  CHECK(msg.rfind("t.yaml:", 0) == 0);
+  CHECK(msg.find("YAML syntax error") != std::string::npos);
+  try {
+    LoadScenarioFile("/nonexistent/dir/x.yaml");
+    FAIL("no error");
+  } catch (const ScenarioError& e) {
+    CHECK(std::string(e.what()).find("/nonexistent/dir/x.yaml:1:1: cannot open") == 0);
+  }
+}
+
+TEST_CASE("defaults are overridden key by key; seeds derive from the top-level seed",
+          "[scenario]") {
+  const std::string text = Replace(kBase, "vehicles:\n",
+                                   "seed: 5\ndefaults:\n  control:\n    kp: 10\n    kd: [1, 2, 3]\n"
+                                   "  limits: {tau_u: 100}\nvehicles:\n");
+  const Scenario sc = LoadScenarioText(text, "t.yaml");
+  CHECK(sc.formation.vehicles[0].kp == Eigen::Vector3d(40, 40, 40));
+  CHECK(sc.formation.vehicles[1].kp == Eigen::Vector3d(10, 10, 10));
+  CHECK(sc.formation.vehicles[1].kd == Eigen::Vector3d(1, 2, 3));
+  CHECK(sc.fleet[1].limits.tau_u == 100.0);
+  CHECK(sc.fleet[1].limits.tau_q == 150.0);
+  CHECK(sc.formation.vehicles[0].seed == 5);
+  CHECK(sc.formation.vehicles[1].seed == 6);
+  const Scenario over = LoadScenarioText(text, "t.yaml", 11);
+  CHECK(over.seed == 11);
+  CHECK(over.formation.vehicles[1].seed == 12);
+  const std::string kp_default = Replace(text, "    kp: 10\n", "    kp: 0\n");
+  CheckError(kp_default, LineOf(kp_default, "kp: 0"), "defaults.control.kp", "positive");
+}
+
+TEST_CASE("open-loop torque signals are read", "[scenario]") {
+  const std::string text = R"(name: ol
+controller: open_loop
+integrator: {dt: 0.01, t_final: 2}
+vehicles:
+  - initial: {position: [1, 2, 3], psi: 0.5}
+    open_loop:
+      tau_u: {type: step, time: 1, after: 100}
+      tau_q: {type: sinusoid, amplitude: 5, frequency: 0.5}
+      tau_r: {type: table, times: [0, 10, 20], values: [0, 5, 0]}
+)";
+  const Scenario sc = LoadScenarioText(text, "ol.yaml");
+  CHECK(sc.fleet[0].name == "auv0");
+  CHECK(sc.fleet[0].initial[plant::kPsi] == 0.5);
+  const auto& v = sc.open_loop.vehicles[0];
+  CHECK(EvalTorqueSignal(v.channel[0], 0.5) == 0.0);
+  CHECK(EvalTorqueSignal(v.channel[0], 1.5) == 100.0);
+  CHECK(EvalTorqueSignal(v.channel[1], 1.0) == Approx(5 * std::sin(0.5)));
+  CHECK(EvalTorqueSignal(v.channel[2], 5.0) == Approx(2.5));
+  CHECK(sc.integrator.output_dt == Approx(0.1));
+  const std::string bad = Replace(text, "times: [0, 10, 20]", "times: [0, 10, 10]");
+  CheckError(bad, LineOf(bad, "times:"), "vehicles[0].open_loop.tau_r.times[2]", "greater than");
+  const std::string slot = Replace(text, "position: [1, 2, 3]", "slot_offset: [1, 2, 3]");
+  CheckError(slot, LineOf(slot, "slot_offset"), "vehicles[0].initial.slot_offset",
+             "controller: formation");
+}
+
+}  // namespace
+}  // namespace auvform
