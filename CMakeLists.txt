@@ -14,6 +14,7 @@ option(AUVFORM_BUILD_TESTS "Build the Catch2/RapidCheck test suite" OFF)
 option(AUVFORM_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(AUVFORM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(AUVFORM_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
+option(AUVFORM_PCH "Precompile the third-party headers once and reuse them in every target" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)
@@ -35,6 +36,19 @@ if(AUVFORM_SANITIZE)
 endif()
 if(AUVFORM_BUILD_FUZZERS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_flags.cmake)  # coverage + sanitizers on every project target
+endif()
+
+# One precompiled header for the whole tree (off for the fuzz tree, whose per-target clang
+# flags make a shared PCH brittle): the standard, Eigen, Boost.Interval and nlohmann-json
+# headers that nearly every translation unit includes. Only third-party headers: a change
+# to a project header never rebuilds it.
+if(AUVFORM_PCH AND NOT AUVFORM_BUILD_FUZZERS)
+  add_library(auvform_pch OBJECT common/pch.cpp)
+  target_link_libraries(auvform_pch PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
+  target_precompile_headers(auvform_pch PRIVATE
+    <algorithm> <array> <chrono> <cmath> <cstdint> <cstdio> <functional> <limits> <memory>
+    <optional> <sstream> <stdexcept> <string> <utility> <vector>
+    <Eigen/Core> <unsupported/Eigen/AutoDiff> <boost/numeric/interval.hpp> <nlohmann/json.hpp>)
 endif()
 
 # The layers, bottom up; each folder only includes the ones before it
@@ -60,4 +74,31 @@ if(AUVFORM_BUILD_BENCH)
 endif()
 if(AUVFORM_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+# Every compiled project target reuses the precompiled header, except those that must see
+# their own macros before Eigen (the no-allocation test defines EIGEN_RUNTIME_NO_MALLOC).
+function(auvform_collect_targets dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub ${subdirs})
+    auvform_collect_targets(${sub} sub_targets)
+    list(APPEND targets ${sub_targets})
+  endforeach()
+  set(${out} ${targets} PARENT_SCOPE)
+endfunction()
+if(TARGET auvform_pch)
+  auvform_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} all_targets)
+  foreach(t ${all_targets})
+    get_target_property(type ${t} TYPE)
+    if(t STREQUAL auvform_pch OR t STREQUAL controller_no_malloc_test)
+      continue()
+    endif()
+    if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
+      # The header is only valid with the same macros and include paths it was built with
+      # (Boost's BOOST_ALL_NO_LIB among them), so every user gets its three libraries.
+      target_link_libraries(${t} PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
+      target_precompile_headers(${t} REUSE_FROM auvform_pch)
+    endif()
+  endforeach()
 endif()

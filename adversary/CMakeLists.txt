@@ -1,4 +1,4 @@
-# The worst-case disturbance search (SPEC.md §7, O6): the decision vector and J(p)
+# The worst-case disturbance search (theory §7, O6): the decision vector and J(p)
 # (problem, simulation), the Ipopt search and the baselines at equal simulations, witness
 # files, O6 and adversary.json.
 # auvform_adversary_config: the settings and their checks only (the scenario loader uses it).

@@ -1,5 +1,7 @@
 #pragma once
-// Templated implementation of controller/formation_controller.hpp (theory §§3–4).
+// Templated implementation of controller/formation_controller.hpp (theory §§3–4),
+// compiled once per registered scalar by formation_controller.cpp (explicit
+// instantiation, common/scalar.hpp): include it nowhere else.
 
 #include <algorithm>
 #include <cmath>
@@ -41,20 +43,6 @@ void FormationController::ProjectEstimates(int i, T* state) const {
   if (l.robust) {
     T& rho = state[l.rho_offset()];
     rho = math::Clamp(rho, 0.0, v.rho_max);
-  }
-}
-
-template <class VMatrix, class T, class Hidden, class HiddenBar>
-void EvalHiddenLayer(const Eigen::MatrixBase<VMatrix>& v_hat, const T& v_scale,
-                     const Eigen::Matrix<T, kNnInputs, 1>& xbar, Hidden* z,
-                     HiddenBar* sigma_bar, Hidden* dsigma) {
-  // z = s_V V̂ᵀx̄, σ̄ = [1; σ(z)], σ̂′ = [0; diag(σ(1 − σ))].
-  z->noalias() = v_hat.transpose().lazyProduct(xbar);
-  *z *= v_scale;
-  (*sigma_bar)[0] = T(1.0);
-  for (Eigen::Index k = 0; k < z->size(); ++k) {
-    (*sigma_bar)[k + 1] = math::Sigmoid((*z)[k]);
-    (*dsigma)[k] = (*sigma_bar)[k + 1] * (T(1.0) - (*sigma_bar)[k + 1]);
   }
 }
 

@@ -1,4 +1,5 @@
 #include "controller/formation_controller.hpp"
+#include "controller/formation_controller-inl.hpp"
 
 #include <random>
 #include <sstream>
@@ -98,5 +99,25 @@ std::string FormationController::StateName(int i, int k) const {
   }
   return s.str();
 }
+
+// The law, compiled once per registered scalar (double, Interval, AutoDiff); every other
+// translation unit sees only the declarations.
+#define AUVFORM_INSTANTIATE_FORMATION_CONTROLLER(T)                                        \
+  template T BallScale<T>(const T&, double);                                              \
+  template void RescaleToBall<T>(T*, int, double);                                        \
+  template Eigen::Matrix<T, kNnInputs, 1> BuildNnInput<T>(                                \
+      const VehicleSignals<T>&, const PlantState<T>&, const Eigen::Vector3d&);            \
+  template void FormationController::ProjectEstimates<T>(int, T*) const;                  \
+  template AdaptiveTerms<T> FormationController::CalcAdaptiveTerms<T>(                    \
+      int, const ReferenceSample&, const VecX<T>&, const FleetLayout&,                    \
+      const VehicleSignals<T>&) const;                                                    \
+  template FormationTarget<T> FormationController::CalcTarget<T>(                         \
+      int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
+  template VehicleSignals<T> FormationController::CalcSignals<T>(                         \
+      int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
+  template Torque<T> FormationController::CalcVehicle<T>(                                 \
+      int, double, const VecX<T>&, const FleetLayout&, VecX<T>*, VehicleProbe*) const;
+AUVFORM_FOR_EACH_SCALAR(AUVFORM_INSTANTIATE_FORMATION_CONTROLLER)
+#undef AUVFORM_INSTANTIATE_FORMATION_CONTROLLER
 
 }  // namespace auvform

@@ -65,7 +65,16 @@ struct EstimateLayout {
 template <class VMatrix, class T, class Hidden, class HiddenBar>
 void EvalHiddenLayer(const Eigen::MatrixBase<VMatrix>& v_hat, const T& v_scale,
                      const Eigen::Matrix<T, kNnInputs, 1>& xbar, Hidden* z,
-                     HiddenBar* sigma_bar, Hidden* dsigma);
+                     HiddenBar* sigma_bar, Hidden* dsigma) {
+  // z = s_V V̂ᵀx̄, σ̄ = [1; σ(z)], σ̂′ = [0; diag(σ(1 − σ))].
+  z->noalias() = v_hat.transpose().lazyProduct(xbar);
+  *z *= v_scale;
+  (*sigma_bar)[0] = T(1.0);
+  for (Eigen::Index k = 0; k < z->size(); ++k) {
+    (*sigma_bar)[k + 1] = math::Sigmoid((*z)[k]);
+    (*dsigma)[k] = (*sigma_bar)[k + 1] * (T(1.0) - (*sigma_bar)[k + 1]);
+  }
+}
 
 /// The adaptive part of τ_ζ,c of one vehicle as the law applies it (theory §4).
 template <class T>
@@ -212,4 +221,3 @@ T BallScale(const T& norm2, double max);
 
 }  // namespace auvform
 
-#include "controller/formation_controller-inl.hpp"

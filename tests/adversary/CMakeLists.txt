@@ -1,4 +1,4 @@
-# The worst-case disturbance search (SPEC.md §7, O6; issue 6).
+# The worst-case disturbance search (theory §7, O6; issue 6).
 foreach(name problem search witness o6)
   auvform_add_test(adversary_${name}_test SOURCES ${name}_test.cpp LIBS auvform_adversary)
 endforeach()
