@@ -45,10 +45,11 @@ endif()
 if(AUVFORM_PCH AND NOT AUVFORM_BUILD_FUZZERS)
   add_library(auvform_pch OBJECT common/pch.cpp)
   target_link_libraries(auvform_pch PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
-  target_precompile_headers(auvform_pch PRIVATE
+  set(AUVFORM_PCH_HEADERS
     <algorithm> <array> <chrono> <cmath> <cstdint> <cstdio> <functional> <limits> <memory>
     <optional> <sstream> <stdexcept> <string> <utility> <vector>
     <Eigen/Core> <unsupported/Eigen/AutoDiff> <boost/numeric/interval.hpp> <nlohmann/json.hpp>)
+  target_precompile_headers(auvform_pch PRIVATE ${AUVFORM_PCH_HEADERS})
 endif()
 
 # The layers, bottom up; each folder only includes the ones before it
@@ -91,7 +92,8 @@ if(TARGET auvform_pch)
   auvform_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} all_targets)
   foreach(t ${all_targets})
     get_target_property(type ${t} TYPE)
-    if(t STREQUAL auvform_pch OR t STREQUAL controller_no_malloc_test)
+    # The CLI has its own header with CLI11 on top (app/CMakeLists.txt).
+    if(t STREQUAL auvform_pch OR t STREQUAL controller_no_malloc_test OR t STREQUAL auvform)
       continue()
     endif()
     if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")

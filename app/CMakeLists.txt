@@ -15,3 +15,8 @@ add_executable(auvform
 )
 target_link_libraries(auvform PRIVATE auvform_stability_report auvform_scenario
   auvform_lyapunov auvform_verification auvform_adversary CLI11::CLI11)
+# Every command parses CLI11 (header-only, ~6 s a translation unit): precompile it with the
+# tree's common headers.
+if(TARGET auvform_pch)
+  target_precompile_headers(auvform PRIVATE ${AUVFORM_PCH_HEADERS} <CLI/CLI.hpp>)
+endif()

@@ -7,7 +7,6 @@
 #include "app/commands.hpp"
 #include "scenario/run_scenario.hpp"
 #include "common/atomic_file.hpp"
-#include "model/simulate.hpp"
 
 namespace auvform::cli {
 namespace {
