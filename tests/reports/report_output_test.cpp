@@ -209,5 +209,20 @@ TEST_CASE("the O3 heat map, drawn from the transformation, agrees with O3's cert
   }
 }
 
+TEST_CASE("the report carries docs/theory.md and links each obligation group to its section") {
+  const std::string theory = ReadText(kDir + "/theory.md");
+  const std::string source = ReadText(std::string(AUVFORM_SOURCE_DIR) + "/docs/theory.md");
+  CHECK(theory == source);
+  const std::string html = ReadText(kDir + "/index.html");
+  CHECK(html.find("<a href=\"theory.md\">theory.md</a> (a copy of the project's docs/theory.md") !=
+        std::string::npos);
+  for (int k = 1; k <= 7; ++k) {
+    INFO("O" << k);
+    CHECK(html.find("<a href=\"theory.md\">theory.md</a> §6." + std::to_string(k)) != std::string::npos);
+    // ...and the section exists in the document.
+    CHECK(theory.find("\n### 6." + std::to_string(k) + " O" + std::to_string(k) + " ") != std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace auvform::report_test
