@@ -45,6 +45,10 @@ struct PiecewiseLinearSignal {
   double knot_dt{1.0};     ///< Δt_k [s]
   std::vector<T> points;   ///< p_0 … p_K [channel unit]
 
+  /// x with its value replaced by `target` (an ulp away) and its derivatives kept:
+  /// target − x is exact there (Sterbenz), so for double the result is target itself.
+  static T MoveValue(const T& x, double target) { return x + T(target - math::Value(x)); }
+
   /// d(t) at time t [s]: p_0 for t ≤ 0 (0 with no points), p_K after the last knot; for a
   /// non-Interval T the value is kept between its segment's two end points.
   T Eval(double t) const {
@@ -62,11 +66,15 @@ struct PiecewiseLinearSignal {
     } else {
       // Rounding can leave the segment by an ulp (a = b = d̄ gives d̄(1 + ε)); keep the
       // value between the end points so |d(t)| ≤ max_k |p_k| holds exactly.
+      // Only the value is moved back: the derivative stays that of the convex combination,
+      // (1 − f) da + f db, also when a and b are tied (a bang-bang optimum at ±d̄), where
+      // returning an end point would give da or db instead.
       const bool rising = math::Value(a) < math::Value(b);
-      const T& upper = rising ? b : a;
-      const T& lower = rising ? a : b;
-      if (math::Value(value) > math::Value(upper)) return upper;
-      if (math::Value(value) < math::Value(lower)) return lower;
+      const double upper = math::Value(rising ? b : a);
+      const double lower = math::Value(rising ? a : b);
+      const double v = math::Value(value);
+      if (v > upper) return MoveValue(value, upper);
+      if (v < lower) return MoveValue(value, lower);
       return value;
     }
   }

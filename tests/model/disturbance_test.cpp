@@ -115,6 +115,30 @@ TEST_CASE("piecewise-linear control points differentiate and enclose (adversary 
   CHECK(e.upper() <= 2.0 + 1e-15);
 }
 
+TEST_CASE("tied control points at ±d̄ differentiate as the convex combination", "[model][disturbance]") {
+  // Two equal adjacent knots (a bang-bang optimum at the bound): the interpolated value can
+  // round an ulp out of its segment and is put back on it; the derivative must stay
+  // (1 − f)·da + f·db, not collapse to da or db.
+  for (const double bound : {15.0, -15.0, 5.0, -2.0, 0.1}) {
+    PiecewiseLinearSignal<AutoDiff> tied;
+    tied.knot_dt = 1.0;
+    tied.points = {AutoDiff(bound, AutoDiff::DerType::Unit(0)),
+                   AutoDiff(bound, AutoDiff::DerType::Unit(1))};
+    int out_of_segment = 0;
+    for (int n = 1; n < 1000; ++n) {
+      const double t = n / 1000.0;
+      const double f = t;  // knot_dt = 1
+      if (std::fabs(bound * (1.0 - f) + bound * f) > std::fabs(bound)) ++out_of_segment;
+      const AutoDiff d = tied.Eval(t);
+      INFO("bound " << bound << ", t = " << t);
+      CHECK(std::fabs(d.value()) <= std::fabs(bound));  // the bound holds exactly
+      CHECK(d.derivatives()[0] == Approx(1.0 - f).margin(1e-15));
+      CHECK(d.derivatives()[1] == Approx(f).margin(1e-15));
+    }
+    if (std::fabs(bound) == 15.0) CHECK(out_of_segment > 0);  // the case the fix is about occurs
+  }
+}
+
 GaussMarkovSignal RandomGaussMarkov(double bound) {
   GaussMarkovSignal g;
   g.mean = *Uniform(-bound, bound);
