@@ -33,8 +33,8 @@ VehicleEnvelope CalcEnvelope(const AdversaryProblem& problem, const Fleet& fleet
   env.v_e0 = points.CalcVe(i, 0.0, y0);
   const FormationController& c = points.controller();
   if (gains.nn_enabled) {
-    const int off = points.layout().ControllerOffset(i) + c.VOffset(i);
-    env.vhat0_frobenius = y0.segment(off, kNnInputs * gains.hidden).norm();
+    const EstimateLayout l = c.Layout(i);
+    env.vhat0_frobenius = y0.segment(points.layout().ControllerOffset(i) + l.v_offset(), l.v_size()).norm();
   }
   const lyapunov::BoundInputs<double> in = lyapunov::MakeBoundInputs<double>(gains, veh.params);
   const lyapunov::SemiGlobalBounds<double> sg =

@@ -75,24 +75,24 @@ FormationController::FormationController(FormationConfig config, const Fleet& fl
 }
 
 void FormationController::InitState(int i, double* out) const {
-  const VehicleControlConfig& v = vehicle(i);
-  // Ŵ(0) = 0, V̂(0) ~ U[−0.5, 0.5] from the vehicle's seed, ρ̂(0) = 0 (theory §4).
-  std::fill(out, out + StateSize(i), 0.0);
-  if (v.nn_enabled) {
-    std::mt19937_64 rng(v.seed);
+  const EstimateLayout l = Layout(i);
+  // Ŵ(0) = 0, V̂(0) ~ U[−0.5, 0.5] from the vehicle's seed, ρ̂(0) = 0 (theory §4.7).
+  std::fill(out, out + l.size(), 0.0);
+  if (l.nn) {
+    std::mt19937_64 rng(vehicle(i).seed);
     std::uniform_real_distribution<double> uniform(-0.5, 0.5);
-    double* V = out + VOffset(i);
-    for (int k = 0; k < kNnInputs * v.hidden; ++k) V[k] = uniform(rng);
+    double* V = out + l.v_offset();
+    for (int k = 0; k < l.v_size(); ++k) V[k] = uniform(rng);
   }
 }
 
 std::string FormationController::StateName(int i, int k) const {
-  const VehicleControlConfig& v = vehicle(i);
+  const EstimateLayout l = Layout(i);
   std::ostringstream s;
-  if (v.nn_enabled && k < VOffset(i)) {
-    s << "W_hat[" << k % (v.hidden + 1) << "," << k / (v.hidden + 1) << "]";
-  } else if (v.nn_enabled && k < NnSize(i)) {
-    const int j = k - VOffset(i);
+  if (l.nn && k < l.v_offset()) {
+    s << "W_hat[" << k % (l.hidden + 1) << "," << k / (l.hidden + 1) << "]";
+  } else if (l.nn && k < l.v_offset() + l.v_size()) {
+    const int j = k - l.v_offset();
     s << "V_hat[" << j % kNnInputs << "," << j / kNnInputs << "]";
   } else {
     s << "rho_hat";

@@ -92,11 +92,11 @@ std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
     const VehicleControlConfig& g = formation.vehicles[i];
     InitialCoreState c{s.e, s.e_dot, s.r, CalcComputableLyapunov(controller, v, y, layout, g,
                                                                  fleet[i].params)};
-    if (controller.VOffset(v) >= 0) {
-      std::vector<double> state(static_cast<std::size_t>(controller.StateSize(v)));
+    const EstimateLayout l = controller.Layout(v);
+    if (l.nn) {
+      std::vector<double> state(static_cast<std::size_t>(l.size()));
       controller.InitState(v, state.data());
-      const Eigen::Map<const Eigen::VectorXd> vhat(state.data() + controller.VOffset(v),
-                                                   kNnInputs * g.hidden);
+      const Eigen::Map<const Eigen::VectorXd> vhat(state.data() + l.v_offset(), l.v_size());
       c.vhat_frobenius = vhat.norm();
     }
     states.push_back(c);
