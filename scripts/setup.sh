@@ -99,6 +99,7 @@ auvform_build_progress() {  # log
     if [[ "${line}" =~ ^\[([0-9]+/[0-9]+)\]\ (Building|Linking)\ [A-Z]+\ [a-z\ ]*([^ ]+)$ ]]; then
       done_total="${BASH_REMATCH[1]}"
       file="${BASH_REMATCH[3]##*/}"
+      file="${file%.o}"
       printf '\r\033[Kbuilding auvform: %s %s' "${done_total}" "${file}" >&2
     elif [[ "${line}" =~ ^\[\ *([0-9]+)%\] ]]; then
       pct="${BASH_REMATCH[1]}"
