@@ -243,7 +243,6 @@ Torque<T> FormationController::CalcVehicle(int i, double t, const VecX<T>& y,
   const ReferenceSample ref = EvalReference(config_.reference, t);
   VehicleSignals<T> s = CalcSignals(i, ref, y, layout);
   const EstimateLayout l = Layout(i);
-  const T* state = y.data() + (l.size() > 0 ? layout.ControllerOffset(i) : 0);
   T* dstate = (dy && l.size() > 0) ? dy->data() + layout.ControllerOffset(i) : nullptr;
   const AdaptiveTerms<T> adaptive = CalcAdaptive(i, ref, y, layout, s, dstate);
   if (l.nn) {
@@ -266,6 +265,7 @@ Torque<T> FormationController::CalcVehicle(int i, double t, const VecX<T>& y,
     probe->rho_hat = math::Value(s.rho_hat);
     probe->w_norm = probe->v_norm = 0.0;
     if (l.nn) {
+      const T* state = y.data() + layout.ControllerOffset(i);
       double w2 = 0.0, v2 = 0.0;
       for (int k = 0; k < l.w_size(); ++k) w2 += math::Square(math::Value(state[l.w_offset() + k]));
       for (int k = 0; k < l.v_size(); ++k) v2 += math::Square(math::Value(state[l.v_offset() + k]));

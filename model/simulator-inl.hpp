@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/interrupt.hpp"
+#include "model/rk4.hpp"
 #include "model/simulator.hpp"
 
 namespace auvform {
