@@ -15,6 +15,8 @@ option(AUVFORM_BUILD_BENCH "Build the Google Benchmark programs" OFF)
 option(AUVFORM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(AUVFORM_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 option(AUVFORM_PCH "Precompile the third-party headers once and reuse them in every target" ON)
+option(AUVFORM_UNITY "Compile each library (and the CLI) as a few unity translation units" ON)
+set(AUVFORM_UNITY_BATCH 8 CACHE STRING "Source files per unity translation unit (AUVFORM_UNITY)")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)
@@ -101,6 +103,24 @@ if(TARGET auvform_pch)
       # (Boost's BOOST_ALL_NO_LIB among them), so every user gets its three libraries.
       target_link_libraries(${t} PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
       target_precompile_headers(${t} REUSE_FROM auvform_pch)
+    endif()
+  endforeach()
+endif()
+
+# Unity builds (issue 12): the libraries and the CLI compile a few sources per translation
+# unit, so the headers each source shares (Eigen, Boost.Interval, nlohmann-json, the
+# project's own) are parsed and their inline code generated once per batch instead of
+# once per file. Sources therefore keep their file-local names distinct. Tests keep one
+# executable per concept and are not merged. -DAUVFORM_UNITY=OFF compiles file by file.
+if(AUVFORM_UNITY)
+  auvform_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} unity_targets)
+  foreach(t ${unity_targets})
+    get_target_property(type ${t} TYPE)
+    get_target_property(dir ${t} SOURCE_DIR)
+    if(type STREQUAL "STATIC_LIBRARY" OR t STREQUAL auvform)
+      if(NOT dir MATCHES "/(tests|bench|fuzz)(/|$)")
+        set_target_properties(${t} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${AUVFORM_UNITY_BATCH})
+      endif()
     endif()
   endforeach()
 endif()

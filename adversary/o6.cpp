@@ -138,8 +138,8 @@ nlohmann::ordered_json O6Json(const O6Result& o) {
           {"verdict", VerdictName(o.verdict)},
           {"statement", o.statement},
           {"spec_section", "docs/theory.md §6.6 (O6), §5.8 envelope, §7 search"},
-          {"arithmetic", "floating (double envelope, double simulation of the witness)"},
-          {"hypothesis", "rests on H_sat and the NN/residual assumptions of docs/theory.md §5"},
+          {"arithmetic", o.arithmetic},
+          {"hypothesis", o.hypothesis},
           {"reason", o.reason},
           {"numbers",
            {{"J_star", o.J},
@@ -152,6 +152,40 @@ nlohmann::ordered_json O6Json(const O6Result& o) {
           {"units", {{"J_star", "m^2"}, {"bound", "m^2"}, {"margin", "m^2"}, {"c", "W"},
                      {"threshold", "W"}, {"V_e0", "J"}, {"V_bar", "J"}, {"alpha", "1/s"},
                      {"sup_e_bar", "m"}, {"rho_max", "N"}}}};
+}
+
+O6Result O6FromJson(const nlohmann::json& j) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto number = [nan](const nlohmann::json& x) { return x.is_number() ? x.get<double>() : nan; };
+  O6Result o;
+  o.verdict = ParseVerdict(j.at("verdict").get<std::string>());
+  o.statement = j.at("statement").get<std::string>();
+  o.reason = j.at("reason").get<std::string>();
+  o.arithmetic = j.at("arithmetic").get<std::string>();
+  o.hypothesis = j.at("hypothesis").get<std::string>();
+  const nlohmann::json& n = j.at("numbers");
+  o.J = number(n.at("J_star"));
+  o.bound = number(n.at("bound"));
+  o.tightness = number(n.at("tightness_ratio"));
+  o.margin = number(n.at("margin"));
+  o.witness_saturated = n.at("witness_saturated").get<bool>();
+  o.witness_needs_rho_above_max = n.at("witness_needs_rho_above_rho_max").get<bool>();
+  for (const nlohmann::json& v : n.at("vehicles")) {
+    VehicleEnvelope e;
+    e.name = v.at("vehicle").get<std::string>();
+    e.c = number(v.at("c"));
+    e.threshold = number(v.at("threshold"));
+    e.exists = v.at("semi_global_condition").get<bool>();
+    e.v_e0 = number(v.at("V_e0"));
+    e.vhat0_frobenius = number(v.at("vhat0_frobenius"));
+    e.v_bar = number(v.at("V_bar"));
+    e.alpha = number(v.at("alpha"));
+    const nlohmann::json& s = v.at("sup_e_bar");
+    e.sup_e_bar = {number(s.at(0)), number(s.at(1)), number(s.at(2))};
+    e.rho_max = number(v.at("rho_max"));
+    o.vehicles.push_back(std::move(e));
+  }
+  return o;
 }
 
 }  // namespace adversary

@@ -19,45 +19,16 @@
 #include <string>
 #include <vector>
 
+#include "adversary/o6_result.hpp"
 #include "adversary/problem.hpp"
 #include "common/verdict.hpp"
 
 namespace auvform {
 namespace adversary {
 
-/// The §5 envelope of one vehicle as the witness run starts it.
-struct VehicleEnvelope {
-  std::string name;
-  double c{0.0};            ///< §5 constant c [W]
-  double threshold{0.0};    ///< min λ · min k_p [W]
-  bool exists{false};       ///< c < threshold and the level V̄ is certified
-  double v_e0{0.0};         ///< V_e(0) of the witness run [J]
-  double vhat0_frobenius{0.0};
-  double v_bar{0.0};        ///< V̄ [J]
-  double alpha{0.0};        ///< α(V̄) [1/s]
-  Eigen::Vector3d sup_e_bar{0, 0, 0};  ///< sup over the window of ē_k(t) [m]
-  double rho_max{0.0};      ///< ρ_M [N]
-};
-
-struct O6Result {
-  Verdict verdict{Verdict::kInconclusive};
-  std::string statement;
-  std::string reason;
-  double J{0.0};            ///< the worst case found [m²]
-  double bound{0.0};        ///< B [m²] (0 when INCONCLUSIVE)
-  double tightness{0.0};    ///< J / B
-  double margin{0.0};       ///< B − J [m²]
-  bool witness_saturated{false};
-  bool witness_needs_rho_above_max{false};
-  std::vector<VehicleEnvelope> vehicles;
-};
-
 /// O6 for the witness p (its run `witness`, whose J is J*).
 O6Result EvaluateO6(const AdversaryProblem& problem, const Eigen::VectorXd& p,
                     const WitnessRun& witness);
-
-/// The "O6" object of adversary.json: verdict, statement, reason, numbers.
-nlohmann::ordered_json O6Json(const O6Result& o6);
 
 }  // namespace adversary
 }  // namespace auvform

@@ -1,5 +1,6 @@
 // auvform verify [SCENARIO] [--out DIR] [--budget SECONDS]: the proof obligations O1–O4, O7
 // of theory §6 in rigorous interval arithmetic; writes DIR/certificate.json.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -8,6 +9,7 @@
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "verification/certificate.hpp"
+#include "verification/results.hpp"
 
 namespace auvform::cli {
 namespace {
@@ -27,29 +29,30 @@ void PrintTable(const verification::VerifyResult& result) {
 }
 
 void PrintFigures(const verification::VerifyResult& result) {
-  for (const auto& o : result.obligations) {
-    if (o.recipe == "O3.box" || o.recipe == "O3.joint") {
+  namespace recipe = verification::recipe;
+  for (const auto& obligation : result.obligations) {
+    const verification::StoredObligation o =
+        verification::StoredObligationFrom(verification::ToJson(obligation, 0));
+    if (o.IsO3()) {
+      const verification::O3Details d = o.o3_details();
       std::printf("%-22s sup|tau_c| %s %.6g (certified: %s), attained %.6g, limit %.6g\n", o.id.c_str(),
-                  o.details.value("sup_certified", false) ? "<=" : "~", o.details.at("certified_sup").get<double>(),
-                  o.details.value("sup_certified", false) ? "yes" : "no", o.details.at("attained").get<double>(),
-                  o.details.at("tau_limit").get<double>());
-    } else if (o.recipe == "O4.ultimate_bound") {
-      const auto& c = o.claims;
-      std::printf("%-22s c in [%.6g, %.6g], min lambda*min kp in [%.6g, %.6g]", o.id.c_str(),
-                  c.at("c")[0].get<double>(), c.at("c")[1].get<double>(), c.at("threshold")[0].get<double>(),
-                  c.at("threshold")[1].get<double>());
-      if (c.contains("r_inf")) {
-        std::printf(", V_bar %.6g, alpha >= %.6g, r_inf <= %.6g, e_inf <= %.6g", c.at("v_bar").get<double>(),
-                    c.at("alpha")[0].get<double>(), c.at("r_inf")[1].get<double>(),
-                    c.at("e_inf")[0][1].get<double>());
+                  d.sup_certified ? "<=" : "~", d.certified_sup, d.sup_certified ? "yes" : "no",
+                  d.attained, d.tau_limit);
+    } else if (o.recipe == recipe::kO4UltimateBound) {
+      const verification::O4Claims c = o.o4_claims();
+      std::printf("%-22s c in [%.6g, %.6g], min lambda*min kp in [%.6g, %.6g]", o.id.c_str(), c.c.lo,
+                  c.c.hi, c.threshold.lo, c.threshold.hi);
+      if (c.HasUltimateBounds()) {
+        std::printf(", V_bar %.6g, alpha >= %.6g, r_inf <= %.6g, e_inf <= %.6g", c.v_bar.value_or(NAN),
+                    c.alpha ? c.alpha->lo : NAN, c.r_inf->hi, (*c.e_inf)[0].hi);
       }
       std::printf("\n");
-    } else if (o.recipe == "O7.core") {
+    } else if (o.recipe == recipe::kO7Core) {
+      const verification::O7Claims claims = o.o7_claims();
       for (const char* part : {"m2", "m1"}) {
-        const auto& c = o.claims.at(part);
+        const verification::O7Level& c = claims.Of(part);
         std::printf("%-22s [%s] level %.6g (box %.6g), |e| <= %.6g m, certified: %s\n", o.id.c_str(), part,
-                    c.at("level").get<double>(), c.at("level_box").get<double>(),
-                    c.at("error_bound").get<double>(), c.at("certified").get<bool>() ? "yes" : "no");
+                    c.level, c.level_box, c.error_bound, c.certified ? "yes" : "no");
       }
     }
   }

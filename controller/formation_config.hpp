@@ -67,21 +67,12 @@ struct VehicleControlConfig {
   bool robust_enabled{true};
 };
 
-/// Test-only sign flips, to show that the tests catch wrong signs (issue 3, 4).
-struct SignFlips {
-  bool kd{false};        ///< flip the −K_d s(r) term
-  bool nn_output{false}; ///< flip +Ŵᵀσ̄
-  bool w_law{false};     ///< flip the Ŵ tuning law's error term
-};
-
 /// The whole formation-controller configuration (docs/theory.md §3, §4, §8).
 struct FormationConfig {
   /// The leader's reference ζ_r(t).
   ReferenceConfig reference;
   /// One entry per vehicle, in fleet order.
   std::vector<VehicleControlConfig> vehicles;
-  /// Deliberate sign errors for the tests (all off by default).
-  SignFlips flips;
 };
 
 }  // namespace auvform

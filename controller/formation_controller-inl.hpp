@@ -114,9 +114,8 @@ VehicleSignals<T> FormationController::CalcSignals(int i, const ReferenceSample&
   }
   // τ_ζ,c without the adaptive terms (theory §4); the NN and robust terms are added by
   // CalcVehicle, which owns the estimates.
-  const double kd_sign = config_.flips.kd ? -1.0 : 1.0;
   for (int k = 0; k < 3; ++k) {
-    s.tau_zeta_c[k] = -T(cfg.kp[k]) * s.tanh_e[k] - T(kd_sign * cfg.kd[k]) * s.tanh_r[k];
+    s.tau_zeta_c[k] = -T(cfg.kp[k]) * s.tanh_e[k] - T(cfg.kd[k]) * s.tanh_r[k];
   }
   return s;
 }
@@ -158,11 +157,10 @@ Vec3<T> FormationController::CalcNnTermSized(int i, const T* state,
   const Vec3<T> out = sw * (W.transpose() * sigma_bar);
   if (dstate == nullptr) return out;
   // Ŵ law: Y_W = −γ_W [(σ̄ − σ̂′V̂ᵀx̄) rᵀ + κ_W Ŵ]; V̂ law: Y_V = −γ_V [x̄ rᵀŴᵀσ̂′ + κ_V V̂].
-  const T w_sign(config_.flips.w_law ? -1.0 : 1.0);
   HiddenBarVec a(nh + 1);
   HiddenVec b(nh);
-  a[0] = w_sign;
-  a.tail(nh) = w_sign * (sigma_bar.tail(nh) - dsigma.cwiseProduct(z));
+  a[0] = T(1.0);
+  a.tail(nh) = sigma_bar.tail(nh) - dsigma.cwiseProduct(z);
   b = sw * (W.bottomRows(nh) * r).cwiseProduct(dsigma);  // σ̂′ᵀ Ŵ r
   Eigen::Map<Eigen::Matrix<T, kRowsW, 3>> dW(dstate + l.w_offset(), nh + 1, 3);
   Eigen::Map<Eigen::Matrix<T, kNnInputs, NH>> dV(dstate + l.v_offset(), kNnInputs, nh);
@@ -247,8 +245,7 @@ Torque<T> FormationController::CalcVehicle(int i, double t, const VecX<T>& y,
   const AdaptiveTerms<T> adaptive = CalcAdaptive(i, ref, y, layout, s, dstate);
   if (l.nn) {
     s.nn_output = adaptive.nn_output;
-    const double sign = config_.flips.nn_output ? -1.0 : 1.0;
-    s.tau_zeta_c += T(sign) * s.nn_output;
+    s.tau_zeta_c += s.nn_output;
   }
   if (l.robust) {
     s.rho_hat = adaptive.rho_hat;

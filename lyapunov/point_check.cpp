@@ -26,8 +26,8 @@ double IdentityTerms::AbsSum() const {
 }
 
 PointEvaluator::PointEvaluator(const Fleet& fleet, const FormationConfig& config,
-                               ModelFaults faults)
-    : system_(fleet, FormationController(config, fleet)), faults_(faults) {}
+                               SecondOrderModelFn model)
+    : system_(fleet, FormationController(config, fleet)), model_(model) {}
 
 PlantState<double> PointEvaluator::PlantDerivative(int j, const Eigen::VectorXd& y,
                                                    const VehicleProbe& p,
@@ -133,13 +133,13 @@ PointCheck PointEvaluator::Evaluate(int i, const InstantInputs& in) const {
   const int off = layout().PlantOffset(i);
   const PlantState<double> x = y.segment<kPlantSize>(off);
   const VehicleProbe& p = (*in.probe)[static_cast<std::size_t>(i)];
-  const SecondOrderModel model = CalcSecondOrderModel(
+  const SecondOrderModel model = model_(
       veh.params, cfg, pc.signals, x, in.y_dot.segment<kPlantSize>(off), p.tau_w,
-      CalcTargetAcceleration(controller(), i, in.ref, y, in.y_dot, layout()), faults_);
-  const SecondOrderModel model_free = CalcSecondOrderModel(
+      CalcTargetAcceleration(controller(), i, in.ref, y, in.y_dot, layout()));
+  const SecondOrderModel model_free = model_(
       veh.params, cfg, pc.signals, x, in.y_dot_free.segment<kPlantSize>(off),
       DisturbanceVec<double>::Zero(),
-      CalcTargetAcceleration(controller(), i, in.ref, y, in.y_dot_free, layout()), faults_);
+      CalcTargetAcceleration(controller(), i, in.ref, y, in.y_dot_free, layout()));
   pc.M = model.M;
   pc.f_model = model.F;
   pc.f_free = model_free.F;

@@ -74,7 +74,9 @@ class PointEvaluator {
  public:
   /// Builds the same closed loop as the simulation (throws std::invalid_argument as the
   /// controller does for a bad configuration).
-  PointEvaluator(const Fleet& fleet, const FormationConfig& config, ModelFaults faults = {});
+  /// `model` is the second-order model of the F check (CalcSecondOrderModel but in tests).
+  PointEvaluator(const Fleet& fleet, const FormationConfig& config,
+                 SecondOrderModelFn model = &CalcSecondOrderModel);
 
   const FormationSystem& system() const { return system_; }
   const FormationController& controller() const { return system_.controller(); }
@@ -97,7 +99,7 @@ class PointEvaluator {
   IdentityTerms CalcIdentity(int i, const InstantInputs& in, const PointCheck& pc) const;
 
   FormationSystem system_;
-  ModelFaults faults_;
+  SecondOrderModelFn model_;
 };
 
 }  // namespace lyapunov

@@ -8,13 +8,12 @@ namespace auvform {
 namespace lyapunov {
 namespace {
 
-/// J̇ν + δ̇ = Ṫ₁g + T₁[0, v̇, ẇ]ᵀ (theory §2), with the test-only sign fault on Ṫ₁g.
+/// J̇ν + δ̇ = Ṫ₁g + T₁[0, v̇, ẇ]ᵀ (theory §2).
 Eigen::Vector3d CalcAccelerationBias(const Eigen::Matrix3d& T1, const PlantState<double>& x,
-                                     const PlantState<double>& x_dot, double L,
-                                     double jdot_sign) {
+                                     const PlantState<double>& x_dot, double L) {
   const Eigen::Vector3d omega = CalcBodyAngularVelocity(x);
   const Eigen::Vector3d g = CalcOutputBodyVelocity(x, L);
-  return T1 * (jdot_sign * CrossMatrix(omega) * g +
+  return T1 * (CrossMatrix(omega) * g +
                Eigen::Vector3d(0.0, x_dot[plant::kV], x_dot[plant::kW]));
 }
 
@@ -31,7 +30,7 @@ Eigen::Vector3d CalcOutputAcceleration(const PlantState<double>& x,
   const Eigen::Matrix3d T1 = CalcRotationT1(x[plant::kTheta], x[plant::kPsi]);
   // B_L ν̇ = [u̇, L ṙ, −L q̇]ᵀ (theory §2).
   const Eigen::Vector3d bl_nu_dot(x_dot[plant::kU], L * x_dot[plant::kR], -L * x_dot[plant::kQ]);
-  return T1 * bl_nu_dot + CalcAccelerationBias(T1, x, x_dot, L, 1.0);
+  return T1 * bl_nu_dot + CalcAccelerationBias(T1, x, x_dot, L);
 }
 
 Eigen::Vector3d CalcTargetAcceleration(const FormationController& ctl, int i,
@@ -61,8 +60,7 @@ SecondOrderModel CalcSecondOrderModel(const AuvParams<double>& p, const VehicleC
                                       const PlantState<double>& x,
                                       const PlantState<double>& x_dot,
                                       const DisturbanceVec<double>& tau_w,
-                                      const Eigen::Vector3d& target_acceleration,
-                                      const ModelFaults& faults) {
+                                      const Eigen::Vector3d& target_acceleration) {
   using namespace plant;
   const double L = cfg.L;
   const double u = x[kU], v = x[kV], w = x[kW], q = x[kQ], r = x[kR];
@@ -78,8 +76,7 @@ SecondOrderModel CalcSecondOrderModel(const AuvParams<double>& p, const VehicleC
   SecondOrderModel m;
   m.M = CalcInertiaM(s.T1, lambda_m);
   m.M_dot = CalcInertiaMDot(s.T1, lambda_m, omega);
-  const double jdot_sign = faults.flip_jdot_term ? -1.0 : 1.0;
-  const Eigen::Vector3d bias = CalcAccelerationBias(s.T1, x, x_dot, L, jdot_sign);
+  const Eigen::Vector3d bias = CalcAccelerationBias(s.T1, x, x_dot, L);
   // h = J⁻ᵀ(C₁ν + D₁ν + G₁ + τ_w1) − M(J̇ν + δ̇) − ½Ṁζ̇ (theory §3).
   m.h = CalcOutputForce(s.T1, Torque<double>(coriolis + damping + gravity + tau_w1), L) -
         m.M * bias - 0.5 * m.M_dot * s.zeta_dot;

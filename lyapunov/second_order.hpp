@@ -17,12 +17,6 @@
 namespace auvform {
 namespace lyapunov {
 
-/// Test-only switches that break the formulas on purpose, to show that the F check of
-/// theory §3 can fail. Never set outside tests.
-struct ModelFaults {
-  bool flip_jdot_term{false};  ///< use −Ṫ₁g instead of +Ṫ₁g in J̇ν + δ̇ (theory §2)
-};
-
 /// ζ̈ of a vehicle's output point from its plant state x and derivative ẋ (theory §2):
 /// ζ̈ = Jν̇ + J̇ν + δ̇ = T₁(B_L ν̇ + [Ω]×g + [0, v̇, ẇ]ᵀ) [m/s²].
 Eigen::Vector3d CalcOutputAcceleration(const PlantState<double>& x,
@@ -52,8 +46,17 @@ SecondOrderModel CalcSecondOrderModel(const AuvParams<double>& params,
                                       const PlantState<double>& x,
                                       const PlantState<double>& x_dot,
                                       const DisturbanceVec<double>& tau_w,
-                                      const Eigen::Vector3d& target_acceleration,
-                                      const ModelFaults& faults = {});
+                                      const Eigen::Vector3d& target_acceleration);
+
+/// The second-order model the F check compares the simulation against: CalcSecondOrderModel
+/// (the tests pass a deliberately wrong one to show that the check can fail).
+using SecondOrderModelFn = SecondOrderModel (*)(const AuvParams<double>&,
+                                                const VehicleControlConfig&,
+                                                const VehicleSignals<double>&,
+                                                const PlantState<double>&,
+                                                const PlantState<double>&,
+                                                const DisturbanceVec<double>&,
+                                                const Eigen::Vector3d&);
 
 /// F_dist = T₁[τ_wu, τ_wr/L + m66τ_wv/(L²m22), −τ_wq/L + m55τ_ww/(L²m33)]ᵀ, the
 /// disturbance part of h (theory §3) [N]. For a follower F also carries its leader's

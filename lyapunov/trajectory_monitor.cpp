@@ -67,8 +67,9 @@ void MaxRecord::Update(double v, double time, const PlantState<double>& x) {
 }
 
 TrajectoryMonitor::TrajectoryMonitor(const Fleet& fleet, const FormationConfig& config,
-                                     const IntegratorSettings& integrator, ModelFaults faults)
-    : evaluator_(fleet, config, faults), integrator_(integrator) {
+                                     const IntegratorSettings& integrator,
+                                     SecondOrderModelFn model)
+    : evaluator_(fleet, config, model), integrator_(integrator) {
   const int n = evaluator_.system().vehicle_count();
   results_.resize(static_cast<std::size_t>(n));
   saturated_.assign(static_cast<std::size_t>(n), {false, false, false});

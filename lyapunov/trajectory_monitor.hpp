@@ -108,7 +108,8 @@ class TrajectoryMonitor {
  public:
   /// Throws std::invalid_argument for a configuration the controller rejects.
   TrajectoryMonitor(const Fleet& fleet, const FormationConfig& config,
-                    const IntegratorSettings& integrator, ModelFaults faults = {});
+                    const IntegratorSettings& integrator,
+                    SecondOrderModelFn model = &CalcSecondOrderModel);
 
   /// The StepObserver of model/simulator.hpp.
   void Observe(double t, const Eigen::VectorXd& y, const FleetProbe& probe, bool output);

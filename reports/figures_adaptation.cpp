@@ -11,7 +11,7 @@ namespace auvform {
 namespace report {
 namespace {
 
-constexpr std::size_t kMaxPoints = 4000;
+constexpr std::size_t kMaxAdaptationPoints = 4000;
 
 /// The note drawn when no vehicle has an envelope.
 std::string NoEnvelopeNote(const lyapunov::VehicleResult& v) {
@@ -41,7 +41,7 @@ FigureSlot MakeLyapunovFigure(const ReportData& data) {
   f.axis_labels = {"t [s]", "V_e, V_{env} [J]"};
   DataWriter w("t[s] then per vehicle V_e[J] V_env[J] (NaN: no envelope)");
   const std::size_t n = m.row_times.size();
-  const std::size_t stride = std::max<std::size_t>(1, (n + kMaxPoints - 1) / kMaxPoints);
+  const std::size_t stride = std::max<std::size_t>(1, (n + kMaxAdaptationPoints - 1) / kMaxAdaptationPoints);
   for (std::size_t r = 0; r < n; r += stride) {
     std::vector<double> row{m.row_times[r]};
     for (const auto& v : m.rows[r]) {
@@ -95,7 +95,7 @@ FigureSlot MakeAdaptationFigure(const ReportData& data) {
   DataWriter w("t[s] then per vehicle ||W_hat||_F[N] ||V_hat||_F[-] rho_hat[N]");
   std::vector<int> cols;
   for (int i = 0; i < view.vehicles(); ++i) cols.push_back(view.Index(i, "W_norm", "-"));
-  for (const std::size_t r : SampleRows(view.rows(), kMaxPoints)) {
+  for (const std::size_t r : SampleRows(view.rows(), kMaxAdaptationPoints)) {
     std::vector<double> row{view.Time(r)};
     for (const int c : cols) {
       for (int j = 0; j < 3; ++j) row.push_back(view.At(r, c + j));

@@ -15,7 +15,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double Number(const json& j, const char* key) {
   return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : kNaN;
@@ -35,26 +34,26 @@ std::vector<VerdictRow> CollectAdversaryVerdicts(const ReportData& data) {
     return {row};
   }
   const json& r = data.adversary->result;
-  const json& o6 = r.at("O6");
-  const json& numbers = o6.at("numbers");
-  row.verdict = o6.at("verdict").get<std::string>();
+  const adversary::O6Result& o6 = data.adversary->o6;
+  const bool has_bound = o6.verdict != Verdict::kInconclusive;
+  row.verdict = VerdictName(o6.verdict);
   row.sampled = true;
-  row.statement = o6.value("statement", std::string());
-  row.reason = o6.value("reason", std::string());
-  row.arithmetic = o6.value("arithmetic", std::string());
-  row.hypothesis = o6.value("hypothesis", std::string());
+  row.statement = o6.statement;
+  row.reason = o6.reason;
+  row.arithmetic = o6.arithmetic;
+  row.hypothesis = o6.hypothesis;
   row.method = "worst case of a budgeted search (Ipopt multi-start with exact AutoDiff gradients; random, "
                "Nelder-Mead and CRS2 at the same budget) against the envelope bound B of §5";
   row.seconds = r.value("wall_time", 0.0);
-  row.margin = Number(numbers, "margin");
+  row.margin = has_bound ? o6.margin : kNaN;
   row.margin_unit = "m² (B − J*)";
   if (row.verdict == "REFUTED") {
     row.witness = {{"csv", OutputPath(data, data.adversary->witness_file)},
                    {"sidecar", OutputPath(data, data.adversary->witness_sidecar_file)},
-                   {"J_star", numbers.at("J_star")},
-                   {"bound", numbers.at("bound")},
-                   {"witness_saturated", numbers.at("witness_saturated")},
-                   {"witness_needs_rho_above_rho_max", numbers.at("witness_needs_rho_above_rho_max")}};
+                   {"J_star", o6.J},
+                   {"bound", has_bound ? json(o6.bound) : json()},
+                   {"witness_saturated", o6.witness_saturated},
+                   {"witness_needs_rho_above_rho_max", o6.witness_needs_rho_above_max}};
     const std::string scenario = data.options.scenario_argument.empty() ? "scenarios/paper_default.yaml"
                                                                         : data.options.scenario_argument;
     row.replay = "./auvform replay " + ShellWord(scenario) + " " +
@@ -73,11 +72,10 @@ std::vector<TightnessRow> CollectAdversaryTightness(const ReportData& data) {
     return rows;
   }
   const json& r = data.adversary->result;
-  const json& o6 = r.at("O6");
-  const json& numbers = o6.at("numbers");
-  const double j_star = Number(numbers, "J_star"), bound = Number(numbers, "bound");
+  const adversary::O6Result& o6 = data.adversary->o6;
+  const double j_star = o6.J, bound = o6.verdict != Verdict::kInconclusive ? o6.bound : kNaN;
   rows.push_back({"O6: worst case J* (mean of Σ_i‖e_i‖² over the window) against the envelope bound B of §5",
-                  std::isnan(bound) ? "none: " + o6.value("reason", std::string()) : Num(bound) + " m²",
+                  std::isnan(bound) ? "none: " + o6.reason : Num(bound) + " m²",
                   Num(j_star) + " m² (worst case found)", std::isnan(bound) ? kNaN : j_star / bound,
                   "adversary.json (O6)"});
   const double nominal = Number(r, "nominal_J"), random = Number(r, "random_best_J");
@@ -172,7 +170,7 @@ FigureSlot MakeDisturbanceFigure(const ReportData& data) {
              "set autoscale y\nset logscale y\nset format y '10^{%L}'\n"
              "plot 'disturbance.dat' using 1:" + e0 + " with lines lw 1.5 lc rgb '#0072B2' title 'nominal disturbance', \\\n"
              "  'disturbance.dat' using 1:" + e1 + " with lines lw 2 lc rgb '#b2182b' title 'worst case found'\nunset multiplot\n";
-  const double j_star = a.result.at("O6").at("numbers").value("J_star", kNaN);
+  const double j_star = a.o6.J;
   f.caption = "Top: the disturbance channels the adversary searched (docs/theory.md §7), the scenario's own signal "
               "(dotted) and the worst case found (solid, piecewise linear between its control points, "
               "within ±d̄). Bottom: the sum over vehicles of the squared formation error under each. The "

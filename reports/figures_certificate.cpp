@@ -15,7 +15,6 @@ namespace {
 using nlohmann::json;
 
 constexpr int kThetaPoints = 57, kPsiPoints = 121;
-const char* const kUnit[3] = {"N", "N·m", "N·m"};
 
 /// T_j = k_pj + k_dj + W_M √(N_h+1) + ρ_M (theory §4, the terms that are switched on).
 Eigen::Vector3d BoxWeights(const VehicleControlConfig& g) {
@@ -50,17 +49,17 @@ std::string O3Panel(const ReportData& data, int k, const Eigen::Vector3d& T, Fig
   const std::string file = "o3_heatmap-" + std::string(1, "uqr"[k]) + ".dat";
   f->data_files.push_back({file, w.text()});
   std::string certified;
-  for (const json* o : CertificateObligations(data, "O3.box")) {
-    if (o->at("inputs").value("channel", -1) == k && o->at("id").get<std::string>().find('/') == std::string::npos) {
-      certified = "; O3 certified sup " + Num(o->at("details").at("certified_sup").get<double>(), 5);
+  for (const auto& o : CertificateObligations(data, verification::recipe::kO3Box)) {
+    if (o.o3_inputs().channel == k && o.IsUngroupedO3()) {
+      certified = "; O3 certified sup " + Num(o.o3_details().certified_sup, 5);
     }
   }
   const std::string where = lo > limit ? "above τ̄ at every attitude" : hi <= limit ? "below τ̄ everywhere" : "red: |τ_c| = τ̄";
   const double dt = tm / (kThetaPoints - 1), dp = M_PI / (kPsiPoints - 1);
-  std::string s = "set title " + QuotedLines({std::string("channel ") + "uqr"[k] + ": τ̄ = " + Num(limit) + " " + kUnit[k] +
-                                                  ", grid max " + Num(hi, 5) + " " + kUnit[k] + certified,
+  std::string s = "set title " + QuotedLines({std::string("channel ") + "uqr"[k] + ": τ̄ = " + Num(limit) + " " + kChannelUnit[k] +
+                                                  ", grid max " + Num(hi, 5) + " " + kChannelUnit[k] + certified,
                                               "(" + where + ")"}) +
-                  " font ',10'\nset cblabel " + Enh(std::string("sup |τ_{c,") + "uqr"[k] + "}| [" + kUnit[k] + "]") +
+                  " font ',10'\nset cblabel " + Enh(std::string("sup |τ_{c,") + "uqr"[k] + "}| [" + kChannelUnit[k] + "]") +
                   "\nset cbrange [0:" + Num(1.02 * std::max(hi, limit), 8) + "]\nset cbtics auto\nset cbtics add (" +
                   Enh("τ̄ = " + Num(limit)) + " " + Num(limit, 10) + ")\nset xrange [" + Num(-tm - dt, 8) + ":" + Num(tm + dt, 8) + "]\nset yrange [" + Num(-M_PI - dp, 8) +
                   ":" + Num(M_PI + dp, 8) + "]\n";
@@ -71,7 +70,7 @@ std::string O3Panel(const ReportData& data, int k, const Eigen::Vector3d& T, Fig
          "\nunset surface\nset table $C" + std::to_string(k) + "\nsplot '" + file +
          "' using 1:2:3 with lines\nunset table\nunset contour\nset surface\n";
     plot += ", $C" + std::to_string(k) + " using 1:2 with lines lw 2.5 lc rgb '#e41a1c' title " +
-            Enh("|τ_c| = τ̄ = " + Num(limit) + " " + kUnit[k]);
+            Enh("|τ_c| = τ̄ = " + Num(limit) + " " + kChannelUnit[k]);
   }
   return s + "plot " + plot + "\n";
 }

@@ -11,7 +11,7 @@ namespace auvform {
 namespace report {
 namespace {
 
-constexpr std::size_t kMaxPoints = 2000;
+constexpr std::size_t kMaxMotionPoints = 2000;
 
 const TrajectoryRecorder& FullRun(const ReportData& data) { return *data.runs.front().result.recorder; }
 
@@ -39,7 +39,7 @@ std::string FormationLinks(const ReportData& data, const TraceView& view) {
 /// One data file per vehicle (ζ and ζ_d), the start points, and their splot clauses; the
 /// first vehicle that follows the reference is returned in `reference_vehicle`.
 std::string VehiclePaths(const ReportData& data, const TraceView& view, Figure* f, int* reference_vehicle) {
-  const auto rows = SampleRows(view.rows(), kMaxPoints);
+  const auto rows = SampleRows(view.rows(), kMaxMotionPoints);
   std::string plot;
   DataWriter starts("x[m] y[m] z[m]: zeta_i(0)");
   for (int i = 0; i < view.vehicles(); ++i) {
@@ -122,7 +122,7 @@ FigureSlot MakeErrorFigure(const ReportData& data) {
   std::vector<std::vector<double>> norms;
   for (int i = 0; i < view.vehicles(); ++i) norms.push_back(view.ErrorNorm(i));
   DataWriter w("t[s] then ||e_i||[m] per vehicle (floored at 1e-9 m for the log scale)");
-  for (const std::size_t r : SampleRows(view.rows(), 4 * kMaxPoints)) {
+  for (const std::size_t r : SampleRows(view.rows(), 4 * kMaxMotionPoints)) {
     std::vector<double> row{view.Time(r)};
     for (const auto& n : norms) row.push_back(std::max(n[r], 1e-9));
     w.Row(row);
@@ -174,7 +174,7 @@ FigureSlot MakeAblationFigure(const ReportData& data) {
     DataWriter w("t[s] max_i||e_i||[m] of variant " + data.runs[v].name);
     std::vector<std::vector<double>> norms;
     for (int i = 0; i < view.vehicles(); ++i) norms.push_back(view.ErrorNorm(i));
-    for (const std::size_t r : SampleRows(view.rows(), 4 * kMaxPoints)) {
+    for (const std::size_t r : SampleRows(view.rows(), 4 * kMaxMotionPoints)) {
       double m = 1e-9;
       for (const auto& n : norms) m = std::max(m, n[r]);
       w.Row({view.Time(r), m});

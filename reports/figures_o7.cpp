@@ -66,19 +66,6 @@ std::string LevelCurve(const CoreLevels& c, double level) {
   return w.text();
 }
 
-std::vector<ver::Leaf> Leaves(const json& part) {
-  const ver::Box domain = ver::BoxFrom(part.at("domain"));
-  if (!part.contains("boxes")) return ver::ReplayTree(domain, part.at("tree").get<std::string>());
-  std::vector<ver::Leaf> leaves;
-  for (const json& b : part.at("boxes")) {
-    ver::Leaf leaf;
-    leaf.box = ver::BoxFrom(b.at("box"));
-    leaf.kind = static_cast<ver::LeafKind>(b.at("kind").get<std::string>().at(0));
-    leaves.push_back(std::move(leaf));
-  }
-  return leaves;
-}
-
 /// The boxes by category as data files and plot clauses; counts[k] boxes of category k.
 /// Category 1 (outside the annulus, most leaves) is the complement of the others in B and
 /// is drawn as B's background with a key entry, not box by box.
@@ -115,25 +102,23 @@ std::string BoxPlots(const std::vector<ver::Leaf>& leaves, const CoreLevels& c, 
 }
 
 /// The level curves ℓ_box and ℓ and the divergence witness, as plot clauses.
-std::string LevelPlots(const json& o, const CoreLevels& c, Figure* f) {
-  const json& claims = o.at("claims").at("m2");
+std::string LevelPlots(const ver::StoredObligation& o, const CoreLevels& c, Figure* f) {
+  const ver::O7Level claims = o.o7_claims().m2;
   f->data_files.push_back({f->id + "-levelbox.dat", LevelCurve(c, c.level_box)});
   std::string plot = ", \\\n  '" + f->id + "-levelbox.dat' using 1:2 with lines lw 2.2 lc rgb '#000000' title " +
                      Enh("V_{core} = ℓ_{box} = " + Num(c.level_box) + " J: " +
-                         (o.at("verdict") == "PROVED" ? "certified region of attraction" : "largest level set in B (not certified)"));
-  if (claims.value("certified", false)) {
+                         (o.verdict == Verdict::kProved ? "certified region of attraction" : "largest level set in B (not certified)"));
+  if (claims.certified) {
     f->data_files.push_back({f->id + "-level.dat", LevelCurve(c, c.level)});
     plot += ", \\\n  '" + f->id + "-level.dat' using 1:2 with lines lw 2.2 dt 2 lc rgb '#000000' title " +
-            Enh("V_{core} = ℓ = " + Num(c.level) + " J: ultimately |e| ≤ " + Num(claims.at("error_bound").get<double>()) + " m");
+            Enh("V_{core} = ℓ = " + Num(c.level) + " J: ultimately |e| ≤ " + Num(claims.error_bound) + " m");
   }
-  const json& w = o.value("witness", json());
-  if (w.is_object() && w.contains("replay")) {
-    const json& rp = w.at("replay");
+  if (const auto rp = o.o7_replay()) {
     f->data_files.push_back({f->id + "-witness.dat", DataWriter("e0[m] r0[m/s] of the divergence witness")
-                                                         .Row({rp.at("e0").get<double>(), rp.at("r0").get<double>()})
+                                                         .Row({rp->e0, rp->r0})
                                                          .text()});
     plot += ", \\\n  '" + f->id + "-witness.dat' using 1:2 with points pt 9 ps 2.5 lc rgb '#67001f' title " +
-            Enh("divergence witness start (d ≡ " + Num(rp.at("d").get<double>()) + " N diverges)");
+            Enh("divergence witness start (d ≡ " + Num(rp->d) + " N diverges)");
   }
   return plot;
 }
@@ -145,9 +130,10 @@ std::string Ranges(double e, double r) {
 
 /// The whole box B, and a second panel enlarging the ultimate set {V_core ≤ ℓ} when it is
 /// small in B.
-std::string O7Script(const json& o, const CoreLevels& c, const std::string& plot, bool background, Figure* f) {
-  const json& in = o.at("inputs");
-  const double e_box = in.at("e_box").get<double>(), r_box = in.at("r_box").get<double>();
+std::string O7Script(const ver::StoredObligation& o, const CoreLevels& c, const std::string& plot, bool background,
+                     Figure* f) {
+  const ver::O7Inputs in = o.o7_inputs();
+  const double e_box = in.e_box, r_box = in.r_box;
   std::string s = "set multiplot title " + Enh(f->title) + " font ',12'\nset xlabel 'e [m]'\nset ylabel 'r [m/s]'\nset grid front\n";
   if (background) {
     s += "set object 1 rect from " + Num(-e_box, 10) + "," + Num(-r_box, 10) + " to " + Num(e_box, 10) + "," +
@@ -156,7 +142,7 @@ std::string O7Script(const json& o, const CoreLevels& c, const std::string& plot
   }
   const double e_zoom = std::min(e_box, 3.0 * std::acosh(std::exp(c.level / c.kp)));
   const double r_zoom = std::min(r_box, 3.0 * std::sqrt(2.0 * c.level / c.m));
-  if (o.at("claims").at("m2").value("certified", false) && e_zoom < 0.3 * e_box) {
+  if (o.o7_claims().m2.certified && e_zoom < 0.3 * e_box) {
     f->width = 1400;
     return s + "set origin 0, 0.2\nset size 0.5, 0.74\nset title 'the whole box B' font ',11'\n" + Ranges(e_box, r_box) +
            "set key at screen 0.5, screen 0.19 center top box opaque font ',10' maxrows 3\nplot " + plot +
@@ -167,26 +153,22 @@ std::string O7Script(const json& o, const CoreLevels& c, const std::string& plot
   return s + Ranges(e_box, r_box) + "set key outside below box opaque font ',10' maxrows 4\nplot " + plot + "\nunset multiplot\n";
 }
 
-FigureSlot O7Figure(const json& o, int index) {
+FigureSlot O7Figure(const ver::StoredObligation& o, int index) {
   const std::string id = "o7_boxes" + (index ? "-" + std::to_string(index) : std::string());
-  FigureSlot slot{id, "O7: decided and undecided boxes in the (e, r) plane (" + o.at("id").get<std::string>() + ")", Absence{}};
-  const json* part = nullptr;
-  for (const json& p : o.at("parts")) {
-    if (p.at("name") == "m2") part = &p;
-  }
-  if (part == nullptr) {
+  FigureSlot slot{id, "O7: decided and undecided boxes in the (e, r) plane (" + o.id + ")", Absence{}};
+  const std::optional<ver::StoredPart> part = o.Part("m2");
+  if (!part) {
     slot.content = Absence{"auvform verify", "the O7 obligation has no part m2"};
     return slot;
   }
-  const json& in = o.at("inputs");
-  const json& claims = o.at("claims").at("m2");
-  const CoreLevels c{in.at("kp").get<double>(), in.at("mass_m2").get<double>(), claims.at("level").get<double>(),
-                     claims.at("level_box").get<double>()};
+  const ver::O7Inputs in = o.o7_inputs();
+  const ver::O7Level claims = o.o7_claims().m2;
+  const CoreLevels c{in.kp, in.mass_m2, claims.level, claims.level_box};
   Figure f;
   f.id = id;
-  const std::string axis = in.value("axis", std::string("?"));
+  const std::string axis = in.axis;
   f.title = "O7 (SIMPLIFIED core loop, " + (axis == "all" ? std::string("every ζ axis (equal gains)") : "ζ axis " + axis) +
-            ", m = m_2 = " + Num(c.m) + " kg): branch-and-bound boxes — " + o.at("verdict").get<std::string>();
+            ", m = m_2 = " + Num(c.m) + " kg): branch-and-bound boxes — " + VerdictName(o.verdict);
   f.axis_labels = {"e [m]", "r [m/s]"};
   f.width = 1100;
   f.height = 720;
@@ -198,9 +180,9 @@ FigureSlot O7Figure(const json& o, int index) {
               "inside B; dashed: the smallest level ℓ certified (the ultimate set), enlarged in the right "
               "panel when it is small.";
   std::vector<int> counts;
-  const std::string plot = BoxPlots(Leaves(*part), c, &f, &counts) + LevelPlots(o, c, &f);
+  const std::string plot = BoxPlots(part->leaves, c, &f, &counts) + LevelPlots(o, c, &f);
   f.script = O7Script(o, c, plot, counts[1] > 0, &f);
-  f.source = "certificate.json: " + HtmlEscape(o.at("id").get<std::string>()) + ", part m2, its boxes or split tree";
+  f.source = "certificate.json: " + HtmlEscape(o.id) + ", part m2, its boxes or split tree";
   slot.content = std::move(f);
   return slot;
 }
@@ -214,7 +196,7 @@ std::vector<FigureSlot> MakeO7Figures(const ReportData& data) {
     return out;
   }
   int index = 0;
-  for (const json* o : CertificateObligations(data, "O7.core")) out.push_back(O7Figure(*o, index++));
+  for (const auto& o : CertificateObligations(data, ver::recipe::kO7Core)) out.push_back(O7Figure(o, index++));
   if (out.empty()) {
     out.push_back({"o7_boxes", "O7: decided and undecided boxes in the (e, r) plane",
                    Absence{"auvform verify", "the certificate has no O7 obligation"}});

@@ -11,7 +11,6 @@ namespace report {
 namespace {
 
 const char* const kChannelLabel[3] = {"τ_u [N]", "τ_q [N·m]", "τ_r [N·m]"};
-const char* const kUnit[3] = {"N", "N·m", "N·m"};
 
 struct Interval1 {
   double begin, end;
@@ -61,7 +60,7 @@ std::string Panel(const TraceView& view, int i, const PanelSpec& p, Figure* f) {
   }
   const double span = 1.15 * std::max(peak, p.limit);
   std::string title = std::string("channel ") + "uqr"[k] + ", t ∈ [" + Num(p.x0) + ", " + Num(p.x1) + "] s: peak |τ_c| = " +
-                      Num(peak) + " " + kUnit[k] + (peak > p.limit ? " > τ̄" : " ≤ τ̄");
+                      Num(peak) + " " + kChannelUnit[k] + (peak > p.limit ? " > τ̄" : " ≤ τ̄");
   std::string s = "set title " + Enh(title) + " font ',11'\nset ylabel " + Enh(kChannelLabel[k]) + "\nset xrange [" +
                   Num(p.x0, 8) + ":" + Num(p.x1, 8) + "]\nset yrange [" + Num(-span, 8) + ":" + Num(span, 8) + "]\n";
   std::string plot;
@@ -80,7 +79,7 @@ std::string Panel(const TraceView& view, int i, const PanelSpec& p, Figure* f) {
   const std::string col_c = std::to_string(2 + k), col_s = std::to_string(5 + k);
   plot += "'" + p.data_file + "' using 1:" + col_c + " with lines lw 1.3 lc rgb '#0072B2' title 'commanded τ_c', \\\n  '" +
           p.data_file + "' using 1:" + col_s + " with lines lw 2 dt 2 lc rgb '#000000' title 'applied τ_s = sat(τ_c)', \\\n  " +
-          Num(p.limit, 8) + " with lines lw 1.2 lc rgb '#b2182b' title " + Enh("limits ±τ̄ = ±" + Num(p.limit) + " " + kUnit[k]) +
+          Num(p.limit, 8) + " with lines lw 1.2 lc rgb '#b2182b' title " + Enh("limits ±τ̄ = ±" + Num(p.limit) + " " + kChannelUnit[k]) +
           ", \\\n  " + Num(-p.limit, 8) + " with lines lw 1.2 lc rgb '#b2182b' notitle";
   return s + "plot " + plot + "\n";
 }

@@ -126,6 +126,7 @@ void Search(const ReportOptions& options, ReportData* data) {
   const adv::ReportContext context{sc.name, sc.display_path, sc.hash, AuvformVersion(), section.witness_file,
                                    section.witness_sidecar_file};
   section.result = adv::AdversaryJson(problem, settings, search, witness, o6, context);
+  section.o6 = o6;
   section.witness_csv = adv::WitnessCsv(problem, search.best_p);
   section.witness_sidecar = adv::WitnessSidecar(problem, search.best_p,
                                                 {sc.name, sc.hash, adv::OptimizerName(search.best_method), witness.J})

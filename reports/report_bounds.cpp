@@ -14,9 +14,7 @@ using nlohmann::json;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double Upper(const json& pair) { return pair.is_array() ? pair.at(1).get<double>() : pair.get<double>(); }
 
 /// max over vehicles of the late max |e_k| (monitor) or ‖e‖ (recorder) [m], NaN if none.
 double LateError(const ReportData& data, std::string* what) {
@@ -41,16 +39,16 @@ double LateError(const ReportData& data, std::string* what) {
 void AddO3Rows(const ReportData& data, std::vector<TightnessRow>* rows) {
   static const char* const kUnits[3] = {"N", "N·m", "N·m"};
   const auto& rec = *data.runs.front().result.recorder;
-  for (const json* o : CertificateObligations(data, "O3.box")) {
-    const int k = o->at("inputs").value("channel", 0);
-    const json& d = o->at("details");
+  for (const auto& o : CertificateObligations(data, verification::recipe::kO3Box)) {
+    const int k = o.o3_inputs().channel;
+    const verification::O3Details d = o.o3_details();
     double peak = 0.0;
     for (std::size_t i = 0; i < rec.vehicle_names().size(); ++i) {
       peak = std::max(peak, rec.stats(static_cast<int>(i)).peak_tau_commanded[k]);
     }
-    const double sup = d.at("certified_sup").get<double>();
+    const double sup = d.certified_sup;
     rows->push_back({"sup |τ_c," + std::string(1, "uqr"[k]) + "| over the attitude envelope and the τ_ζ,c box (" +
-                         o->at("id").get<std::string>() + "), limit τ̄ = " + Num(d.at("tau_limit").get<double>()) + " " + kUnits[k],
+                         o.id + "), limit τ̄ = " + Num(d.tau_limit) + " " + kUnits[k],
                      Num(sup) + " " + kUnits[k], Num(peak) + " " + kUnits[k] + " (peak |τ_c| of the run)",
                      peak / sup, "certificate.json (O3, rigorous) and trajectory.csv"});
   }
@@ -58,16 +56,16 @@ void AddO3Rows(const ReportData& data, std::vector<TightnessRow>* rows) {
 
 void AddO7Rows(const ReportData& data, double late, const std::string& late_what,
                std::vector<TightnessRow>* rows) {
-  for (const json* o : CertificateObligations(data, "O7.core")) {
-    const json& c = o->at("claims").at("m2");
-    const bool certified = c.value("certified", false);
+  for (const auto& o : CertificateObligations(data, verification::recipe::kO7Core)) {
+    const verification::O7Level c = o.o7_claims().m2;
+    const bool certified = c.certified;
     TightnessRow row{"ultimate |e| of the SIMPLIFIED core loop, arccosh(exp(ℓ/k_p)) with m = m₂ (" +
-                         o->at("id").get<std::string>() + ")",
-                     certified ? Num(c.at("error_bound").get<double>()) + " m"
-                               : "none: no level below ℓ_box was certified (" + o->at("verdict").get<std::string>() + ")",
+                         o.id + ")",
+                     certified ? Num(c.error_bound) + " m"
+                               : "none: no level below ℓ_box was certified (" + std::string(VerdictName(o.verdict)) + ")",
                      Num(late) + " m, " + late_what, kNaN,
                      "certificate.json (O7: one axis, nominal model, NN off; not a bound on the full loop)"};
-    if (certified) row.ratio = late / c.at("error_bound").get<double>();
+    if (certified) row.ratio = late / c.error_bound;
     rows->push_back(row);
   }
 }
@@ -80,28 +78,28 @@ UltimateBound FindUltimateBound(const ReportData& data) {
     b.reason = "verification did not run (" + data.certificate_absence.reason + ")";
     return b;
   }
-  const auto o4 = CertificateObligations(data, "O4.ultimate_bound");
+  const auto o4 = CertificateObligations(data, verification::recipe::kO4UltimateBound);
   if (o4.empty()) {
     b.reason = "the certificate has no O4 obligation";
     return b;
   }
-  for (const json* o : o4) {
-    const json& claims = o->at("claims");
-    if (o->at("verdict") != "PROVED" || !claims.contains("e_inf")) {
-      const json& d = o->at("details");
+  for (const auto& o : o4) {
+    const verification::O4Claims claims = o.o4_claims();
+    if (o.verdict != Verdict::kProved || !claims.e_inf) {
+      const verification::O4Details d = o.o4_details();
       b.available = false;
-      b.reason = o->at("id").get<std::string>() + " is " + o->at("verdict").get<std::string>();
-      if (claims.value("criterion_c_below_threshold", std::string()) != "true" && claims.contains("c")) {
-        b.reason += ": c = " + Num(Upper(claims.at("c"))) + " W ≥ min λ·min k_p = " +
-                    Num(claims.at("threshold").at(0).get<double>()) + " W (semi-global condition fails)";
-      } else if (d.contains("note")) {
-        b.reason += ": " + d.at("note").get<std::string>();
-      } else if (d.contains("reason")) {
-        b.reason += ": " + d.at("reason").get<std::string>();
+      b.reason = o.id + " is " + VerdictName(o.verdict);
+      if (claims.criterion != Tribool::kTrue) {
+        b.reason += ": c = " + Num(claims.c.hi) + " W ≥ min λ·min k_p = " + Num(claims.threshold.lo) +
+                    " W (semi-global condition fails)";
+      } else if (!d.note.empty()) {
+        b.reason += ": " + d.note;
+      } else if (!d.reason.empty()) {
+        b.reason += ": " + d.reason;
       }
       return b;
     }
-    for (int k = 0; k < 3; ++k) b.e_inf[k] = std::max(b.e_inf[k], Upper(claims.at("e_inf").at(k)));
+    for (int k = 0; k < 3; ++k) b.e_inf[k] = std::max(b.e_inf[k], (*claims.e_inf)[k].hi);
     b.available = true;
   }
   b.error_norm = b.e_inf.norm();

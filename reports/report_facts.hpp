@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "reports/report_model.hpp"
+#include "verification/results.hpp"
 
 namespace auvform {
 namespace report {
@@ -71,9 +72,9 @@ struct AssumptionRow {
 };
 std::vector<AssumptionRow> CollectAssumptions(const ReportData& data);
 
-/// The obligations of the certificate with the given recipe, in order.
-std::vector<const nlohmann::json*> CertificateObligations(const ReportData& data,
-                                                          const std::string& recipe);
+/// The obligations of the certificate with the given recipe (verification::recipe), in order.
+std::vector<verification::StoredObligation> CertificateObligations(const ReportData& data,
+                                                                   const std::string& recipe);
 
 /// The commands of the report's reproduction notes, e.g. "./auvform verify SCENARIO".
 std::string Command(const ReportData& data, const std::string& subcommand,

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "adversary/o6_result.hpp"
 #include "scenario/ablation.hpp"
 #include "scenario/scenario.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
@@ -37,6 +38,7 @@ struct Absence {
 /// The worst-case disturbance search of theory §7 and its O6 verdict.
 struct AdversarySection {
   nlohmann::json result;             ///< the search result (adversary.json body)
+  adversary::O6Result o6;            ///< its O6 verdict and numbers
   std::string witness_csv;           ///< worst_disturbance.csv
   std::string witness_file{"worst_disturbance.csv"};
   std::string witness_sidecar;       ///< worst_disturbance.json (needed by `auvform replay`)

@@ -15,67 +15,47 @@ using lyapunov::VehicleResult;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double JsonNumber(const json& j) {
-  if (j.is_number()) return j.get<double>();
-  if (j == "inf") return std::numeric_limits<double>::infinity();
-  if (j == "-inf") return -std::numeric_limits<double>::infinity();
-  return kNaN;
-}
-
-std::string Str(const json& o, const char* key) {
-  return o.contains(key) && o.at(key).is_string() ? o.at(key).get<std::string>() : "";
-}
-
-/// Why an obligation of the certificate is not PROVED, from its details and parts.
-std::string CertificateReason(const json& o) {
-  const json& d = o.value("details", json::object());
-  if (d.contains("reason") && d.at("reason").is_string()) return d.at("reason");
-  if (d.contains("blocking") && d.at("blocking").is_string()) return "blocking: " + d.at("blocking").get<std::string>();
-  if (d.contains("note") && d.at("note").is_string()) return d.at("note");
-  for (const json& p : o.value("parts", json::array())) {
-    if (p.contains("blocking")) return "blocking term: " + p.at("blocking").value("term", std::string());
-  }
-  return "";
-}
 
 /// What a certificate witness shows, in one sentence.
-std::string WitnessSummary(const json& o) {
-  const json& w = o.at("witness");
-  if (w.contains("tau_c") && w.contains("attitude")) {
-    const json& d = o.value("details", json::object());
-    return "the control law can command |tau_c| = " + Num(w.at("tau_c").get<double>()) + " at (theta, psi) = (" +
-           Num(w.at("attitude").at(0).get<double>()) + ", " + Num(w.at("attitude").at(1).get<double>()) +
-           ") rad with tau_zeta,c at a corner of its box, beyond the limit " + Num(d.value("tau_limit", NAN));
+std::string WitnessSummary(const verification::StoredObligation& o) {
+  namespace recipe = verification::recipe;
+  if (o.IsO3()) {
+    if (const auto w = o.o3_witness()) {
+      return "the control law can command |tau_c| = " + Num(w->tau_c) + " at (theta, psi) = (" +
+             Num(w->attitude[0]) + ", " + Num(w->attitude[1]) +
+             ") rad with tau_zeta,c at a corner of its box, beyond the limit " +
+             Num(o.o3_inputs().tau_limit);
+    }
   }
-  if (w.contains("replay")) {
-    const json& r = w.at("replay");
-    return "the core loop with the constant disturbance d = " + Num(r.at("d").get<double>()) + " from e = " +
-           Num(r.at("e0").get<double>()) + " m reaches e = " + Num(r.at("e_final").get<double>()) + " m after " +
-           Num(r.at("steps").get<double>() * r.at("dt").get<double>()) + " s (it diverges)";
+  if (o.recipe == recipe::kO7Core) {
+    if (const auto r = o.o7_replay()) {
+      return "the core loop with the constant disturbance d = " + Num(r->d) + " from e = " +
+             Num(r->e0) + " m reaches e = " + Num(r->e_final) + " m after " +
+             Num(static_cast<double>(r->steps) * r->dt) + " s (it diverges)";
+    }
   }
   return "see the witness";
 }
 
-VerdictRow FromCertificate(const ReportData& data, const json& o) {
+VerdictRow FromCertificate(const ReportData& data, const verification::StoredObligation& o) {
   VerdictRow row;
-  row.id = Str(o, "id");
+  row.id = o.id;
   row.group = row.id.substr(0, row.id.find('.'));
-  row.verdict = Str(o, "verdict");
-  row.margin = JsonNumber(o.value("margin", json()));
-  row.margin_unit = Str(o, "margin_unit");
+  row.verdict = VerdictName(o.verdict);
+  row.margin = o.margin;
+  row.margin_unit = o.margin_unit;
   if (row.margin_unit == "1") row.margin_unit = "(dimensionless)";  // "0 1" reads as two numbers
-  row.method = Str(o, "method");
-  row.arithmetic = Str(o, "arithmetic");
-  row.hypothesis = Str(o, "hypothesis");
-  row.statement = Str(o, "statement");
-  row.seconds = o.value("seconds", 0.0);
-  row.witness = o.value("witness", json());
+  row.method = o.method;
+  row.arithmetic = o.arithmetic;
+  row.hypothesis = o.hypothesis;
+  row.statement = o.statement;
+  row.seconds = o.seconds;
+  row.witness = o.entry.value("witness", json());
   if (row.verdict == "REFUTED" && row.witness.is_object()) {
     row.reason = WitnessSummary(o);
   } else if (row.verdict != "PROVED") {
-    row.reason = CertificateReason(o);
+    row.reason = o.NotProvedReason();
   }
   if (row.verdict == "REFUTED") {
     row.replay = "./auvform check-certificate " + ShellWord(OutputPath(data, "certificate.json")) +
@@ -245,11 +225,12 @@ std::string GroupTitle(const std::string& group) {
   return it == titles.end() ? group : it->second;
 }
 
-std::vector<const json*> CertificateObligations(const ReportData& data, const std::string& recipe) {
-  std::vector<const json*> out;
+std::vector<verification::StoredObligation> CertificateObligations(const ReportData& data,
+                                                                   const std::string& recipe) {
+  std::vector<verification::StoredObligation> out;
   if (!data.certificate) return out;
-  for (const json& o : data.certificate->at("obligations")) {
-    if (o.value("recipe", std::string()) == recipe) out.push_back(&o);
+  for (auto& o : verification::StoredObligationsOf(*data.certificate)) {
+    if (o.recipe == recipe) out.push_back(std::move(o));
   }
   return out;
 }
@@ -258,7 +239,7 @@ std::vector<VerdictRow> CollectVerdicts(const ReportData& data) {
   std::vector<VerdictRow> rows;
   std::map<std::string, std::vector<VerdictRow>> certified;
   if (data.certificate) {
-    for (const json& o : data.certificate->at("obligations")) {
+    for (const auto& o : verification::StoredObligationsOf(*data.certificate)) {
       VerdictRow row = FromCertificate(data, o);
       certified[row.group].push_back(std::move(row));
     }

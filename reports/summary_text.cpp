@@ -23,11 +23,10 @@ double LateMax(const AblationVariant& v) {
 }
 
 std::string SemiGlobal(const ReportData& d) {
-  for (const json* o : CertificateObligations(d, "O4.ultimate_bound")) {
-    const json& c = o->at("claims");
-    const double cu = c.at("c")[1].get<double>(), th = c.at("threshold")[0].get<double>();
-    return "c ≤ " + Num(cu) + " W vs min λ·min k_p ≥ " + Num(th) + " W: " +
-           (c.at("criterion_c_below_threshold") == "true" ? "holds" : "FAILS (the theorem does not apply to these gains)");
+  for (const auto& o : CertificateObligations(d, verification::recipe::kO4UltimateBound)) {
+    const verification::O4Claims c = o.o4_claims();
+    return "c ≤ " + Num(c.c.hi) + " W vs min λ·min k_p ≥ " + Num(c.threshold.lo) + " W: " +
+           (c.criterion == Tribool::kTrue ? "holds" : "FAILS (the theorem does not apply to these gains)");
   }
   if (d.monitor && !d.monitor->vehicles.empty()) {
     const auto& b = d.monitor->vehicles.front().semi_global.bounds;
@@ -90,24 +89,24 @@ std::vector<std::pair<std::string, std::string>> KeyFigures(const ReportContent&
     out.push_back({"max |θ|", Num(theta) + " rad"});
   }
   out.push_back({"semi-global condition of §5", SemiGlobal(d)});
-  for (const json* o : CertificateObligations(d, "O3.box")) {
-    if (o->at("id").get<std::string>().find('/') != std::string::npos) continue;
-    const json& det = o->at("details");
-    out.push_back({"O3 certified sup |τ_c| (" + o->at("id").get<std::string>() + ")",
-                   Num(det.at("certified_sup").get<double>()) + " vs limit " + Num(det.at("tau_limit").get<double>())});
+  for (const auto& o : CertificateObligations(d, verification::recipe::kO3Box)) {
+    if (!o.IsUngroupedO3()) continue;
+    const verification::O3Details det = o.o3_details();
+    out.push_back({"O3 certified sup |τ_c| (" + o.id + ")",
+                   Num(det.certified_sup) + " vs limit " + Num(det.tau_limit)});
   }
-  for (const json* o : CertificateObligations(d, "O7.core")) {
-    const json& m2 = o->at("claims").at("m2");
-    out.push_back({"O7 ultimate |e| of the simplified core loop (" + o->at("id").get<std::string>() + ")",
-                   m2.value("certified", false) ? Num(m2.at("error_bound").get<double>()) + " m" : "not certified"});
+  for (const auto& o : CertificateObligations(d, verification::recipe::kO7Core)) {
+    const verification::O7Level m2 = o.o7_claims().m2;
+    out.push_back({"O7 ultimate |e| of the simplified core loop (" + o.id + ")",
+                   m2.certified ? Num(m2.error_bound) + " m" : "not certified"});
   }
   if (d.adversary) {
     const json& r = d.adversary->result;
-    const json& numbers = r.at("O6").at("numbers");
+    const adversary::O6Result& o6 = d.adversary->o6;
     out.push_back({"worst-case disturbance J* (O6, §7)",
-                   Num(numbers.value("J_star", NAN)) + " m² vs " + Num(r.value("nominal_J", NAN)) +
+                   Num(o6.J) + " m² vs " + Num(r.value("nominal_J", NAN)) +
                        " m² under the scenario's own disturbance; O6 bound " +
-                       (numbers.at("bound").is_number() ? Num(numbers.at("bound").get<double>()) + " m²" : "none")});
+                       (o6.verdict != Verdict::kInconclusive ? Num(o6.bound) + " m²" : "none")});
   }
   double total = 0.0;
   for (const auto& t : d.timings) total += t.seconds;

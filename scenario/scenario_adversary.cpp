@@ -5,16 +5,11 @@
 #include <limits>
 
 #include "scenario/scenario.hpp"
+#include "scenario/scenario_parts.hpp"
 
 namespace auvform {
 namespace scenario_detail {
 namespace {
-
-double NumberOr(const NodeReader& n, const std::string& key, const NumberRule& rule,
-                double fallback) {
-  const auto v = n.Find(key);
-  return v ? v->Number(rule) : fallback;
-}
 
 std::vector<int> ReadVehicles(const NodeReader& n, const Fleet& fleet) {
   if (n.IsWord("all")) return {};

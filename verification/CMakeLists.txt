@@ -13,6 +13,7 @@ add_library(auvform_verification
   obligations_o4.cpp
   obligations_o7.cpp
   recipes.cpp
+  results.cpp
   run.cpp
   split_tree.cpp
 )

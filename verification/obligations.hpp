@@ -3,6 +3,7 @@
 /// The proof obligations O1–O4 and O7 of theory §6, each returned as Obligation values
 /// (verification/obligation.hpp) ready for certificate.json.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,9 @@
 
 namespace auvform {
 namespace verification {
+
+/// +∞, the slack of a box the predicate need not decide.
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The sector bounds of O1 need a box |e| ≤ ē, |r| ≤ r̄ and where it came from.
 struct SectorBox {

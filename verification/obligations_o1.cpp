@@ -8,6 +8,7 @@
 #include "verification/obligations.hpp"
 #include "verification/predicate_util.hpp"
 #include "verification/recipes.hpp"
+#include "verification/results.hpp"
 #include "verification/split_tree.hpp"
 
 namespace auvform {
@@ -15,7 +16,6 @@ namespace verification {
 namespace {
 
 using nlohmann::json;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTailStart = 20.0;
 
 Box Line(double lo, double hi) { return Box{Interval(lo, hi)}; }
@@ -194,7 +194,7 @@ Obligation Make(const std::string& id, const std::string& statement, const std::
 
 Obligation FrobeniusIdentity() {
   Obligation o = Make(
-      "O1.frobenius",
+      recipe::kO1Frobenius,
       "kappa tr(W~^T W^) <= -kappa/2 ||W~||_F^2 + kappa/2 ||W||_F^2 for W~ = W - W^ (likewise V, "
       "and rho~ rho^ <= -rho~^2/2 + rho^2/2)",
       "identity: ||W||^2 = ||W~ + W^||^2 = ||W~||^2 + ||W^||^2 + 2 tr(W~^T W^), so "
@@ -213,12 +213,12 @@ Expectation ExpectIdentity(const json&, const std::vector<PartSpec>&, const std:
 }  // namespace
 
 void AddO1Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
-  table->push_back({"O1.xtanhx", {XTanhXParts, ExpectAllParts}});
-  table->push_back({"O1.lncosh", {LogCoshParts, ExpectAllParts}});
-  table->push_back({"O1.robust", {RobustParts, ExpectAllParts}});
-  table->push_back({"O1.sector_e", {SectorEParts, ExpectAllParts}});
-  table->push_back({"O1.sector_r", {SectorRParts, ExpectAllParts}});
-  table->push_back({"O1.frobenius", {[](const json&, const json&) { return std::vector<PartSpec>{}; },
+  table->push_back({recipe::kO1XTanhX, {XTanhXParts, ExpectAllParts}});
+  table->push_back({recipe::kO1LnCosh, {LogCoshParts, ExpectAllParts}});
+  table->push_back({recipe::kO1Robust, {RobustParts, ExpectAllParts}});
+  table->push_back({recipe::kO1SectorE, {SectorEParts, ExpectAllParts}});
+  table->push_back({recipe::kO1SectorR, {SectorRParts, ExpectAllParts}});
+  table->push_back({recipe::kO1Frobenius, {[](const json&, const json&) { return std::vector<PartSpec>{}; },
                                      ExpectIdentity}});
 }
 
@@ -227,12 +227,12 @@ std::vector<Obligation> RunO1General(const BnbOptions& options) {
   const std::string tail_method =
       "interval branch and bound on |x| <= 20; tails |x| >= 20 by monotonicity (evenness)";
   std::vector<Obligation> out;
-  out.push_back(Make("O1.xtanhx", "x tanh x >= 0 for all real x",
+  out.push_back(Make(recipe::kO1XTanhX, "x tanh x >= 0 for all real x",
                      tail_method + "; x = 0 by the Taylor form x^2 (tanh x / x)", "1", tails));
-  out.push_back(Make("O1.lncosh", "ln cosh x >= tanh^2(x)/2 for all real x",
+  out.push_back(Make(recipe::kO1LnCosh, "ln cosh x >= tanh^2(x)/2 for all real x",
                      tail_method + "; x = 0 by monotonicity (g' = tanh^3 x has the sign of x)",
                      "1", tails));
-  out.push_back(Make("O1.robust",
+  out.push_back(Make(recipe::kO1Robust,
                      "|x| - x tanh(x/eps) <= 0.2785 eps for all real x, eps > 0 (scaled: y = x/eps, "
                      "|y| - y tanh y <= 0.2785)",
                      "interval branch and bound on |y| <= 20; tail |y| >= 20 from y(1 - tanh y) < "
@@ -250,11 +250,11 @@ std::vector<Obligation> RunO1Sectors(const SectorBox& sector, const std::string&
                                      const BnbOptions& options) {
   const std::string src = "box from " + sector.source;
   std::vector<Obligation> out;
-  out.push_back(Make("O1.sector_e", "tanh^2 e >= beta(e_bar) ln cosh e on |e| <= e_bar",
+  out.push_back(Make(recipe::kO1SectorE, "tanh^2 e >= beta(e_bar) ln cosh e on |e| <= e_bar",
                      "interval branch and bound; e = 0 by a Taylor form, e = +-e_bar by "
                      "monotonicity of tanh^2/ln cosh",
                      "1", {{"e_bar", sector.e_bar}, {"source", src}}));
-  out.push_back(Make("O1.sector_r", "r tanh r >= (tanh(r_bar)/r_bar) r^2 on |r| <= r_bar",
+  out.push_back(Make(recipe::kO1SectorR, "r tanh r >= (tanh(r_bar)/r_bar) r^2 on |r| <= r_bar",
                      "interval branch and bound; r = 0 by a Taylor form, r = +-r_bar by "
                      "monotonicity of tanh(r)/r",
                      "m^2/s^2", {{"r_bar", sector.r_bar}, {"source", src}}));

@@ -7,6 +7,7 @@
 #include "verification/obligations.hpp"
 #include "verification/predicate_util.hpp"
 #include "verification/recipes.hpp"
+#include "verification/results.hpp"
 
 namespace auvform {
 namespace verification {
@@ -128,7 +129,7 @@ Obligation Make(const std::string& id, const std::string& statement, const std::
 
 void AddO2Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
   table->push_back({"O2.detJ", {DetJParts, ExpectAllParts}});
-  table->push_back({"O2.orthonormal", {OrthonormalParts, ExpectAllParts}});
+  table->push_back({recipe::kO2Orthonormal, {OrthonormalParts, ExpectAllParts}});
   table->push_back({"O2.M_bounds", {MassParts, ExpectAllParts}});
 }
 
@@ -144,7 +145,7 @@ std::vector<Obligation> RunO2(const VerificationInputs& in, const VehicleGroup& 
                      "m^2 (lower bound of det J)", att, sfx));
   json orth = att;
   orth["tolerance"] = 0.01;
-  out.push_back(Make("O2.orthonormal",
+  out.push_back(Make(recipe::kO2Orthonormal,
                      "max_ij |(T1^T T1 - I)_ij| <= tolerance on the envelope, every enclosure "
                      "containing I (exactly T1^T T1 = I by cos^2 + sin^2 = 1)",
                      "interval branch and bound; natural and mean-value enclosures intersected",

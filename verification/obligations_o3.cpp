@@ -12,6 +12,7 @@
 #include "verification/obligations.hpp"
 #include "verification/predicate_util.hpp"
 #include "verification/recipes.hpp"
+#include "verification/results.hpp"
 
 namespace auvform {
 namespace verification {
@@ -20,10 +21,9 @@ namespace {
 using nlohmann::json;
 const char* const kChannel[3] = {"u", "q", "r"};
 
-Box AttitudeDomain(const json& in) {
-  const double theta_max = in.at("theta_max").get<double>();
+Box AttitudeDomain(const O3Inputs& in) {
   const double pi_up = Interval::Pi().upper();
-  return {Interval(-theta_max, theta_max), Interval(-pi_up, pi_up)};
+  return {Interval(-in.theta_max, in.theta_max), Interval(-pi_up, pi_up)};
 }
 
 /// Box weights w and ball radius n of τ_ζ,c (theory §4): T_j = k_pj + k_dj + W_M√(N_h+1)
@@ -33,16 +33,15 @@ struct Weights {
   Vec3<Interval> w;
   Interval n{0.0};
 };
-Weights CalcWeights(const json& in) {
-  auto lift = [](const json& x) { return EncloseDecimalAndBinary(x.get<double>()); };
-  const bool nn = in.at("nn_enabled").get<bool>(), robust = in.at("robust_enabled").get<bool>();
-  const Interval nn_bound = nn ? lift(in.at("w_max")) * sqrt(Interval(in.at("hidden").get<int>() + 1))
-                               : Interval(0.0);
-  const Interval rho = robust ? lift(in.at("rho_max")) : Interval(0.0);
-  const bool joint = in.at("variant").get<std::string>() == "joint";
+Weights CalcWeights(const O3Inputs& in) {
+  auto lift = [](double x) { return EncloseDecimalAndBinary(x); };
+  const Interval nn_bound = in.nn_enabled ? lift(in.w_max) * sqrt(Interval(in.hidden + 1))
+                                          : Interval(0.0);
+  const Interval rho = in.robust_enabled ? lift(in.rho_max) : Interval(0.0);
+  const bool joint = in.variant == "joint";
   Weights out;
   for (int j = 0; j < 3; ++j) {
-    out.w[j] = lift(in.at("kp")[j]) + lift(in.at("kd")[j]) + rho + (joint ? Interval(0.0) : nn_bound);
+    out.w[j] = lift(in.kp[j]) + lift(in.kd[j]) + rho + (joint ? Interval(0.0) : nn_bound);
   }
   out.n = joint ? nn_bound : Interval(0.0);
   return out;
@@ -50,11 +49,12 @@ Weights CalcWeights(const json& in) {
 
 Eigen::Vector3d Mid(const Vec3<Interval>& v) { return {v[0].mid(), v[1].mid(), v[2].mid()}; }
 
-std::vector<PartSpec> SupParts(const json& in, const json& claims) {
+std::vector<PartSpec> SupParts(const json& inputs, const json& claims) {
+  const O3Inputs in = O3Inputs::FromJson(inputs);
   const Weights wt = CalcWeights(in);
-  const int k = in.at("channel").get<int>();
-  const double L = in.at("L").get<double>();
-  const Interval sup(NumberFrom(claims.at("certified_sup")));
+  const int k = in.channel;
+  const double L = in.L;
+  const Interval sup(O3Claims::FromJson(claims).certified_sup);
   const Eigen::Vector3d w_mid = Mid(wt.w);
   const double n_mid = wt.n.mid(), sup_mid = sup.mid();
   Predicate p;
@@ -67,11 +67,9 @@ std::vector<PartSpec> SupParts(const json& in, const json& claims) {
 }
 
 /// Rigorous lower end of the bound at one attitude (a point box).
-double AttainedLower(const json& in, double theta, double psi) {
+double AttainedLower(const O3Inputs& in, double theta, double psi) {
   const Weights wt = CalcWeights(in);
-  return EncloseTorqueBound({Interval(theta), Interval(psi)}, in.at("channel").get<int>(),
-                            in.at("L").get<double>(), wt.w, wt.n)
-      .lower();
+  return EncloseTorqueBound({Interval(theta), Interval(psi)}, in.channel, in.L, wt.w, wt.n).lower();
 }
 
 /// Grid search then a coordinate pattern search from the best grid points.
@@ -109,15 +107,15 @@ std::array<double, 3> FindAttained(const std::function<double(double, double)>& 
 
 Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
   Expectation e;
-  const json& in = ob.at("inputs");
-  const json& claims = ob.at("claims");
-  const double sup = NumberFrom(claims.at("certified_sup"));
-  const auto& att = claims.at("attained_attitude");
-  const double lower = AttainedLower(in, att[0].get<double>(), att[1].get<double>());
-  if (lower != NumberFrom(claims.at("attained_lower"))) {
+  const O3Inputs in = O3Inputs::FromJson(ob.at("inputs"));
+  const O3Claims claims = O3Claims::FromJson(ob.at("claims"));
+  const double sup = claims.certified_sup;
+  const auto& att = claims.attained_attitude;
+  const double lower = AttainedLower(in, att[0], att[1]);
+  if (lower != claims.attained_lower) {
     e.problems.push_back("attained_lower does not match its re-evaluation at the stored attitude");
   }
-  const Interval limit = EncloseDecimalAndBinary(in.at("tau_limit").get<double>());
+  const Interval limit = EncloseDecimalAndBinary(in.tau_limit);
   const bool certified = !parts.empty() && parts.front().proved;
   if (certified && sup <= limit.lower()) {
     e.verdict = Verdict::kProved;
@@ -127,19 +125,30 @@ Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::v
   e.margin = e.verdict == Verdict::kRefuted ? limit.mid() - lower : limit.mid() - sup;
   const json& w = ob.at("witness");
   if (e.verdict == Verdict::kRefuted && w.is_null()) e.problems.push_back("REFUTED without a witness");
-  if (!w.is_null() && (w.at("attitude") != att || NumberFrom(w.at("attained_lower")) != lower)) {
+  if (!w.is_null() && (w.at("attitude") != json{att[0], att[1]} ||
+                       NumberFrom(w.at("attained_lower")) != lower)) {
     e.problems.push_back("witness attitude or value differs from its re-evaluation");
   }
   return e;
 }
 
-json ChannelInputs(const VerificationInputs& in, const VehicleGroup& g, int k, const char* variant) {
+O3Inputs ChannelInputs(const VerificationInputs& in, const VehicleGroup& g, int k, const char* variant) {
   const auto& c = g.gains;
   const double limit[3] = {g.limits.tau_u, g.limits.tau_q, g.limits.tau_r};
-  return {{"theta_max", in.theta_max}, {"L", c.L}, {"channel", k}, {"variant", variant},
-          {"tau_limit", limit[k]}, {"kp", {c.kp[0], c.kp[1], c.kp[2]}},
-          {"kd", {c.kd[0], c.kd[1], c.kd[2]}}, {"w_max", c.w_max}, {"hidden", c.hidden},
-          {"rho_max", c.rho_max}, {"nn_enabled", c.nn_enabled}, {"robust_enabled", c.robust_enabled}};
+  O3Inputs out;
+  out.theta_max = in.theta_max;
+  out.L = c.L;
+  out.channel = k;
+  out.variant = variant;
+  out.tau_limit = limit[k];
+  out.kp = {c.kp[0], c.kp[1], c.kp[2]};
+  out.kd = {c.kd[0], c.kd[1], c.kd[2]};
+  out.w_max = c.w_max;
+  out.hidden = c.hidden;
+  out.rho_max = c.rho_max;
+  out.nn_enabled = c.nn_enabled;
+  out.robust_enabled = c.robust_enabled;
+  return out;
 }
 
 /// Certifies sup f ≤ S for an S just above the attained value, retrying wider if needed.
@@ -147,7 +156,9 @@ void CertifySup(const BnbOptions& options, std::array<double, 3>* attained, Obli
   const double gaps[] = {1e-6, 1e-4, 1e-2, 1e-1};
   for (double gap : gaps) {
     const double s = (*attained)[2] + std::max(gap * std::fabs((*attained)[2]), 1e-9);
-    o->claims["certified_sup"] = s;
+    O3Claims claims;
+    claims.certified_sup = s;
+    o->claims = claims.ToJson();
     RunParts(FindRecipe(o->recipe)->parts(o->inputs, o->claims), options, o);
     if (o->verdict == Verdict::kProved) return;
     if (!o->witness.is_null()) {  // a better attitude than the search found
@@ -164,7 +175,7 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   Obligation o;
   const std::string ch = kChannel[k];
   o.id = std::string(joint ? "O3.joint_" : "O3.tau_") + ch + GroupSuffix(g);
-  o.recipe = joint ? "O3.joint" : "O3.box";
+  o.recipe = joint ? recipe::kO3Joint : recipe::kO3Box;
   o.spec_section = "docs/theory.md §4.8, §4.9, §6.3 (O3)";
   o.statement = "sup over |theta| <= theta_max, psi in [-pi, pi] and " +
                 std::string(joint ? "|tau_zeta,j| <= k_pj + k_dj + rho_M plus the NN ball "
@@ -176,17 +187,20 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
              "pattern search, confirmed as a point interval";
   o.hypothesis = "clamped estimates (docs/theory.md §4) and the attitude envelope (A0)";
   o.margin_unit = k == 0 ? "N" : "N*m";
-  o.inputs = ChannelInputs(in, g, k, joint ? "joint" : "box");
-  const Weights wt = CalcWeights(o.inputs);
+  const O3Inputs inputs = ChannelInputs(in, g, k, joint ? "joint" : "box");
+  o.inputs = inputs.ToJson();
+  const Weights wt = CalcWeights(inputs);
   const Eigen::Vector3d w_mid = Mid(wt.w);
   const double L = g.gains.L;
   auto f = [&](double t, double p) { return TorqueBound(t, p, k, L, w_mid, wt.n.mid()); };
-  std::array<double, 3> best = FindAttained(f, AttitudeDomain(o.inputs));
+  std::array<double, 3> best = FindAttained(f, AttitudeDomain(inputs));
   CertifySup(options, &best, &o);
-  const double lower = AttainedLower(o.inputs, best[0], best[1]);
-  o.claims["attained_attitude"] = {best[0], best[1]};
-  o.claims["attained"] = best[2];
-  o.claims["attained_lower"] = lower;
+  const double lower = AttainedLower(inputs, best[0], best[1]);
+  O3Claims claims = O3Claims::FromJson(o.claims);
+  claims.attained_attitude = {best[0], best[1]};
+  claims.attained = best[2];
+  claims.attained_lower = lower;
+  o.claims = claims.ToJson();
   const Mat3<double> t1 = CalcRotationT1(best[0], best[1]);
   const Vec3<double> col = JacobianColumn(t1, k, L);
   Eigen::Vector3d corner;
@@ -204,11 +218,16 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   }
   const double tmax = std::max({wt.w[0].mid(), wt.w[1].mid(), wt.w[2].mid()});
   const double scale = k == 0 ? 1.0 : L;
-  o.details = {{"tau_limit", o.inputs.at("tau_limit")}, {"sup_certified", certified},
-               {"certified_sup", o.claims.at("certified_sup")}, {"attained", best[2]},
-               {"tightness", best[2] / o.claims.at("certified_sup").get<double>()},
-               {"weights_T", {w_mid[0], w_mid[1], w_mid[2]}}, {"nn_ball", wt.n.mid()},
-               {"crude_closed_form", scale * std::sqrt(3.0) * tmax + scale * wt.n.mid()}};
+  O3Details details;
+  details.tau_limit = inputs.tau_limit;
+  details.sup_certified = certified;
+  details.certified_sup = claims.certified_sup;
+  details.attained = best[2];
+  details.tightness = best[2] / claims.certified_sup;
+  details.weights_T = {w_mid[0], w_mid[1], w_mid[2]};
+  details.nn_ball = wt.n.mid();
+  details.crude_closed_form = scale * std::sqrt(3.0) * tmax + scale * wt.n.mid();
+  o.details = details.ToJson();
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return o;
 }
@@ -216,8 +235,8 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
 }  // namespace
 
 void AddO3Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
-  table->push_back({"O3.box", {SupParts, ExpectSup}});
-  table->push_back({"O3.joint", {SupParts, ExpectSup}});
+  table->push_back({recipe::kO3Box, {SupParts, ExpectSup}});
+  table->push_back({recipe::kO3Joint, {SupParts, ExpectSup}});
 }
 
 std::vector<Obligation> RunO3(const VerificationInputs& in, const VehicleGroup& group,

@@ -6,6 +6,7 @@
 #include "lyapunov/bounds.hpp"
 #include "verification/obligations.hpp"
 #include "verification/recipes.hpp"
+#include "verification/results.hpp"
 
 namespace auvform {
 namespace verification {
@@ -13,11 +14,7 @@ namespace {
 
 using nlohmann::json;
 
-json Pair(const Interval& x) { return {NumberJson(x.lower()), NumberJson(x.upper())}; }
-
-const char* TriboolName(Tribool t) {
-  return t == Tribool::kTrue ? "true" : t == Tribool::kFalse ? "false" : "unknown";
-}
+IntervalClaim Pair(const Interval& x) { return {x.lower(), x.upper()}; }
 
 json GainsJson(const VehicleGroup& g, bool saturation_free) {
   const auto& c = g.gains;
@@ -67,23 +64,28 @@ O4Result Compute(const json& in) {
   O4Result r;
   r.bounds = lyapunov::CalcSemiGlobalBounds<Interval>(bi, Interval(in.at("v_e0_upper").get<double>()), vhat_iv);
   const auto& b = r.bounds;
-  r.claims = {{"c", Pair(b.c)}, {"threshold", Pair(b.threshold)},
-              {"criterion_c_below_threshold", TriboolName(b.exists)}, {"v_bar0", Pair(b.v_bar0)},
-              {"m1", Pair(bi.m1)}, {"m2", Pair(bi.m2)}};
+  O4Claims claims;
+  claims.c = Pair(b.c);
+  claims.threshold = Pair(b.threshold);
+  claims.criterion = b.exists;
+  claims.v_bar0 = Pair(b.v_bar0);
+  claims.m1 = Pair(bi.m1);
+  claims.m2 = Pair(bi.m2);
   const bool enabled = gains.nn_enabled && gains.robust_enabled;
   if (b.exists == Tribool::kTrue) {
-    r.claims["v_bar_star"] = NumberJson(b.v_bar_star);
-    r.claims["v_bar"] = NumberJson(b.v_bar);
-    r.claims["level_certified"] = b.level_certified;
+    claims.v_bar_star = b.v_bar_star;
+    claims.v_bar = b.v_bar;
+    claims.level_certified = b.level_certified;
   }
   if (b.exists == Tribool::kTrue && b.level_certified) {
-    r.claims["alpha"] = Pair(b.alpha);
-    r.claims["e_bar"] = Pair(b.e_bar);
-    r.claims["r_bar"] = Pair(b.r_bar);
-    r.claims["r_inf"] = Pair(b.r_inf);
-    r.claims["e_inf"] = {Pair(b.e_inf[0]), Pair(b.e_inf[1]), Pair(b.e_inf[2])};
+    claims.alpha = Pair(b.alpha);
+    claims.e_bar = Pair(b.e_bar);
+    claims.r_bar = Pair(b.r_bar);
+    claims.r_inf = Pair(b.r_inf);
+    claims.e_inf = std::array<IntervalClaim, 3>{Pair(b.e_inf[0]), Pair(b.e_inf[1]), Pair(b.e_inf[2])};
     r.verdict = enabled ? Verdict::kProved : Verdict::kInconclusive;
   }
+  r.claims = claims.ToJson();
   r.margin = (b.threshold - b.c).lower();
   return r;
 }
@@ -104,14 +106,14 @@ Expectation ExpectO4(const json& ob, const std::vector<PartSpec>&, const std::ve
 }  // namespace
 
 void AddO4Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
-  table->push_back({"O4.ultimate_bound",
+  table->push_back({recipe::kO4UltimateBound,
                     {[](const json&, const json&) { return std::vector<PartSpec>{}; }, ExpectO4}});
 }
 
 Obligation RunO4(const VehicleGroup& group, bool saturation_free) {
   Obligation o;
-  o.id = "O4.ultimate_bound" + GroupSuffix(group);
-  o.recipe = "O4.ultimate_bound";
+  o.id = recipe::kO4UltimateBound + GroupSuffix(group);
+  o.recipe = recipe::kO4UltimateBound;
   o.spec_section = "docs/theory.md §5.5–§5.7, §6.4 (O4)";
   o.statement = "the semi-global condition c < min lambda * min k_p holds, {V <= V_bar} is invariant "
                 "and |r| <= r_inf, |e_k| <= e_inf,k ultimately";
@@ -129,23 +131,29 @@ Obligation RunO4(const VehicleGroup& group, bool saturation_free) {
   o.hypothesis = saturation_free ? "H_sat certified by O3; rests on " + nn
                                  : "rests on H_sat (O3 not proved: the bounds hold only while the run "
                                    "stays unsaturated) and on " + nn;
+  O4Details details;
   if (!group.gains.nn_enabled || !group.gains.robust_enabled) {
-    o.details["note"] = "§5 assumes the NN and the robust term are enabled; not PROVED without them";
+    details.note = "§5 assumes the NN and the robust term are enabled; not PROVED without them";
   }
   if (r.bounds.exists != Tribool::kTrue) {
-    o.details["reason"] = "criterion fails: c = " + std::to_string(r.bounds.c.upper()) +
-                          " is not below min lambda * min k_p = " + std::to_string(r.bounds.threshold.lower());
+    details.reason = "criterion fails: c = " + std::to_string(r.bounds.c.upper()) +
+                     " is not below min lambda * min k_p = " + std::to_string(r.bounds.threshold.lower());
   }
   VehicleControlConfig gains;
   AuvParams<double> params;
   GainsFrom(o.inputs, &gains, &params);
   const auto d = lyapunov::CalcSemiGlobalBounds<double>(lyapunov::MakeBoundInputs<double>(gains, params),
                                                         group.v_e0_max, group.vhat0_frobenius);
-  o.details["double"] = {{"c", d.c}, {"threshold", d.threshold}, {"v_bar0", d.v_bar0}};
+  details.double_figures.c = d.c;
+  details.double_figures.threshold = d.threshold;
+  details.double_figures.v_bar0 = d.v_bar0;
   if (d.exists == Tribool::kTrue) {
-    o.details["double"].update({{"v_bar", d.v_bar}, {"alpha", d.alpha}, {"r_inf", d.r_inf},
-                                {"e_inf", {d.e_inf[0], d.e_inf[1], d.e_inf[2]}}});
+    details.double_figures.v_bar = d.v_bar;
+    details.double_figures.alpha = d.alpha;
+    details.double_figures.r_inf = d.r_inf;
+    details.double_figures.e_inf = std::array<double, 3>{d.e_inf[0], d.e_inf[1], d.e_inf[2]};
   }
+  o.details = details.ToJson();
   return o;
 }
 

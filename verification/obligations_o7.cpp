@@ -13,6 +13,7 @@
 #include "verification/obligations.hpp"
 #include "verification/predicate_util.hpp"
 #include "verification/recipes.hpp"
+#include "verification/results.hpp"
 #include "verification/split_tree.hpp"
 
 namespace auvform {
@@ -20,15 +21,14 @@ namespace verification {
 namespace {
 
 using nlohmann::json;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct CoreLoop {
   Interval kp, kd, lambda, d_bar;
 };
 
-CoreLoop LoopFrom(const json& in) {
-  auto lift = [&](const char* key) { return EncloseDecimalAndBinary(in.at(key).get<double>()); };
-  return {lift("kp"), lift("kd"), lift("lambda"), Interval(in.at("d_bar").get<double>())};
+CoreLoop LoopFrom(const O7Inputs& in) {
+  return {EncloseDecimalAndBinary(in.kp), EncloseDecimalAndBinary(in.kd),
+          EncloseDecimalAndBinary(in.lambda), Interval(in.d_bar)};
 }
 
 /// ℓ_box = min(½ m r̄², k_p ln cosh ē), rounded down: {V_core ≤ ℓ_box} ⊂ B.
@@ -67,28 +67,27 @@ Predicate CorePredicate(const CoreLoop& loop, double m, double level, double lev
   return p;
 }
 
-Box CoreDomain(const json& in) {
-  const double e = in.at("e_box").get<double>(), r = in.at("r_box").get<double>();
-  return {Interval(-e, e), Interval(-r, r)};
+Box CoreDomain(const O7Inputs& in) {
+  return {Interval(-in.e_box, in.e_box), Interval(-in.r_box, in.r_box)};
 }
 
-std::vector<PartSpec> CoreParts(const json& in, const json& claims) {
+std::vector<PartSpec> CoreParts(const json& inputs, const json& stored_claims) {
+  const O7Inputs in = O7Inputs::FromJson(inputs);
+  const O7Claims claims = O7Claims::FromJson(stored_claims);
   const CoreLoop loop = LoopFrom(in);
   std::vector<PartSpec> parts;
   for (const char* name : {"m2", "m1"}) {
-    const json& c = claims.at(name);
-    parts.push_back({name, CoreDomain(in),
-                     CorePredicate(loop, in.at(std::string("mass_") + name).get<double>(),
-                                   c.at("level").get<double>(), c.at("level_box").get<double>())});
+    const O7Level& c = claims.Of(name);
+    parts.push_back({name, CoreDomain(in), CorePredicate(loop, in.MassOf(name), c.level, c.level_box)});
   }
   return parts;
 }
 
 /// Divergence witness (theory §6): with d ≡ −d̄ and d̄ > k_p + k_d tanh λ, the loop drifts
 /// to e → ∞ (the quasi-equilibrium r* = artanh((d̄ − k_p)/k_d) exceeds λ). RK4 replay.
-json ReplayDivergence(const json& in, double e0, double r0, double dt, long steps) {
-  const double kp = in.at("kp"), kd = in.at("kd"), lam = in.at("lambda"), d = -in.at("d_bar").get<double>();
-  const double m = in.at("mass_m2");
+O7Replay ReplayDivergence(const O7Inputs& in, double e0, double r0, double dt, long steps) {
+  const double kp = in.kp, kd = in.kd, lam = in.lambda, d = -in.d_bar;
+  const double m = in.mass_m2;
   auto f = [&](double e, double r, double* de, double* dr) {
     *de = r - lam * std::tanh(e);
     *dr = (-kp * std::tanh(e) - kd * std::tanh(r) - d) / m;
@@ -103,7 +102,7 @@ json ReplayDivergence(const json& in, double e0, double r0, double dt, long step
     e += dt / 6 * (k1e + 2 * k2e + 2 * k3e + k4e);
     r += dt / 6 * (k1r + 2 * k2r + 2 * k3r + k4r);
   }
-  return {{"e0", e0}, {"r0", r0}, {"d", d}, {"dt", dt}, {"steps", steps}, {"e_final", e}, {"r_final", r}};
+  return {e0, r0, d, dt, steps, e, r};
 }
 
 /// d̄ > k_p + k_d tanh λ, certainly.
@@ -113,20 +112,19 @@ bool DivergenceCondition(const CoreLoop& loop) {
 
 Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
   Expectation e;
-  const json& in = ob.at("inputs");
-  const json& claims = ob.at("claims");
+  const O7Inputs in = O7Inputs::FromJson(ob.at("inputs"));
+  const O7Claims claims = O7Claims::FromJson(ob.at("claims"));
   const CoreLoop loop = LoopFrom(in);
   for (const char* name : {"m2", "m1"}) {
-    const json& c = claims.at(name);
-    const double box = LevelBox(loop, in.at(std::string("mass_") + name).get<double>(),
-                                in.at("e_box").get<double>(), in.at("r_box").get<double>());
-    if (box != c.at("level_box").get<double>()) e.problems.push_back(std::string(name) + ": level_box mismatch");
-    if (!(c.at("level").get<double>() < box)) e.problems.push_back(std::string(name) + ": level not below level_box");
-    const double bound = lyapunov::ArccoshExp(Interval(c.at("level").get<double>()) / loop.kp).upper();
-    if (bound != c.at("error_bound").get<double>()) e.problems.push_back(std::string(name) + ": error_bound mismatch");
+    const O7Level& c = claims.Of(name);
+    const double box = LevelBox(loop, in.MassOf(name), in.e_box, in.r_box);
+    if (box != c.level_box) e.problems.push_back(std::string(name) + ": level_box mismatch");
+    if (!(c.level < box)) e.problems.push_back(std::string(name) + ": level not below level_box");
+    const double bound = lyapunov::ArccoshExp(Interval(c.level) / loop.kp).upper();
+    if (bound != c.error_bound) e.problems.push_back(std::string(name) + ": error_bound mismatch");
   }
   for (const auto& part : parts) {
-    if (claims.at(part.name).at("certified").get<bool>() != part.proved) {
+    if (claims.Of(part.name).certified != part.proved) {
       e.problems.push_back(part.name + ": 'certified' does not match the replayed boxes");
     }
   }
@@ -134,9 +132,9 @@ Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::ve
   e.verdict = !parts.empty() && parts.front().proved ? Verdict::kProved : Verdict::kInconclusive;
   const json& w = ob.at("witness");
   if (!w.is_null()) {
-    const json& r = w.at("replay");
-    const json again = ReplayDivergence(in, r.at("e0"), r.at("r0"), r.at("dt"), r.at("steps"));
-    if (again != r || !DivergenceCondition(loop) || !(again.at("e_final").get<double>() > in.at("e_box").get<double>())) {
+    const O7Replay r = O7Replay::FromJson(w.at("replay"));
+    const O7Replay again = ReplayDivergence(in, r.e0, r.r0, r.dt, r.steps);
+    if (again.ToJson() != w.at("replay") || !DivergenceCondition(loop) || !(again.e_final > in.e_box)) {
       e.problems.push_back("the divergence witness does not replay");
     } else {
       e.verdict = Verdict::kRefuted;
@@ -146,10 +144,10 @@ Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::ve
 }
 
 /// Smallest provable ℓ by bisection (geometric once bracketed); fills the part's claims.
-ProofPart Bisect(const CoreLoop& loop, const json& in, const char* name, const BnbOptions& options,
-                 json* claims) {
-  const double m = in.at(std::string("mass_") + name).get<double>();
-  const double box = LevelBox(loop, m, in.at("e_box").get<double>(), in.at("r_box").get<double>());
+ProofPart Bisect(const CoreLoop& loop, const O7Inputs& in, const char* name, const BnbOptions& options,
+                 O7Level* claims) {
+  const double m = in.MassOf(name);
+  const double box = LevelBox(loop, m, in.e_box, in.r_box);
   const Box domain = CoreDomain(in);
   BnbOptions opt = options;
   opt.label = std::string("O7/") + name;
@@ -189,16 +187,20 @@ ProofPart Bisect(const CoreLoop& loop, const json& in, const char* name, const B
     }
   }
   const double bound = lyapunov::ArccoshExp(Interval(hi) / loop.kp).upper();
-  (*claims)[name] = {{"level", hi}, {"level_box", box}, {"error_bound", bound},
-                     {"unprovable_below", lo}, {"bisection_steps", tries}};
-  if (!cut_short.empty()) (*claims)[name]["bisection_cut_short"] = cut_short;
+  claims->level = hi;
+  claims->level_box = box;
+  claims->error_bound = bound;
+  claims->unprovable_below = lo;
+  claims->bisection_steps = tries;
+  claims->bisection_cut_short = cut_short;
+  claims->certified = best.verdict == Verdict::kProved;
   return {name, std::move(best)};
 }
 
 }  // namespace
 
 void AddO7Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
-  table->push_back({"O7.core", {CoreParts, ExpectO7}});
+  table->push_back({recipe::kO7Core, {CoreParts, ExpectO7}});
 }
 
 void DefaultCoreBox(const VehicleGroup& group, Eigen::Vector3d* e_bar, Eigen::Vector3d* r_bar) {
@@ -217,8 +219,8 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
   const char* const names[4] = {"x", "y", "z", "all"};
   const int k = axis < 3 ? axis : 0;
   Obligation o;
-  o.id = std::string("O7.core") + (axis < 3 ? std::string("_") + names[axis] : "") + GroupSuffix(group);
-  o.recipe = "O7.core";
+  o.id = std::string(recipe::kO7Core) + (axis < 3 ? std::string("_") + names[axis] : "") + GroupSuffix(group);
+  o.recipe = recipe::kO7Core;
   o.spec_section = "docs/theory.md §6.7 (O7)";
   o.statement = "SIMPLIFIED core loop (one zeta axis, nominal model, NN off, rho^ = 0, |d| <= d_bar): "
                 "sup_d dV_core/dt < 0 on {level <= V_core <= level_box} within B = {|e| <= e_box, "
@@ -228,18 +230,25 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
              "bisection; V_core with m = m2 (part m2) and with m = m1 (part m1)";
   o.hypothesis = "certificate for the simplified loop only (not the full closed loop)";
   o.margin_unit = "W (min of -sup_d dV/dt over the region)";
-  o.inputs = {{"axis", names[axis]}, {"kp", g.kp[k]}, {"kd", g.kd[k]}, {"lambda", g.lambda[k]},
-              {"d_bar", group.f_dist_bound},
-              {"mass_m2", std::max({p.m11, p.m66 / l2, p.m55 / l2})},
-              {"mass_m1", std::min({p.m11, p.m66 / l2, p.m55 / l2})},
-              {"e_box", e_box}, {"r_box", r_box}};
-  const CoreLoop loop = LoopFrom(o.inputs);
-  o.parts.push_back(Bisect(loop, o.inputs, "m2", options, &o.claims));
-  o.parts.push_back(Bisect(loop, o.inputs, "m1", options, &o.claims));
-  for (const auto& part : o.parts) o.claims[part.name]["certified"] = part.result.verdict == Verdict::kProved;
+  O7Inputs in;
+  in.axis = names[axis];
+  in.kp = g.kp[k];
+  in.kd = g.kd[k];
+  in.lambda = g.lambda[k];
+  in.d_bar = group.f_dist_bound;
+  in.mass_m2 = std::max({p.m11, p.m66 / l2, p.m55 / l2});
+  in.mass_m1 = std::min({p.m11, p.m66 / l2, p.m55 / l2});
+  in.e_box = e_box;
+  in.r_box = r_box;
+  o.inputs = in.ToJson();
+  const CoreLoop loop = LoopFrom(in);
+  O7Claims claims;
+  o.parts.push_back(Bisect(loop, in, "m2", options, &claims.m2));
+  o.parts.push_back(Bisect(loop, in, "m1", options, &claims.m1));
+  o.claims = claims.ToJson();
   if (DivergenceCondition(loop)) {
-    const json replay = ReplayDivergence(o.inputs, e_box, 0.0, 0.01, 100000);
-    if (replay.at("e_final").get<double>() > e_box) o.witness = {{"replay", replay}};
+    const O7Replay replay = ReplayDivergence(in, e_box, 0.0, 0.01, 100000);
+    if (replay.e_final > e_box) o.witness = {{"replay", replay.ToJson()}};
   }
   const bool proved = o.parts.front().result.verdict == Verdict::kProved;
   o.verdict = !o.witness.is_null() ? Verdict::kRefuted : proved ? Verdict::kProved : Verdict::kInconclusive;
@@ -256,9 +265,9 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
     o.details["blocking"] = o.parts.front().result.blocking;
   }
   for (const char* part : {"m2", "m1"}) {
-    if (o.claims.at(part).contains("bisection_cut_short")) {
+    if (!claims.Of(part).bisection_cut_short.empty()) {
       o.details[std::string("level_not_minimised_") + part] =
-          "bisection cut short (" + o.claims.at(part).at("bisection_cut_short").get<std::string>() +
+          "bisection cut short (" + claims.Of(part).bisection_cut_short +
           "): the level is certified but a smaller one was not tried";
     }
   }

@@ -5,6 +5,7 @@
 
 #include "common/interrupt.hpp"
 #include "verification/obligations.hpp"
+#include "verification/results.hpp"
 
 namespace auvform {
 namespace verification {
@@ -19,8 +20,9 @@ namespace {
 SectorBox ChooseSectorBox(const VehicleGroup& group, const Obligation& o4) {
   SectorBox box;
   if (o4.verdict == Verdict::kProved) {
-    box.e_bar = NumberFrom(o4.claims.at("e_bar")[1]);
-    box.r_bar = NumberFrom(o4.claims.at("r_bar")[1]);
+    const O4Claims claims = O4Claims::FromJson(o4.claims);
+    box.e_bar = claims.e_bar->hi;
+    box.r_bar = claims.r_bar->hi;
     box.source = "the semi-global level set {V <= V_bar} of " + o4.id;
     return box;
   }
@@ -60,7 +62,7 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
     bool box_free = true, joint_free = true;
     for (const auto& o : o3) {
       const bool proved = o.verdict == Verdict::kProved;
-      (o.recipe == "O3.box" ? box_free : joint_free) &= proved;
+      (o.recipe == recipe::kO3Box ? box_free : joint_free) &= proved;
     }
     add(std::move(o3));
     Obligation o4 = RunO4(group, box_free || joint_free);

@@ -121,9 +121,10 @@ struct RunFigures {
 /// Threshold of the settle time and of the tests (issue 3) [m].
 inline constexpr double kFormationTolerance = 0.5;
 
-/// Runs the closed loop for t_final seconds and reduces every step to RunFigures.
-inline RunFigures RunScenario(const FormationScenario& sc, double t_final) {
-  const FormationSystem sys = MakeSystem(sc);
+/// Runs a closed loop (any System of model/simulator.hpp) for t_final seconds and reduces
+/// every step to RunFigures.
+template <class System>
+RunFigures RunSystem(const System& sys, double t_final) {
   const IntegratorSettings st = DefaultIntegrator(t_final);
   const int n = sys.vehicle_count();
   RunFigures fig;
@@ -162,6 +163,11 @@ inline RunFigures RunScenario(const FormationScenario& sc, double t_final) {
         lv < 0.0 ? 0.0 : lv + st.dt;
   }
   return fig;
+}
+
+/// RunSystem on the closed loop of `sc`.
+inline RunFigures RunScenario(const FormationScenario& sc, double t_final) {
+  return RunSystem(MakeSystem(sc), t_final);
 }
 
 }  // namespace test

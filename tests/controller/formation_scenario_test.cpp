@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tests/controller/default_scenario.hpp"
+#include "tests/controller/faulty_controller.hpp"
 #include "model/simulate.hpp"
 
 namespace auvform {
@@ -40,16 +41,24 @@ const test::RunFigures& Run(Variant variant) {
   const auto found = cache.find(variant);
   if (found != cache.end()) return found->second;
   test::FormationScenario sc = test::DefaultScenario(kHorizon);
+  // A wrong sign is injected by the test-only wrapper tests/controller/faulty_controller.hpp.
+  auto faulty = [&](test::LawFault fault) {
+    const ClosedLoopSystem<test::FaultyController> sys(
+        sc.fleet, test::FaultyController(FormationController(sc.formation, sc.fleet), fault));
+    return test::RunSystem(sys, kHorizon);
+  };
+  test::RunFigures figures;
   switch (variant) {
-    case Variant::kFull: break;
+    case Variant::kFull: figures = test::RunScenario(sc, kHorizon); break;
     case Variant::kNnOff:
       for (auto& v : sc.formation.vehicles) v.nn_enabled = false;
+      figures = test::RunScenario(sc, kHorizon);
       break;
-    case Variant::kFlipKd: sc.formation.flips.kd = true; break;
-    case Variant::kFlipNnOutput: sc.formation.flips.nn_output = true; break;
-    case Variant::kFlipWLaw: sc.formation.flips.w_law = true; break;
+    case Variant::kFlipKd: figures = faulty(test::LawFault::kFlipKd); break;
+    case Variant::kFlipNnOutput: figures = faulty(test::LawFault::kFlipNnOutput); break;
+    case Variant::kFlipWLaw: figures = faulty(test::LawFault::kFlipWLaw); break;
   }
-  return cache.emplace(variant, test::RunScenario(sc, kHorizon)).first->second;
+  return cache.emplace(variant, std::move(figures)).first->second;
 }
 
 TEST_CASE("default scenario: every vehicle holds its slot within 0.5 m from t = 100 s to 400 s", "[controller][scenario]") {

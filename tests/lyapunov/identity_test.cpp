@@ -9,6 +9,7 @@
 
 #include "lyapunov/point_check.hpp"
 #include "tests/common/rc_support.hpp"
+#include "tests/controller/faulty_controller.hpp"
 #include "tests/lyapunov/lyapunov_fixtures.hpp"
 #include "model/simulate.hpp"
 
@@ -92,17 +93,37 @@ TEST_CASE("F and dV_e/dt identities hold to rounding on random scenarios") {
       16);
 }
 
-/// Every vehicle's checks after a run of the default scenario with a fault.
-test::MonitoredRun RunWithFault(SignFlips flips, lyapunov::ModelFaults faults = {}) {
-  test::FormationScenario sc = test::DefaultScenario(kHorizon);
-  sc.formation.flips = flips;
-  return test::RunMonitored(sc, kHorizon, faults);
+/// Every vehicle's checks after a run of the default scenario whose simulated law has a
+/// wrong sign (the test-only wrapper tests/controller/faulty_controller.hpp); the monitor
+/// checks against the correct law.
+test::MonitoredRun RunWithFault(test::LawFault fault) {
+  const test::FormationScenario sc = test::DefaultScenario(kHorizon);
+  const ClosedLoopSystem<test::FaultyController> sys(
+      sc.fleet, test::FaultyController(FormationController(sc.formation, sc.fleet), fault));
+  return test::RunMonitoredSystem(sc, sys, kHorizon, &lyapunov::CalcSecondOrderModel);
+}
+
+/// CalcSecondOrderModel with the sign of Ṫ₁g in J̇ν + δ̇ reversed (theory §2): h and F
+/// change by +2MṪ₁g, Ṫ₁g = T₁[Ω]×g.
+lyapunov::SecondOrderModel WrongJdotModel(const AuvParams<double>& params,
+                                          const VehicleControlConfig& gains,
+                                          const VehicleSignals<double>& signals,
+                                          const PlantState<double>& x,
+                                          const PlantState<double>& x_dot,
+                                          const DisturbanceVec<double>& tau_w,
+                                          const Eigen::Vector3d& target_acceleration) {
+  lyapunov::SecondOrderModel m = lyapunov::CalcSecondOrderModel(
+      params, gains, signals, x, x_dot, tau_w, target_acceleration);
+  const Eigen::Vector3d jdot_g =
+      signals.T1 * (CrossMatrix(CalcBodyAngularVelocity(x)) * CalcOutputBodyVelocity(x, gains.L));
+  m.h += 2.0 * m.M * jdot_g;
+  m.F += 2.0 * m.M * jdot_g;
+  return m;
 }
 
 TEST_CASE("a wrong sign of the K_d term makes the dV_e/dt identity check fail") {
-  SignFlips flips;
-  flips.kd = true;
-  const test::MonitoredRun run = RunWithFault(flips);
+  const test::MonitoredRun run = RunWithFault(test::LawFault::kFlipKd);
+  REQUIRE(run.result.vehicles.size() == 4);
   for (const auto& v : run.result.vehicles) {
     INFO(v.name);
     CHECK(v.dvdt_check.verdict == Verdict::kRefuted);
@@ -112,9 +133,8 @@ TEST_CASE("a wrong sign of the K_d term makes the dV_e/dt identity check fail") 
 }
 
 TEST_CASE("a wrong sign of the NN output makes the dV_e/dt identity check fail") {
-  SignFlips flips;
-  flips.nn_output = true;
-  const test::MonitoredRun run = RunWithFault(flips);
+  const test::MonitoredRun run = RunWithFault(test::LawFault::kFlipNnOutput);
+  REQUIRE(run.result.vehicles.size() == 4);
   for (const auto& v : run.result.vehicles) {
     INFO(v.name);
     CHECK(v.dvdt_check.verdict == Verdict::kRefuted);
@@ -125,9 +145,8 @@ TEST_CASE("a wrong sign of the NN output makes the dV_e/dt identity check fail")
 
 TEST_CASE("a wrong sign in the W tuning law leaves both identities intact") {
   // The identities involve the control law, not the tuning laws: the checks are specific.
-  SignFlips flips;
-  flips.w_law = true;
-  const test::MonitoredRun run = RunWithFault(flips);
+  const test::MonitoredRun run = RunWithFault(test::LawFault::kFlipWLaw);
+  REQUIRE(run.result.vehicles.size() == 4);
   for (const auto& v : run.result.vehicles) {
     INFO(v.name);
     CHECK(v.dvdt_check.verdict == Verdict::kProved);
@@ -136,9 +155,9 @@ TEST_CASE("a wrong sign in the W tuning law leaves both identities intact") {
 }
 
 TEST_CASE("a wrong sign of the J-dot term in F_model makes the F check fail") {
-  lyapunov::ModelFaults faults;
-  faults.flip_jdot_term = true;
-  const test::MonitoredRun run = RunWithFault(SignFlips{}, faults);
+  const test::MonitoredRun run =
+      test::RunMonitored(test::DefaultScenario(kHorizon), kHorizon, &WrongJdotModel);
+  REQUIRE(run.result.vehicles.size() == 4);
   for (const auto& v : run.result.vehicles) {
     INFO(v.name);
     CHECK(v.f_check.verdict == Verdict::kRefuted);

@@ -25,13 +25,14 @@ struct MonitoredRun {
   std::string error;
 };
 
-/// Simulates `sc` with the monitor observing every step (a SimulationError ends the run
-/// early; the checks up to it are kept).
-inline MonitoredRun RunMonitored(const FormationScenario& sc, double horizon,
-                                 lyapunov::ModelFaults faults = {}) {
+/// Simulates the closed loop `sys` (that of `sc`, or in the tests one with a deliberately
+/// wrong law) with the monitor of `sc` observing every step; `model` is the monitor's
+/// second-order model. A SimulationError ends the run early; the checks up to it are kept.
+template <class System>
+MonitoredRun RunMonitoredSystem(const FormationScenario& sc, const System& sys, double horizon,
+                                lyapunov::SecondOrderModelFn model) {
   const IntegratorSettings st = ShortIntegrator(horizon);
-  lyapunov::TrajectoryMonitor monitor(sc.fleet, sc.formation, st, faults);
-  const FormationSystem sys = MakeSystem(sc);
+  lyapunov::TrajectoryMonitor monitor(sc.fleet, sc.formation, st, model);
   Eigen::VectorXd y = sys.InitialState();
   MonitoredRun run;
   try {
@@ -42,6 +43,13 @@ inline MonitoredRun RunMonitored(const FormationScenario& sc, double horizon,
   }
   run.result = monitor.Finish(!run.failed);
   return run;
+}
+
+/// RunMonitoredSystem on the closed loop of `sc` itself.
+inline MonitoredRun RunMonitored(
+    const FormationScenario& sc, double horizon,
+    lyapunov::SecondOrderModelFn model = &lyapunov::CalcSecondOrderModel) {
+  return RunMonitoredSystem(sc, MakeSystem(sc), horizon, model);
 }
 
 /// The control block of scenarios/semi_global.yaml: c = 13.671 < 0.6·30 = 18.

@@ -18,7 +18,7 @@ endforeach()
 # wall-time budget several times slower and so certify different (looser) bounds.
 add_library(auvform_baseline_figures STATIC baseline_figures.cpp)
 target_include_directories(auvform_baseline_figures PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(auvform_baseline_figures PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(auvform_baseline_figures PUBLIC auvform_verification nlohmann_json::nlohmann_json)
 add_executable(reliability_baseline_test baseline_test.cpp)
 target_link_libraries(reliability_baseline_test PRIVATE auvform_test_main auvform_baseline_figures)
 target_compile_definitions(reliability_baseline_test PRIVATE

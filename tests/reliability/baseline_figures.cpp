@@ -11,6 +11,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "verification/obligation.hpp"
+#include "verification/results.hpp"
+
 namespace auvform::baseline {
 namespace {
 
@@ -63,29 +66,27 @@ void AddLyapunov(const json& lyapunov, std::vector<Figure>* out) {
   }
 }
 
-/// The upper end of a stored interval [lo, hi] (or the number itself).
-json Upper(const json& j) { return j.is_array() ? j.at(1) : j; }
-
 void AddVerification(const json& certificate, std::vector<Figure>* out) {
-  for (const json& o : certificate.at("obligations")) {
-    const std::string p = "verify." + o.at("id").get<std::string>() + ".";
-    const std::string recipe = o.at("recipe");
-    const json& c = o.at("claims");
-    out->push_back({p + "verdict", o.at("verdict"), ""});
-    if (recipe == "O3.box" || recipe == "O3.joint") {
-      const std::string unit = o.value("margin_unit", "");
-      out->push_back({p + "attained", c.at("attained"), unit});
-      out->push_back({p + "certified_sup", c.at("certified_sup"), unit});
-    } else if (recipe == "O4.ultimate_bound") {
-      out->push_back({p + "c", Upper(c.at("c")), "W"});
-      out->push_back({p + "threshold", c.at("threshold").at(0), "W"});
-      if (c.contains("r_inf")) out->push_back({p + "r_inf", Upper(c.at("r_inf")), "m/s"});
-    } else if (recipe == "O7.core") {
+  namespace ver = verification;
+  for (const ver::StoredObligation& o : ver::StoredObligationsOf(certificate)) {
+    const std::string p = "verify." + o.id + ".";
+    out->push_back({p + "verdict", VerdictName(o.verdict), ""});
+    if (o.IsO3()) {
+      const ver::O3Claims c = o.o3_claims();
+      out->push_back({p + "attained", c.attained, o.margin_unit});
+      out->push_back({p + "certified_sup", c.certified_sup, o.margin_unit});
+    } else if (o.recipe == ver::recipe::kO4UltimateBound) {
+      const ver::O4Claims c = o.o4_claims();
+      out->push_back({p + "c", ver::NumberJson(c.c.hi), "W"});
+      out->push_back({p + "threshold", ver::NumberJson(c.threshold.lo), "W"});
+      if (c.r_inf) out->push_back({p + "r_inf", ver::NumberJson(c.r_inf->hi), "m/s"});
+    } else if (o.recipe == ver::recipe::kO7Core) {
+      const ver::O7Claims claims = o.o7_claims();
       for (const char* part : {"m2", "m1"}) {
-        const json& m = c.at(part);
-        out->push_back({p + part + ".certified", m.at("certified"), ""});
-        out->push_back({p + part + ".level", m.at("level"), "W"});
-        out->push_back({p + part + ".error_bound", m.at("error_bound"), "m"});
+        const ver::O7Level& m = claims.Of(part);
+        out->push_back({p + part + ".certified", m.certified, ""});
+        out->push_back({p + part + ".level", m.level, "W"});
+        out->push_back({p + part + ".error_bound", m.error_bound, "m"});
       }
     }
   }

@@ -14,3 +14,5 @@ auvform_add_test(verification_certificate_test SOURCES certificate_test.cpp
 auvform_add_test(verification_verify_cli_test SOURCES verify_cli_test.cpp
                  LIBS auvform_common nlohmann_json::nlohmann_json)
 add_dependencies(verification_verify_cli_test auvform)
+# Typed obligation results (issue 12): round trips, renamed keys, recipe-checked views.
+auvform_add_test(verification_results_test SOURCES results_test.cpp LIBS auvform_verification)
