@@ -6,10 +6,15 @@ include(Catch)
 add_library(auvform_test_main STATIC test_main.cpp)
 target_link_libraries(auvform_test_main PUBLIC Catch2::Catch2 rapidcheck rapidcheck_catch)
 
-# auvform_add_test(NAME SOURCES... LIBS ...): one executable, discovered by ctest.
+# auvform_add_test(NAME SOURCES... LIBS ...): one executable per tested folder, discovered
+# by ctest test case by test case. Its sources compile as unity batches (AUVFORM_UNITY), so
+# each test file keeps its file-local names in a namespace of its own (<file>_file).
 function(auvform_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  if(AUVFORM_UNITY)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+  endif()
   target_link_libraries(${name} PRIVATE auvform_test_main ${ARG_LIBS})
   # Test helpers are included as "tests/<dir>/..." from any test.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})

@@ -8,7 +8,7 @@
 #include "tests/common/cli_support.hpp"
 
 namespace auvform {
-namespace {
+namespace cli_test_file {
 
 using Catch::Contains;
 using test::RunAuvform;
@@ -141,5 +141,5 @@ TEST_CASE("the adversary section is checked key by key") {
                           Contains("adversary.horizon"));
 }
 
-}  // namespace
+}  // namespace cli_test_file
 }  // namespace auvform

@@ -12,7 +12,7 @@
 #include "tests/controller/default_scenario.hpp"
 
 namespace auvform {
-namespace {
+namespace law_agreement_test_file {
 
 /// The default scenario after 3 s of flight, with vehicle 1's estimates pushed past their
 /// balls and vehicle 2's ρ̂ below 0, so the clamps and the projection are active.
@@ -97,5 +97,5 @@ TEST_CASE("controller, Lyapunov monitor and adversary evaluate the law identical
         Approx(c.vehicle(1).v_max).epsilon(1e-14));
 }
 
-}  // namespace
+}  // namespace law_agreement_test_file
 }  // namespace auvform

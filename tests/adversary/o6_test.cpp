@@ -13,7 +13,7 @@
 
 namespace auvform {
 namespace adversary {
-namespace {
+namespace o6_test_file {
 
 using Catch::Contains;
 
@@ -109,6 +109,6 @@ TEST_CASE("O6 compares J* with the envelope bound recomputed from V_bar, alpha, 
   }
 }
 
-}  // namespace
+}  // namespace o6_test_file
 }  // namespace adversary
 }  // namespace auvform

@@ -13,7 +13,7 @@
 
 namespace auvform {
 namespace adversary {
-namespace {
+namespace problem_test_file {
 
 /// theory §8 with every output point ζ on its slot, heading along the helix (ψ = π/2):
 /// a gentle start, so the short-horizon checks do not sit on actuator-saturation switches.
@@ -206,6 +206,6 @@ TEST_CASE("CheckConfig rejects settings that do not fit the scenario") {
   CHECK_THAT(problem->message, Catch::Contains("follower2") && Catch::Contains("d_bar"));
 }
 
-}  // namespace
+}  // namespace problem_test_file
 }  // namespace adversary
 }  // namespace auvform

@@ -11,7 +11,7 @@
 
 namespace auvform {
 namespace adversary {
-namespace {
+namespace search_test_file {
 
 AdversaryProblem SmallProblem() {
   const test::FormationScenario sc = test::DefaultScenario(3.0);
@@ -147,6 +147,6 @@ TEST_CASE("the comparison table divides by the random search's J, or shows '-' w
   }
 }
 
-}  // namespace
+}  // namespace search_test_file
 }  // namespace adversary
 }  // namespace auvform

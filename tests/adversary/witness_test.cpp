@@ -11,7 +11,7 @@
 
 namespace auvform {
 namespace adversary {
-namespace {
+namespace witness_test_file {
 
 using Catch::Contains;
 
@@ -147,6 +147,6 @@ TEST_CASE("malformed or mismatched witnesses are rejected with file, line and co
   }
 }
 
-}  // namespace
+}  // namespace witness_test_file
 }  // namespace adversary
 }  // namespace auvform

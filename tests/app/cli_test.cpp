@@ -5,7 +5,7 @@
 #include "tests/common/cli_support.hpp"
 
 namespace auvform {
-namespace {
+namespace cli_test_file {
 
 using test::RunAuvform;
 using test::TempDir;
@@ -169,5 +169,5 @@ TEST_CASE("simulate --ablation writes ablation.json with three variants", "[cli]
   CHECK(test::ListDir(dir / "abl") == std::vector<std::string>{"ablation.json"});
 }
 
-}  // namespace
+}  // namespace cli_test_file
 }  // namespace auvform

@@ -1,3 +1,4 @@
-auvform_add_test(common_interval_test SOURCES interval_test.cpp LIBS auvform_model)
-auvform_add_test(common_interval_functions_test SOURCES interval_functions_test.cpp LIBS auvform_model)
-auvform_add_test(common_atomic_file_test SOURCES atomic_file_test.cpp LIBS auvform_common)
+# The scalar layer: outward-rounded intervals, their elementary functions, atomic files.
+auvform_add_test(common_tests
+  SOURCES interval_test.cpp interval_functions_test.cpp atomic_file_test.cpp
+  LIBS auvform_model)

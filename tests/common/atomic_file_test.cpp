@@ -4,7 +4,7 @@
 #include "tests/common/cli_support.hpp"
 
 namespace auvform {
-namespace {
+namespace atomic_file_test_file {
 
 TEST_CASE("atomic writes replace the file and leave no temporary", "[atomic_file]") {
   test::TempDir dir;
@@ -39,5 +39,5 @@ TEST_CASE("output directories are created with parents or rejected clearly", "[a
   }
 }
 
-}  // namespace
+}  // namespace atomic_file_test_file
 }  // namespace auvform

@@ -19,7 +19,7 @@
 #include "tests/common/rc_support.hpp"
 
 namespace auvform {
-namespace {
+namespace interval_functions_test_file {
 
 using Box = std::pair<double, double>;
 using test::LogUniform;
@@ -192,5 +192,5 @@ TEST_CASE("sin/cos of wide boxes and extrema are exact where they must be", "[in
   CHECK(sqrt(Interval(-1.0, 4.0)).lower() == 0.0);
 }
 
-}  // namespace
+}  // namespace interval_functions_test_file
 }  // namespace auvform

@@ -14,7 +14,7 @@
 #include "common/math.hpp"
 
 namespace auvform {
-namespace {
+namespace interval_test_file {
 
 // Rounding-safe sign tests of lower·k − 1 (k a small integer): fma rounds the exact
 // product-minus-one once, and rounding to nearest never changes the sign of a nonzero
@@ -141,5 +141,5 @@ TEST_CASE("math::Select hulls an undecided branch", "[interval]") {
   CHECK(clamped.upper() == 300.0);
 }
 
-}  // namespace
+}  // namespace interval_test_file
 }  // namespace auvform

@@ -1,15 +1,15 @@
-# Formation-controller tests (issue 3). One executable per concept; the default-scenario
-# helpers (default_scenario.hpp, trajectory_samples.hpp) build docs/theory.md §8 in C++.
-# no_malloc_test defines EIGEN_RUNTIME_NO_MALLOC before any Eigen include, so it must
-# stay a separate executable.
-# It replaces the global operator new/delete, which AddressSanitizer interposes itself (ASan
-# then reports alloc-dealloc-mismatch on Catch's own objects), so the sanitizer tree leaves
-# it out; it runs in the Release tree.
-set(controller_tests transformation projection formation_scenario controller_scalars controller_config)
+# Formation-controller tests (issue 3); the default-scenario helpers (default_scenario.hpp,
+# trajectory_samples.hpp) build docs/theory.md §8 in C++. no_malloc_test replaces the
+# global operator new/delete, which AddressSanitizer interposes itself (ASan then reports
+# alloc-dealloc-mismatch on Catch's own objects), so the sanitizer tree leaves it out; it
+# runs in the Release tree.
+auvform_add_test(controller_tests
+  SOURCES transformation_test.cpp projection_test.cpp formation_scenario_test.cpp
+          controller_scalars_test.cpp controller_config_test.cpp
+  LIBS auvform_controller)
+# Its own executable: it defines EIGEN_RUNTIME_NO_MALLOC before Eigen (no shared header,
+# no unity batch); not under the sanitizers, whose allocator hooks it would trip.
 if(NOT AUVFORM_SANITIZE)
-  list(APPEND controller_tests no_malloc)
+  auvform_add_test(controller_no_malloc_test SOURCES no_malloc_test.cpp LIBS auvform_controller)
+  set_target_properties(controller_no_malloc_test PROPERTIES UNITY_BUILD OFF)
 endif()
-foreach(name ${controller_tests})
-  string(REGEX REPLACE "^controller_" "" short ${name})
-  auvform_add_test(controller_${short}_test SOURCES ${name}_test.cpp LIBS auvform_controller)
-endforeach()

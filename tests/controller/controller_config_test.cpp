@@ -11,7 +11,7 @@
 #include "tests/controller/default_scenario.hpp"
 
 namespace auvform {
-namespace {
+namespace controller_config_test_file {
 
 /// The message of the std::invalid_argument thrown by the constructor for the default
 /// scenario modified by `edit`; fails the test if none is thrown.
@@ -112,5 +112,5 @@ TEST_CASE("an unusable waypoint reference is rejected", "[controller][config]") 
              Contains("at least 2 points"));
 }
 
-}  // namespace
+}  // namespace controller_config_test_file
 }  // namespace auvform

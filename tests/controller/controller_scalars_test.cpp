@@ -14,7 +14,7 @@
 #include "tests/controller/trajectory_samples.hpp"
 
 namespace auvform {
-namespace {
+namespace controller_scalars_test_file {
 
 using test::FormationSystem;
 
@@ -146,5 +146,5 @@ TEST_CASE("Interval: the enclosure of a box near the trajectory contains the dou
   }, 60);
 }
 
-}  // namespace
+}  // namespace controller_scalars_test_file
 }  // namespace auvform

@@ -14,7 +14,7 @@
 #include "model/simulate.hpp"
 
 namespace auvform {
-namespace {
+namespace formation_scenario_test_file {
 
 constexpr double kHorizon = 400.0;  // s (theory §8)
 /// A wrong controller must be at least this many times worse in late error (issue 3).
@@ -148,5 +148,5 @@ TEST_CASE("two runs of the default scenario are bit-identical", "[controller][sc
   CHECK((first.first.back() - first.first.front()).norm() > 10.0);
 }
 
-}  // namespace
+}  // namespace formation_scenario_test_file
 }  // namespace auvform

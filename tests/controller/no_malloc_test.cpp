@@ -64,7 +64,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 #include "model/simulate.hpp"
 
 namespace auvform {
-namespace {
+namespace no_malloc_test_file {
 
 std::string FirstFailureTrace() {
   std::ostringstream s;
@@ -137,5 +137,5 @@ TEST_CASE("the double closed-loop derivative does not allocate", "[controller][m
   CheckScenario(no_nn, "NN off");
 }
 
-}  // namespace
+}  // namespace no_malloc_test_file
 }  // namespace auvform

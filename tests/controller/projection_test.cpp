@@ -15,7 +15,7 @@
 #include "model/simulate.hpp"
 
 namespace auvform {
-namespace {
+namespace projection_test_file {
 
 constexpr double kWMax = 5.0;    // W_M
 constexpr double kRhoMax = 5.0;  // ρ_M [N]
@@ -167,5 +167,5 @@ TEST_CASE("the control law uses estimates clamped to their balls", "[controller]
   }
 }
 
-}  // namespace
+}  // namespace projection_test_file
 }  // namespace auvform

@@ -17,7 +17,7 @@
 #include "tests/controller/trajectory_samples.hpp"
 
 namespace auvform {
-namespace {
+namespace transformation_test_file {
 
 /// T₁ = R_z(ψ) R_y(θ) built independently of CalcRotationT1, from Eigen's rotations.
 Eigen::Matrix3d ReferenceT1(double theta, double psi) {
@@ -136,5 +136,5 @@ TEST_CASE("Mdot, zeta_dot and zeta_ddot match central differences along the clos
   }
 }
 
-}  // namespace
+}  // namespace transformation_test_file
 }  // namespace auvform

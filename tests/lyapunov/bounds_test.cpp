@@ -12,7 +12,7 @@
 
 namespace auvform {
 namespace lyapunov {
-namespace {
+namespace bounds_test_file {
 
 VehicleControlConfig DefaultGains() { return VehicleControlConfig{}; }  // theory §8
 
@@ -187,6 +187,6 @@ TEST_CASE("Interval bounds enclose the double ones for random gains", "[lyapunov
   });
 }
 
-}  // namespace
+}  // namespace bounds_test_file
 }  // namespace lyapunov
 }  // namespace auvform

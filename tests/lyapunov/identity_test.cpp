@@ -14,7 +14,7 @@
 #include "model/simulate.hpp"
 
 namespace auvform {
-namespace {
+namespace identity_test_file {
 
 constexpr double kHorizon = 5.0;  // s
 
@@ -247,5 +247,5 @@ TEST_CASE("the disturbance part of F matches F - F(tau_w = 0) with rotating offs
       8);
 }
 
-}  // namespace
+}  // namespace identity_test_file
 }  // namespace auvform

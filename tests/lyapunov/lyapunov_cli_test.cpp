@@ -10,7 +10,7 @@
 #include "tests/common/cli_support.hpp"
 
 namespace auvform {
-namespace {
+namespace lyapunov_cli_test_file {
 
 using Json = nlohmann::json;
 
@@ -88,5 +88,5 @@ TEST_CASE("lyapunov rejects an open-loop scenario with exit 2", "[cli]") {
   CHECK(r.err.find("formation scenario") != std::string::npos);
 }
 
-}  // namespace
+}  // namespace lyapunov_cli_test_file
 }  // namespace auvform

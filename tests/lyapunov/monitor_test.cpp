@@ -14,7 +14,7 @@
 #include "model/simulate.hpp"
 
 namespace auvform {
-namespace {
+namespace monitor_test_file {
 
 using Json = nlohmann::ordered_json;
 
@@ -197,5 +197,5 @@ TEST_CASE("A0 maxima and saturation time agree with an independent pass over the
   }
 }
 
-}  // namespace
+}  // namespace monitor_test_file
 }  // namespace auvform

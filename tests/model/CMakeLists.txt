@@ -1,5 +1,5 @@
-# Model and simulator tests (issue 2). Each file is its own executable so a failing
-# property points at one concept.
-foreach(name auv_dynamics energy simulator disturbance open_loop)
-  auvform_add_test(model_${name}_test SOURCES ${name}_test.cpp LIBS auvform_controller)
-endforeach()
+# Model and simulator tests (issue 2): dynamics, energy, simulator, disturbances, open loop.
+auvform_add_test(model_tests
+  SOURCES auv_dynamics_test.cpp energy_test.cpp simulator_test.cpp disturbance_test.cpp
+          open_loop_test.cpp
+  LIBS auvform_controller)

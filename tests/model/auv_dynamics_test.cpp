@@ -11,7 +11,7 @@
 #include "tests/model/model_fixtures.hpp"
 
 namespace auvform {
-namespace {
+namespace auv_dynamics_test_file {
 
 template <class T, int N>
 Eigen::Matrix<T, N, 1> Convert(const Eigen::Matrix<double, N, 1>& x) {
@@ -207,5 +207,5 @@ TEST_CASE("AutoDiff derivatives of the plant match central differences", "[model
   }
 }
 
-}  // namespace
+}  // namespace auv_dynamics_test_file
 }  // namespace auvform

@@ -14,7 +14,7 @@
 #include "tests/common/rc_support.hpp"
 
 namespace auvform {
-namespace {
+namespace disturbance_test_file {
 
 using test::LogUniform;
 using test::Uniform;
@@ -240,5 +240,5 @@ TEST_CASE("a vehicle disturbance evaluates its five channels", "[model][disturba
   for (int k = 0; k < 5; ++k) CHECK(v[k] == k + 1.0);
 }
 
-}  // namespace
+}  // namespace disturbance_test_file
 }  // namespace auvform

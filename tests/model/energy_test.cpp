@@ -11,7 +11,7 @@
 #include "tests/model/model_fixtures.hpp"
 
 namespace auvform {
-namespace {
+namespace energy_test_file {
 
 /// Σ_i |ν_i|·(Σ |forces of equation i|) + |ρg∇GM_L sθ q|: the size of the terms that
 /// cancel in d(E+P)/dt, so rounding errors are a small multiple of ε times this.
@@ -135,5 +135,5 @@ TEST_CASE("with zero input and zero disturbance E+P never increases", "[model][e
   }
 }
 
-}  // namespace
+}  // namespace energy_test_file
 }  // namespace auvform

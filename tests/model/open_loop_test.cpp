@@ -9,7 +9,7 @@
 #include "controller/open_loop.hpp"
 
 namespace auvform {
-namespace {
+namespace open_loop_test_file {
 
 TEST_CASE("step, table and sinusoid torque signals at hand-computed points", "[model][open_loop]") {
   const TorqueSignal step = StepSignal{2.0, 1.0, 5.0};
@@ -51,5 +51,5 @@ TEST_CASE("the open-loop controller routes signals per vehicle and channel", "[m
   CHECK(c.StateSize(1) == 0);
 }
 
-}  // namespace
+}  // namespace open_loop_test_file
 }  // namespace auvform

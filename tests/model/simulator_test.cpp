@@ -11,7 +11,7 @@
 #include "tests/model/model_fixtures.hpp"
 
 namespace auvform {
-namespace {
+namespace simulator_test_file {
 
 Eigen::VectorXd EndState(const test::OpenLoopSystem& sys, const IntegratorSettings& st,
                          SimulationStats* stats = nullptr) {
@@ -171,5 +171,5 @@ TEST_CASE("a NaN from the torques or the parameters stops with the state named",
   }
 }
 
-}  // namespace
+}  // namespace simulator_test_file
 }  // namespace auvform

@@ -11,7 +11,7 @@
 
 namespace auvform {
 namespace optim {
-namespace {
+namespace ipopt_adapter_test_file {
 
 /// Hock–Schittkowski problem 71 (Ipopt's hs071 example).
 struct Hs071Objective {
@@ -171,6 +171,6 @@ TEST_CASE("an EvaluationFailure is a failed evaluation, not an abort") {
   CHECK_FALSE(IsSuccess(r.status));
 }
 
-}  // namespace
+}  // namespace ipopt_adapter_test_file
 }  // namespace optim
 }  // namespace auvform

@@ -8,7 +8,7 @@
 #include "tests/reliability/reliability_support.hpp"
 
 namespace auvform {
-namespace {
+namespace baseline_test_file {
 
 TEST_CASE("the default scenario's key figures match tests/baseline/default.json", "[reliability][baseline]") {
   const std::string path = test::SourcePath("tests/baseline/default.json");
@@ -64,5 +64,5 @@ TEST_CASE("a regeneration keeps the tolerances written in the file", "[reliabili
   CHECK(again["figures"]["simulate.a.late_error_max"]["why"] == "edited by hand");
 }
 
-}  // namespace
+}  // namespace baseline_test_file
 }  // namespace auvform

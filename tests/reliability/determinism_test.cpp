@@ -17,7 +17,7 @@
 #include "verification/recipes.hpp"
 
 namespace auvform {
-namespace {
+namespace determinism_test_file {
 
 using test::RunAuvform;
 using test::TempDir;
@@ -94,5 +94,5 @@ TEST_CASE("branch-and-bound of every obligation: 1 and 2 threads agree bit for b
   CHECK(searched >= 10);
 }
 
-}  // namespace
+}  // namespace determinism_test_file
 }  // namespace auvform

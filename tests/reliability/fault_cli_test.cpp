@@ -13,7 +13,7 @@
 #include "tests/reliability/reliability_support.hpp"
 
 namespace auvform {
-namespace {
+namespace fault_cli_test_file {
 
 using Catch::Contains;
 using Catch::StartsWith;
@@ -219,5 +219,5 @@ TEST_CASE("Ipopt ending without success: the status is reported and the best poi
   CHECK_THAT(replay.out, Contains("reproduced"));
 }
 
-}  // namespace
+}  // namespace fault_cli_test_file
 }  // namespace auvform

@@ -12,7 +12,7 @@
 #include "tests/common/cli_support.hpp"
 
 namespace auvform {
-namespace {
+namespace fuzz_regression_test_file {
 
 namespace fs = std::filesystem;
 
@@ -84,5 +84,5 @@ TEST_CASE("certificate checker: saved inputs keep the contract", "[reliability][
   CheckAll(saved, [](std::string_view text, bool*) { return fuzz::CheckCertificateInput(text); });
 }
 
-}  // namespace
+}  // namespace fuzz_regression_test_file
 }  // namespace auvform

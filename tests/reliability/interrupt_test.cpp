@@ -16,7 +16,7 @@
 #include "verification/branch_and_bound.hpp"
 
 namespace auvform {
-namespace {
+namespace interrupt_test_file {
 
 using Catch::Contains;
 
@@ -117,5 +117,5 @@ TEST_CASE("an interrupted search returns the best point so far", "[reliability][
   CHECK(problem.Evaluate<double>(report.best_p) == report.best_J);  // an evaluated point
 }
 
-}  // namespace
+}  // namespace interrupt_test_file
 }  // namespace auvform

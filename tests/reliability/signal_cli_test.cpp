@@ -10,7 +10,7 @@
 #include "tests/reliability/reliability_support.hpp"
 
 namespace auvform {
-namespace {
+namespace signal_cli_test_file {
 
 using Catch::Contains;
 using test::BackgroundAuvform;
@@ -199,5 +199,5 @@ TEST_CASE("SIGINT during report: the partial report is complete and marked, exit
   CheckNoTemporaries(dir / "report");
 }
 
-}  // namespace
+}  // namespace signal_cli_test_file
 }  // namespace auvform

@@ -30,6 +30,9 @@ target_compile_definitions(auvform_report_test_support PUBLIC
 function(report_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;FIXTURES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  if(AUVFORM_UNITY)
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+  endif()
   target_link_libraries(${name} PRIVATE auvform_test_main auvform_report_test_support auvform_stability_report)
   add_dependencies(${name} auvform)
   set(props TIMEOUT 300)
@@ -40,9 +43,8 @@ function(report_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES ${props})
 endfunction()
 
-report_test(report_units_test SOURCES gnuplot_test.cpp staging_dir_test.cpp text_test.cpp)
-report_test(report_write_test SOURCES report_write_test.cpp)
-report_test(report_cli_test SOURCES report_cli_test.cpp)
-report_test(report_output_test SOURCES report_output_test.cpp FIXTURES report_quick)
-report_test(report_refuted_test SOURCES report_refuted_test.cpp FIXTURES report_refuted)
-report_test(report_browser_test SOURCES report_browser_test.cpp FIXTURES report_quick)
+report_test(report_unit_tests
+  SOURCES gnuplot_test.cpp staging_dir_test.cpp text_test.cpp report_write_test.cpp report_cli_test.cpp)
+report_test(report_artifact_tests
+  SOURCES report_output_test.cpp report_refuted_test.cpp report_browser_test.cpp
+  FIXTURES report_quick report_refuted)

@@ -8,7 +8,7 @@
 #include "reports/gnuplot.hpp"
 
 namespace auvform::report {
-namespace {
+namespace gnuplot_test_file {
 
 using report_test::ReadText;
 using report_test::TempDir;
@@ -113,5 +113,5 @@ TEST_CASE("QuotedLines joins enhanced lines with a newline escape and escapes qu
   CHECK(Enh("it's τ_{c}") == "'it''s τ_{c}'");
 }
 
-}  // namespace
+}  // namespace gnuplot_test_file
 }  // namespace auvform::report

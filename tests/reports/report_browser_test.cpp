@@ -7,7 +7,7 @@
 #include "report_test_support.hpp"
 
 namespace auvform::report_test {
-namespace {
+namespace report_browser_test_file {
 
 const std::string kDir = QuickReport();
 
@@ -92,5 +92,5 @@ TEST_CASE("the browser check fails when the page logs a script error") {
   CHECK_FALSE(page.console.empty());
 }
 
-}  // namespace
+}  // namespace report_browser_test_file
 }  // namespace auvform::report_test

@@ -5,7 +5,7 @@
 #include "report_test_support.hpp"
 
 namespace auvform::report_test {
-namespace {
+namespace report_cli_test_file {
 
 std::vector<std::string> Entries(const std::string& dir) {
   std::vector<std::string> names;
@@ -75,5 +75,5 @@ TEST_CASE("report needs a formation scenario and says so") {
   CHECK(Entries(root.path()).empty());
 }
 
-}  // namespace
+}  // namespace report_cli_test_file
 }  // namespace auvform::report_test

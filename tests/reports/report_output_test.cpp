@@ -7,7 +7,7 @@
 #include "report_test_support.hpp"
 
 namespace auvform::report_test {
-namespace {
+namespace report_output_test_file {
 
 const std::string kDir = QuickReport();
 
@@ -224,5 +224,5 @@ TEST_CASE("the report carries docs/theory.md and links each obligation group to 
   }
 }
 
-}  // namespace
+}  // namespace report_output_test_file
 }  // namespace auvform::report_test

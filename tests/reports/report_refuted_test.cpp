@@ -4,7 +4,7 @@
 #include "report_test_support.hpp"
 
 namespace auvform::report_test {
-namespace {
+namespace report_refuted_test_file {
 
 const std::string kDir = RefutedReport();
 
@@ -67,5 +67,5 @@ TEST_CASE("the adversary section that could not run says why and which command p
   }
 }
 
-}  // namespace
+}  // namespace report_refuted_test_file
 }  // namespace auvform::report_test

@@ -14,7 +14,7 @@
 #include "reports/staging_dir.hpp"
 
 namespace auvform::report {
-namespace {
+namespace report_write_test_file {
 
 using report_test::ReadText;
 using report_test::TempDir;
@@ -108,5 +108,5 @@ TEST_CASE("a full disk fails the report with a clear error and leaves the previo
   CHECK(Siblings(root.path()) == std::vector<std::string>{"message.txt", "report"});
 }
 
-}  // namespace
+}  // namespace report_write_test_file
 }  // namespace auvform::report

@@ -6,7 +6,7 @@
 #include "reports/staging_dir.hpp"
 
 namespace auvform::report {
-namespace {
+namespace staging_dir_test_file {
 
 using report_test::ReadText;
 using report_test::TempDir;
@@ -99,5 +99,5 @@ TEST_CASE("an unwritable destination is a one-line error naming the path") {
   CHECK(fs::is_regular_file(root / "file"));
 }
 
-}  // namespace
+}  // namespace staging_dir_test_file
 }  // namespace auvform::report

@@ -5,7 +5,7 @@
 #include "reports/report_text.hpp"
 
 namespace auvform::report {
-namespace {
+namespace text_test_file {
 
 TEST_CASE("numbers, durations and HTML escapes") {
   CHECK(Num(304.526) == "304.5");
@@ -26,5 +26,5 @@ TEST_CASE("a shell word reads back as the same text in sh") {
   });
 }
 
-}  // namespace
+}  // namespace text_test_file
 }  // namespace auvform::report

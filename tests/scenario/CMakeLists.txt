@@ -1,5 +1,5 @@
-# The scenario loader (every key, every error line), the built-in default, the recorder.
-auvform_add_test(scenario_loader_test SOURCES scenario_test.cpp paper_default_test.cpp
-                 LIBS auvform_scenario)
-auvform_add_test(scenario_recorder_test SOURCES trajectory_recorder_test.cpp
-                 LIBS auvform_scenario)
+# The scenario layer: the YAML loader and its errors, the shipped paper default, the
+# trajectory recorder.
+auvform_add_test(scenario_tests
+  SOURCES scenario_test.cpp paper_default_test.cpp trajectory_recorder_test.cpp
+  LIBS auvform_scenario)

@@ -8,7 +8,7 @@
 #include "controller/reference.hpp"
 
 namespace auvform {
-namespace {
+namespace paper_default_test_file {
 
 const std::string kPaperDefault = test::SourcePath("scenarios/paper_default.yaml");
 
@@ -94,5 +94,5 @@ TEST_CASE("open_loop_step.yaml: one AUV with step torques, no disturbance", "[sc
   CHECK(EvalTorqueSignal(ch[2], 21.0) == 5.0);
 }
 
-}  // namespace
+}  // namespace paper_default_test_file
 }  // namespace auvform

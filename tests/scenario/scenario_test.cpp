@@ -5,7 +5,7 @@
 #include "tests/common/cli_support.hpp"
 
 namespace auvform {
-namespace {
+namespace scenario_test_file {
 
 using test::LineOf;
 
@@ -234,5 +234,5 @@ vehicles:
              "controller: formation");
 }
 
-}  // namespace
+}  // namespace scenario_test_file
 }  // namespace auvform

@@ -8,7 +8,7 @@
 #include "scenario/run_scenario.hpp"
 
 namespace auvform {
-namespace {
+namespace trajectory_recorder_test_file {
 
 std::string OpenLoopText(const std::string& method, const std::string& tau_u) {
   return "name: sat\ncontroller: open_loop\nintegrator: {method: " + method +
@@ -101,5 +101,5 @@ TEST_CASE("late error and settle time of a synthetic formation error", "[recorde
   CHECK(rec.row_count() == 21);
 }
 
-}  // namespace
+}  // namespace trajectory_recorder_test_file
 }  // namespace auvform

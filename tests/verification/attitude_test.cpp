@@ -13,7 +13,7 @@
 
 namespace auvform {
 namespace verification {
-namespace {
+namespace attitude_test_file {
 
 using test::Uniform;
 using test::Unit;
@@ -83,6 +83,6 @@ TEST_CASE("tau_r is never split in theta", "[verification][attitude]") {
   CHECK(TorqueSplitDimension({Interval(-1.4, 1.4), Interval(0.1, 0.2)}, 0, 1.0, w) == 0);
 }
 
-}  // namespace
+}  // namespace attitude_test_file
 }  // namespace verification
 }  // namespace auvform

@@ -14,7 +14,7 @@
 
 namespace auvform {
 namespace verification {
-namespace {
+namespace branch_and_bound_test_file {
 
 BoxVerdict AtLeastZero(const Interval& s) {
   if (s.lower() >= 0) return {Tribool::kTrue, s.lower(), {}};
@@ -187,6 +187,6 @@ TEST_CASE("an unbounded domain is refused", "[verification][bnb]") {
   CHECK_THROWS_AS(RunBranchAndBound({Interval(0.0, INFINITY)}, Quadratic()), std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace branch_and_bound_test_file
 }  // namespace verification
 }  // namespace auvform

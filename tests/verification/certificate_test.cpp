@@ -13,7 +13,7 @@
 
 namespace auvform {
 namespace verification {
-namespace {
+namespace certificate_test_file {
 
 using nlohmann::json;
 
@@ -137,6 +137,6 @@ TEST_CASE("a REFUTED O7 with its divergence replay is accepted, a forged replay 
 }
 
 
-}  // namespace
+}  // namespace certificate_test_file
 }  // namespace verification
 }  // namespace auvform

@@ -17,7 +17,7 @@
 
 namespace auvform {
 namespace verification {
-namespace {
+namespace disturbance_bound_test_file {
 
 /// max over `samples` random attitudes of vehicles 0..n−1 (|θ| ≤ θ_max, ψ ∈ [−π, π]) and
 /// random vertices ±d̄ of every channel, of ‖part_i‖_∞ per vehicle.
@@ -106,6 +106,6 @@ TEST_CASE("a rotating offset adds the leader's yaw-acceleration term to the boun
   CHECK_THROWS_AS(CalcDisturbancePartBound(sc.fleet, sc.formation, 1, 1.6), std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace disturbance_bound_test_file
 }  // namespace verification
 }  // namespace auvform

@@ -16,7 +16,7 @@
 #include "tests/common/rc_support.hpp"
 
 namespace auvform {
-namespace {
+namespace interval_additions_test_file {
 
 using test::LogUniform;
 using test::Uniform;
@@ -100,5 +100,5 @@ TEST_CASE("undecidable comparisons are Tribool::kUnknown", "[interval]") {
   CHECK(math::Select(math::Greater(a, b), a, b).contains(Hull(a, b)));
 }
 
-}  // namespace
+}  // namespace interval_additions_test_file
 }  // namespace auvform

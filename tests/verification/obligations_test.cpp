@@ -12,7 +12,7 @@
 
 namespace auvform {
 namespace verification {
-namespace {
+namespace obligations_test_file {
 
 const VerificationInputs& DefaultInputs() {
   static const VerificationInputs in = [] {
@@ -160,13 +160,13 @@ TEST_CASE("O7 level agrees with a dense sampling of the dV/dt >= 0 set", "[verif
   CHECK(o.witness.is_null());
 }
 
-}  // namespace
+}  // namespace obligations_test_file
 }  // namespace verification
 }  // namespace auvform
 
 namespace auvform {
 namespace verification {
-namespace {
+namespace obligations_test_file {
 
 TEST_CASE("O7 is REFUTED by a replayable divergence when d_bar > k_p + k_d tanh(lambda)", "[verification][o7]") {
   VehicleGroup g = DefaultInputs().groups[0];
@@ -195,6 +195,6 @@ TEST_CASE("O7 is REFUTED by a replayable divergence when d_bar > k_p + k_d tanh(
   CHECK(o.details.at("divergence_threshold_kp_plus_kd_tanh_lambda").get<double>() == Approx(20 + 20 * std::tanh(0.4)));
 }
 
-}  // namespace
+}  // namespace obligations_test_file
 }  // namespace verification
 }  // namespace auvform

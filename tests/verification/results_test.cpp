@@ -12,7 +12,7 @@
 
 namespace auvform {
 namespace verification {
-namespace {
+namespace results_test_file {
 
 using nlohmann::json;
 
@@ -202,6 +202,6 @@ TEST_CASE("a stored obligation gives the typed view of its own recipe only", "[v
   REQUIRE_FALSE(StoredObligationFrom(ToJson(o, 0)).IsUngroupedO3());
 }
 
-}  // namespace
+}  // namespace results_test_file
 }  // namespace verification
 }  // namespace auvform

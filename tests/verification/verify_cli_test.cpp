@@ -10,7 +10,7 @@
 #include "tests/common/cli_support.hpp"
 
 namespace auvform {
-namespace {
+namespace verify_cli_test_file {
 
 using test::RunAuvform;
 using test::TempDir;
@@ -61,5 +61,5 @@ TEST_CASE("verify refuses an open-loop scenario", "[verification][cli]") {
   CHECK(r.err.find("formation scenario") != std::string::npos);
 }
 
-}  // namespace
+}  // namespace verify_cli_test_file
 }  // namespace auvform
