@@ -111,10 +111,11 @@ O6Result EvaluateO6(const AdversaryProblem& problem, const Eigen::VectorXd& p,
                   ": a hypothesis fails, not the algebra)";
     }
   } else {
-    o.verdict = Verdict::kProved;
+    // A search below the bound proves nothing (docs/theory.md §6.6): NOT REFUTED, sampled.
+    o.verdict = Verdict::kNotRefuted;
     o.reason = "J* = " + Num(o.J) + " m^2 <= bound " + Num(o.bound) +
-               " m^2, tightness ratio " + Num(o.tightness) + " (a search, not a proof of the "
-               "bound)";
+               " m^2, tightness ratio " + Num(o.tightness) + " (sampled: the search found no "
+               "counterexample, which is not a proof of the bound)";
   }
   return o;
 }

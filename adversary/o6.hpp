@@ -10,8 +10,8 @@
 ///  * J* > B → REFUTED, the disturbance is the witness; the result records whether the
 ///    witness run saturated (H_sat void) or needed ρ > ρ_M (the §5 residual bound void),
 ///    since either voids a hypothesis rather than the algebra;
-///  * else PROVED for the statement "the worst case found stays within the envelope bound",
-///    with the tightness ratio J*/B. A search cannot prove the bound itself.
+///  * else NOT REFUTED (sampled), with the tightness ratio J*/B: a search that stays below
+///    the bound proves nothing, so O6 is never PROVED.
 /// Arithmetic: floating (the envelope in double, J from the double simulation).
 
 #include <nlohmann/json.hpp>

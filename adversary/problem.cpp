@@ -71,12 +71,13 @@ void Record(const AdversarialSystem<double>& sys, const std::vector<SelectedChan
 void Step(const AdversarialSystem<double>& sys, const std::vector<SelectedChannel>& channels,
           double t, double dt, double theta_max, VecX<double>* y, VecX<double> k[4],
           VecX<double>* tmp, FleetProbe* probe, WitnessRun* diagnostics) {
+  auto stage = [&](double ts, const VecX<double>& x) { CheckPitch(sys, x, ts, theta_max, "an RK stage"); };
   if (diagnostics) {
     sys.CalcDerivative(t, *y, &k[0], probe);
     Record(sys, channels, *y, *probe, diagnostics);
-    Rk4FinishStep(sys, t, dt, y, k, tmp);
+    Rk4FinishStep(sys, t, dt, y, k, tmp, stage);
   } else {
-    Rk4Step(sys, t, dt, y, k, tmp);
+    Rk4Step(sys, t, dt, y, k, tmp, stage);
   }
   sys.PostStep(y);
   CheckState(sys, *y, t + dt, theta_max);
@@ -86,7 +87,9 @@ void Step(const AdversarialSystem<double>& sys, const std::vector<SelectedChanne
 void Step(const AdversarialSystem<AutoDiff>& sys, const std::vector<SelectedChannel>&, double t,
           double dt, double theta_max, VecX<AutoDiff>* y, VecX<AutoDiff> k[4],
           VecX<AutoDiff>* tmp, FleetProbe*, WitnessRun*) {
-  Rk4Step(sys, t, dt, y, k, tmp);
+  Rk4Step(sys, t, dt, y, k, tmp, [&](double ts, const VecX<AutoDiff>& x) {
+    CheckPitch(sys, x, ts, theta_max, "an RK stage");
+  });
   PostStepAll(sys.controller(), sys.layout(), y);
   Eigen::VectorXd values(y->size());
   for (Eigen::Index j = 0; j < y->size(); ++j) values[j] = (*y)[j].value();

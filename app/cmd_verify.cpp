@@ -21,10 +21,22 @@ struct VerifyArgs {
 };
 
 void PrintTable(const verification::VerifyResult& result) {
-  std::printf("%-22s %-13s %14s  %-28s %8s\n", "obligation", "verdict", "margin", "unit", "time[s]");
+  std::printf("%-22s %-13s %14s  %-28s %8s  %s\n", "obligation", "verdict", "margin", "unit", "time[s]",
+              "rests on (ASSUMED hypotheses, or why not PROVED)");
   for (const auto& o : result.obligations) {
-    std::printf("%-22s %-13s %14.6g  %-28.28s %8.3f\n", o.id.c_str(), VerdictName(o.verdict), o.margin,
-                o.margin_unit.c_str(), o.seconds);
+    // "PROVED given A_NN, A0": the verdict word, then what it assumes (docs/theory.md §6.9).
+    const std::string text = verification::VerdictText(o.verdict, o.hypotheses);
+    const std::string word = VerdictName(o.verdict);
+    std::string rests = text.size() > word.size() ? text.substr(word.size() + 1) : "";
+    if (o.details.contains("downgraded")) {
+      for (const auto& h : o.hypotheses) {
+        if (h.status == verification::HypothesisStatus::kRefuted) {
+          rests += (rests.empty() ? "" : "; ") + h.name + " REFUTED: " + h.evidence;
+        }
+      }
+    }
+    std::printf("%-22s %-13s %14.6g  %-28.28s %8.3f  %s\n", o.id.c_str(), word.c_str(), o.margin,
+                o.margin_unit.c_str(), o.seconds, rests.c_str());
   }
 }
 
@@ -68,7 +80,7 @@ int Verify(const VerifyArgs& args) {
   verification::VerifyOptions options;
   options.budget_seconds = args.budget;
   const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
-  verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp()};
+  verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(), sc.text};
   const std::string path = args.out + "/certificate.json";
   nlohmann::json certificate = verification::MakeCertificate(result, meta);
   // Ctrl-C ends every search like its budget: what was decided is kept, the rest is

@@ -9,13 +9,17 @@
 
 namespace auvform {
 
-enum class Verdict { kProved, kRefuted, kInconclusive };
+/// PROVED: holds (rigorously, unless the record says sampled); REFUTED: a witness shows it
+/// false; INCONCLUSIVE: neither; NOT REFUTED: a search looked for a counterexample and
+/// found none — a finding, never a proof (docs/theory.md §6.9).
+enum class Verdict { kProved, kRefuted, kInconclusive, kNotRefuted };
 
 inline const char* VerdictName(Verdict v) {
   switch (v) {
     case Verdict::kProved: return "PROVED";
     case Verdict::kRefuted: return "REFUTED";
     case Verdict::kInconclusive: return "INCONCLUSIVE";
+    case Verdict::kNotRefuted: return "NOT REFUTED";
   }
   return "INCONCLUSIVE";
 }
@@ -25,6 +29,7 @@ inline Verdict ParseVerdict(const std::string& text) {
   if (text == "PROVED") return Verdict::kProved;
   if (text == "REFUTED") return Verdict::kRefuted;
   if (text == "INCONCLUSIVE") return Verdict::kInconclusive;
+  if (text == "NOT REFUTED") return Verdict::kNotRefuted;
   throw std::invalid_argument("unknown verdict '" + text + "'");
 }
 

@@ -22,6 +22,7 @@
 #include "scenario/version.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "verification/certificate.hpp"
+#include "verification/inputs.hpp"
 
 namespace auvform::fuzz {
 
@@ -60,12 +61,20 @@ inline std::optional<std::string> CheckCertificateInput(std::string_view text) {
   } catch (const std::exception& e) {
     return std::string("json::parse threw a non-json exception: ") + e.what();
   }
-  try {
-    const verification::CheckReport report = verification::CheckCertificate(certificate);
-    if (report.malformed && report.problems.empty()) return "malformed without a reason";
-    if (report.Accepted() && report.accepted.empty()) return "accepted without an obligation";
-  } catch (const std::exception& e) {
-    return std::string("CheckCertificate threw: ") + e.what();
+  // Unbound and bound to the built-in scenario (check-certificate binds whenever it finds
+  // the scenario): neither may throw.
+  static const verification::VerificationInputs builtin = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    return verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  }();
+  for (const verification::VerificationInputs* bound : {static_cast<const verification::VerificationInputs*>(nullptr), &builtin}) {
+    try {
+      const verification::CheckReport report = verification::CheckCertificate(certificate, bound);
+      if (report.malformed && report.problems.empty()) return "malformed without a reason";
+      if (report.Accepted() && report.accepted.empty()) return "accepted without an obligation";
+    } catch (const std::exception& e) {
+      return std::string(bound ? "CheckCertificate (bound) threw: " : "CheckCertificate threw: ") + e.what();
+    }
   }
   return std::nullopt;
 }

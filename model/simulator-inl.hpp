@@ -50,14 +50,22 @@ void CheckState(const System& sys, const Eigen::VectorXd& y, double t, double th
       throw SimulationError(s.str(), t);
     }
   }
+  CheckPitch(sys, y, t, theta_max, "");
+}
+
+template <class System, class T>
+void CheckPitch(const System& sys, const VecX<T>& y, double t, double theta_max, const char* where) {
   for (int v = 0; v < sys.vehicle_count(); ++v) {
-    const double theta = y[sys.PlantOffset(v) + plant::kTheta];
-    if (std::fabs(theta) >= theta_max) {
+    const double theta = math::Value(y[sys.PlantOffset(v) + plant::kTheta]);
+    if (!(std::fabs(theta) < theta_max) && std::isfinite(theta)) {
+      Eigen::VectorXd values(y.size());
+      for (Eigen::Index j = 0; j < y.size(); ++j) values[j] = math::Value(y[j]);
       std::ostringstream s;
       s << sys.StateName(sys.PlantOffset(v) + plant::kTheta) << ": pitch |theta| = "
-        << std::fabs(theta) << " rad reached theta_max = " << theta_max
-        << " rad at t = " << t << " s (the kinematics are singular at pi/2); state: "
-        << simulator_detail::DescribeVehicleState(sys, y, v);
+        << std::fabs(theta) << " rad reached theta_max = " << theta_max << " rad"
+        << (*where ? std::string(" at ") + where : std::string()) << " at t = " << t
+        << " s (the kinematics are singular at pi/2); state: "
+        << simulator_detail::DescribeVehicleState(sys, values, v);
       throw SimulationError(s.str(), t);
     }
   }
@@ -80,7 +88,9 @@ SimulationStats SimulateRk4(const System& sys, Eigen::VectorXd* y, const Integra
     const double t = static_cast<double>(n) * st.dt;
     sys.CalcDerivative(t, *y, &k[0], &probe);
     if (observe) observe(t, *y, probe, n % per_output == 0);
-    Rk4FinishStep(sys, t, st.dt, y, k, &tmp);
+    Rk4FinishStep(sys, t, st.dt, y, k, &tmp, [&](double ts, const Eigen::VectorXd& x) {
+      CheckPitch(sys, x, ts, st.theta_max, "an RK stage");
+    });
     sys.PostStep(y);
     CheckState(sys, *y, static_cast<double>(n + 1) * st.dt, st.theta_max);
     stats.steps++;
@@ -102,7 +112,9 @@ SimulationStats SimulateAdaptive(const System& sys, Eigen::VectorXd* y,
                                              odeint::vector_space_algebra>;
   auto stepper = odeint::make_controlled(st.atol, st.rtol, Stepper());
   SimulationStats stats;
+  // The pitch guard at every stage: the law is never evaluated outside the envelope.
   auto rhs = [&](const State& x, State& dx, double t) {
+    CheckPitch(sys, x, t, st.theta_max, "a Dormand-Prince stage");
     stats.rhs_evaluations++;
     sys.CalcDerivative(t, x, &dx, nullptr);
   };

@@ -98,6 +98,14 @@ struct SimulationStats {
 template <class System>
 void CheckState(const System& sys, const Eigen::VectorXd& y, double t, double theta_max);
 
+/// The pitch guard alone, for any scalar (its values): throws SimulationError when a
+/// vehicle's |θ| ≥ θ_max in y. CheckState applies it at step ends; both integrators and the
+/// adversary apply it at every stage too (`where` = "an RK stage", "a Dormand-Prince
+/// stage"), so the law is never evaluated outside the attitude envelope O2 and O3 assume
+/// (docs/theory.md §1.8); the run then stops with y at the last accepted step.
+template <class System, class T>
+void CheckPitch(const System& sys, const VecX<T>& y, double t, double theta_max, const char* where);
+
 /// Integrates y from 0 to settings.t_final, calling `observe` on every step. Defined in
 /// model/simulate.hpp (Boost.Odeint), which only the code that runs a simulation includes.
 template <class System>

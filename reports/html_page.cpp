@@ -24,7 +24,7 @@ table.detail{width:100%;table-layout:fixed;font-size:.84em}table.detail td{overf
 table.detail .badge{font-size:.86em;padding:1px 4px}
 .badge{display:inline-block;font-weight:bold;padding:2px 8px;border-radius:4px;white-space:nowrap;border:2px solid}
 .v-proved{background:#dff3e4;color:#0f5323;border-color:#2e8540}.v-refuted{background:#fde0e0;color:#8b0000;border-color:#c62828}
-.v-inconclusive{background:#fff1d6;color:#7a4100;border-color:#e08a00;border-style:dashed}.v-notrun{background:#ececec;color:#444;border-color:#888;border-style:dotted}
+.v-inconclusive{background:#fff1d6;color:#7a4100;border-color:#e08a00;border-style:dashed}.v-notrefuted{background:#eef5fb;color:#1b4f72;border-color:#5b8db8;border-style:dashed}.v-notrun{background:#ececec;color:#444;border-color:#888;border-style:dotted}
 .sampled{font-size:.8em;color:#555;display:block}
 .note{background:#f6f8fa;border-left:4px solid #888;padding:6px 10px;margin:10px 0}
 .warn{background:#fff4e0;border-left:4px solid #e08a00;padding:6px 10px;margin:10px 0}
@@ -165,8 +165,10 @@ std::string RenderIndexHtml(const ReportContent& c) {
   }
   h += "<p class=\"note\">Verdicts: <span class=\"badge v-proved\">✔ PROVED</span> holds (rigorously, unless marked "
        "<em>sampled</em>: then measured on this run only) · <span class=\"badge v-refuted\">✘ REFUTED</span> a witness "
-       "shows the claim false · <span class=\"badge v-inconclusive\">? INCONCLUSIVE</span> neither — <strong>not a "
-       "pass</strong> · <span class=\"badge v-notrun\">– NOT RUN</span> the stage did not run.</p>\n";
+       "shows the claim false · <span class=\"badge v-notrefuted\">○ NOT REFUTED</span> a search found no "
+       "counterexample — <strong>not a proof</strong> · <span class=\"badge v-inconclusive\">? INCONCLUSIVE</span> "
+       "neither — <strong>not a pass</strong> · <span class=\"badge v-notrun\">– NOT RUN</span> the stage did not "
+       "run.</p>\n";
   h += ProvenanceSection(c);
   h += HtmlVerdictSection(c);
   h += KeyFigureSection(c);

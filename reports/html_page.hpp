@@ -46,7 +46,7 @@ std::vector<std::pair<std::string, std::string>> KeyFigures(const ReportContent&
 std::vector<std::pair<std::string, std::string>> LibraryVersions(const ReportData& data);
 
 // Pieces of the page (html_sections.cpp).
-std::string HtmlVerdictBadge(const std::string& verdict, bool sampled);
+std::string HtmlVerdictBadge(const std::string& verdict, bool sampled, const std::string& given = "");
 std::string HtmlVerdictSection(const ReportContent& content);
 std::string HtmlFigureSection(const ReportContent& content);
 std::string HtmlTightnessSection(const ReportContent& content);

@@ -40,13 +40,15 @@ std::string FigureHtml(const ReportContent& c, const FigureSlot& slot) {
 
 }  // namespace
 
-std::string HtmlVerdictBadge(const std::string& verdict, bool sampled) {
+std::string HtmlVerdictBadge(const std::string& verdict, bool sampled, const std::string& given) {
   std::string cls = "v-notrun", icon = "–";
   if (verdict == "PROVED") cls = "v-proved", icon = "✔";
   if (verdict == "REFUTED") cls = "v-refuted", icon = "✘";
   if (verdict == "INCONCLUSIVE") cls = "v-inconclusive", icon = "?";
+  if (verdict == "NOT REFUTED") cls = "v-notrefuted", icon = "○";
   return "<span class=\"badge " + cls + "\">" + icon + " " + HtmlEscape(verdict) + "</span>" +
-         (sampled ? "<span class=\"sampled\">sampled on this run</span>" : "");
+         (sampled ? "<span class=\"sampled\">sampled on this run</span>" : "") +
+         (given.empty() ? "" : "<span class=\"sampled\">" + HtmlEscape(given) + "</span>");
 }
 
 /// "theory.md §6.N" for obligation group "ON", linked to the copy of docs/theory.md that
@@ -76,7 +78,7 @@ std::string HtmlVerdictSection(const ReportContent& c) {
     if (r.verdict == "REFUTED") why += "<br><a href=\"#witness-" + HtmlEscape(r.id) + "\">witness and replay command</a>";
     const std::string method = r.method.empty() ? "" : HtmlEscape(r.method) + " <em>(" + HtmlEscape(r.arithmetic) + ")</em>";
     h += "<tr id=\"row-" + HtmlEscape(r.id) + "\"><td>" + Code(r.id) + "<br><small>" + HtmlEscape(r.statement) + "</small></td><td>" +
-         HtmlVerdictBadge(r.verdict, r.sampled) + "</td><td>" + Margin(r) + "</td><td>" + method + "</td><td class=\"num\">" +
+         HtmlVerdictBadge(r.verdict, r.sampled, r.given) + "</td><td>" + Margin(r) + "</td><td>" + method + "</td><td class=\"num\">" +
          (r.verdict == kNotRun ? "—" : Duration(r.seconds)) + "</td><td>" + why + "</td></tr>\n";
     if (r.verdict == "REFUTED") witnesses += WitnessBox(r);
   }

@@ -17,7 +17,8 @@
 namespace auvform {
 namespace report {
 
-/// "PROVED", "REFUTED", "INCONCLUSIVE" (theory §6) or "NOT RUN" (the stage is missing).
+/// "PROVED", "REFUTED", "INCONCLUSIVE", "NOT REFUTED" (theory §6) or "NOT RUN" (the stage
+/// is missing).
 inline constexpr const char* kNotRun = "NOT RUN";
 
 struct VerdictRow {
@@ -25,6 +26,7 @@ struct VerdictRow {
   std::string id;          ///< "O3.tau_u", "O5.envelope"
   std::string verdict;
   bool sampled{false};     ///< measured on this run, not proved for all runs
+  std::string given;       ///< "given A_NN, A0" when a PROVED rests on ASSUMED hypotheses
   double margin{0.0};      ///< NaN when there is none
   std::string margin_unit;
   std::string method, arithmetic, hypothesis, statement;
@@ -41,7 +43,7 @@ struct GroupVerdict {
 
 /// Every obligation row in the order O1 … O7.
 std::vector<VerdictRow> CollectVerdicts(const ReportData& data);
-/// One line per group O1 … O7 (REFUTED > INCONCLUSIVE > NOT RUN > PROVED).
+/// One line per group O1 … O7 (REFUTED > INCONCLUSIVE > NOT RUN > NOT REFUTED > PROVED).
 std::vector<GroupVerdict> SummariseGroups(const std::vector<VerdictRow>& rows);
 /// The description of group "O3" etc.
 std::string GroupTitle(const std::string& group);

@@ -78,7 +78,7 @@ void RunVerificationStage(ReportData* data) {
     verification::VerifyOptions options;
     options.budget_seconds = data->options.verify_budget;
     const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
-    const verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp()};
+    const verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(), sc.text};
     data->certificate = verification::MakeCertificate(result, meta);
     (*data->certificate)["partial"] = (*data->certificate)["interrupted"] = InterruptRequested();
     Finish(data, name, start, "ok");

@@ -43,6 +43,7 @@ VerdictRow FromCertificate(const ReportData& data, const verification::StoredObl
   row.id = o.id;
   row.group = row.id.substr(0, row.id.find('.'));
   row.verdict = VerdictName(o.verdict);
+  if (o.verdict_text.rfind(row.verdict + " given ", 0) == 0) row.given = o.verdict_text.substr(row.verdict.size() + 1);
   row.margin = o.margin;
   row.margin_unit = o.margin_unit;
   if (row.margin_unit == "1") row.margin_unit = "(dimensionless)";  // "0 1" reads as two numbers
@@ -77,7 +78,7 @@ VerdictRow NotRun(const std::string& group, const std::string& id, const Absence
 
 std::string Worst(const std::string& a, const std::string& b) {
   auto rank = [](const std::string& v) {
-    return v == "REFUTED" ? 3 : v == "INCONCLUSIVE" ? 2 : v == kNotRun ? 1 : 0;
+    return v == "REFUTED" ? 4 : v == "INCONCLUSIVE" ? 3 : v == kNotRun ? 2 : v == "NOT REFUTED" ? 1 : 0;
   };
   return rank(a) >= rank(b) ? a : b;
 }

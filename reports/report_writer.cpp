@@ -36,7 +36,7 @@ void Write(const std::string& dir, const std::string& name, const std::string& c
 json VerdictsJson(const ReportContent& c) {
   json rows = json::array();
   for (const VerdictRow& r : c.verdicts) {
-    rows.push_back({{"group", r.group}, {"id", r.id}, {"verdict", r.verdict}, {"sampled", r.sampled},
+    rows.push_back({{"group", r.group}, {"id", r.id}, {"verdict", r.verdict}, {"given", r.given}, {"sampled", r.sampled},
                     {"margin", std::isfinite(r.margin) ? json(r.margin) : json(nullptr)}, {"margin_unit", r.margin_unit},
                     {"method", r.method}, {"arithmetic", r.arithmetic}, {"hypothesis", r.hypothesis},
                     {"seconds", r.seconds}, {"reason", r.reason}, {"witness", r.witness}, {"replay", r.replay}});

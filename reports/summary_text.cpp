@@ -124,7 +124,8 @@ std::string RenderSummaryMarkdown(const ReportContent& c) {
   for (const GroupVerdict& g : c.groups) m += "| " + g.group + " | " + Cell(g.title) + " | **" + g.verdict + "** |\n";
   m += "\n| id | verdict | margin | method | time |\n|---|---|---|---|---|\n";
   for (const VerdictRow& r : c.verdicts) {
-    m += "| `" + r.id + "` | **" + r.verdict + "**" + (r.sampled ? " (sampled)" : "") + " | " +
+    m += "| `" + r.id + "` | **" + r.verdict + "**" + (r.sampled ? " (sampled)" : "") +
+         (r.given.empty() ? "" : " " + Cell(r.given)) + " | " +
          Cell(std::isnan(r.margin) ? std::string("—") : Num(r.margin) + " " + r.margin_unit) + " | " + Cell(r.method) + " | " +
          (r.verdict == kNotRun ? std::string("—") : Duration(r.seconds)) + " |\n";
   }
@@ -142,7 +143,7 @@ std::string RenderSummaryMarkdown(const ReportContent& c) {
 std::string RenderTerminalSummary(const ReportContent& c, const std::string& index_path) {
   std::string t = Pad("obligation", 26) + Pad("verdict", 24) + "margin\n";
   for (const VerdictRow& r : c.verdicts) {
-    t += Pad(r.id, 26) + Pad(r.verdict + (r.sampled ? " (sampled)" : ""), 24) +
+    t += Pad(r.id, 26) + Pad(r.verdict + (r.sampled ? " (sampled)" : "") + (r.given.empty() ? "" : " " + r.given), 24) +
          (std::isnan(r.margin) ? std::string("-") : Num(r.margin) + " " + r.margin_unit) + "\n";
   }
   t += "\n";

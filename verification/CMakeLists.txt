@@ -12,6 +12,7 @@ add_library(auvform_verification
   obligations_o3.cpp
   obligations_o4.cpp
   obligations_o7.cpp
+  hypotheses.cpp
   recipes.cpp
   results.cpp
   run.cpp

@@ -48,7 +48,10 @@ json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, lo
       {"format_version", 1},
       {"auvform_version", meta.auvform_version},
       {"created", meta.created},
-      {"scenario", {{"name", meta.scenario_name}, {"sha256", meta.scenario_hash}}},
+      {"scenario", meta.scenario_text.empty()
+                       ? json{{"name", meta.scenario_name}, {"sha256", meta.scenario_hash}}
+                       : json{{"name", meta.scenario_name}, {"sha256", meta.scenario_hash},
+                              {"text", meta.scenario_text}}},
       {"note", "docs/theory.md §§2-8 are a reconstruction of Shojaei (2016); O7 certifies a simplified loop"},
       {"arithmetic",
        {{"rounding_mode_outside_interval_ops", RoundingModeName()},

@@ -22,6 +22,9 @@ struct CertificateMeta {
   /// Version of the auvform that wrote the certificate.
   std::string auvform_version;
   std::string created;         ///< ISO 8601 UTC
+  /// The scenario's YAML text, embedded so that check-certificate can re-derive every
+  /// obligation from it (empty: not embedded).
+  std::string scenario_text;
 };
 
 /// Leaf boxes are listed explicitly while an obligation has at most this many.
@@ -48,8 +51,15 @@ struct CheckReport {
 /// its stored inputs, replays every split tree from its domain (so the leaves cover the
 /// domain by construction), compares any explicit box list with the leaves, re-evaluates
 /// each leaf (T: predicate true, H: tangent handler true, F: predicate false), and
-/// re-derives each verdict, margin and certified number.
-CheckReport CheckCertificate(const nlohmann::json& certificate);
+/// re-derives each verdict, margin, certified number and hypothesis.
+///
+/// With `scenario` (the verification inputs of the scenario the certificate names, whose
+/// hash the caller has matched) it is also bound to that scenario: the certificate must
+/// hold exactly the obligations verify produces for it, in order, each with the statement,
+/// section, method, arithmetic, hypothesis, unit and inputs verify gives it, and a summary
+/// that counts the verdicts (docs/theory.md §6.8).
+CheckReport CheckCertificate(const nlohmann::json& certificate,
+                             const VerificationInputs* scenario = nullptr);
 
 }  // namespace verification
 }  // namespace auvform

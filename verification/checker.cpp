@@ -1,10 +1,15 @@
 // Independent re-check of certificate.json (verification/certificate.hpp): no search, only
 // the stored split trees replayed and every leaf re-evaluated with the interval layer.
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 #include "verification/certificate.hpp"
+#include "verification/hypotheses.hpp"
+#include "verification/run.hpp"
 #include "verification/recipes.hpp"
+#include "verification/results.hpp"
 
 namespace auvform {
 namespace verification {
@@ -12,6 +17,14 @@ namespace verification {
 using nlohmann::json;
 
 namespace {
+
+/// j[key] if j is an object holding a string there, else `fallback`: json::value() throws
+/// for another type, which must not escape the checker (issue 8, tests/reliability/corpus/certificate/).
+std::string StringOr(const json& j, const char* key, const std::string& fallback) {
+  if (!j.is_object()) return fallback;
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
 
 /// Numbers that both sides compute the same way must agree (they are deterministic; the
 /// tolerance only absorbs a difference in the last bit, never a tampered value).
@@ -91,7 +104,116 @@ ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::str
   return out;
 }
 
-void CheckObligation(const json& ob, CheckReport* report) {
+/// The hypotheses the obligation must list, re-derived from its inputs and the obligations
+/// before it; a mismatch or an unusable entry is a problem.
+std::vector<Hypothesis> CheckHypotheses(const json& ob, const EarlierObligations& earlier,
+                                        std::vector<std::string>* problems) {
+  std::vector<Hypothesis> want;
+  try {
+    want = DeriveHypotheses(ob.at("recipe").get<std::string>(), ob.at("id").get<std::string>(),
+                            ob.at("inputs"), ob.at("claims"), earlier);
+  } catch (const std::exception& e) {
+    problems->push_back(std::string("hypotheses cannot be re-derived: ") + e.what());
+    return want;
+  }
+  if (!ob.contains("hypotheses")) {
+    problems->push_back("no hypotheses list");
+  } else if (ob.at("hypotheses") != HypothesesJson(want)) {
+    problems->push_back("hypotheses differ from their re-derivation (" + HypothesisSummary(want) + ")");
+  } else if (!want.empty() && StringOr(ob, "hypothesis", "") != HypothesisSummary(want)) {
+    problems->push_back("the hypothesis text differs from its list");
+  }
+  return want;
+}
+
+/// The first key (or "" when equal) where two JSON objects differ.
+std::string FirstDifference(const json& stored, const json& expected) {
+  if (!stored.is_object() || !expected.is_object()) return stored == expected ? "" : "(whole value)";
+  for (const auto& item : expected.items()) {
+    if (!stored.contains(item.key())) return item.key() + " (missing)";
+    if (stored.at(item.key()) != item.value()) return item.key();
+  }
+  for (const auto& item : stored.items()) {
+    if (!expected.contains(item.key())) return item.key() + " (not an input of this obligation)";
+  }
+  return "";
+}
+
+/// Binding to the scenario: the obligation set, their descriptions and the summary.
+void CheckAgainstScenario(const json& certificate, const VerificationInputs& scenario,
+                          const EarlierObligations& earlier, CheckReport* report) {
+  std::set<std::string> skipped;
+  if (certificate.contains("groups_not_evaluated") && certificate.at("groups_not_evaluated").is_array()) {
+    for (const json& g : certificate.at("groups_not_evaluated")) {
+      if (g.is_string()) skipped.insert(g.get<std::string>());
+    }
+  }
+  auto verdict_of = [&](const std::string& id) {
+    const auto it = earlier.find(id);
+    return it == earlier.end() ? Verdict::kInconclusive : it->second.verdict;
+  };
+  const std::vector<Obligation> expected = DescribeAllObligations(scenario, verdict_of, skipped);
+  const json& stored = certificate.at("obligations");
+  const std::size_t n = std::max(expected.size(), stored.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i >= stored.size()) {
+      report->problems.push_back("scenario: obligation '" + expected[i].id + "' that verify produces for "
+                                 "this scenario is missing (the certificate ends after " +
+                                 std::to_string(stored.size()) + " obligations, verify gives " +
+                                 std::to_string(expected.size()) + ")");
+      return;
+    }
+    const std::string id = StringOr(stored[i], "id", "?");
+    if (i >= expected.size()) {
+      report->problems.push_back("scenario: obligation '" + id + "' is not one verify produces for this "
+                                 "scenario (extra, duplicated or spliced in)");
+      return;
+    }
+    const Obligation& want = expected[i];
+    if (id != want.id) {
+      bool later = false;
+      for (std::size_t j = i + 1; j < stored.size(); ++j) later = later || StringOr(stored[j], "id", "") == want.id;
+      report->problems.push_back(
+          "scenario: obligation " + std::to_string(i + 1) + " is '" + id + "' where verify produces '" + want.id +
+          "'" + (later ? " (out of order, or an obligation before it was duplicated or spliced in)"
+                       : " ('" + want.id + "' is missing: removed, or another scenario's obligation in its place)"));
+      return;
+    }
+    const std::pair<const char*, std::string> texts[] = {
+        {"recipe", want.recipe}, {"statement", want.statement}, {"spec_section", want.spec_section},
+        {"method", want.method}, {"arithmetic", want.arithmetic}, {"margin_unit", want.margin_unit}};
+    std::string field;
+    for (const auto& [key, value] : texts) {
+      if (field.empty() && StringOr(stored[i], key, "\x01") != value) field = key;
+    }
+    // O4's hypothesis text is its re-derived list (CheckHypotheses); the others' is fixed.
+    if (field.empty() && want.recipe != recipe::kO4UltimateBound &&
+        StringOr(stored[i], "hypothesis", "\x01") != want.hypothesis) {
+      field = "hypothesis";
+    }
+    if (!field.empty()) {
+      report->problems.push_back(id + ": its " + field + " is not the one verify gives it for this scenario");
+      continue;
+    }
+    const std::string key = FirstDifference(stored[i].value("inputs", json()), want.inputs);
+    if (!key.empty()) {
+      report->problems.push_back(id + ": input '" + key + "' differs from the scenario's (stored " +
+                                 stored[i].value("inputs", json()).value(key, json()).dump() + ", scenario " +
+                                 want.inputs.value(key, json()).dump() + ")");
+    }
+  }
+  json counts = {{"PROVED", 0}, {"REFUTED", 0}, {"INCONCLUSIVE", 0}};
+  for (const json& o : stored) {
+    const std::string v = StringOr(o, "verdict", "?");
+    counts[v] = counts.value(v, 0) + 1;
+  }
+  if (!certificate.contains("summary") || certificate.at("summary") != counts) {
+    report->problems.push_back("summary: " + certificate.value("summary", json()).dump() +
+                               " does not count the obligations' verdicts " + counts.dump());
+  }
+}
+
+void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* report) {
   const std::string id = ob.at("id").get<std::string>();
   std::vector<std::string> problems;
   const Recipe* recipe = FindRecipe(ob.at("recipe").get<std::string>());
@@ -120,10 +242,16 @@ void CheckObligation(const json& ob, CheckReport* report) {
     }
     if (ob.at("counts").at("boxes").get<long>() != boxes) problems.push_back("box count differs from the trees");
   }
+  const Verdict stored = ParseVerdict(ob.at("verdict").get<std::string>());
   if (problems.empty()) {
-    const Expectation e = recipe->expect(ob, specs, replayed);
+    Expectation e = recipe->expect(ob, specs, replayed);
     problems.insert(problems.end(), e.problems.begin(), e.problems.end());
-    const Verdict stored = ParseVerdict(ob.at("verdict").get<std::string>());
+    // A PROVED derivation whose hypothesis is REFUTED may not say PROVED.
+    const std::vector<Hypothesis> hypotheses = CheckHypotheses(ob, *earlier, &problems);
+    e.verdict = VerdictGiven(e.verdict, hypotheses);
+    if (!ob.contains("verdict_text") || ob.at("verdict_text") != VerdictText(stored, hypotheses)) {
+      problems.push_back("verdict_text differs from \"" + VerdictText(stored, hypotheses) + "\"");
+    }
     if (stored != e.verdict) {
       problems.push_back(std::string("verdict ") + VerdictName(stored) + " but the re-check gives " +
                          VerdictName(e.verdict));
@@ -132,21 +260,14 @@ void CheckObligation(const json& ob, CheckReport* report) {
       problems.push_back("margin " + ob.at("margin").dump() + " but the re-check gives " + NumberJson(e.margin).dump());
     }
   }
+  (*earlier)[id] = {stored, ob.at("inputs")};
   for (const auto& p : problems) report->problems.push_back(id + ": " + p);
   if (problems.empty()) report->accepted.push_back(id);
 }
 
-/// j[key] if j is an object holding a string there, else `fallback`: json::value() throws
-/// for another type, which must not escape the checker (issue 8, tests/reliability/corpus/certificate/).
-std::string StringOr(const json& j, const char* key, const std::string& fallback) {
-  if (!j.is_object()) return fallback;
-  const auto it = j.find(key);
-  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
-}
-
 }  // namespace
 
-CheckReport CheckCertificate(const json& certificate) {
+CheckReport CheckCertificate(const json& certificate, const VerificationInputs* scenario) {
   CheckReport report;
   if (StringOr(certificate, "format", "") != "auvform-certificate" ||
       !certificate.contains("obligations") || !certificate.at("obligations").is_array()) {
@@ -154,15 +275,23 @@ CheckReport CheckCertificate(const json& certificate) {
     report.problems.push_back("not an auvform certificate (format / obligations missing)");
     return report;
   }
+  EarlierObligations earlier;
   for (const json& ob : certificate.at("obligations")) {
     try {
-      CheckObligation(ob, &report);
+      CheckObligation(ob, &earlier, &report);
     } catch (const std::exception& e) {
       report.malformed = true;
       report.problems.push_back(StringOr(ob, "id", "?") + ": malformed entry: " + e.what());
     }
   }
   if (certificate.at("obligations").empty()) report.problems.push_back("no obligations");
+  if (scenario != nullptr && !report.malformed) {
+    try {
+      CheckAgainstScenario(certificate, *scenario, earlier, &report);
+    } catch (const std::exception& e) {
+      report.problems.push_back(std::string("scenario: the obligations cannot be re-derived: ") + e.what());
+    }
+  }
   return report;
 }
 

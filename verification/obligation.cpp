@@ -10,6 +10,69 @@ namespace verification {
 
 using nlohmann::json;
 
+const char* HypothesisStatusName(HypothesisStatus s) {
+  switch (s) {
+    case HypothesisStatus::kProved: return "PROVED";
+    case HypothesisStatus::kRefuted: return "REFUTED";
+    case HypothesisStatus::kAssumed: return "ASSUMED";
+  }
+  return "ASSUMED";
+}
+
+HypothesisStatus ParseHypothesisStatus(const std::string& text) {
+  if (text == "PROVED") return HypothesisStatus::kProved;
+  if (text == "REFUTED") return HypothesisStatus::kRefuted;
+  if (text == "ASSUMED") return HypothesisStatus::kAssumed;
+  throw std::invalid_argument("unknown hypothesis status '" + text + "'");
+}
+
+Verdict VerdictGiven(Verdict derived, const std::vector<Hypothesis>& hypotheses) {
+  if (derived != Verdict::kProved) return derived;
+  for (const Hypothesis& h : hypotheses) {
+    if (h.status == HypothesisStatus::kRefuted) return Verdict::kInconclusive;
+  }
+  return derived;
+}
+
+std::string VerdictText(Verdict verdict, const std::vector<Hypothesis>& hypotheses) {
+  std::string text = VerdictName(verdict);
+  if (verdict != Verdict::kProved) return text;
+  std::string assumed;
+  for (const Hypothesis& h : hypotheses) {
+    if (h.status == HypothesisStatus::kAssumed) assumed += (assumed.empty() ? "" : ", ") + h.name;
+  }
+  return assumed.empty() ? text : text + " given " + assumed;
+}
+
+std::string HypothesisSummary(const std::vector<Hypothesis>& hypotheses) {
+  std::string out;
+  for (const Hypothesis& h : hypotheses) {
+    out += (out.empty() ? "" : "; ") + h.name + " " + HypothesisStatusName(h.status) +
+           (h.evidence.empty() ? "" : " (" + h.evidence + ")");
+  }
+  return out.empty() ? "none" : out;
+}
+
+json HypothesesJson(const std::vector<Hypothesis>& hypotheses) {
+  json out = json::array();
+  for (const Hypothesis& h : hypotheses) {
+    out.push_back({{"name", h.name}, {"statement", h.statement},
+                   {"status", HypothesisStatusName(h.status)}, {"evidence", h.evidence}});
+  }
+  return out;
+}
+
+std::vector<Hypothesis> HypothesesFrom(const json& j) {
+  if (!j.is_array()) throw std::invalid_argument("hypotheses must be a list, got " + j.dump());
+  std::vector<Hypothesis> out;
+  for (const json& h : j) {
+    out.push_back({h.at("name").get<std::string>(), h.at("statement").get<std::string>(),
+                   ParseHypothesisStatus(h.at("status").get<std::string>()),
+                   h.at("evidence").get<std::string>()});
+  }
+  return out;
+}
+
 long Obligation::BoxCount() const {
   long n = 0;
   for (const auto& p : parts) n += static_cast<long>(p.result.leaves.size());
@@ -108,6 +171,8 @@ json ToJson(const Obligation& o, long explicit_box_limit) {
           {"method", o.method},
           {"arithmetic", o.arithmetic},
           {"hypothesis", o.hypothesis},
+          {"hypotheses", HypothesesJson(o.hypotheses)},
+          {"verdict_text", VerdictText(o.verdict, o.hypotheses)},
           {"margin", NumberJson(o.margin)},
           {"margin_unit", o.margin_unit},
           {"seconds", o.seconds},

@@ -16,6 +16,40 @@
 namespace auvform {
 namespace verification {
 
+/// Whether a hypothesis a verdict rests on holds (docs/theory.md §6.9).
+enum class HypothesisStatus {
+  kProved,   ///< shown by another obligation of the certificate (named in the evidence)
+  kRefuted,  ///< shown false by the tool's own numbers (given in the evidence)
+  kAssumed,  ///< not checkable here; the verdict reads "PROVED given …"
+};
+
+/// "PROVED", "REFUTED" or "ASSUMED".
+const char* HypothesisStatusName(HypothesisStatus s);
+/// Inverse of HypothesisStatusName; throws std::invalid_argument for any other text.
+HypothesisStatus ParseHypothesisStatus(const std::string& text);
+
+/// One hypothesis a verdict rests on.
+struct Hypothesis {
+  std::string name;       ///< "H_sat", "A_rho", "A_NN", "A0" or the id of a lemma's obligation
+  std::string statement;  ///< what it says
+  HypothesisStatus status{HypothesisStatus::kAssumed};  ///< PROVED, REFUTED or ASSUMED
+  std::string evidence;   ///< PROVED: by which obligation; REFUTED: the numbers; ASSUMED: why
+};
+
+/// The verdict an obligation may state given its hypotheses: a PROVED derivation whose
+/// hypothesis is REFUTED is INCONCLUSIVE (the claim is not established); else `derived`.
+Verdict VerdictGiven(Verdict derived, const std::vector<Hypothesis>& hypotheses);
+/// The verdict in words: "PROVED given A_NN, A0" when PROVED rests on ASSUMED hypotheses,
+/// else the verdict's name.
+std::string VerdictText(Verdict verdict, const std::vector<Hypothesis>& hypotheses);
+/// One line per hypothesis: "name STATUS (evidence)", joined by "; ".
+std::string HypothesisSummary(const std::vector<Hypothesis>& hypotheses);
+
+/// JSON list of hypotheses [{name, statement, status, evidence}].
+nlohmann::json HypothesesJson(const std::vector<Hypothesis>& hypotheses);
+/// Inverse of HypothesesJson (throws on a missing field or an unknown status).
+std::vector<Hypothesis> HypothesesFrom(const nlohmann::json& j);
+
 /// One branch-and-bound run (or a single tail box) of an obligation.
 struct ProofPart {
   std::string name;  ///< "core", "tail+", "m2", ...
@@ -34,7 +68,9 @@ struct Obligation {
   std::string method;
   /// The arithmetic used ("rigorous interval" unless set otherwise).
   std::string arithmetic{"rigorous interval"};
-  std::string hypothesis;    ///< "none", or e.g. "rests on H_sat (O3 not proved)"
+  std::string hypothesis;    ///< in words: HypothesisSummary(hypotheses), or a scope note
+  /// The hypotheses the verdict rests on, each PROVED, REFUTED or ASSUMED.
+  std::vector<Hypothesis> hypotheses;
   /// PROVED, REFUTED or INCONCLUSIVE.
   Verdict verdict{Verdict::kInconclusive};
   double margin{0.0};        ///< certified slack of the claim (negative: by how much it fails)

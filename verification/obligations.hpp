@@ -51,6 +51,20 @@ Obligation RunO4(const VehicleGroup& group, bool saturation_free);
 /// O7 (§6): region certificate of the saturated core loop (simplified loop, per axis).
 std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options);
 
+// The same obligations described without their searches (id, recipe, statement, section,
+// method, arithmetic, hypothesis, margin unit, inputs): what check-certificate compares a
+// certificate with when it re-derives the obligations from the scenario.
+/// RunO1General without its searches.
+std::vector<Obligation> DescribeO1General();
+/// RunO1Sectors without its searches.
+std::vector<Obligation> DescribeO1Sectors(const SectorBox& sector, const std::string& suffix);
+/// RunO2 without its searches.
+std::vector<Obligation> DescribeO2(const VerificationInputs& in, const VehicleGroup& group);
+/// RunO3 without its searches.
+std::vector<Obligation> DescribeO3(const VerificationInputs& in, const VehicleGroup& group);
+/// RunO7 without its searches.
+std::vector<Obligation> DescribeO7(const VehicleGroup& group);
+
 /// The default O7 box B = 2 × the smallest box holding the group's initial core states,
 /// per ζ axis: ē_k = 2 max|e_k(0)|, r̄_k = 2 max|r_k(0)| (at least 0.1 m, 0.1 m/s).
 void DefaultCoreBox(const VehicleGroup& group, Eigen::Vector3d* e_bar, Eigen::Vector3d* r_bar);

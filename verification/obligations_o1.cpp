@@ -222,7 +222,7 @@ void AddO1Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
                                      ExpectIdentity}});
 }
 
-std::vector<Obligation> RunO1General(const BnbOptions& options) {
+std::vector<Obligation> DescribeO1General() {
   const json tails = {{"tail_start", kTailStart}};
   const std::string tail_method =
       "interval branch and bound on |x| <= 20; tails |x| >= 20 by monotonicity (evenness)";
@@ -238,16 +238,22 @@ std::vector<Obligation> RunO1General(const BnbOptions& options) {
                      "interval branch and bound on |y| <= 20; tail |y| >= 20 from y(1 - tanh y) < "
                      "2y e^{-2y} (decreasing for y >= 1/2); homogeneity in eps",
                      "eps", {{"tail_start", kTailStart}, {"constant", "0.2785"}}));
-  BnbOptions tight = options;
-  tight.slack_tightness = 0.5;
-  for (auto& o : out) RunParts(FindRecipe(o.recipe)->parts(o.inputs, o.claims), tight, &o);
-  out.front().details["note"] = "margin 0: the claim is tight at x = 0";
   out.push_back(FrobeniusIdentity());
   return out;
 }
 
-std::vector<Obligation> RunO1Sectors(const SectorBox& sector, const std::string& suffix,
-                                     const BnbOptions& options) {
+std::vector<Obligation> RunO1General(const BnbOptions& options) {
+  std::vector<Obligation> out = DescribeO1General();
+  BnbOptions tight = options;
+  tight.slack_tightness = 0.5;
+  for (auto& o : out) {
+    if (o.recipe != recipe::kO1Frobenius) RunParts(FindRecipe(o.recipe)->parts(o.inputs, o.claims), tight, &o);
+  }
+  out.front().details["note"] = "margin 0: the claim is tight at x = 0";
+  return out;
+}
+
+std::vector<Obligation> DescribeO1Sectors(const SectorBox& sector, const std::string& suffix) {
   const std::string src = "box from " + sector.source;
   std::vector<Obligation> out;
   out.push_back(Make(recipe::kO1SectorE, "tanh^2 e >= beta(e_bar) ln cosh e on |e| <= e_bar",
@@ -258,12 +264,16 @@ std::vector<Obligation> RunO1Sectors(const SectorBox& sector, const std::string&
                      "interval branch and bound; r = 0 by a Taylor form, r = +-r_bar by "
                      "monotonicity of tanh(r)/r",
                      "m^2/s^2", {{"r_bar", sector.r_bar}, {"source", src}}));
+  for (auto& o : out) o.id += suffix;
+  return out;
+}
+
+std::vector<Obligation> RunO1Sectors(const SectorBox& sector, const std::string& suffix,
+                                     const BnbOptions& options) {
+  std::vector<Obligation> out = DescribeO1Sectors(sector, suffix);
   BnbOptions tight = options;
   tight.slack_tightness = 0.5;
-  for (auto& o : out) {
-    o.id += suffix;
-    RunParts(FindRecipe(o.recipe)->parts(o.inputs, o.claims), tight, &o);
-  }
+  for (auto& o : out) RunParts(FindRecipe(o.recipe)->parts(o.inputs, o.claims), tight, &o);
   return out;
 }
 

@@ -119,7 +119,8 @@ Obligation Make(const std::string& id, const std::string& statement, const std::
   o.statement = statement;
   o.spec_section = "docs/theory.md §2.7, §6.2 (O2)";
   o.method = method;
-  o.hypothesis = "attitude inside the envelope |theta| <= theta_max (A0; the simulator stops beyond it)";
+  o.hypothesis = "none: a fact over the stated envelope |theta| <= theta_max; applying it to a run "
+                 "needs A0, see O4";
   o.margin_unit = unit;
   o.inputs = std::move(inputs);
   return o;
@@ -133,8 +134,7 @@ void AddO2Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
   table->push_back({"O2.M_bounds", {MassParts, ExpectAllParts}});
 }
 
-std::vector<Obligation> RunO2(const VerificationInputs& in, const VehicleGroup& group,
-                              const BnbOptions& options) {
+std::vector<Obligation> DescribeO2(const VerificationInputs& in, const VehicleGroup& group) {
   const std::string sfx = GroupSuffix(group);
   const double L = group.gains.L;
   const json att = {{"theta_max", in.theta_max}, {"L", L}};
@@ -161,6 +161,12 @@ std::vector<Obligation> RunO2(const VerificationInputs& in, const VehicleGroup& 
                      "interval branch and bound; Gershgorin discs of Lambda^{1/2} T1^T T1 "
                      "Lambda^{1/2}, which has the eigenvalues of M (BB^T vs B^T B)",
                      "kg", mass, sfx));
+  return out;
+}
+
+std::vector<Obligation> RunO2(const VerificationInputs& in, const VehicleGroup& group,
+                              const BnbOptions& options) {
+  std::vector<Obligation> out = DescribeO2(in, group);
   BnbOptions tight = options;
   tight.slack_tightness = 0.5;
   RunParts(FindRecipe(out[0].recipe)->parts(out[0].inputs, out[0].claims), tight, &out[0]);

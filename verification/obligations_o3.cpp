@@ -105,6 +105,22 @@ std::array<double, 3> FindAttained(const std::function<double(double, double)>& 
   return best;
 }
 
+/// The refuting witness at (θ, ψ): the corner of the τ_ζ set that attains the bound there.
+O3Witness MakeWitness(const O3Inputs& in, double theta, double psi, double attained, double lower) {
+  const Weights wt = CalcWeights(in);
+  const Eigen::Vector3d w_mid = Mid(wt.w);
+  const Mat3<double> t1 = CalcRotationT1(theta, psi);
+  const Vec3<double> col = JacobianColumn(t1, in.channel, in.L);
+  O3Witness w;
+  w.attitude = {theta, psi};
+  for (int j = 0; j < 3; ++j) {
+    w.tau_zeta[j] = (col[j] >= 0 ? 1.0 : -1.0) * w_mid[j] + wt.n.mid() * col[j] / col.norm();
+  }
+  w.tau_c = attained;
+  w.attained_lower = lower;
+  return w;
+}
+
 Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
   Expectation e;
   const O3Inputs in = O3Inputs::FromJson(ob.at("inputs"));
@@ -114,6 +130,13 @@ Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::v
   const double lower = AttainedLower(in, att[0], att[1]);
   if (lower != claims.attained_lower) {
     e.problems.push_back("attained_lower does not match its re-evaluation at the stored attitude");
+  }
+  {  // the attained value is the floating-point bound at that attitude (to the last bits)
+    const Weights wt = CalcWeights(in);
+    const double at = TorqueBound(att[0], att[1], in.channel, in.L, Mid(wt.w), wt.n.mid());
+    if (!(std::fabs(at - claims.attained) <= 1e-12 * std::max(1.0, std::fabs(at)))) {
+      e.problems.push_back("attained does not match the bound at the stored attitude");
+    }
   }
   const Interval limit = EncloseDecimalAndBinary(in.tau_limit);
   const bool certified = !parts.empty() && parts.front().proved;
@@ -128,6 +151,16 @@ Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::v
   if (!w.is_null() && (w.at("attitude") != json{att[0], att[1]} ||
                        NumberFrom(w.at("attained_lower")) != lower)) {
     e.problems.push_back("witness attitude or value differs from its re-evaluation");
+  }
+  if (!w.is_null()) {  // the commanded torque and the corner of the tau_zeta set it uses
+    const O3Witness stored = O3Witness::FromJson(w);
+    const O3Witness again = MakeWitness(in, att[0], att[1], claims.attained, lower);
+    bool same = std::fabs(stored.tau_c - again.tau_c) <= 1e-12 * std::max(1.0, std::fabs(again.tau_c));
+    for (int j = 0; j < 3; ++j) {
+      same = same && std::fabs(stored.tau_zeta[j] - again.tau_zeta[j]) <=
+                         1e-12 * std::max(1.0, std::fabs(again.tau_zeta[j]));
+    }
+    if (!same) e.problems.push_back("witness tau_c or tau_zeta differs from its re-evaluation");
   }
   return e;
 }
@@ -169,9 +202,8 @@ void CertifySup(const BnbOptions& options, std::array<double, 3>* attained, Obli
   }
 }
 
-Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k, bool joint,
-                      const BnbOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+/// Channel k's obligation without its search: id, texts and inputs.
+Obligation DescribeChannel(const VerificationInputs& in, const VehicleGroup& g, int k, bool joint) {
   Obligation o;
   const std::string ch = kChannel[k];
   o.id = std::string(joint ? "O3.joint_" : "O3.tau_") + ch + GroupSuffix(g);
@@ -185,10 +217,18 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   o.method = "exact sup over the tau_zeta set at fixed attitude (linearity), interval branch and "
              "bound on the attitude (natural and mean-value forms); attained value by grid and "
              "pattern search, confirmed as a point interval";
-  o.hypothesis = "clamped estimates (docs/theory.md §4) and the attitude envelope (A0)";
+  o.hypothesis = "none: a fact over the stated attitude envelope and tau_zeta set (the law clamps "
+                 "its estimates, docs/theory.md §4.5); applying it to a run needs A0, see O4";
   o.margin_unit = k == 0 ? "N" : "N*m";
-  const O3Inputs inputs = ChannelInputs(in, g, k, joint ? "joint" : "box");
-  o.inputs = inputs.ToJson();
+  o.inputs = ChannelInputs(in, g, k, joint ? "joint" : "box").ToJson();
+  return o;
+}
+
+Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k, bool joint,
+                      const BnbOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  Obligation o = DescribeChannel(in, g, k, joint);
+  const O3Inputs inputs = O3Inputs::FromJson(o.inputs);
   const Weights wt = CalcWeights(inputs);
   const Eigen::Vector3d w_mid = Mid(wt.w);
   const double L = g.gains.L;
@@ -201,21 +241,12 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   claims.attained = best[2];
   claims.attained_lower = lower;
   o.claims = claims.ToJson();
-  const Mat3<double> t1 = CalcRotationT1(best[0], best[1]);
-  const Vec3<double> col = JacobianColumn(t1, k, L);
-  Eigen::Vector3d corner;
-  for (int j = 0; j < 3; ++j) {
-    corner[j] = (col[j] >= 0 ? 1.0 : -1.0) * w_mid[j] + wt.n.mid() * col[j] / col.norm();
-  }
   const Expectation e = ExpectSup(ToJson(o, 0), {}, {{"attitude", {}, o.verdict == Verdict::kProved, 0}});
   const bool certified = o.verdict == Verdict::kProved;
   o.verdict = e.verdict;
   o.margin = e.margin;
   o.witness = nullptr;
-  if (o.verdict == Verdict::kRefuted) {
-    o.witness = {{"attitude", {best[0], best[1]}}, {"tau_zeta", {corner[0], corner[1], corner[2]}},
-                 {"tau_c", best[2]}, {"attained_lower", lower}};
-  }
+  if (o.verdict == Verdict::kRefuted) o.witness = MakeWitness(inputs, best[0], best[1], best[2], lower).ToJson();
   const double tmax = std::max({wt.w[0].mid(), wt.w[1].mid(), wt.w[2].mid()});
   const double scale = k == 0 ? 1.0 : L;
   O3Details details;
@@ -237,6 +268,14 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
 void AddO3Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
   table->push_back({recipe::kO3Box, {SupParts, ExpectSup}});
   table->push_back({recipe::kO3Joint, {SupParts, ExpectSup}});
+}
+
+std::vector<Obligation> DescribeO3(const VerificationInputs& in, const VehicleGroup& group) {
+  std::vector<Obligation> out;
+  for (bool joint : {false, true}) {
+    for (int k = 0; k < 3; ++k) out.push_back(DescribeChannel(in, group, k, joint));
+  }
+  return out;
 }
 
 std::vector<Obligation> RunO3(const VerificationInputs& in, const VehicleGroup& group,

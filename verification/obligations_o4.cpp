@@ -26,7 +26,9 @@ json GainsJson(const VehicleGroup& g, bool saturation_free) {
           {"hidden", c.hidden}, {"nn_enabled", c.nn_enabled}, {"robust_enabled", c.robust_enabled},
           {"m11", g.params.m11}, {"m55", g.params.m55}, {"m66", g.params.m66},
           {"v_e0_upper", g.v_e0_max}, {"vhat0_frobenius", g.vhat0_frobenius},
-          {"saturation_free", saturation_free}};
+          {"saturation_free", saturation_free},
+          {"disturbance_part_bound", g.f_dist_bound},
+          {"disturbance_part_source", g.f_dist_bound_source}};
 }
 
 void GainsFrom(const json& in, VehicleControlConfig* c, AuvParams<double>* p) {
@@ -126,11 +128,9 @@ Obligation RunO4(const VehicleGroup& group, bool saturation_free) {
   o.claims = r.claims;
   o.verdict = r.verdict;
   o.margin = r.margin;
-  const std::string nn = "the NN assumptions of §5 (ideal weights with ||W||_F <= W_M, ||V||_F <= V_M, "
-                         "residual <= rho_M on Omega_x) and A0";
-  o.hypothesis = saturation_free ? "H_sat certified by O3; rests on " + nn
-                                 : "rests on H_sat (O3 not proved: the bounds hold only while the run "
-                                   "stays unsaturated) and on " + nn;
+  // The hypotheses (H_sat, A_rho, A_NN, A0, the lemmas) are filled in by RunAllObligations
+  // once the obligations they rest on have run (verification/hypotheses.hpp).
+  o.hypothesis = "see hypotheses";
   O4Details details;
   if (!group.gains.nn_enabled || !group.gains.robust_enabled) {
     details.note = "§5 assumes the NN and the robust term are enabled; not PROVED without them";

@@ -4,6 +4,7 @@
 //   sup_d V̇_core = −k_p λ tanh²e − k_d r tanh r + |r| d̄.
 // V̇_core < 0 is proved on {ℓ ≤ V_core ≤ ℓ_box} ∩ B by branch and bound, ℓ by bisection.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -145,7 +146,7 @@ Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::ve
 
 /// Smallest provable ℓ by bisection (geometric once bracketed); fills the part's claims.
 ProofPart Bisect(const CoreLoop& loop, const O7Inputs& in, const char* name, const BnbOptions& options,
-                 O7Level* claims) {
+                 O7Level* claims, json* history) {
   const double m = in.MassOf(name);
   const double box = LevelBox(loop, m, in.e_box, in.r_box);
   const Box domain = CoreDomain(in);
@@ -190,8 +191,7 @@ ProofPart Bisect(const CoreLoop& loop, const O7Inputs& in, const char* name, con
   claims->level = hi;
   claims->level_box = box;
   claims->error_bound = bound;
-  claims->unprovable_below = lo;
-  claims->bisection_steps = tries;
+  *history = {{"unprovable_below", lo}, {"steps", tries}};
   claims->bisection_cut_short = cut_short;
   claims->certified = best.verdict == Verdict::kProved;
   return {name, std::move(best)};
@@ -210,9 +210,8 @@ void DefaultCoreBox(const VehicleGroup& group, Eigen::Vector3d* e_bar, Eigen::Ve
 
 namespace {
 
-Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_box,
-                   const BnbOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+/// One axis' obligation without its search: id, texts and inputs.
+Obligation DescribeAxis(const VehicleGroup& group, int axis, double e_box, double r_box) {
   const auto& g = group.gains;
   const auto& p = group.params;
   const double l2 = g.L * g.L;
@@ -241,10 +240,19 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
   in.e_box = e_box;
   in.r_box = r_box;
   o.inputs = in.ToJson();
+  return o;
+}
+
+Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_box,
+                   const BnbOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  Obligation o = DescribeAxis(group, axis, e_box, r_box);
+  const O7Inputs in = O7Inputs::FromJson(o.inputs);
   const CoreLoop loop = LoopFrom(in);
   O7Claims claims;
-  o.parts.push_back(Bisect(loop, in, "m2", options, &claims.m2));
-  o.parts.push_back(Bisect(loop, in, "m1", options, &claims.m1));
+  json bisection = json::object();
+  o.parts.push_back(Bisect(loop, in, "m2", options, &claims.m2, &bisection["m2"]));
+  o.parts.push_back(Bisect(loop, in, "m1", options, &claims.m1, &bisection["m1"]));
   o.claims = claims.ToJson();
   if (DivergenceCondition(loop)) {
     const O7Replay replay = ReplayDivergence(in, e_box, 0.0, 0.01, 100000);
@@ -261,6 +269,7 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
                       "§3 names only F_dist, which is the whole part for the leader alone)"
                     : "docs/theory.md §3 bound of |F_dist,k| (the whole disturbance part of F for a "
                       "vehicle on the reference)"}};
+  o.details["bisection"] = bisection;  // the bisection's history: informational, not re-derivable
   if (!proved) {
     o.details["blocking"] = o.parts.front().result.blocking;
   }
@@ -277,20 +286,32 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
 
 }  // namespace
 
-std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options) {
+/// The axes O7 runs: one ("all") when the gains are equal on every axis, else x, y, z, with
+/// their boxes.
+static std::vector<std::array<double, 3>> O7Axes(const VehicleGroup& group) {
   Eigen::Vector3d e_bar, r_bar;
   DefaultCoreBox(group, &e_bar, &r_bar);
   const auto& g = group.gains;
   const bool equal = g.kp.minCoeff() == g.kp.maxCoeff() && g.kd.minCoeff() == g.kd.maxCoeff() &&
                      g.lambda.minCoeff() == g.lambda.maxCoeff();
-  std::vector<Obligation> out;
-  if (equal) {
-    out.push_back(RunAxis(group, 3, e_bar.maxCoeff(), r_bar.maxCoeff(), options));
-  } else {
-    for (int k = 0; k < 3; ++k) out.push_back(RunAxis(group, k, e_bar[k], r_bar[k], options));
-  }
+  if (equal) return {{3.0, e_bar.maxCoeff(), r_bar.maxCoeff()}};
+  std::vector<std::array<double, 3>> out;
+  for (int k = 0; k < 3; ++k) out.push_back({static_cast<double>(k), e_bar[k], r_bar[k]});
   return out;
 }
+
+std::vector<Obligation> DescribeO7(const VehicleGroup& group) {
+  std::vector<Obligation> out;
+  for (const auto& a : O7Axes(group)) out.push_back(DescribeAxis(group, static_cast<int>(a[0]), a[1], a[2]));
+  return out;
+}
+
+std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options) {
+  std::vector<Obligation> out;
+  for (const auto& a : O7Axes(group)) out.push_back(RunAxis(group, static_cast<int>(a[0]), a[1], a[2], options));
+  return out;
+}
+
 
 }  // namespace verification
 }  // namespace auvform

@@ -231,7 +231,6 @@ O7Inputs O7Inputs::FromJson(const json& j) {
 
 json O7Level::ToJson() const {
   json j = {{"level", level}, {"level_box", level_box}, {"error_bound", error_bound},
-            {"unprovable_below", unprovable_below}, {"bisection_steps", bisection_steps},
             {"certified", certified}};
   if (!bisection_cut_short.empty()) j["bisection_cut_short"] = bisection_cut_short;
   return j;
@@ -242,8 +241,6 @@ O7Level O7Level::FromJson(const json& j) {
   l.level = NumberFrom(j.at("level"));
   l.level_box = NumberFrom(j.at("level_box"));
   l.error_bound = NumberFrom(j.at("error_bound"));
-  l.unprovable_below = NumberFrom(j.at("unprovable_below"));
-  l.bisection_steps = j.at("bisection_steps").get<int>();
   if (j.contains("bisection_cut_short")) {
     l.bisection_cut_short = j.at("bisection_cut_short").get<std::string>();
   }
@@ -384,6 +381,8 @@ StoredObligation StoredObligationFrom(const json& entry) {
   };
   o.margin_unit = text("margin_unit");
   o.hypothesis = text("hypothesis");
+  o.verdict_text = text("verdict_text");
+  if (o.verdict_text.empty()) o.verdict_text = VerdictName(o.verdict);
   o.statement = text("statement");
   o.spec_section = text("spec_section");
   o.method = text("method");

@@ -168,9 +168,9 @@ struct O7Level {
   double level{0.0};            ///< ℓ, smallest provable level [J]
   double level_box{0.0};        ///< ℓ_box, the largest level set inside B [J]
   double error_bound{0.0};      ///< arccosh(exp(ℓ/k_p)) [m]
-  double unprovable_below{0.0}; ///< the largest level that failed [J]
-  int bisection_steps{0};       ///< attempts of the bisection
-  std::string bisection_cut_short;  ///< why the bisection stopped early (empty: it did not)
+  /// Why the bisection stopped early (empty: it did not). Its history (the largest level
+  /// that failed, the number of attempts) is in the details: the checker cannot re-derive it.
+  std::string bisection_cut_short;
   bool certified{false};        ///< the part is PROVED
   nlohmann::json ToJson() const;  ///< its JSON form
   static O7Level FromJson(const nlohmann::json& j);  ///< inverse of ToJson; throws on a bad field
@@ -221,7 +221,9 @@ struct StoredObligation {
   Verdict verdict{Verdict::kInconclusive};  ///< PROVED, REFUTED, INCONCLUSIVE
   double margin{0.0};        ///< in margin_unit
   std::string margin_unit;   ///< e.g. "N"
-  std::string hypothesis;    ///< what it rests on
+  std::string hypothesis;    ///< what it rests on, in words
+  /// "PROVED given A_NN, A0" when a PROVED rests on ASSUMED hypotheses, else the verdict.
+  std::string verdict_text;
   std::string statement;     ///< the claim in words
   std::string spec_section;  ///< where docs/theory.md states it
   std::string method;        ///< how it is decided

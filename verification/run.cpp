@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "common/interrupt.hpp"
+#include "verification/hypotheses.hpp"
 #include "verification/obligations.hpp"
 #include "verification/results.hpp"
 
@@ -36,6 +37,37 @@ SectorBox ChooseSectorBox(const VehicleGroup& group, const Obligation& o4) {
 
 }  // namespace
 
+std::string GroupName(const VehicleGroup& group) {
+  std::string vehicles;
+  for (int v : group.vehicles) vehicles += (vehicles.empty() ? "" : ",") + std::to_string(v);
+  return group.tag.empty() ? "vehicles " + vehicles : group.tag;
+}
+
+std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
+                                               const std::function<Verdict(const std::string&)>& verdict_of,
+                                               const std::set<std::string>& skipped) {
+  std::vector<Obligation> out = DescribeO1General();
+  auto add = [&](std::vector<Obligation> list) {
+    for (auto& o : list) out.push_back(std::move(o));
+  };
+  for (const VehicleGroup& group : in.groups) {
+    if (skipped.count(GroupName(group))) continue;
+    add(DescribeO2(in, group));
+    std::vector<Obligation> o3 = DescribeO3(in, group);
+    bool box_free = true, joint_free = true;
+    for (const auto& o : o3) {
+      (o.recipe == recipe::kO3Box ? box_free : joint_free) &= verdict_of(o.id) == Verdict::kProved;
+    }
+    add(std::move(o3));
+    // O4 is formula-only: its derived verdict picks the sector box, as in RunAllObligations.
+    Obligation o4 = RunO4(group, box_free || joint_free);
+    add(DescribeO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group)));
+    out.push_back(std::move(o4));
+    add(DescribeO7(group));
+  }
+  return out;
+}
+
 VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   BnbOptions bnb;
@@ -44,17 +76,32 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
   bnb.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                              std::chrono::duration<double>(options.budget_seconds));
   VerifyResult result;
+  EarlierObligations earlier;
+  // Every obligation gets its hypotheses from the ones before it (verification/hypotheses.hpp),
+  // exactly as check-certificate re-derives them.
+  auto push = [&](Obligation o) {
+    o.hypotheses = DeriveHypotheses(o.recipe, o.id, o.inputs, o.claims, earlier);
+    if (!o.hypotheses.empty()) {
+      const Verdict derived = o.verdict;
+      o.verdict = VerdictGiven(derived, o.hypotheses);
+      o.hypothesis = HypothesisSummary(o.hypotheses);
+      if (o.verdict != derived) {
+        o.details["downgraded"] = std::string("the derivation gives ") + VerdictName(derived) +
+                                  " but a hypothesis it rests on is REFUTED";
+      }
+    }
+    earlier[o.id] = {o.verdict, o.inputs};
+    result.obligations.push_back(std::move(o));
+  };
   auto add = [&](std::vector<Obligation> list) {
-    for (auto& o : list) result.obligations.push_back(std::move(o));
+    for (auto& o : list) push(std::move(o));
   };
   add(RunO1General(bnb));
   for (const VehicleGroup& group : in.groups) {
     // After Ctrl-C every further search would end at once, but 30 groups of O2–O7 set-up
     // still cost about a second: stop here and say which groups were left (issue 8).
     if (InterruptRequested()) {
-      std::string vehicles;
-      for (int v : group.vehicles) vehicles += (vehicles.empty() ? "" : ",") + std::to_string(v);
-      result.groups_not_evaluated.push_back(group.tag.empty() ? "vehicles " + vehicles : group.tag);
+      result.groups_not_evaluated.push_back(GroupName(group));
       continue;
     }
     add(RunO2(in, group, bnb));
@@ -66,8 +113,10 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
     }
     add(std::move(o3));
     Obligation o4 = RunO4(group, box_free || joint_free);
+    // O4's lemmas run first: the sector bounds on the box of its level set, then O4 itself
+    // with the verdicts of O1, O2, O3 as its hypotheses.
     add(RunO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group), bnb));
-    result.obligations.push_back(std::move(o4));
+    push(std::move(o4));
     add(RunO7(group, bnb));
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -2,6 +2,8 @@
 /// @file
 /// Runs every obligation of theory §6 handled here (O1–O4, O7) on a scenario's inputs.
 
+#include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,19 @@ struct VerifyResult {
 /// O2 and O3 per vehicle group, O4 (hypothesis from O3), O7, then O1 with the sector box
 /// of the first group: the semi-global level box of O4 when it exists, else O7's box B.
 VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions& options);
+
+/// The name of a vehicle group in "groups_not_evaluated": its tag, or "vehicles 0,1,…".
+std::string GroupName(const VehicleGroup& group);
+
+/// The obligations RunAllObligations produces for `in`, in the same order, described
+/// without their searches (verification/obligations.hpp Describe*): what check-certificate
+/// compares a certificate with (docs/theory.md §6.8). `verdict_of(id)` gives the verdict of
+/// an earlier obligation where the order or the inputs depend on it (O3's verdicts enter
+/// O4's inputs, O4's the O1 sector box); groups named in `skipped` are left out (a
+/// certificate cut short by Ctrl-C).
+std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
+                                               const std::function<Verdict(const std::string&)>& verdict_of,
+                                               const std::set<std::string>& skipped = {});
 
 }  // namespace verification
 }  // namespace auvform

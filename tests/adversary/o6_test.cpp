@@ -90,7 +90,13 @@ TEST_CASE("O6 compares J* with the envelope bound recomputed from V_bar, alpha, 
   }
   CHECK(o6.bound == Approx(bound).epsilon(1e-9));
   REQUIRE(o6.J == run.J);
-  CHECK(o6.verdict == (run.J > bound ? Verdict::kRefuted : Verdict::kProved));
+  // Below the bound a search proves nothing: NOT REFUTED, never PROVED.
+  CHECK(o6.verdict == (run.J > bound ? Verdict::kRefuted : Verdict::kNotRefuted));
+  if (o6.verdict == Verdict::kNotRefuted) {
+    CHECK(O6Json(o6)["verdict"] == "NOT REFUTED");
+    CHECK_THAT(o6.reason, Contains("sampled") && Contains("not a proof"));
+    CHECK(adversary::O6FromJson(O6Json(o6)).verdict == Verdict::kNotRefuted);
+  }
   CHECK(o6.tightness == Approx(run.J / bound));
   CHECK(o6.margin == Approx(bound - run.J));
 

@@ -115,8 +115,52 @@ TEST_CASE("pitching beyond theta_max stops with the vehicle, the time and the st
       CHECK(e.time() > 0.0);
       CHECK(e.time() < 30.0);
       CHECK(last_theta < 0.5);           // every observed state was inside the guard
-      CHECK(y[plant::kTheta] >= 0.5);    // the offending state is what the run left in y
+      // The offending state: the step end the run left in y, or a stage beyond the guard
+      // (then y is the last step inside it).
+      const bool at_stage = what.find("stage") != std::string::npos;
+      CHECK((at_stage ? y[plant::kTheta] < 0.5 : y[plant::kTheta] >= 0.5));
     }
+  }
+}
+
+/// The open-loop system with a pitch rate of +a at each step start (the evaluation that
+/// records the probe) and −a/5 at the three later RK4 stages: the step ends keep θ where it
+/// was (dt/6 (a − 5 a/5) = 0), while the second stage reaches θ + a dt/2.
+struct StageSpikeSystem {
+  test::OpenLoopSystem inner;
+  double a;
+  int vehicle_count() const { return inner.vehicle_count(); }
+  int PlantOffset(int i) const { return inner.PlantOffset(i); }
+  std::string StateName(int i) const { return inner.StateName(i); }
+  void PostStep(Eigen::VectorXd* y) const { inner.PostStep(y); }
+  template <class T>
+  void CalcDerivative(double t, const VecX<T>& y, VecX<T>* dy, FleetProbe* probe) const {
+    inner.CalcDerivative(t, y, dy, probe);
+    (*dy)[plant::kTheta] = T(probe != nullptr ? a : -a / 5.0);
+  }
+};
+
+TEST_CASE("an RK stage beyond theta_max stops the run although every step end is inside", "[model][simulator]") {
+  // θ(0) = 0, θ_max = 0.5, a = 120 rad/s, dt = 0.01 s: stage 2 sits at θ = 0.6 while every
+  // step end stays at θ = 0 — the guard at step ends alone never fires.
+  const StageSpikeSystem sys{PitchingSystem(), 120.0};
+  IntegratorSettings st = test::Rk4(0.01, 1.0);
+  st.theta_max = 0.5;
+  Eigen::VectorXd y = sys.inner.InitialState();
+  double max_theta = 0.0;
+  try {
+    Simulate(sys, &y, st, [&](double, const Eigen::VectorXd& yt, const FleetProbe&, bool) {
+      max_theta = std::max(max_theta, std::fabs(yt[plant::kTheta]));
+    });
+    FAIL("the run did not stop at the stage outside the envelope");
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    INFO(what);
+    CHECK(what.find("at an RK stage") != std::string::npos);
+    CHECK(what.find("theta = 0.6") != std::string::npos);  // the stage state is described
+    CHECK(e.time() == Approx(0.005));                        // t_0 + dt/2: the first step
+    CHECK(max_theta < 0.5);
+    CHECK(std::fabs(y[plant::kTheta]) < 0.5);  // y is the last step inside the envelope
   }
 }
 

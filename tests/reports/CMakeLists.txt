@@ -45,6 +45,8 @@ endfunction()
 
 report_test(report_unit_tests
   SOURCES gnuplot_test.cpp staging_dir_test.cpp text_test.cpp report_write_test.cpp report_cli_test.cpp)
+# One fixture per executable: catch_discover_tests takes one value per property.
 report_test(report_artifact_tests
-  SOURCES report_output_test.cpp report_refuted_test.cpp report_browser_test.cpp
-  FIXTURES report_quick report_refuted)
+  SOURCES report_output_test.cpp report_browser_test.cpp
+  FIXTURES report_quick)
+report_test(report_refuted_tests SOURCES report_refuted_test.cpp FIXTURES report_refuted)

@@ -122,9 +122,10 @@ TEST_CASE("the verdict table carries every obligation with its verdict, in colou
     CHECK(html.find(std::string("<td><strong>") + g + "</strong></td>") != std::string::npos);
   }
   // A badge's colour class always matches its text: INCONCLUSIVE never looks like a pass.
-  const std::regex badge("<span class=\"badge (v-[a-z]+)\">[^<]* (PROVED|REFUTED|INCONCLUSIVE|NOT RUN)</span>");
+  const std::regex badge("<span class=\"badge (v-[a-z]+)\">[^< ]* (PROVED|NOT REFUTED|REFUTED|INCONCLUSIVE|NOT RUN)</span>");
   const std::map<std::string, std::string> cls = {{"PROVED", "v-proved"}, {"REFUTED", "v-refuted"},
-                                                  {"INCONCLUSIVE", "v-inconclusive"}, {"NOT RUN", "v-notrun"}};
+                                                  {"INCONCLUSIVE", "v-inconclusive"}, {"NOT RUN", "v-notrun"},
+                                                  {"NOT REFUTED", "v-notrefuted"}};
   int badges = 0;
   for (auto it = std::sregex_iterator(html.begin(), html.end(), badge); it != std::sregex_iterator(); ++it, ++badges) {
     CHECK((*it)[1].str() == cls.at((*it)[2].str()));

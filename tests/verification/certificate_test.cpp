@@ -5,10 +5,14 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <functional>
+#include <regex>
 
 #include "scenario/scenario.hpp"
+#include "tests/common/rc_support.hpp"
 #include "verification/certificate.hpp"
+#include "verification/hypotheses.hpp"
 #include "verification/obligations.hpp"
 
 namespace auvform {
@@ -111,6 +115,24 @@ TEST_CASE("every kind of tampering is rejected", "[verification][certificate]") 
     ExpectRejected([](json& c) { Entry(c, "O3.tau_u")["inputs"]["tau_limit"] = 5000.0; },
                    "but the re-check gives PROVED");
   }
+  SECTION("an edited hypothesis or verdict text is rejected") {
+    ExpectRejected([](json& c) {
+      for (auto& h : Entry(c, "O4.ultimate_bound")["hypotheses"]) {
+        if (h.at("name") == "A0") h["status"] = "PROVED";
+      }
+    }, "hypotheses differ from their re-derivation");
+    ExpectRejected([](json& c) { Entry(c, "O4.ultimate_bound")["hypotheses"] = json::array(); },
+                   "hypotheses differ from their re-derivation");
+    ExpectRejected([](json& c) { Entry(c, "O4.ultimate_bound").erase("hypotheses"); }, "no hypotheses list");
+    ExpectRejected([](json& c) { Entry(c, "O4.ultimate_bound")["verdict_text"] = "PROVED"; },
+                   "verdict_text differs");
+  }
+  SECTION("a lemma O4 rests on, reported worse, changes O4's hypotheses") {
+    // O1.robust re-checks as PROVED, so a REFUTED there is caught first, and O4's
+    // stored hypotheses (O1.robust PROVED) no longer match the one the checker derives.
+    ExpectRejected([](json& c) { Entry(c, "O1.robust")["verdict"] = "REFUTED"; },
+                   "O4.ultimate_bound: hypotheses differ");
+  }
   SECTION("something that is not a certificate is malformed") {
     CHECK(CheckCertificate(json::object()).malformed);
     CHECK(CheckCertificate(json::parse(R"({"format": "auvform-certificate"})")).malformed);
@@ -118,6 +140,146 @@ TEST_CASE("every kind of tampering is rejected", "[verification][certificate]") 
     Entry(cert, "O1.xtanhx").erase("parts");
     CHECK(CheckCertificate(cert).malformed);
   }
+}
+
+const VerificationInputs& DefaultInputs() {
+  static const VerificationInputs in = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  }();
+  return in;
+}
+
+/// The bound re-check of a tampered copy; `reason` must appear in one of its problems.
+void ExpectBoundRejected(const std::function<void(json&)>& tamper, const std::string& reason) {
+  json cert = DefaultCertificate();
+  tamper(cert);
+  const CheckReport report = CheckCertificate(cert, &DefaultInputs());
+  CHECK_FALSE(report.Accepted());
+  bool found = false;
+  for (const auto& p : report.problems) found = found || p.find(reason) != std::string::npos;
+  INFO("problems: " << json(report.problems).dump());
+  CHECK(found);
+}
+
+TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gives it", "[verification][certificate]") {
+  SECTION("the untouched certificate is accepted") {
+    const CheckReport report = CheckCertificate(DefaultCertificate(), &DefaultInputs());
+    INFO(json(report.problems).dump());
+    CHECK(report.Accepted());
+    CHECK(DefaultCertificate().at("scenario").contains("text") == false);  // meta without text here
+  }
+  SECTION("an edited input is caught against the scenario") {
+    // Made self-consistent (verdict, margin, witness re-derived), the recipe alone would
+    // accept tau_limit 150 -> 1500; the scenario does not.
+    ExpectBoundRejected([](json& c) { Entry(c, "O3.tau_q")["inputs"]["tau_limit"] = 1500.0; },
+                        "O3.tau_q: input 'tau_limit' differs from the scenario's (stored 1500.0, scenario 150.0)");
+  }
+  SECTION("the self-consistent edit that the unbound check accepts is caught") {
+    // O3.tau_q with tau_limit 150 -> 1500, verdict PROVED, margin and text re-derived: every
+    // number agrees with the stored inputs, so only the scenario can tell.
+    json cert = DefaultCertificate();
+    json& o = Entry(cert, "O3.tau_q");
+    REQUIRE(o.at("verdict") == "REFUTED");
+    o["inputs"]["tau_limit"] = 1500.0;
+    o["verdict"] = "PROVED";
+    o["verdict_text"] = "PROVED";
+    o["witness"] = nullptr;
+    o["margin"] = EncloseDecimalAndBinary(1500.0).mid() - o.at("claims").at("certified_sup").get<double>();
+    // ... and O4's hypotheses, whose H_sat evidence names the O3 verdicts, re-derived too.
+    EarlierObligations earlier;
+    for (json& entry : cert.at("obligations")) {
+      const auto hyps = DeriveHypotheses(entry.at("recipe"), entry.at("id"), entry.at("inputs"),
+                                         entry.at("claims"), earlier);
+      if (!hyps.empty()) {
+        entry["hypotheses"] = HypothesesJson(hyps);
+        entry["hypothesis"] = HypothesisSummary(hyps);
+        entry["verdict_text"] = VerdictText(ParseVerdict(entry.at("verdict")), hyps);
+      }
+      earlier[entry.at("id")] = {ParseVerdict(entry.at("verdict")), entry.at("inputs")};
+    }
+    const CheckReport unbound = CheckCertificate(cert);
+    INFO("unbound: " << json(unbound.problems).dump());
+    CHECK(unbound.Accepted());  // the hole issue 13 describes
+    const CheckReport bound = CheckCertificate(cert, &DefaultInputs());
+    INFO("bound: " << json(bound.problems).dump());
+    CHECK_FALSE(bound.Accepted());
+    bool named = false;
+    for (const auto& p : bound.problems) named = named || p.find("O3.tau_q: input 'tau_limit'") != std::string::npos;
+    CHECK(named);
+  }
+  SECTION("a removed obligation is named") {
+    ExpectBoundRejected([](json& c) {
+      auto& list = c.at("obligations");
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        if (list[i].at("id") == "O3.tau_u") {
+          list.erase(i);
+          break;
+        }
+      }
+    }, "is 'O3.tau_q' where verify produces 'O3.tau_u' ('O3.tau_u' is missing");
+  }
+  SECTION("a duplicated obligation is caught") {
+    ExpectBoundRejected([](json& c) {
+      auto& list = c.at("obligations");
+      list.insert(list.begin() + 1, list[1]);
+    }, "where verify produces");
+  }
+  SECTION("an obligation appended at the end is caught") {
+    ExpectBoundRejected([](json& c) { c.at("obligations").push_back(c.at("obligations")[0]); },
+                        "is not one verify produces for this scenario");
+  }
+  SECTION("an edited statement is caught") {
+    ExpectBoundRejected([](json& c) { Entry(c, "O7.core")["statement"] = "the full closed loop is stable"; },
+                        "O7.core: its statement is not the one verify gives it");
+  }
+  SECTION("an edited summary is caught") {
+    ExpectBoundRejected([](json& c) { c["summary"]["PROVED"] = c["summary"]["PROVED"].get<int>() + 1; },
+                        "summary:");
+  }
+  SECTION("an obligation of another scenario spliced in is caught") {
+    VehicleGroup g = DefaultInputs().groups[0];
+    g.gains.kp.setConstant(25.0);
+    g.gains.kd.setConstant(25.0);
+    const Obligation foreign = RunO4(g, true);
+    ExpectBoundRejected([&](json& c) {
+      json entry = ToJson(foreign, 0);
+      entry["hypotheses"] = Entry(c, "O4.ultimate_bound").at("hypotheses");
+      Entry(c, "O4.ultimate_bound") = entry;
+    }, "O4.ultimate_bound: input 'kd' differs from the scenario's");
+  }
+}
+
+/// Whether a flattened certificate path is one a verdict depends on: an obligation's
+/// inputs, claims, margin or witness, a part's domain, margin or box bounds.
+bool VerdictRelevant(const std::string& path) {
+  static const std::regex relevant(
+      R"(^/obligations/\d+/(inputs/.*|claims/.*|margin|witness/.*|parts/\d+/(margin|domain/.*|boxes/\d+/box/.*))$)");
+  return std::regex_match(path, relevant);
+}
+
+TEST_CASE("any changed number a verdict depends on is rejected (random mutations)", "[verification][certificate]") {
+  const json flat = DefaultCertificate().flatten();
+  std::vector<std::string> paths;
+  for (const auto& item : flat.items()) {
+    if (item.value().is_number() && VerdictRelevant(item.key())) paths.push_back(item.key());
+  }
+  REQUIRE(paths.size() > 1000);  // boxes, inputs, claims, margins, witnesses
+  test::FixedProp("a mutated verdict-relevant number is rejected by the bound check", [&] {
+    const std::size_t i = *rc::gen::inRange<std::size_t>(0, paths.size());
+    const int exponent = *rc::gen::inRange(-30, -1);
+    const bool up = *rc::gen::arbitrary<bool>();
+    json mutated = DefaultCertificate();
+    const json::json_pointer where(paths[i]);
+    const double old_value = mutated[where].get<double>();
+    const double step = std::ldexp(1.0, exponent) * std::max(1.0, std::fabs(old_value));
+    mutated[where] = old_value + (up ? step : -step);
+    RC_LOG() << paths[i] << ": " << old_value << " -> " << mutated[where].dump() << "\n";
+    const CheckReport report = CheckCertificate(mutated, &DefaultInputs());
+    RC_ASSERT_FALSE(report.Accepted());
+  }, 12);
+  // The control: the same certificate unmutated is accepted.
+  CHECK(CheckCertificate(DefaultCertificate(), &DefaultInputs()).Accepted());
 }
 
 TEST_CASE("a REFUTED O7 with its divergence replay is accepted, a forged replay is not", "[verification][certificate]") {

@@ -133,7 +133,7 @@ TEST_CASE("O4 at the defaults: c = 304.526 >= 16, INCONCLUSIVE", "[verification]
   CHECK(o.claims.at("threshold")[0].get<double>() <= 16.0);
   CHECK(o.claims.at("criterion_c_below_threshold") == "false");
   CHECK(o.margin == Approx(16.0 - c).epsilon(1e-9));
-  CHECK(o.hypothesis.find("O3 not proved") != std::string::npos);
+  CHECK(o.inputs.at("disturbance_part_bound").get<double>() > 35.0);  // for A_rho (hypotheses_test)
 }
 
 TEST_CASE("O7 level agrees with a dense sampling of the dV/dt >= 0 set", "[verification][o7]") {

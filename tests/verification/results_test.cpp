@@ -142,8 +142,8 @@ TEST_CASE("O7 inputs, levels and replay round-trip through JSON", "[verification
   REQUIRE(ib.MassOf("m2") == 240);
 
   O7Claims c;
-  c.m2 = {25.06, 40.0, 1.239, 24.9, 17, "", true};
-  c.m1 = {12.5, 20.0, 0.711, 12.4, 9, "time budget", false};
+  c.m2 = {25.06, 40.0, 1.239, "", true};
+  c.m1 = {12.5, 20.0, 0.711, "time budget", false};
   const O7Claims cb = O7Claims::FromJson(c.ToJson());
   REQUIRE(cb.ToJson() == c.ToJson());
   REQUIRE(cb.Of("m2").certified);

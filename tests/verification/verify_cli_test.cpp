@@ -53,6 +53,64 @@ TEST_CASE("verify writes a certificate that check-certificate accepts", "[verifi
   CHECK(RunAuvform("check-certificate '" + dir / "missing.json" + "'", dir).exit_code == 2);
 }
 
+TEST_CASE("check-certificate is bound to the scenario the certificate embeds or names", "[verification][cli]") {
+  TempDir dir;
+  const std::string scenario = test::SourcePath("scenarios/o3_proved.yaml");
+  const auto verify = RunAuvform("verify '" + scenario + "' --out '" + dir.path() + "/v' --budget 30", dir);
+  INFO(verify.err);
+  REQUIRE(verify.exit_code == 0);
+  const std::string cert_path = dir / "v/certificate.json";
+  const nlohmann::json cert = nlohmann::json::parse(test::ReadText(cert_path));
+  REQUIRE(cert.at("scenario").at("text") == test::ReadText(scenario));  // the scenario travels along
+  CHECK(RunAuvform("check-certificate '" + cert_path + "'", dir).exit_code == 0);
+  const auto with_path = RunAuvform("check-certificate '" + cert_path + "' --scenario '" + scenario + "'", dir);
+  INFO(with_path.out);
+  CHECK(with_path.exit_code == 0);
+
+  // Another scenario's file: its hash is not the one the certificate names.
+  const auto other = RunAuvform("check-certificate '" + cert_path + "' --scenario '" +
+                                    test::SourcePath("scenarios/semi_global.yaml") + "'", dir);
+  CHECK(other.exit_code == 1);
+  CHECK(other.out.find("REJECTED  scenario: ") != std::string::npos);
+  CHECK(other.out.find("the certificate names " + cert.at("scenario").at("sha256").get<std::string>()) !=
+        std::string::npos);
+
+  // An edited scenario text (a gain changed) no longer matches the recorded hash.
+  nlohmann::json edited = cert;
+  std::string text = edited["scenario"]["text"];
+  const std::size_t at = text.find("rho_max");
+  REQUIRE(at != std::string::npos);
+  text.insert(at, "# edited\n    ");
+  edited["scenario"]["text"] = text;
+  test::WriteText(dir / "text.json", edited.dump());
+  const auto text_edit = RunAuvform("check-certificate '" + dir / "text.json" + "'", dir);
+  CHECK(text_edit.exit_code == 1);
+  CHECK(text_edit.out.find("the embedded scenario text has SHA-256") != std::string::npos);
+
+  // No text and a hash that is not the built-in default's: the scenario must be named.
+  nlohmann::json bare = cert;
+  bare["scenario"].erase("text");
+  test::WriteText(dir / "bare.json", bare.dump());
+  const auto no_text = RunAuvform("check-certificate '" + dir / "bare.json" + "'", dir);
+  CHECK(no_text.exit_code == 1);
+  CHECK(no_text.out.find("pass --scenario PATH") != std::string::npos);
+  CHECK(RunAuvform("check-certificate '" + dir / "bare.json" + "' --scenario '" + scenario + "'", dir).exit_code == 0);
+
+  // A deleted obligation is named in one line.
+  nlohmann::json removed = cert;
+  auto& list = removed["obligations"];
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (list[i].at("id").get<std::string>().rfind("O3.tau_u", 0) == 0) {
+      list.erase(i);
+      break;
+    }
+  }
+  test::WriteText(dir / "removed.json", removed.dump());
+  const auto gone = RunAuvform("check-certificate '" + dir / "removed.json" + "'", dir);
+  CHECK(gone.exit_code == 1);
+  CHECK(gone.out.find("is missing") != std::string::npos);
+}
+
 TEST_CASE("verify refuses an open-loop scenario", "[verification][cli]") {
   TempDir dir;
   const auto r = RunAuvform("verify '" + test::SourcePath("scenarios/open_loop_step.yaml") + "' --out '" +

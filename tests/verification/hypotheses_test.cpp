@@ -1,0 +1,143 @@
+// Hypothesis accounting (issue 13, docs/theory.md §6.9): O4 lists H_sat, A_rho, A_NN, A0 and
+// the lemmas it uses, each PROVED (by which obligation), REFUTED (with the numbers) or
+// ASSUMED; a REFUTED hypothesis downgrades a PROVED derivation; "PROVED given …" names the
+// ASSUMED ones. Cases: the default scenario, scenarios/o3_proved.yaml (rho_M = 16 N against a
+// follower's 35.87 N) and synthetic inputs.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "scenario/scenario.hpp"
+#include "verification/hypotheses.hpp"
+#include "verification/obligations.hpp"
+#include "verification/results.hpp"
+
+namespace auvform {
+namespace verification {
+namespace hypotheses_test_file {
+
+using nlohmann::json;
+using Catch::Matchers::Contains;
+
+const Hypothesis& Named(const std::vector<Hypothesis>& list, const std::string& name) {
+  for (const auto& h : list) {
+    if (h.name == name) return h;
+  }
+  FAIL("no hypothesis " << name);
+  return list.front();
+}
+
+/// Every lemma O4 uses PROVED, the given O3 verdicts for the box variant, joint not run.
+EarlierObligations Lemmas(const Obligation& o4, const std::string& suffix, Verdict o3) {
+  EarlierObligations e;
+  for (const char* id : {"O1.robust", "O1.frobenius"}) e[id] = {Verdict::kProved, json::object()};
+  const O4Claims c = O4Claims::FromJson(o4.claims);
+  e["O1.sector_e" + suffix] = {Verdict::kProved, {{"e_bar", c.e_bar ? c.e_bar->hi : 1.0}}};
+  e["O1.sector_r" + suffix] = {Verdict::kProved, {{"r_bar", c.r_bar ? c.r_bar->hi : 1.0}}};
+  e["O2.M_bounds" + suffix] = {Verdict::kProved, {{"relative_tolerance", 0.0}}};
+  for (const char* ch : {"u", "q", "r"}) e[std::string("O3.tau_") + ch + suffix] = {o3, json::object()};
+  return e;
+}
+
+TEST_CASE("H_sat is PROVED only by three PROVED O3 channels of one variant", "[verification][hypotheses]") {
+  const Scenario sc = LoadBuiltinScenario();
+  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  const Obligation o4 = RunO4(in.groups[0], false);
+  EarlierObligations e = Lemmas(o4, "", Verdict::kProved);
+  CHECK(Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "H_sat").status ==
+        HypothesisStatus::kProved);
+  e["O3.tau_q"].verdict = Verdict::kRefuted;
+  const Hypothesis h = Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "H_sat");
+  CHECK(h.status == HypothesisStatus::kAssumed);
+  CHECK_THAT(h.evidence, Contains("O3.tau_q REFUTED") && Contains("unsaturated"));
+  for (const char* ch : {"u", "q", "r"}) e[std::string("O3.joint_") + ch] = {Verdict::kProved, json::object()};
+  const Hypothesis joint = Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "H_sat");
+  CHECK(joint.status == HypothesisStatus::kProved);
+  CHECK_THAT(joint.evidence, Contains("O3.joint_q"));
+}
+
+TEST_CASE("A_rho compares rho_M with the certified disturbance bound", "[verification][hypotheses]") {
+  const Scenario sc = LoadBuiltinScenario();
+  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  const Obligation o4 = RunO4(in.groups[0], false);
+  const EarlierObligations e = Lemmas(o4, "", Verdict::kProved);
+  json inputs = o4.inputs;
+  inputs["disturbance_part_bound"] = 35.87;
+  for (const auto& [rho, status] : {std::pair<double, HypothesisStatus>{40.0, HypothesisStatus::kProved},
+                                    {16.0, HypothesisStatus::kRefuted},
+                                    {35.87, HypothesisStatus::kProved}}) {  // ρ_M = d̄_F exactly
+    inputs["rho_max"] = rho;
+    const Hypothesis h = Named(DeriveHypotheses(o4.recipe, o4.id, inputs, o4.claims, e), "A_rho");
+    INFO("rho_M = " << rho << ": " << h.evidence);
+    CHECK(h.status == status);
+    CHECK_THAT(h.evidence, Contains("margin rho_M - d_F"));
+  }
+  // The default's ρ_M = 60 N covers the followers' 35.87 N.
+  const Hypothesis def = Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "A_rho");
+  CHECK(def.status == HypothesisStatus::kProved);
+  CHECK(o4.inputs.at("disturbance_part_bound").get<double>() == Approx(35.87).epsilon(1e-3));
+}
+
+TEST_CASE("o3_proved.yaml: O4's derivation holds but A_rho is REFUTED, so O4 is not PROVED", "[verification][hypotheses]") {
+  const Scenario sc = LoadScenarioFile(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/o3_proved.yaml");
+  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  bool follower_seen = false;
+  for (const VehicleGroup& g : in.groups) {
+    const Obligation o4 = RunO4(g, true);
+    INFO(o4.id);
+    if (o4.verdict != Verdict::kProved) continue;  // the §5 formulas alone, as before
+    const std::vector<Hypothesis> hyps =
+        DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, Lemmas(o4, GroupSuffix(g), Verdict::kProved));
+    const Hypothesis& rho = Named(hyps, "A_rho");
+    if (g.f_dist_bound > g.gains.rho_max) {
+      follower_seen = true;
+      CHECK(rho.status == HypothesisStatus::kRefuted);
+      CHECK_THAT(rho.evidence, Contains("rho_M = 16 N"));
+      CHECK(VerdictGiven(o4.verdict, hyps) == Verdict::kInconclusive);
+    } else {
+      CHECK(rho.status == HypothesisStatus::kProved);
+      CHECK(VerdictGiven(o4.verdict, hyps) == Verdict::kProved);
+      CHECK_THAT(VerdictText(Verdict::kProved, hyps), Contains("PROVED given") && Contains("A_NN") &&
+                                                         Contains("A0"));
+    }
+  }
+  CHECK(follower_seen);
+}
+
+TEST_CASE("lemmas: PROVED by their obligation, REFUTED with it, ASSUMED when not proved or on another box", "[verification][hypotheses]") {
+  const Scenario sc = LoadBuiltinScenario();
+  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  const Obligation o4 = RunO4(in.groups[0], false);
+  EarlierObligations e = Lemmas(o4, "", Verdict::kProved);
+  CHECK(Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "O1.robust").status ==
+        HypothesisStatus::kProved);
+  e["O1.robust"].verdict = Verdict::kRefuted;
+  CHECK(Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "O1.robust").status ==
+        HypothesisStatus::kRefuted);
+  e.erase("O1.frobenius");
+  CHECK_THAT(Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "O1.frobenius").evidence,
+             Contains("not in the certificate"));
+  e["O2.M_bounds"].inputs["relative_tolerance"] = 0.02;  // the relaxed fact O2 proves today
+  const Hypothesis m = Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "O2.M_bounds");
+  CHECK(m.status == HypothesisStatus::kAssumed);
+  CHECK_THAT(m.evidence, Contains("only"));
+}
+
+TEST_CASE("a REFUTED hypothesis downgrades PROVED; ASSUMED ones are named", "[verification][hypotheses]") {
+  std::vector<Hypothesis> h = {{"A", "", HypothesisStatus::kProved, "by X"},
+                               {"B", "", HypothesisStatus::kAssumed, "why"},
+                               {"C", "", HypothesisStatus::kAssumed, "why"}};
+  CHECK(VerdictGiven(Verdict::kProved, h) == Verdict::kProved);
+  CHECK(VerdictText(Verdict::kProved, h) == "PROVED given B, C");
+  CHECK(VerdictText(Verdict::kInconclusive, h) == "INCONCLUSIVE");
+  h[0].status = HypothesisStatus::kRefuted;
+  CHECK(VerdictGiven(Verdict::kProved, h) == Verdict::kInconclusive);
+  CHECK(VerdictGiven(Verdict::kRefuted, h) == Verdict::kRefuted);
+  CHECK(HypothesesFrom(HypothesesJson(h)).size() == 3);
+  CHECK(HypothesesJson(HypothesesFrom(HypothesesJson(h))) == HypothesesJson(h));
+  CHECK(VerdictText(Verdict::kProved, {}) == "PROVED");
+}
+
+}  // namespace hypotheses_test_file
+}  // namespace verification
+}  // namespace auvform

@@ -1,0 +1,175 @@
+// The hypotheses of a verdict (verification/hypotheses.hpp, docs/theory.md §6.9).
+#include "verification/hypotheses.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "common/interval.hpp"
+#include "verification/results.hpp"
+
+namespace auvform {
+namespace verification {
+
+using nlohmann::json;
+
+namespace {
+
+std::string Fmt(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.4g", x);
+  return buf;
+}
+
+/// The status a hypothesis gets from the obligation `lemma` that proves it.
+Hypothesis FromLemma(const std::string& name, const std::string& statement, const std::string& lemma,
+                     const EarlierObligations& earlier) {
+  Hypothesis h{name, statement, HypothesisStatus::kAssumed, ""};
+  const auto it = earlier.find(lemma);
+  if (it == earlier.end()) {
+    h.evidence = lemma + " is not in the certificate";
+    return h;
+  }
+  switch (it->second.verdict) {
+    case Verdict::kProved:
+      h.status = HypothesisStatus::kProved;
+      h.evidence = "by " + lemma;
+      break;
+    case Verdict::kRefuted:
+      h.status = HypothesisStatus::kRefuted;
+      h.evidence = lemma + " is REFUTED";
+      break;
+    default:
+      h.evidence = lemma + " is " + VerdictName(it->second.verdict) + ", not proved";
+      break;
+  }
+  return h;
+}
+
+/// H_sat: every channel of the box variant, or every channel of the joint variant, PROVED.
+Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligations& earlier) {
+  Hypothesis h{"H_sat",
+               "no actuator saturation along the run (tau_s = tau_c), docs/theory.md §5.1",
+               HypothesisStatus::kAssumed, ""};
+  std::string not_proved;
+  for (const char* variant : {"O3.tau_", "O3.joint_"}) {
+    std::string ids;
+    bool all = true;
+    for (const char* ch : {"u", "q", "r"}) {
+      const std::string id = std::string(variant) + ch + suffix;
+      const auto it = earlier.find(id);
+      const Verdict v = it == earlier.end() ? Verdict::kInconclusive : it->second.verdict;
+      ids += (ids.empty() ? "" : ", ") + id;
+      if (v != Verdict::kProved) {
+        all = false;
+        not_proved += (not_proved.empty() ? "" : ", ") + id + " " +
+                      (it == earlier.end() ? std::string("missing") : VerdictName(v));
+      }
+    }
+    if (all) {
+      h.status = HypothesisStatus::kProved;
+      h.evidence = "by " + ids;
+      return h;
+    }
+  }
+  h.evidence = "O3 does not prove it (" + not_proved +
+               "): the bounds hold only while the run stays unsaturated";
+  return h;
+}
+
+/// A_rho's checkable part: ρ_M ≥ d̄_F, both enclosed (ρ_M from its decimal text).
+Hypothesis DisturbanceHypothesis(const json& inputs) {
+  Hypothesis h{"A_rho",
+               "rho_M >= d_F, the certified bound of sup_k |disturbance part of F_k| over the "
+               "group (the checkable part of A_rho, docs/theory.md §10.6)",
+               HypothesisStatus::kAssumed, ""};
+  if (!inputs.contains("disturbance_part_bound")) {
+    h.evidence = "no disturbance bound among the inputs";
+    return h;
+  }
+  const double rho = inputs.at("rho_max").get<double>();
+  const double bound = inputs.at("disturbance_part_bound").get<double>();
+  const Interval rho_iv = EncloseDecimalAndBinary(rho);
+  const Interval margin = rho_iv - Interval(bound);
+  const std::string numbers = "rho_M = " + Fmt(rho) + " N, d_F = " + Fmt(bound) +
+                              " N, margin rho_M - d_F = " + Fmt(margin.lower()) + " N";
+  if (margin.lower() >= 0.0) {
+    h.status = HypothesisStatus::kProved;
+    h.evidence = numbers + " (what is left for eps_N + |omega|, which A_NN assumes)";
+  } else if (margin.upper() < 0.0) {
+    h.status = HypothesisStatus::kRefuted;
+    h.evidence = numbers + ": rho_M does not cover the disturbances";
+  } else {
+    h.evidence = numbers + ": the enclosures overlap, not decided";
+  }
+  return h;
+}
+
+std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, const json& claims,
+                                     const EarlierObligations& earlier) {
+  const std::string suffix = id.substr(std::string(recipe::kO4UltimateBound).size());
+  std::vector<Hypothesis> out;
+  out.push_back(SaturationHypothesis(suffix, earlier));
+  out.push_back(DisturbanceHypothesis(inputs));
+  out.push_back({"A_NN",
+                 "ideal weights W, V with ||W||_F <= W_M, ||V||_F <= V_M approximate the "
+                 "disturbance-free smooth part of F on Omega_x with eps_N + |omega| <= rho_M - d_F "
+                 "(docs/theory.md §5.1)",
+                 HypothesisStatus::kAssumed,
+                 "not checkable here (auvform lyapunov fits W on a run: sampled)"});
+  out.push_back({"A0",
+                 "the closed loop stays in the attitude envelope |theta| <= theta_max with v, w "
+                 "bounded, so x-bar stays in the compact Omega_x (docs/theory.md §2, §5.1)",
+                 HypothesisStatus::kAssumed,
+                 "not proved here (the simulator stops at theta_max; O5 measures it on a run)"});
+  out.push_back(FromLemma("O1.robust", "|x| - x tanh(x/eps) <= 0.2785 eps (the constant in c)",
+                          recipe::kO1Robust, earlier));
+  out.push_back(FromLemma("O1.frobenius", "the Frobenius-norm inequality of the leakage terms",
+                          recipe::kO1Frobenius, earlier));
+  // The sector lemmas must hold on the box of the level set O4 certifies.
+  const O4Claims c = O4Claims::FromJson(claims);
+  const std::pair<const char*, std::optional<IntervalClaim>> sectors[2] = {
+      {recipe::kO1SectorE, c.e_bar}, {recipe::kO1SectorR, c.r_bar}};
+  const char* const keys[2] = {"e_bar", "r_bar"};
+  for (int k = 0; k < 2; ++k) {
+    const std::string lemma = std::string(sectors[k].first) + suffix;
+    Hypothesis h = FromLemma(std::string(sectors[k].first) + suffix,
+                             std::string("the sector bound in ") + (k == 0 ? "e" : "r") +
+                                 " on the box of the certified level set",
+                             lemma, earlier);
+    const auto it = earlier.find(lemma);
+    if (h.status == HypothesisStatus::kProved && sectors[k].second &&
+        it->second.inputs.value(keys[k], -1.0) != sectors[k].second->hi) {
+      h.status = HypothesisStatus::kAssumed;
+      h.evidence = lemma + " is proved on another box (" + keys[k] + " = " +
+                   Fmt(it->second.inputs.value(keys[k], -1.0)) + ", the level set needs " +
+                   Fmt(sectors[k].second->hi) + ")";
+    }
+    out.push_back(std::move(h));
+  }
+  // m1 I <= M <= m2 I: O2.M_bounds proves it exactly only with relative tolerance 0.
+  const std::string mass = "O2.M_bounds" + suffix;
+  Hypothesis m = FromLemma("O2.M_bounds", "m1 I <= M <= m2 I on the attitude envelope", mass, earlier);
+  const auto it = earlier.find(mass);
+  if (m.status == HypothesisStatus::kProved && it->second.inputs.value("relative_tolerance", 0.0) > 0.0) {
+    m.status = HypothesisStatus::kAssumed;
+    m.evidence = mass + " proves (1 - d) m1 I <= M <= (1 + d) m2 I with d = " +
+                 Fmt(it->second.inputs.value("relative_tolerance", 0.0)) +
+                 " only; the exact bounds follow from T1^T T1 = I (docs/theory.md §2.7) but are "
+                 "not checked here";
+  }
+  out.push_back(std::move(m));
+  return out;
+}
+
+}  // namespace
+
+std::vector<Hypothesis> DeriveHypotheses(const std::string& recipe_id, const std::string& id,
+                                         const json& inputs, const json& claims,
+                                         const EarlierObligations& earlier) {
+  if (recipe_id == recipe::kO4UltimateBound) return O4Hypotheses(id, inputs, claims, earlier);
+  return {};
+}
+
+}  // namespace verification
+}  // namespace auvform

@@ -1,0 +1,46 @@
+#pragma once
+/// @file
+/// The hypotheses each verdict rests on (docs/theory.md §6.9), derived the same way by
+/// `auvform verify` and by `auvform check-certificate`: from the obligation's own inputs and
+/// the verdicts of the obligations before it in the certificate. Only O4 rests on
+/// hypotheses; the other obligations claim facts over their stated domains.
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "verification/obligation.hpp"
+
+namespace auvform {
+namespace verification {
+
+/// What the derivation needs of an obligation that came earlier.
+struct EarlierObligation {
+  Verdict verdict{Verdict::kInconclusive};  ///< its (re-checked) verdict
+  nlohmann::json inputs;                    ///< its inputs
+};
+
+/// Earlier obligations by id.
+using EarlierObligations = std::map<std::string, EarlierObligation>;
+
+/// The hypotheses of the obligation `id` of recipe `recipe` with `inputs`, given the
+/// obligations before it. O4 (docs/theory.md §5.1, §6.4, §10.6):
+///  * H_sat — PROVED by the three O3 channels of its group (box or joint variant), else
+///    ASSUMED (the bounds hold while the run stays unsaturated);
+///  * A_rho — its checkable part ρ_M ≥ d̄_F, the certified bound of the whole disturbance
+///    part of F (inputs "rho_max", "disturbance_part_bound"): PROVED or REFUTED with the
+///    margin;
+///  * A_NN — ideal weights within W_M, V_M with ε_N + |ω| ≤ ρ_M − d̄_F on Ω_x: ASSUMED;
+///  * A0 — the closed loop stays in the attitude envelope with v, w bounded: ASSUMED;
+///  * the lemmas it uses — O1.robust, O1.frobenius, O1.sector_e/r of its group on the box
+///    of its level set, O2.M_bounds of its group — PROVED by those obligations, REFUTED when
+///    one is REFUTED, ASSUMED (with the reason) otherwise.
+std::vector<Hypothesis> DeriveHypotheses(const std::string& recipe_id, const std::string& id,
+                                         const nlohmann::json& inputs,
+                                         const nlohmann::json& claims,
+                                         const EarlierObligations& earlier);
+
+}  // namespace verification
+}  // namespace auvform
