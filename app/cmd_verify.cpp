@@ -28,6 +28,13 @@ void PrintTable(const verification::VerifyResult& result) {
     const std::string text = verification::VerdictText(o.verdict, o.hypotheses);
     const std::string word = VerdictName(o.verdict);
     std::string rests = text.size() > word.size() ? text.substr(word.size() + 1) : "";
+    if (o.verdict != Verdict::kProved && !o.details.contains("downgraded")) {
+      for (const char* key : {"reason", "blocking", "note"}) {
+        if (rests.empty() && o.details.contains(key) && o.details.at(key).is_string()) {
+          rests = o.details.at(key).get<std::string>();
+        }
+      }
+    }
     if (o.details.contains("downgraded")) {
       for (const auto& h : o.hypotheses) {
         if (h.status == verification::HypothesisStatus::kRefuted) {
