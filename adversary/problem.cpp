@@ -42,7 +42,23 @@ void Record(const AdversarialSystem<double>& sys, const std::vector<SelectedChan
     const VehicleProbe& vp = probe[i];
     const Eigen::Vector3d limit = sys.fleet()[i].limits.AsVector();
     bool saturated = false;
-    for (int k = 0; k < 3; ++k) saturated = saturated || std::fabs(vp.tau_c[k]) > limit[k];
+    unsigned bits = 0;
+    for (int k = 0; k < 3; ++k) {
+      const bool clip = std::fabs(vp.tau_c[k]) > limit[k];
+      saturated = saturated || clip;
+      bits |= clip ? 1u << k : 0u;
+    }
+    const VehicleControlConfig& gains = sys.controller().vehicle(static_cast<int>(i));
+    bits |= vp.w_norm >= gains.w_max ? 8u : 0u;
+    bits |= vp.v_norm >= gains.v_max ? 16u : 0u;
+    bits |= gains.robust_enabled && vp.rho_hat >= gains.rho_max ? 32u : 0u;
+    if (bits != 0) {  // FNV-1a over (step, vehicle, bits)
+      d->branch_steps++;
+      for (const std::uint64_t word : {static_cast<std::uint64_t>(d->steps), static_cast<std::uint64_t>(i),
+                                       static_cast<std::uint64_t>(bits)}) {
+        d->branch_signature = (d->branch_signature ^ word) * 1099511628211ull;
+      }
+    }
     d->saturated_steps[i] += saturated ? 1 : 0;
     d->saturated = d->saturated || saturated;
     d->max_rho_hat[i] = std::max(d->max_rho_hat[i], vp.rho_hat);

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,12 @@ struct WitnessRun {
   /// max over steps and selected channels of |τ_w,k| / d̄_k (≤ 1 when the bounds hold).
   double max_bound_ratio{0.0};
   long steps{0};                   ///< steps integrated
+  /// A fingerprint of the branches the run took: per step and vehicle, which torque
+  /// channels saturated, whether ‖Ŵ‖_F ≥ W_M or ‖V̂‖_F ≥ V_M (projection and rescale), and
+  /// whether ρ̂ sat at ρ_M (its clamp). Two runs with the same fingerprint took the
+  /// same branches at every step start (the gradient check compares p ± h with p).
+  std::uint64_t branch_signature{14695981039346656037ull};
+  long branch_steps{0};            ///< vehicle-steps on which some branch was on
 };
 
 class AdversaryProblem {

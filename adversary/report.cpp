@@ -111,7 +111,7 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
             {"nominal_J", r.nominal_J},
             {"budget_simulations", r.budget_simulations},
             {"gradient_check_max_rel_error",
-             r.check.ran ? Json(r.check.max_rel_error) : Json(nullptr)},
+             r.check.ran && std::isfinite(r.check.max_rel_error) ? Json(r.check.max_rel_error) : Json(nullptr)},
             {"gradient_cost_in_simulations", r.gradient_cost},
             {"wall_time", r.wall_time},
             {"iterations", ipopt ? ipopt->iterations : 0},
@@ -135,7 +135,13 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
                  {"definition", "max_j |AD_j - CD_j| / ||AD||_inf, central differences with "
                                 "h_j = relative_step * d_bar_j"},
                  {"relative_step", r.check.relative_step},
-                 {"max_rel_error", r.check.ran ? Json(r.check.max_rel_error) : Json(nullptr)},
+                 {"max_rel_error", r.check.ran && std::isfinite(r.check.max_rel_error)
+                                       ? Json(r.check.max_rel_error) : Json(nullptr)},
+                 {"components_with_switch_within_h", r.check.switch_components},
+                 {"max_rel_error_at_switches", r.check.max_rel_error_at_switches},
+                 {"switch_rule", "a component is set apart when the runs at p + h_j or p - h_j take "
+                                 "other branches than at p (saturation, ||W|| >= W_M, ||V|| >= V_M, "
+                                 "rho_hat clamp, at a step start) or p_j +- h_j leaves |p_j| <= d_bar_j"},
                  {"wall_time", r.check.wall_time}}}};
   j["witness"] = WitnessJson(problem, r, witness, context);
   j["O6"] = O6Json(o6);

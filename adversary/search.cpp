@@ -2,6 +2,7 @@
 #include "adversary/search.hpp"
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -54,17 +55,30 @@ GradientCheck Check(Tally* tally, const Eigen::VectorXd& point, double relative_
   c.relative_step = relative_step;
   tally->Gradient(point, &c.autodiff, nullptr);
   const Eigen::VectorXd half = 0.5 * (problem.Upper() - problem.Lower());
+  const Eigen::VectorXd lower = problem.Lower(), upper = problem.Upper();
+  const std::uint64_t at_p = tally->EvaluateWitness(point).branch_signature;
   c.central.resize(point.size());
+  const double scale = std::max(c.autodiff.lpNorm<Eigen::Infinity>(), 1e-300);
   for (Eigen::Index j = 0; j < point.size(); ++j) {
     const double h = relative_step * half[j];
     Eigen::VectorXd plus = point, minus = point;
     plus[j] += h;
     minus[j] -= h;
-    c.central[j] = (tally->Evaluate(plus, nullptr) - tally->Evaluate(minus, nullptr)) / (2.0 * h);
+    const WitnessRun up = tally->EvaluateWitness(plus), down = tally->EvaluateWitness(minus);
+    c.central[j] = (up.J - down.J) / (2.0 * h);
+    const bool at_bound = plus[j] > upper[j] || minus[j] < lower[j];
+    const bool switched = at_bound || up.branch_signature != at_p || down.branch_signature != at_p;
+    const double error = std::fabs(c.autodiff[j] - c.central[j]) / scale;
+    if (switched) {
+      c.switch_components.push_back(static_cast<int>(j));
+      c.max_rel_error_at_switches = std::max(c.max_rel_error_at_switches, error);
+    } else {
+      c.max_rel_error = std::max(c.max_rel_error, error);
+    }
   }
-  const double scale = c.autodiff.lpNorm<Eigen::Infinity>();
-  c.max_rel_error = scale > 0 ? (c.autodiff - c.central).lpNorm<Eigen::Infinity>() / scale
-                              : (c.autodiff - c.central).lpNorm<Eigen::Infinity>();
+  if (c.switch_components.size() == static_cast<std::size_t>(point.size())) {
+    c.max_rel_error = std::numeric_limits<double>::quiet_NaN();  // nothing comparable
+  }
   c.wall_time = Seconds(t0);
   return c;
 }

@@ -79,8 +79,15 @@ struct GradientCheck {
   bool ran{false};
   Eigen::VectorXd point, autodiff, central;
   double relative_step{1e-3};   ///< h_j = relative_step · (upper_j − lower_j) / 2
-  /// max_j |AD_j − CD_j| / ‖AD‖_∞.
+  /// max_j |AD_j − CD_j| / ‖AD‖_∞ over the components j whose runs at p ± h_j take the
+  /// same branches as the run at p (a central difference across a saturation, projection,
+  /// rescale or clamp switch, or across the bound |p_j| ≤ d̄_j, measures no derivative);
+  /// NaN (null in adversary.json) when every component has such a switch.
   double max_rel_error{0.0};
+  /// The components with a switch within ±h_j (their difference is not comparable).
+  std::vector<int> switch_components;
+  /// The same maximum over those components alone (0 when there are none).
+  double max_rel_error_at_switches{0.0};
   double wall_time{0.0};        ///< [s]
 };
 

@@ -63,6 +63,13 @@ class Tally {
     return J;
   }
 
+  /// The diagnostic run at p (its J equals Evaluate's bit for bit), counted but not timed
+  /// (it records more than a plain simulation). A SimulationError is rethrown.
+  WitnessRun EvaluateWitness(const Eigen::VectorXd& p) {
+    evaluations_++;
+    return problem_.RunWitness(p);
+  }
+
   /// J with the scenario's own disturbance, counted and timed like any simulation.
   double EvaluateNominal() {
     const auto t0 = Clock::now();

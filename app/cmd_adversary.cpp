@@ -94,8 +94,20 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
                 start.index + 1, r.starts.size(), start.result.status_name.c_str(), start.result.iterations,
                 start.best_J);
   }
-  char check[32] = "(not run)";
-  if (r.check.ran) std::snprintf(check, sizeof check, "%.3g", r.check.max_rel_error);
+  char check[160] = "(not run)";
+  if (r.check.ran) {
+    const int n = static_cast<int>(r.check.autodiff.size());
+    const int switched = static_cast<int>(r.check.switch_components.size());
+    if (switched == n) {
+      std::snprintf(check, sizeof check, "not comparable: all %d components have a switch within +-h "
+                    "(%.3g there)", n, r.check.max_rel_error_at_switches);
+    } else if (switched > 0) {
+      std::snprintf(check, sizeof check, "%.3g (%d of %d components set apart: a switch within +-h, "
+                    "%.3g there)", r.check.max_rel_error, switched, n, r.check.max_rel_error_at_switches);
+    } else {
+      std::snprintf(check, sizeof check, "%.3g", r.check.max_rel_error);
+    }
+  }
   std::printf("gradient: %d AutoDiff pass(es) of 8 directions, %.1f simulations per gradient "
               "(measured), check max rel error %s\n", r.autodiff_passes, r.gradient_cost, check);
   std::printf("worst case: J* = %.10g m^2 by %s; witness run %s\n", w.J,

@@ -55,6 +55,27 @@ TEST_CASE("AutoDiff gradient of J matches central differences on a short horizon
   }
 }
 
+TEST_CASE("the gradient check sets apart a component whose +-h crosses a switch (issue 13, item 8)") {
+  const test::FormationScenario sc = GentleScenario(3.0);
+  const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kMean));
+  Eigen::VectorXd p = StartPoint(problem, 7, 0);
+  const GradientCheck smooth = CheckGradient(problem, p, 1e-3);
+  INFO("smooth point: switches at " << smooth.switch_components.size() << " components");
+  CHECK(smooth.switch_components.empty());  // the gentle scenario stays off every branch
+  // At the bound d_bar the difference straddles the signal's clamp: set apart, and the
+  // rest is still compared.
+  p[0] = problem.Upper()[0];
+  const GradientCheck at_bound = CheckGradient(problem, p, 1e-3);
+  REQUIRE(at_bound.switch_components.size() >= 1);
+  CHECK(at_bound.switch_components.front() == 0);
+  CHECK(at_bound.max_rel_error < 1e-6);
+  // A run whose branches differ has another fingerprint.
+  const WitnessRun base = problem.RunWitness(StartPoint(problem, 7, 0));
+  CHECK(base.branch_steps == 0);
+  const WitnessRun again = problem.RunWitness(StartPoint(problem, 7, 0));
+  CHECK(again.branch_signature == base.branch_signature);
+}
+
 TEST_CASE("the gradient covers initial offsets and parameter perturbations too") {
   const test::FormationScenario sc = GentleScenario(2.0);
   AdversaryConfig c = ShortConfig(ObjectiveKind::kMean);

@@ -38,11 +38,21 @@ json& Entry(json& cert, const std::string& id) {
   throw std::runtime_error("no obligation " + id);
 }
 
-/// The report of a tampered copy; `reason` must appear in one of its problems.
-void ExpectRejected(const std::function<void(json&)>& tamper, const std::string& reason) {
+const VerificationInputs& DefaultInputs() {
+  static const VerificationInputs in = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  }();
+  return in;
+}
+
+/// The report of a tampered copy (checked alone, or bound to `scenario`); `reason` must
+/// appear in one of its problems.
+void ExpectRejected(const std::function<void(json&)>& tamper, const std::string& reason,
+                    const VerificationInputs* scenario = nullptr) {
   json cert = DefaultCertificate();
   tamper(cert);
-  const CheckReport report = CheckCertificate(cert);
+  const CheckReport report = CheckCertificate(cert, scenario);
   CHECK_FALSE(report.Accepted());
   bool found = false;
   for (const auto& p : report.problems) found = found || p.find(reason) != std::string::npos;
@@ -142,26 +152,6 @@ TEST_CASE("every kind of tampering is rejected", "[verification][certificate]") 
   }
 }
 
-const VerificationInputs& DefaultInputs() {
-  static const VerificationInputs in = [] {
-    const Scenario sc = LoadBuiltinScenario();
-    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-  }();
-  return in;
-}
-
-/// The bound re-check of a tampered copy; `reason` must appear in one of its problems.
-void ExpectBoundRejected(const std::function<void(json&)>& tamper, const std::string& reason) {
-  json cert = DefaultCertificate();
-  tamper(cert);
-  const CheckReport report = CheckCertificate(cert, &DefaultInputs());
-  CHECK_FALSE(report.Accepted());
-  bool found = false;
-  for (const auto& p : report.problems) found = found || p.find(reason) != std::string::npos;
-  INFO("problems: " << json(report.problems).dump());
-  CHECK(found);
-}
-
 TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gives it", "[verification][certificate]") {
   SECTION("the untouched certificate is accepted") {
     const CheckReport report = CheckCertificate(DefaultCertificate(), &DefaultInputs());
@@ -172,8 +162,8 @@ TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gi
   SECTION("an edited input is caught against the scenario") {
     // Made self-consistent (verdict, margin, witness re-derived), the recipe alone would
     // accept tau_limit 150 -> 1500; the scenario does not.
-    ExpectBoundRejected([](json& c) { Entry(c, "O3.tau_q")["inputs"]["tau_limit"] = 1500.0; },
-                        "O3.tau_q: input 'tau_limit' differs from the scenario's (stored 1500.0, scenario 150.0)");
+    ExpectRejected([](json& c) { Entry(c, "O3.tau_q")["inputs"]["tau_limit"] = 1500.0; },
+                        "O3.tau_q: input 'tau_limit' differs from the scenario's (stored 1500.0, scenario 150.0)", &DefaultInputs());
   }
   SECTION("the self-consistent edit that the unbound check accepts is caught") {
     // O3.tau_q with tau_limit 150 -> 1500, verdict PROVED, margin and text re-derived: every
@@ -209,7 +199,7 @@ TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gi
     CHECK(named);
   }
   SECTION("a removed obligation is named") {
-    ExpectBoundRejected([](json& c) {
+    ExpectRejected([](json& c) {
       auto& list = c.at("obligations");
       for (std::size_t i = 0; i < list.size(); ++i) {
         if (list[i].at("id") == "O3.tau_u") {
@@ -217,36 +207,36 @@ TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gi
           break;
         }
       }
-    }, "is 'O3.tau_q' where verify produces 'O3.tau_u' ('O3.tau_u' is missing");
+    }, "is 'O3.tau_q' where verify produces 'O3.tau_u' ('O3.tau_u' is missing", &DefaultInputs());
   }
   SECTION("a duplicated obligation is caught") {
-    ExpectBoundRejected([](json& c) {
+    ExpectRejected([](json& c) {
       auto& list = c.at("obligations");
       list.insert(list.begin() + 1, list[1]);
-    }, "where verify produces");
+    }, "where verify produces", &DefaultInputs());
   }
   SECTION("an obligation appended at the end is caught") {
-    ExpectBoundRejected([](json& c) { c.at("obligations").push_back(c.at("obligations")[0]); },
-                        "is not one verify produces for this scenario");
+    ExpectRejected([](json& c) { c.at("obligations").push_back(c.at("obligations")[0]); },
+                        "is not one verify produces for this scenario", &DefaultInputs());
   }
   SECTION("an edited statement is caught") {
-    ExpectBoundRejected([](json& c) { Entry(c, "O7.core")["statement"] = "the full closed loop is stable"; },
-                        "O7.core: its statement is not the one verify gives it");
+    ExpectRejected([](json& c) { Entry(c, "O7.core")["statement"] = "the full closed loop is stable"; },
+                        "O7.core: its statement is not the one verify gives it", &DefaultInputs());
   }
   SECTION("an edited summary is caught") {
-    ExpectBoundRejected([](json& c) { c["summary"]["PROVED"] = c["summary"]["PROVED"].get<int>() + 1; },
-                        "summary:");
+    ExpectRejected([](json& c) { c["summary"]["PROVED"] = c["summary"]["PROVED"].get<int>() + 1; },
+                        "summary:", &DefaultInputs());
   }
   SECTION("an obligation of another scenario spliced in is caught") {
     VehicleGroup g = DefaultInputs().groups[0];
     g.gains.kp.setConstant(25.0);
     g.gains.kd.setConstant(25.0);
     const Obligation foreign = RunO4(g, true);
-    ExpectBoundRejected([&](json& c) {
+    ExpectRejected([&](json& c) {
       json entry = ToJson(foreign, 0);
       entry["hypotheses"] = Entry(c, "O4.ultimate_bound").at("hypotheses");
       Entry(c, "O4.ultimate_bound") = entry;
-    }, "O4.ultimate_bound: input 'kd' differs from the scenario's");
+    }, "O4.ultimate_bound: input 'kd' differs from the scenario's", &DefaultInputs());
   }
 }
 

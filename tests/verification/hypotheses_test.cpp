@@ -27,6 +27,20 @@ const Hypothesis& Named(const std::vector<Hypothesis>& list, const std::string& 
   return list.front();
 }
 
+/// O4 of the built-in default (formulas only), without its hypotheses.
+const Obligation& DefaultO4() {
+  static const Obligation o4 = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    return RunO4(MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max).groups[0], false);
+  }();
+  return o4;
+}
+
+/// The hypothesis `name` of `o4` given `earlier`.
+Hypothesis Derived(const Obligation& o4, const EarlierObligations& earlier, const std::string& name) {
+  return Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, earlier), name);
+}
+
 /// Every lemma O4 uses PROVED, the given O3 verdicts for the box variant, joint not run.
 EarlierObligations Lemmas(const Obligation& o4, const std::string& suffix, Verdict o3) {
   EarlierObligations e;
@@ -40,26 +54,22 @@ EarlierObligations Lemmas(const Obligation& o4, const std::string& suffix, Verdi
 }
 
 TEST_CASE("H_sat is PROVED only by three PROVED O3 channels of one variant", "[verification][hypotheses]") {
-  const Scenario sc = LoadBuiltinScenario();
-  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-  const Obligation o4 = RunO4(in.groups[0], false);
+  const Obligation& o4 = DefaultO4();
   EarlierObligations e = Lemmas(o4, "", Verdict::kProved);
-  CHECK(Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "H_sat").status ==
+  CHECK(Derived(o4, e, "H_sat").status ==
         HypothesisStatus::kProved);
   e["O3.tau_q"].verdict = Verdict::kRefuted;
-  const Hypothesis h = Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "H_sat");
+  const Hypothesis h = Derived(o4, e, "H_sat");
   CHECK(h.status == HypothesisStatus::kAssumed);
   CHECK_THAT(h.evidence, Contains("O3.tau_q REFUTED") && Contains("unsaturated"));
   for (const char* ch : {"u", "q", "r"}) e[std::string("O3.joint_") + ch] = {Verdict::kProved, json::object()};
-  const Hypothesis joint = Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "H_sat");
+  const Hypothesis joint = Derived(o4, e, "H_sat");
   CHECK(joint.status == HypothesisStatus::kProved);
   CHECK_THAT(joint.evidence, Contains("O3.joint_q"));
 }
 
 TEST_CASE("A_rho compares rho_M with the certified disturbance bound", "[verification][hypotheses]") {
-  const Scenario sc = LoadBuiltinScenario();
-  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-  const Obligation o4 = RunO4(in.groups[0], false);
+  const Obligation& o4 = DefaultO4();
   const EarlierObligations e = Lemmas(o4, "", Verdict::kProved);
   json inputs = o4.inputs;
   inputs["disturbance_part_bound"] = 35.87;
@@ -73,7 +83,7 @@ TEST_CASE("A_rho compares rho_M with the certified disturbance bound", "[verific
     CHECK_THAT(h.evidence, Contains("margin rho_M - d_F"));
   }
   // The default's ρ_M = 60 N covers the followers' 35.87 N.
-  const Hypothesis def = Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "A_rho");
+  const Hypothesis def = Derived(o4, e, "A_rho");
   CHECK(def.status == HypothesisStatus::kProved);
   CHECK(o4.inputs.at("disturbance_part_bound").get<double>() == Approx(35.87).epsilon(1e-3));
 }
@@ -105,20 +115,18 @@ TEST_CASE("o3_proved.yaml: O4's derivation holds but A_rho is REFUTED, so O4 is 
 }
 
 TEST_CASE("lemmas: PROVED by their obligation, REFUTED with it, ASSUMED when not proved or on another box", "[verification][hypotheses]") {
-  const Scenario sc = LoadBuiltinScenario();
-  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-  const Obligation o4 = RunO4(in.groups[0], false);
+  const Obligation& o4 = DefaultO4();
   EarlierObligations e = Lemmas(o4, "", Verdict::kProved);
-  CHECK(Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "O1.robust").status ==
+  CHECK(Derived(o4, e, "O1.robust").status ==
         HypothesisStatus::kProved);
   e["O1.robust"].verdict = Verdict::kRefuted;
-  CHECK(Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "O1.robust").status ==
+  CHECK(Derived(o4, e, "O1.robust").status ==
         HypothesisStatus::kRefuted);
   e.erase("O1.frobenius");
-  CHECK_THAT(Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "O1.frobenius").evidence,
+  CHECK_THAT(Derived(o4, e, "O1.frobenius").evidence,
              Contains("not in the certificate"));
   e["O2.M_bounds"].inputs["relative_tolerance"] = 0.02;  // the relaxed fact O2 proves today
-  const Hypothesis m = Named(DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e), "O2.M_bounds");
+  const Hypothesis m = Derived(o4, e, "O2.M_bounds");
   CHECK(m.status == HypothesisStatus::kAssumed);
   CHECK_THAT(m.evidence, Contains("only"));
 }
