@@ -13,7 +13,6 @@ namespace auvform {
 namespace report {
 namespace {
 
-using nlohmann::json;
 namespace ver = verification;
 
 constexpr std::size_t kMaxBoxes = 30000;

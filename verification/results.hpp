@@ -182,8 +182,6 @@ struct O7Claims {
   O7Level m1;  ///< with m = m₁
   /// The level of part "m2" or "m1".
   const O7Level& Of(const std::string& part) const { return part == "m1" ? m1 : m2; }
-  /// Mutable access to the level of part "m2" or "m1".
-  O7Level& Of(const std::string& part) { return part == "m1" ? m1 : m2; }
   nlohmann::json ToJson() const;  ///< its JSON form
   static O7Claims FromJson(const nlohmann::json& j);  ///< inverse of ToJson; throws on a bad field
 };
