@@ -92,7 +92,9 @@ int CheckCertificateFile(const std::string& path, const std::string& scenario_pa
     std::cout << "certificate REJECTED (" << report.problems.size() << " problems)\n";
     return kExitError;
   }
-  std::cout << "certificate accepted: " << report.accepted.size() << " obligations re-checked\n";
+  std::cout << "certificate accepted: " << report.accepted.size() << " obligations re-checked, "
+            << report.boost_leaves << " leaf boxes in Boost.Interval and " << report.arb_leaves
+            << " in Arb (both must hold; docs/theory.md §9.4)\n";
   return kExitOk;
 }
 

@@ -1,4 +1,4 @@
-# auvform_common: the scalar registry, the rigorous interval layer, the math shim, the
+# auvform_common: the scalar registry, the rigorous interval layers (Boost and Arb), the math shim, the
 # verdict and Tribool types, Ctrl-C handling and atomic file writes. Depends on no other
 # project folder (the bottom layer; scripts/check-layers).
 find_package(Threads REQUIRED)
@@ -6,6 +6,14 @@ add_library(auvform_common STATIC
   atomic_file.cpp
   interrupt.cpp
   interval.cpp
+  arb_interval.cpp
 )
 target_include_directories(auvform_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(auvform_common PUBLIC Eigen3::Eigen Boost::boost Threads::Threads)
+# Arb (Debian libflint-arb-dev): the checker's second arithmetic, arb_interval.cpp only.
+find_path(AUVFORM_ARB_INCLUDE arb.h REQUIRED)
+find_library(AUVFORM_ARB_LIB flint-arb REQUIRED)
+find_library(AUVFORM_FLINT_LIB flint REQUIRED)
+set_source_files_properties(arb_interval.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+target_include_directories(auvform_common PRIVATE ${AUVFORM_ARB_INCLUDE})
+target_link_libraries(auvform_common PRIVATE ${AUVFORM_ARB_LIB} ${AUVFORM_FLINT_LIB})

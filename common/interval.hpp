@@ -55,6 +55,8 @@ class Interval {
   static Interval FromDecimal(const std::string& text);
   /// Parses "x" (decimal text, enclosed outward) or "[lo, hi]" (each bound outward).
   static Interval Parse(const std::string& text);
+  /// EncloseDecimalAndBinary(x), under the name generic code shares with ArbInterval.
+  static Interval DecimalAndBinary(double x);
   static Interval Whole() {
     return Interval(-std::numeric_limits<double>::infinity(),
                     std::numeric_limits<double>::infinity());
@@ -216,6 +218,7 @@ inline Interval Sigmoid(const Interval& a) {
 /// nearest 0.4; the enclosure holds both, so a bound is valid for the decimal the user
 /// wrote and for the value the simulator uses.
 Interval EncloseDecimalAndBinary(double x);
+inline Interval Interval::DecimalAndBinary(double x) { return EncloseDecimalAndBinary(x); }
 /// The shortest decimal text that parses back to exactly x ("0.4", "1e-07", "inf").
 std::string ShortestDecimal(double x);
 

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "common/arb_interval.hpp"
 #include "common/scalar.hpp"
 
 namespace auvform {
@@ -20,10 +21,14 @@ template <class T>
 struct IsInterval : std::false_type {};
 template <>
 struct IsInterval<Interval> : std::true_type {};
+/// The checker's second arithmetic (common/arb_interval.hpp) runs the same templates.
+template <>
+struct IsInterval<ArbInterval> : std::true_type {};
 
 // ---- value extraction --------------------------------------------------------------
 inline double Value(double x) { return x; }
 inline double Value(const Interval& x) { return x.mid(); }
+inline double Value(const ArbInterval& x) { return x.mid(); }
 template <class D>
 double Value(const Eigen::AutoDiffScalar<D>& x) { return x.value(); }
 
@@ -42,6 +47,7 @@ using PlainAutoDiff =
 #define AUVFORM_MATH_UNARY(NAME, DERIV)                                              \
   inline double NAME(double x) { return std::NAME(x); }                              \
   inline Interval NAME(const Interval& x) { return auvform::NAME(x); }               \
+  inline ArbInterval NAME(const ArbInterval& x) { return auvform::NAME(x); }         \
   template <class D>                                                                 \
   PlainAutoDiff<D> NAME(const Eigen::AutoDiffScalar<D>& ad) {                        \
     const double x = ad.value();                                                     \
@@ -65,6 +71,7 @@ AUVFORM_MATH_UNARY(log1p, 1.0 / (1.0 + x))
 
 inline double abs(double x) { return std::fabs(x); }
 inline Interval abs(const Interval& x) { return auvform::abs(x); }
+inline ArbInterval abs(const ArbInterval& x) { return auvform::abs(x); }
 template <class D>
 PlainAutoDiff<D> abs(const Eigen::AutoDiffScalar<D>& ad) {
   if (ad.value() < 0) return PlainAutoDiff<D>(-ad.value(), -ad.derivatives());
@@ -74,9 +81,11 @@ PlainAutoDiff<D> abs(const Eigen::AutoDiffScalar<D>& ad) {
 template <class T>
 T Square(const T& x) { return x * x; }
 inline Interval Square(const Interval& x) { return square(x); }
+inline ArbInterval Square(const ArbInterval& x) { return square(x); }
 
 inline double Sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 inline Interval Sigmoid(const Interval& x) { return auvform::Sigmoid(x); }
+inline ArbInterval Sigmoid(const ArbInterval& x) { return auvform::Sigmoid(x); }
 template <class D>
 PlainAutoDiff<D> Sigmoid(const Eigen::AutoDiffScalar<D>& x) {
   const double s = 1.0 / (1.0 + std::exp(-x.value()));
@@ -88,12 +97,13 @@ inline double LogCosh(double x) {
   const double a = std::fabs(x);
   return a + std::log1p(std::exp(-2.0 * a)) - std::log(2.0);
 }
-inline Interval LogCosh(const Interval& x) {
-  // Even and increasing in |x|: evaluate on the magnitude range, rigorously.
-  const Interval ax = auvform::abs(x);
-  const Interval ln2 = auvform::log(Interval(2.0));
-  Interval r = ax + auvform::log1p(auvform::exp(Interval(-2.0) * ax)) - ln2;
-  return Interval(std::max(0.0, r.lower()), r.upper());
+/// Both interval types: even and increasing in |x|, evaluated on the magnitude range.
+template <class I, std::enable_if_t<IsInterval<I>::value, int> = 0>
+I LogCosh(const I& x) {
+  const I ax = auvform::abs(x);
+  const I ln2 = auvform::log(I(2.0));
+  I r = ax + auvform::log1p(auvform::exp(I(-2.0) * ax)) - ln2;
+  return I(std::max(0.0, r.lower()), r.upper());
 }
 template <class D>
 PlainAutoDiff<D> LogCosh(const Eigen::AutoDiffScalar<D>& x) {
@@ -103,6 +113,7 @@ PlainAutoDiff<D> LogCosh(const Eigen::AutoDiffScalar<D>& x) {
 // ---- comparisons and branches --------------------------------------------------------
 inline Tribool Greater(double a, double b) { return ToTribool(a > b); }
 inline Tribool Greater(const Interval& a, const Interval& b) { return Less(b, a); }
+inline Tribool Greater(const ArbInterval& a, const ArbInterval& b) { return Less(b, a); }
 template <class D1, class D2>
 Tribool Greater(const Eigen::AutoDiffScalar<D1>& a, const Eigen::AutoDiffScalar<D2>& b) {
   return ToTribool(a.value() > b.value());
@@ -112,6 +123,7 @@ Tribool GreaterEqual(const T& a, const T& b) { return !Greater(b, a); }
 
 inline double Hull(double a, double b) { return a; }  // only reached with a decided branch
 inline Interval Hull(const Interval& a, const Interval& b) { return auvform::Hull(a, b); }
+inline ArbInterval Hull(const ArbInterval& a, const ArbInterval& b) { return auvform::Hull(a, b); }
 
 /// `cond ? a : b`; an undecided interval condition gives the hull of both.
 template <class T>
@@ -129,7 +141,7 @@ T Select(Tribool cond, const T& a, const T& b) {
 template <class T>
 T Clamp(const T& x, double lo, double hi) {
   if constexpr (IsInterval<T>::value) {
-    return auvform::min(auvform::max(x, Interval(lo)), Interval(hi));
+    return auvform::min(auvform::max(x, T(lo)), T(hi));
   } else {
     const double v = Value(x);
     if (v > hi) return T(hi);

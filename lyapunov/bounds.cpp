@@ -230,6 +230,8 @@ SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0
 AUVFORM_INSTANTIATE_BOUNDS(double)
 AUVFORM_INSTANTIATE_BOUNDS(Interval)
 #undef AUVFORM_INSTANTIATE_BOUNDS
+// The checker's second arithmetic evaluates the O1.sector_e constant β(ē) too.
+template ArbInterval Beta<ArbInterval>(const ArbInterval&);
 
 }  // namespace lyapunov
 }  // namespace auvform

@@ -11,42 +11,43 @@ int SourceColumn(int k) { return k == 0 ? 0 : k == 1 ? 2 : 1; }
 
 }  // namespace
 
-Mat3<Interval> EncloseGram(const Box& b) {
-  const Mat3<Interval> t1 = CalcRotationT1(b[0], b[1]);
-  const Mat3<Interval> natural = t1.transpose() * t1;
-  const Box m = MidBox(b);
-  const Mat3<Interval> t1m = CalcRotationT1(m[0], m[1]);
-  const Mat3<Interval> dth = CalcRotationT1DTheta(b[0], b[1]);
-  const Mat3<Interval> dps = CalcRotationT1DPsi(b[0], b[1]);
+template <class I>
+Mat3<I> EncloseGram(const std::vector<I>& b) {
+  const Mat3<I> t1 = CalcRotationT1(b[0], b[1]);
+  const Mat3<I> natural = t1.transpose() * t1;
+  const std::vector<I> m = MidBox(b);
+  const Mat3<I> t1m = CalcRotationT1(m[0], m[1]);
+  const Mat3<I> dth = CalcRotationT1DTheta(b[0], b[1]);
+  const Mat3<I> dps = CalcRotationT1DPsi(b[0], b[1]);
   // ∂P = ∂T₁ᵀ T₁ + T₁ᵀ ∂T₁, evaluated over the box.
-  const Mat3<Interval> dp_th = dth.transpose() * t1 + t1.transpose() * dth;
-  const Mat3<Interval> dp_ps = dps.transpose() * t1 + t1.transpose() * dps;
-  const Interval d_th = b[0] - m[0], d_ps = b[1] - m[1];
-  const Mat3<Interval> mean_value = t1m.transpose() * t1m + dp_th * d_th + dp_ps * d_ps;
+  const Mat3<I> dp_th = dth.transpose() * t1 + t1.transpose() * dth;
+  const Mat3<I> dp_ps = dps.transpose() * t1 + t1.transpose() * dps;
+  const I d_th = b[0] - m[0], d_ps = b[1] - m[1];
+  const Mat3<I> mean_value = t1m.transpose() * t1m + dp_th * d_th + dp_ps * d_ps;
   return IntersectAll(natural, mean_value);
 }
 
-Interval EncloseTorqueBound(const Box& b, int k, double L, const Vec3<Interval>& w,
-                            const Interval& n) {
-  const Mat3<Interval> t1 = CalcRotationT1(b[0], b[1]);
+template <class I>
+I EncloseTorqueBound(const std::vector<I>& b, int k, double L, const Vec3<I>& w, const I& n) {
+  const Mat3<I> t1 = CalcRotationT1(b[0], b[1]);
   // Natural enclosure of the column through the project's own CalcBodyTorque: J_jk is
   // component k of Jᵀe_j.
-  Vec3<Interval> column;
+  Vec3<I> column;
   for (int j = 0; j < 3; ++j) {
-    column[j] = CalcBodyTorque(t1, Vec3<Interval>(Vec3<Interval>::Unit(j)), L)[k];
+    column[j] = CalcBodyTorque(t1, Vec3<I>(Vec3<I>::Unit(j)), L)[k];
   }
   // Sign-definite entries enter a mean-value form of Σ s_j w_j J_jk; the rest stay natural.
-  const Box m = MidBox(b);
-  const Vec3<Interval> col_m = JacobianColumn(CalcRotationT1(m[0], m[1]), k, L);
-  const Vec3<Interval> col_th = JacobianColumn(CalcRotationT1DTheta(b[0], b[1]), k, L);
-  const Vec3<Interval> col_ps = JacobianColumn(CalcRotationT1DPsi(b[0], b[1]), k, L);
+  const std::vector<I> m = MidBox(b);
+  const Vec3<I> col_m = JacobianColumn(CalcRotationT1(m[0], m[1]), k, L);
+  const Vec3<I> col_th = JacobianColumn(CalcRotationT1DTheta(b[0], b[1]), k, L);
+  const Vec3<I> col_ps = JacobianColumn(CalcRotationT1DPsi(b[0], b[1]), k, L);
   // The gradient of the smooth sum is accumulated before it multiplies the box offsets, so
   // that it can be near 0 at a maximum (term-by-term products would not cancel).
-  Interval smooth_natural(0.0), at_mid(0.0), grad_th(0.0), grad_ps(0.0), rest(0.0);
+  I smooth_natural(0.0), at_mid(0.0), grad_th(0.0), grad_ps(0.0), rest(0.0);
   for (int j = 0; j < 3; ++j) {
-    const Interval& c = column[j];
+    const I& c = column[j];
     if (c.lower() > 0.0 || c.upper() < 0.0) {
-      const Interval sw = Interval(c.lower() > 0.0 ? 1.0 : -1.0) * w[j];
+      const I sw = I(c.lower() > 0.0 ? 1.0 : -1.0) * w[j];
       smooth_natural += sw * c;
       at_mid += sw * col_m[j];
       grad_th += sw * col_th[j];
@@ -55,14 +56,21 @@ Interval EncloseTorqueBound(const Box& b, int k, double L, const Vec3<Interval>&
       rest += w[j] * abs(c);
     }
   }
-  const Interval smooth_mv = at_mid + grad_th * (b[0] - m[0]) + grad_ps * (b[1] - m[1]);
-  const Interval smooth = Intersect(smooth_natural, smooth_mv);
+  const I smooth_mv = at_mid + grad_th * (b[0] - m[0]) + grad_ps * (b[1] - m[1]);
+  const I smooth = Intersect(smooth_natural, smooth_mv);
   const int i = SourceColumn(k);
-  const Interval scale = k == 0 ? Interval(1.0) : Interval(L);
-  const Mat3<Interval> gram = EncloseGram(b);
-  const Interval norm = scale * sqrt(gram(i, i));
+  const I scale = k == 0 ? I(1.0) : I(L);
+  const Mat3<I> gram = EncloseGram(b);
+  const I norm = scale * sqrt(gram(i, i));
   return smooth + rest + n * norm;
 }
+
+template Mat3<Interval> EncloseGram<Interval>(const std::vector<Interval>&);
+template Mat3<ArbInterval> EncloseGram<ArbInterval>(const std::vector<ArbInterval>&);
+template Interval EncloseTorqueBound<Interval>(const std::vector<Interval>&, int, double,
+                                               const Vec3<Interval>&, const Interval&);
+template ArbInterval EncloseTorqueBound<ArbInterval>(const std::vector<ArbInterval>&, int, double,
+                                                     const Vec3<ArbInterval>&, const ArbInterval&);
 
 int TorqueSplitDimension(const Box& b, int k, double L, const Vec3<Interval>& w) {
   const Vec3<Interval> col_th = JacobianColumn(CalcRotationT1DTheta(b[0], b[1]), k, L);

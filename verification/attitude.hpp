@@ -47,16 +47,15 @@ Vec3<T> JacobianColumn(const Mat3<T>& t1, int k, double L) {
 }
 
 /// The point box at the midpoint of an attitude box.
-inline Box MidBox(const Box& b) {
-  return {Interval(SplitPoint(b[0].lower(), b[0].upper())),
-          Interval(SplitPoint(b[1].lower(), b[1].upper()))};
+template <class I>
+std::vector<I> MidBox(const std::vector<I>& b) {
+  return {I(SplitPoint(b[0].lower(), b[0].upper())), I(SplitPoint(b[1].lower(), b[1].upper()))};
 }
 
 /// Elementwise intersection of two enclosures of the same matrix.
-template <int R, int C>
-Eigen::Matrix<Interval, R, C> IntersectAll(const Eigen::Matrix<Interval, R, C>& a,
-                                           const Eigen::Matrix<Interval, R, C>& b) {
-  Eigen::Matrix<Interval, R, C> out;
+template <class I, int R, int C>
+Eigen::Matrix<I, R, C> IntersectAll(const Eigen::Matrix<I, R, C>& a, const Eigen::Matrix<I, R, C>& b) {
+  Eigen::Matrix<I, R, C> out;
   for (int i = 0; i < R; ++i) {
     for (int j = 0; j < C; ++j) out(i, j) = Intersect(a(i, j), b(i, j));
   }
@@ -64,13 +63,15 @@ Eigen::Matrix<Interval, R, C> IntersectAll(const Eigen::Matrix<Interval, R, C>& 
 }
 
 /// Enclosure of the Gram matrix P = T₁ᵀT₁ over an attitude box (natural ∩ mean value).
-Mat3<Interval> EncloseGram(const Box& b);
+/// Instantiated for Interval and ArbInterval (the checker's second arithmetic).
+template <class I>
+Mat3<I> EncloseGram(const std::vector<I>& b);
 
 /// Enclosure of Σ_j w_j |J_jk| + n·‖J(:,k)‖₂ over an attitude box, for weights w ≥ 0 and
 /// n ≥ 0: the sup of |τ_c,k| over τ_ζ,c ∈ box(w) ⊕ ball(n) (theory §4, O3). The norm is
 /// taken from EncloseGram (‖J(:,k)‖² = ℓ_k² P_ii), not from the identity P = I.
-Interval EncloseTorqueBound(const Box& b, int k, double L, const Vec3<Interval>& w,
-                            const Interval& n);
+template <class I>
+I EncloseTorqueBound(const std::vector<I>& b, int k, double L, const Vec3<I>& w, const I& n);
 
 /// The dimension (0: θ, 1: ψ) with the larger smear Σ_j w_j |∂J_jk/∂x_d(X)| · width_d, so
 /// a bound that does not depend on θ (τ_r) is never split in θ; falls back to the other

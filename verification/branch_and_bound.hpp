@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "common/arb_interval.hpp"
 #include "common/interval.hpp"
 #include "verification/split_tree.hpp"
 #include "common/verdict.hpp"
@@ -48,12 +49,29 @@ struct BoxVerdict {
   std::string blocking;
 };
 
+/// A box in the checker's second arithmetic (common/arb_interval.hpp).
+using ArbBox = std::vector<ArbInterval>;
+
+/// The same box with the same endpoints (exact).
+inline ArbBox ToArb(const Box& b) {
+  ArbBox out;
+  out.reserve(b.size());
+  for (const Interval& x : b) out.emplace_back(x);
+  return out;
+}
+
 /// A claim over boxes.
 struct Predicate {
   /// Interval evaluation on a box (required).
   std::function<BoxVerdict(const Box&)> evaluate;
   /// Degenerate-point argument; returns nullopt where it does not apply (optional).
   std::function<std::optional<BoxVerdict>(const Box&)> tangent;
+  /// The same evaluation and tangent argument in Arb, from the same templated source
+  /// (recipes.hpp SetEvaluate/SetTangent). `check-certificate` accepts a leaf only when
+  /// both arithmetics decide it as stored; the search itself uses `evaluate` alone.
+  std::function<BoxVerdict(const ArbBox&)> evaluate_arb;
+  /// Arb version of `tangent` (set whenever `tangent` is).
+  std::function<std::optional<BoxVerdict>(const ArbBox&)> tangent_arb;
   /// Floating-point slack at a point; negative means the claim fails there (optional;
   /// without it witnesses are taken only from boxes the interval evaluation refutes).
   std::function<double(const Point&)> point_slack;

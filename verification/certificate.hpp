@@ -43,6 +43,8 @@ struct CheckReport {
   bool malformed{false};                 ///< not a certificate at all (exit 2)
   std::vector<std::string> problems;     ///< reasons for rejection, "id: reason"
   std::vector<std::string> accepted;     ///< ids re-checked without problems
+  long boost_leaves{0};  ///< leaves re-evaluated in Boost.Interval
+  long arb_leaves{0};    ///< leaves re-evaluated in Arb too (those Boost accepted)
   /// True when the file is a certificate and no problem was found.
   bool Accepted() const { return !malformed && problems.empty(); }
 };
@@ -50,7 +52,9 @@ struct CheckReport {
 /// Re-checks a certificate without searching: rebuilds each obligation's predicates from
 /// its stored inputs, replays every split tree from its domain (so the leaves cover the
 /// domain by construction), compares any explicit box list with the leaves, re-evaluates
-/// each leaf (T: predicate true, H: tangent handler true, F: predicate false), and
+/// each leaf (T: predicate true, H: tangent handler true, F: predicate false) twice, in
+/// Boost.Interval and in Arb (common/arb_interval.hpp), accepting it only when both
+/// decide it as stored, and
 /// re-derives each verdict, margin, certified number and hypothesis.
 ///
 /// With `scenario` (the verification inputs of the scenario the certificate names, whose

@@ -43,7 +43,7 @@ bool SameBox(const Box& a, const Box& b) {
 
 /// Re-evaluates the leaves of one stored part; appends problems prefixed with `where`.
 ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::string& where,
-                        std::vector<std::string>* problems) {
+                        std::vector<std::string>* problems, long* boost_leaves, long* arb_leaves) {
   ReplayedPart out;
   out.name = spec.name;
   if (!SameBox(BoxFrom(stored.at("domain")), spec.domain)) {
@@ -77,17 +77,27 @@ ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::str
   for (std::size_t i = 0; i < out.leaves.size(); ++i) {
     Leaf& leaf = out.leaves[i];
     BoxVerdict v;
-    if (leaf.kind == LeafKind::kTangent) {
-      const auto t = spec.predicate.tangent ? spec.predicate.tangent(leaf.box) : std::nullopt;
-      if (t) v = *t;
-    } else if (leaf.kind != LeafKind::kUndecided) {
-      v = spec.predicate.evaluate(leaf.box);
-    }
-    const Tribool want = leaf.kind == LeafKind::kRefuted ? Tribool::kFalse : Tribool::kTrue;
-    if (leaf.kind != LeafKind::kUndecided && v.value != want) {
-      problems->push_back(where + ": leaf " + std::to_string(i) + " (" + std::string(1, static_cast<char>(leaf.kind)) +
-                          ") does not re-evaluate as claimed" + (v.blocking.empty() ? "" : ": " + v.blocking));
-      all = false;
+    if (leaf.kind != LeafKind::kUndecided) {
+      const LeafCheck check = CheckLeaf(spec.predicate, leaf);
+      ++*boost_leaves;
+      v = check.boost;
+      const std::string head = where + ": leaf " + std::to_string(i) + " (" +
+                               std::string(1, static_cast<char>(leaf.kind)) + ")";
+      if (!check.boost_ok) {
+        problems->push_back(head + " does not re-evaluate as claimed" +
+                            (v.blocking.empty() ? "" : ": " + v.blocking));
+        all = false;
+      } else if (!check.has_arb) {
+        problems->push_back(head + ": the predicate has no Arb evaluation");
+        all = false;
+      } else {
+        ++*arb_leaves;
+        if (!check.arb_ok) {
+          problems->push_back(head + " holds in Boost.Interval but not in Arb" +
+                              (check.arb.blocking.empty() ? "" : ": " + check.arb.blocking));
+          all = false;
+        }
+      }
     }
     leaf.slack = v.slack;
     all = all && (leaf.kind == LeafKind::kProved || leaf.kind == LeafKind::kTangent);
@@ -237,7 +247,8 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
     long boxes = 0;
     for (std::size_t i = 0; i < specs.size(); ++i) {
       if (parts[i].at("name") != specs[i].name) problems.push_back("part " + std::to_string(i) + " misnamed");
-      replayed.push_back(ReplayPart(parts[i], specs[i], "part '" + specs[i].name + "'", &problems));
+      replayed.push_back(ReplayPart(parts[i], specs[i], "part '" + specs[i].name + "'", &problems,
+                                    &report->boost_leaves, &report->arb_leaves));
       boxes += static_cast<long>(replayed.back().leaves.size());
     }
     if (ob.at("counts").at("boxes").get<long>() != boxes) problems.push_back("box count differs from the trees");

@@ -26,155 +26,200 @@ std::vector<PartSpec> WithTails(const Predicate& core, const Predicate& tail, do
 }
 
 /// min |x| over a tail box (both tails are handled through the evenness of the claims).
-double TailStart(const Box& b) { return abs(b[0]).lower(); }
+template <class I>
+double TailStart(const std::vector<I>& b) { return abs(b[0]).lower(); }
 
 /// Claim holds on all of a tail from its value at the start: s ≥ bound_at_start.
-BoxVerdict TailFrom(const Interval& bound_at_start, const char* term) {
-  return NonNegative(Interval(bound_at_start.lower(), kInf), term);
+template <class I>
+BoxVerdict TailFrom(const I& bound_at_start, const char* term) {
+  return NonNegative(I(bound_at_start.lower(), kInf), term);
 }
+
+// Each predicate is written once, generic over the interval type I (Interval for the
+// search, ArbInterval for the checker's second evaluation; SetEvaluate/SetTangent).
 
 // ---- O1.xtanhx: x tanh x ≥ 0 --------------------------------------------------------
 std::vector<PartSpec> XTanhXParts(const json& in, const json&) {
   Predicate core;
-  core.evaluate = [](const Box& b) { return NonNegative(b[0] * tanh(b[0]), "x tanh x"); };
+  SetEvaluate(&core, [](auto tag) {
+    using I = typename decltype(tag)::type;
+    return [](const std::vector<I>& b) { return NonNegative(b[0] * tanh(b[0]), "x tanh x"); };
+  });
   core.point_slack = [](const Point& p) { return p[0] * std::tanh(p[0]); };
   // Near 0: x tanh x = x² · (tanh x / x) with tanh x / x ∈ [1 − δ²/3, 1] (Taylor form).
-  core.tangent = [](const Box& b) -> std::optional<BoxVerdict> {
-    if (!ContainsZero(b[0]) || b[0].mag() > 1.0) return std::nullopt;
-    return NonNegative(square(b[0]) * TanhOverX(b[0].mag()), "x² tanh(x)/x");
-  };
+  SetTangent(&core, [](auto tag) {
+    using I = typename decltype(tag)::type;
+    return [](const std::vector<I>& b) -> std::optional<BoxVerdict> {
+      if (!ContainsZero(b[0]) || b[0].mag() > 1.0) return std::nullopt;
+      return NonNegative(square(b[0]) * TanhOverX<I>(b[0].mag()), "x² tanh(x)/x");
+    };
+  });
   Predicate tail;  // x tanh x is even and increasing in |x|: ≥ X tanh X on |x| ≥ X > 0
-  tail.evaluate = [](const Box& b) {
-    const Interval a(TailStart(b));
-    if (!(a.lower() > 0)) return BoxVerdict{Tribool::kUnknown, 0.0, "tail start must be > 0"};
-    return TailFrom(a * tanh(a), "X tanh X");
-  };
+  SetEvaluate(&tail, [](auto tag) {
+    using I = typename decltype(tag)::type;
+    return [](const std::vector<I>& b) {
+      const I a(TailStart(b));
+      if (!(a.lower() > 0)) return BoxVerdict{Tribool::kUnknown, 0.0, "tail start must be > 0"};
+      return TailFrom(a * tanh(a), "X tanh X");
+    };
+  });
   return WithTails(core, tail, in.at("tail_start").get<double>());
 }
 
 // ---- O1.lncosh: ln cosh x ≥ ½ tanh²x -------------------------------------------------
 std::vector<PartSpec> LogCoshParts(const json& in, const json&) {
   Predicate core;
-  core.evaluate = [](const Box& b) {
-    const Interval natural = math::LogCosh(b[0]) - Interval(0.5) * square(tanh(b[0]));
-    // g is even and increasing in |x| (g' = tanh³x, sign of x; checked on the box): on a
-    // box off 0 it is at least g at the end nearest 0, evaluated as a point interval.
-    const Interval u = abs(b[0]);
-    const Interval t = tanh(u);
-    if (u.lower() > 0.0 && (t * t * t).lower() >= 0.0) {
-      const Interval a(u.lower());
-      const Interval at_end = math::LogCosh(a) - Interval(0.5) * square(tanh(a));
-      return NonNegative(Interval(std::max(natural.lower(), at_end.lower()), natural.upper()),
-                         "ln cosh x - tanh^2(x)/2");
-    }
-    return NonNegative(natural, "ln cosh x - tanh^2(x)/2");
-  };
+  SetEvaluate(&core, [](auto tag) {
+    using I = typename decltype(tag)::type;
+    return [](const std::vector<I>& b) {
+      const I natural = math::LogCosh(b[0]) - I(0.5) * square(tanh(b[0]));
+      // g is even and increasing in |x| (g' = tanh³x, sign of x; checked on the box): on a
+      // box off 0 it is at least g at the end nearest 0, evaluated as a point interval.
+      const I u = abs(b[0]);
+      const I t = tanh(u);
+      if (u.lower() > 0.0 && (t * t * t).lower() >= 0.0) {
+        const I a(u.lower());
+        const I at_end = math::LogCosh(a) - I(0.5) * square(tanh(a));
+        return NonNegative(I(std::max(natural.lower(), at_end.lower()), natural.upper()),
+                           "ln cosh x - tanh^2(x)/2");
+      }
+      return NonNegative(natural, "ln cosh x - tanh^2(x)/2");
+    };
+  });
   core.point_slack = [](const Point& p) {
     return math::LogCosh(p[0]) - 0.5 * std::tanh(p[0]) * std::tanh(p[0]);
   };
   // g = ln cosh − ½tanh², g(0) = 0, g' = tanh³ has the sign of x: on each side of 0,
   // g(x) = g'(ξ)·x with ξ between 0 and x, a product of two same-sign enclosures.
-  core.tangent = [](const Box& b) -> std::optional<BoxVerdict> {
-    if (!ContainsZero(b[0]) || b[0].mag() > 1.0) return std::nullopt;
-    const Interval pos(0.0, b[0].upper()), neg(b[0].lower(), 0.0);
-    // tanh has the sign of its argument; the outward widening of tanh(0) must not add a
-    // sliver of the other sign.
-    const Interval tp = Intersect(tanh(pos), Interval(0.0, 1.0));
-    const Interval tn = Intersect(tanh(neg), Interval(-1.0, 0.0));
-    return NonNegative(min(tp * tp * tp * pos, tn * tn * tn * neg), "g'(xi) x");
-  };
+  SetTangent(&core, [](auto tag) {
+    using I = typename decltype(tag)::type;
+    return [](const std::vector<I>& b) -> std::optional<BoxVerdict> {
+      if (!ContainsZero(b[0]) || b[0].mag() > 1.0) return std::nullopt;
+      const I pos(0.0, b[0].upper()), neg(b[0].lower(), 0.0);
+      // tanh has the sign of its argument; the outward widening of tanh(0) must not add a
+      // sliver of the other sign.
+      const I tp = Intersect(tanh(pos), I(0.0, 1.0));
+      const I tn = Intersect(tanh(neg), I(-1.0, 0.0));
+      return NonNegative(min(tp * tp * tp * pos, tn * tn * tn * neg), "g'(xi) x");
+    };
+  });
   Predicate tail;  // ln cosh increasing in |x|, tanh² ≤ 1: g ≥ ln cosh X − ½
-  tail.evaluate = [](const Box& b) {
-    return TailFrom(math::LogCosh(Interval(TailStart(b))) - Interval(0.5), "ln cosh X - 1/2");
-  };
+  SetEvaluate(&tail, [](auto tag) {
+    using I = typename decltype(tag)::type;
+    return [](const std::vector<I>& b) {
+      return TailFrom(math::LogCosh(I(TailStart(b))) - I(0.5), "ln cosh X - 1/2");
+    };
+  });
   return WithTails(core, tail, in.at("tail_start").get<double>());
 }
 
 // ---- O1.robust: |y| − y tanh y ≤ 0.2785 (y = x/ϵ) ------------------------------------
 std::vector<PartSpec> RobustParts(const json& in, const json&) {
-  const Interval bound = Interval::FromDecimal(in.at("constant").get<std::string>());
-  const double bound_mid = bound.mid();
+  const std::string constant = in.at("constant").get<std::string>();
+  const double bound_mid = Interval::FromDecimal(constant).mid();
   Predicate core;
-  core.evaluate = [bound](const Box& b) {  // |y| − y tanh y = f(|y|), f(u) = u(1 − tanh u)
-    const Interval u = abs(b[0]);
-    const Interval one(1.0);
-    const Interval natural = u * (one - tanh(u));
-    // Mean-value form in u: f(c) + f'(U)(U − c), f'(u) = 1 − tanh u − u(1 − tanh²u).
-    const Interval c(SplitPoint(u.lower(), u.upper()));
-    const Interval t = tanh(u);
-    const Interval mean_value = c * (one - tanh(c)) + (one - t - u * (one - square(t))) * (u - c);
-    return NonNegative(bound - Intersect(natural, mean_value), "0.2785 - |y|(1 - tanh|y|)");
-  };
+  SetEvaluate(&core, [constant](auto tag) {
+    using I = typename decltype(tag)::type;
+    const I bound = I::FromDecimal(constant);
+    return [bound](const std::vector<I>& b) {  // |y| − y tanh y = f(|y|), f(u) = u(1 − tanh u)
+      const I u = abs(b[0]);
+      const I one(1.0);
+      const I natural = u * (one - tanh(u));
+      // Mean-value form in u: f(c) + f'(U)(U − c), f'(u) = 1 − tanh u − u(1 − tanh²u).
+      const I c(SplitPoint(u.lower(), u.upper()));
+      const I t = tanh(u);
+      const I mean_value = c * (one - tanh(c)) + (one - t - u * (one - square(t))) * (u - c);
+      return NonNegative(bound - Intersect(natural, mean_value), "0.2785 - |y|(1 - tanh|y|)");
+    };
+  });
   core.point_slack = [bound_mid](const Point& p) {
     return bound_mid - (std::fabs(p[0]) - p[0] * std::tanh(p[0]));
   };
   // y(1 − tanh y) = 2y/(e^{2y} + 1) < 2y e^{−2y}, decreasing for y ≥ ½.
   Predicate tail;
-  tail.evaluate = [bound](const Box& b) {
-    const Interval a(TailStart(b));
-    if (!(a.lower() >= 0.5)) return BoxVerdict{Tribool::kUnknown, 0.0, "tail start must be >= 1/2"};
-    return TailFrom(bound - Interval(2.0) * a * exp(Interval(-2.0) * a), "0.2785 - 2Y e^{-2Y}");
-  };
+  SetEvaluate(&tail, [constant](auto tag) {
+    using I = typename decltype(tag)::type;
+    const I bound = I::FromDecimal(constant);
+    return [bound](const std::vector<I>& b) {
+      const I a(TailStart(b));
+      if (!(a.lower() >= 0.5)) return BoxVerdict{Tribool::kUnknown, 0.0, "tail start must be >= 1/2"};
+      return TailFrom(bound - I(2.0) * a * exp(I(-2.0) * a), "0.2785 - 2Y e^{-2Y}");
+    };
+  });
   return WithTails(core, tail, in.at("tail_start").get<double>());
 }
 
 // ---- O1.sector_e: tanh²e ≥ β(ē) ln cosh e on |e| ≤ ē ----------------------------------
 std::vector<PartSpec> SectorEParts(const json& in, const json&) {
   const double e_bar = in.at("e_bar").get<double>();
-  const Interval beta = lyapunov::Beta(Interval(e_bar));
   const double beta_mid = lyapunov::Beta(e_bar);
   Predicate p;
-  p.evaluate = [beta](const Box& b) {
-    return NonNegative(square(tanh(b[0])) - beta * math::LogCosh(b[0]), "tanh^2 e - beta ln cosh e");
-  };
+  SetEvaluate(&p, [e_bar](auto tag) {
+    using I = typename decltype(tag)::type;
+    const I beta = lyapunov::Beta(I(e_bar));
+    return [beta](const std::vector<I>& b) {
+      return NonNegative(square(tanh(b[0])) - beta * math::LogCosh(b[0]), "tanh^2 e - beta ln cosh e");
+    };
+  });
   p.point_slack = [beta_mid](const Point& x) {
     return std::tanh(x[0]) * std::tanh(x[0]) - beta_mid * math::LogCosh(x[0]);
   };
-  p.tangent = [beta, e_bar](const Box& b) -> std::optional<BoxVerdict> {
-    const Interval& x = b[0];
-    if (ContainsZero(x) && x.mag() <= 1.0) {  // e²[(tanh e/e)² − β ln cosh e/e²] ≥ 0
-      const Interval q = square(TanhOverX(x.mag())) - beta * LogCoshOverX2(x.mag());
-      if (q.lower() >= 0.0) return BoxVerdict{Tribool::kTrue, 0.0, {}};
+  SetTangent(&p, [e_bar](auto tag) {
+    using I = typename decltype(tag)::type;
+    const I beta = lyapunov::Beta(I(e_bar));
+    return [beta, e_bar](const std::vector<I>& b) -> std::optional<BoxVerdict> {
+      const I& x = b[0];
+      if (ContainsZero(x) && x.mag() <= 1.0) {  // e²[(tanh e/e)² − β ln cosh e/e²] ≥ 0
+        const I q = square(TanhOverX<I>(x.mag())) - beta * LogCoshOverX2<I>(x.mag());
+        if (q.lower() >= 0.0) return BoxVerdict{Tribool::kTrue, 0.0, {}};
+        return std::nullopt;
+      }
+      // At ±ē: h = tanh²/ln cosh is decreasing where 2 ln cosh e − sinh²e < 0 (h' has
+      // that sign), so h(e) ≥ h(ē) = β(ē) on [a, ē] ⇒ the claim (ln cosh e > 0 there).
+      const I m = abs(x);
+      if (m.upper() != e_bar || !(m.lower() > 0.0)) return std::nullopt;
+      const I q = I(2.0) * math::LogCosh(m) - square(sinh(m));
+      if (q.upper() < 0.0) return BoxVerdict{Tribool::kTrue, 0.0, {}};
       return std::nullopt;
-    }
-    // At ±ē: h = tanh²/ln cosh is decreasing where 2 ln cosh e − sinh²e < 0 (h' has
-    // that sign), so h(e) ≥ h(ē) = β(ē) on [a, ē] ⇒ the claim (ln cosh e > 0 there).
-    const Interval m = abs(x);
-    if (m.upper() != e_bar || !(m.lower() > 0.0)) return std::nullopt;
-    const Interval q = Interval(2.0) * math::LogCosh(m) - square(sinh(m));
-    if (q.upper() < 0.0) return BoxVerdict{Tribool::kTrue, 0.0, {}};
-    return std::nullopt;
-  };
+    };
+  });
   return {{"sector", Line(-e_bar, e_bar), p}};
 }
 
 // ---- O1.sector_r: r tanh r ≥ (tanh r̄ / r̄) r² on |r| ≤ r̄ -------------------------------
 std::vector<PartSpec> SectorRParts(const json& in, const json&) {
   const double r_bar = in.at("r_bar").get<double>();
-  const Interval kappa = tanh(Interval(r_bar)) / Interval(r_bar);
   const double kappa_mid = std::tanh(r_bar) / r_bar;
   Predicate p;
-  p.evaluate = [kappa](const Box& b) {
-    const Interval u = abs(b[0]);
-    return NonNegative(u * tanh(u) - kappa * square(u), "r tanh r - kappa r^2");
-  };
+  SetEvaluate(&p, [r_bar](auto tag) {
+    using I = typename decltype(tag)::type;
+    const I kappa = tanh(I(r_bar)) / I(r_bar);
+    return [kappa](const std::vector<I>& b) {
+      const I u = abs(b[0]);
+      return NonNegative(u * tanh(u) - kappa * square(u), "r tanh r - kappa r^2");
+    };
+  });
   p.point_slack = [kappa_mid](const Point& x) {
     return x[0] * std::tanh(x[0]) - kappa_mid * x[0] * x[0];
   };
-  p.tangent = [kappa, r_bar](const Box& b) -> std::optional<BoxVerdict> {
-    const Interval& x = b[0];
-    if (ContainsZero(x) && x.mag() <= 1.0) {  // r²(tanh r / r − κ) ≥ 0
-      const Interval q = TanhOverX(x.mag()) - kappa;
-      if (q.lower() >= 0.0) return BoxVerdict{Tribool::kTrue, 0.0, {}};
+  SetTangent(&p, [r_bar](auto tag) {
+    using I = typename decltype(tag)::type;
+    const I kappa = tanh(I(r_bar)) / I(r_bar);
+    return [kappa, r_bar](const std::vector<I>& b) -> std::optional<BoxVerdict> {
+      const I& x = b[0];
+      if (ContainsZero(x) && x.mag() <= 1.0) {  // r²(tanh r / r − κ) ≥ 0
+        const I q = TanhOverX<I>(x.mag()) - kappa;
+        if (q.lower() >= 0.0) return BoxVerdict{Tribool::kTrue, 0.0, {}};
+        return std::nullopt;
+      }
+      // At ±r̄: tanh r / r is decreasing where 2r − sinh 2r < 0, so ≥ its value at r̄.
+      const I m = abs(x);
+      if (m.upper() != r_bar || !(m.lower() > 0.0)) return std::nullopt;
+      const I q = I(2.0) * m - sinh(I(2.0) * m);
+      if (q.upper() < 0.0) return BoxVerdict{Tribool::kTrue, 0.0, {}};
       return std::nullopt;
-    }
-    // At ±r̄: tanh r / r is decreasing where 2r − sinh 2r < 0, so ≥ its value at r̄.
-    const Interval m = abs(x);
-    if (m.upper() != r_bar || !(m.lower() > 0.0)) return std::nullopt;
-    const Interval q = Interval(2.0) * m - sinh(Interval(2.0) * m);
-    if (q.upper() < 0.0) return BoxVerdict{Tribool::kTrue, 0.0, {}};
-    return std::nullopt;
-  };
+    };
+  });
   return {{"sector", Line(-r_bar, r_bar), p}};
 }
 

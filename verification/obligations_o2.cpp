@@ -1,6 +1,8 @@
-// O2: the transformation facts of theory §2 over the attitude envelope |θ| ≤ θ_max,
-// ψ ∈ [−π, π], by interval branch and bound on (θ, ψ).
+// O2: the transformation facts of theory §2. det J by interval branch and bound on
+// (θ, ψ) over the attitude envelope |θ| ≤ θ_max, ψ ∈ [−π, π]; T₁ᵀT₁ = I and
+// m₁I ≤ M ≤ m₂I exactly, by a symbolic reduction of the identity (trig_identity.hpp).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "verification/attitude.hpp"
@@ -8,6 +10,7 @@
 #include "verification/predicate_util.hpp"
 #include "verification/recipes.hpp"
 #include "verification/results.hpp"
+#include "verification/trig_identity.hpp"
 
 namespace auvform {
 namespace verification {
@@ -32,83 +35,62 @@ T Det3(const Mat3<T>& a) {
 // ---- O2.detJ: det J ∋ L², ∌ 0 ----------------------------------------------------------
 std::vector<PartSpec> DetJParts(const json& in, const json&) {
   const double L = in.at("L").get<double>();
-  const Interval l2 = Interval(L) * Interval(L);
   Predicate p;
-  p.evaluate = [L, l2](const Box& b) {
-    const Interval det = Det3(CalcJacobian(CalcRotationT1(b[0], b[1]), L));
-    if (det.upper() < l2.lower() || det.lower() > l2.upper()) {
-      return BoxVerdict{Tribool::kFalse, det.upper(), Describe("det J excludes L^2:", det)};
-    }
-    return Positive(det, "det J");
-  };
+  SetEvaluate(&p, [L](auto tag) {
+    using I = typename decltype(tag)::type;
+    const I l2 = I(L) * I(L);
+    return [L, l2](const std::vector<I>& b) {
+      const I det = Det3(CalcJacobian(CalcRotationT1(b[0], b[1]), L));
+      if (det.upper() < l2.lower() || det.lower() > l2.upper()) {
+        return BoxVerdict{Tribool::kFalse, det.upper(), Describe("det J excludes L^2:", det)};
+      }
+      return Positive(det, "det J");
+    };
+  });
   p.point_slack = [L](const Point& x) { return Det3(CalcJacobian(CalcRotationT1(x[0], x[1]), L)); };
   return {{"attitude", AttitudeDomain(in), p}};
 }
 
-// ---- O2.orthonormal: T₁ᵀT₁ = I -----------------------------------------------------------
-std::vector<PartSpec> OrthonormalParts(const json& in, const json&) {
-  const double tol = in.at("tolerance").get<double>();
-  Predicate p;
-  p.evaluate = [tol](const Box& b) {
-    const Mat3<Interval> gram = EncloseGram(b);
-    double deviation = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        const Interval d = gram(i, j) - Interval(i == j ? 1.0 : 0.0);
-        if (!ContainsZero(d)) return BoxVerdict{Tribool::kFalse, -d.mag(), Describe("T1^T T1 - I", d)};
-        deviation = std::max(deviation, d.mag());
-      }
-    }
-    // Every enclosure holds I here, so the deviation's lower end is 0: never refuted.
-    const Interval slack = Interval(tol) - Interval(deviation);
-    if (slack.lower() >= 0.0) return BoxVerdict{Tribool::kTrue, slack.lower(), {}};
-    return BoxVerdict{Tribool::kUnknown, slack.lower(), Describe("max|T1^T T1 - I| upper bound", Interval(deviation))};
-  };
-  return {{"attitude", AttitudeDomain(in), p}};
+// ---- O2.orthonormal, O2.M_bounds: exact facts, no parts ---------------------------------
+/// The identity behind both, T₁ᵀT₁ = T₁T₁ᵀ = I, reduced symbolically (trig_identity.hpp).
+Expectation ExpectIdentity(const IdentityCheck& check, double margin) {
+  Expectation e;
+  e.verdict = check.holds ? Verdict::kProved : Verdict::kRefuted;
+  e.margin = check.holds ? margin : 0.0;
+  return e;
 }
 
-// ---- O2.M_bounds: eig(M) ⊂ [(1−δ)m₁, (1+δ)m₂] -----------------------------------------
-/// M = T₁Λ_MT₁ᵀ = BBᵀ with B = T₁Λ_M^{1/2} has the eigenvalues of BᵀB = Λ^{1/2}PΛ^{1/2}
-/// (P = T₁ᵀT₁), so Gershgorin discs of that interval matrix enclose eig(M) without using
-/// T₁ᵀT₁ = I.
-Interval GershgorinHull(const Box& b, const Vec3<Interval>& lambda_m) {
-  const Mat3<Interval> gram = EncloseGram(b);
-  const Vec3<Interval> root(sqrt(lambda_m[0]), sqrt(lambda_m[1]), sqrt(lambda_m[2]));
-  Interval hull;
-  for (int i = 0; i < 3; ++i) {
-    Interval radius(0.0);
-    for (int j = 0; j < 3; ++j) {
-      if (j != i) radius += abs(root[i] * gram(i, j) * root[j]);
-    }
-    const Interval center = lambda_m[i] * gram(i, i);
-    const Interval r(radius.upper());
-    const Interval disc((Interval(center.lower()) - r).lower(), (Interval(center.upper()) + r).upper());
-    hull = i == 0 ? disc : Hull(hull, disc);
+std::vector<PartSpec> NoParts(const json&, const json&) { return {}; }
+
+Expectation ExpectOrthonormal(const json&, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
+  return ExpectIdentity(CheckRotationOrthonormal(), 0.0);
+}
+
+/// Λ_M = diag(m11, m66/L², m55/L²) with every scenario number enclosed as decimal and
+/// binary (one policy for all obligations); m1 = min λ_i, m2 = max λ_i.
+struct MassEnclosure {
+  Interval m1, m2;
+};
+MassEnclosure EncloseMasses(const json& in) {
+  auto lift = [&](const char* key) { return EncloseDecimalAndBinary(in.at(key).get<double>()); };
+  const Interval L = lift("L");
+  const Interval l2 = L * L;
+  const Interval lam[3] = {lift("m11"), lift("m66") / l2, lift("m55") / l2};
+  return {min(min(lam[0], lam[1]), lam[2]), max(max(lam[0], lam[1]), lam[2])};
+}
+
+/// Margin: the certified lower bound of m1 (M ⪰ m1 I ≻ 0 needs m1 > 0).
+Expectation ExpectMass(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
+  const MassEnclosure m = EncloseMasses(ob.at("inputs"));
+  Expectation e = ExpectIdentity(CheckRotationOrthonormal(), m.m1.lower());
+  if (e.verdict == Verdict::kProved && !(m.m1.lower() > 0.0)) e.verdict = Verdict::kInconclusive;
+  const json& claims = ob.at("claims");
+  if (!claims.is_object() || !claims.contains("m1") || !claims.contains("m2") ||
+      claims.at("m1") != json::array({m.m1.lower(), m.m1.upper()}) ||
+      claims.at("m2") != json::array({m.m2.lower(), m.m2.upper()})) {
+    e.problems.push_back("claims m1, m2 differ from the enclosures of min and max lambda_i");
   }
-  return hull;
-}
-
-std::vector<PartSpec> MassParts(const json& in, const json&) {
-  const double L = in.at("L").get<double>();
-  AuvParams<double> params;
-  params.m11 = in.at("m11").get<double>();
-  params.m55 = in.at("m55").get<double>();
-  params.m66 = in.at("m66").get<double>();
-  const Vec3<Interval> lambda_m = CalcLambdaM<Interval>(params, L);
-  const Interval m1 = min(min(lambda_m[0], lambda_m[1]), lambda_m[2]);
-  const Interval m2 = max(max(lambda_m[0], lambda_m[1]), lambda_m[2]);
-  const Interval delta(in.at("relative_tolerance").get<double>());
-  const Interval lo = (Interval(1.0) - delta) * m1, hi = (Interval(1.0) + delta) * m2;
-  Predicate p;
-  p.evaluate = [lambda_m, lo, hi](const Box& b) {
-    const Interval eig = GershgorinHull(b, lambda_m);
-    if (!(eig.lower() > 0.0)) return BoxVerdict{Tribool::kUnknown, 0.0, Describe("eig(M) hull", eig)};
-    // The Gershgorin hull over-approximates: outside the target it is undecided, not refuted.
-    const Interval slack = min(Interval(eig.lower()) - lo, hi - Interval(eig.upper()));
-    if (slack.lower() >= 0.0) return BoxVerdict{Tribool::kTrue, slack.lower(), {}};
-    return BoxVerdict{Tribool::kUnknown, slack.lower(), Describe("eig(M) Gershgorin hull", eig)};
-  };
-  return {{"attitude", AttitudeDomain(in), p}};
+  return e;
 }
 
 Obligation Make(const std::string& id, const std::string& statement, const std::string& method,
@@ -130,8 +112,8 @@ Obligation Make(const std::string& id, const std::string& statement, const std::
 
 void AddO2Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
   table->push_back({"O2.detJ", {DetJParts, ExpectAllParts}});
-  table->push_back({recipe::kO2Orthonormal, {OrthonormalParts, ExpectAllParts}});
-  table->push_back({"O2.M_bounds", {MassParts, ExpectAllParts}});
+  table->push_back({recipe::kO2Orthonormal, {NoParts, ExpectOrthonormal}});
+  table->push_back({"O2.M_bounds", {NoParts, ExpectMass}});
 }
 
 std::vector<Obligation> DescribeO2(const VerificationInputs& in, const VehicleGroup& group) {
@@ -143,24 +125,29 @@ std::vector<Obligation> DescribeO2(const VerificationInputs& in, const VehicleGr
                      "on the envelope (J invertible at every attitude)",
                      "interval branch and bound on (theta, psi), cofactor expansion of J = T1 B_L",
                      "m^2 (lower bound of det J)", att, sfx));
-  json orth = att;
-  orth["tolerance"] = 0.01;
   out.push_back(Make(recipe::kO2Orthonormal,
-                     "max_ij |(T1^T T1 - I)_ij| <= tolerance on the envelope, every enclosure "
-                     "containing I (exactly T1^T T1 = I by cos^2 + sin^2 = 1)",
-                     "interval branch and bound; natural and mean-value enclosures intersected",
-                     "1 (tolerance minus the certified deviation)", orth, sfx));
+                     "T1^T T1 = T1 T1^T = I at every attitude (exact)",
+                     "symbolic: CalcRotationT1 evaluated on angle symbols, every entry of "
+                     "T1^T T1 - I and T1 T1^T - I reduced modulo c^2 + s^2 = 1 to the zero "
+                     "polynomial (integer coefficients, no rounding)",
+                     "exact identity (margin 0)", att, sfx));
+  out.back().arithmetic = "exact algebra";
   json mass = att;
   mass["m11"] = group.params.m11;
   mass["m55"] = group.params.m55;
   mass["m66"] = group.params.m66;
-  mass["relative_tolerance"] = 0.02;
-  out.push_back(Make("O2.M_bounds",
-                     "(1 - d) m1 I <= M <= (1 + d) m2 I on the envelope, M positive definite "
-                     "(exactly m1 I <= M <= m2 I: M - m1 I = T1 (Lambda_M - m1 I) T1^T >= 0)",
-                     "interval branch and bound; Gershgorin discs of Lambda^{1/2} T1^T T1 "
-                     "Lambda^{1/2}, which has the eigenvalues of M (BB^T vs B^T B)",
-                     "kg", mass, sfx));
+  Obligation m = Make("O2.M_bounds",
+                      "m1 I <= M <= m2 I at every attitude, m1 = min lambda_i > 0, m2 = max "
+                      "lambda_i of Lambda_M = diag(m11, m66/L^2, m55/L^2) (exact: M - m1 I = "
+                      "T1 (Lambda_M - m1 I) T1^T >= 0 and m2 I - M = T1 (m2 I - Lambda_M) "
+                      "T1^T >= 0, since T1 T1^T = I)",
+                      "the identity T1 T1^T = I proved symbolically (as O2.orthonormal); "
+                      "lambda_i, m1, m2 enclosed from the decimal and binary scenario values",
+                      "kg (certified lower bound of m1)", mass, sfx);
+  m.arithmetic = "exact algebra and rigorous interval";
+  const MassEnclosure enc = EncloseMasses(mass);
+  m.claims = {{"m1", {enc.m1.lower(), enc.m1.upper()}}, {"m2", {enc.m2.lower(), enc.m2.upper()}}};
+  out.push_back(std::move(m));
   return out;
 }
 
@@ -170,8 +157,12 @@ std::vector<Obligation> RunO2(const VerificationInputs& in, const VehicleGroup& 
   BnbOptions tight = options;
   tight.slack_tightness = 0.5;
   RunParts(FindRecipe(out[0].recipe)->parts(out[0].inputs, out[0].claims), tight, &out[0]);
-  for (std::size_t i = 1; i < out.size(); ++i) {
-    RunParts(FindRecipe(out[i].recipe)->parts(out[i].inputs, out[i].claims), options, &out[i]);
+  for (std::size_t i = 1; i < out.size(); ++i) {  // the exact facts: no search
+    const auto start = std::chrono::steady_clock::now();
+    const Expectation e = FindRecipe(out[i].recipe)->expect(ToJson(out[i], 0), {}, {});
+    out[i].verdict = e.verdict;
+    out[i].margin = e.margin;
+    out[i].seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return out;
 }

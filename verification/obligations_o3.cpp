@@ -29,21 +29,22 @@ Box AttitudeDomain(const O3Inputs& in) {
 /// Box weights w and ball radius n of τ_ζ,c (theory §4): T_j = k_pj + k_dj + W_M√(N_h+1)
 /// + ρ_M for the box variant; the joint variant moves W_M√(N_h+1) into the ball, since
 /// ‖Ŵᵀσ̄‖₂ ≤ ‖Ŵ‖_F ‖σ̄‖₂ ≤ W_M √(N_h+1). Disabled terms are left out.
+template <class I>
 struct Weights {
-  Vec3<Interval> w;
-  Interval n{0.0};
+  Vec3<I> w;
+  I n{0.0};
 };
-Weights CalcWeights(const O3Inputs& in) {
-  auto lift = [](double x) { return EncloseDecimalAndBinary(x); };
-  const Interval nn_bound = in.nn_enabled ? lift(in.w_max) * sqrt(Interval(in.hidden + 1))
-                                          : Interval(0.0);
-  const Interval rho = in.robust_enabled ? lift(in.rho_max) : Interval(0.0);
+template <class I = Interval>
+Weights<I> CalcWeights(const O3Inputs& in) {
+  auto lift = [](double x) { return I::DecimalAndBinary(x); };
+  const I nn_bound = in.nn_enabled ? lift(in.w_max) * sqrt(I(in.hidden + 1)) : I(0.0);
+  const I rho = in.robust_enabled ? lift(in.rho_max) : I(0.0);
   const bool joint = in.variant == "joint";
-  Weights out;
+  Weights<I> out;
   for (int j = 0; j < 3; ++j) {
-    out.w[j] = lift(in.kp[j]) + lift(in.kd[j]) + rho + (joint ? Interval(0.0) : nn_bound);
+    out.w[j] = lift(in.kp[j]) + lift(in.kd[j]) + rho + (joint ? I(0.0) : nn_bound);
   }
-  out.n = joint ? nn_bound : Interval(0.0);
+  out.n = joint ? nn_bound : I(0.0);
   return out;
 }
 
@@ -51,16 +52,21 @@ Eigen::Vector3d Mid(const Vec3<Interval>& v) { return {v[0].mid(), v[1].mid(), v
 
 std::vector<PartSpec> SupParts(const json& inputs, const json& claims) {
   const O3Inputs in = O3Inputs::FromJson(inputs);
-  const Weights wt = CalcWeights(in);
+  const Weights<Interval> wt = CalcWeights(in);
   const int k = in.channel;
   const double L = in.L;
-  const Interval sup(O3Claims::FromJson(claims).certified_sup);
+  const double certified_sup = O3Claims::FromJson(claims).certified_sup;
   const Eigen::Vector3d w_mid = Mid(wt.w);
-  const double n_mid = wt.n.mid(), sup_mid = sup.mid();
+  const double n_mid = wt.n.mid(), sup_mid = certified_sup;
   Predicate p;
-  p.evaluate = [wt, k, L, sup](const Box& b) {
-    return NonNegative(sup - EncloseTorqueBound(b, k, L, wt.w, wt.n), "sup - |tau_c,k| bound");
-  };
+  SetEvaluate(&p, [in, k, L, certified_sup](auto tag) {
+    using I = typename decltype(tag)::type;
+    const Weights<I> wi = CalcWeights<I>(in);
+    const I sup(certified_sup);
+    return [wi, k, L, sup](const std::vector<I>& b) {
+      return NonNegative(sup - EncloseTorqueBound(b, k, L, wi.w, wi.n), "sup - |tau_c,k| bound");
+    };
+  });
   p.point_slack = [=](const Point& x) { return sup_mid - TorqueBound(x[0], x[1], k, L, w_mid, n_mid); };
   p.split_dimension = [wt, k, L](const Box& b) { return TorqueSplitDimension(b, k, L, wt.w); };
   return {{"attitude", AttitudeDomain(in), p}};
@@ -68,7 +74,7 @@ std::vector<PartSpec> SupParts(const json& inputs, const json& claims) {
 
 /// Rigorous lower end of the bound at one attitude (a point box).
 double AttainedLower(const O3Inputs& in, double theta, double psi) {
-  const Weights wt = CalcWeights(in);
+  const Weights<Interval> wt = CalcWeights(in);
   return EncloseTorqueBound({Interval(theta), Interval(psi)}, in.channel, in.L, wt.w, wt.n).lower();
 }
 
@@ -107,7 +113,7 @@ std::array<double, 3> FindAttained(const std::function<double(double, double)>& 
 
 /// The refuting witness at (θ, ψ): the corner of the τ_ζ set that attains the bound there.
 O3Witness MakeWitness(const O3Inputs& in, double theta, double psi, double attained, double lower) {
-  const Weights wt = CalcWeights(in);
+  const Weights<Interval> wt = CalcWeights(in);
   const Eigen::Vector3d w_mid = Mid(wt.w);
   const Mat3<double> t1 = CalcRotationT1(theta, psi);
   const Vec3<double> col = JacobianColumn(t1, in.channel, in.L);
@@ -132,7 +138,7 @@ Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::v
     e.problems.push_back("attained_lower does not match its re-evaluation at the stored attitude");
   }
   {  // the attained value is the floating-point bound at that attitude (to the last bits)
-    const Weights wt = CalcWeights(in);
+    const Weights<Interval> wt = CalcWeights(in);
     const double at = TorqueBound(att[0], att[1], in.channel, in.L, Mid(wt.w), wt.n.mid());
     if (!(std::fabs(at - claims.attained) <= 1e-12 * std::max(1.0, std::fabs(at)))) {
       e.problems.push_back("attained does not match the bound at the stored attitude");

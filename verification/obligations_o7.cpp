@@ -23,42 +23,64 @@ namespace {
 
 using nlohmann::json;
 
-struct CoreLoop {
-  Interval kp, kd, lambda, d_bar;
+/// The loop's numbers in arithmetic I, every scenario number enclosed as decimal and
+/// binary (one policy for all obligations).
+template <class I>
+struct CoreLoopT {
+  I kp, kd, lambda, d_bar;
 };
+using CoreLoop = CoreLoopT<Interval>;
 
-CoreLoop LoopFrom(const O7Inputs& in) {
-  return {EncloseDecimalAndBinary(in.kp), EncloseDecimalAndBinary(in.kd),
-          EncloseDecimalAndBinary(in.lambda), Interval(in.d_bar)};
+template <class I>
+CoreLoopT<I> LoopFrom(const O7Inputs& in) {
+  return {I::DecimalAndBinary(in.kp), I::DecimalAndBinary(in.kd), I::DecimalAndBinary(in.lambda),
+          I::DecimalAndBinary(in.d_bar)};
+}
+CoreLoop LoopFrom(const O7Inputs& in) { return LoopFrom<Interval>(in); }
+
+/// m₂ (part "m2") or m₁ ("m1") of Λ_M = diag(m11, m66/L², m55/L²), enclosed.
+template <class I>
+I MassEnclosure(const O7Inputs& in, const std::string& part) {
+  const I l = I::DecimalAndBinary(in.L);
+  const I l2 = l * l;
+  const I a = I::DecimalAndBinary(in.m11), b = I::DecimalAndBinary(in.m66) / l2,
+          c = I::DecimalAndBinary(in.m55) / l2;
+  return part == "m1" ? min(min(a, b), c) : max(max(a, b), c);
 }
 
-/// ℓ_box = min(½ m r̄², k_p ln cosh ē), rounded down: {V_core ≤ ℓ_box} ⊂ B.
-double LevelBox(const CoreLoop& loop, double m, double e_box, double r_box) {
-  const Interval by_r = Interval(0.5) * Interval(m) * square(Interval(r_box));
+/// ℓ_box = min(½ m r̄², k_p ln cosh ē), rounded down: {V_core ≤ ℓ_box} ⊂ B for every m
+/// in the mass enclosure.
+double LevelBox(const CoreLoop& loop, const Interval& m, double e_box, double r_box) {
+  const Interval by_r = Interval(0.5) * m * square(Interval(r_box));
   const Interval by_e = loop.kp * math::LogCosh(Interval(e_box));
   return min(by_r, by_e).lower();
 }
 
-Predicate CorePredicate(const CoreLoop& loop, double m, double level, double level_box) {
+Predicate CorePredicate(const O7Inputs& in, const std::string& part, double level, double level_box) {
   Predicate p;
-  p.evaluate = [=](const Box& b) {
-    const Interval v = Interval(0.5) * Interval(m) * square(b[1]) + loop.kp * math::LogCosh(b[0]);
-    if (v.upper() < level || v.lower() > level_box) return BoxVerdict{Tribool::kTrue, kInf, {}};
-    // V̇ = A(e) + B(|r|) is separable; A and V are monotone in |e|, |r| (exact ranges), and
-    // B(u) = d̄u − k_d u tanh u gets natural ∩ mean-value enclosures.
-    const Interval u = abs(b[1]);
-    const Interval t = tanh(u);
-    const Interval c(SplitPoint(u.lower(), u.upper()));
-    const Interval b_natural = u * (loop.d_bar - loop.kd * t);
-    const Interval b_slope = loop.d_bar - loop.kd * (t + u * (Interval(1.0) - square(t)));
-    const Interval b_mv = c * (loop.d_bar - loop.kd * tanh(c)) + b_slope * (u - c);
-    const Interval vdot = -(loop.kp * loop.lambda * square(tanh(b[0]))) + Intersect(b_natural, b_mv);
-    BoxVerdict verdict = Positive(-vdot, "-sup_d Vdot_core");
-    const bool inside = v.lower() >= level && v.upper() <= level_box;
-    if (verdict.value == Tribool::kFalse && !inside) verdict.value = Tribool::kUnknown;
-    return verdict;
-  };
-  const double kp = loop.kp.mid(), kd = loop.kd.mid(), lam = loop.lambda.mid(), d = loop.d_bar.mid();
+  SetEvaluate(&p, [&in, part, level, level_box](auto tag) {
+    using I = typename decltype(tag)::type;
+    const CoreLoopT<I> loop = LoopFrom<I>(in);
+    const I m = MassEnclosure<I>(in, part);
+    return [loop, m, level, level_box](const std::vector<I>& b) {
+      const I v = I(0.5) * m * square(b[1]) + loop.kp * math::LogCosh(b[0]);
+      if (v.upper() < level || v.lower() > level_box) return BoxVerdict{Tribool::kTrue, kInf, {}};
+      // V̇ = A(e) + B(|r|) is separable; A and V are monotone in |e|, |r| (exact ranges), and
+      // B(u) = d̄u − k_d u tanh u gets natural ∩ mean-value enclosures.
+      const I u = abs(b[1]);
+      const I t = tanh(u);
+      const I c(SplitPoint(u.lower(), u.upper()));
+      const I b_natural = u * (loop.d_bar - loop.kd * t);
+      const I b_slope = loop.d_bar - loop.kd * (t + u * (I(1.0) - square(t)));
+      const I b_mv = c * (loop.d_bar - loop.kd * tanh(c)) + b_slope * (u - c);
+      const I vdot = -(loop.kp * loop.lambda * square(tanh(b[0]))) + Intersect(b_natural, b_mv);
+      BoxVerdict verdict = Positive(-vdot, "-sup_d Vdot_core");
+      const bool inside = v.lower() >= level && v.upper() <= level_box;
+      if (verdict.value == Tribool::kFalse && !inside) verdict.value = Tribool::kUnknown;
+      return verdict;
+    };
+  });
+  const double kp = in.kp, kd = in.kd, lam = in.lambda, d = in.d_bar, m = in.MassOf(part);
   p.point_slack = [=](const Point& x) {
     const double v = 0.5 * m * x[1] * x[1] + kp * math::LogCosh(x[0]);
     if (v < level || v > level_box) return 1.0;
@@ -75,11 +97,10 @@ Box CoreDomain(const O7Inputs& in) {
 std::vector<PartSpec> CoreParts(const json& inputs, const json& stored_claims) {
   const O7Inputs in = O7Inputs::FromJson(inputs);
   const O7Claims claims = O7Claims::FromJson(stored_claims);
-  const CoreLoop loop = LoopFrom(in);
   std::vector<PartSpec> parts;
   for (const char* name : {"m2", "m1"}) {
     const O7Level& c = claims.Of(name);
-    parts.push_back({name, CoreDomain(in), CorePredicate(loop, in.MassOf(name), c.level, c.level_box)});
+    parts.push_back({name, CoreDomain(in), CorePredicate(in, name, c.level, c.level_box)});
   }
   return parts;
 }
@@ -118,7 +139,7 @@ Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::ve
   const CoreLoop loop = LoopFrom(in);
   for (const char* name : {"m2", "m1"}) {
     const O7Level& c = claims.Of(name);
-    const double box = LevelBox(loop, in.MassOf(name), in.e_box, in.r_box);
+    const double box = LevelBox(loop, MassEnclosure<Interval>(in, name), in.e_box, in.r_box);
     if (box != c.level_box) e.problems.push_back(std::string(name) + ": level_box mismatch");
     if (!(c.level < box)) e.problems.push_back(std::string(name) + ": level not below level_box");
     const double bound = lyapunov::ArccoshExp(Interval(c.level) / loop.kp).upper();
@@ -147,8 +168,7 @@ Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::ve
 /// Smallest provable ℓ by bisection (geometric once bracketed); fills the part's claims.
 ProofPart Bisect(const CoreLoop& loop, const O7Inputs& in, const char* name, const BnbOptions& options,
                  O7Level* claims, json* history) {
-  const double m = in.MassOf(name);
-  const double box = LevelBox(loop, m, in.e_box, in.r_box);
+  const double box = LevelBox(loop, MassEnclosure<Interval>(in, name), in.e_box, in.r_box);
   const Box domain = CoreDomain(in);
   BnbOptions opt = options;
   opt.label = std::string("O7/") + name;
@@ -156,7 +176,7 @@ ProofPart Bisect(const CoreLoop& loop, const O7Inputs& in, const char* name, con
   // the level it certifies) does not depend on the machine's load.
   opt.max_boxes = std::min(options.max_boxes, 400'000L);
   auto attempt = [&](double level) {
-    return RunBranchAndBound(domain, CorePredicate(loop, m, level, box), opt);
+    return RunBranchAndBound(domain, CorePredicate(in, name, level, box), opt);
   };
   // An attempt the clock or Ctrl-C ended says nothing about its level: it must not raise
   // "unprovable_below". The bisection stops there and says so; the level proved so far
@@ -237,6 +257,10 @@ Obligation DescribeAxis(const VehicleGroup& group, int axis, double e_box, doubl
   in.d_bar = group.f_dist_bound;
   in.mass_m2 = std::max({p.m11, p.m66 / l2, p.m55 / l2});
   in.mass_m1 = std::min({p.m11, p.m66 / l2, p.m55 / l2});
+  in.m11 = p.m11;
+  in.m55 = p.m55;
+  in.m66 = p.m66;
+  in.L = g.L;
   in.e_box = e_box;
   in.r_box = r_box;
   o.inputs = in.ToJson();

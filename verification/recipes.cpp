@@ -79,6 +79,27 @@ Expectation ExpectAllParts(const json& obligation, const std::vector<PartSpec>& 
   return e;
 }
 
+LeafCheck CheckLeaf(const Predicate& predicate, const Leaf& leaf) {
+  LeafCheck c;
+  const Tribool want = leaf.kind == LeafKind::kRefuted ? Tribool::kFalse : Tribool::kTrue;
+  if (leaf.kind == LeafKind::kTangent) {
+    if (predicate.tangent) {
+      if (const auto t = predicate.tangent(leaf.box)) c.boost = *t;
+    }
+    c.has_arb = static_cast<bool>(predicate.tangent_arb);
+    if (c.has_arb) {
+      if (const auto t = predicate.tangent_arb(ToArb(leaf.box))) c.arb = *t;
+    }
+  } else {
+    c.boost = predicate.evaluate(leaf.box);
+    c.has_arb = static_cast<bool>(predicate.evaluate_arb);
+    if (c.has_arb) c.arb = predicate.evaluate_arb(ToArb(leaf.box));
+  }
+  c.boost_ok = c.boost.value == want;
+  c.arb_ok = c.has_arb && c.arb.value == want;
+  return c;
+}
+
 BnbResult EvaluateSingleBox(const Box& domain, const Predicate& predicate) {
   const auto start = std::chrono::steady_clock::now();
   BnbResult r;

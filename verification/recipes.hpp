@@ -69,6 +69,21 @@ Expectation ExpectAllParts(const nlohmann::json& obligation, const std::vector<P
 /// fills o->parts, verdict (as ExpectAllParts would), margin, witness and seconds.
 void RunParts(const std::vector<PartSpec>& specs, const BnbOptions& options, Obligation* o);
 
+/// How both arithmetics judge one stored leaf.
+struct LeafCheck {
+  /// The Boost.Interval evaluation (its slack is the leaf's re-evaluated slack).
+  BoxVerdict boost;
+  /// The Arb evaluation of the same predicate (or tangent handler).
+  BoxVerdict arb;
+  bool boost_ok{false};  ///< Boost decides the leaf as its kind says (T/H true, F false)
+  bool arb_ok{false};    ///< Arb decides it so too
+  /// Whether the predicate has an Arb evaluation at all (every recipe's has).
+  bool has_arb{false};
+};
+
+/// Re-evaluates a leaf of kind T, H or F in both arithmetics (U leaves are not judged).
+LeafCheck CheckLeaf(const Predicate& predicate, const Leaf& leaf);
+
 /// A tail (or any box that is not split): one evaluation, tree "T"/"H"/"F"/"U".
 BnbResult EvaluateSingleBox(const Box& domain, const Predicate& predicate);
 

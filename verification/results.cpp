@@ -212,7 +212,8 @@ O4Details O4Details::FromJson(const json& j) {
 
 json O7Inputs::ToJson() const {
   return {{"axis", axis}, {"kp", kp}, {"kd", kd}, {"lambda", lambda}, {"d_bar", d_bar},
-          {"mass_m2", mass_m2}, {"mass_m1", mass_m1}, {"e_box", e_box}, {"r_box", r_box}};
+          {"mass_m2", mass_m2}, {"mass_m1", mass_m1}, {"m11", m11}, {"m55", m55}, {"m66", m66},
+          {"L", L}, {"e_box", e_box}, {"r_box", r_box}};
 }
 
 O7Inputs O7Inputs::FromJson(const json& j) {
@@ -224,6 +225,10 @@ O7Inputs O7Inputs::FromJson(const json& j) {
   in.d_bar = j.at("d_bar").get<double>();
   in.mass_m2 = j.at("mass_m2").get<double>();
   in.mass_m1 = j.at("mass_m1").get<double>();
+  in.m11 = j.at("m11").get<double>();
+  in.m55 = j.at("m55").get<double>();
+  in.m66 = j.at("m66").get<double>();
+  in.L = j.at("L").get<double>();
   in.e_box = j.at("e_box").get<double>();
   in.r_box = j.at("r_box").get<double>();
   return in;

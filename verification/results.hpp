@@ -153,8 +153,14 @@ struct O7Inputs {
   double kd{0.0};             ///< k_d of the axis
   double lambda{0.0};         ///< λ of the axis
   double d_bar{0.0};          ///< disturbance bound d̄ [N]
-  double mass_m2{0.0};        ///< m₂ [kg]
-  double mass_m1{0.0};        ///< m₁ ≤ m₂ [kg]
+  double mass_m2{0.0};        ///< m₂ [kg] (in double, for people and the float replay)
+  double mass_m1{0.0};        ///< m₁ ≤ m₂ [kg] (in double)
+  /// The scenario numbers m₁, m₂ are derived from (Λ_M = diag(m11, m66/L², m55/L²)); the
+  /// predicates enclose m₁, m₂ from these, decimal and binary (MassEnclosure).
+  double m11{0.0};  ///< surge added mass [kg]
+  double m55{0.0};  ///< pitch inertia [kg m²]
+  double m66{0.0};  ///< yaw inertia [kg m²]
+  double L{0.0};    ///< output point distance L [m]
   double e_box{0.0};          ///< B = {|e| ≤ e_box, |r| ≤ r_box}: e_box [m]
   double r_box{0.0};          ///< r_box [m/s]
   /// m₂ for part "m2", m₁ for "m1".

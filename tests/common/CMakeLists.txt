@@ -1,4 +1,4 @@
 # The scalar layer: outward-rounded intervals, their elementary functions, atomic files.
 auvform_add_test(common_tests
-  SOURCES interval_test.cpp interval_functions_test.cpp atomic_file_test.cpp
+  SOURCES interval_test.cpp interval_functions_test.cpp arb_interval_test.cpp atomic_file_test.cpp
   LIBS auvform_model)

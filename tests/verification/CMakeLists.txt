@@ -4,7 +4,7 @@
 auvform_add_test(verification_tests
   SOURCES branch_and_bound_test.cpp interval_additions_test.cpp attitude_test.cpp
           obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp results_test.cpp
-          hypotheses_test.cpp
+          hypotheses_test.cpp arb_checker_test.cpp
           verify_cli_test.cpp
   LIBS auvform_verification auvform_scenario)
 add_dependencies(verification_tests auvform)

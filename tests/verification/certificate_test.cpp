@@ -88,7 +88,7 @@ TEST_CASE("every kind of tampering is rejected", "[verification][certificate]") 
   }
   SECTION("a removed leaf of a compact tree is rejected") {
     ExpectRejected([](json& c) {
-      auto& part = Entry(c, "O2.orthonormal").at("parts")[0];
+      auto& part = Entry(c, "O3.joint_u").at("parts")[0];
       REQUIRE(part.contains("boxes_omitted"));
       std::string tree = part.at("tree");
       tree.erase(tree.rfind('T'), 1);

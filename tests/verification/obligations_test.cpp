@@ -9,6 +9,7 @@
 
 #include "scenario/scenario.hpp"
 #include "verification/obligations.hpp"
+#include "verification/trig_identity.hpp"
 
 namespace auvform {
 namespace verification {
@@ -90,11 +91,60 @@ TEST_CASE("O1 lemmas are PROVED with the known margins", "[verification][o1]") {
 
 TEST_CASE("O2 transformation facts are PROVED", "[verification][o2]") {
   const auto& in = DefaultInputs();
-  for (const auto& o : RunO2(in, in.groups[0], BnbOptions{})) {
+  const std::vector<Obligation> o2 = RunO2(in, in.groups[0], BnbOptions{});
+  REQUIRE(o2.size() == 3);
+  for (const auto& o : o2) {
     INFO(o.id);
     CHECK(o.verdict == Verdict::kProved);
-    CHECK(o.margin > 0.0);
   }
+  CHECK(o2[0].margin > 0.0);  // det J >= its certified lower bound > 0
+  // The exact facts (issue 13, item 5): no tolerance, no box, an algebraic reduction.
+  CHECK(o2[1].id == "O2.orthonormal");
+  CHECK(o2[1].arithmetic == "exact algebra");
+  CHECK(o2[1].parts.empty());
+  CHECK_FALSE(o2[1].inputs.contains("tolerance"));
+  CHECK(o2[2].id == "O2.M_bounds");
+  CHECK_FALSE(o2[2].inputs.contains("relative_tolerance"));
+  // Default vehicle: Lambda_M = diag(m11, m66/L^2, m55/L^2); m1, m2 enclose its min and max.
+  const auto& p = in.groups[0].params;
+  const double L = in.groups[0].gains.L;
+  const double lam[3] = {p.m11, p.m66 / (L * L), p.m55 / (L * L)};
+  const double m1 = std::min({lam[0], lam[1], lam[2]}), m2 = std::max({lam[0], lam[1], lam[2]});
+  const auto& c = o2[2].claims;
+  CHECK(c.at("m1")[0].get<double>() <= m1);
+  CHECK(m1 <= c.at("m1")[1].get<double>());
+  CHECK(c.at("m2")[0].get<double>() <= m2);
+  CHECK(m2 <= c.at("m2")[1].get<double>());
+  CHECK(o2[2].margin == c.at("m1")[0].get<double>());
+  CHECK(o2[2].margin > 0.0);
+}
+
+namespace obligations_file {
+using PolyMat = Eigen::Matrix<TrigPoly, 3, 3>;
+/// T1 with the sign of one sine flipped (R_y(-theta) in one entry): not orthonormal.
+PolyMat WrongT1(const TrigPoly& theta, const TrigPoly& psi) {
+  const TrigPoly ct = math::cos(theta), st = math::sin(theta), cp = math::cos(psi), sp = math::sin(psi);
+  PolyMat r;
+  r << cp * ct, -sp, st * cp,
+       sp * ct, cp, st * sp,
+       st, TrigPoly(0.0), ct;  // should be -st
+  return r;
+}
+}  // namespace obligations_file
+
+TEST_CASE("the O2 identities are proved symbolically and a wrong T1 fails", "[verification][o2]") {
+  const IdentityCheck orth = CheckRotationOrthonormal();
+  CHECK(orth.holds);
+  CHECK(orth.entries == 18);
+  CHECK(orth.failure.empty());
+  CHECK(CheckRotationDeterminant().holds);
+  const IdentityCheck wrong = CheckOrthonormal(obligations_file::WrongT1);
+  CHECK_FALSE(wrong.holds);
+  CHECK_THAT(wrong.failure, Catch::Matchers::Contains("(T1^T T1 - I)(0,2)"));
+  // The reduction itself: s^2 + c^2 - 1 is zero, s^2 - c^2 is not.
+  const TrigPoly c = TrigPoly::Variable(0), s = TrigPoly::Variable(1);
+  CHECK((s * s + c * c - TrigPoly(1.0)).Reduced().IsZero());
+  CHECK((s * s - c * c).Reduced().ToString() == "1 - 2*ct*ct");
 }
 
 TEST_CASE("O3 matches the closed-form sup at the defaults and is REFUTED", "[verification][o3]") {

@@ -1,0 +1,118 @@
+#pragma once
+/// @file
+/// Exact proofs of the O2 identities (docs/theory.md §2.7, §6.2): T₁ᵀT₁ = T₁T₁ᵀ = I and
+/// det T₁ = 1 at every attitude, for the project's own CalcRotationT1.
+///
+/// CalcRotationT1 is instantiated with a symbolic scalar, TrigPoly: a polynomial in
+/// c_θ, s_θ, c_ψ, s_ψ with integer coefficients. Two angle symbols are passed, and
+/// math::cos/sin of a symbol return its cosine/sine variable. Each entry of T₁ᵀT₁ − I is
+/// then a polynomial. It is reduced modulo s² = 1 − c² (for both angles) to a normal form,
+/// linear in s. The identity holds for all angles exactly when every normal form is the
+/// zero polynomial. This is an algebraic proof, with no rounding and no box.
+
+#include <array>
+#include <map>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace auvform {
+namespace verification {
+
+/// A polynomial in (c_θ, s_θ, c_ψ, s_ψ) with integer coefficients, or an angle symbol.
+class TrigPoly {
+ public:
+  using Monomial = std::array<int, 4>;  ///< exponents of c_θ, s_θ, c_ψ, s_ψ
+
+  TrigPoly() = default;
+  /// An integer constant (throws std::invalid_argument for a non-integer value).
+  TrigPoly(double constant);  // NOLINT(runtime/explicit)
+  /// The angle symbol θ (0) or ψ (1): only its cos and sin are defined.
+  static TrigPoly Angle(int which);
+  /// One variable: 0 c_θ, 1 s_θ, 2 c_ψ, 3 s_ψ.
+  static TrigPoly Variable(int index);
+
+  /// 0 for θ, 1 for ψ, −1 for a polynomial.
+  int angle() const { return angle_; }
+  /// Monomial → coefficient (no zero coefficients).
+  const std::map<Monomial, long long>& terms() const { return terms_; }
+
+  /// Polynomial arithmetic with exact integer coefficients (the result is never a symbol).
+  ///@{
+  TrigPoly& operator+=(const TrigPoly& o);
+  TrigPoly& operator-=(const TrigPoly& o);
+  TrigPoly& operator*=(const TrigPoly& o);
+  TrigPoly operator-() const;
+  friend TrigPoly operator+(TrigPoly a, const TrigPoly& b) { return a += b; }
+  friend TrigPoly operator-(TrigPoly a, const TrigPoly& b) { return a -= b; }
+  friend TrigPoly operator*(TrigPoly a, const TrigPoly& b) { return a *= b; }
+  ///@}
+
+  /// The normal form modulo s_θ² + c_θ² − 1 and s_ψ² + c_ψ² − 1 (every s exponent ≤ 1).
+  TrigPoly Reduced() const;
+  /// Whether it is the zero polynomial (as written; reduce first for the identity).
+  bool IsZero() const { return terms_.empty(); }
+  /// Readable text, e.g. "2*ct*sp - 1".
+  std::string ToString() const;
+
+ private:
+  void Clean();
+  int angle_{-1};
+  std::map<Monomial, long long> terms_;
+};
+
+/// Where an identity fails: the entry and its nonzero normal form (empty when it holds).
+struct IdentityCheck {
+  /// Every entry reduced to zero.
+  bool holds{false};
+  /// "(T1^T T1 - I)(0,1) = ct*sp" for the first failing entry, else "".
+  std::string failure;
+  /// Entries reduced (9 per matrix identity, 1 for the determinant).
+  int entries{0};
+};
+
+/// T₁ᵀT₁ = I and T₁T₁ᵀ = I for the production CalcRotationT1.
+IdentityCheck CheckRotationOrthonormal();
+/// det T₁ = 1 for the production CalcRotationT1.
+IdentityCheck CheckRotationDeterminant();
+/// The same for any rotation-like builder (tests: a wrong T₁ must fail).
+using RotationBuilder = Eigen::Matrix<TrigPoly, 3, 3> (*)(const TrigPoly& theta, const TrigPoly& psi);
+/// T₁ᵀT₁ = I and T₁T₁ᵀ = I for `build`, which is called with the angle symbols θ, ψ.
+IdentityCheck CheckOrthonormal(RotationBuilder build);
+
+}  // namespace verification
+
+namespace math {
+/// cos and sin of an angle symbol: its variables c and s (throws for any other TrigPoly).
+/// Declared before controller/transformation.hpp in trig_identity.cpp, so that the
+/// qualified math::cos calls of CalcRotationT1 find them.
+///@{
+verification::TrigPoly cos(const verification::TrigPoly& x);
+verification::TrigPoly sin(const verification::TrigPoly& x);
+///@}
+}  // namespace math
+}  // namespace auvform
+
+namespace Eigen {
+/// Lets Eigen hold TrigPoly entries (products of T₁ with its transpose).
+template <>
+struct NumTraits<auvform::verification::TrigPoly> : NumTraits<double> {
+  /// Eigen's scalar roles, all TrigPoly.
+  ///@{
+  using Real = auvform::verification::TrigPoly;
+  using NonInteger = auvform::verification::TrigPoly;
+  using Nested = auvform::verification::TrigPoly;
+  using Literal = auvform::verification::TrigPoly;
+  ///@}
+  /// Traits and cost estimates for Eigen's expression evaluation.
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 10,
+    AddCost = 50,
+    MulCost = 100
+  };
+};
+}  // namespace Eigen
