@@ -94,7 +94,7 @@ int CheckCertificateFile(const std::string& path, const std::string& scenario_pa
   }
   std::cout << "certificate accepted: " << report.accepted.size() << " obligations re-checked, "
             << report.boost_leaves << " leaf boxes in Boost.Interval and " << report.arb_leaves
-            << " in Arb (both must hold; docs/theory.md §9.4)\n";
+            << " in Arb (both must hold; docs/theory.md §9.7)\n";
   return kExitOk;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The checker's second arithmetic (docs/theory.md §9.4): an interval scalar whose every
+/// The checker's second arithmetic (docs/theory.md §9.7): an interval scalar whose every
 /// rounding is done by the Arb library (libflint-arb), not by the FPU's rounding mode or
 /// by libm.
 ///

@@ -42,7 +42,7 @@ void JudgeSemiGlobal(const VehicleControlConfig& cfg, SemiGlobalResult* sg) {
 }
 
 /// The envelope verdict: INCONCLUSIVE without the semi-global condition, else REFUTED at
-/// the first violation or PROVED (sampled at every step).
+/// the first violation or NOT REFUTED (sampled at every step: never a proof).
 void JudgeEnvelope(const SemiGlobalResult& sg, EnvelopeResult* env) {
   if (sg.verdict != Verdict::kProved) {
     env->verdict = Verdict::kInconclusive;
@@ -51,7 +51,7 @@ void JudgeEnvelope(const SemiGlobalResult& sg, EnvelopeResult* env) {
     env->verdict = Verdict::kRefuted;
     env->reason = "V_e(t) > V_env(t) first at t = " + Number(env->t_violation) + " s";
   } else {
-    env->verdict = Verdict::kProved;
+    env->verdict = Verdict::kNotRefuted;
     env->reason = "V_e(t) <= V_env(t) at every integrator step (sampled, floating point)";
   }
 }
@@ -230,7 +230,7 @@ MonitorResult TrajectoryMonitor::Finish(bool completed) const {
   for (std::size_t i = 0; i < out.vehicles.size(); ++i) {
     VehicleResult& res = out.vehicles[i];
     for (IdentityCheck* c : {&res.f_check, &res.dvdt_check}) {
-      c->verdict = c->residual.value <= kIdentityTolerance ? Verdict::kProved : Verdict::kRefuted;
+      c->verdict = c->residual.value <= kIdentityTolerance ? Verdict::kNotRefuted : Verdict::kRefuted;
     }
     JudgeEnvelope(res.semi_global, &res.envelope);
     res.a0.held = completed && res.a0.theta.value < 0.5 * M_PI;

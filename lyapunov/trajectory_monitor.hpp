@@ -35,11 +35,12 @@ struct MaxRecord {
   void Update(double v, double time, const PlantState<double>& x);
 };
 
-/// An identity check: PROVED when the max relative residual is ≤ kIdentityTolerance at
-/// every step (floating point, sampled), REFUTED with the worst step otherwise.
+/// An identity check: NOT REFUTED when the max relative residual is ≤ kIdentityTolerance
+/// at every step (floating point, sampled: never PROVED), REFUTED with the worst step
+/// otherwise.
 struct IdentityCheck {
   MaxRecord residual;
-  Verdict verdict{Verdict::kProved};
+  Verdict verdict{Verdict::kNotRefuted};
 };
 
 struct SemiGlobalResult {

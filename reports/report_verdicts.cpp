@@ -92,7 +92,7 @@ VerdictRow O5Row(const std::string& id, const std::string& statement, const std:
   row.statement = statement;
   row.method = method;
   row.arithmetic = "floating point, sampled at every integrator step of this run";
-  row.verdict = "PROVED";
+  row.verdict = "NOT REFUTED";  // a sampled check that held is never a proof
   return row;
 }
 
@@ -127,7 +127,7 @@ VerdictRow EnvelopeRow(const ReportData& data) {
                          "V_e at every step against the finite-time envelope of the chosen level V_bar");
   row.hypothesis = "H_sat and the NN assumptions of §5";
   row.margin = kNaN;
-  std::string verdict = "PROVED";
+  std::string verdict = "NOT REFUTED";
   double worst_ratio = 0.0;
   for (const VehicleResult& v : data.monitor->vehicles) {
     verdict = Worst(verdict, VerdictName(v.envelope.verdict));
@@ -157,7 +157,7 @@ VerdictRow A0Row(const ReportData& data) {
   double worst = 0.0;
   for (const VehicleResult& v : data.monitor->vehicles) {
     worst = std::max(worst, v.a0.theta.value);
-    if (!v.a0.held && row.verdict == "PROVED") {
+    if (!v.a0.held && row.verdict == "NOT REFUTED") {
       row.verdict = "REFUTED";
       row.reason = v.name + ": |theta| = " + Num(v.a0.theta.value) + " rad at t = " + Num(v.a0.theta.t) +
                    " s (or the run stopped)";

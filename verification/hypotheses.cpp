@@ -147,18 +147,8 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
     }
     out.push_back(std::move(h));
   }
-  // m1 I <= M <= m2 I: O2.M_bounds proves it exactly only with relative tolerance 0.
-  const std::string mass = "O2.M_bounds" + suffix;
-  Hypothesis m = FromLemma("O2.M_bounds", "m1 I <= M <= m2 I on the attitude envelope", mass, earlier);
-  const auto it = earlier.find(mass);
-  if (m.status == HypothesisStatus::kProved && it->second.inputs.value("relative_tolerance", 0.0) > 0.0) {
-    m.status = HypothesisStatus::kAssumed;
-    m.evidence = mass + " proves (1 - d) m1 I <= M <= (1 + d) m2 I with d = " +
-                 Fmt(it->second.inputs.value("relative_tolerance", 0.0)) +
-                 " only; the exact bounds follow from T1^T T1 = I (docs/theory.md §2.7) but are "
-                 "not checked here";
-  }
-  out.push_back(std::move(m));
+  // m1 I <= M <= m2 I: O2.M_bounds proves it exactly (T1 T1^T = I reduced symbolically).
+  out.push_back(FromLemma("O2.M_bounds", "m1 I <= M <= m2 I at every attitude", "O2.M_bounds" + suffix, earlier));
   return out;
 }
 

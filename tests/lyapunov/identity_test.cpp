@@ -86,8 +86,8 @@ TEST_CASE("F and dV_e/dt identities hold to rounding on random scenarios") {
                    << v.dvdt_check.residual.value << "\n";
           RC_ASSERT(v.f_check.residual.value <= lyapunov::kIdentityTolerance);
           RC_ASSERT(v.dvdt_check.residual.value <= lyapunov::kIdentityTolerance);
-          RC_ASSERT(v.f_check.verdict == Verdict::kProved);
-          RC_ASSERT(v.dvdt_check.verdict == Verdict::kProved);
+          RC_ASSERT(v.f_check.verdict == Verdict::kNotRefuted);
+          RC_ASSERT(v.dvdt_check.verdict == Verdict::kNotRefuted);
         }
       },
       16);
@@ -128,7 +128,7 @@ TEST_CASE("a wrong sign of the K_d term makes the dV_e/dt identity check fail") 
     INFO(v.name);
     CHECK(v.dvdt_check.verdict == Verdict::kRefuted);
     CHECK(v.dvdt_check.residual.value > 1e-3);
-    CHECK(v.f_check.verdict == Verdict::kProved);  // the plant algebra is still right
+    CHECK(v.f_check.verdict == Verdict::kNotRefuted);  // the plant algebra is still right
   }
 }
 
@@ -139,7 +139,7 @@ TEST_CASE("a wrong sign of the NN output makes the dV_e/dt identity check fail")
     INFO(v.name);
     CHECK(v.dvdt_check.verdict == Verdict::kRefuted);
     CHECK(v.dvdt_check.residual.value > 1e-3);
-    CHECK(v.f_check.verdict == Verdict::kProved);
+    CHECK(v.f_check.verdict == Verdict::kNotRefuted);
   }
 }
 
@@ -149,8 +149,8 @@ TEST_CASE("a wrong sign in the W tuning law leaves both identities intact") {
   REQUIRE(run.result.vehicles.size() == 4);
   for (const auto& v : run.result.vehicles) {
     INFO(v.name);
-    CHECK(v.dvdt_check.verdict == Verdict::kProved);
-    CHECK(v.f_check.verdict == Verdict::kProved);
+    CHECK(v.dvdt_check.verdict == Verdict::kNotRefuted);
+    CHECK(v.f_check.verdict == Verdict::kNotRefuted);
   }
 }
 

@@ -54,8 +54,8 @@ TEST_CASE("lyapunov writes lyapunov.csv and lyapunov.json with the per-vehicle v
     }
     CHECK(v["semi_global"]["verdict"] == "INCONCLUSIVE");  // c = 304.5 ≥ 16 at the §8 gains
     CHECK(v["envelope"]["verdict"] == "INCONCLUSIVE");
-    CHECK(v["F_check"]["verdict"] == "PROVED");
-    CHECK(v["dVdt_check"]["verdict"] == "PROVED");
+    CHECK(v["F_check"]["verdict"] == "NOT REFUTED");
+    CHECK(v["dVdt_check"]["verdict"] == "NOT REFUTED");
     CHECK(v["assumptions"]["label"] == "sampled");
   }
   const auto lines = test::Lines(test::ReadText(dir / "out/lyapunov.csv"));

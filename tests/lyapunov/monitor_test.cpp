@@ -103,7 +103,7 @@ TEST_CASE("semi-global gains: the JSON numbers satisfy the docs/theory.md §5 fo
       CHECK(RelErr(std::stod(rows[n][1 + 8 * i + 4]), std::acosh(std::exp(v_env / 30.0))) < 1e-9);
       CHECK(std::stod(rows[n][1 + 8 * i]) <= v_env);
     }
-    CHECK(v["envelope"]["verdict"] == "PROVED");
+    CHECK(v["envelope"]["verdict"] == "NOT REFUTED");
     CHECK(v["envelope"]["max_ratio_V_e_over_V_env"].get<double>() < 1.0);
   }
   CHECK(j["H_sat"]["held"].get<bool>());
@@ -150,7 +150,7 @@ TEST_CASE("saturation events are counted and void H_sat in the JSON") {
     CHECK(j["vehicles"][i]["saturation"]["total_events"].get<int>() == s.events.sum());
     CHECK(j["vehicles"][i]["saturation"]["H_sat"].get<std::string>().rfind("violated", 0) == 0);
     // The identities hold with saturation too: the §5 RHS carries rᵀJ⁻ᵀ(τ_s − τ_c).
-    CHECK(run.result.vehicles[i].dvdt_check.verdict == Verdict::kProved);
+    CHECK(run.result.vehicles[i].dvdt_check.verdict == Verdict::kNotRefuted);
   }
 }
 
@@ -163,7 +163,7 @@ TEST_CASE("a vehicle without the NN: the theorem does not apply, all of F is lef
   CHECK(v.semi_global.reason.find("NN and robust term on") != std::string::npos);
   CHECK(v.envelope.verdict == Verdict::kInconclusive);
   CHECK_FALSE(v.assumptions.nn_fitted);
-  CHECK(v.dvdt_check.verdict == Verdict::kProved);
+  CHECK(v.dvdt_check.verdict == Verdict::kNotRefuted);
   CHECK(run.result.vehicles[0].semi_global.verdict == Verdict::kProved);
   const Json j = lyapunov::MonitorJson(run.result);
   CHECK(j["vehicles"][1]["assumptions"]["W"].is_null());

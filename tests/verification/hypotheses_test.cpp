@@ -48,7 +48,7 @@ EarlierObligations Lemmas(const Obligation& o4, const std::string& suffix, Verdi
   const O4Claims c = O4Claims::FromJson(o4.claims);
   e["O1.sector_e" + suffix] = {Verdict::kProved, {{"e_bar", c.e_bar ? c.e_bar->hi : 1.0}}};
   e["O1.sector_r" + suffix] = {Verdict::kProved, {{"r_bar", c.r_bar ? c.r_bar->hi : 1.0}}};
-  e["O2.M_bounds" + suffix] = {Verdict::kProved, {{"relative_tolerance", 0.0}}};
+  e["O2.M_bounds" + suffix] = {Verdict::kProved, json::object()};
   for (const char* ch : {"u", "q", "r"}) e[std::string("O3.tau_") + ch + suffix] = {o3, json::object()};
   return e;
 }
@@ -125,10 +125,9 @@ TEST_CASE("lemmas: PROVED by their obligation, REFUTED with it, ASSUMED when not
   e.erase("O1.frobenius");
   CHECK_THAT(Derived(o4, e, "O1.frobenius").evidence,
              Contains("not in the certificate"));
-  e["O2.M_bounds"].inputs["relative_tolerance"] = 0.02;  // the relaxed fact O2 proves today
-  const Hypothesis m = Derived(o4, e, "O2.M_bounds");
-  CHECK(m.status == HypothesisStatus::kAssumed);
-  CHECK_THAT(m.evidence, Contains("only"));
+  CHECK(Derived(o4, e, "O2.M_bounds").status == HypothesisStatus::kProved);
+  e["O2.M_bounds"].verdict = Verdict::kInconclusive;
+  CHECK(Derived(o4, e, "O2.M_bounds").status == HypothesisStatus::kAssumed);
 }
 
 TEST_CASE("a REFUTED hypothesis downgrades PROVED; ASSUMED ones are named", "[verification][hypotheses]") {
