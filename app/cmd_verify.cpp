@@ -62,8 +62,11 @@ void PrintFigures(const verification::VerifyResult& result) {
       std::printf("%-22s c in [%.6g, %.6g], min lambda*min kp in [%.6g, %.6g]", o.id.c_str(), c.c.lo,
                   c.c.hi, c.threshold.lo, c.threshold.hi);
       if (c.HasUltimateBounds()) {
-        std::printf(", V_bar %.6g, alpha >= %.6g, r_inf <= %.6g, e_inf <= %.6g", c.v_bar.value_or(NAN),
-                    c.alpha ? c.alpha->lo : NAN, c.r_inf->hi, (*c.e_inf)[0].hi);
+        std::printf(", V_bar %.6g, alpha >= %.6g; ultimate: V_bar* %.6g, alpha* >= %.6g, r_inf <= %.6g m/s, "
+                    "e_inf <= %.6g m (%.6g m from alpha(V_bar))",
+                    c.v_bar.value_or(NAN), c.alpha ? c.alpha->lo : NAN, c.v_bar_star.value_or(NAN),
+                    c.alpha_star ? c.alpha_star->lo : NAN, c.r_inf->hi, (*c.e_inf)[0].hi,
+                    c.e_inf_at_v_bar ? (*c.e_inf_at_v_bar)[0].hi : NAN);
       }
       std::printf("\n");
     } else if (o.recipe == recipe::kO7Core) {

@@ -203,9 +203,17 @@ SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0
   out.e_bar = box.e_bar;
   out.r_bar = box.r_bar;
   out.alpha = CalcDecayRate(in, box.e_bar, box.r_bar);
-  out.r_inf = CalcUltimateFilteredError(out.c, out.alpha, in.m1);
+  out.r_inf_at_v_bar = CalcUltimateFilteredError(out.c, out.alpha, in.m1);
   for (int k = 0; k < 3; ++k) {
-    out.e_inf[k] = CalcUltimateError(out.c, out.alpha, in.kp[k], out.r_inf, in.lambda[k]);
+    out.e_inf_at_v_bar[k] =
+        CalcUltimateError(out.c, out.alpha, in.kp[k], out.r_inf_at_v_bar, in.lambda[k]);
+  }
+  // Ultimate bounds (§5.8): every level above the root of α(V̄)V̄ = c is entered and not
+  // left, so limsup V ≤ the root ≤ V̄*, and the rate on {V ≤ V̄*} is α(V̄*) ≥ α(V̄).
+  out.alpha_star = CalcRateAtLevel(in, out.v_bar_star);
+  out.r_inf = CalcUltimateFilteredError(out.c, out.alpha_star, in.m1);
+  for (int k = 0; k < 3; ++k) {
+    out.e_inf[k] = CalcUltimateError(out.c, out.alpha_star, in.kp[k], out.r_inf, in.lambda[k]);
   }
   return out;
 }

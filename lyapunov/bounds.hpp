@@ -105,16 +105,23 @@ struct SemiGlobalBounds {
   double v_bar_star{0.0};     ///< a V̄ ≥ the root of α(V̄)V̄ = c with c ≤ α(V̄)V̄ certain
   T v_bar0;                   ///< V̄₀, bound of V(0)
   double v_bar{0.0};          ///< V̄ = max(V̄₀ (upper end), V̄*), the invariant level
-  T alpha;                    ///< α(V̄)
+  T alpha;                    ///< α(V̄): the rate of the transient envelope from V̄
   T e_bar, r_bar;             ///< the box of {V ≤ V̄}
-  T r_inf;                    ///< r_∞
-  Vec3<T> e_inf;              ///< e_∞ per channel
+  /// α(V̄*) ≤ α at the root of α(V̄)V̄ = c (α is non-increasing in V̄): the rate of the
+  /// ultimate bounds, since limsup V ≤ the root whatever V̄₀ (§5.8).
+  T alpha_star;
+  T r_inf;                    ///< r_∞ = √(2c/(α(V̄*) m₁)) [m/s]
+  Vec3<T> e_inf;              ///< e_∞ per channel, from α(V̄*) [m]
+  /// The same bounds with the rate α(V̄) of the initial level, as computed before the
+  /// fixed-point argument: never smaller than r_inf, e_inf; reported for comparison.
+  T r_inf_at_v_bar;
+  Vec3<T> e_inf_at_v_bar;     ///< e_∞ per channel from α(V̄) [m]
   bool level_certified{false};///< c ≤ α(V̄)V̄ holds for the chosen V̄ (certain for Interval)
 };
 
 /// The existence criterion, V̄* by bisection of the increasing α(V̄)V̄ − c, V̄ =
-/// max(V̄₀, V̄*), α(V̄) and the ultimate bounds (§5). v_e0 and vhat0_frobenius as in
-/// CalcInitialLevel.
+/// max(V̄₀, V̄*), α(V̄) for the transient envelope, and the ultimate bounds from α(V̄*)
+/// (§5.8). v_e0 and vhat0_frobenius as in CalcInitialLevel.
 template <class T>
 SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0,
                                          const T& vhat0_frobenius);

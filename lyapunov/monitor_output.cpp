@@ -48,6 +48,8 @@ Json SemiGlobalJson(const SemiGlobalResult& sg) {
           {"V_bar_star", ok ? Num(b.v_bar_star) : Json(nullptr)},
           {"V_bar", ok ? Num(b.v_bar) : Json(nullptr)},
           {"alpha", ok ? Num(b.alpha) : Json(nullptr)},
+          {"alpha_star", ok ? Num(b.alpha_star) : Json(nullptr)},
+          {"e_inf_at_V_bar", ok ? Vec(b.e_inf_at_v_bar) : Json(nullptr)},
           {"e_bar", ok ? Num(b.e_bar) : Json(nullptr)},
           {"r_bar", ok ? Num(b.r_bar) : Json(nullptr)},
           {"arithmetic", "floating point (the rigorous interval version is obligation O4)"},

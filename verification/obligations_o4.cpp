@@ -81,10 +81,13 @@ O4Result Compute(const json& in) {
   }
   if (b.exists == Tribool::kTrue && b.level_certified) {
     claims.alpha = Pair(b.alpha);
+    claims.alpha_star = Pair(b.alpha_star);
     claims.e_bar = Pair(b.e_bar);
     claims.r_bar = Pair(b.r_bar);
     claims.r_inf = Pair(b.r_inf);
     claims.e_inf = std::array<IntervalClaim, 3>{Pair(b.e_inf[0]), Pair(b.e_inf[1]), Pair(b.e_inf[2])};
+    claims.e_inf_at_v_bar = std::array<IntervalClaim, 3>{Pair(b.e_inf_at_v_bar[0]), Pair(b.e_inf_at_v_bar[1]),
+                                                         Pair(b.e_inf_at_v_bar[2])};
     r.verdict = enabled ? Verdict::kProved : Verdict::kInconclusive;
   }
   r.claims = claims.ToJson();

@@ -144,10 +144,15 @@ json O4Claims::ToJson() const {
   if (v_bar) j["v_bar"] = NumberJson(*v_bar);
   if (level_certified) j["level_certified"] = *level_certified;
   if (alpha) j["alpha"] = alpha->ToJson();
+  if (alpha_star) j["alpha_star"] = alpha_star->ToJson();
   if (e_bar) j["e_bar"] = e_bar->ToJson();
   if (r_bar) j["r_bar"] = r_bar->ToJson();
   if (r_inf) j["r_inf"] = r_inf->ToJson();
   if (e_inf) j["e_inf"] = {(*e_inf)[0].ToJson(), (*e_inf)[1].ToJson(), (*e_inf)[2].ToJson()};
+  if (e_inf_at_v_bar) {
+    j["e_inf_at_v_bar"] = {(*e_inf_at_v_bar)[0].ToJson(), (*e_inf_at_v_bar)[1].ToJson(),
+                           (*e_inf_at_v_bar)[2].ToJson()};
+  }
   return j;
 }
 
@@ -163,6 +168,7 @@ O4Claims O4Claims::FromJson(const json& j) {
   if (j.contains("v_bar")) c.v_bar = NumberFrom(j.at("v_bar"));
   if (j.contains("level_certified")) c.level_certified = j.at("level_certified").get<bool>();
   if (j.contains("alpha")) c.alpha = IntervalClaim::FromJson(j.at("alpha"));
+  if (j.contains("alpha_star")) c.alpha_star = IntervalClaim::FromJson(j.at("alpha_star"));
   if (j.contains("e_bar")) c.e_bar = IntervalClaim::FromJson(j.at("e_bar"));
   if (j.contains("r_bar")) c.r_bar = IntervalClaim::FromJson(j.at("r_bar"));
   if (j.contains("r_inf")) c.r_inf = IntervalClaim::FromJson(j.at("r_inf"));
@@ -171,6 +177,12 @@ O4Claims O4Claims::FromJson(const json& j) {
     c.e_inf = std::array<IntervalClaim, 3>{IntervalClaim::FromJson(e.at(0)),
                                            IntervalClaim::FromJson(e.at(1)),
                                            IntervalClaim::FromJson(e.at(2))};
+  }
+  if (j.contains("e_inf_at_v_bar")) {
+    const json& e = j.at("e_inf_at_v_bar");
+    c.e_inf_at_v_bar = std::array<IntervalClaim, 3>{IntervalClaim::FromJson(e.at(0)),
+                                                    IntervalClaim::FromJson(e.at(1)),
+                                                    IntervalClaim::FromJson(e.at(2))};
   }
   return c;
 }

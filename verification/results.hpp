@@ -113,11 +113,14 @@ struct O4Claims {
   std::optional<double> v_bar_star;         ///< V̄* [J]
   std::optional<double> v_bar;              ///< V̄ = max(V̄₀, V̄*) [J]
   std::optional<bool> level_certified;      ///< c ≤ α(V̄)V̄ certified
-  std::optional<IntervalClaim> alpha;       ///< α(V̄) [1/s]
+  std::optional<IntervalClaim> alpha;       ///< α(V̄) [1/s], the transient envelope's rate
+  std::optional<IntervalClaim> alpha_star;  ///< α(V̄*) [1/s], the ultimate bounds' rate
   std::optional<IntervalClaim> e_bar;       ///< ē of the level set [m]
   std::optional<IntervalClaim> r_bar;       ///< r̄ of the level set [m/s]
-  std::optional<IntervalClaim> r_inf;       ///< r_∞ [m/s]
-  std::optional<std::array<IntervalClaim, 3>> e_inf;        ///< e_∞,k [m]
+  std::optional<IntervalClaim> r_inf;       ///< r_∞ [m/s], from α(V̄*)
+  std::optional<std::array<IntervalClaim, 3>> e_inf;        ///< e_∞,k [m], from α(V̄*)
+  /// e_∞,k from α(V̄) instead (the looser bound before §5.8's argument) [m].
+  std::optional<std::array<IntervalClaim, 3>> e_inf_at_v_bar;
   /// Whether the ultimate bounds (α … e_inf) are present.
   bool HasUltimateBounds() const { return e_inf.has_value() && r_inf.has_value(); }
   nlohmann::json ToJson() const;  ///< its JSON form

@@ -81,17 +81,35 @@ TEST_CASE("semi-global gains: the JSON numbers satisfy the docs/theory.md §5 fo
     const double v_bar = sg["V_bar"].get<double>(), alpha = sg["alpha"].get<double>();
     CHECK(v_bar >= sg["V_bar0"].get<double>());
     // α(V̄) = min{β(ē)λ, 2k_d tanh(r̄)/(r̄ m₂), κ_Wγ_W, κ_Vγ_V, κ_ργ}, ē, r̄ of the level V̄.
-    const double e_bar = std::acosh(std::exp(v_bar / 30.0)), r_bar = std::sqrt(2.0 * v_bar / m1);
-    const double beta = std::pow(std::tanh(e_bar), 2) / std::log(std::cosh(e_bar));
-    const double alpha_hand = std::min({beta * 0.6, 2.0 * 40.0 * std::tanh(r_bar) / (r_bar * m2),
-                                        0.01 * 5.0, 0.1 * 10.0, 0.05 * 5.0});
-    CHECK(RelErr(alpha, alpha_hand) < 1e-9);
+    auto alpha_at = [m1, m2](double level) {
+      const double e_bar = std::acosh(std::exp(level / 30.0)), r_bar = std::sqrt(2.0 * level / m1);
+      const double beta = std::pow(std::tanh(e_bar), 2) / std::log(std::cosh(e_bar));
+      return std::min({beta * 0.6, 2.0 * 40.0 * std::tanh(r_bar) / (r_bar * m2), 0.01 * 5.0,
+                       0.1 * 10.0, 0.05 * 5.0});
+    };
+    CHECK(RelErr(alpha, alpha_at(v_bar)) < 1e-9);
     CHECK(c <= alpha * v_bar);  // {V ≤ V̄} is invariant
-    const double r_inf = std::sqrt(2.0 * c / (alpha * m1));
+    // The ultimate bounds use the rate at V̄*, the certified root of α(V̄)V̄ = c (§5.8).
+    const double v_star = sg["V_bar_star"].get<double>(), alpha_star = sg["alpha_star"].get<double>();
+    CHECK(v_star <= v_bar);
+    CHECK(RelErr(alpha_star, alpha_at(v_star)) < 1e-9);
+    CHECK(c <= alpha_star * v_star);
+    CHECK(c > alpha_at(0.999 * v_star) * 0.999 * v_star);  // V̄* is the root, not far above it
+    CHECK(alpha_star >= alpha);  // α is non-increasing in V̄
+    auto e_bound = [c](double rate, double r_inf) {
+      double e = std::acosh(std::exp(c / (rate * 30.0)));
+      if (r_inf < 0.6) e = std::min(e, std::atanh(r_inf / 0.6));
+      return e;
+    };
+    const double r_inf = std::sqrt(2.0 * c / (alpha_star * m1));
     CHECK(RelErr(v["r_inf"].get<double>(), r_inf) < 1e-12);
-    double e_inf = std::acosh(std::exp(c / (alpha * 30.0)));
-    if (r_inf < 0.6) e_inf = std::min(e_inf, std::atanh(r_inf / 0.6));
-    for (int k = 0; k < 3; ++k) CHECK(RelErr(v["e_inf"][k].get<double>(), e_inf) < 1e-12);
+    const double e_inf = e_bound(alpha_star, r_inf);
+    const double e_inf_at_v_bar = e_bound(alpha, std::sqrt(2.0 * c / (alpha * m1)));
+    for (int k = 0; k < 3; ++k) {
+      CHECK(RelErr(v["e_inf"][k].get<double>(), e_inf) < 1e-12);
+      CHECK(RelErr(sg["e_inf_at_V_bar"][k].get<double>(), e_inf_at_v_bar) < 1e-12);
+    }
+    CHECK(e_inf <= e_inf_at_v_bar);
     double late = 0.0;
     for (int k = 0; k < 3; ++k) late = std::max(late, v["late_abs_error_max"][k].get<double>());
     CHECK(RelErr(v["tightness_ratio"].get<double>(), late / e_inf) < 1e-12);
