@@ -15,6 +15,8 @@ namespace auvform {
 namespace verification {
 namespace obligations_test_file {
 
+using nlohmann::json;
+
 const VerificationInputs& DefaultInputs() {
   static const VerificationInputs in = [] {
     const Scenario sc = LoadBuiltinScenario();
@@ -119,7 +121,6 @@ TEST_CASE("O2 transformation facts are PROVED", "[verification][o2]") {
   CHECK(o2[2].margin > 0.0);
 }
 
-namespace obligations_file {
 using PolyMat = Eigen::Matrix<TrigPoly, 3, 3>;
 /// T1 with the sign of one sine flipped (R_y(-theta) in one entry): not orthonormal.
 PolyMat WrongT1(const TrigPoly& theta, const TrigPoly& psi) {
@@ -130,7 +131,6 @@ PolyMat WrongT1(const TrigPoly& theta, const TrigPoly& psi) {
        st, TrigPoly(0.0), ct;  // should be -st
   return r;
 }
-}  // namespace obligations_file
 
 TEST_CASE("the O2 identities are proved symbolically and a wrong T1 fails", "[verification][o2]") {
   const IdentityCheck orth = CheckRotationOrthonormal();
@@ -138,7 +138,7 @@ TEST_CASE("the O2 identities are proved symbolically and a wrong T1 fails", "[ve
   CHECK(orth.entries == 18);
   CHECK(orth.failure.empty());
   CHECK(CheckRotationDeterminant().holds);
-  const IdentityCheck wrong = CheckOrthonormal(obligations_file::WrongT1);
+  const IdentityCheck wrong = CheckOrthonormal(WrongT1);
   CHECK_FALSE(wrong.holds);
   CHECK_THAT(wrong.failure, Catch::Matchers::Contains("(T1^T T1 - I)(0,2)"));
   // The reduction itself: s^2 + c^2 - 1 is zero, s^2 - c^2 is not.
@@ -208,6 +208,30 @@ TEST_CASE("O7 level agrees with a dense sampling of the dV/dt >= 0 set", "[verif
   CHECK(o.claims.at("m1").at("level").get<double>() < level);  // lighter V_core, smaller level
   // d̄ = 35.9 N is below k_p + k_d tanh λ = 70.4 N: no divergence witness.
   CHECK(o.witness.is_null());
+}
+
+TEST_CASE("O2 and O7 enclose the decimal a scenario number stands for, not only its double", "[verification][o2][o7]") {
+  // One enclosure policy (issue 13, item 6): m11 = 50.1 has no exact double; every
+  // bound that uses it must hold for the decimal 50.1 and for the double the simulator uses.
+  VehicleGroup group = DefaultInputs().groups[0];
+  group.params.m11 = 50.1;
+  group.gains.L = 1.0;  // m66/L^2 and m55/L^2 are then exact, and m1 = m11 = 50.1
+  REQUIRE(group.params.m11 < group.params.m66);
+  REQUIRE(group.params.m11 < group.params.m55);
+  const Interval decimal = Interval::FromDecimal("50.1");
+  REQUIRE_FALSE(decimal.is_point());
+  const json m1 = RunO2(DefaultInputs(), group, BnbOptions{})[2].claims.at("m1");
+  CHECK(m1[0].get<double>() <= decimal.lower());
+  CHECK(decimal.upper() <= m1[1].get<double>());
+  CHECK(m1[0].get<double>() <= 50.1);
+  CHECK(50.1 <= m1[1].get<double>());
+  // O7 carries the scenario numbers its masses come from, so the checker encloses them too.
+  const std::vector<Obligation> o7 = DescribeO7(group);
+  REQUIRE_FALSE(o7.empty());
+  const json& in = o7[0].inputs;
+  CHECK(in.at("m11").get<double>() == 50.1);
+  CHECK(in.at("L").get<double>() == 1.0);
+  CHECK(in.at("mass_m1").get<double>() == 50.1);
 }
 
 }  // namespace obligations_test_file
