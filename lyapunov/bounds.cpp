@@ -12,8 +12,10 @@ namespace {
 
 inline double Min(double a, double b) { return std::min(a, b); }
 inline Interval Min(const Interval& a, const Interval& b) { return auvform::min(a, b); }
+inline ArbInterval Min(const ArbInterval& a, const ArbInterval& b) { return auvform::min(a, b); }
 inline double Max(double a, double b) { return std::max(a, b); }
 inline Interval Max(const Interval& a, const Interval& b) { return auvform::max(a, b); }
+inline ArbInterval Max(const ArbInterval& a, const ArbInterval& b) { return auvform::max(a, b); }
 
 template <class T>
 T MinEntry(const Vec3<T>& v) {
@@ -30,6 +32,7 @@ bool CertainlyNonNegative(const T& x) {
 /// The upper end of a bound as a double (the value itself for double).
 inline double UpperEnd(double x) { return x; }
 inline double UpperEnd(const Interval& x) { return x.upper(); }
+inline double UpperEnd(const ArbInterval& x) { return x.upper(); }
 
 /// α(V̄)V̄ − c, increasing in V̄ (theory §5).
 template <class T>
@@ -53,8 +56,9 @@ double SolveLevelInDouble(const BoundInputs<double>& in, double c) {
 }
 
 BoundInputs<double> ToDouble(const BoundInputs<double>& in) { return in; }
-BoundInputs<double> ToDouble(const BoundInputs<Interval>& in) {
-  auto mid = [](const Interval& x) { return x.mid(); };
+template <class I>
+BoundInputs<double> ToDouble(const BoundInputs<I>& in) {
+  auto mid = [](const I& x) { return x.mid(); };
   BoundInputs<double> d;
   d.kp = in.kp.unaryExpr(mid);
   d.kd = in.kd.unaryExpr(mid);
@@ -84,6 +88,8 @@ template <>
 double Lift<double>(double x) { return x; }
 template <>
 Interval Lift<Interval>(double x) { return EncloseDecimalAndBinary(x); }
+template <>
+ArbInterval Lift<ArbInterval>(double x) { return ArbInterval::DecimalAndBinary(x); }
 
 template <class T>
 T ArccoshExp(const T& a) {
@@ -194,10 +200,23 @@ SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0
   if (out.exists != Tribool::kTrue) return out;
   const BoundInputs<double> mid = ToDouble(in);
   const double root = SolveLevelInDouble(mid, CalcConstantC(mid));
-  out.v_bar_star = CertifyLevel(in, out.c, root);
+  return CalcSemiGlobalBoundsAtLevel(in, v_e0, vhat0_frobenius, CertifyLevel(in, out.c, root));
+}
+
+template <class T>
+SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel(const BoundInputs<T>& in, const T& v_e0,
+                                                const T& vhat0_frobenius, double v_bar_star) {
+  SemiGlobalBounds<T> out;
+  out.c = CalcConstantC(in);
+  out.threshold = CalcSemiGlobalThreshold(in);
+  out.exists = math::Greater(out.threshold, out.c);
+  out.v_bar0 = CalcInitialLevel(in, v_e0, vhat0_frobenius);
+  if (out.exists != Tribool::kTrue) return out;
+  out.v_bar_star = v_bar_star;
   out.v_bar = std::max(UpperEnd(out.v_bar0), out.v_bar_star);
-  out.level_certified =
-      std::isfinite(out.v_bar) && CertainlyNonNegative(LevelExcess(in, out.c, out.v_bar));
+  out.level_certified = std::isfinite(out.v_bar) && std::isfinite(out.v_bar_star) &&
+                        CertainlyNonNegative(LevelExcess(in, out.c, out.v_bar)) &&
+                        CertainlyNonNegative(LevelExcess(in, out.c, out.v_bar_star));
   if (!out.level_certified) return out;
   const LevelBox<T> box = CalcLevelBox(in, out.v_bar);
   out.e_bar = box.e_bar;
@@ -234,12 +253,14 @@ SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0
   template T CalcEnvelope<T>(const T&, const T&, const T&, double);                        \
   template T CalcEnvelopeErrorBound<T>(const T&, const T&);                                \
   template SemiGlobalBounds<T> CalcSemiGlobalBounds<T>(const BoundInputs<T>&, const T&,    \
-                                                       const T&);
+                                                       const T&);                          \
+  template SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel<T>(const BoundInputs<T>&, const T&, \
+                                                              const T&, double);
 AUVFORM_INSTANTIATE_BOUNDS(double)
 AUVFORM_INSTANTIATE_BOUNDS(Interval)
+// The checker's second arithmetic: the O1.sector_e constant β(ē) and O4's numbers.
+AUVFORM_INSTANTIATE_BOUNDS(ArbInterval)
 #undef AUVFORM_INSTANTIATE_BOUNDS
-// The checker's second arithmetic evaluates the O1.sector_e constant β(ē) too.
-template ArbInterval Beta<ArbInterval>(const ArbInterval&);
 
 }  // namespace lyapunov
 }  // namespace auvform

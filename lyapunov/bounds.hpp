@@ -20,7 +20,8 @@
 namespace auvform {
 namespace lyapunov {
 
-/// x for double; the enclosure of x and of its printed decimal for Interval.
+/// x for double; the enclosure of x and of its printed decimal for Interval and
+/// ArbInterval.
 template <class T>
 T Lift(double x);
 
@@ -125,6 +126,13 @@ struct SemiGlobalBounds {
 template <class T>
 SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0,
                                          const T& vhat0_frobenius);
+
+/// The same with V̄* given instead of solved for (the checker's second arithmetic
+/// re-evaluates O4 at the levels the first one chose). level_certified then also needs
+/// c ≤ α(V̄*)V̄* to hold certainly in T.
+template <class T>
+SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel(const BoundInputs<T>& in, const T& v_e0,
+                                                const T& vhat0_frobenius, double v_bar_star);
 
 }  // namespace lyapunov
 }  // namespace auvform

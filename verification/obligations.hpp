@@ -48,6 +48,12 @@ std::vector<Obligation> RunO3(const VerificationInputs& in, const VehicleGroup& 
 /// `saturation_free`: O3 proved for every channel (H_sat certified).
 Obligation RunO4(const VehicleGroup& group, bool saturation_free);
 
+/// The checker's second arithmetic for O4 (docs/theory.md §9.7): re-evaluates the §5
+/// formulas in ArbInterval at the levels V̄, V̄* the claims name and returns one line per
+/// certified interval that does not contain Arb's enclosure (Arb's is the tighter one), or
+/// per decision (criterion, level certification) Arb does not confirm. Empty: confirmed.
+std::vector<std::string> CrossCheckO4InArb(const nlohmann::json& inputs, const nlohmann::json& claims);
+
 /// O7 (§6): region certificate of the saturated core loop (simplified loop, per axis).
 std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options);
 

@@ -2,6 +2,9 @@
 // c < min λ·min k_p, V̄ = max(V̄₀, V̄*), α(V̄), r_∞ and e_∞ — from lyapunov/bounds.hpp under
 // Interval. No search: the checker recomputes every number from the stored inputs.
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
 
 #include "lyapunov/bounds.hpp"
 #include "verification/obligations.hpp"
@@ -105,10 +108,78 @@ Expectation ExpectO4(const json& ob, const std::vector<PartSpec>&, const std::ve
     }
   }
   if (ob.at("claims").size() != r.claims.size()) e.problems.push_back("unexpected extra claims");
+  if (e.problems.empty()) {
+    for (const std::string& p : CrossCheckO4InArb(ob.at("inputs"), ob.at("claims"))) e.problems.push_back(p);
+  }
   return e;
 }
 
+const char* Word(Tribool t) { return t == Tribool::kTrue ? "true" : t == Tribool::kFalse ? "false" : "unknown"; }
+
+/// "lo ≤ Arb's enclosure ≤ hi", or the line saying it is not.
+void RequireInside(const char* name, const std::optional<IntervalClaim>& claim, const ArbInterval& arb,
+                   std::vector<std::string>* problems) {
+  if (!claim) {
+    problems->push_back(std::string("claim '") + name + "' is missing but Arb certifies the level");
+    return;
+  }
+  if (!(claim->lo <= arb.lower() && arb.upper() <= claim->hi)) {
+    char buf[240];
+    std::snprintf(buf, sizeof(buf), "claim '%s' [%.17g, %.17g] does not contain Arb's enclosure [%.17g, %.17g]",
+                  name, claim->lo, claim->hi, arb.lower(), arb.upper());
+    problems->push_back(buf);
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> CrossCheckO4InArb(const json& inputs, const json& stored_claims) {
+  std::vector<std::string> problems;
+  VehicleControlConfig gains;
+  AuvParams<double> params;
+  GainsFrom(inputs, &gains, &params);
+  const O4Claims claims = O4Claims::FromJson(stored_claims);
+  const auto bi = lyapunov::MakeBoundInputs<ArbInterval>(gains, params);
+  const double vhat = inputs.at("vhat0_frobenius").get<double>();
+  const ArbInterval vhat_iv(vhat * (1.0 - 1e-12), vhat * (1.0 + 1e-12));
+  const ArbInterval v_e0(inputs.at("v_e0_upper").get<double>());
+  const double v_star = claims.v_bar_star.value_or(std::numeric_limits<double>::infinity());
+  const auto b = lyapunov::CalcSemiGlobalBoundsAtLevel<ArbInterval>(bi, v_e0, vhat_iv, v_star);
+  RequireInside("c", claims.c, b.c, &problems);
+  RequireInside("threshold", claims.threshold, b.threshold, &problems);
+  RequireInside("v_bar0", claims.v_bar0, b.v_bar0, &problems);
+  RequireInside("m1", claims.m1, bi.m1, &problems);
+  RequireInside("m2", claims.m2, bi.m2, &problems);
+  if (claims.criterion != Tribool::kUnknown && b.exists != Tribool::kUnknown && b.exists != claims.criterion) {
+    problems.push_back(std::string("criterion: Arb decides c < threshold as ") + Word(b.exists) +
+                       ", the claim says " + Word(claims.criterion));
+  }
+  if (claims.criterion == Tribool::kTrue && b.exists != Tribool::kTrue) {
+    problems.push_back("criterion: Arb does not confirm c < min lambda * min k_p");
+  }
+  if (claims.level_certified.value_or(false)) {
+    if (!b.level_certified) {
+      problems.push_back("level: Arb does not confirm c <= alpha(V_bar) V_bar and c <= alpha(V_bar*) V_bar* at "
+                         "the stored levels");
+    } else {
+      RequireInside("alpha", claims.alpha, b.alpha, &problems);
+      RequireInside("alpha_star", claims.alpha_star, b.alpha_star, &problems);
+      RequireInside("e_bar", claims.e_bar, b.e_bar, &problems);
+      RequireInside("r_bar", claims.r_bar, b.r_bar, &problems);
+      RequireInside("r_inf", claims.r_inf, b.r_inf, &problems);
+      for (int k = 0; k < 3; ++k) {
+        const std::string e = "e_inf[" + std::to_string(k) + "]";
+        const std::string ev = "e_inf_at_v_bar[" + std::to_string(k) + "]";
+        RequireInside(e.c_str(), claims.e_inf ? std::optional<IntervalClaim>((*claims.e_inf)[k]) : std::nullopt,
+                      b.e_inf[k], &problems);
+        RequireInside(ev.c_str(),
+                      claims.e_inf_at_v_bar ? std::optional<IntervalClaim>((*claims.e_inf_at_v_bar)[k]) : std::nullopt,
+                      b.e_inf_at_v_bar[k], &problems);
+      }
+    }
+  }
+  return problems;
+}
 
 void AddO4Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
   table->push_back({recipe::kO4UltimateBound,

@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -51,6 +52,14 @@ Box RandomSubBox(const Box& domain, int depth, std::mt19937_64* rng) {
 /// the "enclosure" misses the true value (test-only; never in production code).
 Interval MisWidenedTanh(const Interval& x) {
   return Interval(std::tanh(x.lower()) * (1 + 1e-6), std::tanh(x.upper()) * (1 + 1e-6));
+}
+
+const VerificationInputs& DefaultInputsForArb() {
+  static const VerificationInputs in = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  }();
+  return in;
 }
 
 }  // namespace arb_checker_test_file
@@ -159,6 +168,36 @@ TEST_CASE("check-certificate evaluates every leaf in both arithmetics", "[verifi
   CHECK(leaves > 10000);
   CHECK(report.boost_leaves == leaves);
   CHECK(report.arb_leaves == leaves);
+}
+
+TEST_CASE("O4's certified numbers are re-evaluated in Arb at the stored levels", "[verification][arb][o4]") {
+  const Scenario sc = LoadScenarioFile(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/semi_global.yaml");
+  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  const Obligation o4 = RunO4(in.groups.at(0), false);
+  REQUIRE(o4.claims.value("level_certified", false));
+  CHECK(CrossCheckO4InArb(o4.inputs, o4.claims).empty());
+  auto problems_with = [&](const std::function<void(json&)>& edit) {
+    json claims = o4.claims;
+    edit(claims);
+    const std::vector<std::string> p = CrossCheckO4InArb(o4.inputs, claims);
+    return p.empty() ? std::string() : p.front();
+  };
+  // A claim narrower than Arb's enclosure (what a mis-rounded Boost path would store).
+  CHECK_THAT(problems_with([](json& c) { c["alpha_star"][0] = c["alpha_star"][1]; }),
+             Catch::Matchers::Contains("claim 'alpha_star'") && Catch::Matchers::Contains("Arb's enclosure"));
+  CHECK_THAT(problems_with([](json& c) { c["e_inf"][1][1] = c["e_inf"][1][0]; }),
+             Catch::Matchers::Contains("claim 'e_inf[1]'"));
+  CHECK_THAT(problems_with([](json& c) { c["c"][1] = c["c"][0]; }), Catch::Matchers::Contains("claim 'c'"));
+  // A level at which c <= alpha(V) V does not hold (the root is about 273 J).
+  CHECK_THAT(problems_with([](json& c) { c["v_bar_star"] = 100.0; }),
+             Catch::Matchers::Contains("Arb does not confirm"));
+  // The default's criterion fails (c = 304.5 > 16): a claim that it holds is refused.
+  const Obligation def = RunO4(DefaultInputsForArb().groups.at(0), false);
+  json forged = def.claims;
+  forged["criterion_c_below_threshold"] = "true";
+  const std::vector<std::string> p = CrossCheckO4InArb(def.inputs, forged);
+  REQUIRE_FALSE(p.empty());
+  CHECK_THAT(p.front(), Catch::Matchers::Contains("criterion"));
 }
 
 }  // namespace verification
