@@ -140,20 +140,7 @@ ArbInterval Sigmoid(const ArbInterval& a);
 }  // namespace auvform
 
 namespace Eigen {
+/// Lets Eigen hold ArbInterval entries (an operation is a library call: costlier).
 template <>
-struct NumTraits<auvform::ArbInterval> : NumTraits<double> {
-  using Real = auvform::ArbInterval;
-  using NonInteger = auvform::ArbInterval;
-  using Nested = auvform::ArbInterval;
-  using Literal = auvform::ArbInterval;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = 2,
-    AddCost = 16,
-    MulCost = 32
-  };
-};
+struct NumTraits<auvform::ArbInterval> : auvform::RealScalarNumTraits<auvform::ArbInterval, 16, 32> {};
 }  // namespace Eigen

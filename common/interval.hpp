@@ -231,21 +231,33 @@ inline Interval max(const Interval& a, const Interval& b) {
 
 }  // namespace auvform
 
-namespace Eigen {
-template <>
-struct NumTraits<auvform::Interval> : NumTraits<double> {
-  using Real = auvform::Interval;
-  using NonInteger = auvform::Interval;
-  using Nested = auvform::Interval;
-  using Literal = auvform::Interval;
+namespace auvform {
+/// Eigen's traits for a real scalar class S of the project (Interval, ArbInterval, the
+/// symbolic TrigPoly): every role is S itself, and S needs its constructor run.
+template <class S, int kAddCost = 4, int kMulCost = 8>
+struct RealScalarNumTraits : Eigen::NumTraits<double> {
+  /// Eigen's scalar roles, all S.
+  ///@{
+  using Real = S;
+  using NonInteger = S;
+  using Nested = S;
+  using Literal = S;
+  ///@}
+  /// Traits and cost estimates for Eigen's expression evaluation.
   enum {
     IsComplex = 0,
     IsInteger = 0,
     IsSigned = 1,
     RequireInitialization = 1,
     ReadCost = 2,
-    AddCost = 4,
-    MulCost = 8
+    AddCost = kAddCost,
+    MulCost = kMulCost
   };
 };
+}  // namespace auvform
+
+namespace Eigen {
+/// Lets Eigen hold Interval entries.
+template <>
+struct NumTraits<auvform::Interval> : auvform::RealScalarNumTraits<auvform::Interval> {};
 }  // namespace Eigen

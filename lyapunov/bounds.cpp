@@ -189,14 +189,23 @@ T CalcEnvelopeErrorBound(const T& v_env, const T& kp_k) {
   return ArccoshExp(v_env / kp_k);
 }
 
+namespace {
+/// c, the threshold, the criterion and V̄₀: what both entry points start from.
 template <class T>
-SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0,
-                                         const T& vhat0_frobenius) {
+SemiGlobalBounds<T> CriterionPart(const BoundInputs<T>& in, const T& v_e0, const T& vhat0_frobenius) {
   SemiGlobalBounds<T> out;
   out.c = CalcConstantC(in);
   out.threshold = CalcSemiGlobalThreshold(in);
   out.exists = math::Greater(out.threshold, out.c);
   out.v_bar0 = CalcInitialLevel(in, v_e0, vhat0_frobenius);
+  return out;
+}
+}  // namespace
+
+template <class T>
+SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0,
+                                         const T& vhat0_frobenius) {
+  SemiGlobalBounds<T> out = CriterionPart(in, v_e0, vhat0_frobenius);
   if (out.exists != Tribool::kTrue) return out;
   const BoundInputs<double> mid = ToDouble(in);
   const double root = SolveLevelInDouble(mid, CalcConstantC(mid));
@@ -206,11 +215,7 @@ SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0
 template <class T>
 SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel(const BoundInputs<T>& in, const T& v_e0,
                                                 const T& vhat0_frobenius, double v_bar_star) {
-  SemiGlobalBounds<T> out;
-  out.c = CalcConstantC(in);
-  out.threshold = CalcSemiGlobalThreshold(in);
-  out.exists = math::Greater(out.threshold, out.c);
-  out.v_bar0 = CalcInitialLevel(in, v_e0, vhat0_frobenius);
+  SemiGlobalBounds<T> out = CriterionPart(in, v_e0, vhat0_frobenius);
   if (out.exists != Tribool::kTrue) return out;
   out.v_bar_star = v_bar_star;
   out.v_bar = std::max(UpperEnd(out.v_bar0), out.v_bar_star);

@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include "common/interval.hpp"
+
 namespace auvform {
 namespace verification {
 
@@ -96,23 +98,6 @@ verification::TrigPoly sin(const verification::TrigPoly& x);
 namespace Eigen {
 /// Lets Eigen hold TrigPoly entries (products of T₁ with its transpose).
 template <>
-struct NumTraits<auvform::verification::TrigPoly> : NumTraits<double> {
-  /// Eigen's scalar roles, all TrigPoly.
-  ///@{
-  using Real = auvform::verification::TrigPoly;
-  using NonInteger = auvform::verification::TrigPoly;
-  using Nested = auvform::verification::TrigPoly;
-  using Literal = auvform::verification::TrigPoly;
-  ///@}
-  /// Traits and cost estimates for Eigen's expression evaluation.
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = 10,
-    AddCost = 50,
-    MulCost = 100
-  };
-};
+struct NumTraits<auvform::verification::TrigPoly>
+    : auvform::RealScalarNumTraits<auvform::verification::TrigPoly, 50, 100> {};
 }  // namespace Eigen

@@ -19,6 +19,7 @@
 #include "verification/obligations.hpp"
 #include "verification/predicate_util.hpp"
 #include "verification/recipes.hpp"
+#include "tests/verification/verification_fixtures.hpp"
 
 namespace auvform {
 namespace verification {
@@ -26,14 +27,7 @@ namespace arb_checker_test_file {
 
 using nlohmann::json;
 
-const json& Certificate() {
-  static const json cert = [] {
-    const Scenario sc = LoadBuiltinScenario();
-    const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-    return MakeCertificate(RunAllObligations(in, VerifyOptions{}), {sc.name, sc.hash, "test", UtcTimestamp()});
-  }();
-  return cert;
-}
+const json& Certificate() { return fixtures::DefaultCertificate(); }
 
 /// A random box the search could produce: `depth` random halvings of the domain (finite
 /// dimensions only; an infinite one, a tail, is kept whole).
@@ -52,14 +46,6 @@ Box RandomSubBox(const Box& domain, int depth, std::mt19937_64* rng) {
 /// the "enclosure" misses the true value (test-only; never in production code).
 Interval MisWidenedTanh(const Interval& x) {
   return Interval(std::tanh(x.lower()) * (1 + 1e-6), std::tanh(x.upper()) * (1 + 1e-6));
-}
-
-const VerificationInputs& DefaultInputsForArb() {
-  static const VerificationInputs in = [] {
-    const Scenario sc = LoadBuiltinScenario();
-    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-  }();
-  return in;
 }
 
 }  // namespace arb_checker_test_file
@@ -192,7 +178,7 @@ TEST_CASE("O4's certified numbers are re-evaluated in Arb at the stored levels",
   CHECK_THAT(problems_with([](json& c) { c["v_bar_star"] = 100.0; }),
              Catch::Matchers::Contains("Arb does not confirm"));
   // The default's criterion fails (c = 304.5 > 16): a claim that it holds is refused.
-  const Obligation def = RunO4(DefaultInputsForArb().groups.at(0), false);
+  const Obligation def = RunO4(fixtures::DefaultInputs().groups.at(0), false);
   json forged = def.claims;
   forged["criterion_c_below_threshold"] = "true";
   const std::vector<std::string> p = CrossCheckO4InArb(def.inputs, forged);

@@ -14,6 +14,7 @@
 #include "verification/certificate.hpp"
 #include "verification/hypotheses.hpp"
 #include "verification/obligations.hpp"
+#include "tests/verification/verification_fixtures.hpp"
 
 namespace auvform {
 namespace verification {
@@ -21,29 +22,14 @@ namespace certificate_test_file {
 
 using nlohmann::json;
 
-const json& DefaultCertificate() {
-  static const json cert = [] {
-    const Scenario sc = LoadBuiltinScenario();
-    const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-    const VerifyResult result = RunAllObligations(in, VerifyOptions{});
-    return MakeCertificate(result, {sc.name, sc.hash, "test", UtcTimestamp()});
-  }();
-  return cert;
-}
+using fixtures::DefaultCertificate;
+using fixtures::DefaultInputs;
 
 json& Entry(json& cert, const std::string& id) {
   for (auto& o : cert.at("obligations")) {
     if (o.at("id") == id) return o;
   }
   throw std::runtime_error("no obligation " + id);
-}
-
-const VerificationInputs& DefaultInputs() {
-  static const VerificationInputs in = [] {
-    const Scenario sc = LoadBuiltinScenario();
-    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-  }();
-  return in;
 }
 
 /// The report of a tampered copy (checked alone, or bound to `scenario`); `reason` must

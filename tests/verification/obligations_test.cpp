@@ -10,6 +10,7 @@
 #include "scenario/scenario.hpp"
 #include "verification/obligations.hpp"
 #include "verification/trig_identity.hpp"
+#include "tests/verification/verification_fixtures.hpp"
 
 namespace auvform {
 namespace verification {
@@ -17,13 +18,7 @@ namespace obligations_test_file {
 
 using nlohmann::json;
 
-const VerificationInputs& DefaultInputs() {
-  static const VerificationInputs in = [] {
-    const Scenario sc = LoadBuiltinScenario();
-    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-  }();
-  return in;
-}
+using fixtures::DefaultInputs;
 
 const Obligation& Find(const std::vector<Obligation>& list, const std::string& id) {
   for (const auto& o : list) {

@@ -1,0 +1,37 @@
+#pragma once
+/// @file
+/// Shared fixtures of the verification tests: the built-in default scenario's verification
+/// inputs and its certificate, each computed once per test program.
+
+#include <nlohmann/json.hpp>
+
+#include "scenario/scenario.hpp"
+#include "verification/certificate.hpp"
+#include "verification/obligations.hpp"
+
+namespace auvform {
+namespace verification {
+namespace fixtures {
+
+/// The verification inputs of the built-in default scenario.
+inline const VerificationInputs& DefaultInputs() {
+  static const VerificationInputs in = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    return MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  }();
+  return in;
+}
+
+/// `verify`'s certificate of the built-in default scenario (default options).
+inline const nlohmann::json& DefaultCertificate() {
+  static const nlohmann::json cert = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    return MakeCertificate(RunAllObligations(DefaultInputs(), VerifyOptions{}),
+                           {sc.name, sc.hash, "test", UtcTimestamp()});
+  }();
+  return cert;
+}
+
+}  // namespace fixtures
+}  // namespace verification
+}  // namespace auvform
