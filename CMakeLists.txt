@@ -65,6 +65,7 @@ add_subdirectory(verification)
 add_subdirectory(optim)
 add_subdirectory(adversary)
 add_subdirectory(scenario)
+add_subdirectory(tuning)
 add_subdirectory(reports)
 add_subdirectory(app)
 

@@ -12,9 +12,10 @@ add_executable(auvform
   cmd_report.cpp
   cmd_adversary.cpp
   cmd_replay.cpp
+  cmd_tune.cpp
 )
 target_link_libraries(auvform PRIVATE auvform_stability_report auvform_scenario
-  auvform_lyapunov auvform_verification auvform_adversary CLI11::CLI11)
+  auvform_lyapunov auvform_verification auvform_adversary auvform_tuning CLI11::CLI11)
 # Every command parses CLI11 (header-only, ~6 s a translation unit): precompile it with the
 # tree's common headers.
 if(TARGET auvform_pch)

@@ -12,5 +12,6 @@ int main(int argc, char** argv) {
   auvform::cli::RegisterReport(app);
   auvform::cli::RegisterAdversary(app);
   auvform::cli::RegisterReplay(app);
+  auvform::cli::RegisterTune(app);
   return auvform::cli::Run(app, argc, argv);
 }

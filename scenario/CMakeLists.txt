@@ -32,6 +32,7 @@ add_library(auvform_scenario STATIC
   scenario_formation.cpp
   scenario_vehicle.cpp
   scenario_adversary.cpp
+  scenario_tune.cpp
   sha256.cpp
   trajectory_recorder.cpp
   ${gen}/builtin_scenario_text.cpp

@@ -195,7 +195,7 @@ std::optional<NodeReader> ReadDefaults(const NodeReader& root, bool formation) {
 
 void Parse(const NodeReader& root, std::optional<std::uint64_t> seed_override, Scenario* sc) {
   root.CheckKeys({"name", "description", "seed", "controller", "theta_max", "integrator",
-                  "reference", "defaults", "vehicles", "adversary"});
+                  "reference", "defaults", "vehicles", "adversary", "tune"});
   sc->name = root.Get("name", "a string").String();
   if (const auto d = root.Find("description")) d->String();
   const auto seed = root.Find("seed");
@@ -235,6 +235,10 @@ void Parse(const NodeReader& root, std::optional<std::uint64_t> seed_override, S
   if (const auto adversary = root.Find("adversary")) {  // theory §7, after the fleet
     sc->adversary = scenario_detail::ReadAdversary(*adversary, *sc);
     sc->has_adversary_section = true;
+  }
+  if (const auto tune = root.Find("tune")) {
+    if (!formation) tune->FailKey("tune needs controller: formation");
+    sc->tune = scenario_detail::ReadTune(*tune);
   }
 }
 

@@ -10,6 +10,7 @@
 #include "scenario/scenario_error.hpp"
 #include "controller/formation_config.hpp"
 #include "controller/open_loop.hpp"
+#include "scenario/scenario_tune.hpp"
 #include "model/fleet.hpp"
 #include "model/simulator.hpp"
 #include "adversary/config.hpp"
@@ -35,6 +36,8 @@ struct Scenario {
   /// The `adversary:` section (theory §7, scenario/scenario_adversary.cpp), if present.
   bool has_adversary_section{false};
   adversary::AdversaryConfig adversary;
+  /// The `tune:` section (scenario/scenario_tune.hpp); defaults when absent.
+  TuneConfig tune;
 };
 
 /// Reads and validates a scenario file. `seed_override` replaces the top-level `seed:`

@@ -1,0 +1,6 @@
+# auvform tune (docs/theory.md §8.8, issue 16): a closed-form optimum, frozen parameters,
+# infeasibility, re-verification of the tuned scenario, bad `tune:` sections, the CLI.
+auvform_add_test(tuning_tests
+  SOURCES tune_test.cpp
+  LIBS auvform_tuning)
+add_dependencies(tuning_tests auvform)

@@ -1,0 +1,164 @@
+/// @file
+/// auvform tune (tuning/tune.hpp). A case whose optimum is known in closed form: only k_p
+/// free, the pitch-torque bound binding. Frozen parameters stay as they were. Impossible
+/// limits give the hand-checkable infeasibility argument. The tuned scenario re-verifies
+/// as the solve claims. Bad `tune:` sections are rejected with file:line:col. The CLI
+/// writes tune.json, and tuned.yaml only when a configuration exists.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "scenario/scenario.hpp"
+#include "scenario/scenario_error.hpp"
+#include "tests/common/cli_support.hpp"
+#include "tuning/tune.hpp"
+#include "verification/inputs.hpp"
+#include "verification/results.hpp"
+#include "verification/run.hpp"
+
+namespace auvform {
+namespace tuning {
+namespace tune_test_file {
+
+using test::ReadText;
+
+std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+/// scenarios/semi_global.yaml with ρ_M = 40 N (above d_F), torque limits 3000/1500/1500 and
+/// every design parameter frozen except k_p (range [1, 1000]).
+std::string KpOnlyText() {
+  std::string t = ReadText(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/semi_global.yaml");
+  t = Replace(t, "rho_max: 10 ", "rho_max: 40 ");
+  t = Replace(t, "limits: {tau_u: 300, tau_q: 150, tau_r: 150}", "limits: {tau_u: 3000, tau_q: 1500, tau_r: 1500}");
+  t += "\ntune:\n  freeze: [L, kd, lambda, gamma_w, kappa_w, w_max, gamma_v, kappa_v, v_max, gamma_rho,\n"
+       "           kappa_rho, rho_max, epsilon]\n  ranges: {kp: [1, 1000]}\n";
+  return t;
+}
+
+const TunedParameter& Param(const TuneResult& r, const std::string& name, int axis) {
+  for (const auto& p : r.parameters) {
+    if (p.name == name && p.axis == axis) return p;
+  }
+  FAIL("no parameter " << name);
+  return r.parameters.front();
+}
+
+}  // namespace tune_test_file
+
+using namespace tune_test_file;  // NOLINT(build/namespaces)
+
+TEST_CASE("tune reaches a closed-form optimum and keeps frozen parameters", "[tuning]") {
+  const Scenario sc = LoadScenarioText(KpOnlyText(), "kp_only.yaml");
+  const TuneResult r = RunTune(sc, 0.0);
+  INFO(r.ipopt_status << " " << r.infeasibility);
+  REQUIRE(r.solved);
+  REQUIRE(r.feasible);
+  // e_inf falls as k_p grows, so the optimum sits on the binding torque bound. With L = 1 and
+  // theta_max = 1.4 > atan(sqrt 2): sup|tau_q| = sqrt(3) (k_p + k_d + rho_M) + W_M sqrt(N_h + 1)
+  // = (1 - 0.02) tau_bar_q, the three axes alike.
+  const double n = 30.0 * std::sqrt(11.0);
+  const double kp_star = ((1.0 - 0.02) * 1500.0 - n) / std::sqrt(3.0) - 40.0 - 40.0;
+  for (int axis = 0; axis < 3; ++axis) {
+    CHECK(Param(r, "kp", axis).new_value == Approx(kp_star).epsilon(1e-6));
+  }
+  for (const auto& p : r.parameters) {
+    if (p.name == "kp") continue;
+    INFO(p.name);
+    CHECK(p.frozen);
+    CHECK(p.new_value == p.old_value);
+  }
+  // Every constraint holds, and the binding one is the pitch-torque bound.
+  for (const auto& s : r.slacks) {
+    INFO(s.name);
+    CHECK(s.slack >= -1e-7);
+    if (s.name == "sat_q") CHECK(std::fabs(s.slack) < 1e-7);
+  }
+}
+
+TEST_CASE("the tuned scenario re-verifies as the solve claims", "[tuning]") {
+  const Scenario sc = LoadScenarioText(KpOnlyText(), "kp_only.yaml");
+  const TuneResult r = RunTune(sc, 0.0);
+  REQUIRE((r.solved && r.feasible));
+  const std::string text = TunedScenarioText(sc, r);
+  CHECK(text.find("# tuned by auvform tune, was [30, 30, 30]") != std::string::npos);
+  const Scenario tuned = LoadScenarioText(text, "tuned.yaml");
+  CHECK(tuned.formation.vehicles[0].kp[0] == Param(r, "kp", 0).new_value);
+  CHECK(tuned.formation.vehicles[0].kd[0] == 40.0);
+  const auto in = verification::MakeVerificationInputs(tuned.fleet, tuned.formation, tuned.integrator.theta_max);
+  const verification::VerifyResult v = verification::RunAllObligations(in, verification::VerifyOptions{});
+  bool saw_o4 = false;
+  for (const auto& o : v.obligations) {
+    INFO(o.id);
+    if (o.id.rfind("O3.joint", 0) == 0) CHECK(o.verdict == Verdict::kProved);  // the variant tune uses
+    if (o.recipe == verification::recipe::kO4UltimateBound) {
+      saw_o4 = true;
+      const verification::O4Claims c = verification::O4Claims::FromJson(o.claims);
+      REQUIRE(c.e_inf.has_value());
+      for (const auto& e : *c.e_inf) CHECK(e.hi <= r.design_e_inf * (1.0 + 1e-6));
+      CHECK(c.criterion == Tribool::kTrue);
+    }
+  }
+  CHECK(saw_o4);
+}
+
+TEST_CASE("impossible torque limits give the infeasibility argument and no tuned scenario", "[tuning]") {
+  std::string t = KpOnlyText();
+  t = Replace(t, "limits: {tau_u: 3000, tau_q: 1500, tau_r: 1500}", "limits: {tau_u: 3000, tau_q: 20, tau_r: 1500}");
+  const Scenario sc = LoadScenarioText(t, "tiny_q.yaml");
+  const TuneResult r = RunTune(sc, 0.0);
+  CHECK_FALSE((r.solved && r.feasible));
+  // The least sup|tau_q| is at k_p = 1: L (sqrt(3) (1 + 40 + 40) + 30 sqrt 11) = 239.795 N m.
+  CHECK_THAT(r.infeasibility, Catch::Matchers::Contains("least achievable sup|tau_c,q|") &&
+                                  Catch::Matchers::Contains("239.795"));
+}
+
+TEST_CASE("a bad tune section is rejected with its place and what was expected", "[tuning][scenario]") {
+  const std::string base = ReadText(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/semi_global.yaml");
+  auto error_of = [&](const std::string& section) {
+    try {
+      LoadScenarioText(base + section, "bad.yaml");
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK_THAT(error_of("\ntune:\n  ranges: {kp: [10, 5]}\n"),
+             Catch::Matchers::Contains("bad.yaml:") && Catch::Matchers::Contains("tune.ranges.kp") &&
+                 Catch::Matchers::Contains("lo < hi"));
+  CHECK_THAT(error_of("\ntune:\n  freeze: [kq]\n"), Catch::Matchers::Contains("tune.freeze"));
+  CHECK_THAT(error_of("\ntune:\n  ranges: {hidden: [1, 5]}\n"), Catch::Matchers::Contains("hidden"));
+  CHECK_THAT(error_of("\ntune:\n  saturation_margin: 0.9\n"), Catch::Matchers::Contains("saturation_margin"));
+}
+
+TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configuration exists", "[tuning][cli]") {
+  const test::TempDir dir;
+  test::WriteText(dir / "kp_only.yaml", KpOnlyText());
+  const test::CommandResult ok =
+      test::RunAuvform("tune '" + (dir / "kp_only.yaml") + "' --out '" + (dir / "ok") + "' --budget 20", dir);
+  INFO(ok.out << ok.err);
+  REQUIRE(ok.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(test::ReadText(dir / "ok/tune.json"));
+  CHECK(j.at("solve").at("feasible").get<bool>());
+  CHECK(j.at("verify").at("certified_e_inf_m").is_number());
+  CHECK(std::ifstream(dir / "ok/tuned.yaml").good());
+  CHECK(std::ifstream(dir / "ok/certificate.json").good());
+  test::WriteText(dir / "tiny.yaml", Replace(KpOnlyText(), "tau_q: 1500", "tau_q: 20"));
+  const test::CommandResult no =
+      test::RunAuvform("tune '" + (dir / "tiny.yaml") + "' --out '" + (dir / "no") + "'", dir);
+  INFO(no.out << no.err);
+  CHECK(no.exit_code == 0);
+  CHECK(no.out.find("no configuration found") != std::string::npos);
+  CHECK_FALSE(std::ifstream(dir / "no/tuned.yaml").good());
+  CHECK(nlohmann::json::parse(test::ReadText(dir / "no/tune.json")).at("tuned_yaml").is_null());
+}
+
+}  // namespace tuning
+}  // namespace auvform

@@ -1,0 +1,152 @@
+#pragma once
+/// @file
+/// The optimisation problem of `auvform tune --objective certified` (docs/theory.md §8.8),
+/// written once over the scalar so that Ipopt gets exact derivatives by AutoDiff.
+///
+/// Variables: the 19 design parameters (k_p, k_d, λ per axis, γ_W, κ_W, W_M, γ_V, κ_V, V_M,
+/// γ, κ_ρ, ρ_M, ϵ), then the level v (V̄* ≥ the root of α(V̄)V̄ = c), the rate a (≤ α(v))
+/// and the epigraph t of the objective. Frozen parameters have equal bounds.
+/// Constraints, each in the form g ≥ 0 unless noted:
+///   sat_k     sup|τ_c,k| / τ̄_k ≤ 1 − margin    (O3, joint NN bound, exact sup, §4.8)
+///   crit_ij   λ_i k_pj − (1 + margin) c          (the O4 criterion, min·min split)
+///   rho       ρ_M − (1 + margin) d_F              (A_ρ)
+///   wstar     W_M − (1 + margin) ‖W*‖_F           (the sampled A_NN check)
+///   beta_ik   β(ē_k(v)) λ_i − a,  ē_k = arccosh(exp(v/k_pk))
+///   kd_i      2 k_di tanh(r̄)/(r̄ m₂) − a,  r̄ = √(2v/m₁)
+///   adapt_*   κ_Wγ_W − a, κ_Vγ_V − a, κ_ργ − a
+///   level     a v − c
+///   epi_k     t − arccosh(exp(c/(a k_pk)))
+/// The objective is t: at the optimum it is the certified e_∞ of §5.7 (the arccosh bound).
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "common/math.hpp"
+
+namespace auvform {
+namespace tuning {
+
+/// Variable indices.
+namespace var {
+inline constexpr int kKp = 0;        ///< k_p x, y, z
+inline constexpr int kKd = 3;        ///< k_d x, y, z
+inline constexpr int kLambda = 6;    ///< λ x, y, z
+inline constexpr int kGammaW = 9;
+inline constexpr int kKappaW = 10;
+inline constexpr int kWMax = 11;
+inline constexpr int kGammaV = 12;
+inline constexpr int kKappaV = 13;
+inline constexpr int kVMax = 14;
+inline constexpr int kGammaRho = 15;
+inline constexpr int kKappaRho = 16;
+inline constexpr int kRhoMax = 17;
+inline constexpr int kEpsilon = 18;
+inline constexpr int kDesign = 19;   ///< number of design variables
+inline constexpr int kLevel = 19;    ///< v
+inline constexpr int kRate = 20;     ///< a
+inline constexpr int kBound = 21;    ///< t
+inline constexpr int kCount = 22;
+}  // namespace var
+
+/// The numbers the constraints use that `tune` does not change.
+struct TuneConstants {
+  double theta_max{1.4};               ///< attitude envelope [rad]
+  double tau_limit[3]{300, 150, 150};  ///< τ̄ [N, N·m, N·m]
+  int hidden{10};                      ///< N_h
+  double L{1.0};                       ///< output-point offset [m]
+  double m1{80}, m2{215};              ///< min/max of Λ_M [kg]
+  double d_f{0.0};                     ///< certified bound of the disturbance part of F [N]
+  double w_star{0.0};                  ///< fitted ‖W*‖_F of the run [-]
+  double saturation_margin{0.02}, criterion_margin{0.05}, rho_margin{0.02}, w_star_margin{0.1};
+};
+
+/// Number of constraints and their names, in order.
+inline constexpr int kConstraintCount = 3 + 9 + 1 + 1 + 9 + 3 + 3 + 1 + 3;
+std::vector<std::string> ConstraintNames();
+
+/// sup over θ ∈ [−θ_m, θ_m] of a cos θ + b |sin θ| for a, b ≥ 0.
+template <class T>
+T SupCosSin(const T& a, const T& b, double theta_max) {
+  const double at = std::atan2(math::Value(b), math::Value(a));
+  const T norm_sq = a * a + b * b;
+  if (at <= theta_max) return math::sqrt(norm_sq);
+  return a * T(std::cos(theta_max)) + b * T(std::sin(theta_max));
+}
+
+/// arccosh(exp(x)) for x ≥ 0 (docs/theory.md §5.7).
+template <class T>
+T ArccoshExpOf(const T& x) {
+  const T one_minus = -math::expm1(T(-2.0) * x);  // 1 − e^{−2x}
+  const T root = math::sqrt(one_minus);
+  return x + T(math::log1p(root));
+}
+
+/// c = ½κ_W W_M² + ½κ_V V_M² + ½κ_ρ ρ_M² + 3·0.2785 ρ_M ϵ (docs/theory.md §5).
+template <class V>
+typename V::Scalar ConstantC(const V& x) {
+  using T = typename V::Scalar;
+  const T half(0.5);
+  return half * x[var::kKappaW] * x[var::kWMax] * x[var::kWMax] +
+         half * x[var::kKappaV] * x[var::kVMax] * x[var::kVMax] +
+         half * x[var::kKappaRho] * x[var::kRhoMax] * x[var::kRhoMax] +
+         T(3.0 * 0.2785) * x[var::kRhoMax] * x[var::kEpsilon];
+}
+
+/// The exact sup of |τ_c,k| over the attitude envelope and the admissible τ_ζ,c with the
+/// joint NN bound (docs/theory.md §4.8): box weights w_j = k_pj + k_dj + ρ_M, ball
+/// n = W_M √(N_h + 1).
+template <class V>
+typename V::Scalar TorqueSup(const V& x, const TuneConstants& k, int channel) {
+  using T = typename V::Scalar;
+  T w[3];
+  for (int j = 0; j < 3; ++j) w[j] = x[var::kKp + j] + x[var::kKd + j] + x[var::kRhoMax];
+  const T n = x[var::kWMax] * T(std::sqrt(k.hidden + 1.0));
+  const T horizontal_sq = w[0] * w[0] + w[1] * w[1];
+  const T horizontal = math::sqrt(horizontal_sq);
+  if (channel == 0) return SupCosSin<T>(horizontal, w[2], k.theta_max) + n;           // J(:,0) = T1 e1
+  if (channel == 1) return T(k.L) * (SupCosSin<T>(w[2], horizontal, k.theta_max) + n);  // −L T1 e3
+  return T(k.L) * (horizontal + n);                                                // L T1 e2
+}
+
+/// g(x) in the order of ConstraintNames (see the file comment for the forms and bounds).
+template <class V>
+void EvalConstraints(const V& x, const TuneConstants& k, V* g) {
+  using T = typename V::Scalar;
+  g->resize(kConstraintCount);
+  int i = 0;
+  const T c = ConstantC(x);
+  for (int ch = 0; ch < 3; ++ch) (*g)[i++] = TorqueSup(x, k, ch) / T(k.tau_limit[ch]);
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      (*g)[i++] = x[var::kLambda + a] * x[var::kKp + b] - T(1.0 + k.criterion_margin) * c;
+    }
+  }
+  (*g)[i++] = x[var::kRhoMax] - T((1.0 + k.rho_margin) * k.d_f);
+  (*g)[i++] = x[var::kWMax] - T((1.0 + k.w_star_margin) * k.w_star);
+  const T& v = x[var::kLevel];
+  const T& rate = x[var::kRate];
+  for (int axis = 0; axis < 3; ++axis) {
+    const T level_over_kp = v / x[var::kKp + axis];
+    const T e_bar = ArccoshExpOf<T>(level_over_kp);
+    const T tanh_e = math::tanh(e_bar);
+    const T beta = tanh_e * tanh_e / T(math::LogCosh(e_bar));
+    for (int a = 0; a < 3; ++a) (*g)[i++] = beta * x[var::kLambda + a] - rate;
+  }
+  const T two_v_over_m1 = T(2.0) * v / T(k.m1);
+  const T r_bar = math::sqrt(two_v_over_m1);
+  for (int a = 0; a < 3; ++a) {
+    (*g)[i++] = T(2.0) * x[var::kKd + a] * math::tanh(r_bar) / (r_bar * T(k.m2)) - rate;
+  }
+  (*g)[i++] = x[var::kKappaW] * x[var::kGammaW] - rate;
+  (*g)[i++] = x[var::kKappaV] * x[var::kGammaV] - rate;
+  (*g)[i++] = x[var::kKappaRho] * x[var::kGammaRho] - rate;
+  (*g)[i++] = rate * v - c;
+  for (int axis = 0; axis < 3; ++axis) {
+    const T exponent = c / (rate * x[var::kKp + axis]);
+    (*g)[i++] = x[var::kBound] - ArccoshExpOf<T>(exponent);
+  }
+}
+
+}  // namespace tuning
+}  // namespace auvform
