@@ -168,7 +168,7 @@ TuneResult SolveAtL(const Scenario& sc, double w_star_fitted) {
     problem.lower[index] = frozen ? value : range[0];
     problem.upper[index] = frozen ? value : range[1];
     problem.x0[index] = std::clamp(value, problem.lower[index], problem.upper[index]);
-    r.parameters.push_back({name, axis, value, value, frozen, range[0], range[1]});
+    r.parameters.push_back({name, axis, value, value, frozen, range[0], range[1], index});
   };
   for (int f = 0; f < 3; ++f) {
     for (int a = 0; a < 3; ++a) set(3 * f + a, kAxisNames[f], a, (g.*kAxes[f])[a]);
@@ -218,17 +218,7 @@ TuneResult SolveAtL(const Scenario& sc, double w_star_fitted) {
     // Ipopt's feasibility tolerance, relative to the row's scale.
     if (slack < -1e-7 * std::max(1.0, std::fabs(gx[i]))) r.feasible = false;
   }
-  for (auto& p : r.parameters) {
-    const int index = p.axis >= 0 ? 3 * static_cast<int>(std::find(std::begin(kAxisNames), std::end(kAxisNames), p.name) -
-                                                         std::begin(kAxisNames)) + p.axis
-                                  : [&] {
-                                      for (const auto& s : kScalars) {
-                                        if (p.name == s.name) return s.index;
-                                      }
-                                      return -1;
-                                    }();
-    p.new_value = p.frozen ? p.old_value : x[index];
-  }
+  for (auto& p : r.parameters) p.new_value = p.frozen ? p.old_value : x[p.variable];
   r.design_e_inf = x[var::kBound];
   r.level = x[var::kLevel];
   r.rate = x[var::kRate];
@@ -245,13 +235,15 @@ TuneResult SolveAtL(const Scenario& sc, double w_star_fitted) {
   r.tuned = sc.formation.vehicles;
   for (auto& v : r.tuned) {
     for (const auto& p : r.parameters) {
-      if (p.axis >= 0) {
-        for (int f = 0; f < 3; ++f) {
-          if (p.name == kAxisNames[f]) (v.*kAxes[f])[p.axis] = p.new_value;
-        }
+      if (p.variable < var::kKd) {
+        v.kp[p.axis] = p.new_value;
+      } else if (p.variable < var::kLambda) {
+        v.kd[p.axis] = p.new_value;
+      } else if (p.variable < var::kGammaW) {
+        v.lambda[p.axis] = p.new_value;
       } else {
         for (const auto& s : kScalars) {
-          if (p.name == s.name) v.*(s.field) = p.new_value;
+          if (s.index == p.variable) v.*(s.field) = p.new_value;
         }
       }
     }
@@ -290,7 +282,7 @@ TuneResult RunTune(const Scenario& sc, double w_star_fitted) {
   }
   best.parameters.insert(best.parameters.begin(),
                          {"L", -1, l0, best.constants.L, sc.tune.IsFrozen("L"), sc.tune.RangeOf("L")[0],
-                          sc.tune.RangeOf("L")[1]});
+                          sc.tune.RangeOf("L")[1], -1});
   best.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return best;
 }
@@ -333,34 +325,25 @@ std::string TunedScenarioText(const Scenario& sc, const TuneResult& r) {
   for (const auto& p : r.parameters) {
     if (!p.frozen && std::find(names.begin(), names.end(), p.name) == names.end()) names.push_back(p.name);
   }
-  auto value_text = [&](const std::string& name, bool old) {
-    std::vector<double> v;
+  // The tuned value in full (17 digits, exact round trip), the old one as people read it.
+  auto text_of = [&](const std::string& name, bool old) {
+    std::string s;
+    int count = 0;
     for (const auto& p : r.parameters) {
-      if (p.name == name) v.push_back(old ? p.old_value : p.new_value);
+      if (p.name != name) continue;
+      char buf[40];
+      std::snprintf(buf, sizeof(buf), "%.17g", p.new_value);
+      s += (count++ ? ", " : "") + (old ? Fmt(p.old_value) : std::string(buf));
     }
-    char buf[200];
-    if (v.size() == 3) {
-      std::snprintf(buf, sizeof(buf), "[%.17g, %.17g, %.17g]", v[0], v[1], v[2]);
-    } else {
-      std::snprintf(buf, sizeof(buf), "%.17g", v.at(0));
-    }
-    return std::string(buf);
-  };
-  auto short_text = [&](const std::string& name) {
-    std::vector<double> v;
-    for (const auto& p : r.parameters) {
-      if (p.name == name) v.push_back(p.old_value);
-    }
-    std::string s = v.size() == 3 ? "[" + Fmt(v[0]) + ", " + Fmt(v[1]) + ", " + Fmt(v[2]) + "]" : Fmt(v.at(0));
-    return s;
+    return count == 3 ? "[" + s + "]" : s;
   };
   std::vector<std::string> out(lines.begin(), lines.begin() + static_cast<long>(control) + 1);
   std::vector<std::string> seen;
   for (std::size_t i = control + 1; i < end; ++i) {
     const std::string key = key_of(lines[i]);
     if (std::find(names.begin(), names.end(), key) != names.end()) {
-      out.push_back(std::string(indent(lines[i]), ' ') + key + ": " + value_text(key, false) +
-                    "  # tuned by auvform tune, was " + short_text(key));
+      out.push_back(std::string(indent(lines[i]), ' ') + key + ": " + text_of(key, false) +
+                    "  # tuned by auvform tune, was " + text_of(key, true));
       seen.push_back(key);
     } else {
       out.push_back(lines[i]);
@@ -369,8 +352,8 @@ std::string TunedScenarioText(const Scenario& sc, const TuneResult& r) {
   for (const auto& name : names) {  // keys the block left at their defaults
     if (std::find(seen.begin(), seen.end(), name) == seen.end()) {
       out.insert(out.begin() + static_cast<long>(control) + 1,
-                 std::string(child_indent, ' ') + name + ": " + value_text(name, false) +
-                     "  # tuned by auvform tune, was " + short_text(name) + " (the default)");
+                 std::string(child_indent, ' ') + name + ": " + text_of(name, false) +
+                     "  # tuned by auvform tune, was " + text_of(name, true) + " (the default)");
     }
   }
   out.insert(out.end(), lines.begin() + static_cast<long>(end), lines.end());

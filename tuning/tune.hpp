@@ -24,6 +24,7 @@ struct TunedParameter {
   double new_value{0.0};   ///< the tuned value
   bool frozen{false};      ///< held at old_value
   double lo{0.0}, hi{0.0}; ///< the search range
+  int variable{-1};        ///< its index in the solve's variables (−1 for L, scanned)
 };
 
 /// One constraint at the tuned point: its slack in the form "≥ 0 holds" (normalised as

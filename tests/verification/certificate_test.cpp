@@ -266,7 +266,7 @@ TEST_CASE("a REFUTED O7 with its divergence replay is accepted, a forged replay 
   VerifyResult result;
   result.obligations = RunO7(g, BnbOptions{});
   REQUIRE(result.obligations[0].verdict == Verdict::kRefuted);
-  json cert = MakeCertificate(result, {"refuted", "0", "test", UtcTimestamp()});
+  json cert = MakeCertificate(result, {"refuted", "0", "test", UtcTimestamp(), ""});
   const CheckReport report = CheckCertificate(cert);
   INFO(json(report.problems).dump());
   CHECK(report.Accepted());

@@ -27,7 +27,7 @@ inline const nlohmann::json& DefaultCertificate() {
   static const nlohmann::json cert = [] {
     const Scenario sc = LoadBuiltinScenario();
     return MakeCertificate(RunAllObligations(DefaultInputs(), VerifyOptions{}),
-                           {sc.name, sc.hash, "test", UtcTimestamp()});
+                           {sc.name, sc.hash, "test", UtcTimestamp(), ""});  // no text: bound by hash
   }();
   return cert;
 }
