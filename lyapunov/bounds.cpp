@@ -200,23 +200,17 @@ SemiGlobalBounds<T> CriterionPart(const BoundInputs<T>& in, const T& v_e0, const
   out.v_bar0 = CalcInitialLevel(in, v_e0, vhat0_frobenius);
   return out;
 }
-}  // namespace
 
+/// r_∞ and e_∞,k of §5.7 for the rate `alpha`.
 template <class T>
-SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0,
-                                         const T& vhat0_frobenius) {
-  SemiGlobalBounds<T> out = CriterionPart(in, v_e0, vhat0_frobenius);
-  if (out.exists != Tribool::kTrue) return out;
-  const BoundInputs<double> mid = ToDouble(in);
-  const double root = SolveLevelInDouble(mid, CalcConstantC(mid));
-  return CalcSemiGlobalBoundsAtLevel(in, v_e0, vhat0_frobenius, CertifyLevel(in, out.c, root));
+void UltimateBounds(const BoundInputs<T>& in, const T& c, const T& alpha, T* r_inf, Vec3<T>* e_inf) {
+  *r_inf = CalcUltimateFilteredError(c, alpha, in.m1);
+  for (int k = 0; k < 3; ++k) (*e_inf)[k] = CalcUltimateError(c, alpha, in.kp[k], *r_inf, in.lambda[k]);
 }
 
+/// Completes `out` (its criterion part computed and holding) at the level V̄*.
 template <class T>
-SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel(const BoundInputs<T>& in, const T& v_e0,
-                                                const T& vhat0_frobenius, double v_bar_star) {
-  SemiGlobalBounds<T> out = CriterionPart(in, v_e0, vhat0_frobenius);
-  if (out.exists != Tribool::kTrue) return out;
+SemiGlobalBounds<T> AtLevel(const BoundInputs<T>& in, SemiGlobalBounds<T> out, double v_bar_star) {
   out.v_bar_star = v_bar_star;
   out.v_bar = std::max(UpperEnd(out.v_bar0), out.v_bar_star);
   out.level_certified = std::isfinite(out.v_bar) && std::isfinite(out.v_bar_star) &&
@@ -227,20 +221,33 @@ SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel(const BoundInputs<T>& in, const 
   out.e_bar = box.e_bar;
   out.r_bar = box.r_bar;
   out.alpha = CalcDecayRate(in, box.e_bar, box.r_bar);
-  out.r_inf_at_v_bar = CalcUltimateFilteredError(out.c, out.alpha, in.m1);
-  for (int k = 0; k < 3; ++k) {
-    out.e_inf_at_v_bar[k] =
-        CalcUltimateError(out.c, out.alpha, in.kp[k], out.r_inf_at_v_bar, in.lambda[k]);
-  }
-  // Ultimate bounds (§5.8): every level above the root of α(V̄)V̄ = c is entered and not
+  UltimateBounds(in, out.c, out.alpha, &out.r_inf_at_v_bar, &out.e_inf_at_v_bar);
+  // Ultimate bounds (§5.7): every level above the root of α(V̄)V̄ = c is entered and not
   // left, so limsup V ≤ the root ≤ V̄*, and the rate on {V ≤ V̄*} is α(V̄*) ≥ α(V̄).
   out.alpha_star = CalcRateAtLevel(in, out.v_bar_star);
-  out.r_inf = CalcUltimateFilteredError(out.c, out.alpha_star, in.m1);
-  for (int k = 0; k < 3; ++k) {
-    out.e_inf[k] = CalcUltimateError(out.c, out.alpha_star, in.kp[k], out.r_inf, in.lambda[k]);
-  }
+  UltimateBounds(in, out.c, out.alpha_star, &out.r_inf, &out.e_inf);
   return out;
 }
+}  // namespace
+
+template <class T>
+SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0,
+                                         const T& vhat0_frobenius) {
+  SemiGlobalBounds<T> out = CriterionPart(in, v_e0, vhat0_frobenius);
+  if (out.exists != Tribool::kTrue) return out;
+  const BoundInputs<double> mid = ToDouble(in);
+  const double root = SolveLevelInDouble(mid, CalcConstantC(mid));
+  return AtLevel(in, out, CertifyLevel(in, out.c, root));
+}
+
+template <class T>
+SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel(const BoundInputs<T>& in, const T& v_e0,
+                                                const T& vhat0_frobenius, double v_bar_star) {
+  const SemiGlobalBounds<T> out = CriterionPart(in, v_e0, vhat0_frobenius);
+  if (out.exists != Tribool::kTrue) return out;
+  return AtLevel(in, out, v_bar_star);
+}
+
 
 #define AUVFORM_INSTANTIATE_BOUNDS(T)                                                      \
   template T ArccoshExp<T>(const T&);                                                      \

@@ -109,7 +109,7 @@ struct SemiGlobalBounds {
   T alpha;                    ///< α(V̄): the rate of the transient envelope from V̄
   T e_bar, r_bar;             ///< the box of {V ≤ V̄}
   /// α(V̄*) ≤ α at the root of α(V̄)V̄ = c (α is non-increasing in V̄): the rate of the
-  /// ultimate bounds, since limsup V ≤ the root whatever V̄₀ (§5.8).
+  /// ultimate bounds, since limsup V ≤ the root whatever V̄₀ (§5.7).
   T alpha_star;
   T r_inf;                    ///< r_∞ = √(2c/(α(V̄*) m₁)) [m/s]
   Vec3<T> e_inf;              ///< e_∞ per channel, from α(V̄*) [m]
@@ -122,7 +122,7 @@ struct SemiGlobalBounds {
 
 /// The existence criterion, V̄* by bisection of the increasing α(V̄)V̄ − c, V̄ =
 /// max(V̄₀, V̄*), α(V̄) for the transient envelope, and the ultimate bounds from α(V̄*)
-/// (§5.8). v_e0 and vhat0_frobenius as in CalcInitialLevel.
+/// (§5.7). v_e0 and vhat0_frobenius as in CalcInitialLevel.
 template <class T>
 SemiGlobalBounds<T> CalcSemiGlobalBounds(const BoundInputs<T>& in, const T& v_e0,
                                          const T& vhat0_frobenius);
