@@ -24,6 +24,13 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+# NLopt (Debian libnlopt-cxx-dev): the adversary's baselines and tune's outer search.
+find_package(NLopt REQUIRED CONFIG)
+if(TARGET NLopt::nlopt_cxx)
+  set(auvform_nlopt NLopt::nlopt_cxx)
+else()
+  set(auvform_nlopt NLopt::nlopt)
+endif()
 
 # docs/theory.md §9: interval code must be compiled with -frounding-math, otherwise g++ -O2 folds
 # 1/10 to a point. Every translation unit may instantiate the interval scalar through the

@@ -5,13 +5,7 @@
 add_library(auvform_adversary_config config.cpp)
 target_link_libraries(auvform_adversary_config PUBLIC auvform_model)
 
-# NLopt (Debian libnlopt-cxx-dev) for the Nelder–Mead and CRS2 baselines.
-find_package(NLopt REQUIRED CONFIG)
-if(TARGET NLopt::nlopt_cxx)
-  set(auvform_nlopt NLopt::nlopt_cxx)
-else()
-  set(auvform_nlopt NLopt::nlopt)
-endif()
+# NLopt (${auvform_nlopt}, found at the top level) for the Nelder–Mead and CRS2 baselines.
 add_library(auvform_adversary
   baselines.cpp
   o6.cpp

@@ -21,6 +21,7 @@ add_library(auvform_stability_report
   figures_motion.cpp
   figures_o7.cpp
   figures_torque.cpp
+  figures_tune.cpp
   gnuplot.cpp
   html_page.cpp
   html_sections.cpp

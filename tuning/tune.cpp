@@ -85,6 +85,17 @@ std::string SaturationArgument(const Eigen::VectorXd& lower, const TuneConstants
 
 }  // namespace
 
+double ParameterValue(const VehicleControlConfig& g, const std::string& name, int axis) {
+  if (name == "L") return g.L;
+  for (int f = 0; f < 3; ++f) {
+    if (name == kAxisNames[f]) return (g.*kAxes[f])[axis];
+  }
+  for (const auto& s : kScalars) {
+    if (name == s.name) return g.*(s.field);
+  }
+  throw std::invalid_argument("unknown design parameter '" + name + "'");
+}
+
 std::vector<std::string> ConstraintNames() {
   std::vector<std::string> n = {"sat_u", "sat_q", "sat_r"};
   for (int a = 0; a < 3; ++a) {
@@ -150,10 +161,11 @@ TuneConstants ConstantsOf(const Scenario& sc, double w_star_fitted) {
 
 namespace {
 
-/// The solve at the scenario's L (every other design parameter free unless frozen).
-TuneResult SolveAtL(const Scenario& sc, double w_star_fitted) {
+/// The solve at the scenario's L with the epigraph of one e_∞ bound (tune_problem.hpp).
+TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
   TuneResult r;
   r.constants = ConstantsOf(sc, w_star_fitted);
+  r.constants.branch = branch;
   const TuneConstants k = r.constants;
   const VehicleControlConfig& g = sc.formation.vehicles[0];
   const TuneConfig& cfg = sc.tune;
@@ -186,7 +198,7 @@ TuneResult SolveAtL(const Scenario& sc, double w_star_fitted) {
                                      problem.x0[var::kKappaV] * problem.x0[var::kGammaV],
                                      problem.x0[var::kKappaRho] * problem.x0[var::kGammaRho]});
   problem.x0[var::kLevel] = std::max(1.0, 2.0 * c0 / problem.x0[var::kRate]);
-  problem.x0[var::kBound] = 1e3;
+  problem.x0[var::kBound] = branch == 0 ? 1e3 : 3.0;  // tanh t must not start saturated
 
   problem.objective = optim::MakeAutoDiffObjective(
       [](const auto& x) { return x[var::kBound]; });
@@ -252,6 +264,28 @@ TuneResult SolveAtL(const Scenario& sc, double w_star_fitted) {
 }
 
 }  // namespace
+
+TuneResult SolveAtL(const Scenario& sc, double w_star_fitted) {
+  // e_∞ is the smaller of the two bounds: each branch is solved, the better feasible one wins.
+  TuneResult level = SolveBranch(sc, w_star_fitted, 0);
+  TuneResult filtered = SolveBranch(sc, w_star_fitted, 1);
+  const bool a = level.solved && level.feasible, b = filtered.solved && filtered.feasible;
+  if (b && (!a || filtered.design_e_inf < level.design_e_inf)) return filtered;
+  return level;
+}
+
+std::string SaturationArgumentAt(const Scenario& sc, const TuneConstants& k) {
+  const VehicleControlConfig& g = sc.formation.vehicles.at(0);
+  Eigen::VectorXd lower = Eigen::VectorXd::Zero(var::kCount);
+  auto low = [&](int index, const std::string& name, double value) {
+    lower[index] = sc.tune.IsFrozen(name) ? value : sc.tune.RangeOf(name)[0];
+  };
+  for (int f = 0; f < 3; ++f) {
+    for (int a = 0; a < 3; ++a) low(3 * f + a, kAxisNames[f], (g.*kAxes[f])[a]);
+  }
+  for (const auto& s : kScalars) low(s.index, s.name, g.*(s.field));
+  return SaturationArgument(lower, k);
+}
 
 TuneResult RunTune(const Scenario& sc, double w_star_fitted) {
   const auto start = std::chrono::steady_clock::now();

@@ -59,9 +59,23 @@ struct TuneResult {
 /// not share one control configuration, one parameter set and one set of limits.
 TuneConstants ConstantsOf(const Scenario& scenario, double w_star_fitted);
 
-/// Runs the solve. `w_star_fitted`: ‖W*‖_F fitted on a run of the scenario (the Lyapunov
+/// The value of design parameter `name` (axis 0..2 for kp, kd, lambda) in `config`.
+/// Throws std::invalid_argument for an unknown name.
+double ParameterValue(const VehicleControlConfig& config, const std::string& name, int axis);
+
+/// The solve at the scenario's L (every other design parameter free unless frozen in
+/// `scenario.tune`): one Ipopt run, no L scan.
+TuneResult SolveAtL(const Scenario& scenario, double w_star_fitted);
+
+/// Runs the solve (L scanned on a grid unless frozen). `w_star_fitted`: ‖W*‖_F fitted on a run of the scenario (the Lyapunov
 /// monitor's assumption check), the lower end W_M must keep.
 TuneResult RunTune(const Scenario& scenario, double w_star_fitted);
+
+/// The hand-checkable saturation argument of an infeasibility at constants `k`: the least
+/// sup|τ_c,k| over the ranges of `scenario` (frozen parameters at their values), with ρ_M and
+/// W_M raised to what A_ρ and k.w_star need, against the limits; empty when no channel is
+/// ruled out. `tune` uses it for the fitted ‖W*‖_F of the run as a floor of W_M.
+std::string SaturationArgumentAt(const Scenario& scenario, const TuneConstants& k);
 
 /// The scenario text with the tuned values in its `defaults: control:` block, each line
 /// commented with the old value. Throws std::invalid_argument when that block is missing.

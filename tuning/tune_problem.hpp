@@ -15,8 +15,11 @@
 ///   kd_i      2 k_di tanh(r̄)/(r̄ m₂) − a,  r̄ = √(2v/m₁)
 ///   adapt_*   κ_Wγ_W − a, κ_Vγ_V − a, κ_ργ − a
 ///   level     a v − c
-///   epi_k     t − arccosh(exp(c/(a k_pk)))
-/// The objective is t: at the optimum it is the certified e_∞ of §5.7 (the arccosh bound).
+///   epi_k     t − arccosh(exp(c/(a k_pk)))                  (branch 0, the level bound)
+///             λ_k tanh t − r_∞, r_∞ = √(2c/(a m₁))           (branch 1, the filtered-error bound
+///             t ≥ artanh(r_∞/λ_k), written without artanh's pole)
+/// The objective is t. e_∞ of §5.7 is the smaller of the two bounds, a min that is not
+/// smooth: the solve runs once per branch and keeps the better (tune.cpp).
 
 #include <cmath>
 #include <string>
@@ -59,7 +62,10 @@ struct TuneConstants {
   double d_f{0.0};                     ///< certified bound of the disturbance part of F [N]
   double w_star{0.0};                  ///< fitted ‖W*‖_F of the run [-]
   double saturation_margin{0.02}, criterion_margin{0.05}, rho_margin{0.02}, w_star_margin{0.1};
+  /// Which e_∞ bound the epigraph holds: 0 the level bound, 1 the filtered-error bound.
+  int branch{0};
 };
+
 
 /// Number of constraints and their names, in order.
 inline constexpr int kConstraintCount = 3 + 9 + 1 + 1 + 9 + 3 + 3 + 1 + 3;
@@ -142,9 +148,15 @@ void EvalConstraints(const V& x, const TuneConstants& k, V* g) {
   (*g)[i++] = x[var::kKappaV] * x[var::kGammaV] - rate;
   (*g)[i++] = x[var::kKappaRho] * x[var::kGammaRho] - rate;
   (*g)[i++] = rate * v - c;
+  const T r_inf_sq = T(2.0) * c / (rate * T(k.m1));
+  const T r_inf = math::sqrt(r_inf_sq);
   for (int axis = 0; axis < 3; ++axis) {
-    const T exponent = c / (rate * x[var::kKp + axis]);
-    (*g)[i++] = x[var::kBound] - ArccoshExpOf<T>(exponent);
+    if (k.branch == 0) {
+      const T exponent = c / (rate * x[var::kKp + axis]);
+      (*g)[i++] = x[var::kBound] - ArccoshExpOf<T>(exponent);
+    } else {
+      (*g)[i++] = x[var::kLambda + axis] * math::tanh(x[var::kBound]) - r_inf;
+    }
   }
 }
 
