@@ -3,6 +3,7 @@
 // (O1-O4, O7) and a budgeted adversarial search (O6) in-process, then writes DIR/index.html,
 // summary.md, certificate.json, the CSV traces and one SVG per figure (reports/).
 #include <cstdio>
+#include <fstream>
 #include <memory>
 
 #include "app/commands.hpp"
@@ -18,6 +19,7 @@ struct ReportArgs {
   std::string scenario;
   std::string out{"out/report"};
   bool quick{false};
+  std::string tune_dir;
 };
 
 int Report(const ReportArgs& args) {
@@ -26,7 +28,21 @@ int Report(const ReportArgs& args) {
     throw UsageError("report needs a formation scenario; " + sc.display_path + " uses controller open_loop");
   }
   { report::StagingDirectory probe(args.out); }  // an unwritable target fails now, not after the run
-  const report::ReportOptions options = report::MakeReportOptions(args.scenario, args.out, args.quick);
+  report::ReportOptions options = report::MakeReportOptions(args.scenario, args.out, args.quick);
+  if (!args.tune_dir.empty()) {
+    const std::string path = args.tune_dir + "/tune.json";
+    std::ifstream in(path);
+    if (!in) throw UsageError("--tune: cannot read " + path + " (write it with `auvform tune --sweep N --out " + args.tune_dir + "`)");
+    try {
+      options.tune = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw UsageError(path + ": not valid JSON: " + e.what());
+    }
+    if (!options.tune->is_object() || !options.tune->contains("objective")) {
+      throw UsageError(path + ": not a tune.json of `auvform tune` (no \"objective\")");
+    }
+    options.tune_dir = args.tune_dir;
+  }
   const report::ReportData data = report::RunReportStages(sc, options);
   const report::WrittenReport written = report::WriteReport(data);
   std::fputs(written.terminal_summary.c_str(), stdout);
@@ -52,6 +68,8 @@ void RegisterReport(CLI::App& app) {
   cmd->add_option("--out", args->out, "Report directory (replaced as a whole when the report is complete)")
       ->capture_default_str();
   cmd->add_flag("--quick", args->quick, "Shorter horizon (at most 100 s) and search budgets, for a fast look");
+  cmd->add_option("--tune", args->tune_dir,
+                  "Directory of an `auvform tune --sweep N` run: adds its table and Pareto figure (tune.json)");
   cmd->callback([args] {
     const int code = Report(*args);
     if (code != kExitOk) Exit(code);

@@ -285,6 +285,15 @@ int Tune(const TuneArgs& args) {
                     {"evaluations", search->evaluated().size()},
                     {"optima", optima}, {"front", front}, {"evaluated", evaluated}, {"marks", marks}};
   }
+  if (args.sweep > 0) {  // the sweep's evaluations are part of the search: the best of all for the objective
+    for (int i = 0; i < static_cast<int>(search->evaluated().size()); ++i) {
+      if (chosen < 0 || tuning::WeightedObjective(search->evaluated()[static_cast<std::size_t>(i)], weight) <
+                            tuning::WeightedObjective(search->evaluated()[static_cast<std::size_t>(chosen)], weight)) {
+        chosen = i;
+      }
+    }
+    search_json["chosen_over"] = "every evaluation of the search and the sweep";
+  }
   out["search"] = search_json;
   if (chosen < 0 || !search->evaluated()[static_cast<std::size_t>(chosen)].counts()) {
     out["tuned_yaml"] = nullptr;
@@ -343,8 +352,12 @@ int Tune(const TuneArgs& args) {
   const lyapunov::MonitorResult after = MonitorRun(tuned, &tuned_failed, &tuned_error);
   double late = 0.0, rho_needed = 0.0;
   int saturation_events = 0;
-  bool w_held = true, rho_held = true, late_reached = true;
+  bool w_held = true, rho_held = true, late_reached = true, envelope_violated = false;
+  double envelope_ratio = 0.0, envelope_t = NAN;
   for (const auto& v : after.vehicles) {
+    if (v.envelope.violated && !envelope_violated) envelope_t = v.envelope.t_violation;
+    envelope_violated = envelope_violated || v.envelope.violated;
+    envelope_ratio = std::max(envelope_ratio, v.envelope.max_ratio);
     late = std::max(late, v.late_error_max);
     saturation_events += v.saturation.events.sum();
     w_held = w_held && v.assumptions.w_held;
@@ -359,7 +372,16 @@ int Tune(const TuneArgs& args) {
                      {"w_star_fitted", FittedWStar(after)},
                      {"w_star_within_W_M", w_held},
                      {"rho_needed_N", rho_needed},
-                     {"rho_needed_within_rho_M", rho_held}};
+                     {"rho_needed_within_rho_M", rho_held},
+                     {"envelope_violated", envelope_violated},
+                     {"envelope_first_violation_s", NumberOrNull(envelope_t)},
+                     {"envelope_max_ratio", envelope_ratio}};
+  // ‖e‖ ≤ √3 max_k |e_k|: the late error against the bound it would have under the hypotheses.
+  if (std::isfinite(certified_e_inf) && !tuned_failed && late_reached) {
+    const double bound = std::sqrt(3.0) * certified_e_inf;
+    out["simulate"]["late_error_over_sqrt3_e_inf"] = late / bound;
+    out["simulate"]["bound_contradicted_by_run"] = late > bound;
+  }
 
   std::cerr << "auvform tune: [6/6] budgeted adversary on " << yaml_path << "\n";
   out["adversary"] = RunBudgetedAdversary(tuned, args.adversary_budget);
@@ -410,6 +432,11 @@ int Tune(const TuneArgs& args) {
     std::printf("simulate: late error %.4g m, %d saturation events; sampled checks: W* %s W_M, "
                 "rho_needed %s rho_M\n",
                 late, saturation_events, w_held ? "within" : "ABOVE", rho_held ? "within" : "ABOVE");
+    if (out["simulate"].value("bound_contradicted_by_run", false)) {
+      std::printf("simulate: the late error is %.3g times sqrt(3) e_inf: the run does not obey the certified bound, "
+                  "so a hypothesis it rests on fails on this run (the sampled checks above)\n",
+                  out["simulate"]["late_error_over_sqrt3_e_inf"].get<double>());
+    }
   }
   if (out["adversary"].value("run", false)) {
     std::printf("adversary (budgeted): J* = %.6g m^2 (nominal %.6g m^2), O6 %s\n",

@@ -1,5 +1,7 @@
 #include "reports/figures.hpp"
 
+#include "reports/figures_tune.hpp"
+
 namespace auvform {
 namespace report {
 
@@ -7,6 +9,23 @@ std::string VehicleColor(int i) {
   static const char* const kPalette[8] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
                                           "#E69F00", "#56B4E9", "#000000", "#F0E442"};
   return kPalette[static_cast<unsigned>(i) % 8];
+}
+
+FigureSlot MakeParetoSlot(const ReportData& data) {
+  FigureSlot slot{"pareto", "Certified tuning: certified e_inf against simulated late error", Absence{}};
+  const std::string command = "auvform tune --sweep 10 --out DIR, then auvform report --tune DIR";
+  if (!data.options.tune) {
+    slot.content = Absence{command, "no tune.json was given (--tune DIR)"};
+  } else if (!data.options.tune->contains("sweep")) {
+    slot.content = Absence{command, "the tune.json given was written without --sweep"};
+  } else {
+    try {
+      slot.content = MakeParetoFigure(*data.options.tune);
+    } catch (const std::invalid_argument& e) {
+      slot.content = Absence{command, e.what()};
+    }
+  }
+  return slot;
 }
 
 std::vector<FigureSlot> MakeAllFigures(const ReportData& data) {
@@ -20,6 +39,7 @@ std::vector<FigureSlot> MakeAllFigures(const ReportData& data) {
   out.push_back(MakeDisturbanceFigure(data));
   out.push_back(MakeO3HeatmapFigure(data));
   for (auto& slot : MakeO7Figures(data)) out.push_back(std::move(slot));
+  out.push_back(MakeParetoSlot(data));
   return out;
 }
 

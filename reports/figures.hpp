@@ -45,6 +45,9 @@ FigureSlot MakeO3HeatmapFigure(const ReportData& data);
 std::vector<FigureSlot> MakeO7Figures(const ReportData& data);
 
 /// Every figure of the report in page order.
+/// The Pareto figure of `tune --sweep` (reports/figures_tune.hpp) from ReportOptions::tune.
+FigureSlot MakeParetoSlot(const ReportData& data);
+/// Every figure of the report, in order.
 std::vector<FigureSlot> MakeAllFigures(const ReportData& data);
 
 /// The colour of vehicle i in every figure (Okabe–Ito palette, colour-blind safe).

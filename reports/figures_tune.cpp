@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "reports/gnuplot.hpp"
 #include "reports/report_text.hpp"
 
 namespace auvform {
@@ -68,7 +69,7 @@ Figure MakeParetoFigure(const json& tune) {
     double x = Get(m, "e_inf_m");
     const double y = Get(m, "late_error_m");
     if (!std::isfinite(y)) continue;
-    std::string label = m.value("label", std::string("?"));
+    std::string label = EnhancedLiteral(m.value("label", std::string("?")));  // names are plain text
     if (!std::isfinite(x)) {
       x = edge;
       label += " (no certified e_∞)";

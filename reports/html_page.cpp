@@ -158,7 +158,7 @@ std::string RenderIndexHtml(const ReportContent& c) {
   h += "<h1>Stability report: " + HtmlEscape(d.scenario.name) + "</h1>\n";
   h += "<nav><a href=\"#provenance\">Provenance</a><a href=\"#verdicts\">Verdicts</a><a href=\"#key-figures\">Key figures</a>"
        "<a href=\"#figures\">Figures</a><a href=\"#bounds\">Bounds vs findings</a><a href=\"#assumptions\">Assumptions</a>"
-       "<a href=\"#reproduce\">Reproduce</a></nav>\n";
+       "<a href=\"#tuning\">Tuning</a><a href=\"#reproduce\">Reproduce</a></nav>\n";
   if (d.options.quick) {
     h += "<p class=\"warn\"><strong>Quick report (--quick):</strong> shortened horizon and search budgets; run without "
          "--quick for the full report.</p>\n";
@@ -175,6 +175,7 @@ std::string RenderIndexHtml(const ReportContent& c) {
   h += HtmlFigureSection(c);
   h += HtmlTightnessSection(c);
   h += HtmlAssumptionSection(c);
+  h += HtmlTuneSection(c);
   h += HtmlReproduceSection(c);
   return h + "</body>\n</html>\n";
 }

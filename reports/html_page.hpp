@@ -52,6 +52,8 @@ std::string HtmlFigureSection(const ReportContent& content);
 std::string HtmlTightnessSection(const ReportContent& content);
 std::string HtmlAssumptionSection(const ReportContent& content);
 std::string HtmlReproduceSection(const ReportContent& content);
+/// "Certified tuning": the table of a tune.json (--tune DIR), or how to make one.
+std::string HtmlTuneSection(const ReportContent& content);
 
 }  // namespace report
 }  // namespace auvform

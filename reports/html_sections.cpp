@@ -2,6 +2,7 @@
 // to reproduce each figure (issue 7).
 #include <cmath>
 
+#include "reports/figures_tune.hpp"
 #include "reports/html_page.hpp"
 #include "reports/report_text.hpp"
 
@@ -124,6 +125,23 @@ std::string HtmlAssumptionSection(const ReportContent& c) {
          "</td><td>" + HtmlEscape(a.required) + "</td><td>" + status + "</td></tr>\n";
   }
   return h + "</table>\n";
+}
+
+std::string HtmlTuneSection(const ReportContent& c) {
+  const ReportData& d = *c.data;
+  std::string h = "<h2 id=\"tuning\">Certified tuning</h2>\n";
+  if (!d.options.tune) {
+    return h + "<p>Not in this report: no tune.json was given. <code>auvform tune --sweep 10 --out DIR</code> searches "
+               "the gains the proof covers (docs/theory.md §8.8–8.9); <code>auvform report --tune DIR</code> then adds "
+               "its table and Pareto figure here.</p>\n";
+  }
+  h += "<p>From " + Code(d.options.tune_dir + "/tune.json") + " (scenario " +
+       HtmlEscape(d.options.tune->value("scenario", std::string("?"))) + ", objective " +
+       HtmlEscape(d.options.tune->value("objective", std::string("?"))) +
+       "). The tuned gains were re-verified by <code>verify</code>, simulated with the Lyapunov monitor and attacked "
+       "by a budgeted adversary; the numbers below are theirs, not the solve's (<a href=\"theory.md\">theory.md</a> "
+       "§8.9). The Pareto figure is in <a href=\"#fig-pareto\">Figures</a>.</p>\n";
+  return h + TuneTableHtml(*d.options.tune);
 }
 
 std::string HtmlReproduceSection(const ReportContent& c) {

@@ -27,6 +27,10 @@ struct ReportOptions {
   /// Caps on the scenario's adversary.budget (Ipopt wall time [s]) and adversary.starts.
   double adversary_budget{40.0};
   int adversary_starts{4};
+  /// tune.json of `auvform tune --sweep N` (--tune DIR): the report's tuning section and its
+  /// Pareto figure (docs/theory.md §8.9); empty: the section says how to make it.
+  std::optional<nlohmann::json> tune;
+  std::string tune_dir;  ///< DIR as given
 };
 
 /// Why a part of the report is empty: the command that produces it and the reason.

@@ -276,7 +276,7 @@ SearchOutcome OuterSearch::Minimise(double weight, const std::vector<std::vector
   }
   std::mt19937_64 gen(seed * 0x9E3779B97F4A7C15ULL + 0x5EED);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int s = 0; s < samples; ++s) {
+  for (int s = 0; s < samples && static_cast<int>(evaluated_.size() - before) < max_evaluations; ++s) {
     std::vector<double> z(n);
     for (std::size_t i = 0; i < n; ++i) {
       const double lo = std::log(ranges_[i][0]), hi = std::log(ranges_[i][1]);

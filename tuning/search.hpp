@@ -87,7 +87,8 @@ class OuterSearch {
   /// Evaluates z (cached: the same z is solved and simulated once).
   int Evaluate(const std::vector<double>& z);
   /// Minimises WeightedObjective(weight) from the best of `starts` and `samples` seeded
-  /// uniform points (in log coordinates), at most `max_evaluations` new evaluations.
+  /// uniform points (in log coordinates), then NLopt Sbplx; at most `max_evaluations` new
+  /// evaluations after the starts (which are always evaluated; cached points are free).
   SearchOutcome Minimise(double weight, const std::vector<std::vector<double>>& starts, int samples,
                          std::uint64_t seed, int max_evaluations);
 

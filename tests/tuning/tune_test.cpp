@@ -15,6 +15,7 @@
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_error.hpp"
 #include "tests/common/cli_support.hpp"
+#include "tests/tuning/tuning_fixtures.hpp"
 #include "tuning/tune.hpp"
 #include "verification/inputs.hpp"
 #include "verification/results.hpp"
@@ -26,11 +27,7 @@ namespace tune_test_file {
 
 using test::ReadText;
 
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  return text.replace(at, from.size(), to);
-}
+using fixtures::Replace;
 
 /// scenarios/semi_global.yaml with ρ_M = 40 N (above d_F), torque limits 3000/1500/1500 and
 /// every design parameter frozen except k_p (range [1, 1000]).
@@ -142,7 +139,7 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   const test::TempDir dir;
   test::WriteText(dir / "kp_only.yaml", KpOnlyText());
   const test::CommandResult ok =
-      test::RunAuvform("tune '" + (dir / "kp_only.yaml") + "' --out '" + (dir / "ok") + "' --budget 20", dir);
+      test::RunAuvform("tune '" + (dir / "kp_only.yaml") + "' --out '" + (dir / "ok") + "' --budget 20 --adversary-budget 1 --evaluations 8", dir);
   INFO(ok.out << ok.err);
   REQUIRE(ok.exit_code == 0);
   const nlohmann::json j = nlohmann::json::parse(test::ReadText(dir / "ok/tune.json"));

@@ -1,0 +1,182 @@
+/// @file
+/// The outer search of auvform tune (tuning/search.hpp): the objective's ordering, the
+/// Pareto filter, A0 as a constraint on a short run of the default scenario (its
+/// certified optimum leaves the attitude envelope at t = 2.1 s), the candidate's certified
+/// e_inf against O4 on its tuned scenario, and the CLI's --objective tracking and --sweep
+/// (its figure and table: tests/reports/tune_figure_test.cpp).
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "scenario/run_scenario.hpp"
+#include "scenario/scenario.hpp"
+#include "tests/common/cli_support.hpp"
+#include "tests/tuning/tuning_fixtures.hpp"
+#include "tuning/search.hpp"
+
+namespace auvform {
+namespace tuning {
+namespace search_test_file {
+
+using fixtures::Replace;
+
+/// scenarios/paper_default.yaml over 20 s (the adversary on [10, 20] s).
+std::string ShortDefaultText();
+
+/// The same with gains whose certified configuration keeps the envelope (the `keeps` point
+/// of the A0 test as the scenario's own values), L frozen (no L scan: a quicker test).
+std::string ShortKeepingText() {
+  std::string t = ShortDefaultText();
+  t = Replace(t, "L: 1 ", "L: 0.7 ");
+  t = Replace(t, "kp: 40 ", "kp: 36 ");
+  t = Replace(t, "kd: 80 ", "kd: 48 ");
+  t = Replace(t, "lambda: 0.4 ", "lambda: 10 ");
+  t = Replace(t, "epsilon: 0.2 ", "epsilon: 0.05 ");
+  return t + "\ntune:\n  freeze: [L]\n";
+}
+
+std::string ShortDefaultText() {
+  std::string t = test::ReadText(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/paper_default.yaml");
+  t = Replace(t, "t_final: 400 ", "t_final: 20 ");
+  t = Replace(t, "start: 68 ", "start: 10 ");
+  t = Replace(t, "horizon: 80 ", "horizon: 20 ");
+  return t;
+}
+
+Candidate Counted(double e, double late) {
+  Candidate c;
+  c.certified = true;
+  c.ran = true;
+  c.certified_e_inf = e;
+  c.late_error = late;
+  return c;
+}
+
+}  // namespace search_test_file
+
+using namespace search_test_file;  // NOLINT(build/namespaces)
+
+TEST_CASE("the weighted objective ranks counted points below failed runs below uncertified ones", "[tuning]") {
+  const Candidate good = Counted(0.5, 0.2), better_e = Counted(0.1, 0.4);
+  Candidate early, late, none;
+  early.certified = late.certified = true;
+  early.ran = late.ran = true;
+  early.run_failed = late.run_failed = true;
+  early.fail_time = 2.0;
+  late.fail_time = 15.0;
+  none.violation = 0.3;
+  CHECK(WeightedObjective(good, 1.0) == Approx(std::log(0.5)));
+  CHECK(WeightedObjective(good, 0.0) == Approx(std::log(0.2)));
+  CHECK(WeightedObjective(better_e, 1.0) < WeightedObjective(good, 1.0));
+  CHECK(WeightedObjective(better_e, 0.0) > WeightedObjective(good, 0.0));
+  CHECK(WeightedObjective(late, 0.5) < WeightedObjective(early, 0.5));  // a later failure is better
+  CHECK(WeightedObjective(good, 0.5) < WeightedObjective(late, 0.5));
+  CHECK(WeightedObjective(early, 0.5) < WeightedObjective(none, 0.5));
+}
+
+TEST_CASE("the Pareto front keeps the non-dominated points that count, sorted by e_inf", "[tuning]") {
+  std::vector<Candidate> cs = {Counted(1.0, 0.1), Counted(0.5, 0.5), Counted(0.7, 0.6),  // [2] dominated by [1]
+                               Counted(0.2, 0.9), Counted(0.5, 0.5),                      // [4] equal to [1]
+                               Counted(0.05, 5.0)};
+  Candidate failed = Counted(0.01, 0.01);
+  failed.run_failed = true;  // would dominate all, but does not count
+  cs.push_back(failed);
+  const std::vector<int> front = ParetoFront(cs);
+  CHECK(front == std::vector<int>{5, 3, 1, 0});
+}
+
+TEST_CASE("A0 is a constraint: a certified point whose run leaves the envelope loses to one that stays",
+          "[tuning]") {
+  // L frozen at 0.7 m: the certified solve over the rest is one Ipopt run per branch.
+  const Scenario sc = LoadScenarioText(Replace(ShortDefaultText(), "    L: 1 ", "    L: 0.7 ") + "\ntune:\n  freeze: [L]\n",
+                                       "short_default.yaml");
+  OuterSearch search(sc, 0.0);
+  CHECK(search.names() == std::vector<std::string>{"kp", "kd", "lambda", "epsilon"});
+  // The point of the certified solve (k_p ≈ 57, k_d ≈ 28, λ ≈ 8.7, ϵ = 0.05): its run
+  // reaches the pitch guard at t ≈ 2.2 s. And one that keeps the envelope (k_p = 36,
+  // k_d = 48, λ = 10, ϵ = 0.05, from a tracking run on the full scenario).
+  const TuneResult full = RunTune(sc, 0.0);
+  REQUIRE((full.solved && full.feasible));
+  const std::vector<double> leaves = search.PointOf(full), keeps = {0.9, 0.6, 25.0, 0.05};
+  const Candidate s = search.evaluated()[static_cast<std::size_t>(search.Evaluate(leaves))];
+  REQUIRE(s.certified);
+  REQUIRE(s.run_failed);  // the pitch guard stops the run
+  CHECK_THAT(s.run_error, Catch::Matchers::Contains("theta_max"));
+  const SearchOutcome o = search.Minimise(1.0, {leaves, keeps}, 0, 1, 4);
+  REQUIRE(o.best >= 0);
+  const Candidate& best = search.evaluated()[static_cast<std::size_t>(o.best)];
+  REQUIRE(best.counts());
+  CHECK(o.evaluations <= 1 + 4);  // `leaves` was cached
+  // Re-run and re-certify the chosen gains from scratch: they stay in the envelope, and
+  // O4 certifies the e_inf the candidate carries.
+  const Scenario tuned = search.TunedScenario(best);
+  const RunResult rr = RunScenario(tuned);
+  CHECK_FALSE(rr.failed);
+  CHECK(CertifiedEInf(tuned) == best.certified_e_inf);
+  // Every constraint of the certified solve holds at the chosen point.
+  for (const auto& slack : best.solve.slacks) {
+    INFO(slack.name);
+    CHECK(slack.slack >= -1e-7 * (1.0 + std::fabs(slack.slack)));
+  }
+  // Stated against the scenario: old values are the scenario's, L is listed.
+  const TuneResult r = search.ResultOf(best);
+  REQUIRE(r.parameters.front().name == "L");
+  CHECK(r.parameters.front().frozen);
+  CHECK(r.parameters.front().old_value == 0.7);
+  CHECK(r.parameters.front().new_value == tuned.formation.vehicles[0].L);
+  for (const auto& p : r.parameters) {
+    if (p.name == "kp") CHECK(p.old_value == 40.0);
+  }
+  // The counted optimum is no worse than any counted point evaluated.
+  for (const auto& c : search.evaluated()) {
+    if (c.counts()) CHECK(best.certified_e_inf <= c.certified_e_inf);
+  }
+}
+
+TEST_CASE("frozen outer parameters leave the outer search", "[tuning]") {
+  const Scenario sc =
+      LoadScenarioText(ShortDefaultText() + "\ntune:\n  freeze: [L, kd, epsilon]\n  ranges: {lambda: [0.1, 2]}\n",
+                       "frozen.yaml");
+  const OuterSearch search(sc, 0.0);
+  CHECK(search.names() == std::vector<std::string>{"kp", "lambda"});
+  // lambda = 0.4 on every axis: its scale may go from 0.1/0.4 to 2/0.4.
+  CHECK(search.ranges()[1][0] == Approx(0.25));
+  CHECK(search.ranges()[1][1] == Approx(5.0));
+  CHECK(search.ScenarioPoint() == std::vector<double>{1.0, 1.0});
+}
+
+TEST_CASE("auvform tune --objective tracking --sweep writes the front, the figure and the goal", "[tuning][cli]") {
+  const test::TempDir dir;
+  test::WriteText(dir / "short.yaml", ShortKeepingText());
+  const test::CommandResult r = test::RunAuvform(
+      "tune '" + (dir / "short.yaml") + "' --objective tracking --sweep 3 --evaluations 6 --adversary-budget 1 "
+      "--budget 10 --mark '" + std::string(AUVFORM_SOURCE_DIR) + "/scenarios/o3_proved.yaml' --out '" + (dir / "t") + "'",
+      dir);
+  INFO(r.out << r.err);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(test::ReadText(dir / "t/tune.json"));
+  CHECK(j.at("objective") == "tracking");
+  CHECK(j.at("search").at("weight").get<double>() == 0.0);
+  REQUIRE(j.at("sweep").at("optima").size() == 3);
+  CHECK(j.at("sweep").at("optima")[0].at("weight").get<double>() == 1.0);
+  CHECK(j.at("sweep").at("optima")[2].at("weight").get<double>() == 0.0);
+  CHECK_FALSE(j.at("sweep").at("front").empty());
+  // The marks: the o3_proved scenario and the tuned configuration.
+  REQUIRE(j.at("sweep").at("marks").size() == 2);
+  CHECK(j.at("sweep").at("marks")[0].at("label") == "o3_proved");
+  // The tuned gains re-verified, simulated and attacked.
+  CHECK(j.at("verify").at("certified_e_inf_m").is_number());
+  CHECK(j.at("simulate").at("failed") == false);
+  CHECK(j.at("adversary").at("run") == true);
+  CHECK(j.at("adversary").at("J_star_m2").get<double>() >= 0.0);
+  CHECK(j.at("goal").contains("met"));
+  const std::string svg = test::ReadText(dir / "t/pareto.svg");
+  CHECK(svg.find("<svg") != std::string::npos);
+  CHECK(svg.find("o3_proved") != std::string::npos);
+}
+
+}  // namespace tuning
+}  // namespace auvform
