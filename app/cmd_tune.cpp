@@ -42,6 +42,7 @@ struct TuneArgs {
   std::uint64_t seed_value{0};
   double budget{60.0};
   double adversary_budget{20.0};
+  bool w_star_floor{false};
 };
 
 ordered_json NumberOrNull(double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); }
@@ -194,20 +195,24 @@ int Tune(const TuneArgs& args) {
   // The minimum-norm fit W* of the run is the sampled check of A_NN. On the scenarios of
   // scenarios/ it is ill-conditioned (||W*||_F ~ 1e6..1e15, docs/theory.md §8.8), so as a
   // floor of W_M it rules out every configuration (the argument below says by how much);
-  // the solve gets no floor and the check is reported on the tuned run instead.
+  // by default the solve gets no floor and the check is reported on the tuned run instead.
   const double w_star = failed ? NAN : FittedWStar(before);
+  if (args.w_star_floor && !std::isfinite(w_star)) {
+    throw UsageError("--w-star-floor: the run of " + sc.display_path + " failed, so there is no fitted W*");
+  }
+  const double floor = args.w_star_floor ? w_star : 0.0;
   std::cerr << "auvform tune: [2/6] the certified solve over every parameter (Ipopt, exact derivatives)\n";
   tuning::TuneResult full;
   std::unique_ptr<tuning::OuterSearch> search;
   try {
-    full = tuning::RunTune(sc, 0.0);
-    search = std::make_unique<tuning::OuterSearch>(sc, 0.0);
+    full = tuning::RunTune(sc, floor);
+    search = std::make_unique<tuning::OuterSearch>(sc, floor);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
   ordered_json out = {{"scenario", sc.name}, {"scenario_sha256", sc.hash}, {"objective", args.objective},
                       {"seed", sc.seed},
-                      {"w_star_fitted_before", NumberOrNull(w_star)}, {"w_star_floor_in_solve", 0.0}};
+                      {"w_star_fitted_before", NumberOrNull(w_star)}, {"w_star_floor_in_solve", floor}};
   if (std::isfinite(w_star) && w_star > 0.0) {
     tuning::TuneConstants k = full.constants;
     k.w_star = w_star;
@@ -487,6 +492,10 @@ void RegisterTune(CLI::App& app) {
                   "Wall time of the budgeted worst-case search on the tuned gains [s]; 0: skip it")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--w-star-floor", args->w_star_floor,
+               "Impose W_M >= (1 + w_star_margin) times the fitted ||W*||_F of the scenario's run (the sampled "
+               "check of A_NN) as a constraint; off by default, since on the shipped scenarios no configuration "
+               "then exists (docs/theory.md §8.8)");
   CLI::Option* seed = cmd->add_option("--seed", args->seed_value,
                                       "Override the scenario's top-level seed (integer >= 0)");
   cmd->callback([args, seed] {

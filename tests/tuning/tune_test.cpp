@@ -155,6 +155,19 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   CHECK(no.out.find("no configuration found") != std::string::npos);
   CHECK_FALSE(std::ifstream(dir / "no/tuned.yaml").good());
   CHECK(nlohmann::json::parse(test::ReadText(dir / "no/tune.json")).at("tuned_yaml").is_null());
+  // The fitted ||W*||_F as a floor of W_M (--w-star-floor): no configuration under the
+  // limits, and the argument names the W_M it needs.
+  const test::CommandResult floor =
+      test::RunAuvform("tune '" + (dir / "kp_only.yaml") + "' --w-star-floor --out '" + (dir / "floor") + "'", dir);
+  INFO(floor.out << floor.err);
+  CHECK(floor.exit_code == 0);
+  CHECK(floor.out.find("no configuration found") != std::string::npos);
+  const nlohmann::json f = nlohmann::json::parse(test::ReadText(dir / "floor/tune.json"));
+  const double w_star = f.at("w_star_fitted_before").get<double>();
+  CHECK(f.at("w_star_floor_in_solve").get<double>() == w_star);
+  CHECK(w_star > 30.0);  // above the scenario's W_M: the floor binds
+  CHECK(f.at("solve").at("constraint_slacks").at("w_star").get<double>() < 0.0);
+  CHECK_FALSE(std::ifstream(dir / "floor/tuned.yaml").good());
 }
 
 }  // namespace tuning
