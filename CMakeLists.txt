@@ -31,6 +31,8 @@ if(TARGET NLopt::nlopt_cxx)
 else()
   set(auvform_nlopt NLopt::nlopt)
 endif()
+# MPI (Debian libopenmpi-dev) for campaigns on several ranks (campaign/); optional.
+find_package(MPI COMPONENTS CXX)
 
 # docs/theory.md §9: interval code must be compiled with -frounding-math, otherwise g++ -O2 folds
 # 1/10 to a point. Every translation unit may instantiate the interval scalar through the
@@ -73,6 +75,7 @@ add_subdirectory(optim)
 add_subdirectory(adversary)
 add_subdirectory(scenario)
 add_subdirectory(tuning)
+add_subdirectory(campaign)
 add_subdirectory(reports)
 add_subdirectory(app)
 

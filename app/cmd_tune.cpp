@@ -7,16 +7,13 @@
 #include <iostream>
 #include <memory>
 
-#include "adversary/o6.hpp"
-#include "adversary/problem.hpp"
-#include "adversary/search.hpp"
 #include "app/commands.hpp"
 #include "common/atomic_file.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
 #include "reports/figure.hpp"
 #include "reports/figures_tune.hpp"
 #include "scenario/run_scenario.hpp"
-#include "scenario/scenario_adversary.hpp"
+#include "scenario/budgeted_adversary.hpp"
 #include "scenario/version.hpp"
 #include "tuning/search.hpp"
 #include "tuning/tune.hpp"
@@ -148,36 +145,19 @@ void EndProgressLine() {
 }
 
 /// A budgeted Ipopt-only search for the worst-case disturbance on `sc` (theory §7).
-ordered_json RunBudgetedAdversary(const Scenario& sc, double budget) {
-  if (!(budget > 0.0)) return {{"run", false}, {"why", "--adversary-budget 0"}};
-  adversary::AdversaryConfig config;
-  try {
-    config = AdversaryConfigOf(sc);
-  } catch (const std::exception& e) {
-    return {{"run", false}, {"why", e.what()}};
-  }
-  adversary::SearchSettings s;
-  s.optimizers = {adversary::Optimizer::kIpopt};
-  s.starts = 1;
-  s.budget_seconds = budget;
-  s.seed = config.seed;
-  s.max_iter = config.max_iter;
-  s.gradient_check = false;
-  const adversary::AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
-  const adversary::SearchReport rep = adversary::RunSearch(problem, s);
-  if (rep.interrupted) throw Interrupted("interrupted during the budgeted adversary");
-  const adversary::WitnessRun w = problem.RunWitness(rep.best_p);
-  const adversary::O6Result o6 = adversary::EvaluateO6(problem, rep.best_p, w);
+ordered_json AdversaryJson(const Scenario& sc, double budget) {
+  const BudgetedAdversary a = RunBudgetedAdversary(sc, budget);
+  if (!a.ran) return {{"run", false}, {"why", a.why_not}};
   return {{"run", true},
-          {"variables", problem.size()},
+          {"variables", a.variables},
           {"budget_s", budget},
-          {"nominal_J_m2", rep.nominal_J},
-          {"J_star_m2", w.J},
-          {"witness_saturated", w.saturated},
-          {"O6", VerdictName(o6.verdict)},
-          {"O6_reason", o6.reason},
-          {"simulations", rep.total_evaluations},
-          {"wall_seconds", rep.wall_time},
+          {"nominal_J_m2", a.nominal_j},
+          {"J_star_m2", a.j_star},
+          {"witness_saturated", a.witness_saturated},
+          {"O6", a.o6},
+          {"O6_reason", a.o6_reason},
+          {"simulations", a.simulations},
+          {"wall_seconds", a.wall_seconds},
           {"how", "Ipopt, one start, no baselines; the full search is `auvform adversary`"}};
 }
 
@@ -314,6 +294,11 @@ int Tune(const TuneArgs& args) {
   out["chosen"] = CandidateJson(*search, pick);
   const tuning::TuneResult r = search->ResultOf(pick);
   out["chosen_solve"] = ResultJson(r);
+  // A_ρ's margin: what ρ_M leaves for the NN's approximation error ε_N once the certified
+  // disturbance part d_F is covered (docs/theory.md §6.4).
+  for (const auto& p : r.parameters) {
+    if (p.name == "rho_max") out["chosen_solve"]["rho_margin_left_for_eps_N_N"] = p.new_value - r.constants.d_f;
+  }
   const std::string text = tuning::TunedScenarioText(sc, r);
   const std::string yaml_path = args.out + "/tuned.yaml";
   const Scenario tuned = LoadScenarioText(text, yaml_path, args.seed);  // validated like any scenario
@@ -389,7 +374,7 @@ int Tune(const TuneArgs& args) {
   }
 
   std::cerr << "auvform tune: [6/6] budgeted adversary on " << yaml_path << "\n";
-  out["adversary"] = RunBudgetedAdversary(tuned, args.adversary_budget);
+  out["adversary"] = AdversaryJson(tuned, args.adversary_budget);
   const bool sampled_ok = !tuned_failed && w_held && rho_held;
   const bool e_ok = std::isfinite(certified_e_inf) && certified_e_inf <= 1.0;
   const bool late_ok = !tuned_failed && late_reached && late <= 0.3;

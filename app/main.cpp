@@ -13,5 +13,6 @@ int main(int argc, char** argv) {
   auvform::cli::RegisterAdversary(app);
   auvform::cli::RegisterReplay(app);
   auvform::cli::RegisterTune(app);
+  auvform::cli::RegisterCampaign(app);
   return auvform::cli::Run(app, argc, argv);
 }

@@ -25,6 +25,7 @@ add_custom_target(auvform_version_info
 
 add_library(auvform_scenario STATIC
   ablation.cpp
+  budgeted_adversary.cpp
   builtin_scenario.cpp
   node_reader.cpp
   run_scenario.cpp
@@ -41,4 +42,4 @@ add_library(auvform_scenario STATIC
 add_dependencies(auvform_scenario auvform_version_info)
 target_link_libraries(auvform_scenario
   PUBLIC auvform_controller auvform_adversary_config nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp OpenSSL::Crypto)
+  PRIVATE auvform_adversary yaml-cpp OpenSSL::Crypto)

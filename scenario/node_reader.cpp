@@ -254,4 +254,13 @@ std::vector<double> NodeReader::Numbers(const NumberRule& rule, std::size_t size
   return out;
 }
 
+YAML::Node LoadYamlText(const std::string& text, const std::string& display_name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(display_name + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
+  }
+}
+
 }  // namespace auvform

@@ -37,6 +37,9 @@ NumberRule AnyNumber(const std::string& unit);
 NumberRule Positive(const std::string& unit);
 NumberRule NonNegative(const std::string& unit);
 
+/// Parses YAML `text`; a syntax error is a ScenarioError "NAME:LINE:COL: YAML syntax error: …".
+YAML::Node LoadYamlText(const std::string& text, const std::string& display_name);
+
 class NodeReader {
  public:
   /// The document root of `file_name` (as it should appear in errors).

@@ -250,13 +250,7 @@ Scenario LoadScenarioText(const std::string& text, const std::string& display_na
   sc.display_path = display_name;
   sc.text = text;
   sc.hash = Sha256Hex(text);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(display_name + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = LoadYamlText(text, display_name);
   if (!root.IsMap()) {
     throw ScenarioError(display_name +
                         ":1:1: a scenario is a YAML mapping with at least the keys name, "

@@ -92,6 +92,13 @@ inline CommandResult RunAuvform(const std::string& args, const TempDir& scratch,
   return r;
 }
 
+/// `text` with the first `from` replaced by `to`; the test fails when `from` is missing.
+inline std::string ReplaceFirst(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
 inline std::string SourcePath(const std::string& relative) {
   return std::string(AUVFORM_SOURCE_DIR) + "/" + relative;
 }

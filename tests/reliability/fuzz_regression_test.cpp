@@ -2,6 +2,7 @@
 // shipped scenarios, the valid witness and certificate seeds, and every input saved in
 // tests/reliability/corpus/<target>/ — the crashes the fuzzers found (kept as regression
 // tests once fixed) and hand-written hostile inputs.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -53,7 +54,12 @@ struct ScratchCleanup {
 TEST_CASE("scenario parser: shipped scenarios and saved inputs keep the contract", "[reliability][fuzz]") {
   const std::vector<std::string> shipped = FilesIn(test::SourcePath("scenarios"));
   REQUIRE(shipped.size() >= 3);
-  CHECK(CheckAll(shipped, fuzz::CheckScenarioInput) == static_cast<int>(shipped.size()));
+  // scenarios/campaign_*.yaml are campaign files (tests/campaign/): the scenario parser
+  // rejects them within the contract (one clean error line), every other file it accepts.
+  const auto campaigns = std::count_if(shipped.begin(), shipped.end(), [](const std::string& f) {
+    return fs::path(f).filename().string().rfind("campaign_", 0) == 0;
+  });
+  CHECK(CheckAll(shipped, fuzz::CheckScenarioInput) == static_cast<int>(shipped.size() - campaigns));
   const std::vector<std::string> saved = FilesIn(Corpus("scenario"));
   CHECK(saved.size() >= 1);
   CheckAll(saved, fuzz::CheckScenarioInput);

@@ -9,19 +9,19 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "scenario/run_scenario.hpp"
 #include "scenario/scenario.hpp"
 #include "tests/common/cli_support.hpp"
-#include "tests/tuning/tuning_fixtures.hpp"
 #include "tuning/search.hpp"
 
 namespace auvform {
 namespace tuning {
 namespace search_test_file {
 
-using fixtures::Replace;
+using test::ReplaceFirst;
 
 /// scenarios/paper_default.yaml over 20 s (the adversary on [10, 20] s).
 std::string ShortDefaultText();
@@ -30,19 +30,19 @@ std::string ShortDefaultText();
 /// of the A0 test as the scenario's own values), L frozen (no L scan: a quicker test).
 std::string ShortKeepingText() {
   std::string t = ShortDefaultText();
-  t = Replace(t, "L: 1 ", "L: 0.7 ");
-  t = Replace(t, "kp: 40 ", "kp: 36 ");
-  t = Replace(t, "kd: 80 ", "kd: 48 ");
-  t = Replace(t, "lambda: 0.4 ", "lambda: 10 ");
-  t = Replace(t, "epsilon: 0.2 ", "epsilon: 0.05 ");
+  t = ReplaceFirst(t, "L: 1 ", "L: 0.7 ");
+  t = ReplaceFirst(t, "kp: 40 ", "kp: 36 ");
+  t = ReplaceFirst(t, "kd: 80 ", "kd: 48 ");
+  t = ReplaceFirst(t, "lambda: 0.4 ", "lambda: 10 ");
+  t = ReplaceFirst(t, "epsilon: 0.2 ", "epsilon: 0.05 ");
   return t + "\ntune:\n  freeze: [L]\n";
 }
 
 std::string ShortDefaultText() {
   std::string t = test::ReadText(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/paper_default.yaml");
-  t = Replace(t, "t_final: 400 ", "t_final: 20 ");
-  t = Replace(t, "start: 68 ", "start: 10 ");
-  t = Replace(t, "horizon: 80 ", "horizon: 20 ");
+  t = ReplaceFirst(t, "t_final: 400 ", "t_final: 20 ");
+  t = ReplaceFirst(t, "start: 68 ", "start: 10 ");
+  t = ReplaceFirst(t, "horizon: 80 ", "horizon: 20 ");
   return t;
 }
 
@@ -91,7 +91,7 @@ TEST_CASE("the Pareto front keeps the non-dominated points that count, sorted by
 TEST_CASE("A0 is a constraint: a certified point whose run leaves the envelope loses to one that stays",
           "[tuning]") {
   // L frozen at 0.7 m: the certified solve over the rest is one Ipopt run per branch.
-  const Scenario sc = LoadScenarioText(Replace(ShortDefaultText(), "    L: 1 ", "    L: 0.7 ") + "\ntune:\n  freeze: [L]\n",
+  const Scenario sc = LoadScenarioText(ReplaceFirst(ShortDefaultText(), "    L: 1 ", "    L: 0.7 ") + "\ntune:\n  freeze: [L]\n",
                                        "short_default.yaml");
   OuterSearch search(sc, 0.0);
   CHECK(search.names() == std::vector<std::string>{"kp", "kd", "lambda", "epsilon"});
@@ -173,6 +173,25 @@ TEST_CASE("auvform tune --objective tracking --sweep writes the front, the figur
   CHECK(j.at("adversary").at("run") == true);
   CHECK(j.at("adversary").at("J_star_m2").get<double>() >= 0.0);
   CHECK(j.at("goal").contains("met"));
+  // tuned.yaml re-verifies as tune.json claims: `verify` on it, from scratch, certifies the
+  // same e_inf and the same verdicts.
+  const test::CommandResult v =
+      test::RunAuvform("verify '" + (dir / "t/tuned.yaml") + "' --budget 10 --out '" + (dir / "v") + "'", dir);
+  INFO(v.out << v.err);
+  REQUIRE(v.exit_code == 0);
+  const nlohmann::json cert = nlohmann::json::parse(test::ReadText(dir / "v/certificate.json"));
+  double e_inf = 0.0;
+  std::map<std::string, std::string> verdicts;
+  for (const auto& o : cert.at("obligations")) {
+    verdicts[o.at("id").get<std::string>()] = o.at("verdict").get<std::string>();
+    if (o.at("id").get<std::string>().rfind("O4", 0) != 0) continue;
+    for (const auto& e : o.at("claims").at("e_inf")) e_inf = std::max(e_inf, e.at(1).get<double>());  // [lo, hi]
+  }
+  CHECK(e_inf == j.at("verify").at("certified_e_inf_m").get<double>());
+  for (const auto& o : j.at("verify").at("obligations")) {
+    INFO(o.at("id"));
+    CHECK(verdicts.at(o.at("id").get<std::string>()) == o.at("verdict").get<std::string>());
+  }
   const std::string svg = test::ReadText(dir / "t/pareto.svg");
   CHECK(svg.find("<svg") != std::string::npos);
   CHECK(svg.find("o3_proved") != std::string::npos);

@@ -15,7 +15,6 @@
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_error.hpp"
 #include "tests/common/cli_support.hpp"
-#include "tests/tuning/tuning_fixtures.hpp"
 #include "tuning/tune.hpp"
 #include "verification/inputs.hpp"
 #include "verification/results.hpp"
@@ -27,14 +26,14 @@ namespace tune_test_file {
 
 using test::ReadText;
 
-using fixtures::Replace;
+using test::ReplaceFirst;
 
 /// scenarios/semi_global.yaml with ρ_M = 40 N (above d_F), torque limits 3000/1500/1500 and
 /// every design parameter frozen except k_p (range [1, 1000]).
 std::string KpOnlyText() {
   std::string t = ReadText(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/semi_global.yaml");
-  t = Replace(t, "rho_max: 10 ", "rho_max: 40 ");
-  t = Replace(t, "limits: {tau_u: 300, tau_q: 150, tau_r: 150}", "limits: {tau_u: 3000, tau_q: 1500, tau_r: 1500}");
+  t = ReplaceFirst(t, "rho_max: 10 ", "rho_max: 40 ");
+  t = ReplaceFirst(t, "limits: {tau_u: 300, tau_q: 150, tau_r: 150}", "limits: {tau_u: 3000, tau_q: 1500, tau_r: 1500}");
   t += "\ntune:\n  freeze: [L, kd, lambda, gamma_w, kappa_w, w_max, gamma_v, kappa_v, v_max, gamma_rho,\n"
        "           kappa_rho, rho_max, epsilon]\n  ranges: {kp: [1, 1000]}\n";
   return t;
@@ -108,7 +107,7 @@ TEST_CASE("the tuned scenario re-verifies as the solve claims", "[tuning]") {
 
 TEST_CASE("impossible torque limits give the infeasibility argument and no tuned scenario", "[tuning]") {
   std::string t = KpOnlyText();
-  t = Replace(t, "limits: {tau_u: 3000, tau_q: 1500, tau_r: 1500}", "limits: {tau_u: 3000, tau_q: 20, tau_r: 1500}");
+  t = ReplaceFirst(t, "limits: {tau_u: 3000, tau_q: 1500, tau_r: 1500}", "limits: {tau_u: 3000, tau_q: 20, tau_r: 1500}");
   const Scenario sc = LoadScenarioText(t, "tiny_q.yaml");
   const TuneResult r = RunTune(sc, 0.0);
   CHECK_FALSE((r.solved && r.feasible));
@@ -147,7 +146,7 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   CHECK(j.at("verify").at("certified_e_inf_m").is_number());
   CHECK(std::ifstream(dir / "ok/tuned.yaml").good());
   CHECK(std::ifstream(dir / "ok/certificate.json").good());
-  test::WriteText(dir / "tiny.yaml", Replace(KpOnlyText(), "tau_q: 1500", "tau_q: 20"));
+  test::WriteText(dir / "tiny.yaml", ReplaceFirst(KpOnlyText(), "tau_q: 1500", "tau_q: 20"));
   const test::CommandResult no =
       test::RunAuvform("tune '" + (dir / "tiny.yaml") + "' --out '" + (dir / "no") + "'", dir);
   INFO(no.out << no.err);
