@@ -2,6 +2,7 @@
 #include "reports/figures_tune.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -53,12 +54,25 @@ Figure MakeParetoFigure(const json& tune) {
   std::string labels;
   DataWriter optima("e_inf[m] late[m] weight: the optimum of each weighting");
   int n_label = 0;
+  // Weightings with the same optimum share one label ("w = 0.44, 0.33").
+  std::vector<std::pair<std::array<double, 2>, std::string>> points;
   for (const auto& o : s.value("optima", json::array())) {
     if (!o.contains("point") || o.at("point").is_null()) continue;
     const double x = Get(o.at("point"), "certified_e_inf_m"), y = Get(o.at("point"), "late_error_m");
     optima.Row({x, y, Get(o, "weight")});
-    labels += "set label " + std::to_string(++n_label + 10) + " " + Enh("w = " + Num(Get(o, "weight"), 2)) + " at " +
-              Num(x, 10) + ", " + Num(y, 10) + " offset 0.6, 0.6 font ',9' tc rgb '#08519c'\n";
+    const std::string w = Num(Get(o, "weight"), 2);
+    auto same = std::find_if(points.begin(), points.end(), [&](const auto& p) {
+      return std::fabs(std::log(p.first[0] / x)) < 0.01 && std::fabs(std::log(p.first[1] / y)) < 0.01;
+    });
+    if (same == points.end()) {
+      points.push_back({{x, y}, "w = " + w});
+    } else {
+      same->second += ", " + w;
+    }
+  }
+  for (const auto& [xy, text] : points) {
+    labels += "set label " + std::to_string(++n_label + 10) + " " + Enh(text) + " at " + Num(xy[0], 10) + ", " +
+              Num(xy[1], 10) + " offset 0.6, 0.6 font ',9' tc rgb '#08519c'\n";
   }
   // Marks without a certified e_∞ go to the right edge.
   DataWriter marks("e_inf[m] late[m]: marked scenarios (e_inf at the right edge when none is certified)");

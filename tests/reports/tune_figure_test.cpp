@@ -23,7 +23,9 @@ const char* const kSweep = R"({
     "goal": {"met": false}, "wall_seconds": 12.5,
     "sweep": {"evaluated": [{"e_inf_m": 0.1, "late_error_m": 0.5}, {"e_inf_m": 0.4, "late_error_m": 0.2}],
               "front": [{"certified_e_inf_m": 0.1, "late_error_m": 0.5}, {"certified_e_inf_m": 0.4, "late_error_m": 0.2}],
-              "optima": [{"weight": 1, "point": {"certified_e_inf_m": 0.1, "late_error_m": 0.5}}],
+              "optima": [{"weight": 1, "point": {"certified_e_inf_m": 0.1, "late_error_m": 0.5}},
+                         {"weight": 0.5, "point": {"certified_e_inf_m": 0.4, "late_error_m": 0.2}},
+                         {"weight": 0, "point": {"certified_e_inf_m": 0.4, "late_error_m": 0.2}}],
               "marks": [{"label": "paper_default", "e_inf_m": null, "late_error_m": 0.2}]}})";
 
 }  // namespace tune_figure_test_file
@@ -41,6 +43,9 @@ TEST_CASE("the Pareto figure puts a scenario without a certified e_inf at the ri
   // x_hi = 1 (the goal box) > 0.4: the edge is 3 m.
   CHECK(marks.find("\n3 0.2") != std::string::npos);
   CHECK(f.script.find("no certified e_∞") != std::string::npos);
+  // Weightings with one optimum share a label; the others have their own.
+  CHECK(f.script.find("'w = 0.5, 0'") != std::string::npos);
+  CHECK(f.script.find("'w = 1'") != std::string::npos);
   CHECK_THROWS_AS(MakeParetoFigure(nlohmann::json::parse(R"({"objective": "certified"})")),
                   std::invalid_argument);
 }
