@@ -156,7 +156,7 @@ TEST_CASE("a failing sample is recorded with its error line and the campaign goe
   CHECK_FALSE(j.at("partial").get<bool>());
 }
 
-TEST_CASE("shards merged equal the whole; a missing, duplicated or incomplete shard is refused", "[campaign]") {
+TEST_CASE("shards merged equal the whole, and a missing, duplicated or incomplete shard is refused", "[campaign]") {
   const CampaignConfig c = Load(CampaignText(5));
   const test::TempDir dir;
   RunWhole(c, dir);

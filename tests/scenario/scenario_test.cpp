@@ -187,7 +187,7 @@ TEST_CASE("YAML syntax errors and unreadable files are one line", "[scenario]") 
   }
 }
 
-TEST_CASE("defaults are overridden key by key; seeds derive from the top-level seed",
+TEST_CASE("defaults are overridden key by key, and seeds derive from the top-level seed",
           "[scenario]") {
   const std::string text = Replace(kBase, "vehicles:\n",
                                    "seed: 5\ndefaults:\n  control:\n    kp: 10\n    kd: [1, 2, 3]\n"

@@ -3,7 +3,9 @@
 #  * no tracked file mentions the internal specification file users do not have (the
 #    project's own account is docs/theory.md);
 #  * every RapidCheck property runs through FixedProp (tests/common/rc_support.hpp), with a
-#    fixed seed printed on failure, never through rc::prop's random seed.
+#    fixed seed printed on failure, never through rc::prop's random seed;
+#  * no Catch test name holds a ';': ctest (catch_discover_tests) splits names there, so
+#    such a test ran under two names that match no test case, and "passed" without running.
 set -euo pipefail
 root="$1"
 cd "${root}"
@@ -26,5 +28,10 @@ if hits="$(grep -n -E '\brc::(prop|check)\(' -- "${tests[@]}" 2>/dev/null)"; the
   echo "${hits}" >&2
   status=1
 fi
-[[ ${status} -eq 0 ]] && echo "tree_rules_test: no mention of the internal specification, every property seeded"
+if hits="$(grep -n -E 'TEST_CASE\("[^"]*;' -- "${tests[@]}" 2>/dev/null)"; then
+  echo "FAILED: test names with ';' (ctest splits them there and runs nothing):" >&2
+  echo "${hits}" >&2
+  status=1
+fi
+[[ ${status} -eq 0 ]] && echo "tree_rules_test: no mention of the internal specification, every property seeded, no ';' in a test name"
 exit "${status}"

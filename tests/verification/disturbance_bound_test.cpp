@@ -68,7 +68,7 @@ TEST_CASE("default scenario: 15.80 N for the leader, 35.87 N for a follower, by 
   CHECK(in.groups[0].f_dist_bound_source == "follower");
 }
 
-TEST_CASE("no sampled disturbance part of F exceeds its bound; followers exceed the F_dist bound", "[verification][inputs]") {
+TEST_CASE("no sampled disturbance part of F exceeds its bound, and followers exceed the F_dist bound", "[verification][inputs]") {
   Scenario sc = LoadBuiltinScenario();
   // Fraction of the bound the samples reach (measured 0.97–0.98; with rotating offsets the
   // 1/cos θ term is large only near θ_max: 0.85–0.92).

@@ -130,7 +130,7 @@ TEST_CASE("lemmas: PROVED by their obligation, REFUTED with it, ASSUMED when not
   CHECK(Derived(o4, e, "O2.M_bounds").status == HypothesisStatus::kAssumed);
 }
 
-TEST_CASE("a REFUTED hypothesis downgrades PROVED; ASSUMED ones are named", "[verification][hypotheses]") {
+TEST_CASE("a REFUTED hypothesis downgrades PROVED, and ASSUMED ones are named", "[verification][hypotheses]") {
   std::vector<Hypothesis> h = {{"A", "", HypothesisStatus::kProved, "by X"},
                                {"B", "", HypothesisStatus::kAssumed, "why"},
                                {"C", "", HypothesisStatus::kAssumed, "why"}};
