@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "adversary/search_detail.hpp"
+#include "optim/nlopt_result.hpp"
 
 namespace auvform {
 namespace adversary {
@@ -50,20 +51,6 @@ double NloptObjective(const std::vector<double>& x, std::vector<double>&, void* 
 
 std::vector<double> ToStd(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
-const char* ResultName(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
-    case nlopt::FORCED_STOP: return "FORCED_STOP";
-    case nlopt::ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
-    default: return "FAILURE";
-  }
-}
-
 /// Runs `opt` from x0 within the context's remaining budget; returns NLopt's result.
 std::string RunNlopt(nlopt::opt* opt, NloptContext* c, const Eigen::VectorXd& x0) {
   std::vector<double> x = ToStd(x0);
@@ -72,7 +59,7 @@ std::string RunNlopt(nlopt::opt* opt, NloptContext* c, const Eigen::VectorXd& x0
   opt->set_maxeval(static_cast<int>(std::min<long>(c->remaining, 1L << 30)));
   std::string status;
   try {
-    status = ResultName(opt->optimize(x, value));
+    status = optim::NloptResultName(opt->optimize(x, value));
   } catch (const nlopt::roundoff_limited&) {
     status = "ROUNDOFF_LIMITED";
   } catch (const nlopt::forced_stop&) {

@@ -15,7 +15,7 @@ add_executable(auvform
   cmd_tune.cpp
   cmd_campaign.cpp
 )
-# MPI first: Ipopt's sequential MUMPS (libdmumps_seq) carries stub MPI functions, and the
+# MPI first: Ipopt's sequential MUMPS (libdmumps_seq) carries placeholder MPI functions, and the
 # dynamic linker binds each MPI symbol to the first library that defines it. CMake orders
 # the libraries itself, so libmpi goes in as a link option, ahead of every library
 # (campaign/mpi_runner.cpp checks the ranks at start).

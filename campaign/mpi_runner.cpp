@@ -44,8 +44,8 @@ int Init() {
   int size = 1, rank = 0;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  // Every rank must see its own number: if the binary bound MPI to the stub functions of
-  // a sequential library (MUMPS's libmpiseq), the ranks would all be 0.
+  // Every rank must see its own number: if the binary bound MPI to the placeholder
+  // functions of a sequential library (MUMPS's libmpiseq), the ranks would all be 0.
   int sum = 0;
   MPI_Allreduce(&rank, &sum, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
   if (sum != size * (size - 1) / 2) {

@@ -90,8 +90,8 @@ Scenario SampleScenario(const CampaignConfig& c, int k, std::vector<double>* val
       }
     }
   }
-  // Each sample its own stochastic realisations too (Gauss–Markov currents keep their
-  // scenario seeds: the campaign varies what its file names, nothing else).
+  // Gauss–Markov currents keep their scenario seeds: a campaign varies what its file
+  // names, nothing else.
   return sc;
 }
 

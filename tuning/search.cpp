@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "common/interrupt.hpp"
+#include "optim/nlopt_result.hpp"
 #include "scenario/run_scenario.hpp"
 #include "verification/inputs.hpp"
 #include "verification/obligations.hpp"
@@ -34,19 +35,6 @@ int VectorIndex(const std::string& name) {
     if (name == kVectorNames[f]) return f;
   }
   return -1;
-}
-
-const char* NloptResultName(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
-    case nlopt::FORCED_STOP: return "FORCED_STOP";
-    default: return "FAILURE";
-  }
 }
 
 struct MinimiseContext {
@@ -333,7 +321,7 @@ SearchOutcome OuterSearch::Minimise(double weight, const std::vector<std::vector
       result = nlopt::FAILURE;
     }
     if (ctx.error) std::rethrow_exception(ctx.error);
-    out.status = ctx.remaining <= 0 ? "MAXEVAL_REACHED" : NloptResultName(result);
+    out.status = ctx.remaining <= 0 ? "MAXEVAL_REACHED" : optim::NloptResultName(result);
     best = ctx.best;
   } else {
     out.status = n == 0 ? "no outer variables" : "no start point";
