@@ -114,13 +114,7 @@ ordered_json CandidateJson(const tuning::OuterSearch& search, const tuning::Cand
 double LateError(const Scenario& sc) {
   const RunResult rr = RunScenario(sc);
   if (rr.failed) return NAN;
-  double late = 0.0;
-  for (int v = 0; v < static_cast<int>(sc.fleet.size()); ++v) {
-    const auto& l = rr.recorder->stats(v).late_error_max;
-    if (!l) return NAN;
-    late = std::max(late, *l);
-  }
-  return late;
+  return rr.recorder->FleetLateErrorMax().value_or(NAN);
 }
 
 /// Progress of the outer search: a "\r" line on a terminal, else every 10th evaluation.

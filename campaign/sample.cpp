@@ -155,21 +155,14 @@ SampleResult RunSample(const CampaignConfig& c, int k) {
   }
   const RunResult run = RunScenario(sc, options);
   if (run.interrupted) throw Interrupted(run.error);
-  bool late_ok = true;
-  double late = 0.0;
   for (int v = 0; v < static_cast<int>(sc.fleet.size()); ++v) {
     const VehicleRunStats& s = run.recorder->stats(v);
     for (int ch = 0; ch < 3; ++ch) {
       r.peak_tau[ch] = std::max(r.peak_tau[ch], s.peak_tau_commanded[ch]);
       r.saturated_time += s.saturated_time[ch];
     }
-    if (s.late_error_max) {
-      late = std::max(late, *s.late_error_max);
-    } else {
-      late_ok = false;
-    }
   }
-  if (late_ok && sc.controller == ControllerKind::kFormation) r.late_error = late;
+  r.late_error = run.recorder->FleetLateErrorMax().value_or(kNaN);
   if (run.failed) {
     r.error = run.error.substr(0, run.error.find('\n'));
     return finish();

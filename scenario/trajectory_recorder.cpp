@@ -139,6 +139,16 @@ const VehicleRunStats& TrajectoryRecorder::stats(int vehicle) const {
   return stats_.at(static_cast<std::size_t>(vehicle));
 }
 
+std::optional<double> TrajectoryRecorder::FleetLateErrorMax() const {
+  if (stats_.empty()) return std::nullopt;
+  double late = 0.0;
+  for (const auto& s : stats_) {
+    if (!s.late_error_max) return std::nullopt;
+    late = std::max(late, *s.late_error_max);
+  }
+  return late;
+}
+
 nlohmann::ordered_json TrajectoryRecorder::VehiclesJson() const {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   auto channels = [](const Eigen::Vector3d& v) {

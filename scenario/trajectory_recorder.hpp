@@ -52,6 +52,9 @@ class TrajectoryRecorder {
   std::string Csv() const;
 
   const VehicleRunStats& stats(int vehicle) const;
+  /// The fleet's late error: the max over vehicles of late_error_max [m]; empty when a
+  /// vehicle has none (the run ended before t_final/2, or it is not a formation run).
+  std::optional<double> FleetLateErrorMax() const;
   const std::vector<std::string>& vehicle_names() const { return names_; }
   double last_time() const { return last_t_; }
   std::int64_t observed_steps() const { return observed_; }

@@ -222,17 +222,13 @@ int OuterSearch::Evaluate(const std::vector<double>& z) {
     c.run_error = rr.error;
     c.fail_time = rr.failed ? rr.recorder->last_time() : 0.0;
     if (!rr.failed) {
-      double late = 0.0;
-      for (int v = 0; v < static_cast<int>(run.fleet.size()); ++v) {
-        const auto& l = rr.recorder->stats(v).late_error_max;
-        if (!l) {
-          c.run_failed = true;
-          c.run_error = "no late window";
-          break;
-        }
-        late = std::max(late, *l);
+      const std::optional<double> late = rr.recorder->FleetLateErrorMax();
+      if (late) {
+        c.late_error = *late;
+      } else {
+        c.run_failed = true;
+        c.run_error = "no late window";
       }
-      c.late_error = late;
     }
   }
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
