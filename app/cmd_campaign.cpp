@@ -10,6 +10,7 @@
 #include "campaign/mpi_runner.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
+#include "common/task_farm.hpp"
 #include "scenario/run_scenario.hpp"
 
 namespace auvform::cli {
@@ -67,10 +68,8 @@ int RunOneSample(const campaign::CampaignConfig& c, const CampaignArgs& args) {
 }
 
 int Campaign(const CampaignArgs& args) {
-  const int size = campaign::mpi::Init();
-  struct Finalizer {
-    ~Finalizer() { campaign::mpi::Finalize(); }
-  } finalizer;
+  const mpi::Session session;
+  const int size = session.size();
   const campaign::CampaignConfig c = campaign::LoadCampaignFile(args.file);
   if (args.sample >= 0) {
     if (size > 1) throw UsageError("--sample runs one sample: start it without mpirun");
@@ -82,7 +81,7 @@ int Campaign(const CampaignArgs& args) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  if (campaign::mpi::Rank() > 0) {  // a worker: no files, no output
+  if (session.worker()) {  // a worker: no files, no output
     campaign::mpi::ServeWorker(c);
     return kExitOk;
   }
@@ -98,7 +97,7 @@ int Campaign(const CampaignArgs& args) {
   std::fprintf(stderr, ", %d rank%s\n", size, size == 1 ? "" : "s");
   campaign::RunOutcome o;
   try {
-    o = campaign::RunCampaign(c, settings, size > 1 ? campaign::mpi::MasterExecutor(c, size) : campaign::Executor{},
+    o = campaign::RunCampaign(c, settings, size > 1 ? campaign::mpi::MasterExecutor(c) : campaign::Executor{},
                               size);
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const Interrupted*>(&e) != nullptr) throw;

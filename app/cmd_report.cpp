@@ -8,9 +8,12 @@
 
 #include "app/commands.hpp"
 #include "common/interrupt.hpp"
+#include "common/task_farm.hpp"
 #include "reports/report_stages.hpp"
 #include "reports/report_writer.hpp"
 #include "reports/staging_dir.hpp"
+#include "verification/inputs.hpp"
+#include "verification/run.hpp"
 
 namespace auvform::cli {
 namespace {
@@ -23,12 +26,23 @@ struct ReportArgs {
 };
 
 int Report(const ReportArgs& args) {
+  // Under mpirun rank 0 writes the report; the other ranks serve the vehicle groups of its
+  // verification stage (common/task_farm.hpp) and write nothing.
+  const mpi::Session session;
   const Scenario sc = LoadScenarioArgument(args.scenario, std::nullopt);
   if (sc.controller != ControllerKind::kFormation) {
     throw UsageError("report needs a formation scenario; " + sc.display_path + " uses controller open_loop");
   }
+  if (session.worker()) {
+    const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+    verification::VerifyOptions verify;
+    verify.budget_seconds = report::MakeReportOptions(args.scenario, args.out, args.quick).verify_budget;
+    mpi::ServeTasks(verification::VerifyTask(inputs, verify));
+    return kExitOk;
+  }
   { report::StagingDirectory probe(args.out); }  // an unwritable target fails now, not after the run
   report::ReportOptions options = report::MakeReportOptions(args.scenario, args.out, args.quick);
+  options.verify_map = mpi::FarmMap();
   if (!args.tune_dir.empty()) {
     const std::string path = args.tune_dir + "/tune.json";
     std::ifstream in(path);

@@ -8,6 +8,7 @@
 #include "scenario/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
+#include "common/task_farm.hpp"
 #include "verification/certificate.hpp"
 #include "verification/results.hpp"
 
@@ -18,6 +19,7 @@ struct VerifyArgs {
   std::string scenario;
   std::string out{"out/verify"};
   double budget{60.0};
+  int threads{2};
 };
 
 void PrintTable(const verification::VerifyResult& result) {
@@ -81,14 +83,23 @@ void PrintFigures(const verification::VerifyResult& result) {
 }
 
 int Verify(const VerifyArgs& args) {
+  // Under mpirun every rank reads the scenario; rank 0 hands the vehicle groups out and
+  // writes the certificate, the others serve groups (common/task_farm.hpp).
+  const mpi::Session session;
   const Scenario sc = LoadScenarioArgument(args.scenario, std::nullopt);
   if (sc.controller != ControllerKind::kFormation) {
     throw UsageError("verify needs a formation scenario; " + sc.display_path + " uses controller open_loop");
   }
-  EnsureWritableDirectory(args.out);
+  if (!session.worker()) EnsureWritableDirectory(args.out);
   const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
   verification::VerifyOptions options;
   options.budget_seconds = args.budget;
+  options.threads = args.threads;
+  if (session.worker()) {
+    mpi::ServeTasks(verification::VerifyTask(inputs, options));
+    return kExitOk;
+  }
+  options.map = mpi::FarmMap();
   const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
   verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(), sc.text};
   const std::string path = args.out + "/certificate.json";
@@ -102,8 +113,9 @@ int Verify(const VerifyArgs& args) {
   PrintTable(result);
   PrintFigures(result);
   std::printf("wrote %s\n", path.c_str());
-  std::fprintf(stderr, "auvform verify: %s, %zu obligations in %.2f s\n", sc.name.c_str(),
-               result.obligations.size(), result.seconds);
+  std::fprintf(stderr, "auvform verify: %s, %zu obligations (%zu vehicle groups) in %.2f s on %d rank%s\n",
+               sc.name.c_str(), result.obligations.size(), inputs.groups.size(), result.seconds, session.size(),
+               session.size() == 1 ? "" : "s");
   if (interrupted) {
     std::string skipped;
     if (!result.groups_not_evaluated.empty()) {
@@ -129,6 +141,11 @@ void RegisterVerify(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
   cmd->add_option("--budget", args->budget, "Wall-time budget of the searches [s]")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--threads", args->threads,
+                  "Threads of each branch-and-bound search (per rank under mpirun; the certificate does not "
+                  "depend on it)")
+      ->check(CLI::Range(1, 64))
       ->capture_default_str();
   cmd->callback([args] {
     const int code = Verify(*args);

@@ -1,11 +1,10 @@
 #pragma once
 /// @file
-/// MPI for campaigns (docs/theory.md §8.10): under `mpirun -np N auvform campaign …` rank 0
-/// hands samples out one at a time (a rank gets the next when it sends back a result), runs
-/// samples itself on a second thread, and records every result as it arrives; ranks 1…N−1
-/// serve samples until told to stop. Only the main thread calls MPI (MPI_THREAD_FUNNELED).
-/// Built only when CMake finds MPI (AUVFORM_HAVE_MPI); without it every call is the
-/// single-process one.
+/// Campaign samples on MPI ranks (docs/theory.md §8.10) through the task farm of
+/// common/task_farm.hpp: under `mpirun -np N auvform campaign …` rank 0 hands samples out
+/// one at a time, runs samples itself on a second thread and records every result as it
+/// arrives; ranks 1…N−1 serve samples until told to stop. A sample travels as its
+/// SampleResult JSON line.
 
 #include "campaign/campaign.hpp"
 
@@ -13,17 +12,8 @@ namespace auvform {
 namespace campaign {
 namespace mpi {
 
-/// True when this build has MPI.
-bool Built();
-/// Initialises MPI when the process was started by mpirun (OMPI_COMM_WORLD_SIZE or
-/// PMI_SIZE set) and returns the world size; 1 (no MPI call at all) otherwise.
-int Init();
-/// This process's rank (0 without MPI).
-int Rank();
-/// MPI_Finalize when Init started MPI.
-void Finalize();
-/// Rank 0's executor over `size` ranks.
-Executor MasterExecutor(const CampaignConfig& config, int size);
+/// Rank 0's executor over the ranks of the MPI session (common/task_farm.hpp).
+Executor MasterExecutor(const CampaignConfig& config);
 /// Ranks > 0: runs the samples rank 0 sends until it says stop.
 void ServeWorker(const CampaignConfig& config);
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "adversary/o6_result.hpp"
+#include "common/task_farm.hpp"
 #include "scenario/ablation.hpp"
 #include "scenario/scenario.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
@@ -31,6 +32,9 @@ struct ReportOptions {
   /// Pareto figure (docs/theory.md §8.9); empty: the section says how to make it.
   std::optional<nlohmann::json> tune;
   std::string tune_dir;  ///< DIR as given
+  /// How the verification stage runs its tasks (verification::VerifyOptions::map): empty in
+  /// one process, mpi::FarmMap() under mpirun.
+  mpi::TaskMap verify_map;
 };
 
 /// Why a part of the report is empty: the command that produces it and the reason.

@@ -77,6 +77,7 @@ void RunVerificationStage(ReportData* data) {
     const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
     verification::VerifyOptions options;
     options.budget_seconds = data->options.verify_budget;
+    options.map = data->options.verify_map;
     const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
     const verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(), sc.text};
     data->certificate = verification::MakeCertificate(result, meta);

@@ -1,5 +1,8 @@
 #include "verification/obligation.hpp"
 
+#include <cstdint>
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -182,6 +185,129 @@ json ToJson(const Obligation& o, long explicit_box_limit) {
           {"witness", o.witness},
           {"details", o.details},
           {"parts", std::move(parts)}};
+}
+
+namespace {
+
+// Doubles as their bit patterns: exact for every value, NaN and ±∞ included.
+json Bits(double x) {
+  std::uint64_t u = 0;
+  std::memcpy(&u, &x, sizeof u);
+  return u;
+}
+double FromBits(const json& j) {
+  const std::uint64_t u = j.get<std::uint64_t>();
+  double x = 0.0;
+  std::memcpy(&x, &u, sizeof x);
+  return x;
+}
+json BoxBits(const Box& box) {
+  json out = json::array();
+  for (const Interval& side : box) out.push_back({Bits(side.lower()), Bits(side.upper())});
+  return out;
+}
+Box BoxFromBits(const json& j) {
+  Box box;
+  for (const auto& side : j) box.emplace_back(FromBits(side.at(0)), FromBits(side.at(1)));
+  return box;
+}
+Verdict VerdictFrom(const json& j) {
+  const std::string name = j.get<std::string>();
+  for (Verdict v : {Verdict::kProved, Verdict::kRefuted, Verdict::kInconclusive}) {
+    if (name == VerdictName(v)) return v;
+  }
+  throw std::invalid_argument("unknown verdict " + j.dump());
+}
+
+json ResultTransfer(const BnbResult& r) {
+  json leaves = json::array();
+  for (const Leaf& l : r.leaves) {
+    leaves.push_back({BoxBits(l.box), std::string(1, static_cast<char>(l.kind)), Bits(l.slack), l.depth});
+  }
+  json witness = nullptr;
+  if (r.witness) {
+    json point = json::array();
+    for (double x : r.witness->point) point.push_back(Bits(x));
+    witness = {{"point", point}, {"float_slack", Bits(r.witness->float_slack)}, {"reason", r.witness->reason}};
+  }
+  return {{"verdict", VerdictName(r.verdict)}, {"domain", BoxBits(r.domain)}, {"tree", r.tree},
+          {"leaves", leaves}, {"witness", witness}, {"proved", r.proved}, {"tangent", r.tangent},
+          {"refuted", r.refuted}, {"undecided", r.undecided}, {"undecided_volume", Bits(r.undecided_volume)},
+          {"blocking", r.blocking}, {"blocking_box", BoxBits(r.blocking_box)}, {"max_depth", r.max_depth},
+          {"evaluations", r.evaluations}, {"parallel_levels", r.parallel_levels}, {"seconds", Bits(r.seconds)},
+          {"margin", Bits(r.margin)}, {"budget_exhausted", r.budget_exhausted}};
+}
+
+BnbResult ResultFromTransfer(const json& j) {
+  BnbResult r;
+  r.verdict = VerdictFrom(j.at("verdict"));
+  r.domain = BoxFromBits(j.at("domain"));
+  r.tree = j.at("tree").get<std::string>();
+  for (const auto& l : j.at("leaves")) {
+    const std::string kind = l.at(1).get<std::string>();
+    if (kind.size() != 1 || std::string("THFU").find(kind[0]) == std::string::npos) {
+      throw std::invalid_argument("unknown leaf kind " + l.at(1).dump());
+    }
+    r.leaves.push_back({BoxFromBits(l.at(0)), static_cast<LeafKind>(kind[0]), FromBits(l.at(2)), l.at(3).get<int>()});
+  }
+  if (!j.at("witness").is_null()) {
+    Witness w;
+    for (const auto& x : j.at("witness").at("point")) w.point.push_back(FromBits(x));
+    w.float_slack = FromBits(j.at("witness").at("float_slack"));
+    w.reason = j.at("witness").at("reason").get<std::string>();
+    r.witness = std::move(w);
+  }
+  r.proved = j.at("proved").get<long>();
+  r.tangent = j.at("tangent").get<long>();
+  r.refuted = j.at("refuted").get<long>();
+  r.undecided = j.at("undecided").get<long>();
+  r.undecided_volume = FromBits(j.at("undecided_volume"));
+  r.blocking = j.at("blocking").get<std::string>();
+  r.blocking_box = BoxFromBits(j.at("blocking_box"));
+  r.max_depth = j.at("max_depth").get<int>();
+  r.evaluations = j.at("evaluations").get<long>();
+  r.parallel_levels = j.at("parallel_levels").get<int>();
+  r.seconds = FromBits(j.at("seconds"));
+  r.margin = FromBits(j.at("margin"));
+  r.budget_exhausted = j.at("budget_exhausted").get<bool>();
+  return r;
+}
+
+}  // namespace
+
+json TransferJson(const Obligation& o) {
+  json parts = json::array();
+  for (const auto& p : o.parts) parts.push_back({{"name", p.name}, {"result", ResultTransfer(p.result)}});
+  // inputs, claims, witness and details hold numbers: the dump of a transfer uses
+  // nlohmann's shortest round-trip form, so they come back bit for bit.
+  return {{"id", o.id}, {"recipe", o.recipe}, {"statement", o.statement}, {"spec_section", o.spec_section},
+          {"method", o.method}, {"arithmetic", o.arithmetic}, {"hypothesis", o.hypothesis},
+          {"hypotheses", HypothesesJson(o.hypotheses)}, {"verdict", VerdictName(o.verdict)},
+          {"margin", Bits(o.margin)}, {"margin_unit", o.margin_unit}, {"seconds", Bits(o.seconds)},
+          {"inputs", o.inputs}, {"claims", o.claims}, {"witness", o.witness}, {"details", o.details},
+          {"parts", parts}};
+}
+
+Obligation ObligationFromTransfer(const json& j) {
+  Obligation o;
+  o.id = j.at("id").get<std::string>();
+  o.recipe = j.at("recipe").get<std::string>();
+  o.statement = j.at("statement").get<std::string>();
+  o.spec_section = j.at("spec_section").get<std::string>();
+  o.method = j.at("method").get<std::string>();
+  o.arithmetic = j.at("arithmetic").get<std::string>();
+  o.hypothesis = j.at("hypothesis").get<std::string>();
+  o.hypotheses = HypothesesFrom(j.at("hypotheses"));
+  o.verdict = VerdictFrom(j.at("verdict"));
+  o.margin = FromBits(j.at("margin"));
+  o.margin_unit = j.at("margin_unit").get<std::string>();
+  o.seconds = FromBits(j.at("seconds"));
+  o.inputs = j.at("inputs");
+  o.claims = j.at("claims");
+  o.witness = j.at("witness");
+  o.details = j.at("details");
+  for (const auto& p : j.at("parts")) o.parts.push_back({p.at("name").get<std::string>(), ResultFromTransfer(p.at("result"))});
+  return o;
 }
 
 }  // namespace verification

@@ -96,6 +96,13 @@ struct Obligation {
 /// written, from which the checker rebuilds every box.
 nlohmann::json ToJson(const Obligation& o, long explicit_box_limit);
 
+/// Everything of an obligation, its parts' leaves, witnesses and counts included, as JSON
+/// that ObligationFromTransfer turns back into the same value bit for bit (NaN too): what
+/// an MPI rank sends back for a vehicle group it verified (verification/run.hpp).
+nlohmann::json TransferJson(const Obligation& o);
+/// Inverse of TransferJson; throws std::invalid_argument or nlohmann::json::exception on
+/// anything else.
+Obligation ObligationFromTransfer(const nlohmann::json& j);
 /// A double as JSON: finite values as numbers (17 significant digits, exact round trip),
 /// ±∞ as the strings "inf" / "-inf". NumberFrom inverts it and throws on anything else.
 nlohmann::json NumberJson(double x);

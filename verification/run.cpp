@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
+#include <optional>
 
 #include "common/interrupt.hpp"
 #include "verification/hypotheses.hpp"
@@ -68,17 +70,92 @@ std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
   return out;
 }
 
-VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+BnbOptions MakeBnbOptions(const VerifyOptions& options, std::chrono::steady_clock::time_point start) {
   BnbOptions bnb;
   bnb.threads = options.threads;
   bnb.time_budget = std::max(0.5, options.budget_seconds / 12.0);
   bnb.deadline = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                              std::chrono::duration<double>(options.budget_seconds));
+  return bnb;
+}
+
+/// One vehicle group's obligations, their hypotheses not yet derived.
+std::vector<Obligation> RunGroup(const VerificationInputs& in, const VehicleGroup& group, const BnbOptions& bnb) {
+  std::vector<Obligation> out = RunO2(in, group, bnb);
+  std::vector<Obligation> o3 = RunO3(in, group, bnb);
+  bool box_free = true, joint_free = true;
+  for (const auto& o : o3) {
+    const bool proved = o.verdict == Verdict::kProved;
+    (o.recipe == recipe::kO3Box ? box_free : joint_free) &= proved;
+  }
+  for (auto& o : o3) out.push_back(std::move(o));
+  Obligation o4 = RunO4(group, box_free || joint_free);
+  // O4's lemmas run first: the sector bounds on the box of its level set, then O4 itself
+  // with the verdicts of O1, O2, O3 as its hypotheses.
+  for (auto& o : RunO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group), bnb)) out.push_back(std::move(o));
+  out.push_back(std::move(o4));
+  for (auto& o : RunO7(group, bnb)) out.push_back(std::move(o));
+  return out;
+}
+
+std::string TransferText(const std::vector<Obligation>& list) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& o : list) j.push_back(TransferJson(o));
+  return j.dump();
+}
+
+/// Task k's obligations (see VerifyOptions::map), their hypotheses not yet derived.
+std::vector<Obligation> RunTask(const VerificationInputs& in, const BnbOptions& bnb, int k) {
+  if (k == 0) return RunO1General(bnb);
+  if (k < 1 || k > static_cast<int>(in.groups.size())) {
+    throw std::out_of_range("verify: no task " + std::to_string(k) + " (the scenario has " +
+                            std::to_string(in.groups.size()) + " vehicle groups)");
+  }
+  return RunGroup(in, in.groups[static_cast<std::size_t>(k - 1)], bnb);
+}
+
+}  // namespace
+
+mpi::Task VerifyTask(const VerificationInputs& in, const VerifyOptions& options) {
+  // The deadline counts from the first task: a worker rank makes its task function at
+  // start, and `report` reaches its verification stage only after the simulations.
+  auto bnb = std::make_shared<std::optional<BnbOptions>>();
+  return [&in, options, bnb](int k) {
+    if (!*bnb) *bnb = MakeBnbOptions(options, std::chrono::steady_clock::now());
+    return TransferText(RunTask(in, **bnb, k));
+  };
+}
+
+VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const BnbOptions bnb = MakeBnbOptions(options, start);
+  const int count = 1 + static_cast<int>(in.groups.size());
+  // Each task's obligations; a task Ctrl-C left out stays empty (a group always has some).
+  std::vector<std::vector<Obligation>> tasks(static_cast<std::size_t>(count));
+  if (options.map) {
+    const std::vector<std::string> texts = options.map(count, VerifyTask(in, options));
+    for (int k = 0; k < count; ++k) {
+      if (texts.at(static_cast<std::size_t>(k)).empty()) continue;
+      for (const auto& j : nlohmann::json::parse(texts[static_cast<std::size_t>(k)])) {
+        tasks[static_cast<std::size_t>(k)].push_back(ObligationFromTransfer(j));
+      }
+    }
+  } else {
+    for (int k = 0; k < count; ++k) {
+      // After Ctrl-C every further search would end at once, but 30 groups of O2–O7 set-up
+      // still cost about a second: stop here and say which groups were left (issue 8).
+      if (k > 0 && InterruptRequested()) break;
+      tasks[static_cast<std::size_t>(k)] = RunTask(in, bnb, k);
+    }
+  }
+  // O1's general lemmas always run (every certificate has them; after Ctrl-C they end at once).
+  if (tasks[0].empty()) tasks[0] = RunTask(in, bnb, 0);
   VerifyResult result;
   EarlierObligations earlier;
   // Every obligation gets its hypotheses from the ones before it (verification/hypotheses.hpp),
-  // exactly as check-certificate re-derives them.
+  // exactly as check-certificate re-derives them, in the order of the single-process run.
   auto push = [&](Obligation o) {
     o.hypotheses = DeriveHypotheses(o.recipe, o.id, o.inputs, o.claims, earlier);
     if (!o.hypotheses.empty()) {
@@ -93,31 +170,12 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
     earlier[o.id] = {o.verdict, o.inputs};
     result.obligations.push_back(std::move(o));
   };
-  auto add = [&](std::vector<Obligation> list) {
-    for (auto& o : list) push(std::move(o));
-  };
-  add(RunO1General(bnb));
-  for (const VehicleGroup& group : in.groups) {
-    // After Ctrl-C every further search would end at once, but 30 groups of O2–O7 set-up
-    // still cost about a second: stop here and say which groups were left (issue 8).
-    if (InterruptRequested()) {
-      result.groups_not_evaluated.push_back(GroupName(group));
+  for (int k = 0; k < count; ++k) {
+    if (tasks[static_cast<std::size_t>(k)].empty()) {
+      result.groups_not_evaluated.push_back(GroupName(in.groups[static_cast<std::size_t>(k - 1)]));
       continue;
     }
-    add(RunO2(in, group, bnb));
-    std::vector<Obligation> o3 = RunO3(in, group, bnb);
-    bool box_free = true, joint_free = true;
-    for (const auto& o : o3) {
-      const bool proved = o.verdict == Verdict::kProved;
-      (o.recipe == recipe::kO3Box ? box_free : joint_free) &= proved;
-    }
-    add(std::move(o3));
-    Obligation o4 = RunO4(group, box_free || joint_free);
-    // O4's lemmas run first: the sector bounds on the box of its level set, then O4 itself
-    // with the verdicts of O1, O2, O3 as its hypotheses.
-    add(RunO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group), bnb));
-    push(std::move(o4));
-    add(RunO7(group, bnb));
+    for (auto& o : tasks[static_cast<std::size_t>(k)]) push(std::move(o));
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

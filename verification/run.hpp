@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/task_farm.hpp"
 #include "verification/inputs.hpp"
 #include "verification/obligation.hpp"
 
@@ -18,6 +19,12 @@ struct VerifyOptions {
   double budget_seconds{60.0};  ///< total wall-time budget shared by the searches [s]
   /// Worker threads of each branch-and-bound search.
   int threads{2};
+  /// How the tasks run: task 0 is O1's general lemmas, task g + 1 vehicle group g. Empty:
+  /// one after the other in this process. Under mpirun the CLI gives mpi::FarmMap(), which
+  /// hands tasks to ranks; every rank serves VerifyTask. The certificate is the same
+  /// either way (the verdicts of a search do not depend on who runs it, only a budget that
+  /// runs out does).
+  mpi::TaskMap map;
 };
 
 /// Every obligation that was run, with the total time.
@@ -34,6 +41,11 @@ struct VerifyResult {
 /// O2 and O3 per vehicle group, O4 (hypothesis from O3), O7, then O1 with the sector box
 /// of the first group: the semi-global level box of O4 when it exists, else O7's box B.
 VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions& options);
+
+/// Task k of RunAllObligations (see VerifyOptions::map) as text: the obligations as
+/// TransferJson, before their hypotheses are derived (that happens in order on rank 0).
+/// The budget's deadline counts from the first task the function runs.
+mpi::Task VerifyTask(const VerificationInputs& in, const VerifyOptions& options);
 
 /// The name of a vehicle group in "groups_not_evaluated": its tag, or "vehicles 0,1,…".
 std::string GroupName(const VehicleGroup& group);

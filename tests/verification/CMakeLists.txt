@@ -5,6 +5,12 @@ auvform_add_test(verification_tests
   SOURCES branch_and_bound_test.cpp interval_additions_test.cpp attitude_test.cpp
           obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp results_test.cpp
           hypotheses_test.cpp arb_checker_test.cpp
-          verify_cli_test.cpp
+          verify_cli_test.cpp task_map_test.cpp
   LIBS auvform_verification auvform_scenario)
 add_dependencies(verification_tests auvform)
+# verify on MPI ranks (task_map_test.cpp): not in the sanitizer tree, where Open MPI's own
+# allocations would be reported.
+find_program(AUVFORM_MPIRUN mpirun)
+if(MPI_CXX_FOUND AND AUVFORM_MPIRUN AND NOT AUVFORM_SANITIZE)
+  target_compile_definitions(verification_tests PRIVATE AUVFORM_TEST_MPIRUN="${AUVFORM_MPIRUN}")
+endif()
