@@ -11,6 +11,7 @@
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "common/task_farm.hpp"
+#include "reports/report_campaign.hpp"
 #include "scenario/run_scenario.hpp"
 
 namespace auvform::cli {
@@ -35,6 +36,17 @@ std::function<void(int, int, const campaign::SampleResult&)> Progress(double* st
     std::fprintf(stderr, "%sauvform campaign: %d/%d samples (%s k = %d), %.1f s, about %.0f s left%s", tty ? "\r\033[K" : "",
                  done, total, r.ok ? "last" : "FAILED", r.k, elapsed, eta, tty ? "" : "\n");
   };
+}
+
+/// DIR/index.html with its histograms (reports/report_campaign.hpp); a page that cannot be
+/// written is a warning, never a lost campaign.
+std::string WritePage(const std::string& dir) {
+  try {
+    return report::WriteCampaignPage(dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "auvform campaign: warning: no %s/index.html: %s\n", dir.c_str(), e.what());
+    return "(no index.html)";
+  }
 }
 
 /// --sample K: that sample alone, with its trajectory (DIR/trajectory.csv, summary.json).
@@ -108,8 +120,8 @@ int Campaign(const CampaignArgs& args) {
   std::printf("campaign %s: %zu samples (%d ok, %zu failed; %d from a previous run), %.1f s on %d rank%s, %.3g samples/s\n",
               c.name.c_str(), o.samples.size(), ok, o.samples.size() - ok, o.resumed, o.wall_seconds, size,
               size == 1 ? "" : "s", o.wall_seconds > 0 ? (o.samples.size() - o.resumed) / o.wall_seconds : 0.0);
-  std::printf("wrote %s/campaign.json, %s/samples.csv, %s/samples.jsonl\n", args.out.c_str(), args.out.c_str(),
-              args.out.c_str());
+  std::printf("wrote %s/campaign.json, %s/samples.csv, %s/samples.jsonl, %s\n", args.out.c_str(), args.out.c_str(),
+              args.out.c_str(), WritePage(args.out).c_str());
   if (o.interrupted) {
     std::fprintf(stderr, "auvform: interrupted: %s holds the %zu samples that finished (\"partial\": true); "
                  "--resume continues it\n", args.out.c_str(), o.samples.size());
@@ -131,8 +143,8 @@ int Merge(const MergeArgs& args) {
   } catch (const std::runtime_error& e) {
     throw UsageError(e.what());
   }
-  std::printf("merged %zu shards of %s into %s (campaign.json, samples.csv, samples.jsonl)\n", args.dirs.size(),
-              c.display_path.c_str(), args.out.c_str());
+  std::printf("merged %zu shards of %s into %s (campaign.json, samples.csv, samples.jsonl, %s)\n", args.dirs.size(),
+              c.display_path.c_str(), args.out.c_str(), WritePage(args.out).c_str());
   return kExitOk;
 }
 

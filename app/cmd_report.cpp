@@ -23,6 +23,7 @@ struct ReportArgs {
   std::string out{"out/report"};
   bool quick{false};
   std::string tune_dir;
+  std::string campaign_dir;
 };
 
 int Report(const ReportArgs& args) {
@@ -57,6 +58,23 @@ int Report(const ReportArgs& args) {
     }
     options.tune_dir = args.tune_dir;
   }
+  if (!args.campaign_dir.empty()) {
+    const std::string path = args.campaign_dir + "/campaign.json";
+    std::ifstream in(path);
+    if (!in) {
+      throw UsageError("--campaign: cannot read " + path + " (write it with `auvform campaign FILE --out " +
+                       args.campaign_dir + "`)");
+    }
+    try {
+      options.campaign = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw UsageError(path + ": not valid JSON: " + e.what());
+    }
+    if (!options.campaign->is_object() || !options.campaign->contains("campaign_sha256")) {
+      throw UsageError(path + ": not a campaign.json of `auvform campaign` (no \"campaign_sha256\")");
+    }
+    options.campaign_dir = args.campaign_dir;
+  }
   const report::ReportData data = report::RunReportStages(sc, options);
   const report::WrittenReport written = report::WriteReport(data);
   std::fputs(written.terminal_summary.c_str(), stdout);
@@ -84,6 +102,9 @@ void RegisterReport(CLI::App& app) {
   cmd->add_flag("--quick", args->quick, "Shorter horizon (at most 100 s) and search budgets, for a fast look");
   cmd->add_option("--tune", args->tune_dir,
                   "Directory of an `auvform tune --sweep N` run: adds its table and Pareto figure (tune.json)");
+  cmd->add_option("--campaign", args->campaign_dir,
+                  "Directory of an `auvform campaign` run: adds its histograms, verdict counts and worst samples "
+                  "(campaign.json)");
   cmd->callback([args] {
     const int code = Report(*args);
     if (code != kExitOk) Exit(code);

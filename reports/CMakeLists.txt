@@ -22,6 +22,7 @@ add_library(auvform_stability_report
   figures_o7.cpp
   figures_torque.cpp
   figures_tune.cpp
+  report_campaign.cpp
   gnuplot.cpp
   html_page.cpp
   html_sections.cpp

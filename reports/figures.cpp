@@ -1,6 +1,7 @@
 #include "reports/figures.hpp"
 
 #include "reports/figures_tune.hpp"
+#include "reports/report_campaign.hpp"
 
 namespace auvform {
 namespace report {
@@ -40,6 +41,17 @@ std::vector<FigureSlot> MakeAllFigures(const ReportData& data) {
   out.push_back(MakeO3HeatmapFigure(data));
   for (auto& slot : MakeO7Figures(data)) out.push_back(std::move(slot));
   out.push_back(MakeParetoSlot(data));
+  if (data.options.campaign) {  // only when given: the campaign section says how to make one
+    try {
+      for (Figure& f : MakeCampaignFigures(*data.options.campaign)) {
+        const std::string title = f.title;
+        out.push_back(FigureSlot{f.id, title, std::move(f)});
+      }
+    } catch (const std::invalid_argument& e) {
+      out.push_back(FigureSlot{"campaign-late-error", "Campaign histograms",
+                               Absence{"auvform campaign FILE --out DIR, then auvform report --campaign DIR", e.what()}});
+    }
+  }
   return out;
 }
 

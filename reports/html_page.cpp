@@ -147,18 +147,21 @@ ReportContent MakeContent(const ReportData& data, std::vector<FigureSlot> figure
   return c;
 }
 
+std::string PageHead(const std::string& title) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+         "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src 'self' data:; "
+         "style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n"
+         "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>" +
+         HtmlEscape(title) + "</title>\n<style>" + kStyle + "</style>\n<script>" + kLoadCheck + "</script>\n</head>\n<body>\n";
+}
+
 std::string RenderIndexHtml(const ReportContent& c) {
   const ReportData& d = *c.data;
-  std::string h =
-      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-      "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; img-src 'self' data:; "
-      "style-src 'unsafe-inline'; script-src 'unsafe-inline'\">\n"
-      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n<title>auvform stability report: " +
-      HtmlEscape(d.scenario.name) + "</title>\n<style>" + kStyle + "</style>\n<script>" + kLoadCheck + "</script>\n</head>\n<body>\n";
+  std::string h = PageHead("auvform stability report: " + d.scenario.name);
   h += "<h1>Stability report: " + HtmlEscape(d.scenario.name) + "</h1>\n";
   h += "<nav><a href=\"#provenance\">Provenance</a><a href=\"#verdicts\">Verdicts</a><a href=\"#key-figures\">Key figures</a>"
        "<a href=\"#figures\">Figures</a><a href=\"#bounds\">Bounds vs findings</a><a href=\"#assumptions\">Assumptions</a>"
-       "<a href=\"#tuning\">Tuning</a><a href=\"#reproduce\">Reproduce</a></nav>\n";
+       "<a href=\"#tuning\">Tuning</a><a href=\"#campaign\">Campaign</a><a href=\"#reproduce\">Reproduce</a></nav>\n";
   if (d.options.quick) {
     h += "<p class=\"warn\"><strong>Quick report (--quick):</strong> shortened horizon and search budgets; run without "
          "--quick for the full report.</p>\n";
@@ -176,6 +179,7 @@ std::string RenderIndexHtml(const ReportContent& c) {
   h += HtmlTightnessSection(c);
   h += HtmlAssumptionSection(c);
   h += HtmlTuneSection(c);
+  h += HtmlCampaignSection(c);
   h += HtmlReproduceSection(c);
   return h + "</body>\n</html>\n";
 }

@@ -29,6 +29,10 @@ struct ReportContent {
 
 ReportContent MakeContent(const ReportData& data, std::vector<FigureSlot> figures);
 
+/// The page's head (the report's style, the offline Content-Security-Policy, the load
+/// check) up to and including <body>: shared by index.html and the campaign page.
+std::string PageHead(const std::string& title);
+
 /// index.html.
 std::string RenderIndexHtml(const ReportContent& content);
 
@@ -54,6 +58,8 @@ std::string HtmlAssumptionSection(const ReportContent& content);
 std::string HtmlReproduceSection(const ReportContent& content);
 /// "Certified tuning": the table of a tune.json (--tune DIR), or how to make one.
 std::string HtmlTuneSection(const ReportContent& content);
+/// "Campaign": the tables of a campaign.json (--campaign DIR), or how to make one.
+std::string HtmlCampaignSection(const ReportContent& content);
 
 }  // namespace report
 }  // namespace auvform

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "reports/figures_tune.hpp"
+#include "reports/report_campaign.hpp"
 #include "reports/html_page.hpp"
 #include "reports/report_text.hpp"
 
@@ -142,6 +143,20 @@ std::string HtmlTuneSection(const ReportContent& c) {
        "by a budgeted adversary; the numbers below are theirs, not the solve's (<a href=\"theory.md\">theory.md</a> "
        "§8.9). The Pareto figure is in <a href=\"#fig-pareto\">Figures</a>.</p>\n";
   return h + TuneTableHtml(*d.options.tune);
+}
+
+std::string HtmlCampaignSection(const ReportContent& c) {
+  const ReportData& d = *c.data;
+  std::string h = "<h2 id=\"campaign\">Campaign</h2>\n";
+  if (!d.options.campaign) {
+    return h + "<p>Not in this report: no campaign was given. <code>auvform campaign scenarios/campaign_default.yaml "
+               "--out DIR</code> runs a few hundred samples around the default (initial offsets, headings, masses, "
+               "disturbance phases; docs/theory.md §8.10); <code>auvform report --campaign DIR</code> then adds its "
+               "histograms, verdict counts and worst samples here.</p>\n";
+  }
+  h += "<p>From " + Code(d.options.campaign_dir + "/campaign.json") +
+       ". The histograms are in <a href=\"#fig-campaign-late-error\">Figures</a>.</p>\n";
+  return h + CampaignTablesHtml(*d.options.campaign);
 }
 
 std::string HtmlReproduceSection(const ReportContent& c) {

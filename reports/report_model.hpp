@@ -32,6 +32,10 @@ struct ReportOptions {
   /// Pareto figure (docs/theory.md §8.9); empty: the section says how to make it.
   std::optional<nlohmann::json> tune;
   std::string tune_dir;  ///< DIR as given
+  /// campaign.json of `auvform campaign` (--campaign DIR): the report's campaign section and
+  /// its histograms (reports/report_campaign.hpp); empty: the section says how to make one.
+  std::optional<nlohmann::json> campaign;
+  std::string campaign_dir;  ///< DIR as given
   /// How the verification stage runs its tasks (verification::VerifyOptions::map): empty in
   /// one process, mpi::FarmMap() under mpirun.
   mpi::TaskMap verify_map;

@@ -125,7 +125,8 @@ ReportData RunReportStages(const Scenario& scenario, const ReportOptions& option
   data.reproduce_command = "./auvform report" +
                            (options.scenario_argument.empty() ? std::string() : " " + ShellWord(options.scenario_argument)) +
                            " --out " + ShellWord(options.out_dir) + (options.quick ? " --quick" : "") +
-                           (options.tune ? " --tune " + ShellWord(options.tune_dir) : std::string());
+                           (options.tune ? " --tune " + ShellWord(options.tune_dir) : std::string()) +
+                           (options.campaign ? " --campaign " + ShellWord(options.campaign_dir) : std::string());
   data.gnuplot_version = GnuplotVersion();  // fail before the long stages if gnuplot is missing
   RunSimulationStages(&data);
   RunVerificationStage(&data);

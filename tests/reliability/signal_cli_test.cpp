@@ -199,5 +199,42 @@ TEST_CASE("SIGINT during report: the partial report is complete and marked, exit
   CheckNoTemporaries(dir / "report");
 }
 
+/// campaign.json without its timing (the only part that depends on the run).
+nlohmann::json WithoutTiming(nlohmann::json j) {
+  j.erase("timing");
+  return j;
+}
+
+TEST_CASE("SIGINT during campaign: the finished samples are kept, exit 130, and --resume completes it",
+          "[reliability][signal][campaign]") {
+  TempDir dir;
+  test::WriteText(dir / "c.yaml",
+                  "campaign:\n  name: cut\n  scenario: builtin\n  samples: 16\n  seed: 4\n  t_final: 60\n"
+                  "  analyses: [simulate]\n  vary:\n    - field: initial.x\n      distribution: {uniform: [-1, 1]}\n");
+  BackgroundAuvform cli({"campaign", dir / "c.yaml", "--out", dir / "cut"}, dir);
+  const int code = InterruptWhen(&cli, "auvform campaign: 2/16 samples", 60.0);
+  CHECK(code == 130);
+  CHECK_THAT(cli.err(), Contains("--resume continues it"));
+  const auto partial = test::ReadJsonFile(dir / "cut/campaign.json");
+  CHECK(partial["partial"] == true);
+  const int kept = partial["counts"]["samples"].get<int>();
+  CHECK(kept >= 2);
+  CHECK(kept < 16);
+  CheckNoTemporaries(dir / "cut");
+  // Without --resume the directory is refused; with it the rest runs.
+  CHECK(test::RunAuvform("campaign '" + dir / "c.yaml" + "' --out '" + dir / "cut" + "'", dir).exit_code == 2);
+  const test::CommandResult resumed =
+      test::RunAuvform("campaign '" + dir / "c.yaml" + "' --out '" + dir / "cut" + "' --resume", dir);
+  INFO(resumed.err);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.out, Contains(std::to_string(kept) + " from a previous run"));
+  const test::CommandResult whole =
+      test::RunAuvform("campaign '" + dir / "c.yaml" + "' --out '" + dir / "whole" + "'", dir);
+  REQUIRE(whole.exit_code == 0);
+  CHECK(test::ReadText(dir / "cut/samples.csv") == test::ReadText(dir / "whole/samples.csv"));
+  CHECK(WithoutTiming(test::ReadJsonFile(dir / "cut/campaign.json")) ==
+        WithoutTiming(test::ReadJsonFile(dir / "whole/campaign.json")));
+}
+
 }  // namespace signal_cli_test_file
 }  // namespace auvform

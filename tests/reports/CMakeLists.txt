@@ -1,18 +1,27 @@
 # Tests of the stability report (issue 7). Two ctest fixtures run the real command once
 # each; the tests that read a finished report require them:
 #   report_quick    auvform report short_formation.yaml --quick (every stage runs)
-#   report_refuted  auvform report refuted_core.yaml --quick (O7 REFUTED, no adversary)
+#   report_refuted  auvform report refuted_core.yaml --quick --campaign DIR (O7 REFUTED, no
+#                   adversary; DIR from `auvform campaign small_campaign.yaml`, fixture
+#                   report_campaign, which also checks the campaign's own page)
 # The browser test keeps its screenshot in build/test-artifacts/report.png.
 set(report_artifacts ${CMAKE_BINARY_DIR}/test-artifacts)
 set(report_quick_dir ${report_artifacts}/report)
 set(report_refuted_dir ${report_artifacts}/report-refuted)
+set(report_campaign_dir ${report_artifacts}/campaign)
 
 add_test(NAME report_generate_quick
          COMMAND $<TARGET_FILE:auvform> report ${CMAKE_CURRENT_SOURCE_DIR}/short_formation.yaml
                  --quick --out ${report_quick_dir})
+# campaign refuses a directory holding results (they would be resumed): start from none.
+add_test(NAME report_generate_campaign
+         COMMAND sh -c "rm -rf \"$1\" && \"$0\" campaign \"$2\" --out \"$1\""
+                 $<TARGET_FILE:auvform> ${report_campaign_dir} ${CMAKE_CURRENT_SOURCE_DIR}/small_campaign.yaml)
 add_test(NAME report_generate_refuted
          COMMAND $<TARGET_FILE:auvform> report ${CMAKE_CURRENT_SOURCE_DIR}/refuted_core.yaml
-                 --quick --out ${report_refuted_dir})
+                 --quick --campaign ${report_campaign_dir} --out ${report_refuted_dir})
+set_tests_properties(report_generate_campaign PROPERTIES FIXTURES_SETUP report_campaign TIMEOUT 300)
+set_tests_properties(report_generate_refuted PROPERTIES FIXTURES_REQUIRED report_campaign)
 set_tests_properties(report_generate_quick PROPERTIES FIXTURES_SETUP report_quick TIMEOUT 300)
 set_tests_properties(report_generate_refuted PROPERTIES FIXTURES_SETUP report_refuted TIMEOUT 300)
 
@@ -23,7 +32,8 @@ target_compile_definitions(auvform_report_test_support PUBLIC
   AUVFORM_BINARY="$<TARGET_FILE:auvform>"
   AUVFORM_TEST_ARTIFACT_DIR="${report_artifacts}"
   AUVFORM_TEST_REPORT_DIR="${report_quick_dir}"
-  AUVFORM_TEST_REFUTED_REPORT_DIR="${report_refuted_dir}")
+  AUVFORM_TEST_REFUTED_REPORT_DIR="${report_refuted_dir}"
+  AUVFORM_TEST_CAMPAIGN_DIR="${report_campaign_dir}")
 
 # report_test(NAME SOURCES... [FIXTURES f...]): like auvform_add_test, plus the fixtures
 # its discovered test cases require.
@@ -45,7 +55,7 @@ endfunction()
 
 report_test(report_unit_tests
   SOURCES gnuplot_test.cpp staging_dir_test.cpp text_test.cpp report_write_test.cpp report_cli_test.cpp
-          tune_figure_test.cpp)
+          tune_figure_test.cpp campaign_section_test.cpp)
 # One fixture per executable: catch_discover_tests takes one value per property.
 report_test(report_artifact_tests
   SOURCES report_output_test.cpp report_browser_test.cpp

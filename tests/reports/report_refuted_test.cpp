@@ -1,6 +1,7 @@
 // A report with REFUTED verdicts (fixture report_refuted: gains too weak for the
 // disturbance bound) shows each witness and the command that replays it; the missing
-// adversary section names its command.
+// adversary section names its command; given --campaign DIR, the page has the campaign's
+// section and histograms, and the campaign directory its own page.
 #include "report_test_support.hpp"
 
 namespace auvform::report_test {
@@ -65,6 +66,36 @@ TEST_CASE("the adversary section that could not run says why and which command p
   for (const auto& o : report.at("obligations")) {
     if (o.at("id") == "O6") CHECK(o.at("verdict") == "NOT RUN");
   }
+}
+
+TEST_CASE("report --campaign DIR shows the campaign tables and histograms, and the campaign has its own page") {
+  const std::string campaign_dir = AUVFORM_TEST_CAMPAIGN_DIR;
+  const nlohmann::json c = ReadJson(campaign_dir + "/campaign.json");
+  REQUIRE(c.at("counts").at("samples") == 6);
+  CHECK(c.at("torque_limits").at("tau_u") == 300.0);
+  const std::string html = ReadText(kDir + "/index.html");
+  const std::size_t at = html.find("<h2 id=\"campaign\">Campaign</h2>");
+  REQUIRE(at != std::string::npos);
+  const std::string section = html.substr(at, html.find("<h2", at + 10) - at);
+  CHECK(section.find(campaign_dir + "/campaign.json") != std::string::npos);
+  // The worst sample is listed with the command that re-runs it alone.
+  const nlohmann::json& worst = c.at("worst_late_error").at(0);
+  CHECK(section.find(worst.at("rerun").get<std::string>()) != std::string::npos);
+  CHECK(section.find("lyapunov.A_NN") != std::string::npos);
+  for (const char* id : {"campaign-late-error", "campaign-peak-torque", "campaign-saturated-time"}) {
+    INFO(id);
+    CHECK(html.find("<img src=\"figures/" + std::string(id) + ".svg\"") != std::string::npos);
+    CHECK(!ReadText(kDir + "/figures/" + id + ".svg").empty());
+    CHECK(!ReadText(campaign_dir + "/figures/" + id + ".svg").empty());
+  }
+  // The limit is drawn in the torque histogram.
+  CHECK(ReadText(kDir + "/figures/campaign-peak-torque.gp").find("limit 300 N") != std::string::npos);
+  const std::string page = ReadText(campaign_dir + "/index.html");
+  CHECK(page.find("<h1>Campaign: report_test</h1>") != std::string::npos);
+  CHECK(page.find("Throughput") != std::string::npos);
+  CHECK(page.find(worst.at("rerun").get<std::string>()) != std::string::npos);
+  // The reproduce command names the campaign.
+  CHECK(html.find("--campaign " + campaign_dir) != std::string::npos);
 }
 
 }  // namespace report_refuted_test_file
