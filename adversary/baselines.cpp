@@ -1,6 +1,6 @@
 // The derivative-free baselines of the search (theory §7): uniform random search, NLopt's
-// Nelder–Mead (restarted while budget is left) and CRS2, each within the same budget of
-// simulations as Ipopt.
+// Nelder–Mead (restarted while budget is left), CRS2, and the evolutionary ESCH and ISRES,
+// each within the same budget of simulations as Ipopt.
 #include <nlopt.hpp>
 
 #include <algorithm>
@@ -117,6 +117,16 @@ void RunCrs2(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult*
   nlopt::opt opt(nlopt::GN_CRS2_LM, static_cast<unsigned>(problem.size()));
   SetBounds(&opt, problem);
   NloptContext c{tally, out, "crs2", budget, budget, nullptr};
+  out->status = RunNlopt(&opt, &c, x0);
+  out->iterations = 1;
+}
+
+void RunGlobalEvolution(Tally* tally, Optimizer o, long budget, const Eigen::VectorXd& x0, MethodResult* out) {
+  const AdversaryProblem& problem = tally->problem();
+  nlopt::srand(static_cast<unsigned long>(tally->settings().seed));
+  nlopt::opt opt(o == Optimizer::kEsch ? nlopt::GN_ESCH : nlopt::GN_ISRES, static_cast<unsigned>(problem.size()));
+  SetBounds(&opt, problem);
+  NloptContext c{tally, out, OptimizerName(o), budget, budget, nullptr};
   out->status = RunNlopt(&opt, &c, x0);
   out->iterations = 1;
 }

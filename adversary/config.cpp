@@ -113,12 +113,13 @@ const char* ObjectiveName(ObjectiveKind kind) {
     case ObjectiveKind::kMean: return "mean";
     case ObjectiveKind::kTerminal: return "terminal";
     case ObjectiveKind::kPeak: return "peak";
+    case ObjectiveKind::kLate: return "late";
   }
   return "mean";
 }
 
 std::optional<ObjectiveKind> ParseObjective(const std::string& text) {
-  for (ObjectiveKind k : {ObjectiveKind::kMean, ObjectiveKind::kTerminal, ObjectiveKind::kPeak}) {
+  for (ObjectiveKind k : {ObjectiveKind::kMean, ObjectiveKind::kTerminal, ObjectiveKind::kPeak, ObjectiveKind::kLate}) {
     if (text == ObjectiveName(k)) return k;
   }
   return std::nullopt;

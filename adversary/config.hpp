@@ -17,10 +17,12 @@
 namespace auvform {
 namespace adversary {
 
-/// J of theory §7 [m²]: windowed mean of Σ_i‖e_i‖², its value at T_h, or a smooth peak.
-enum class ObjectiveKind { kMean, kTerminal, kPeak };
+/// J of theory §7 [m²]: windowed mean of Σ_i‖e_i‖², its value at T_h, a smooth peak of it,
+/// or the smooth late-error maximum max_i max_n ‖e_i(t_n)‖² over the window (kLate: the
+/// square of the late error a campaign and the report show).
+enum class ObjectiveKind { kMean, kTerminal, kPeak, kLate };
 
-/// "mean", "terminal", "peak".
+/// "mean", "terminal", "peak", "late".
 const char* ObjectiveName(ObjectiveKind kind);
 /// Inverse of ObjectiveName; std::nullopt for any other text.
 std::optional<ObjectiveKind> ParseObjective(const std::string& text);

@@ -124,7 +124,11 @@ void Integrate(const AdversarialSystem<T>& sys, const std::vector<SelectedChanne
   for (long n = n_from;; ++n) {
     const double t = static_cast<double>(n) * in.dt;
     if (objective && objective->InWindow(n)) {
-      objective->Add(n, CalcSquaredFormationError(sys, t, *y));
+      if (objective->PerVehicle()) {
+        for (const T& e2 : CalcSquaredVehicleErrors(sys, t, *y)) objective->AddVehicle(n, e2);
+      } else {
+        objective->Add(n, CalcSquaredFormationError(sys, t, *y));
+      }
     }
     if (n == n_to) break;
     Step(sys, channels, t, in.dt, in.theta_max, y, k, &tmp, &probe, diagnostics);

@@ -108,6 +108,8 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
             {"random_best_J", OrNull(random)},
             {"neldermead_best_J", OrNull(r.Find(Optimizer::kNelderMead))},
             {"crs2_best_J", OrNull(r.Find(Optimizer::kCrs2))},
+            {"esch_best_J", OrNull(r.Find(Optimizer::kEsch))},
+            {"isres_best_J", OrNull(r.Find(Optimizer::kIsres))},
             {"nominal_J", r.nominal_J},
             {"budget_simulations", r.budget_simulations},
             {"gradient_check_max_rel_error",

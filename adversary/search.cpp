@@ -23,6 +23,8 @@ const char* OptimizerName(Optimizer o) {
     case Optimizer::kRandom: return "random";
     case Optimizer::kNelderMead: return "neldermead";
     case Optimizer::kCrs2: return "crs2";
+    case Optimizer::kEsch: return "esch";
+    case Optimizer::kIsres: return "isres";
   }
   return "ipopt";
 }
@@ -246,6 +248,7 @@ void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, 
     if (o == Optimizer::kRandom) detail::RunRandomSearch(&tally, budget, &m);
     if (o == Optimizer::kNelderMead) detail::RunNelderMead(&tally, budget, x0, &m);
     if (o == Optimizer::kCrs2) detail::RunCrs2(&tally, budget, x0, &m);
+    if (o == Optimizer::kEsch || o == Optimizer::kIsres) detail::RunGlobalEvolution(&tally, o, budget, x0, &m);
     m.wall_time = Seconds(t0);
     m.simulations = static_cast<double>(m.evaluations);
     report.methods.push_back(std::move(m));

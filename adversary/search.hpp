@@ -4,7 +4,9 @@
 /// AutoDiff gradients, and at the same measured budget of simulations the baselines that
 /// falsification tools use — uniform random search, NLopt's Nelder–Mead (LN_NELDERMEAD,
 /// restarted from a new seeded point while budget is left) and CRS2 (GN_CRS2_LM) — plus
-/// the scenario's own nominal disturbance.
+/// NLopt's evolution strategy for many variables ESCH (GN_ESCH; on request ISRES, GN_ISRES,
+/// which found less at 52 variables: 0.179 m² against ESCH's 0.214 m² and random's
+/// 0.183 m²), and the scenario's own nominal disturbance.
 ///
 /// Budget accounting: one "simulation" is one double evaluation of J(p). A gradient costs
 /// (mean CPU time of a gradient) / (mean CPU time of a simulation) simulations, measured
@@ -25,8 +27,8 @@
 namespace auvform {
 namespace adversary {
 
-enum class Optimizer { kIpopt, kRandom, kNelderMead, kCrs2 };
-/// "ipopt", "random", "neldermead", "crs2".
+enum class Optimizer { kIpopt, kRandom, kNelderMead, kCrs2, kEsch, kIsres };
+/// "ipopt", "random", "neldermead", "crs2", "esch", "isres".
 const char* OptimizerName(Optimizer o);
 
 /// A line of progress: phase ("ipopt", "random", ...), start k of N (Ipopt), best J so
@@ -39,8 +41,8 @@ struct Progress {
 };
 
 struct SearchSettings {
-  std::vector<Optimizer> optimizers{Optimizer::kIpopt, Optimizer::kRandom,
-                                    Optimizer::kNelderMead, Optimizer::kCrs2};
+  std::vector<Optimizer> optimizers{Optimizer::kIpopt, Optimizer::kRandom, Optimizer::kNelderMead,
+                                    Optimizer::kCrs2, Optimizer::kEsch};
   int starts{2};
   double budget_seconds{22.0};
   std::uint64_t seed{1};

@@ -169,6 +169,8 @@ inline std::mt19937_64 Generator(std::uint64_t seed, std::uint64_t salt) {
 void RunRandomSearch(Tally* tally, long budget, MethodResult* out);
 void RunNelderMead(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out);
 void RunCrs2(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out);
+/// NLopt's GN_ESCH or GN_ISRES (`o`), seeded, from x0, within `budget` simulations.
+void RunGlobalEvolution(Tally* tally, Optimizer o, long budget, const Eigen::VectorXd& x0, MethodResult* out);
 
 }  // namespace detail
 }  // namespace adversary

@@ -67,7 +67,9 @@ void PostStepAll(const FormationController& c, const FleetLayout& layout, VecX<T
 /// J of theory §7 over the window steps n_first..n_last (E_n = Σ_i ‖e_i(t_n)‖² [m²]):
 ///   mean:     (1/T_w) Σ_n w_n E_n dt, trapezoid weights (½ at both ends);
 ///   terminal: E at n_last;
-///   peak:     ((1/N) Σ_n E_n^p)^{1/p}, a smooth lower bound of max_n E_n (N samples).
+///   peak:     ((1/N) Σ_n E_n^p)^{1/p}, a smooth lower bound of max_n E_n (N samples);
+///   late:     ((1/(N n_v)) Σ_n Σ_i E_{i,n}^p)^{1/p} with E_{i,n} = ‖e_i(t_n)‖², a smooth lower
+///             bound of max_i max_n ‖e_i‖² (n_v vehicles; AddVehicle per vehicle).
 template <class T>
 class WindowObjective {
  public:
@@ -75,6 +77,19 @@ class WindowObjective {
       : kind_(kind), exponent_(exponent), first_(n_first), last_(n_last), dt_(dt) {}
 
   bool InWindow(long n) const { return n >= first_ && n <= last_; }
+
+  /// kLate: one vehicle's ‖e_i(t_n)‖² (the other kinds take the fleet's sum through Add).
+  void AddVehicle(long n, const T& e2) {
+    if (!InWindow(n)) return;
+    if (!scaled_) {
+      scale_ = math::Value(e2) > 0 ? math::Value(e2) : 1.0;
+      scaled_ = true;
+    }
+    AddPower(e2);
+    ++terms_;
+  }
+
+  bool PerVehicle() const { return kind_ == ObjectiveKind::kLate; }
 
   void Add(long n, const T& e2) {
     if (!InWindow(n)) return;
@@ -86,15 +101,13 @@ class WindowObjective {
     } else {
       // Scaled by the first sample's value s (a constant): J = s ((1/N) Σ (E/s)^p)^{1/p}.
       if (n == first_) scale_ = math::Value(e2) > 0 ? math::Value(e2) : 1.0;
-      const T ratio = e2 / T(scale_);
-      T power = ratio;
-      for (int k = 1; k < exponent_; ++k) power = power * ratio;
-      sum_ += power;
+      AddPower(e2);
     }
   }
 
   T Result() const {
-    const double count = static_cast<double>(last_ - first_ + 1);
+    const double count = kind_ == ObjectiveKind::kLate ? static_cast<double>(terms_)
+                                                       : static_cast<double>(last_ - first_ + 1);
     if (kind_ == ObjectiveKind::kMean) return sum_ / T(dt_ * static_cast<double>(last_ - first_));
     if (kind_ == ObjectiveKind::kTerminal) return sum_;
     const T mean = sum_ / T(count);
@@ -103,13 +116,34 @@ class WindowObjective {
   }
 
  private:
+  // Scaled by the first sample's value s (a constant): J = s ((1/N) Σ (E/s)^p)^{1/p}.
+  void AddPower(const T& e2) {
+    const T ratio = e2 / T(scale_);
+    T power = ratio;
+    for (int k = 1; k < exponent_; ++k) power = power * ratio;
+    sum_ += power;
+  }
+
   ObjectiveKind kind_;
   int exponent_;
   long first_, last_;
   double dt_;
   double scale_{1.0};
+  bool scaled_{false};
+  long terms_{0};
   T sum_{0.0};
 };
+
+/// ‖e_i‖² at (t, y) of each vehicle of the formation [m²].
+template <class T, class System>
+std::vector<T> CalcSquaredVehicleErrors(const System& sys, double t, const VecX<T>& y) {
+  std::vector<T> out;
+  const ReferenceSample ref = EvalReference(sys.controller().config().reference, t);
+  for (int i = 0; i < sys.vehicle_count(); ++i) {
+    out.push_back(sys.controller().CalcSignals(i, ref, y, sys.layout()).e.squaredNorm());
+  }
+  return out;
+}
 
 /// E = Σ_i ‖e_i‖² at (t, y) over every vehicle of the formation [m²].
 template <class T, class System>

@@ -1,9 +1,10 @@
 // auvform adversary [SCENARIO] [--out DIR] [--starts N] [--budget SECONDS]
-//                   [--objective mean|terminal|peak] [--optimizer ipopt|random|neldermead|crs2|all]
+//                   [--objective mean|terminal|peak|late] [--optimizer ipopt|random|neldermead|crs2|esch|isres|LIST|all]
 // The worst-case disturbance search of theory §7 and obligation O6 (issue 6).
 #include <unistd.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -65,13 +66,28 @@ class ProgressPrinter {
 
 std::vector<Optimizer> ParseOptimizers(const std::string& text) {
   if (text == "all") {
-    return {Optimizer::kIpopt, Optimizer::kRandom, Optimizer::kNelderMead, Optimizer::kCrs2};
+    return {Optimizer::kIpopt, Optimizer::kRandom, Optimizer::kNelderMead, Optimizer::kCrs2, Optimizer::kEsch};
   }
-  for (Optimizer o : {Optimizer::kIpopt, Optimizer::kRandom, Optimizer::kNelderMead,
-                      Optimizer::kCrs2}) {
-    if (text == OptimizerName(o)) return {o};
+  std::vector<Optimizer> out;
+  std::size_t at = 0;
+  while (at <= text.size()) {
+    const std::size_t end = std::min(text.find(',', at), text.size());
+    const std::string name = text.substr(at, end - at);
+    bool known = false;
+    for (Optimizer o : {Optimizer::kIpopt, Optimizer::kRandom, Optimizer::kNelderMead, Optimizer::kCrs2,
+                        Optimizer::kEsch, Optimizer::kIsres}) {
+      if (name == OptimizerName(o)) {
+        if (std::find(out.begin(), out.end(), o) == out.end()) out.push_back(o);
+        known = true;
+      }
+    }
+    if (!known) {
+      throw UsageError("--optimizer: '" + name + "' — expected ipopt, random, neldermead, crs2, esch, isres, a "
+                       "comma-separated list of them, or all");
+    }
+    at = end + 1;
   }
-  throw UsageError("--optimizer: '" + text + "' — expected ipopt, random, neldermead, crs2 or all");
+  return out;
 }
 
 SearchSettings MakeSettings(const AdversaryArgs& args, const AdversaryConfig& c) {
@@ -190,7 +206,7 @@ void RegisterAdversary(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "adversary",
       "Worst-case disturbance search (docs/theory.md §7, O6): Ipopt with exact gradients vs random "
-      "search, Nelder-Mead and CRS2 at equal budget; writes DIR/adversary.json and "
+      "search, Nelder-Mead, CRS2 and ESCH at equal budget; writes DIR/adversary.json and "
       "DIR/worst_disturbance.csv");
   auto args = std::make_shared<AdversaryArgs>();
   cmd->add_option("SCENARIO", args->scenario,
@@ -205,9 +221,10 @@ void RegisterAdversary(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "Search seed (overrides adversary.seed)");
   cmd->add_option("--objective", args->objective, "J of docs/theory.md §7 (overrides adversary.objective)")
-      ->check(CLI::IsMember({"mean", "terminal", "peak"}));
-  cmd->add_option("--optimizer", args->optimizer, "Which search to run")
-      ->check(CLI::IsMember({"ipopt", "random", "neldermead", "crs2", "all"}))
+      ->check(CLI::IsMember({"mean", "terminal", "peak", "late"}));
+  cmd->add_option("--optimizer", args->optimizer,
+                  "Which searches to run: ipopt, random, neldermead, crs2, esch, isres, a comma-separated "
+                  "list (ipopt,esch) or all (ipopt, random, neldermead, crs2, esch)")
       ->capture_default_str();
   cmd->add_flag("--no-gradient-check", args->no_gradient_check,
                 "Skip the AutoDiff vs central-difference check (saves 2n simulations)");

@@ -72,7 +72,7 @@ adversary::AdversaryConfig ReadAdversary(const NodeReader& n, const Scenario& sc
   if (const auto v = n.Find("vehicles")) c.vehicles = ReadVehicles(*v, sc.fleet);
   if (const auto v = n.Find("channels")) c.channels = ReadChannels(*v);
   if (const auto v = n.Find("objective")) {
-    c.objective = *adversary::ParseObjective(v->Choice({"mean", "terminal", "peak"}));
+    c.objective = *adversary::ParseObjective(v->Choice({"mean", "terminal", "peak", "late"}));
   }
   c.peak_exponent = IntegerOr(n, "peak_exponent", 1, 64, c.peak_exponent);
   c.starts = IntegerOr(n, "starts", 1, 1000, c.starts);

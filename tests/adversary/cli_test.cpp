@@ -115,6 +115,19 @@ TEST_CASE("the --optimizer option runs one method at the wall-time budget") {
   const auto replay = RunAuvform("replay '" + scenario + "' '" + dir.path() + "/o/worst_disturbance.csv'", dir);
   CHECK(replay.exit_code == 0);
   CHECK_THAT(replay.out, Contains("(peak)"));
+  // A list of methods, the late-error objective; an unknown name is a usage error.
+  const auto listed = RunAuvform("adversary '" + scenario + "' --optimizer random,esch --budget 0.3 "
+                                 "--objective late --no-gradient-check --out '" + dir.path() + "/l'", dir);
+  INFO(listed.err);
+  REQUIRE(listed.exit_code == 0);
+  const auto l = nlohmann::json::parse(test::ReadText(dir / "l/adversary.json"));
+  CHECK(l["esch_best_J"].is_number());
+  CHECK(l["isres_best_J"].is_null());
+  CHECK(l["config"]["objective"] == "late");
+  CHECK(RunAuvform("replay '" + scenario + "' '" + dir.path() + "/l/worst_disturbance.csv'", dir).exit_code == 0);
+  const auto bad = RunAuvform("adversary '" + scenario + "' --optimizer random,simplex --out '" + dir.path() + "/b'", dir);
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Contains("'simplex'"));
 }
 
 TEST_CASE("the adversary section is checked key by key") {

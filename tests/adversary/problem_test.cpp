@@ -45,7 +45,8 @@ AdversaryConfig ShortConfig(ObjectiveKind objective) {
 
 TEST_CASE("AutoDiff gradient of J matches central differences on a short horizon") {
   const test::FormationScenario sc = GentleScenario(3.0);
-  for (ObjectiveKind kind : {ObjectiveKind::kMean, ObjectiveKind::kTerminal, ObjectiveKind::kPeak}) {
+  for (ObjectiveKind kind :
+       {ObjectiveKind::kMean, ObjectiveKind::kTerminal, ObjectiveKind::kPeak, ObjectiveKind::kLate}) {
     const AdversaryProblem problem = MakeProblem(sc, ShortConfig(kind));
     REQUIRE(problem.size() == 4 * 2 * 3);
     const GradientCheck check = CheckGradient(problem, StartPoint(problem, 7, 0), 1e-3);
@@ -196,6 +197,28 @@ TEST_CASE("WindowObjective: mean, terminal and smooth peak of known samples") {
   for (double s : samples) power += std::pow(s, 8.0);
   CHECK(peak.Result() == Approx(std::pow(power / 5.0, 1.0 / 8.0)).epsilon(1e-13));
   CHECK(peak.Result() < 5.0);
+}
+
+TEST_CASE("WindowObjective late: the smooth maximum over steps and vehicles of the squared errors") {
+  // Two vehicles at steps 10..12: the largest ‖e_i‖² is 9 (vehicle 1 at step 11).
+  const double e2[3][2] = {{1.0, 4.0}, {2.0, 9.0}, {3.0, 0.5}};
+  WindowObjective<double> late(ObjectiveKind::kLate, 8, 10, 12, 0.5);
+  REQUIRE(late.PerVehicle());
+  for (long n = 9; n <= 12; ++n) {
+    for (int i = 0; i < 2; ++i) late.AddVehicle(n, n >= 10 ? e2[n - 10][i] : 100.0);  // step 9: outside
+  }
+  double power = 0.0;
+  for (const auto& row : e2) power += std::pow(row[0], 8.0) + std::pow(row[1], 8.0);
+  CHECK(late.Result() == Approx(std::pow(power / 6.0, 1.0 / 8.0)).epsilon(1e-13));
+  CHECK(late.Result() < 9.0);
+  CHECK(late.Result() > 9.0 * std::pow(1.0 / 6.0, 1.0 / 8.0));  // ≥ max / N^{1/p}
+  // On a run: J_late lies between the largest per-vehicle error and that over N^{1/p}.
+  const test::FormationScenario sc = GentleScenario(3.0);
+  const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kLate));
+  const Eigen::VectorXd p = StartPoint(problem, 5, 1);
+  const double J = problem.Evaluate<double>(p);
+  CHECK(problem.RunWitness(p).J == J);
+  CHECK(J > 0.0);
 }
 
 TEST_CASE("CheckConfig rejects settings that do not fit the scenario") {

@@ -44,8 +44,9 @@ TEST_CASE("every method spends the same measured budget and returns points withi
   s.budget_seconds = 3.0;
   s.max_iter = 8;
   s.seed = 4;
+  s.optimizers.push_back(Optimizer::kIsres);  // the default five, and ISRES on request
   const SearchReport r = RunSearch(problem, s);
-  REQUIRE(r.methods.size() == 4);
+  REQUIRE(r.methods.size() == 6);
   const MethodResult* ipopt = r.Find(Optimizer::kIpopt);
   REQUIRE(ipopt);
   CHECK(ipopt->gradients > 0);
@@ -56,6 +57,12 @@ TEST_CASE("every method spends the same measured budget and returns points withi
   const long budget = static_cast<long>(std::floor(r.budget_simulations));
   CHECK(r.Find(Optimizer::kRandom)->evaluations == budget);
   CHECK(r.Find(Optimizer::kCrs2)->evaluations <= budget);
+  for (Optimizer o : {Optimizer::kEsch, Optimizer::kIsres}) {
+    INFO(OptimizerName(o));
+    REQUIRE(r.Find(o));
+    CHECK(r.Find(o)->evaluations <= budget);
+    CHECK(r.Find(o)->evaluations > budget / 2);  // they spend the budget, not stop early
+  }
   CHECK(r.Find(Optimizer::kNelderMead)->evaluations <= budget);
   CHECK(r.Find(Optimizer::kNelderMead)->evaluations > budget - problem.size() - 2);
   double best = -1.0;
