@@ -39,7 +39,10 @@ double NloptObjective(const std::vector<double>& x, std::vector<double>&, void* 
   c->remaining--;
   double J = -1e300;
   try {
-    J = c->tally->Evaluate(Eigen::Map<const Eigen::VectorXd>(x.data(), x.size()), c->out);
+    // With a rate limit the methods search the box and are scored at its repair, which
+    // respects d̄ and the limit (AdversaryProblem::Repair); without one, Repair is the identity.
+    const Eigen::VectorXd p = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
+    J = c->tally->Evaluate(c->tally->problem().HasRateLimit() ? c->tally->problem().Repair(p) : p, c->out);
   } catch (const SimulationError&) {
   } catch (...) {
     c->error = std::current_exception();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <sstream>
 
@@ -103,6 +104,17 @@ std::optional<ConfigProblem> CheckSettings(const AdversaryConfig& c) {
   if (!(c.parameter_perturbation >= 0) || !(c.parameter_perturbation < 1)) {
     return ConfigProblem{"adversary.parameter_perturbation", "a number in [0, 1) (-)"};
   }
+  if (!c.rate_limit.empty()) {
+    if (c.rate_limit.size() != 5) {
+      return ConfigProblem{"adversary.rate_limit", "5 numbers > 0, one per channel u, v, w, q, r (N/s, N/s, N/s, "
+                                                   "N*m/s, N*m/s)"};
+    }
+    for (double r : c.rate_limit) {
+      if (!(r > 0) || !std::isfinite(r)) {
+        return ConfigProblem{"adversary.rate_limit", "every rate limit must be a finite number > 0 (N/s or N*m/s)"};
+      }
+    }
+  }
   return std::nullopt;
 }
 
@@ -141,6 +153,11 @@ std::vector<int> AdversaryConfig::SelectedVehicles(int vehicle_count) const {
 
 int AdversaryConfig::KnotCount() const {
   return static_cast<int>(std::llround((horizon - start) / knot_dt)) + 1;
+}
+
+double AdversaryConfig::KnotStepLimit(int channel) const {
+  if (rate_limit.empty()) return std::numeric_limits<double>::infinity();
+  return rate_limit.at(static_cast<std::size_t>(channel)) * knot_dt;
 }
 
 std::optional<ConfigProblem> CheckConfig(const AdversaryConfig& config, const Fleet& fleet,

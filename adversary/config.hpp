@@ -46,11 +46,17 @@ struct AdversaryConfig {
   double initial_offset{0.0};
   double parameter_perturbation{0.0};
   bool gradient_check{true};      ///< check ∇J against central differences once
+  /// Optional rate limit of each channel u, v, w, q, r [N/s, N/s, N/s, N·m/s, N·m/s]: the
+  /// searched signal changes by at most rate_limit·Δt_k between two knots, so |dτ_w/dt| ≤
+  /// rate_limit at every time (waves are not arbitrarily fast). Empty: no limit.
+  std::vector<double> rate_limit;
 
   /// The selected vehicles (all when `vehicles` is empty).
   std::vector<int> SelectedVehicles(int vehicle_count) const;
   /// K + 1 control points per selected channel.
   int KnotCount() const;
+  /// The largest change between two knots of channel k [N or N·m]; +∞ without a limit.
+  double KnotStepLimit(int channel) const;
 };
 
 /// A problem with a configuration: the key it concerns ("adversary.horizon") and why.

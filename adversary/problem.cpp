@@ -220,6 +220,53 @@ Eigen::VectorXd AdversaryProblem::Project(const Eigen::VectorXd& p) const {
   return p.cwiseMax(Lower()).cwiseMin(Upper());
 }
 
+Eigen::VectorXd AdversaryProblem::Repair(const Eigen::VectorXd& p) const {
+  Eigen::VectorXd q = Project(p);
+  if (!HasRateLimit()) return q;
+  const int knots = config_.KnotCount();
+  for (const SelectedChannel& c : channels_) {
+    const double step = config_.KnotStepLimit(c.channel);
+    for (int j = 1; j < knots; ++j) {
+      const double prev = q[c.offset + j - 1];
+      q[c.offset + j] = std::min(std::max(q[c.offset + j], std::max(-c.bound, prev - step)), std::min(c.bound, prev + step));
+    }
+  }
+  return q;
+}
+
+int AdversaryProblem::RateRows() const {
+  return HasRateLimit() ? static_cast<int>(channels_.size()) * (config_.KnotCount() - 1) : 0;
+}
+
+Eigen::VectorXd AdversaryProblem::KnotSteps(const Eigen::VectorXd& p) const {
+  Eigen::VectorXd d(RateRows());
+  int row = 0;
+  for (const SelectedChannel& c : channels_) {
+    for (int j = 1; j < config_.KnotCount() && HasRateLimit(); ++j) d[row++] = p[c.offset + j] - p[c.offset + j - 1];
+  }
+  return d;
+}
+
+bool AdversaryProblem::WithinLimits(const Eigen::VectorXd& p) const {
+  if (p.size() != size()) return false;
+  for (int j = 0; j < size(); ++j) {
+    if (!(p[j] >= variables_[static_cast<std::size_t>(j)].lower && p[j] <= variables_[static_cast<std::size_t>(j)].upper)) {
+      return false;
+    }
+  }
+  if (!HasRateLimit()) return true;
+  const Eigen::VectorXd d = KnotSteps(p);
+  int row = 0;
+  for (const SelectedChannel& c : channels_) {
+    const double step = config_.KnotStepLimit(c.channel);
+    for (int j = 1; j < config_.KnotCount(); ++j, ++row) {
+      // Repair's clamp to prev ± step is exact up to the rounding of prev ± step.
+      if (!(std::fabs(d[row]) <= step * (1.0 + 1e-12))) return false;
+    }
+  }
+  return true;
+}
+
 template <class T>
 AdversarySource<T> AdversaryProblem::MakeSource(const VecX<T>& p, bool nominal) const {
   AdversarySource<T> s;

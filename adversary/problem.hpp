@@ -89,6 +89,18 @@ class AdversaryProblem {
   Eigen::VectorXd Upper() const;
   /// Clamps p into [Lower, Upper].
   Eigen::VectorXd Project(const Eigen::VectorXd& p) const;
+  /// With a rate limit: p clamped into the box, then each channel's knots in order clamped
+  /// to within KnotStepLimit of the previous one (always possible: the previous knot is in
+  /// both ranges), so the result respects d̄ and the rate limit. Without one: Project(p).
+  /// What the derivative-free baselines evaluate, and Ipopt's start points.
+  Eigen::VectorXd Repair(const Eigen::VectorXd& p) const;
+  /// Whether p is in the box and every knot step within its limit.
+  bool WithinLimits(const Eigen::VectorXd& p) const;
+  bool HasRateLimit() const { return !config_.rate_limit.empty(); }
+  /// The knot steps p_{j+1} − p_j of every selected channel, in the order of p: what the
+  /// rate limit bounds by ±KnotStepLimit (RateRows() of them).
+  Eigen::VectorXd KnotSteps(const Eigen::VectorXd& p) const;
+  int RateRows() const;
 
   /// J(p) [m²]. Throws SimulationError when the run stops (pitch guard, non-finite state).
   template <class T>

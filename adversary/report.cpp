@@ -29,7 +29,9 @@ Json ConfigJson(const AdversaryProblem& problem, const SearchSettings& settings)
           {"seed", settings.seed}, {"initial_offset", c.initial_offset},
           {"parameter_perturbation", c.parameter_perturbation}, {"optimizers", optimizers},
           {"decision_variables", problem.size()},
-          {"prefix_cached", !problem.SearchesFromZero()}};
+          {"prefix_cached", !problem.SearchesFromZero()},
+          {"rate_limit", c.rate_limit.empty() ? Json(nullptr) : Json(c.rate_limit)},
+          {"rate_limit_unit", "N/s, N/s, N/s, N*m/s, N*m/s (u, v, w, q, r)"}};
 }
 
 Json MethodJson(const MethodResult& m, double random_best) {

@@ -114,11 +114,35 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
   const SearchSettings& s = tally->settings();
   IpoptStart start;
   start.index = k;
-  start.x0 = StartPoint(problem, s.seed, k);
+  start.x0 = problem.Repair(StartPoint(problem, s.seed, k));
   optim::Problem nlp;
   nlp.lower = Eigen::VectorXd::Constant(problem.size(), -1.0);
   nlp.upper = Eigen::VectorXd::Constant(problem.size(), 1.0);
   nlp.x0 = (start.x0 - scaling.mid).cwiseQuotient(scaling.half);
+  if (problem.HasRateLimit()) {
+    // p_{j+1} − p_j within ±rate·Δt_k: linear in z (p = mid + half ∘ z inside the box).
+    const int m = problem.RateRows();
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(problem.size());
+    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(m, problem.size());
+    Eigen::VectorXd limit(m);
+    int row = 0;
+    for (const SelectedChannel& c : problem.channels()) {
+      for (int j = 1; j < problem.config().KnotCount(); ++j, ++row) {
+        jac(row, c.offset + j) = scaling.half[c.offset + j];
+        jac(row, c.offset + j - 1) = -scaling.half[c.offset + j - 1];
+        limit[row] = problem.config().KnotStepLimit(c.channel);
+      }
+    }
+    optim::Constraints g;
+    g.count = m;
+    g.value = [&problem, &scaling](const Eigen::VectorXd& z, Eigen::VectorXd* out) {
+      *out = problem.KnotSteps(scaling.mid + scaling.half.cwiseProduct(z));
+    };
+    g.jacobian = [jac](const Eigen::VectorXd&, Eigen::MatrixXd* out) { *out = jac; };
+    nlp.constraints = g;
+    nlp.g_lower = -limit;
+    nlp.g_upper = limit;
+  }
   nlp.objective.value = [&](const Eigen::VectorXd& z) {
     try {
       return -tally->Evaluate(scaling.ToP(z, problem), method) / scaling.scale;
@@ -144,6 +168,18 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
   options.on_iteration = [&](int, double) { tally->Report("ipopt", k + 1, s.starts, eta()); };
   start.result = optim::Solve(nlp, options);
   start.best_J = start.result.has_best ? -start.result.best_objective * scaling.scale : 0.0;
+  if (problem.HasRateLimit()) {
+    // Ipopt satisfies the limits to its tolerance only: its best point, repaired into them
+    // exactly, is the start's result (one more simulation).
+    const Eigen::VectorXd& z = start.result.has_best ? start.result.best_x : start.result.x;
+    start.best_J = 0.0;
+    if (z.size() == problem.size()) {
+      try {
+        start.best_J = tally->Evaluate(problem.Repair(scaling.ToP(z, problem)), method);
+      } catch (const SimulationError&) {
+      }
+    }
+  }
   if (!options.output_file.empty()) *log += TakeLog(options.output_file, k + 1);
   return start;
 }
@@ -234,7 +270,7 @@ void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, 
                                     : 0.0;
   }
   const long budget = static_cast<long>(std::floor(report.budget_simulations));
-  const Eigen::VectorXd x0 = StartPoint(problem, settings.seed, 0);
+  const Eigen::VectorXd x0 = problem.Repair(StartPoint(problem, settings.seed, 0));
   long baselines_left = 0;
   for (Optimizer o : settings.optimizers) baselines_left += o == Optimizer::kIpopt ? 0 : 1;
   for (Optimizer o : settings.optimizers) {
@@ -265,7 +301,7 @@ SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& se
   } catch (const Interrupted&) {  // Ctrl-C: keep the best point seen so far (issue 8)
     report.interrupted = true;
   }
-  const Eigen::VectorXd x0 = StartPoint(problem, settings.seed, 0);
+  const Eigen::VectorXd x0 = problem.Repair(StartPoint(problem, settings.seed, 0));
   report.best_method = tally.best_method();
   report.best_J = tally.best_J();
   report.best_p = tally.best_p().size() ? problem.Project(tally.best_p()) : x0;

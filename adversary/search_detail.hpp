@@ -51,6 +51,8 @@ class Tally {
     evaluation_time_ += Seconds(t0);
     evaluation_cpu_ += ThreadCpuSeconds() - c0;
     timed_evaluations_++;
+    // With a rate limit, Ipopt's iterates may step outside it: such a point is no result.
+    if (problem_.HasRateLimit() && !problem_.WithinLimits(p)) return J;
     if (method && J > method->best_J) {  // methods start at best_J = −∞
       method->best_J = J;
       method->best_p = p;
@@ -122,14 +124,15 @@ class Tally {
            (evaluation_cpu_ / static_cast<double>(timed_evaluations_));
   }
 
-  /// A uniform point of the box from generator `rng`.
+  /// A uniform point of the box from generator `rng`, repaired into the rate limit
+  /// (AdversaryProblem::Repair) when there is one.
   Eigen::VectorXd RandomPoint(std::mt19937_64* rng) const {
     const Eigen::VectorXd lo = problem_.Lower(), hi = problem_.Upper();
     Eigen::VectorXd p(lo.size());
     for (Eigen::Index j = 0; j < p.size(); ++j) {
       p[j] = std::uniform_real_distribution<double>(lo[j], hi[j])(*rng);
     }
-    return p;
+    return problem_.Repair(p);
   }
 
   const AdversaryProblem& problem() const { return problem_; }

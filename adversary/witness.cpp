@@ -278,6 +278,15 @@ Eigen::VectorXd ReadWitness(const AdversaryProblem& problem, const std::string& 
                                                  " " + kDisturbanceUnits[ch.channel]);
       }
       p[ch.offset + j] = v;
+      // The scenario's rate limit (adversary.rate_limit): the step from the previous knot.
+      const double step = c.KnotStepLimit(ch.channel);
+      if (j > 0 && !(std::fabs(v - p[ch.offset + j - 1]) <= step * (1.0 + 1e-12))) {
+        Fail(csv_path, line_no, cols[k + 1], columns[k + 1] + " changes by " + Short(v - p[ch.offset + j - 1]) +
+                                                 " since the previous knot, more than the rate limit allows (" +
+                                                 Short(c.rate_limit[static_cast<std::size_t>(ch.channel)]) + " " +
+                                                 kDisturbanceUnits[ch.channel] + "/s x " + Short(c.knot_dt) + " s = " +
+                                                 Short(step) + " " + kDisturbanceUnits[ch.channel] + ")");
+      }
     }
   }
   if (line_no - 1 < knots) {

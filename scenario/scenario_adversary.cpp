@@ -62,7 +62,7 @@ adversary::AdversaryConfig ReadAdversary(const NodeReader& n, const Scenario& sc
   if (!n.IsMap()) n.Fail("a mapping with start, horizon, knot_dt, window, vehicles, ...");
   n.CheckKeys({"start", "horizon", "knot_dt", "window", "vehicles", "channels", "objective",
                "peak_exponent", "starts", "budget", "max_iter", "seed", "initial_offset",
-               "parameter_perturbation", "gradient_check"});
+               "parameter_perturbation", "gradient_check", "rate_limit"});
   adversary::AdversaryConfig c;
   c.seed = sc.seed;
   c.start = NumberOr(n, "start", NonNegative("s"), c.start);
@@ -86,6 +86,7 @@ adversary::AdversaryConfig ReadAdversary(const NodeReader& n, const Scenario& sc
   c.parameter_perturbation =
       NumberOr(n, "parameter_perturbation", fraction, c.parameter_perturbation);
   if (const auto v = n.Find("gradient_check")) c.gradient_check = v->Bool();
+  if (const auto v = n.Find("rate_limit")) c.rate_limit = v->Numbers(Positive("N/s, N/s, N/s, N·m/s, N·m/s"), 5);
   if (const auto problem = adversary::CheckConfig(c, sc.fleet, sc.integrator)) {
     const std::string key = problem->key.substr(problem->key.find('.') + 1);
     if (problem->key.rfind("adversary.", 0) == 0) {

@@ -78,8 +78,8 @@ vehicles:
 # default is sized to fit 120 s on the 2-core machine, measured (issue 6): one double
 # simulation of the 12 s segment costs ~13 ms CPU; one AutoDiff pass (8 directions) ~11-14
 # simulations, ~90 % of it in the NN (253 estimate states per vehicle carrying 8
-# derivatives through the tuning laws); the whole run takes about 4 x budget + 5 s (the three
-# baselines get Ipopt's simulations). So the adversary acts where it matters: the
+# derivatives through the tuning laws); the whole run takes about 5 x budget + 14 s (the four
+# baselines get Ipopt's simulations; 124 s with budget 22, so 20 since ESCH joined them). So the adversary acts where it matters: the
 # formation converges under the scenario's own disturbance until `start`, then the search's
 # piecewise-linear surge disturbance (the channel with the largest bound, 15 N of the
 # 15.8 N F_dist bound of docs/theory.md §3) acts on every vehicle, and J averages sum_i |e_i|^2
@@ -96,10 +96,11 @@ adversary:
   vehicles: all                # or a list of names / indices
   channels: [u]                # among u, v, w, q, r; the others keep the scenario's disturbance
   objective: mean              # mean | terminal | peak (smooth p-norm over the window's steps)
+                               #   | late (smooth max over steps and vehicles of |e_i|^2)
   peak_exponent: 8             # p of the smooth peak
   starts: 1                    # seeded Ipopt starts (more: --starts N)
-  budget: 22                   # s of wall time for all Ipopt starts; each baseline (random,
-                               #   Nelder-Mead, CRS2) then gets the same measured simulations
+  budget: 20                   # s of wall time for all Ipopt starts; each baseline (random,
+                               #   Nelder-Mead, CRS2, ESCH) then gets the same measured simulations
   max_iter: 60                 # Ipopt iterations per start
   seed: 1                      # starts and baselines
   initial_offset: 0            # m, optional |offset| of each selected initial centre (0: off)

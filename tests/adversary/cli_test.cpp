@@ -3,6 +3,8 @@
 // `adversary:` section of a scenario.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "tests/common/cli_support.hpp"
@@ -130,6 +132,36 @@ TEST_CASE("the --optimizer option runs one method at the wall-time budget") {
   CHECK_THAT(bad.err, Contains("'simplex'"));
 }
 
+TEST_CASE("with adversary.rate_limit the witness respects it, and one that does not is rejected") {
+  TempDir dir;
+  const std::string scenario = dir / "rate.yaml";
+  test::WriteText(scenario, Scenario(kSearch + "  rate_limit: [4, 5, 5, 2, 0.5]\n"));
+  const auto run = RunAuvform("adversary '" + scenario + "' --optimizer ipopt,random --budget 0.5 --no-gradient-check "
+                              "--out '" + dir.path() + "/o'", dir);
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const auto j = nlohmann::json::parse(test::ReadText(dir / "o/adversary.json"));
+  CHECK(j["config"]["rate_limit"][0] == 4.0);
+  const std::string csv = dir / "o/worst_disturbance.csv";
+  auto lines = test::Lines(test::ReadText(csv));
+  REQUIRE(lines.size() >= 3);
+  // Knot to knot (0.5 s) the surge may change by 2 N at most.
+  for (std::size_t i = 2; i < lines.size(); ++i) {
+    const double now = std::stod(lines[i].substr(lines[i].find(',') + 1));
+    const double before = std::stod(lines[i - 1].substr(lines[i - 1].find(',') + 1));
+    CHECK(std::fabs(now - before) <= 2.0 * (1.0 + 1e-12));
+  }
+  CHECK(RunAuvform("replay '" + scenario + "' '" + csv + "'", dir).exit_code == 0);
+  const double first = std::stod(lines[1].substr(lines[1].find(',') + 1));
+  lines[2] = "2.5," + std::to_string(first > 0 ? first - 3.0 : first + 3.0) + lines[2].substr(lines[2].find(',', 4));
+  std::string text;
+  for (const auto& l : lines) text += l + "\n";
+  test::WriteText(csv, text);
+  const auto bad = RunAuvform("replay '" + scenario + "' '" + csv + "'", dir);
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Contains("worst_disturbance.csv:3:") && Contains("more than the rate limit allows"));
+}
+
 TEST_CASE("the adversary section is checked key by key") {
   TempDir dir;
   const std::string scenario = dir / "bad.yaml";
@@ -146,6 +178,14 @@ TEST_CASE("the adversary section is checked key by key") {
   run = RunAuvform("validate '" + scenario + "'", dir);
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Contains("budgte"));
+  test::WriteText(scenario, Scenario("adversary:\n  start: 1\n  horizon: 3\n  window: 1\n  rate_limit: [1, 1, 1, 0, 1]\n"));
+  run = RunAuvform("validate '" + scenario + "'", dir);
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Contains("adversary.rate_limit"));
+  test::WriteText(scenario, Scenario("adversary:\n  start: 1\n  horizon: 3\n  window: 1\n  rate_limit: [1, 1]\n"));
+  run = RunAuvform("validate '" + scenario + "'", dir);
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Contains("adversary.rate_limit"));
   // No section: the defaults (horizon 80 s) do not fit a 3 s scenario.
   test::WriteText(scenario, Scenario(""));
   run = RunAuvform("adversary '" + scenario + "' --out '" + dir.path() + "/x'", dir);

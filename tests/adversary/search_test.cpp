@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 
 #include "tests/controller/default_scenario.hpp"
 #include "adversary/report.hpp"
@@ -155,5 +156,56 @@ TEST_CASE("the comparison table divides by the random search's J, or shows '-' w
 }
 
 }  // namespace search_test_file
+TEST_CASE("with a rate limit every method returns a disturbance within d_bar and the limit at every time") {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  AdversaryConfig c;
+  c.start = 1.0;
+  c.horizon = 3.0;
+  c.knot_dt = 0.25;
+  c.window = 1.0;
+  c.vehicles = {0, 1};
+  c.channels = {0, 4};  // u (d̄ 15 N) and r (2 N·m)
+  c.rate_limit = {8.0, 5.0, 5.0, 2.0, 1.0};  // N/s: 2 N per knot on u, 0.25 N·m on r
+  const AdversaryProblem problem(sc.fleet, sc.formation, test::DefaultIntegrator(3.0), c);
+  REQUIRE(problem.HasRateLimit());
+  REQUIRE(problem.RateRows() == 4 * 8);
+  // Repair: idempotent, inside the box and the limit, the identity on a point already in.
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd p(problem.size());
+    for (Eigen::Index j = 0; j < p.size(); ++j) p[j] = std::uniform_real_distribution<double>(-40.0, 40.0)(rng);
+    const Eigen::VectorXd q = problem.Repair(p);
+    CHECK(problem.WithinLimits(q));
+    CHECK(problem.Repair(q) == q);
+    CHECK_FALSE(problem.WithinLimits(p));
+  }
+  SearchSettings s;
+  s.optimizers.push_back(Optimizer::kIsres);
+  s.starts = 1;
+  s.budget_seconds = 2.0;
+  s.max_iter = 6;
+  s.seed = 9;
+  s.gradient_check = false;
+  const SearchReport r = RunSearch(problem, s);
+  REQUIRE(r.methods.size() == 6);
+  for (const MethodResult& m : r.methods) {
+    INFO(OptimizerName(m.optimizer));
+    REQUIRE(m.best_p.size() == problem.size());
+    CHECK(problem.WithinLimits(m.best_p));
+    search_test_file::CheckWithinBounds(problem, m.best_p);
+    CHECK(problem.Evaluate<double>(m.best_p) == m.best_J);
+  }
+  CHECK(problem.WithinLimits(r.best_p));
+  // |dτ/dt| ≤ rate at every half step: the signal is linear between knots.
+  const double dt = problem.integrator().dt;
+  for (int ch = 0; ch < static_cast<int>(problem.channels().size()); ++ch) {
+    const double rate = c.rate_limit[static_cast<std::size_t>(problem.channels()[ch].channel)];
+    for (double t = c.start; t + 0.5 * dt <= c.horizon; t += 0.5 * dt) {
+      const double slope = (problem.ChannelValue(r.best_p, ch, t + 0.5 * dt) - problem.ChannelValue(r.best_p, ch, t)) / (0.5 * dt);
+      REQUIRE(std::fabs(slope) <= rate * (1.0 + 1e-9));
+    }
+  }
+}
+
 }  // namespace adversary
 }  // namespace auvform

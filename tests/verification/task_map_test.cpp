@@ -108,12 +108,12 @@ TEST_CASE("a task map that runs the groups in reverse gives the single-process c
 #ifdef AUVFORM_TEST_MPIRUN
 TEST_CASE("mpirun -np 2 verifies a heterogeneous fleet as one process does", "[verification][mpi][cli]") {
   const test::TempDir dir;
-  const std::string fleet = WriteFleet(dir, 4);
+  const std::string fleet = WriteFleet(dir, 3);
   const test::CommandResult single =
       test::RunAuvform("verify '" + fleet + "' --budget 600 --out '" + (dir / "single") + "'", dir);
   INFO(single.err);
   REQUIRE(single.exit_code == 0);
-  CHECK_THAT(single.err, Catch::Matchers::Contains("(4 vehicle groups)"));
+  CHECK_THAT(single.err, Catch::Matchers::Contains("(3 vehicle groups)"));
   const nlohmann::json reference = WithoutTimes(nlohmann::json::parse(test::ReadText(dir / "single/certificate.json")));
   const std::string root = ::geteuid() == 0 ? " --allow-run-as-root" : "";
   for (int np : {2}) {
