@@ -43,7 +43,7 @@ std::vector<VerdictRow> CollectAdversaryVerdicts(const ReportData& data) {
   row.arithmetic = o6.arithmetic;
   row.hypothesis = o6.hypothesis;
   row.method = "worst case of a budgeted search (Ipopt multi-start with exact AutoDiff gradients; random, "
-               "Nelder-Mead and CRS2 at the same budget) against the envelope bound B of §5";
+               "Nelder-Mead, CRS2 and ESCH at the same budget) against the envelope bound B of §5";
   row.seconds = r.value("wall_time", 0.0);
   row.margin = has_bound ? o6.margin : kNaN;
   row.margin_unit = "m² (B − J*)";
@@ -92,16 +92,6 @@ std::vector<TightnessRow> CollectAdversaryTightness(const ReportData& data) {
 
 namespace {
 
-/// "N", "N·m" or "N or N·m" for the searched channels.
-std::string ChannelUnit(const AdversarySection& a) {
-  bool all_force = true, all_moment = true;
-  for (const auto& label : a.channel_labels) {
-    all_force = all_force && label.find("[N]") != std::string::npos;
-    all_moment = all_moment && label.find("[N·m]") != std::string::npos;
-  }
-  return all_force ? "N" : all_moment ? "N·m" : "N or N·m";
-}
-
 /// t, then per channel nominal and worst value, then Σ_i‖e_i‖² nominal and worst.
 std::string DisturbanceData(const AdversarySection& a) {
   DataWriter w("t[s] then per channel nominal, worst; then sum_i||e_i||^2[m^2] nominal, worst");
@@ -118,19 +108,30 @@ std::string DisturbanceData(const AdversarySection& a) {
   return w.text();
 }
 
-/// Nominal (dotted) and worst (solid) per channel, and the bounds ±d̄.
-std::string ChannelPlots(const AdversarySection& a, double bound, const std::string& unit) {
-  std::string top;
+/// The panel of channel `kind` (u, v, w, q, r): nominal (dotted) and worst (solid) of every
+/// vehicle searched on it, and its bounds ±d̄ (the largest over those vehicles).
+std::string ChannelPanel(const AdversarySection& a, int kind) {
+  static const char* const kNames[5] = {"u", "v", "w", "q", "r"};
+  const std::string unit = kind < 3 ? "N" : "N·m";
+  double bound = 0.0;
+  std::string plot;
+  int shown = 0;
   for (std::size_t c = 0; c < a.channel_labels.size(); ++c) {
-    const std::string color = VehicleColor(static_cast<int>(c));
-    top += std::string(c ? ", \\\n  " : "") + "'disturbance.dat' using 1:" + std::to_string(2 + 2 * c) +
-           " with lines lw 1 dt 3 lc rgb '" + color + "' title 'nominal " + a.channel_labels[c] +
-           "', \\\n  'disturbance.dat' using 1:" + std::to_string(3 + 2 * c) + " with lines lw 2 lc rgb '" + color +
-           "' title 'worst case " + a.channel_labels[c] + "'";
+    if (a.channel_kinds[c] != kind) continue;
+    bound = std::max(bound, a.channel_bounds[c]);
+    const std::string color = VehicleColor(shown++);
+    plot += std::string(plot.empty() ? "" : ", \\\n  ") + "'disturbance.dat' using 1:" + std::to_string(2 + 2 * c) +
+            " with lines lw 1 dt 3 lc rgb '" + color + "' title " + Enh("nominal " + a.channel_labels[c]) +
+            ", \\\n  'disturbance.dat' using 1:" + std::to_string(3 + 2 * c) + " with lines lw 2 lc rgb '" + color +
+            "' title " + Enh("worst " + a.channel_labels[c]);
   }
-  return top + ", \\\n  " + Num(bound, 10) + " with lines lw 1.2 dt 2 lc rgb '#b2182b' title " +
-         Enh("bounds ±d̄ = ±" + Num(bound) + " " + unit) + ", \\\n  " + Num(-bound, 10) +
-         " with lines lw 1.2 dt 2 lc rgb '#b2182b' notitle";
+  const std::string ylabel = "τ_{w," + std::string(kNames[kind]) + "} [" + unit + "]";
+  return "set title " + Enh("channel " + std::string(kNames[kind]) + ": the adversary acts on [" + Num(a.attack_start) +
+                            ", " + Num(a.horizon) + "] s; grey: the window of J") +
+         " font ',11'\nset ylabel " + Enh(ylabel) + "\nset yrange [" + Num(-1.25 * bound, 8) + ":" +
+         Num(1.25 * bound, 8) + "]\nplot " + plot + ", \\\n  " + Num(bound, 10) +
+         " with lines lw 1.2 dt 2 lc rgb '#b2182b' title " + Enh("bounds ±d̄ = ±" + Num(bound) + " " + unit) +
+         ", \\\n  " + Num(-bound, 10) + " with lines lw 1.2 dt 2 lc rgb '#b2182b' notitle\n";
 }
 
 }  // namespace
@@ -145,36 +146,38 @@ FigureSlot MakeDisturbanceFigure(const ReportData& data) {
   Figure f;
   f.id = slot.id;
   f.title = "Worst-case disturbance found by the adversary (docs/theory.md §7) and the errors it causes";
-  const std::string unit = ChannelUnit(a);
-  const std::string ylabel = "τ_w [" + unit + "]";
-  f.axis_labels = {"t [s]", ylabel, "Σ_i ‖e_i‖^2 [m^2]"};
+  std::vector<int> kinds;  // the searched channels u..r, one panel each
+  for (int k = 0; k < 5; ++k) {
+    if (std::find(a.channel_kinds.begin(), a.channel_kinds.end(), k) != a.channel_kinds.end()) kinds.push_back(k);
+  }
+  static const char* const kNames[5] = {"u", "v", "w", "q", "r"};
+  f.axis_labels = {"t [s]"};  // as each panel draws them (ChannelPanel)
+  for (int k : kinds) f.axis_labels.push_back("τ_{w," + std::string(kNames[k]) + "} [" + (k < 3 ? "N" : "N·m") + "]");
+  f.axis_labels.push_back("Σ_i ‖e_i‖^2 [m^2]");
   f.width = 1000;
-  f.height = 860;
+  f.height = 330 * static_cast<int>(kinds.size() + 1) + 100;
   f.data_files.push_back({"disturbance.dat", DisturbanceData(a)});
   const std::size_t nc = a.channel_labels.size();
   const std::string window = "set object 1 rect from " + Num(a.window_start, 8) + ", graph 0 to " + Num(a.horizon, 8) +
                              ", graph 1 behind fc rgb '#e8e8e8' fs solid 1.0 noborder\n";
-  double bound = 0.0;
-  for (const double b : a.channel_bounds) bound = std::max(bound, b);
-  const std::string top = ChannelPlots(a, bound, unit);
   const std::string e0 = std::to_string(2 + 2 * nc), e1 = std::to_string(3 + 2 * nc);
   // From as long before the attack as the attack lasts (at least 20 s shown).
   const double x0 = std::max(0.0, std::min(a.attack_start - (a.horizon - a.attack_start), a.horizon - 20.0));
-  f.script = "set multiplot layout 2,1 title " + Enh(f.title) + " font ',13'\nset xlabel 't [s]'\nset grid\n"
-             "set key outside right top box opaque font ',10'\nset lmargin 12\nset rmargin 36\n"
-             "set xrange [" + Num(x0, 8) + ":" + Num(a.horizon, 8) + "]\n" + window +
-             "set title " + Enh("disturbance: the adversary acts on [" + Num(a.attack_start) + ", " + Num(a.horizon) +
-                                   "] s; grey: the window of J") + " font ',11'\n"
-             "set ylabel " + Enh(ylabel) + "\nset yrange [" + Num(-1.25 * bound, 8) + ":" + Num(1.25 * bound, 8) + "]\n"
-             "plot " + top + "\nset title 'the formation error it causes' font ',11'\nset ylabel 'Σ_i ‖e_i‖^2 [m^2]'\n"
-             "set autoscale y\nset logscale y\nset format y '10^{%L}'\n"
-             "plot 'disturbance.dat' using 1:" + e0 + " with lines lw 1.5 lc rgb '#0072B2' title 'nominal disturbance', \\\n"
-             "  'disturbance.dat' using 1:" + e1 + " with lines lw 2 lc rgb '#b2182b' title 'worst case found'\nunset multiplot\n";
+  f.script = "set multiplot layout " + std::to_string(kinds.size() + 1) + ",1 title " + Enh(f.title) +
+             " font ',13'\nset xlabel 't [s]'\nset grid\n"
+             "set key outside right top box opaque font ',9'\nset lmargin 12\nset rmargin 40\n"
+             "set xrange [" + Num(x0, 8) + ":" + Num(a.horizon, 8) + "]\n" + window;
+  for (int k : kinds) f.script += ChannelPanel(a, k);
+  f.script += "set title 'the formation error it causes' font ',11'\nset ylabel 'Σ_i ‖e_i‖^2 [m^2]'\n"
+              "set autoscale y\nset logscale y\nset format y '10^{%L}'\n"
+              "plot 'disturbance.dat' using 1:" + e0 + " with lines lw 1.5 lc rgb '#0072B2' title 'nominal disturbance', \\\n"
+              "  'disturbance.dat' using 1:" + e1 + " with lines lw 2 lc rgb '#b2182b' title 'worst case found'\nunset multiplot\n";
   const double j_star = a.o6.J;
-  f.caption = "Top: the disturbance channels the adversary searched (docs/theory.md §7), the scenario's own signal "
-              "(dotted) and the worst case found (solid, piecewise linear between its control points, "
-              "within ±d̄). Bottom: the sum over vehicles of the squared formation error under each. The "
-              "objective J is the mean of that sum over the grey window; J* = " + Num(j_star) +
+  f.caption = "One panel per disturbance channel the adversary searched (docs/theory.md §7): each searched "
+              "vehicle's own signal (dotted) and the worst case found (solid, piecewise linear between its control "
+              "points, within ±d̄ of that channel and its unit). Bottom: the sum over vehicles of the squared "
+              "formation error under each. J (" + HtmlEscape(a.result.value("config", json::object()).value("objective", std::string("mean"))) +
+              ") is taken over the grey window; J* = " + Num(j_star) +
               " m². Before the attack both runs coincide (the figure starts " + Num(a.attack_start - x0) +
               " s before it).";
   f.source = "worst_disturbance.csv (the witness) re-simulated with the trajectory recorder; nominal: trajectory.csv";

@@ -79,6 +79,7 @@ void FillSeries(const ReportData& data, const adv::AdversaryProblem& problem, co
     out->channel_labels.push_back(EnhancedLiteral(veh.name) + " τ_{w," + kDisturbanceNames[ch.channel] + "} [" +
                                   (ch.channel < 3 ? "N" : "N·m") + "]");
     out->channel_bounds.push_back(ch.bound);
+    out->channel_kinds.push_back(ch.channel);
     std::vector<double> nominal_values, worst_values;
     for (const double t : out->t) {
       nominal_values.push_back(veh.disturbance.channel[ch.channel].Eval(t));

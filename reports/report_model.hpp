@@ -61,6 +61,7 @@ struct AdversarySection {
   std::vector<std::string> channel_labels;
   std::vector<std::vector<double>> nominal_channel, worst_channel;  ///< [channel][sample]
   std::vector<double> channel_bounds;            ///< d̄ per searched channel
+  std::vector<int> channel_kinds;                ///< its channel 0..4 = u, v, w, q, r
   std::vector<double> nominal_error, worst_error;  ///< Σ_i ‖e_i‖² [m²]
   double window_start{0.0}, horizon{0.0}, attack_start{0.0};  ///< [s]
 };
