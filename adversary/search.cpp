@@ -115,6 +115,15 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
   IpoptStart start;
   start.index = k;
   start.x0 = problem.Repair(StartPoint(problem, s.seed, k));
+  if (problem.HasRateLimit()) {
+    // Ipopt first pushes x0 off the bounds (bound_push), which may break the rate limit, and
+    // its iterates meet the limit only to its tolerance: the start point itself, within the
+    // limit, is evaluated first so that every start has a result.
+    try {
+      tally->Evaluate(start.x0, method);
+    } catch (const SimulationError&) {
+    }
+  }
   optim::Problem nlp;
   nlp.lower = Eigen::VectorXd::Constant(problem.size(), -1.0);
   nlp.upper = Eigen::VectorXd::Constant(problem.size(), 1.0);
@@ -187,12 +196,13 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
 void RunIpopt(Tally* tally, SearchReport* report, MethodResult* method) {
   const SearchSettings& s = tally->settings();
   const AdversaryProblem& problem = tally->problem();
-  const auto t0 = Clock::now();
   Scaling scaling;
   scaling.mid = 0.5 * (problem.Upper() + problem.Lower());
   scaling.half = 0.5 * (problem.Upper() - problem.Lower());
   Eigen::VectorXd reference = report->check.autodiff;  // ∇J at start 0's point
   if (!report->check.ran) tally->Gradient(StartPoint(problem, s.seed, 0), &reference, method);
+  // The wall-time budget is the starts' (the reference gradient above counts as simulations).
+  const auto t0 = Clock::now();
   const double largest = reference.cwiseProduct(scaling.half).lpNorm<Eigen::Infinity>();
   scaling.scale = largest > 0 && std::isfinite(largest) ? largest : 1.0;
   // Each baseline gets Ipopt's simulations, so it takes about as long again.

@@ -90,7 +90,14 @@ TEST_CASE("a second SIGINT ends the process at once", "[reliability][signal]") {
   TempDir dir;
   test::WriteText(dir / "fleet200.yaml", TwoHundredVehicles(1000));
   BackgroundAuvform cli({"simulate", dir / "fleet200.yaml", "--out", dir / "o"}, dir);
+  // Long enough for a partial trajectory whose writing outlasts the second signal: under
+  // AddressSanitizer the run covers a tenth of the simulated time in the same wall time
+  // (after 3 s it had reached t = 3 s, and the write ended before the second signal came).
+#if defined(__SANITIZE_ADDRESS__)
+  std::this_thread::sleep_for(std::chrono::milliseconds(15000));
+#else
   std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+#endif
   cli.Signal(SIGINT);
   REQUIRE(cli.WaitForStderr("auvform: interrupted: stopping", 10.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(30));  // the handler has run: not merged
