@@ -26,6 +26,25 @@ struct ReportArgs {
   std::string campaign_dir;
 };
 
+/// DIR/FILE of an earlier run given with `flag` (--tune, --campaign): a JSON object holding
+/// `key`, or a UsageError naming the file and the command (`maker` DIR) that writes it.
+nlohmann::json ReadRunJson(const std::string& flag, const std::string& dir, const std::string& file,
+                           const std::string& key, const std::string& maker) {
+  const std::string path = dir + "/" + file;
+  std::ifstream in(path);
+  if (!in) throw UsageError(flag + ": cannot read " + path + " (write it with `" + maker + " " + dir + "`)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw UsageError(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains(key)) {
+    throw UsageError(path + ": not a " + file + " of `" + maker.substr(0, maker.find(" ", 8)) + "` (no \"" + key + "\")");
+  }
+  return j;
+}
+
 int Report(const ReportArgs& args) {
   // Under mpirun rank 0 writes the report; the other ranks serve the vehicle groups of its
   // verification stage (common/task_farm.hpp) and write nothing.
@@ -45,34 +64,12 @@ int Report(const ReportArgs& args) {
   report::ReportOptions options = report::MakeReportOptions(args.scenario, args.out, args.quick);
   options.verify_map = mpi::FarmMap();
   if (!args.tune_dir.empty()) {
-    const std::string path = args.tune_dir + "/tune.json";
-    std::ifstream in(path);
-    if (!in) throw UsageError("--tune: cannot read " + path + " (write it with `auvform tune --sweep N --out " + args.tune_dir + "`)");
-    try {
-      options.tune = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw UsageError(path + ": not valid JSON: " + e.what());
-    }
-    if (!options.tune->is_object() || !options.tune->contains("objective")) {
-      throw UsageError(path + ": not a tune.json of `auvform tune` (no \"objective\")");
-    }
+    options.tune = ReadRunJson("--tune", args.tune_dir, "tune.json", "objective", "auvform tune --sweep N --out");
     options.tune_dir = args.tune_dir;
   }
   if (!args.campaign_dir.empty()) {
-    const std::string path = args.campaign_dir + "/campaign.json";
-    std::ifstream in(path);
-    if (!in) {
-      throw UsageError("--campaign: cannot read " + path + " (write it with `auvform campaign FILE --out " +
-                       args.campaign_dir + "`)");
-    }
-    try {
-      options.campaign = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw UsageError(path + ": not valid JSON: " + e.what());
-    }
-    if (!options.campaign->is_object() || !options.campaign->contains("campaign_sha256")) {
-      throw UsageError(path + ": not a campaign.json of `auvform campaign` (no \"campaign_sha256\")");
-    }
+    options.campaign =
+        ReadRunJson("--campaign", args.campaign_dir, "campaign.json", "campaign_sha256", "auvform campaign FILE --out");
     options.campaign_dir = args.campaign_dir;
   }
   const report::ReportData data = report::RunReportStages(sc, options);

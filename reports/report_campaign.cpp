@@ -54,6 +54,24 @@ std::string HistogramPlot(const std::string& file, const std::string& colour, co
   return "plot '" + file + "' using 1:2:3 with boxes fs solid 0.6 lc rgb '" + colour + "' title " + Enh(title);
 }
 
+/// A one-panel histogram figure of summary `key` of a campaign.json; false when it has no
+/// finite sample.
+bool SingleHistogram(const json& c, const char* key, const std::string& id, const std::string& title,
+                     const std::string& x_label, const std::string& colour, Figure* f) {
+  DataWriter bars(std::string(key) + " samples width");
+  double lo = 0, hi = 0;
+  if (!HistogramBars(c.value(key, json::object()), &bars, &lo, &hi)) return false;
+  f->id = id;
+  f->title = title;
+  f->axis_labels = {x_label, "samples"};
+  f->data_files = {{id + ".dat", bars.text()}};
+  f->script = "set title " + Enh(f->title) + " font ',12'\nset xlabel " + Enh(f->axis_labels[0]) + "\nset ylabel " +
+              Enh(f->axis_labels[1]) + "\nset grid\nset yrange [0:*]\nset xrange [" + Num(lo, 10) + ":" + Num(hi, 10) +
+              "]\nset key top right\n" + HistogramPlot(id + ".dat", colour, "samples per bin") + "\n";
+  f->source = "campaign.json (\"histogram\" of each summary) written by auvform campaign";
+  return true;
+}
+
 std::string CampaignSummaryRow(const std::string& label, const json& s) {
   if (!s.is_object() || s.value("count", 0) == 0) {
     return "<tr><td>" + label + "</td><td colspan=\"5\">no finite value</td></tr>\n";
@@ -73,21 +91,12 @@ std::vector<Figure> MakeCampaignFigures(const json& c) {
   const std::string source = "campaign.json (\"histogram\" of each summary) written by auvform campaign";
   {
     Figure f;
-    f.id = "campaign-late-error";
-    f.title = "Late error over the campaign's samples";
-    f.axis_labels = {"late error max_i ‖e_i(t)‖, t ≥ t_f/2 [m]", "samples"};
-    DataWriter bars("late_error[m] samples width[m]");
-    double lo = 0, hi = 0;
-    if (!HistogramBars(c.value("late_error", json::object()), &bars, &lo, &hi)) {
+    if (!SingleHistogram(c, "late_error", "campaign-late-error", "Late error over the campaign's samples",
+                         "late error max_i ‖e_i(t)‖, t ≥ t_f/2 [m]", "#0072B2", &f)) {
       throw std::invalid_argument("the campaign has no sample with a finite late error (nothing to draw)");
     }
-    f.data_files = {{"campaign-late-error.dat", bars.text()}};
-    f.script = "set title " + Enh(f.title) + " font ',12'\nset xlabel " + Enh(f.axis_labels[0]) + "\nset ylabel " +
-               Enh(f.axis_labels[1]) + "\nset grid\nset yrange [0:*]\nset xrange [" + Num(lo, 10) + ":" + Num(hi, 10) +
-               "]\nset key top right\n" + HistogramPlot("campaign-late-error.dat", "#0072B2", "samples per bin") + "\n";
     f.caption = "How many samples ended with each late error: the largest distance of any vehicle from its slot over "
                 "the second half of the run. The worst samples are listed below with the command that re-runs each.";
-    f.source = source;
     out.push_back(std::move(f));
   }
   {
@@ -135,18 +144,9 @@ std::vector<Figure> MakeCampaignFigures(const json& c) {
   }
   {
     Figure f;
-    f.id = "campaign-saturated-time";
-    f.title = "Time in saturation over the campaign's samples";
-    f.axis_labels = {"time with some |τ_c,k| above its limit [s]", "samples"};
-    DataWriter bars("saturated_time[s] samples width[s]");
-    double lo = 0, hi = 0;
-    if (HistogramBars(c.value("saturated_time", json::object()), &bars, &lo, &hi)) {
-      f.data_files = {{"campaign-saturated-time.dat", bars.text()}};
-      f.script = "set title " + Enh(f.title) + " font ',12'\nset xlabel " + Enh(f.axis_labels[0]) + "\nset ylabel " +
-                 Enh(f.axis_labels[1]) + "\nset grid\nset yrange [0:*]\nset xrange [" + Num(lo, 10) + ":" + Num(hi, 10) +
-                 "]\nset key top right\n" + HistogramPlot("campaign-saturated-time.dat", "#009E73", "samples per bin") + "\n";
+    if (SingleHistogram(c, "saturated_time", "campaign-saturated-time", "Time in saturation over the campaign's samples",
+                        "time with some |τ_c,k| above its limit [s]", "#009E73", &f)) {
       f.caption = "Total time of each run during which at least one actuator saturated.";
-      f.source = source;
       out.push_back(std::move(f));
     }
   }

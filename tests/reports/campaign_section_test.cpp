@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
 #include "report_test_support.hpp"
 #include "reports/report_campaign.hpp"
 
@@ -81,6 +83,20 @@ TEST_CASE("campaign tables: summaries with units, verdict counts, worst samples,
   CHECK(h.find("--sample 2 --out out/sample-2") != std::string::npos);
   CHECK(h.find("pitch guard: |theta| &gt; 1.4 rad") != std::string::npos);
   CHECK(h.find("2.5 samples/s") != std::string::npos);
+}
+
+TEST_CASE("report --campaign with no campaign.json there, or another file, is one clear error", "[reports][campaign][cli]") {
+  TempDir root;
+  const CommandResult none = RunShell("'" + Binary() + "' report --campaign '" + root / "nothing" + "' --out '" +
+                                      root / "report" + "'");
+  CHECK(none.exit_code == 2);
+  CHECK(none.err.find("nothing/campaign.json") != std::string::npos);
+  CHECK(none.err.find("auvform campaign FILE --out") != std::string::npos);
+  const std::string other = root / "other";
+  REQUIRE(std::system(("mkdir -p '" + other + "' && echo '{\"objective\": 1}' > '" + other + "/campaign.json'").c_str()) == 0);
+  const CommandResult wrong = RunShell("'" + Binary() + "' report --campaign '" + other + "' --out '" + root / "report" + "'");
+  CHECK(wrong.exit_code == 2);
+  CHECK(wrong.err.find("not a campaign.json of `auvform campaign` (no \"campaign_sha256\")") != std::string::npos);
 }
 
 }  // namespace auvform::report_test
