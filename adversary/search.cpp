@@ -131,7 +131,6 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
   if (problem.HasRateLimit()) {
     // p_{j+1} − p_j within ±rate·Δt_k: linear in z (p = mid + half ∘ z inside the box).
     const int m = problem.RateRows();
-    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(problem.size());
     Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(m, problem.size());
     Eigen::VectorXd limit(m);
     int row = 0;

@@ -99,7 +99,6 @@ class WindowObjective {
     } else if (kind_ == ObjectiveKind::kTerminal) {
       if (n == last_) sum_ = e2;
     } else {
-      // Scaled by the first sample's value s (a constant): J = s ((1/N) Σ (E/s)^p)^{1/p}.
       if (n == first_) scale_ = math::Value(e2) > 0 ? math::Value(e2) : 1.0;
       AddPower(e2);
     }

@@ -65,9 +65,7 @@ class ProgressPrinter {
 };
 
 std::vector<Optimizer> ParseOptimizers(const std::string& text) {
-  if (text == "all") {
-    return {Optimizer::kIpopt, Optimizer::kRandom, Optimizer::kNelderMead, Optimizer::kCrs2, Optimizer::kEsch};
-  }
+  if (text == "all") return SearchSettings{}.optimizers;
   std::vector<Optimizer> out;
   std::size_t at = 0;
   while (at <= text.size()) {

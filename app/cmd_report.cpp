@@ -27,12 +27,12 @@ struct ReportArgs {
 };
 
 /// DIR/FILE of an earlier run given with `flag` (--tune, --campaign): a JSON object holding
-/// `key`, or a UsageError naming the file and the command (`maker` DIR) that writes it.
+/// `key`, or a UsageError naming the file and how `command` writes it (`command args DIR`).
 nlohmann::json ReadRunJson(const std::string& flag, const std::string& dir, const std::string& file,
-                           const std::string& key, const std::string& maker) {
+                           const std::string& key, const std::string& command, const std::string& args) {
   const std::string path = dir + "/" + file;
   std::ifstream in(path);
-  if (!in) throw UsageError(flag + ": cannot read " + path + " (write it with `" + maker + " " + dir + "`)");
+  if (!in) throw UsageError(flag + ": cannot read " + path + " (write it with `" + command + " " + args + " " + dir + "`)");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
@@ -40,7 +40,7 @@ nlohmann::json ReadRunJson(const std::string& flag, const std::string& dir, cons
     throw UsageError(path + ": not valid JSON: " + e.what());
   }
   if (!j.is_object() || !j.contains(key)) {
-    throw UsageError(path + ": not a " + file + " of `" + maker.substr(0, maker.find(" ", 8)) + "` (no \"" + key + "\")");
+    throw UsageError(path + ": not a " + file + " of `" + command + "` (no \"" + key + "\")");
   }
   return j;
 }
@@ -64,12 +64,13 @@ int Report(const ReportArgs& args) {
   report::ReportOptions options = report::MakeReportOptions(args.scenario, args.out, args.quick);
   options.verify_map = mpi::FarmMap();
   if (!args.tune_dir.empty()) {
-    options.tune = ReadRunJson("--tune", args.tune_dir, "tune.json", "objective", "auvform tune --sweep N --out");
+    options.tune = ReadRunJson("--tune", args.tune_dir, "tune.json", "objective", "auvform tune", "--sweep N --out");
     options.tune_dir = args.tune_dir;
   }
   if (!args.campaign_dir.empty()) {
     options.campaign =
-        ReadRunJson("--campaign", args.campaign_dir, "campaign.json", "campaign_sha256", "auvform campaign FILE --out");
+        ReadRunJson("--campaign", args.campaign_dir, "campaign.json", "campaign_sha256", "auvform campaign",
+                    "FILE --out");
     options.campaign_dir = args.campaign_dir;
   }
   const report::ReportData data = report::RunReportStages(sc, options);

@@ -254,14 +254,9 @@ nlohmann::ordered_json CampaignJson(const CampaignConfig& c, const std::vector<S
   j["saturated_time"] = Summary(sat, "s");
   if (c.Has(Analysis::kAdversary)) j["J_star"] = Summary(jstar, "m^2");
   // The base scenario's tightest limits: the lines of the report's torque histogram.
-  ActuatorLimits lim{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-                     std::numeric_limits<double>::infinity()};
-  for (const auto& v : c.base.fleet) {
-    lim.tau_u = std::min(lim.tau_u, v.limits.tau_u);
-    lim.tau_q = std::min(lim.tau_q, v.limits.tau_q);
-    lim.tau_r = std::min(lim.tau_r, v.limits.tau_r);
-  }
-  if (!c.base.fleet.empty()) j["torque_limits"] = {{"tau_u", lim.tau_u}, {"tau_q", lim.tau_q}, {"tau_r", lim.tau_r}, {"unit", "N, N*m, N*m"}};
+  Eigen::Vector3d lim = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  for (const auto& v : c.base.fleet) lim = lim.cwiseMin(v.limits.AsVector());
+  if (!c.base.fleet.empty()) j["torque_limits"] = {{"tau_u", lim[0]}, {"tau_q", lim[1]}, {"tau_r", lim[2]}, {"unit", "N, N*m, N*m"}};
   ordered_json vj = ordered_json::object();
   for (const auto& [name, counts] : verdicts) vj[name] = counts;
   j["verdict_counts"] = vj;

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "common/interrupt.hpp"
+
 #ifdef AUVFORM_HAVE_MPI
 #include <mpi.h>
 
@@ -14,12 +16,22 @@
 #include <mutex>
 #include <thread>
 #include <utility>
-
-#include "common/interrupt.hpp"
 #endif
 
 namespace auvform {
 namespace mpi {
+namespace {
+
+/// No other rank: this thread runs the tasks in order, and none after Ctrl-C.
+bool RunHere(const std::vector<int>& tasks, const Task& run, const std::function<void(int, const std::string&)>& record) {
+  for (int k : tasks) {
+    if (InterruptRequested()) return false;
+    record(k, run(k));
+  }
+  return true;
+}
+
+}  // namespace
 
 #ifdef AUVFORM_HAVE_MPI
 namespace {
@@ -33,8 +45,6 @@ bool g_farmed = false;  // rank 0 has run its farm: every worker was told to sto
 void SendTask(int k, int rank) { MPI_Send(&k, 1, MPI_INT, rank, kTagWork, MPI_COMM_WORLD); }
 
 }  // namespace
-
-bool Built() { return true; }
 
 int Init() {
   const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
@@ -81,13 +91,7 @@ void Finalize() {
 
 bool FarmTasks(const std::vector<int>& tasks, const Task& run,
                const std::function<void(int, const std::string&)>& record) {
-  if (!g_started || Size() == 1) {  // no workers: this thread runs everything
-    for (int k : tasks) {
-      if (InterruptRequested()) return false;
-      record(k, run(k));
-    }
-    return true;
-  }
+  if (!g_started || Size() == 1) return RunHere(tasks, run, record);
   if (g_farmed) throw std::logic_error("mpi::FarmTasks: one farm per process (the workers have stopped)");
   g_farmed = true;
   std::mutex mutex;
@@ -216,15 +220,13 @@ void ServeTasks(const Task& run) {
 
 #else
 
-bool Built() { return false; }
 int Init() { return 1; }
 int Rank() { return 0; }
 int Size() { return 1; }
 void Finalize() {}
 bool FarmTasks(const std::vector<int>& tasks, const Task& run,
                const std::function<void(int, const std::string&)>& record) {
-  for (int k : tasks) record(k, run(k));
-  return true;
+  return RunHere(tasks, run, record);
 }
 void ServeTasks(const Task&) {}
 

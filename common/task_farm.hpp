@@ -24,8 +24,6 @@ using Task = std::function<std::string(int k)>;
 /// that did not finish (Ctrl-C). What VerifyOptions and the campaign runner are given.
 using TaskMap = std::function<std::vector<std::string>(int count, const Task& run)>;
 
-/// True when this build has MPI.
-bool Built();
 /// Initialises MPI when the process was started by mpirun (OMPI_COMM_WORLD_SIZE or
 /// PMI_SIZE set) and returns the world size; 1 (no MPI call at all) otherwise. Throws
 /// std::runtime_error when the ranks do not add up (the binary's MPI calls do not reach

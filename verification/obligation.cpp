@@ -211,14 +211,6 @@ Box BoxFromBits(const json& j) {
   for (const auto& side : j) box.emplace_back(FromBits(side.at(0)), FromBits(side.at(1)));
   return box;
 }
-Verdict VerdictFrom(const json& j) {
-  const std::string name = j.get<std::string>();
-  for (Verdict v : {Verdict::kProved, Verdict::kRefuted, Verdict::kInconclusive}) {
-    if (name == VerdictName(v)) return v;
-  }
-  throw std::invalid_argument("unknown verdict " + j.dump());
-}
-
 json ResultTransfer(const BnbResult& r) {
   json leaves = json::array();
   for (const Leaf& l : r.leaves) {
@@ -240,7 +232,7 @@ json ResultTransfer(const BnbResult& r) {
 
 BnbResult ResultFromTransfer(const json& j) {
   BnbResult r;
-  r.verdict = VerdictFrom(j.at("verdict"));
+  r.verdict = ParseVerdict(j.at("verdict").get<std::string>());
   r.domain = BoxFromBits(j.at("domain"));
   r.tree = j.at("tree").get<std::string>();
   for (const auto& l : j.at("leaves")) {
@@ -298,7 +290,7 @@ Obligation ObligationFromTransfer(const json& j) {
   o.arithmetic = j.at("arithmetic").get<std::string>();
   o.hypothesis = j.at("hypothesis").get<std::string>();
   o.hypotheses = HypothesesFrom(j.at("hypotheses"));
-  o.verdict = VerdictFrom(j.at("verdict"));
+  o.verdict = ParseVerdict(j.at("verdict").get<std::string>());
   o.margin = FromBits(j.at("margin"));
   o.margin_unit = j.at("margin_unit").get<std::string>();
   o.seconds = FromBits(j.at("seconds"));
