@@ -31,6 +31,13 @@ if(TARGET NLopt::nlopt_cxx)
 else()
   set(auvform_nlopt NLopt::nlopt)
 endif()
+# ADOL-C (Debian libadolc-dev): the adversary's reverse-mode gradient (adversary/reverse.cpp).
+# Found by hand: its adolc.pc adds -lboost_system, a library Debian's Boost headers do not install.
+find_path(ADOLC_INCLUDE_DIR adolc/adouble.h REQUIRED)
+find_library(ADOLC_LIBRARY adolc REQUIRED)
+add_library(auvform_adolc INTERFACE)
+target_include_directories(auvform_adolc SYSTEM INTERFACE ${ADOLC_INCLUDE_DIR})
+target_link_libraries(auvform_adolc INTERFACE ${ADOLC_LIBRARY})
 # MPI (Debian libopenmpi-dev) for campaigns on several ranks (campaign/); optional.
 find_package(MPI COMPONENTS CXX)
 

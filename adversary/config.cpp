@@ -98,6 +98,9 @@ std::optional<ConfigProblem> CheckSettings(const AdversaryConfig& c) {
     return ConfigProblem{"adversary.budget", "a positive number of seconds"};
   }
   if (c.max_iter < 1) return ConfigProblem{"adversary.max_iter", "an integer >= 1"};
+  if (c.checkpoint_steps < 0) {
+    return ConfigProblem{"adversary.checkpoint_steps", "an integer >= 0 (0: one tape)"};
+  }
   if (!(c.initial_offset >= 0) || !std::isfinite(c.initial_offset)) {
     return ConfigProblem{"adversary.initial_offset", "a number >= 0 (m)"};
   }
@@ -119,6 +122,16 @@ std::optional<ConfigProblem> CheckSettings(const AdversaryConfig& c) {
 }
 
 }  // namespace
+
+const char* GradientMethodName(GradientMethod method) {
+  if (method == GradientMethod::kAuto) return "auto";
+  return method == GradientMethod::kReverse ? "reverse" : "forward";
+}
+
+GradientMethod ResolveGradientMethod(GradientMethod method, int n) {
+  if (method != GradientMethod::kAuto) return method;
+  return n > kReverseFromVariables ? GradientMethod::kReverse : GradientMethod::kForward;
+}
 
 const char* ObjectiveName(ObjectiveKind kind) {
   switch (kind) {

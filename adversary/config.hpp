@@ -22,6 +22,19 @@ namespace adversary {
 /// square of the late error a campaign and the report show).
 enum class ObjectiveKind { kMean, kTerminal, kPeak, kLate };
 
+/// How ∇J is computed: reverse mode (ADOL-C tapes swept backwards, adversary/reverse.cpp;
+/// its cost does not grow with the number of variables: about 190 simulations measured at
+/// 52 and at 820 variables), forward-mode AutoDiff in chunks of 8 directions (the reference
+/// the reverse mode is checked against; about 1.6 simulations per variable), or auto: the
+/// cheaper of the two by those measurements (reverse above kReverseFromVariables).
+enum class GradientMethod { kAuto, kReverse, kForward };
+/// "auto", "reverse", "forward".
+const char* GradientMethodName(GradientMethod method);
+/// Where reverse mode becomes the cheaper (measured, docs/theory.md §7.4).
+inline constexpr int kReverseFromVariables = 120;
+/// The method a gradient of n variables uses (auto resolved).
+GradientMethod ResolveGradientMethod(GradientMethod method, int n);
+
 /// "mean", "terminal", "peak", "late".
 const char* ObjectiveName(ObjectiveKind kind);
 /// Inverse of ObjectiveName; std::nullopt for any other text.
@@ -46,6 +59,9 @@ struct AdversaryConfig {
   double initial_offset{0.0};
   double parameter_perturbation{0.0};
   bool gradient_check{true};      ///< check ∇J against central differences once
+  GradientMethod gradient_method{GradientMethod::kAuto};
+  /// RK4 steps per reverse-mode tape (memory ∝ this; 0 = one tape for the whole run).
+  long checkpoint_steps{20};
   /// Optional rate limit of each channel u, v, w, q, r [N/s, N/s, N/s, N·m/s, N·m/s]: the
   /// searched signal changes by at most rate_limit·Δt_k between two knots, so |dτ_w/dt| ≤
   /// rate_limit at every time (waves are not arbitrarily fast). Empty: no limit.

@@ -7,6 +7,7 @@
 
 #include "controller/transformation.hpp"
 #include "lyapunov/second_order.hpp"
+#include "adversary/problem-inl.hpp"
 #include "adversary/simulation.hpp"
 #include "model/simulate.hpp"
 
@@ -17,13 +18,6 @@ const char* const kPerturbedParameters[10] = {"m11", "m22", "m33", "m55", "m66",
                                               "d11", "d22", "d33", "d55", "d66"};
 
 namespace {
-
-template <class T>
-T& PerturbedField(AuvParams<T>& a, int j) {
-  T* const fields[10] = {&a.m11, &a.m22, &a.m33, &a.m55, &a.m66,
-                         &a.d11, &a.d22, &a.d33, &a.d55, &a.d66};
-  return *fields[j];
-}
 
 long StepOf(double t, double dt) { return std::llround(t / dt); }
 
@@ -116,13 +110,15 @@ void Step(const AdversarialSystem<AutoDiff>& sys, const std::vector<SelectedChan
 template <class T>
 void Integrate(const AdversarialSystem<T>& sys, const std::vector<SelectedChannel>& channels,
                const IntegratorSettings& in, long n_from, long n_to, VecX<T>* y,
-               WindowObjective<T>* objective, WitnessRun* diagnostics) {
+               WindowObjective<T>* objective, WitnessRun* diagnostics,
+               long checkpoint_every = 0, std::vector<VecX<T>>* checkpoints = nullptr) {
   VecX<T> k[4], tmp;
   for (auto& ki : k) ki.resize(y->size());
   tmp.resize(y->size());
   FleetProbe probe(static_cast<std::size_t>(sys.vehicle_count()));
   for (long n = n_from;; ++n) {
     const double t = static_cast<double>(n) * in.dt;
+    if (checkpoints && n < n_to && (n - n_from) % checkpoint_every == 0) checkpoints->push_back(*y);
     if (objective && objective->InWindow(n)) {
       if (objective->PerVehicle()) {
         for (const T& e2 : CalcSquaredVehicleErrors(sys, t, *y)) objective->AddVehicle(n, e2);
@@ -268,30 +264,6 @@ bool AdversaryProblem::WithinLimits(const Eigen::VectorXd& p) const {
 }
 
 template <class T>
-AdversarySource<T> AdversaryProblem::MakeSource(const VecX<T>& p, bool nominal) const {
-  AdversarySource<T> s;
-  s.start = config_.start;
-  s.slot.assign(fleet_.size(), {-1, -1, -1, -1, -1});
-  for (const VehicleConfig& veh : fleet_) s.params.push_back(veh.params.template Cast<T>());
-  if (nominal) return s;
-  const int knots = config_.KnotCount();
-  for (const SelectedChannel& c : channels_) {
-    s.slot[static_cast<std::size_t>(c.vehicle)][static_cast<std::size_t>(c.channel)] =
-        static_cast<int>(s.signals.size());
-    PiecewiseLinearSignal<T> signal;
-    signal.knot_dt = config_.knot_dt;
-    signal.points.assign(p.data() + c.offset, p.data() + c.offset + knots);
-    s.signals.push_back(std::move(signal));
-  }
-  for (int j = parameter_first_; j < size(); ++j) {
-    const Variable& v = variables_[static_cast<std::size_t>(j)];
-    T& field = PerturbedField(s.params[static_cast<std::size_t>(v.vehicle)], v.index);
-    field = field * (T(1.0) + p[j]);
-  }
-  return s;
-}
-
-template <class T>
 T AdversaryProblem::Run(const VecX<T>& p, bool nominal, WitnessRun* diagnostics) const {
   if (!nominal && p.size() != size()) {
     throw std::invalid_argument("adversary: decision vector of size " + std::to_string(p.size()) +
@@ -317,6 +289,38 @@ T AdversaryProblem::Run(const VecX<T>& p, bool nominal, WitnessRun* diagnostics)
   return objective.Result();
 }
 
+double AdversaryProblem::RunCheckpointed(const Eigen::VectorXd& p, long every,
+                                         std::vector<Eigen::VectorXd>* states, long* n0,
+                                         double* sum_weight, double* scale) const {
+  if (p.size() != size()) {
+    throw std::invalid_argument("adversary: decision vector of size " + std::to_string(p.size()) +
+                                ", expected " + std::to_string(size()));
+  }
+  const AdversarialSystem<double> sys(fleet_, FormationController(formation_, fleet_),
+                                      MakeSource<double>(p, false));
+  WindowObjective<double> objective(config_.objective, config_.peak_exponent, window_first_step_,
+                                    horizon_step_, integrator_.dt);
+  Eigen::VectorXd y;
+  *n0 = 0;
+  if (cache_prefix_) {
+    y = cached_state_;
+    *n0 = cached_step_;
+  } else {
+    y = sys.InitialState();
+    for (int j = offset_first_; j < parameter_first_; ++j) {
+      const Variable& v = variables_[static_cast<std::size_t>(j)];
+      y[sys.PlantOffset(v.vehicle) + v.index] += p[j];
+    }
+  }
+  states->clear();
+  Integrate<double>(sys, channels_, integrator_, *n0, horizon_step_, &y, &objective, nullptr,
+                    every, states);
+  const double J = objective.Result();
+  *sum_weight = objective.ResultDerivative(J);
+  *scale = objective.Scale();
+  return J;
+}
+
 template <class T>
 T AdversaryProblem::Evaluate(const VecX<T>& p) const {
   return Run<T>(p, false, nullptr);
@@ -340,7 +344,7 @@ Fleet AdversaryProblem::WitnessFleet(const Eigen::VectorXd& p) const {
     if (v.kind == Variable::Kind::kInitialOffset) {
       veh.initial[v.index] += p[j];
     } else {
-      PerturbedField(veh.params, v.index) *= 1.0 + p[j];
+      detail::PerturbedField(veh.params, v.index) *= 1.0 + p[j];
     }
   }
   return fleet;

@@ -75,6 +75,18 @@ struct WitnessRun {
   long branch_steps{0};            ///< vehicle-steps on which some branch was on
 };
 
+/// What one reverse-mode gradient used (AdversaryProblem::ReverseGradient).
+struct ReverseStats {
+  long blocks{0};              ///< tapes recorded and swept (checkpoint intervals)
+  long steps_per_block{0};     ///< RK4 steps per tape
+  long max_tape_operations{0}; ///< operations on the largest tape
+  double tape_memory_mb{0.0};  ///< ADOL-C buffers of the largest tape + stored states [MB]
+};
+
+/// RK4 steps per reverse-mode tape by default: one tape then holds about 60 k operations
+/// per step and vehicle (measured; docs/theory.md §7.4).
+inline constexpr long kDefaultCheckpointSteps = 20;
+
 class AdversaryProblem {
  public:
   /// Throws std::invalid_argument if CheckConfig reports a problem, or the controller
@@ -105,6 +117,16 @@ class AdversaryProblem {
   /// J(p) [m²]. Throws SimulationError when the run stops (pitch guard, non-finite state).
   template <class T>
   T Evaluate(const VecX<T>& p) const;
+  /// J(p) [m²] and its exact gradient ∇J (*grad, the size of p) by reverse mode: the
+  /// discrete adjoint of the RK4 run, taped with ADOL-C and swept backwards, one block of
+  /// `checkpoint_steps` steps at a time from states stored on a first double run
+  /// (checkpointing: memory holds one block's tape and the block-start states). 0 tapes
+  /// the whole run at once. Same arithmetic, branches and value as Evaluate<double>; the
+  /// derivative is that of the branch taken (theory §7). Throws SimulationError like
+  /// Evaluate. Serialised by a process-wide lock (ADOL-C's tapes are global).
+  double ReverseGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad,
+                         long checkpoint_steps = kDefaultCheckpointSteps,
+                         ReverseStats* stats = nullptr) const;
   /// J with the scenario's own disturbance on every channel (p ignored) [m²].
   double EvaluateNominal() const;
   /// J(p) again from t = 0 with the diagnostics of O6 (same arithmetic as Evaluate).
@@ -132,6 +154,11 @@ class AdversaryProblem {
   AdversarySource<T> MakeSource(const VecX<T>& p, bool nominal) const;
   template <class T>
   T Run(const VecX<T>& p, bool nominal, WitnessRun* diagnostics) const;
+  /// The double run of ReverseGradient: J, and y at n0 + b·every for each block b (n0 the
+  /// first integrated step); *sum_weight is dJ/dΣ (Σ the objective's accumulated sum) and
+  /// *scale the objective's scale.
+  double RunCheckpointed(const Eigen::VectorXd& p, long every, std::vector<Eigen::VectorXd>* states,
+                         long* n0, double* sum_weight, double* scale) const;
 
   Fleet fleet_;
   FormationConfig formation_;

@@ -1,6 +1,7 @@
 // adversary.json and the terminal table of the worst-case disturbance search.
 #include "adversary/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -9,6 +10,20 @@ namespace adversary {
 namespace {
 
 using Json = nlohmann::ordered_json;
+
+/// x when the check ran and x is finite, else null.
+Json FiniteOrNull(bool ran, double x) { return ran && std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+/// The larger of the central-difference and the reverse-versus-forward errors (null when
+/// neither was measured).
+Json CheckError(const GradientCheck& c) {
+  if (!c.ran) return nullptr;
+  double worst = -1.0;
+  for (double e : {c.max_rel_error, c.reverse_vs_forward}) {
+    if (std::isfinite(e)) worst = std::max(worst, e);
+  }
+  return worst >= 0 ? Json(worst) : Json(nullptr);
+}
 
 Json OrNull(const MethodResult* m) { return m ? Json(m->best_J) : Json(nullptr); }
 
@@ -28,6 +43,8 @@ Json ConfigJson(const AdversaryProblem& problem, const SearchSettings& settings)
           {"budget_seconds", settings.budget_seconds}, {"max_iter", settings.max_iter},
           {"seed", settings.seed}, {"initial_offset", c.initial_offset},
           {"parameter_perturbation", c.parameter_perturbation}, {"optimizers", optimizers},
+          {"gradient_method", GradientMethodName(c.gradient_method)},
+          {"checkpoint_steps", c.checkpoint_steps},
           {"decision_variables", problem.size()},
           {"prefix_cached", !problem.SearchesFromZero()},
           {"rate_limit", c.rate_limit.empty() ? Json(nullptr) : Json(c.rate_limit)},
@@ -114,9 +131,13 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
             {"isres_best_J", OrNull(r.Find(Optimizer::kIsres))},
             {"nominal_J", r.nominal_J},
             {"budget_simulations", r.budget_simulations},
-            {"gradient_check_max_rel_error",
-             r.check.ran && std::isfinite(r.check.max_rel_error) ? Json(r.check.max_rel_error) : Json(nullptr)},
+            {"n_variables", problem.size()},
+            {"gradient_method", GradientMethodName(r.gradient_method)},
+            {"gradient_check_max_rel_error", CheckError(r.check)},
+            {"gradient_check_reverse_vs_forward", FiniteOrNull(r.check.ran, r.check.reverse_vs_forward)},
+            {"gradient_check_vs_central", FiniteOrNull(r.check.ran, r.check.max_rel_error)},
             {"gradient_cost_in_simulations", r.gradient_cost},
+            {"peak_memory_mb", r.peak_memory_mb},
             {"wall_time", r.wall_time},
             {"iterations", ipopt ? ipopt->iterations : 0},
             {"simulations", simulations},
@@ -124,9 +145,16 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
             {"comparison", table}};
   j["ipopt_starts"] = StartsJson(r);
   j["gradient"] = {
-      {"method", "forward-mode AutoDiff (Eigen AutoDiffScalar, fixed 8-direction chunks) "
-                 "through the fixed-step RK4 closed loop"},
-      {"autodiff_passes", r.autodiff_passes},
+      {"method", r.gradient_method == GradientMethod::kReverse
+                     ? "reverse mode: the discrete adjoint of the fixed-step RK4 closed loop, "
+                       "ADOL-C tapes of checkpoint blocks swept backwards (docs/theory.md §7.4)"
+                     : "forward-mode AutoDiff (Eigen AutoDiffScalar, fixed 8-direction chunks) "
+                       "through the fixed-step RK4 closed loop"},
+      {"autodiff_passes", r.gradient_method == GradientMethod::kForward ? Json(r.autodiff_passes) : Json(0)},
+      {"reverse", {{"tapes_per_gradient", r.reverse.blocks},
+                   {"steps_per_tape", r.reverse.steps_per_block},
+                   {"max_tape_operations", r.reverse.max_tape_operations},
+                   {"tape_memory_mb", r.reverse.tape_memory_mb}}},
       {"simulation_time", r.simulation_time},
       {"gradient_time", r.gradient_time},
       {"cost_in_simulations", r.gradient_cost},
@@ -136,8 +164,17 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
       {"switches", "saturation clip, projection, estimate rescale and rho_hat clamp are "
                    "differentiated along the branch taken at p (one-sided at a switch)"},
       {"check", {{"ran", r.check.ran},
-                 {"definition", "max_j |AD_j - CD_j| / ||AD||_inf, central differences with "
-                                "h_j = relative_step * d_bar_j"},
+                 {"definition", "max_j |AD_j - CD_j| / ||AD||_inf over the compared components, "
+                                "central differences with h_j = relative_step * d_bar_j; with "
+                                "reverse mode also the forward-AutoDiff comparison "
+                                "(reverse_vs_forward); max_rel_error_overall is the larger"},
+                 {"compared_components", r.check.compared_components},
+                 {"reverse_vs_forward", FiniteOrNull(r.check.ran, r.check.reverse_vs_forward)},
+                 {"reverse_vs_forward_definition",
+                  "up to 64 variables max_j |rev_j - fwd_j| / ||fwd||_inf; above, one forward pass "
+                  "of 8 directions v (4 unit vectors of the largest components, 4 seeded +-1 "
+                  "vectors): max |rev.v - fwd.v| / sum_j |rev_j v_j|"},
+                 {"max_rel_error_overall", CheckError(r.check)},
                  {"relative_step", r.check.relative_step},
                  {"max_rel_error", r.check.ran && std::isfinite(r.check.max_rel_error)
                                        ? Json(r.check.max_rel_error) : Json(nullptr)},

@@ -1,11 +1,15 @@
 // Multi-start Ipopt, the gradient check and the budget accounting of the search (theory §7).
 #include "adversary/search.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <limits>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include <sys/resource.h>
 
 #include "common/interrupt.hpp"
 #include "adversary/search_detail.hpp"
@@ -59,9 +63,55 @@ GradientCheck Check(Tally* tally, const Eigen::VectorXd& point, double relative_
   const Eigen::VectorXd half = 0.5 * (problem.Upper() - problem.Lower());
   const Eigen::VectorXd lower = problem.Lower(), upper = problem.Upper();
   const std::uint64_t at_p = tally->EvaluateWitness(point).branch_signature;
-  c.central.resize(point.size());
+  const int n = static_cast<int>(point.size());
+  // The components compared: all, or the largest |g_j| and seeded random ones.
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) order[static_cast<std::size_t>(j)] = j;
+  if (n <= kFullCheckSize) {
+    c.compared_components = order;
+  } else {
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return std::fabs(c.autodiff[a]) > std::fabs(c.autodiff[b]);
+    });
+    c.compared_components.assign(order.begin(), order.begin() + 8);
+    std::mt19937_64 rng = detail::Generator(tally->settings().seed, 77);
+    std::vector<int> rest(order.begin() + 8, order.end());
+    std::shuffle(rest.begin(), rest.end(), rng);
+    c.compared_components.insert(c.compared_components.end(), rest.begin(), rest.begin() + 8);
+  }
+  if (tally->Method() == GradientMethod::kReverse) {
+    if (n <= kFullCheckSize) {
+      Eigen::VectorXd forward;
+      tally->ForwardGradient(point, &forward);
+      c.reverse_vs_forward = (c.autodiff - forward).lpNorm<Eigen::Infinity>() /
+                             std::max(forward.lpNorm<Eigen::Infinity>(), 1e-300);
+    } else {
+      // One forward pass carrying 8 directions.
+      Eigen::MatrixXd directions = Eigen::MatrixXd::Zero(n, kAutoDiffChunk);
+      std::mt19937_64 rng = detail::Generator(tally->settings().seed, 78);
+      for (int d = 0; d < kAutoDiffChunk; ++d) {
+        if (d < kAutoDiffChunk / 2) {
+          directions(order[static_cast<std::size_t>(d)], d) = 1.0;
+        } else {
+          for (int j = 0; j < n; ++j) directions(j, d) = (rng() & 1u) ? 1.0 : -1.0;
+        }
+      }
+      VecX<AutoDiff> xa(n);
+      for (int j = 0; j < n; ++j) xa[j] = AutoDiff(point[j], directions.row(j).transpose());
+      const AutoDiff forward = problem.Evaluate<AutoDiff>(xa);
+      c.reverse_vs_forward = 0.0;
+      for (int d = 0; d < kAutoDiffChunk; ++d) {
+        const double rev = c.autodiff.dot(directions.col(d));
+        const double size = c.autodiff.cwiseProduct(directions.col(d)).lpNorm<1>();
+        c.reverse_vs_forward = std::max(c.reverse_vs_forward,
+                                        std::fabs(rev - forward.derivatives()[d]) /
+                                            std::max(size, 1e-300));
+      }
+    }
+  }
+  c.central = Eigen::VectorXd::Constant(point.size(), std::numeric_limits<double>::quiet_NaN());
   const double scale = std::max(c.autodiff.lpNorm<Eigen::Infinity>(), 1e-300);
-  for (Eigen::Index j = 0; j < point.size(); ++j) {
+  for (const int j : c.compared_components) {
     const double h = relative_step * half[j];
     Eigen::VectorXd plus = point, minus = point;
     plus[j] += h;
@@ -78,7 +128,7 @@ GradientCheck Check(Tally* tally, const Eigen::VectorXd& point, double relative_
       c.max_rel_error = std::max(c.max_rel_error, error);
     }
   }
-  if (c.switch_components.size() == static_cast<std::size_t>(point.size())) {
+  if (c.switch_components.size() == c.compared_components.size()) {
     c.max_rel_error = std::numeric_limits<double>::quiet_NaN();  // nothing comparable
   }
   c.wall_time = Seconds(t0);
@@ -317,6 +367,11 @@ SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& se
   report.wall_time = tally.elapsed();
   report.total_evaluations = tally.evaluations();
   report.total_gradients = tally.gradients();
+  report.gradient_method = tally.Method();
+  report.reverse = tally.reverse_stats();
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  report.peak_memory_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss in kB
   return report;
 }
 

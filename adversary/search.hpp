@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -76,10 +77,21 @@ struct IpoptStart {
   double best_J{0.0};  ///< best J evaluated in this start [m²]
 };
 
-/// ∇J by AutoDiff against central differences at one point.
+/// ∇J of the configured method against central differences at one point, and — when the
+/// method is reverse mode — against the forward-mode AutoDiff reference.
 struct GradientCheck {
   bool ran{false};
+  /// `autodiff`: the gradient of the configured method; `central`: central differences on
+  /// the compared components (NaN elsewhere).
   Eigen::VectorXd point, autodiff, central;
+  /// The components compared with central differences: all of them up to
+  /// kFullCheckSize variables, otherwise a seeded sample (the largest |∂J/∂p_j| and random ones).
+  std::vector<int> compared_components;
+  /// Reverse mode only (NaN otherwise): up to kFullCheckSize variables the whole forward
+  /// gradient, max_j |rev_j − fwd_j| / ‖fwd‖_∞; above, one forward pass of 8 directions
+  /// (4 unit vectors of the largest components, 4 seeded ±1 vectors v), each compared as
+  /// |rev·v − fwd·v| / Σ_j |rev_j v_j|.
+  double reverse_vs_forward{std::numeric_limits<double>::quiet_NaN()};
   double relative_step{1e-3};   ///< h_j = relative_step · (upper_j − lower_j) / 2
   /// max_j |AD_j − CD_j| / ‖AD‖_∞ over the components j whose runs at p ± h_j take the
   /// same branches as the run at p (a central difference across a saturation, projection,
@@ -93,12 +105,18 @@ struct GradientCheck {
   double wall_time{0.0};        ///< [s]
 };
 
+/// Problems up to this many variables check every component (above it, a sample).
+inline constexpr int kFullCheckSize = 64;
+
 struct SearchReport {
   double nominal_J{0.0};              ///< [m²]
   double simulation_time{0.0};        ///< mean wall time of one simulation [s]
   double gradient_time{0.0};          ///< mean wall time of one gradient [s]
   double gradient_cost{0.0};          ///< CPU-time ratio gradient / simulation [simulations]
-  int autodiff_passes{0};             ///< ceil(n / 8) per gradient
+  int autodiff_passes{0};             ///< ceil(n / 8) per gradient (forward mode)
+  GradientMethod gradient_method{GradientMethod::kReverse};
+  ReverseStats reverse;               ///< the last reverse-mode gradient's tapes
+  double peak_memory_mb{0.0};         ///< the process's peak resident memory [MB]
   double budget_simulations{0.0};     ///< what each method may spend
   GradientCheck check;
   std::vector<IpoptStart> starts;

@@ -84,18 +84,36 @@ class Tally {
     return J;
   }
 
-  /// ∇J by AutoDiff (value returned), counted and timed.
+  /// ∇J (value returned) by the configured method, counted and timed.
   double Gradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad, MethodResult* method) {
     const auto t0 = Clock::now();
     const double c0 = ThreadCpuSeconds();
-    auto f = [this](const VecX<AutoDiff>& x) { return problem_.Evaluate<AutoDiff>(x); };
-    const double value = optim::AutoDiffGradient(f, p, grad);
+    double value = 0.0;
+    if (Method() == GradientMethod::kReverse) {
+      ReverseStats stats;
+      value = problem_.ReverseGradient(p, grad, problem_.config().checkpoint_steps, &stats);
+      reverse_stats_ = stats;
+    } else {
+      value = ForwardGradient(p, grad);
+    }
     gradient_time_ += Seconds(t0);
     gradient_cpu_ += ThreadCpuSeconds() - c0;
     gradients_++;
     if (method) method->gradients++;
     return value;
   }
+
+  /// The gradient method in use (the configured one, auto resolved for this problem).
+  GradientMethod Method() const {
+    return ResolveGradientMethod(problem_.config().gradient_method, problem_.size());
+  }
+  /// ∇J by forward-mode AutoDiff (the reference), not counted.
+  double ForwardGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad) const {
+    auto f = [this](const VecX<AutoDiff>& x) { return problem_.Evaluate<AutoDiff>(x); };
+    return optim::AutoDiffGradient(f, p, grad);
+  }
+  /// The last reverse-mode gradient's tape figures.
+  const ReverseStats& reverse_stats() const { return reverse_stats_; }
 
   void Report(const std::string& phase, int start, int starts, double eta) const {
     if (!settings_.progress) return;
@@ -151,6 +169,7 @@ class Tally {
   const AdversaryProblem& problem_;
   const SearchSettings& settings_;
   Clock::time_point start_;
+  ReverseStats reverse_stats_;
   long evaluations_{0}, timed_evaluations_{0}, gradients_{0};
   long later_simulations_{0};
   double evaluation_time_{0.0}, gradient_time_{0.0};  // wall [s]

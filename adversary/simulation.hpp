@@ -91,6 +91,23 @@ class WindowObjective {
 
   bool PerVehicle() const { return kind_ == ObjectiveKind::kLate; }
 
+  /// Peak and late: use `scale` instead of the first sample's value (the reverse-mode tape
+  /// of a later block, adversary/reverse.cpp, takes it from the whole run).
+  void FixScale(double scale) {
+    scale_ = scale;
+    scaled_ = true;
+  }
+  /// The accumulated sum (Σ w E, E at the end, or Σ (E/s)^p) and the scale s.
+  const T& Sum() const { return sum_; }
+  double Scale() const { return scale_; }
+  /// dJ/d(Sum) at the end of the run, for a final J (the reverse sweep's seed).
+  double ResultDerivative(double J) const {
+    if (kind_ == ObjectiveKind::kMean) return 1.0 / (dt_ * static_cast<double>(last_ - first_));
+    if (kind_ == ObjectiveKind::kTerminal) return 1.0;
+    const double sum = math::Value(sum_);
+    return sum > 0 ? J / (static_cast<double>(exponent_) * sum) : 0.0;
+  }
+
   void Add(long n, const T& e2) {
     if (!InWindow(n)) return;
     if (kind_ == ObjectiveKind::kMean) {
@@ -99,7 +116,10 @@ class WindowObjective {
     } else if (kind_ == ObjectiveKind::kTerminal) {
       if (n == last_) sum_ = e2;
     } else {
-      if (n == first_) scale_ = math::Value(e2) > 0 ? math::Value(e2) : 1.0;
+      if (n == first_ && !scaled_) {
+        scale_ = math::Value(e2) > 0 ? math::Value(e2) : 1.0;
+        scaled_ = true;
+      }
       AddPower(e2);
     }
   }

@@ -110,7 +110,7 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
   }
   char check[160] = "(not run)";
   if (r.check.ran) {
-    const int n = static_cast<int>(r.check.autodiff.size());
+    const int n = static_cast<int>(r.check.compared_components.size());
     const int switched = static_cast<int>(r.check.switch_components.size());
     if (switched == n) {
       std::snprintf(check, sizeof check, "not comparable: all %d components have a switch within +-h "
@@ -122,8 +122,20 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
       std::snprintf(check, sizeof check, "%.3g", r.check.max_rel_error);
     }
   }
-  std::printf("gradient: %d AutoDiff pass(es) of 8 directions, %.1f simulations per gradient "
-              "(measured), check max rel error %s\n", r.autodiff_passes, r.gradient_cost, check);
+  char method[160];
+  if (r.gradient_method == GradientMethod::kReverse) {
+    std::snprintf(method, sizeof method, "reverse mode, %ld tape(s) of %ld steps", r.reverse.blocks,
+                  r.reverse.steps_per_block);
+  } else {
+    std::snprintf(method, sizeof method, "forward mode, %d AutoDiff pass(es) of 8 directions",
+                  r.autodiff_passes);
+  }
+  char versus[64] = "";
+  if (r.check.ran && std::isfinite(r.check.reverse_vs_forward)) {
+    std::snprintf(versus, sizeof versus, ", reverse vs forward %.3g", r.check.reverse_vs_forward);
+  }
+  std::printf("gradient: %s, %.1f simulations per gradient (measured), check max rel error %s%s; "
+              "peak memory %.0f MB\n", method, r.gradient_cost, check, versus, r.peak_memory_mb);
   std::printf("worst case: J* = %.10g m^2 by %s; witness run %s\n", w.J,
               OptimizerName(r.best_method), w.saturated ? "saturated (H_sat void)" : "unsaturated");
   std::printf("O6 %s: %s\n", VerdictName(o6.verdict), o6.reason.c_str());
@@ -225,7 +237,8 @@ void RegisterAdversary(CLI::App& app) {
                   "list (ipopt,esch) or all (ipopt, random, neldermead, crs2, esch)")
       ->capture_default_str();
   cmd->add_flag("--no-gradient-check", args->no_gradient_check,
-                "Skip the AutoDiff vs central-difference check (saves 2n simulations)");
+                "Skip the gradient check against central differences (2n simulations, or 32 above 64 "
+                "variables) and, in reverse mode, against forward AutoDiff");
   cmd->callback([args] {
     const int code = Adversary(*args);
     if (code != kExitOk) Exit(code);

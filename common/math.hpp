@@ -14,6 +14,8 @@
 #include "common/arb_interval.hpp"
 #include "common/scalar.hpp"
 
+class adouble;  // ADOL-C (adolc/adouble.h), global namespace
+
 namespace auvform {
 namespace math {
 
@@ -24,6 +26,31 @@ struct IsInterval<Interval> : std::true_type {};
 /// The checker's second arithmetic (common/arb_interval.hpp) runs the same templates.
 template <>
 struct IsInterval<ArbInterval> : std::true_type {};
+
+// ---- ADOL-C adouble (reverse mode): declared here, defined in adversary/reverse.cpp ------
+// Every elementary function is taped as its linearisation at the current point,
+// f(x₀) + f'(x₀)(x − x₀): the value is f(x₀) exactly (x − x₀ is 0), the same as for double,
+// and the derivative is f'(x₀). A tape is therefore valid only at the point it was recorded
+// at; the adversary retapes for every gradient, so it never re-evaluates one elsewhere.
+double Value(const ::adouble& x);
+#define AUVFORM_MATH_DECLARE_ADOUBLE(NAME) ::adouble NAME(const ::adouble& x);
+AUVFORM_MATH_DECLARE_ADOUBLE(sin)
+AUVFORM_MATH_DECLARE_ADOUBLE(cos)
+AUVFORM_MATH_DECLARE_ADOUBLE(exp)
+AUVFORM_MATH_DECLARE_ADOUBLE(log)
+AUVFORM_MATH_DECLARE_ADOUBLE(sqrt)
+AUVFORM_MATH_DECLARE_ADOUBLE(tanh)
+AUVFORM_MATH_DECLARE_ADOUBLE(atanh)
+AUVFORM_MATH_DECLARE_ADOUBLE(acosh)
+AUVFORM_MATH_DECLARE_ADOUBLE(cosh)
+AUVFORM_MATH_DECLARE_ADOUBLE(sinh)
+AUVFORM_MATH_DECLARE_ADOUBLE(expm1)
+AUVFORM_MATH_DECLARE_ADOUBLE(log1p)
+AUVFORM_MATH_DECLARE_ADOUBLE(abs)
+AUVFORM_MATH_DECLARE_ADOUBLE(Sigmoid)
+AUVFORM_MATH_DECLARE_ADOUBLE(LogCosh)
+#undef AUVFORM_MATH_DECLARE_ADOUBLE
+Tribool Greater(const ::adouble& a, const ::adouble& b);
 
 // ---- value extraction --------------------------------------------------------------
 inline double Value(double x) { return x; }

@@ -62,7 +62,8 @@ adversary::AdversaryConfig ReadAdversary(const NodeReader& n, const Scenario& sc
   if (!n.IsMap()) n.Fail("a mapping with start, horizon, knot_dt, window, vehicles, ...");
   n.CheckKeys({"start", "horizon", "knot_dt", "window", "vehicles", "channels", "objective",
                "peak_exponent", "starts", "budget", "max_iter", "seed", "initial_offset",
-               "parameter_perturbation", "gradient_check", "rate_limit"});
+               "parameter_perturbation", "gradient_check", "rate_limit", "gradient_method",
+               "checkpoint_steps"});
   adversary::AdversaryConfig c;
   c.seed = sc.seed;
   c.start = NumberOr(n, "start", NonNegative("s"), c.start);
@@ -86,6 +87,13 @@ adversary::AdversaryConfig ReadAdversary(const NodeReader& n, const Scenario& sc
   c.parameter_perturbation =
       NumberOr(n, "parameter_perturbation", fraction, c.parameter_perturbation);
   if (const auto v = n.Find("gradient_check")) c.gradient_check = v->Bool();
+  if (const auto v = n.Find("gradient_method")) {
+    const std::string m = v->Choice({"auto", "reverse", "forward"});
+    c.gradient_method = m == "auto"      ? adversary::GradientMethod::kAuto
+                        : m == "reverse" ? adversary::GradientMethod::kReverse
+                                         : adversary::GradientMethod::kForward;
+  }
+  c.checkpoint_steps = IntegerOr(n, "checkpoint_steps", 0, 1000000, static_cast<int>(c.checkpoint_steps));
   if (const auto v = n.Find("rate_limit")) c.rate_limit = v->Numbers(Positive("N/s, N/s, N/s, N·m/s, N·m/s"), 5);
   if (const auto problem = adversary::CheckConfig(c, sc.fleet, sc.integrator)) {
     const std::string key = problem->key.substr(problem->key.find('.') + 1);

@@ -1,0 +1,270 @@
+// The reverse-mode gradient of J(p) (theory §7.4): ADOL-C tapes of the discrete
+// RK4 run, one checkpoint block at a time, swept backwards with fos_reverse.
+//
+// The closed loop's templates run here in ADOL-C's adouble. Every elementary
+// function is taped as its linearisation at the current point
+// (common/math.hpp): the values are those of the double run bit for bit, so the
+// tape records the branches the double run took, and the sweep gives the
+// derivative of that branch — as forward AutoDiff does.
+#include <adolc/adouble.h>
+#include <adolc/interfaces.h>
+#include <adolc/taping.h>
+
+#include <Eigen/Core>
+
+namespace Eigen {
+/// adouble as an Eigen scalar (a real, signed, non-integer number that needs
+/// construction).
+template <>
+struct NumTraits<adouble> : NumTraits<double> {
+  using Real = adouble;
+  using NonInteger = adouble;
+  using Nested = adouble;
+  using Literal = adouble;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1,
+    AddCost = 3,
+    MulCost = 3
+  };
+};
+}  // namespace Eigen
+
+#include <malloc.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "adversary/problem-inl.hpp"
+#include "adversary/problem.hpp"
+#include "adversary/simulation.hpp"
+#include "controller/formation_controller-inl.hpp"
+#include "model/rk4.hpp"
+
+namespace auvform {
+namespace math {
+
+namespace {
+/// f(x₀) + f'(x₀)(x − x₀) with x₀ = x's value: value f(x₀) exactly, derivative
+/// f'(x₀).
+::adouble Linearised(const ::adouble& x, double f, double derivative) {
+  const double x0 = x.getValue();
+  ::adouble out = (x - x0) * derivative + f;
+  return out;
+}
+}  // namespace
+
+double Value(const ::adouble& x) { return x.getValue(); }
+
+#define AUVFORM_MATH_DEFINE_ADOUBLE(NAME, DERIV) \
+  ::adouble NAME(const ::adouble& ax) {          \
+    const double x = ax.getValue();              \
+    const double f = NAME(x);                    \
+    (void)f;                                     \
+    return Linearised(ax, f, (DERIV));           \
+  }
+AUVFORM_MATH_DEFINE_ADOUBLE(sin, std::cos(x))
+AUVFORM_MATH_DEFINE_ADOUBLE(cos, -std::sin(x))
+AUVFORM_MATH_DEFINE_ADOUBLE(exp, f)
+AUVFORM_MATH_DEFINE_ADOUBLE(log, 1.0 / x)
+AUVFORM_MATH_DEFINE_ADOUBLE(sqrt, 0.5 / f)
+AUVFORM_MATH_DEFINE_ADOUBLE(tanh, 1.0 - f * f)
+AUVFORM_MATH_DEFINE_ADOUBLE(atanh, 1.0 / (1.0 - x * x))
+AUVFORM_MATH_DEFINE_ADOUBLE(acosh, 1.0 / std::sqrt(x * x - 1.0))
+AUVFORM_MATH_DEFINE_ADOUBLE(cosh, std::sinh(x))
+AUVFORM_MATH_DEFINE_ADOUBLE(sinh, std::cosh(x))
+AUVFORM_MATH_DEFINE_ADOUBLE(expm1, f + 1.0)
+AUVFORM_MATH_DEFINE_ADOUBLE(log1p, 1.0 / (1.0 + x))
+AUVFORM_MATH_DEFINE_ADOUBLE(abs, x < 0 ? -1.0 : 1.0)
+AUVFORM_MATH_DEFINE_ADOUBLE(Sigmoid, f*(1.0 - f))
+AUVFORM_MATH_DEFINE_ADOUBLE(LogCosh, std::tanh(x))
+#undef AUVFORM_MATH_DEFINE_ADOUBLE
+
+Tribool Greater(const ::adouble& a, const ::adouble& b) {
+  return ToTribool(a.getValue() > b.getValue());
+}
+
+}  // namespace math
+
+namespace adversary {
+
+namespace {
+
+/// ADOL-C keeps its tapes in process-wide state: one gradient at a time per
+/// process.
+std::mutex& TapeLock() {
+  static std::mutex lock;
+  return lock;
+}
+
+/// ADOL-C allocates a block's buffers afresh on every trace_on; served by mmap, each
+/// allocation faults its pages in again (a quarter of a gradient's time, measured). Keep
+/// large blocks in the heap instead, so freed buffers are reused.
+void KeepLargeBuffersInHeap() {
+  static const bool done = [] {
+    mallopt(M_MMAP_THRESHOLD, 512 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+    return true;
+  }();
+  (void)done;
+}
+
+constexpr short kTapeTag = 7;
+
+/// ADOL-C's counts per RK4 step of one vehicle — operations, locations, values
+/// and Taylor entries — as largest seen so far in this process (a first guess
+/// before the first tape). A block's buffers are sized from them so that its
+/// tape stays in memory: ADOL-C writes what does not fit to tape files in the
+/// working directory.
+struct PerStepCounts {
+  double operations{40000.0}, locations{120000.0}, values{40000.0}, taylors{40000.0};
+};
+PerStepCounts& Counts() {
+  static PerStepCounts counts;
+  return counts;
+}
+
+unsigned BufferSize(double per_step, long vehicle_steps) {
+  const double want = per_step * static_cast<double>(vehicle_steps) * 1.25 + 65536.0;
+  return static_cast<unsigned>(std::min(want, 4.0e9));
+}
+
+/// Folds a tape's counts into Counts(); true when the tape fitted its buffers.
+bool Fitted(const std::size_t counts[], const unsigned buffers[4], long vehicle_steps) {
+  PerStepCounts& c = Counts();
+  const double n = static_cast<double>(std::max(1L, vehicle_steps));
+  c.operations = std::max(c.operations, static_cast<double>(counts[NUM_OPERATIONS]) / n);
+  c.locations = std::max(c.locations, static_cast<double>(counts[NUM_LOCATIONS]) / n);
+  c.values = std::max(c.values, static_cast<double>(counts[NUM_VALUES]) / n);
+  c.taylors = std::max(c.taylors, static_cast<double>(counts[TAY_STACK_SIZE]) / n);
+  return counts[NUM_OPERATIONS] <= buffers[0] && counts[NUM_LOCATIONS] <= buffers[1] &&
+         counts[NUM_VALUES] <= buffers[2] && counts[TAY_STACK_SIZE] <= buffers[3] &&
+         counts[OP_FILE_ACCESS] == 0 && counts[LOC_FILE_ACCESS] == 0 &&
+         counts[VAL_FILE_ACCESS] == 0;
+}
+
+}  // namespace
+
+double AdversaryProblem::ReverseGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad,
+                                         long checkpoint_steps, ReverseStats* stats) const {
+  std::lock_guard<std::mutex> guard(TapeLock());
+  KeepLargeBuffersInHeap();
+  const long total_steps = horizon_step_ - (cache_prefix_ ? cached_step_ : 0);
+  const long every = checkpoint_steps > 0 ? checkpoint_steps : std::max(1L, total_steps);
+  std::vector<Eigen::VectorXd> states;
+  long n0 = 0;
+  double sum_weight = 0.0;  // dJ/dΣ of the finished run (Σ the objective's sum)
+  double scale = 1.0;       // the objective's scale
+  const double J = RunCheckpointed(p, every, &states, &n0, &sum_weight, &scale);
+
+  const int np = size();
+  const AdversarialSystem<double> shape(fleet_, FormationController(formation_, fleet_),
+                                        MakeSource<double>(p, false));
+  const int ns = shape.size();
+  const FormationController controller(formation_, fleet_);
+  grad->setZero(np);
+  Eigen::VectorXd lambda = Eigen::VectorXd::Zero(ns);  // ∂J/∂y at the end of the block
+  std::vector<double> weights(static_cast<std::size_t>(ns) + 1);
+  std::vector<double> adjoint(static_cast<std::size_t>(np + ns));
+  ReverseStats s;
+  s.steps_per_block = every;
+  const long blocks = static_cast<long>(states.size());
+  for (long b = blocks - 1; b >= 0; --b) {
+    const long first = n0 + b * every;
+    const long last = std::min(first + every, horizon_step_);
+    const bool from_zero = b == 0 && !cache_prefix_;  // y(0) depends on the offsets in p
+    const long vehicle_steps = (last - first + 1) * static_cast<long>(fleet_.size());
+    for (int attempt = 0;; ++attempt) {
+      const PerStepCounts& c = Counts();
+      unsigned buffers[4] = {
+          BufferSize(c.operations, vehicle_steps), BufferSize(c.locations, vehicle_steps),
+          BufferSize(c.values, vehicle_steps), BufferSize(c.taylors, vehicle_steps)};
+      trace_on(kTapeTag, 1, buffers[0], buffers[1], buffers[2], buffers[3]);
+      {
+        VecX<adouble> pa(np);
+        for (int j = 0; j < np; ++j) pa[j] <<= p[j];
+        VecX<adouble> y(ns);
+        if (from_zero) {
+          const Eigen::VectorXd y0 = shape.InitialState();
+          for (int k = 0; k < ns; ++k) y[k] = y0[k];
+          for (int j = offset_first_; j < parameter_first_; ++j) {
+            const Variable& v = variables_[static_cast<std::size_t>(j)];
+            y[shape.PlantOffset(v.vehicle) + v.index] += pa[j];
+          }
+        } else {
+          const Eigen::VectorXd& start = states[static_cast<std::size_t>(b)];
+          for (int k = 0; k < ns; ++k) y[k] <<= start[k];
+        }
+        const AdversarialSystem<adouble> sys(fleet_, controller, MakeSource<adouble>(pa, false));
+        WindowObjective<adouble> objective(config_.objective, config_.peak_exponent,
+                                           window_first_step_, horizon_step_, integrator_.dt);
+        objective.FixScale(scale);
+        VecX<adouble> k[4], tmp(ns);
+        for (auto& ki : k) ki.resize(ns);
+        for (long n = first;; ++n) {
+          const double t = static_cast<double>(n) * integrator_.dt;
+          // E(t_last) belongs to the next block, except at the end of the run.
+          if (objective.InWindow(n) && (n < last || last == horizon_step_)) {
+            if (objective.PerVehicle()) {
+              for (const adouble& e2 : CalcSquaredVehicleErrors(sys, t, y))
+                objective.AddVehicle(n, e2);
+            } else {
+              objective.Add(n, CalcSquaredFormationError(sys, t, y));
+            }
+          }
+          if (n == last) break;
+          Rk4Step(sys, t, integrator_.dt, &y, k, &tmp);
+          PostStepAll(sys.controller(), sys.layout(), &y);
+        }
+        double sink = 0.0;
+        for (int j = 0; j < ns; ++j) y[j] >>= sink;
+        adouble block_sum = objective.Sum();
+        block_sum >>= sink;
+      }
+      trace_off();
+      std::size_t counts[STAT_SIZE];
+      tapestats(kTapeTag, counts);
+      if (!Fitted(counts, buffers, vehicle_steps)) {
+        // Spilled to tape files: remove them and record the block again in
+        // larger buffers.
+        removeTape(kTapeTag, ADOLC_REMOVE_COMPLETELY);
+        std::remove(("ADOLC-Taylors_" + std::to_string(kTapeTag) + ".tap").c_str());
+        if (attempt < 2) continue;
+        throw std::runtime_error("adversary: the reverse-mode tape of steps " +
+                                 std::to_string(first) + ".." + std::to_string(last) +
+                                 " does not fit in memory buffers");
+      }
+      s.max_tape_operations =
+          std::max(s.max_tape_operations, static_cast<long>(counts[NUM_OPERATIONS]));
+      s.tape_memory_mb =
+          std::max(s.tape_memory_mb, (static_cast<double>(buffers[0]) + 4.0 * buffers[1] +
+                                      8.0 * buffers[2] + 8.0 * buffers[3]) /
+                                         (1024.0 * 1024.0));
+      break;
+    }
+    for (int j = 0; j < ns; ++j) weights[static_cast<std::size_t>(j)] = lambda[j];
+    weights[static_cast<std::size_t>(ns)] = sum_weight;
+    const int inputs = from_zero ? np : np + ns;
+    fos_reverse(kTapeTag, ns + 1, inputs, weights.data(), adjoint.data());
+    for (int j = 0; j < np; ++j) (*grad)[j] += adjoint[static_cast<std::size_t>(j)];
+    if (!from_zero) {
+      for (int j = 0; j < ns; ++j) lambda[j] = adjoint[static_cast<std::size_t>(np + j)];
+    }
+    s.blocks++;
+  }
+  removeTape(kTapeTag, ADOLC_REMOVE_COMPLETELY);
+  s.tape_memory_mb += static_cast<double>(states.size()) * ns * sizeof(double) / (1024.0 * 1024.0);
+  if (stats) *stats = s;
+  return J;
+}
+
+}  // namespace adversary
+}  // namespace auvform

@@ -1,0 +1,165 @@
+// The reverse-mode gradient of J(p) (AdversaryProblem::ReverseGradient, theory §7.4)
+// against the forward-mode AutoDiff reference it replaces: random short problems with the
+// branches on (saturation, projection, clamps, knots tied at ±d̄, rate limits), every
+// objective, initial offsets and parameters, and checkpointing on and off.
+// (branches: saturation, the rho_hat clamp, knots tied at +-d_bar, rate limits)
+#include <catch2/catch.hpp>
+#include "tests/common/rc_support.hpp"
+
+#include <cmath>
+
+#include "tests/controller/default_scenario.hpp"
+#include "adversary/search.hpp"
+#include "optim/ipopt_adapter.hpp"
+
+namespace auvform {
+namespace adversary {
+namespace reverse_test_file {
+
+AdversaryProblem MakeProblem(const test::FormationScenario& sc, const AdversaryConfig& c) {
+  return AdversaryProblem(sc.fleet, sc.formation, test::DefaultIntegrator(c.horizon), c);
+}
+
+AdversaryConfig ShortConfig(ObjectiveKind objective) {
+  AdversaryConfig c;
+  c.start = 1.0;
+  c.horizon = 3.0;
+  c.knot_dt = 0.5;
+  c.window = 1.0;
+  c.channels = {0, 1, 2, 3, 4};
+  c.objective = objective;
+  return c;
+}
+
+/// Forward AutoDiff's J and gradient (the reference).
+double ForwardGradient(const AdversaryProblem& problem, const Eigen::VectorXd& p,
+                       Eigen::VectorXd* grad) {
+  return optim::AutoDiffGradient(
+      [&](const VecX<AutoDiff>& x) { return problem.Evaluate<AutoDiff>(x); }, p, grad);
+}
+
+/// max_j |a_j − b_j| / max(‖b‖_∞, tiny): the error relative to the gradient's size.
+double RelativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const double scale = std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
+  return (a - b).lpNorm<Eigen::Infinity>() / scale;
+}
+
+TEST_CASE("reverse-mode gradient equals forward AutoDiff for every objective") {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  for (ObjectiveKind kind :
+       {ObjectiveKind::kMean, ObjectiveKind::kTerminal, ObjectiveKind::kPeak, ObjectiveKind::kLate}) {
+    const AdversaryProblem problem = MakeProblem(sc, ShortConfig(kind));
+    const Eigen::VectorXd p = StartPoint(problem, 5, 1);
+    Eigen::VectorXd forward, reverse;
+    const double Jf = ForwardGradient(problem, p, &forward);
+    ReverseStats stats;
+    const double Jr = problem.ReverseGradient(p, &reverse, 7, &stats);
+    INFO("objective " << ObjectiveName(kind) << ": rel error " << RelativeError(reverse, forward)
+                      << ", blocks " << stats.blocks << ", ops " << stats.max_tape_operations);
+    CHECK(Jr == problem.Evaluate<double>(p));  // the same run, bit for bit
+    CHECK(Jr == Approx(Jf).epsilon(1e-14));
+    CHECK(forward.lpNorm<Eigen::Infinity>() > 0);
+    CHECK(RelativeError(reverse, forward) <= 1e-10);
+    CHECK(stats.blocks == 29);  // 200 steps from the cached state at step 99, 7 per tape
+  }
+}
+
+TEST_CASE("reverse mode covers initial offsets and parameter perturbations") {
+  const test::FormationScenario sc = test::DefaultScenario(2.0);
+  AdversaryConfig c = ShortConfig(ObjectiveKind::kPeak);
+  c.horizon = 2.0;
+  c.vehicles = {0, 2};
+  c.initial_offset = 0.5;
+  c.parameter_perturbation = 0.1;
+  const AdversaryProblem problem = MakeProblem(sc, c);
+  REQUIRE(problem.SearchesFromZero());
+  const Eigen::VectorXd p = StartPoint(problem, 3, 2);
+  Eigen::VectorXd forward, reverse;
+  ForwardGradient(problem, p, &forward);
+  problem.ReverseGradient(p, &reverse, 16);
+  INFO("rel error " << RelativeError(reverse, forward));
+  CHECK(RelativeError(reverse, forward) <= 1e-10);
+  for (int j = problem.size() - 26; j < problem.size(); ++j) CHECK(reverse[j] != 0.0);
+}
+
+TEST_CASE("checkpointing on and off give the same gradient") {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kLate));
+  const Eigen::VectorXd p = StartPoint(problem, 9, 0);
+  Eigen::VectorXd whole, every1, every13;
+  ReverseStats one_tape, many;
+  const double J0 = problem.ReverseGradient(p, &whole, 0, &one_tape);
+  const double J1 = problem.ReverseGradient(p, &every1, 1, &many);
+  problem.ReverseGradient(p, &every13, 13);
+  CHECK(one_tape.blocks == 1);
+  CHECK(many.blocks == 201);
+  CHECK(J0 == J1);
+  CHECK(RelativeError(every1, whole) <= 1e-14);
+  CHECK(RelativeError(every13, whole) <= 1e-14);
+  CHECK(many.max_tape_operations < one_tape.max_tape_operations);
+}
+
+TEST_CASE("reverse equals forward on random short problems with the branches on") {
+  int saturated = 0, projected = 0, tied = 0, rate_limited = 0;  // cases with the branch on
+  ::auvform::test::FixedProp("reverse vs forward", [&] {
+    test::FormationScenario sc = test::DefaultScenario(2.5);
+    // The ρ̂ clamp at ρ_M within the first steps. (The balls ‖Ŵ‖ ≤ W_M, ‖V̂‖ ≤ V_M are
+    // left out: after a rescale the norm sits on the sphere to rounding, so which side
+    // BallScale takes next — and its one-sided derivative — is decided by the last bit,
+    // where AutoDiff's products and sums round differently from double's; the reverse tape
+    // follows double bit for bit, docs/theory.md §7.4.)
+    const bool clamped = *rc::gen::arbitrary<bool>();
+    if (clamped) {
+      for (auto& v : sc.formation.vehicles) v.rho_max = 0.5;
+    }
+    AdversaryConfig c;
+    c.start = 0.5;
+    c.horizon = 2.5;
+    c.window = *rc::gen::element(0.5, 1.0, 2.0);
+    c.knot_dt = *rc::gen::element(0.25, 0.5, 1.0);
+    c.objective = *rc::gen::element(ObjectiveKind::kMean, ObjectiveKind::kTerminal,
+                                    ObjectiveKind::kPeak, ObjectiveKind::kLate);
+    c.channels.clear();
+    for (int k = 0; k < 5; ++k) {
+      if (*rc::gen::arbitrary<bool>()) c.channels.push_back(k);
+    }
+    if (c.channels.empty()) c.channels.push_back(*rc::gen::inRange(0, 5));
+    const bool limited = *rc::gen::arbitrary<bool>();
+    if (limited) c.rate_limit = {40.0, 40.0, 40.0, 20.0, 20.0};
+    const AdversaryProblem problem = MakeProblem(sc, c);
+    Eigen::VectorXd p = StartPoint(problem, *rc::gen::inRange<std::uint64_t>(1, 1000), 0);
+    // Tie a run of knots at +d̄ or −d̄ (the signal's clamp to its segment is then active).
+    const int from = *rc::gen::inRange(0, problem.size());
+    const int count = *rc::gen::inRange(1, 4);
+    const bool up = *rc::gen::arbitrary<bool>();
+    for (int j = from; j < std::min(problem.size(), from + count); ++j) {
+      p[j] = up ? problem.Upper()[j] : problem.Lower()[j];
+    }
+    p = problem.Repair(p);
+    RC_ASSERT(problem.WithinLimits(p));
+    const WitnessRun run = problem.RunWitness(p);
+    saturated += run.saturated ? 1 : 0;
+    projected += clamped && run.branch_steps > 0 ? 1 : 0;
+    tied += 1;
+    rate_limited += limited ? 1 : 0;
+    Eigen::VectorXd forward, reverse;
+    const double Jf = ForwardGradient(problem, p, &forward);
+    const double Jr = problem.ReverseGradient(p, &reverse, *rc::gen::element(0L, 3L, 20L));
+    RC_LOG() << "J reverse " << Jr << ", forward " << Jf << ", difference " << Jr - Jf;
+    RC_ASSERT(Jr == run.J);
+    RC_ASSERT(std::fabs(Jr - Jf) <= 1e-13 * std::fabs(Jf));
+    RC_ASSERT(forward.lpNorm<Eigen::Infinity>() > 0.0);
+    const double error = RelativeError(reverse, forward);
+    RC_LOG() << "n = " << problem.size() << ", rel error " << error;
+    RC_ASSERT(error <= 1e-10);
+  }, 6);
+  // The cases did reach the branches they are meant to cover.
+  CHECK(saturated > 0);
+  CHECK(projected > 0);
+  CHECK(tied > 0);
+  CHECK(rate_limited > 0);
+}
+
+}  // namespace reverse_test_file
+}  // namespace adversary
+}  // namespace auvform
