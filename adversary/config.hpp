@@ -28,9 +28,12 @@ enum class ObjectiveKind { kMean, kTerminal, kPeak, kLate };
 /// the reverse mode is checked against; about 1.6 simulations per variable), or auto: the
 /// cheaper of the two by those measurements (reverse above kReverseFromVariables).
 enum class GradientMethod { kAuto, kReverse, kForward };
+/// RK4 steps per reverse-mode tape by default: a tape holds about 30 k ADOL-C operations
+/// per step and vehicle (measured), so 20 steps of 4 vehicles take about 60 MB of buffers.
+inline constexpr long kDefaultCheckpointSteps = 20;
 /// "auto", "reverse", "forward".
 const char* GradientMethodName(GradientMethod method);
-/// Where reverse mode becomes the cheaper (measured, docs/theory.md §7.4).
+/// Where reverse mode becomes the cheaper (measured, docs/theory.md §7.3).
 inline constexpr int kReverseFromVariables = 120;
 /// The method a gradient of n variables uses (auto resolved).
 GradientMethod ResolveGradientMethod(GradientMethod method, int n);
@@ -61,7 +64,7 @@ struct AdversaryConfig {
   bool gradient_check{true};      ///< check ∇J against central differences once
   GradientMethod gradient_method{GradientMethod::kAuto};
   /// RK4 steps per reverse-mode tape (memory ∝ this; 0 = one tape for the whole run).
-  long checkpoint_steps{20};
+  long checkpoint_steps{kDefaultCheckpointSteps};
   /// Optional rate limit of each channel u, v, w, q, r [N/s, N/s, N/s, N·m/s, N·m/s]: the
   /// searched signal changes by at most rate_limit·Δt_k between two knots, so |dτ_w/dt| ≤
   /// rate_limit at every time (waves are not arbitrarily fast). Empty: no limit.

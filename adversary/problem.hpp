@@ -83,10 +83,6 @@ struct ReverseStats {
   double tape_memory_mb{0.0};  ///< ADOL-C buffers of the largest tape + stored states [MB]
 };
 
-/// RK4 steps per reverse-mode tape by default: one tape then holds about 60 k operations
-/// per step and vehicle (measured; docs/theory.md §7.4).
-inline constexpr long kDefaultCheckpointSteps = 20;
-
 class AdversaryProblem {
  public:
   /// Throws std::invalid_argument if CheckConfig reports a problem, or the controller

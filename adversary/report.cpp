@@ -147,7 +147,7 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
   j["gradient"] = {
       {"method", r.gradient_method == GradientMethod::kReverse
                      ? "reverse mode: the discrete adjoint of the fixed-step RK4 closed loop, "
-                       "ADOL-C tapes of checkpoint blocks swept backwards (docs/theory.md §7.4)"
+                       "ADOL-C tapes of checkpoint blocks swept backwards (docs/theory.md §7.3)"
                      : "forward-mode AutoDiff (Eigen AutoDiffScalar, fixed 8-direction chunks) "
                        "through the fixed-step RK4 closed loop"},
       {"autodiff_passes", r.gradient_method == GradientMethod::kForward ? Json(r.autodiff_passes) : Json(0)},

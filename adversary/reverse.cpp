@@ -1,4 +1,4 @@
-// The reverse-mode gradient of J(p) (theory §7.4): ADOL-C tapes of the discrete
+// The reverse-mode gradient of J(p) (theory §7.3): ADOL-C tapes of the discrete
 // RK4 run, one checkpoint block at a time, swept backwards with fos_reverse.
 //
 // The closed loop's templates run here in ADOL-C's adouble. Every elementary

@@ -1,4 +1,4 @@
-// The reverse-mode gradient of J(p) (AdversaryProblem::ReverseGradient, theory §7.4)
+// The reverse-mode gradient of J(p) (AdversaryProblem::ReverseGradient, theory §7.3)
 // against the forward-mode AutoDiff reference it replaces: random short problems with the
 // branches on (saturation, projection, clamps, knots tied at ±d̄, rate limits), every
 // objective, initial offsets and parameters, and checkpointing on and off.
@@ -107,7 +107,7 @@ TEST_CASE("reverse equals forward on random short problems with the branches on"
     // left out: after a rescale the norm sits on the sphere to rounding, so which side
     // BallScale takes next — and its one-sided derivative — is decided by the last bit,
     // where AutoDiff's products and sums round differently from double's; the reverse tape
-    // follows double bit for bit, docs/theory.md §7.4.)
+    // follows double bit for bit, docs/theory.md §7.3.)
     const bool clamped = *rc::gen::arbitrary<bool>();
     if (clamped) {
       for (auto& v : sc.formation.vehicles) v.rho_max = 0.5;
@@ -158,6 +158,30 @@ TEST_CASE("reverse equals forward on random short problems with the branches on"
   CHECK(projected > 0);
   CHECK(tied > 0);
   CHECK(rate_limited > 0);
+}
+
+TEST_CASE("the gradient check compares reverse with forward, in full and by directions") {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  AdversaryConfig c = ShortConfig(ObjectiveKind::kMean);
+  c.gradient_method = GradientMethod::kReverse;
+  c.knot_dt = 1.0;  // 4 vehicles x 5 channels x 3 knots = 60 variables: the full comparison
+  const AdversaryProblem small = MakeProblem(sc, c);
+  REQUIRE(small.size() <= kFullCheckSize);
+  const GradientCheck full = CheckGradient(small, StartPoint(small, 3, 0), 1e-3);
+  CHECK(full.compared_components.size() == static_cast<std::size_t>(small.size()));
+  CHECK(full.reverse_vs_forward <= 1e-10);
+  c.knot_dt = 0.25;  // 180 variables: a sample and 8 directions
+  const AdversaryProblem large = MakeProblem(sc, c);
+  REQUIRE(large.size() > kFullCheckSize);
+  REQUIRE(ResolveGradientMethod(GradientMethod::kAuto, large.size()) == GradientMethod::kReverse);
+  const GradientCheck sampled = CheckGradient(large, StartPoint(large, 3, 0), 1e-3);
+  CHECK(sampled.compared_components.size() == 16);
+  CHECK(std::isfinite(sampled.reverse_vs_forward));
+  CHECK(sampled.reverse_vs_forward <= 1e-10);
+  // Forward mode has nothing to compare with.
+  c.gradient_method = GradientMethod::kForward;
+  const GradientCheck forward = CheckGradient(MakeProblem(sc, c), StartPoint(large, 3, 0), 1e-3);
+  CHECK(std::isnan(forward.reverse_vs_forward));
 }
 
 }  // namespace reverse_test_file
