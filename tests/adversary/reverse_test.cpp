@@ -26,7 +26,7 @@ AdversaryConfig ShortConfig(ObjectiveKind objective) {
   c.horizon = 3.0;
   c.knot_dt = 0.5;
   c.window = 1.0;
-  c.channels = {0, 1, 2, 3, 4};
+  c.channels = {0, 4};  // u and r (the random problems below draw any subset)
   c.objective = objective;
   return c;
 }
@@ -164,20 +164,25 @@ TEST_CASE("the gradient check compares reverse with forward, in full and by dire
   const test::FormationScenario sc = test::DefaultScenario(3.0);
   AdversaryConfig c = ShortConfig(ObjectiveKind::kMean);
   c.gradient_method = GradientMethod::kReverse;
+  c.channels = {0, 1, 2, 3, 4};
   c.knot_dt = 1.0;  // 4 vehicles x 5 channels x 3 knots = 60 variables: the full comparison
   const AdversaryProblem small = MakeProblem(sc, c);
   REQUIRE(small.size() <= kFullCheckSize);
   const GradientCheck full = CheckGradient(small, StartPoint(small, 3, 0), 1e-3);
   CHECK(full.compared_components.size() == static_cast<std::size_t>(small.size()));
   CHECK(full.reverse_vs_forward <= 1e-10);
-  c.knot_dt = 0.25;  // 180 variables: a sample and 8 directions
+  c.knot_dt = 0.5;  // 100 variables: a sample and 8 directions
   const AdversaryProblem large = MakeProblem(sc, c);
   REQUIRE(large.size() > kFullCheckSize);
-  REQUIRE(ResolveGradientMethod(GradientMethod::kAuto, large.size()) == GradientMethod::kReverse);
   const GradientCheck sampled = CheckGradient(large, StartPoint(large, 3, 0), 1e-3);
   CHECK(sampled.compared_components.size() == 16);
   CHECK(std::isfinite(sampled.reverse_vs_forward));
   CHECK(sampled.reverse_vs_forward <= 1e-10);
+  // auto: forward up to kReverseFromVariables, reverse above.
+  CHECK(ResolveGradientMethod(GradientMethod::kAuto, kReverseFromVariables) == GradientMethod::kForward);
+  CHECK(ResolveGradientMethod(GradientMethod::kAuto, kReverseFromVariables + 1) ==
+        GradientMethod::kReverse);
+  CHECK(ResolveGradientMethod(GradientMethod::kForward, 10000) == GradientMethod::kForward);
   // Forward mode has nothing to compare with.
   c.gradient_method = GradientMethod::kForward;
   const GradientCheck forward = CheckGradient(MakeProblem(sc, c), StartPoint(large, 3, 0), 1e-3);
