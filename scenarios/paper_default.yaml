@@ -86,8 +86,9 @@ vehicles:
 # over the last 6 s. Knots every 1 s (13 per vehicle, 52 variables, 7 AutoDiff passes per
 # gradient): the worst case switches sign at every knot, and 1 s knots find J* = 0.29 m^2
 # where 4 s knots (16 variables) reach at most 0.225 m^2 (their maximum: 3 of 4 converged
-# Ipopt starts end at the same corner). One start: at this budget a single start
-# (17 iterations) found 0.293 m^2, two starts (7 iterations each) 0.274 m^2.
+# Ipopt starts end at the same corner). One start of 15 iterations (about 17 s): J* = 0.2922 m^2,
+# the same on an idle machine and with both cores loaded; under the earlier 20 s wall-time
+# budget two starts (7 iterations each) found 0.274 m^2.
 adversary:
   start: 68                    # s, the search's disturbance acts on [start, horizon]
   horizon: 80                  # s, T_h (<= integrator.t_final)
@@ -99,9 +100,11 @@ adversary:
                                #   | late (smooth max over steps and vehicles of |e_i|^2)
   peak_exponent: 8             # p of the smooth peak
   starts: 1                    # seeded Ipopt starts (more: --starts N)
-  budget: 20                   # s of wall time for all Ipopt starts; each baseline (random,
-                               #   Nelder-Mead, CRS2, ESCH) then gets the same measured simulations
-  max_iter: 60                 # Ipopt iterations per start
+  budget: 60                   # s, a safety cap on the wall time of all Ipopt starts (reported
+                               #   when it stops them); each baseline (random, Nelder-Mead, CRS2,
+                               #   ESCH) then gets the same measured simulations
+  max_iter: 15                 # Ipopt iterations per start: the budget, the same on a busy or
+                               #   an idle machine
   seed: 1                      # starts and baselines
   initial_offset: 0            # m, optional |offset| of each selected initial centre (0: off)
   parameter_perturbation: 0    # optional relative perturbation of masses/dampings (0: off)
