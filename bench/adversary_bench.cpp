@@ -4,11 +4,14 @@
 /// 80 s, window 6 s; the state at 67.99 s is cached): one simulation J(p) in double, one
 /// AutoDiff pass of 8 directions, and one full gradient (2 passes for the 16 variables).
 /// gradient_cost_in_simulations = (time of a gradient) / (time of a simulation) is the
-/// figure `auvform adversary` measures at run time and counts against the budget.
+/// figure `auvform adversary` measures at run time and counts against the budget. Then the
+/// reverse-mode gradient on this problem and on an 820-variable one.
 ///
 ///   build/bench/adversary_bench --benchmark_min_time=2
 
 #include <benchmark/benchmark.h>
+
+#include <chrono>
 
 #include "adversary/search.hpp"
 #include "scenario/scenario.hpp"
@@ -51,6 +54,47 @@ void BM_Gradient(benchmark::State& state) {
   state.counters["variables"] = problem.size();
 }
 BENCHMARK(BM_Gradient)->Unit(benchmark::kMillisecond);
+
+/// The same problem on every channel of every vehicle over [40, 80] s with 1-s knots: 820
+/// variables, the size where reverse mode pays (docs/theory.md §7.3).
+const AdversaryProblem& WideProblem() {
+  static const AdversaryProblem problem = [] {
+    const Scenario sc = LoadBuiltinScenario();
+    IntegratorSettings integrator = sc.integrator;
+    integrator.t_final = 80.0;
+    AdversaryConfig c;
+    c.start = 40.0;
+    c.knot_dt = 1.0;
+    c.channels = {0, 1, 2, 3, 4};
+    return AdversaryProblem(sc.fleet, sc.formation, integrator, c);
+  }();
+  return problem;
+}
+
+/// Reverse-mode gradients (ADOL-C, checkpoint blocks of `checkpoint_steps`): the counter
+/// `simulations` is the gradient's time over one simulation's of the same problem.
+void ReverseGradient(benchmark::State& state, const AdversaryProblem& problem) {
+  const Eigen::VectorXd p = StartPoint(problem, 1, 0);
+  Eigen::VectorXd g;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < 3; ++k) benchmark::DoNotOptimize(problem.Evaluate<double>(p));
+  const double simulation =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 3.0;
+  double total = 0.0;
+  long runs = 0;
+  for (auto _ : state) {
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(problem.ReverseGradient(p, &g, state.range(0)));
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    ++runs;
+  }
+  state.counters["variables"] = problem.size();
+  state.counters["simulations"] = total / static_cast<double>(runs) / simulation;
+}
+void BM_ReverseGradient(benchmark::State& state) { ReverseGradient(state, DefaultProblem()); }
+BENCHMARK(BM_ReverseGradient)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond);
+void BM_ReverseGradientWide(benchmark::State& state) { ReverseGradient(state, WideProblem()); }
+BENCHMARK(BM_ReverseGradientWide)->Arg(20)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace adversary
