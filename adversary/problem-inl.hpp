@@ -45,5 +45,21 @@ AdversarySource<T> AdversaryProblem::MakeSource(const VecX<T>& p, bool nominal) 
   return s;
 }
 
+template <class T, class System>
+VecX<T> AdversaryProblem::StartState(const System& sys, const VecX<T>& p, bool from_cache,
+                                     long* n0) const {
+  if (cache_prefix_ && from_cache) {
+    *n0 = cached_step_;
+    return cached_state_.template cast<T>();
+  }
+  *n0 = 0;
+  VecX<T> y = sys.InitialState().template cast<T>();
+  for (int j = offset_first_; j < parameter_first_; ++j) {
+    const Variable& v = variables_[static_cast<std::size_t>(j)];
+    y[sys.PlantOffset(v.vehicle) + v.index] += p[j];
+  }
+  return y;
+}
+
 }  // namespace adversary
 }  // namespace auvform

@@ -265,53 +265,33 @@ bool AdversaryProblem::WithinLimits(const Eigen::VectorXd& p) const {
 
 template <class T>
 T AdversaryProblem::Run(const VecX<T>& p, bool nominal, WitnessRun* diagnostics) const {
-  if (!nominal && p.size() != size()) {
-    throw std::invalid_argument("adversary: decision vector of size " + std::to_string(p.size()) +
-                                ", expected " + std::to_string(size()));
-  }
+  if (!nominal) CheckSize(p.size());
   const AdversarialSystem<T> sys(fleet_, FormationController(formation_, fleet_),
                                  MakeSource<T>(p, nominal));
   WindowObjective<T> objective(config_.objective, config_.peak_exponent, window_first_step_,
                                horizon_step_, integrator_.dt);
-  VecX<T> y;
   long n0 = 0;
-  if (cache_prefix_ && diagnostics == nullptr) {
-    y = cached_state_.template cast<T>();
-    n0 = cached_step_;
-  } else {
-    y = sys.InitialState().template cast<T>();
-    for (int j = offset_first_; j < parameter_first_; ++j) {
-      const Variable& v = variables_[static_cast<std::size_t>(j)];
-      y[sys.PlantOffset(v.vehicle) + v.index] += p[j];
-    }
-  }
+  VecX<T> y = StartState<T>(sys, p, diagnostics == nullptr, &n0);
   Integrate<T>(sys, channels_, integrator_, n0, horizon_step_, &y, &objective, diagnostics);
   return objective.Result();
+}
+
+void AdversaryProblem::CheckSize(Eigen::Index n) const {
+  if (n != size()) {
+    throw std::invalid_argument("adversary: decision vector of size " + std::to_string(n) +
+                                ", expected " + std::to_string(size()));
+  }
 }
 
 double AdversaryProblem::RunCheckpointed(const Eigen::VectorXd& p, long every,
                                          std::vector<Eigen::VectorXd>* states, long* n0,
                                          double* sum_weight, double* scale) const {
-  if (p.size() != size()) {
-    throw std::invalid_argument("adversary: decision vector of size " + std::to_string(p.size()) +
-                                ", expected " + std::to_string(size()));
-  }
+  CheckSize(p.size());
   const AdversarialSystem<double> sys(fleet_, FormationController(formation_, fleet_),
                                       MakeSource<double>(p, false));
   WindowObjective<double> objective(config_.objective, config_.peak_exponent, window_first_step_,
                                     horizon_step_, integrator_.dt);
-  Eigen::VectorXd y;
-  *n0 = 0;
-  if (cache_prefix_) {
-    y = cached_state_;
-    *n0 = cached_step_;
-  } else {
-    y = sys.InitialState();
-    for (int j = offset_first_; j < parameter_first_; ++j) {
-      const Variable& v = variables_[static_cast<std::size_t>(j)];
-      y[sys.PlantOffset(v.vehicle) + v.index] += p[j];
-    }
-  }
+  Eigen::VectorXd y = StartState<double>(sys, p, true, n0);
   states->clear();
   Integrate<double>(sys, channels_, integrator_, *n0, horizon_step_, &y, &objective, nullptr,
                     every, states);

@@ -150,6 +150,12 @@ class AdversaryProblem {
   AdversarySource<T> MakeSource(const VecX<T>& p, bool nominal) const;
   template <class T>
   T Run(const VecX<T>& p, bool nominal, WitnessRun* diagnostics) const;
+  /// Throws std::invalid_argument unless p has size().
+  void CheckSize(Eigen::Index n) const;
+  /// y at the first integrated step *n0: the cached state (from_cache and no offsets or
+  /// parameters searched) or y(0) with p's initial offsets added.
+  template <class T, class System>
+  VecX<T> StartState(const System& sys, const VecX<T>& p, bool from_cache, long* n0) const;
   /// The double run of ReverseGradient: J, and y at n0 + b·every for each block b (n0 the
   /// first integrated step); *sum_weight is dJ/dΣ (Σ the objective's accumulated sum) and
   /// *scale the objective's scale.

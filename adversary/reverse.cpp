@@ -193,12 +193,8 @@ double AdversaryProblem::ReverseGradient(const Eigen::VectorXd& p, Eigen::Vector
         for (int j = 0; j < np; ++j) pa[j] <<= p[j];
         VecX<adouble> y(ns);
         if (from_zero) {
-          const Eigen::VectorXd y0 = shape.InitialState();
-          for (int k = 0; k < ns; ++k) y[k] = y0[k];
-          for (int j = offset_first_; j < parameter_first_; ++j) {
-            const Variable& v = variables_[static_cast<std::size_t>(j)];
-            y[shape.PlantOffset(v.vehicle) + v.index] += pa[j];
-          }
+          long first_step = 0;
+          y = StartState<adouble>(shape, pa, false, &first_step);
         } else {
           const Eigen::VectorXd& start = states[static_cast<std::size_t>(b)];
           for (int k = 0; k < ns; ++k) y[k] <<= start[k];
