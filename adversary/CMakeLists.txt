@@ -7,6 +7,7 @@ target_link_libraries(auvform_adversary_config PUBLIC auvform_model)
 
 # NLopt (${auvform_nlopt}, found at the top level) for the Nelder–Mead and CRS2 baselines.
 add_library(auvform_adversary
+  adjoint.cpp
   baselines.cpp
   o6.cpp
   problem.cpp

@@ -306,6 +306,12 @@ T AdversaryProblem::Evaluate(const VecX<T>& p) const {
   return Run<T>(p, false, nullptr);
 }
 
+AdversarialSystem<double> AdversaryProblem::MakeSystem(const Eigen::VectorXd& p) const {
+  CheckSize(p.size());
+  return AdversarialSystem<double>(fleet_, FormationController(formation_, fleet_),
+                                   MakeSource<double>(p, false));
+}
+
 double AdversaryProblem::EvaluateNominal() const {
   return Run<double>(Eigen::VectorXd::Zero(size()), true, nullptr);
 }

@@ -27,10 +27,16 @@
 #include "adversary/config.hpp"
 
 namespace auvform {
+class FormationController;  // controller/formation_controller.hpp
+template <class Controller, class DisturbanceSource>
+class ClosedLoopSystem;  // controller/closed_loop.hpp
+
 namespace adversary {
 
 template <class TP>
 struct AdversarySource;  // adversary/simulation.hpp
+template <class TP>
+using AdversarialSystem = ClosedLoopSystem<FormationController, AdversarySource<TP>>;
 
 /// One entry of p.
 struct Variable {
@@ -83,6 +89,12 @@ struct ReverseStats {
   double tape_memory_mb{0.0};  ///< ADOL-C buffers of the largest tape + stored states [MB]
 };
 
+/// What one hand-derived adjoint gradient used (AdversaryProblem::AdjointGradient).
+struct AdjointStats {
+  long blocks{0};           ///< stretches of stored stage states (1: no recomputation)
+  long steps_per_block{0};  ///< RK4 steps per stretch
+  double stored_mb{0.0};    ///< stage states of one stretch + block-start states [MB]
+};
 class AdversaryProblem {
  public:
   /// Throws std::invalid_argument if CheckConfig reports a problem, or the controller
@@ -123,6 +135,19 @@ class AdversaryProblem {
   double ReverseGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad,
                          long checkpoint_steps = kDefaultCheckpointSteps,
                          ReverseStats* stats = nullptr) const;
+  /// J(p) [m²] and its exact gradient ∇J by the hand-derived discrete adjoint of the RK4
+  /// run (docs/theory.md §7.3): the stage states of a first double run (of the same
+  /// arithmetic, branches and value as Evaluate<double>) are swept backwards through the
+  /// transposed Jacobians of each stage; `block_steps` > 0 stores them that many steps at a
+  /// time (recomputing each block from its stored start), 0 as many as 512 MB hold.
+  /// Throws std::invalid_argument when p perturbs parameters (!AdjointSupported()) and
+  /// SimulationError like Evaluate.
+  double AdjointGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad, long block_steps = 0,
+                         AdjointStats* stats = nullptr) const;
+  /// Whether AdjointGradient covers p: every variable but parameter perturbations.
+  bool AdjointSupported() const;
+  /// The closed loop J(p) integrates: the fleet, the controller and p's disturbances.
+  AdversarialSystem<double> MakeSystem(const Eigen::VectorXd& p) const;
   /// J with the scenario's own disturbance on every channel (p ignored) [m²].
   double EvaluateNominal() const;
   /// J(p) again from t = 0 with the diagnostics of O6 (same arithmetic as Evaluate).

@@ -52,8 +52,6 @@ struct AdversarySource {
   }
 };
 
-template <class TP>
-using AdversarialSystem = ClosedLoopSystem<FormationController, AdversarySource<TP>>;
 
 /// FormationController::ProjectEstimates (the after-step projection of theory §4) for
 /// every vehicle, in any scalar; AutoDiff differentiates the branch taken.

@@ -1,0 +1,225 @@
+// The hand-derived discrete adjoint (AdversaryProblem::AdjointGradient, theory §7.3)
+// against the ADOL-C tape of the same run and forward AutoDiff: every objective, initial
+// offsets, random short problems with the branches on (saturation, the ρ̂ clamp, knots tied
+// at ±d̄, rate limits), each stage's adjoint against differences with the balls and their
+// projection on and rotating offsets, and the stored stages in one stretch or recomputed
+// block by block.
+#include <catch2/catch.hpp>
+#include "tests/common/rc_support.hpp"
+
+#include <cmath>
+#include <random>
+
+#include "tests/adversary/problem_fixtures.hpp"
+#include "adversary/adjoint.hpp"
+#include "adversary/search.hpp"
+#include "adversary/simulation.hpp"
+
+namespace auvform {
+namespace adversary {
+namespace adjoint_test_file {
+
+using test_fixtures::ForwardGradient;
+using test_fixtures::MakeProblem;
+using test_fixtures::RelativeError;
+using test_fixtures::ShortConfig;
+
+TEST_CASE("adjoint gradient equals the reverse tape and forward AutoDiff for every objective") {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  for (ObjectiveKind kind :
+       {ObjectiveKind::kMean, ObjectiveKind::kTerminal, ObjectiveKind::kPeak, ObjectiveKind::kLate}) {
+    const AdversaryProblem problem = MakeProblem(sc, ShortConfig(kind, 0.5));
+    const Eigen::VectorXd p = StartPoint(problem, 5, 1);
+    Eigen::VectorXd forward, reverse, adjoint;
+    ForwardGradient(problem, p, &forward);
+    problem.ReverseGradient(p, &reverse, 0);
+    AdjointStats stats;
+    const double Ja = problem.AdjointGradient(p, &adjoint, 0, &stats);
+    INFO("objective " << ObjectiveName(kind) << ": vs reverse " << RelativeError(adjoint, reverse)
+                      << ", vs forward " << RelativeError(adjoint, forward));
+    CHECK(Ja == problem.Evaluate<double>(p));  // the same run, bit for bit
+    CHECK(stats.blocks == 1);
+    CHECK(forward.lpNorm<Eigen::Infinity>() > 0.0);
+    CHECK(RelativeError(adjoint, reverse) <= 1e-12);
+    CHECK(RelativeError(adjoint, forward) <= 1e-10);
+  }
+}
+
+TEST_CASE("adjoint gradient with stages recomputed block by block equals the one-stretch sweep") {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kPeak, 0.5));
+  const Eigen::VectorXd p = StartPoint(problem, 2, 0);
+  Eigen::VectorXd whole, every1, every13;
+  AdjointStats one, many;
+  const double J0 = problem.AdjointGradient(p, &whole, 0, &one);
+  const double J1 = problem.AdjointGradient(p, &every1, 1, &many);
+  problem.AdjointGradient(p, &every13, 13);
+  CHECK(one.blocks == 1);
+  CHECK(many.blocks == 201);
+  CHECK(J0 == J1);
+  CHECK(RelativeError(every1, whole) <= 1e-14);
+  CHECK(RelativeError(every13, whole) <= 1e-14);
+  CHECK(many.stored_mb < one.stored_mb);
+}
+
+TEST_CASE("adjoint gradient covers initial offsets and refuses parameter perturbations") {
+  const test::FormationScenario sc = test::DefaultScenario(2.0);
+  AdversaryConfig c = ShortConfig(ObjectiveKind::kMean, 0.5);
+  c.horizon = 2.0;
+  c.initial_offset = 0.5;
+  const AdversaryProblem problem = MakeProblem(sc, c);
+  REQUIRE(problem.AdjointSupported());
+  const Eigen::VectorXd p = StartPoint(problem, 4, 1);
+  Eigen::VectorXd forward, adjoint;
+  ForwardGradient(problem, p, &forward);
+  CHECK(problem.AdjointGradient(p, &adjoint, 7) == problem.Evaluate<double>(p));
+  CHECK(RelativeError(adjoint, forward) <= 1e-10);
+  // The offsets' entries are not zero (they act through y(0)).
+  CHECK(adjoint.tail(3).lpNorm<Eigen::Infinity>() > 0.0);
+  c.parameter_perturbation = 0.1;
+  const AdversaryProblem perturbed = MakeProblem(sc, c);
+  CHECK_FALSE(perturbed.AdjointSupported());
+  CHECK_THROWS_AS(perturbed.AdjointGradient(StartPoint(perturbed, 1, 0), &adjoint),
+                  std::invalid_argument);
+}
+
+TEST_CASE("adjoint equals the reverse tape on random short problems with the branches on") {
+  int saturated = 0, projected = 0, rate_limited = 0;
+  ::auvform::test::FixedProp("adjoint vs reverse", [&] {
+    test::FormationScenario sc = test::DefaultScenario(2.5);
+    // The ρ̂ clamp at ρ_M within the first steps. (The balls and rotating offsets are
+    // checked stage by stage below: once a rescale has put ‖Ŵ‖ on its sphere, the side
+    // BallScale and the projection take next is decided by the last bit of ‖Ŵ‖², which the
+    // tape rounds differently, and rotating offsets drive this fleet into chattering
+    // saturation where the three gradients part at 1e-7..1e-4; docs/theory.md §7.3.)
+    const bool clamped = *rc::gen::arbitrary<bool>();
+    if (clamped) {
+      for (auto& v : sc.formation.vehicles) v.rho_max = 0.5;
+    }
+    AdversaryConfig c;
+    c.start = 0.5;
+    c.horizon = 2.5;
+    c.window = *rc::gen::element(0.5, 1.0, 2.0);
+    c.knot_dt = *rc::gen::element(0.25, 0.5, 1.0);
+    c.objective = *rc::gen::element(ObjectiveKind::kMean, ObjectiveKind::kTerminal,
+                                    ObjectiveKind::kPeak, ObjectiveKind::kLate);
+    c.channels.clear();
+    for (int k = 0; k < 5; ++k) {
+      if (*rc::gen::arbitrary<bool>()) c.channels.push_back(k);
+    }
+    if (c.channels.empty()) c.channels.push_back(*rc::gen::inRange(0, 5));
+    const bool limited = *rc::gen::arbitrary<bool>();
+    if (limited) c.rate_limit = {40.0, 40.0, 40.0, 20.0, 20.0};
+    const AdversaryProblem problem = MakeProblem(sc, c);
+    Eigen::VectorXd p = StartPoint(problem, *rc::gen::inRange<std::uint64_t>(1, 1000), 0);
+    // Tie a run of knots at +d̄ or −d̄ (the signal's clamp to its segment is then active).
+    const int from = *rc::gen::inRange(0, problem.size());
+    const int count = *rc::gen::inRange(1, 4);
+    const bool up = *rc::gen::arbitrary<bool>();
+    for (int j = from; j < std::min(problem.size(), from + count); ++j) {
+      p[j] = up ? problem.Upper()[j] : problem.Lower()[j];
+    }
+    p = problem.Repair(p);
+    RC_ASSERT(problem.WithinLimits(p));
+    const WitnessRun run = problem.RunWitness(p);
+    saturated += run.saturated ? 1 : 0;
+    projected += clamped && run.branch_steps > 0 ? 1 : 0;
+    rate_limited += limited ? 1 : 0;
+    Eigen::VectorXd reverse, adjoint;
+    problem.ReverseGradient(p, &reverse, 0);
+    const double Ja = problem.AdjointGradient(p, &adjoint, *rc::gen::element(0L, 3L, 20L));
+    RC_ASSERT(Ja == run.J);
+    RC_ASSERT(reverse.lpNorm<Eigen::Infinity>() > 0.0);
+    const double error = RelativeError(adjoint, reverse);
+    RC_LOG() << "n = " << problem.size() << ", rel error " << error;
+    RC_ASSERT(error <= 1e-10);
+  }, 8);
+  // The cases did reach the branches they are meant to cover.
+  CHECK(saturated > 0);
+  CHECK(projected > 0);
+  CHECK(rate_limited > 0);
+}
+
+/// max_j |ȳ_j − FD_j| / ‖ȳ‖_∞ for the products F(y) = k̄ᵀ g(y) by central differences.
+template <class Map>
+double WorstAgainstDifferences(const Eigen::VectorXd& y, const Eigen::VectorXd& kbar,
+                               const Eigen::VectorXd& adjoint, const Map& g) {
+  double worst = 0.0;
+  for (Eigen::Index j = 0; j < y.size(); ++j) {
+    const double h = 1e-6 * std::max(1.0, std::fabs(y[j]));
+    Eigen::VectorXd a = y, b = y;
+    a[j] += h;
+    b[j] -= h;
+    const double difference = kbar.dot(g(a) - g(b)) / (2.0 * h);
+    worst = std::max(worst, std::fabs(difference - adjoint[j]));
+  }
+  return worst / adjoint.lpNorm<Eigen::Infinity>();
+}
+
+TEST_CASE("each stage's adjoint and the after-step projection's match differences, balls on") {
+  test::FormationScenario sc = test::DefaultScenario(2.5);
+  // Followers with offsets that turn with their leader's heading (theory §3).
+  for (auto& v : sc.formation.vehicles) v.rotating_offset = v.leader >= 0;
+  AdversaryConfig c = ShortConfig(ObjectiveKind::kMean, 0.5);
+  c.channels = {0, 3};
+  const AdversaryProblem problem = MakeProblem(sc, c);
+  const Eigen::VectorXd p = StartPoint(problem, 1, 0);
+  const AdversarialSystem<double> sys = problem.MakeSystem(p);
+  // Random states around y(0) with Ŵ and V̂ inside or outside their balls (BallScale's
+  // branch and, where tr(ÂᵀY) > 0, the projection of the laws; away from the spheres,
+  // where the derivative is two-sided).
+  for (int mode = 0; mode < 4; ++mode) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(mode) + 1);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    Eigen::VectorXd y = sys.InitialState();
+    for (Eigen::Index j = 0; j < y.size(); ++j) y[j] += 0.1 * normal(rng);
+    int outside = 0;
+    for (int i = 0; i < sys.vehicle_count(); ++i) {
+      const VehicleControlConfig& cfg = sys.controller().vehicle(i);
+      const EstimateLayout l = sys.controller().Layout(i);
+      double* state = y.data() + sys.layout().ControllerOffset(i);
+      Eigen::Map<Eigen::VectorXd> W(state + l.w_offset(), l.w_size());
+      Eigen::Map<Eigen::VectorXd> V(state + l.v_offset(), l.v_size());
+      if (mode & 1) W *= 1.5 * cfg.w_max / W.norm();
+      if (mode & 2) V *= 1.2 * cfg.v_max / V.norm();
+      outside += W.norm() > cfg.w_max ? 1 : 0;
+      outside += V.norm() > cfg.v_max ? 1 : 0;
+    }
+    CHECK(outside == 4 * ((mode & 1) + (mode >> 1)));
+    Eigen::VectorXd kbar(y.size());
+    for (Eigen::Index j = 0; j < kbar.size(); ++j) kbar[j] = normal(rng);
+    const double t = 1.3;  // p acts: the knots' adjoint is checked as well
+    Eigen::VectorXd ybar = Eigen::VectorXd::Zero(y.size()), pbar = Eigen::VectorXd::Zero(p.size());
+    AddRhsAdjoint(sys, problem.channels(), c, t, y, kbar, &ybar, &pbar);
+    auto f = [&](const Eigen::VectorXd& x) {
+      Eigen::VectorXd dx;
+      sys.CalcDerivative(t, x, &dx, nullptr);
+      return dx;
+    };
+    INFO("mode " << mode);
+    CHECK(WorstAgainstDifferences(y, kbar, ybar, f) <= 1e-8);
+    // ∂f/∂p: f is linear in the knots.
+    const double h = 1e-3;
+    for (int j = 0; j < problem.size(); ++j) {
+      Eigen::VectorXd a = p, b = p;
+      a[j] += h;
+      b[j] -= h;
+      Eigen::VectorXd fa, fb;
+      problem.MakeSystem(a).CalcDerivative(t, y, &fa, nullptr);
+      problem.MakeSystem(b).CalcDerivative(t, y, &fb, nullptr);
+      CHECK(kbar.dot(fa - fb) / (2.0 * h) == Approx(pbar[j]).margin(1e-9 * pbar.lpNorm<Eigen::Infinity>()));
+    }
+    Eigen::VectorXd lambda = kbar;
+    ApplyPostStepAdjoint(sys, y, &lambda);
+    auto post = [&](const Eigen::VectorXd& x) {
+      Eigen::VectorXd out = x;
+      sys.PostStep(&out);
+      return out;
+    };
+    CHECK(WorstAgainstDifferences(y, kbar, lambda, post) <= 1e-8);
+  }
+}
+
+}  // namespace adjoint_test_file
+}  // namespace adversary
+}  // namespace auvform
