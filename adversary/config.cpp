@@ -107,6 +107,11 @@ std::optional<ConfigProblem> CheckSettings(const AdversaryConfig& c) {
   if (!(c.parameter_perturbation >= 0) || !(c.parameter_perturbation < 1)) {
     return ConfigProblem{"adversary.parameter_perturbation", "a number in [0, 1) (-)"};
   }
+  if (c.gradient_method == GradientMethod::kAdjoint && c.parameter_perturbation > 0) {
+    return ConfigProblem{"adversary.gradient_method",
+                         "adjoint does not cover parameter_perturbation > 0: use auto, reverse "
+                         "or forward"};
+  }
   if (!c.rate_limit.empty()) {
     if (c.rate_limit.size() != 5) {
       return ConfigProblem{"adversary.rate_limit", "5 numbers > 0, one per channel u, v, w, q, r (N/s, N/s, N/s, "
@@ -124,12 +129,17 @@ std::optional<ConfigProblem> CheckSettings(const AdversaryConfig& c) {
 }  // namespace
 
 const char* GradientMethodName(GradientMethod method) {
-  if (method == GradientMethod::kAuto) return "auto";
-  return method == GradientMethod::kReverse ? "reverse" : "forward";
+  switch (method) {
+    case GradientMethod::kAuto: return "auto";
+    case GradientMethod::kReverse: return "reverse";
+    case GradientMethod::kAdjoint: return "adjoint";
+    default: return "forward";
+  }
 }
 
-GradientMethod ResolveGradientMethod(GradientMethod method, int n) {
+GradientMethod ResolveGradientMethod(GradientMethod method, int n, bool adjoint_applies) {
   if (method != GradientMethod::kAuto) return method;
+  if (adjoint_applies) return GradientMethod::kAdjoint;
   return n > kReverseFromVariables ? GradientMethod::kReverse : GradientMethod::kForward;
 }
 

@@ -22,21 +22,24 @@ namespace adversary {
 /// square of the late error a campaign and the report show).
 enum class ObjectiveKind { kMean, kTerminal, kPeak, kLate };
 
-/// How ∇J is computed: reverse mode (ADOL-C tapes swept backwards, adversary/reverse.cpp;
-/// its cost does not grow with the number of variables: about 190 simulations measured at
-/// 52 and at 820 variables), forward-mode AutoDiff in chunks of 8 directions (the reference
-/// the reverse mode is checked against; about 1.6 simulations per variable), or auto: the
-/// cheaper of the two by those measurements (reverse above kReverseFromVariables).
-enum class GradientMethod { kAuto, kReverse, kForward };
+/// How ∇J is computed: the hand-derived discrete adjoint (adversary/adjoint.cpp; a few
+/// simulations whatever the number of variables; every variable but parameter
+/// perturbations), reverse mode by ADOL-C tapes swept backwards (adversary/reverse.cpp;
+/// about 190 simulations measured at 52 and at 820 variables; covers parameters too),
+/// forward-mode AutoDiff in chunks of 8 directions (the reference both are checked against;
+/// about 1.6 simulations per variable), or auto: the adjoint where it applies, otherwise
+/// the cheaper of reverse and forward (reverse above kReverseFromVariables).
+enum class GradientMethod { kAuto, kReverse, kForward, kAdjoint };
 /// RK4 steps per reverse-mode tape by default: a tape holds about 30 k ADOL-C operations
 /// per step and vehicle (measured), so 20 steps of 4 vehicles take about 60 MB of buffers.
 inline constexpr long kDefaultCheckpointSteps = 20;
-/// "auto", "reverse", "forward".
+/// "auto", "reverse", "forward", "adjoint".
 const char* GradientMethodName(GradientMethod method);
 /// Where reverse mode becomes the cheaper (measured, docs/theory.md §7.3).
 inline constexpr int kReverseFromVariables = 120;
-/// The method a gradient of n variables uses (auto resolved).
-GradientMethod ResolveGradientMethod(GradientMethod method, int n);
+/// The method a gradient of n variables uses (auto resolved); `adjoint_applies`: p has no
+/// parameter perturbations (AdversaryProblem::AdjointSupported).
+GradientMethod ResolveGradientMethod(GradientMethod method, int n, bool adjoint_applies);
 
 /// "mean", "terminal", "peak", "late".
 const char* ObjectiveName(ObjectiveKind kind);

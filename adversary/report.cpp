@@ -145,7 +145,10 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
             {"comparison", table}};
   j["ipopt_starts"] = StartsJson(r);
   j["gradient"] = {
-      {"method", r.gradient_method == GradientMethod::kReverse
+      {"method", r.gradient_method == GradientMethod::kAdjoint
+                     ? "adjoint: the hand-derived discrete adjoint of the fixed-step RK4 closed "
+                       "loop, stored stage states swept backwards (docs/theory.md §7.3)"
+                 : r.gradient_method == GradientMethod::kReverse
                      ? "reverse mode: the discrete adjoint of the fixed-step RK4 closed loop, "
                        "ADOL-C tapes of checkpoint blocks swept backwards (docs/theory.md §7.3)"
                      : "forward-mode AutoDiff (Eigen AutoDiffScalar, fixed 8-direction chunks) "
@@ -155,6 +158,9 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
                    {"steps_per_tape", r.reverse.steps_per_block},
                    {"max_tape_operations", r.reverse.max_tape_operations},
                    {"tape_memory_mb", r.reverse.tape_memory_mb}}},
+      {"adjoint", {{"stretches_per_gradient", r.adjoint.blocks},
+                   {"steps_per_stretch", r.adjoint.steps_per_block},
+                   {"stored_mb", r.adjoint.stored_mb}}},
       {"simulation_time", r.simulation_time},
       {"gradient_time", r.gradient_time},
       {"cost_in_simulations", r.gradient_cost},
@@ -166,7 +172,7 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
       {"check", {{"ran", r.check.ran},
                  {"definition", "max_j |AD_j - CD_j| / ||AD||_inf over the compared components, "
                                 "central differences with h_j = relative_step * d_bar_j; with "
-                                "reverse mode also the forward-AutoDiff comparison "
+                                "adjoint or reverse mode also the forward-AutoDiff comparison "
                                 "(reverse_vs_forward); max_rel_error_overall is the larger"},
                  {"compared_components", r.check.compared_components},
                  {"reverse_vs_forward", FiniteOrNull(r.check.ran, r.check.reverse_vs_forward)},

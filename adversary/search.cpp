@@ -79,7 +79,7 @@ GradientCheck Check(Tally* tally, const Eigen::VectorXd& point, double relative_
     std::shuffle(rest.begin(), rest.end(), rng);
     c.compared_components.insert(c.compared_components.end(), rest.begin(), rest.begin() + 8);
   }
-  if (tally->Method() == GradientMethod::kReverse) {
+  if (tally->Method() != GradientMethod::kForward) {
     if (n <= kFullCheckSize) {
       Eigen::VectorXd forward;
       tally->ForwardGradient(point, &forward);
@@ -369,6 +369,7 @@ SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& se
   report.total_gradients = tally.gradients();
   report.gradient_method = tally.Method();
   report.reverse = tally.reverse_stats();
+  report.adjoint = tally.adjoint_stats();
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   report.peak_memory_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss in kB

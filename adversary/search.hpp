@@ -87,8 +87,8 @@ struct GradientCheck {
   /// The components compared with central differences: all of them up to
   /// kFullCheckSize variables, otherwise a seeded sample (the largest |∂J/∂p_j| and random ones).
   std::vector<int> compared_components;
-  /// Reverse mode only (NaN otherwise): up to kFullCheckSize variables the whole forward
-  /// gradient, max_j |rev_j − fwd_j| / ‖fwd‖_∞; above, one forward pass of 8 directions
+  /// Adjoint or reverse mode only (NaN otherwise): up to kFullCheckSize variables the whole
+  /// forward gradient, max_j |rev_j − fwd_j| / ‖fwd‖_∞; above, one forward pass of 8 directions
   /// (4 unit vectors of the largest components, 4 seeded ±1 vectors v), each compared as
   /// |rev·v − fwd·v| / Σ_j |rev_j v_j|.
   double reverse_vs_forward{std::numeric_limits<double>::quiet_NaN()};
@@ -116,6 +116,7 @@ struct SearchReport {
   int autodiff_passes{0};             ///< ceil(n / 8) per gradient (forward mode)
   GradientMethod gradient_method{GradientMethod::kReverse};
   ReverseStats reverse;               ///< the last reverse-mode gradient's tapes
+  AdjointStats adjoint;               ///< the last adjoint gradient's stored stages
   double peak_memory_mb{0.0};         ///< the process's peak resident memory [MB]
   double budget_simulations{0.0};     ///< what each method may spend
   GradientCheck check;

@@ -89,7 +89,11 @@ class Tally {
     const auto t0 = Clock::now();
     const double c0 = ThreadCpuSeconds();
     double value = 0.0;
-    if (Method() == GradientMethod::kReverse) {
+    if (Method() == GradientMethod::kAdjoint) {
+      AdjointStats stats;
+      value = problem_.AdjointGradient(p, grad, 0, &stats);
+      adjoint_stats_ = stats;
+    } else if (Method() == GradientMethod::kReverse) {
       ReverseStats stats;
       value = problem_.ReverseGradient(p, grad, problem_.config().checkpoint_steps, &stats);
       reverse_stats_ = stats;
@@ -105,7 +109,8 @@ class Tally {
 
   /// The gradient method in use (the configured one, auto resolved for this problem).
   GradientMethod Method() const {
-    return ResolveGradientMethod(problem_.config().gradient_method, problem_.size());
+    return ResolveGradientMethod(problem_.config().gradient_method, problem_.size(),
+                                 problem_.AdjointSupported());
   }
   /// ∇J by forward-mode AutoDiff (the reference), not counted.
   double ForwardGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad) const {
@@ -114,6 +119,8 @@ class Tally {
   }
   /// The last reverse-mode gradient's tape figures.
   const ReverseStats& reverse_stats() const { return reverse_stats_; }
+  /// The last adjoint gradient's storage figures.
+  const AdjointStats& adjoint_stats() const { return adjoint_stats_; }
 
   void Report(const std::string& phase, int start, int starts, double eta) const {
     if (!settings_.progress) return;
@@ -170,6 +177,7 @@ class Tally {
   const SearchSettings& settings_;
   Clock::time_point start_;
   ReverseStats reverse_stats_;
+  AdjointStats adjoint_stats_;
   long evaluations_{0}, timed_evaluations_{0}, gradients_{0};
   long later_simulations_{0};
   double evaluation_time_{0.0}, gradient_time_{0.0};  // wall [s]

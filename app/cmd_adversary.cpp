@@ -123,7 +123,10 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
     }
   }
   char method[160];
-  if (r.gradient_method == GradientMethod::kReverse) {
+  if (r.gradient_method == GradientMethod::kAdjoint) {
+    std::snprintf(method, sizeof method, "hand-derived adjoint, %ld stretch(es) of %ld steps",
+                  r.adjoint.blocks, r.adjoint.steps_per_block);
+  } else if (r.gradient_method == GradientMethod::kReverse) {
     std::snprintf(method, sizeof method, "reverse mode, %ld tape(s) of %ld steps", r.reverse.blocks,
                   r.reverse.steps_per_block);
   } else {
@@ -238,7 +241,7 @@ void RegisterAdversary(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-gradient-check", args->no_gradient_check,
                 "Skip the gradient check against central differences (2n simulations, or 32 above 64 "
-                "variables) and, in reverse mode, against forward AutoDiff");
+                "variables) and, in adjoint or reverse mode, against forward AutoDiff");
   cmd->callback([args] {
     const int code = Adversary(*args);
     if (code != kExitOk) Exit(code);

@@ -88,8 +88,9 @@ adversary::AdversaryConfig ReadAdversary(const NodeReader& n, const Scenario& sc
       NumberOr(n, "parameter_perturbation", fraction, c.parameter_perturbation);
   if (const auto v = n.Find("gradient_check")) c.gradient_check = v->Bool();
   if (const auto v = n.Find("gradient_method")) {
-    const std::string m = v->Choice({"auto", "reverse", "forward"});
+    const std::string m = v->Choice({"auto", "adjoint", "reverse", "forward"});
     c.gradient_method = m == "auto"      ? adversary::GradientMethod::kAuto
+                        : m == "adjoint" ? adversary::GradientMethod::kAdjoint
                         : m == "reverse" ? adversary::GradientMethod::kReverse
                                          : adversary::GradientMethod::kForward;
   }

@@ -62,6 +62,23 @@ TEST_CASE("adjoint gradient with stages recomputed block by block equals the one
   CHECK(many.stored_mb < one.stored_mb);
 }
 
+TEST_CASE("the search's gradient check compares the adjoint with forward AutoDiff") {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  AdversaryConfig c = ShortConfig(ObjectiveKind::kMean, 0.5);
+  c.gradient_method = GradientMethod::kAuto;  // resolves to the adjoint here
+  c.channels = {0, 1, 2, 3, 4};               // 100 variables: a sample and 8 directions
+  const AdversaryProblem problem = MakeProblem(sc, c);
+  REQUIRE(problem.size() > kFullCheckSize);
+  const GradientCheck check = CheckGradient(problem, StartPoint(problem, 3, 0), 1e-3);
+  CHECK(check.compared_components.size() == 16);
+  CHECK(std::isfinite(check.reverse_vs_forward));
+  CHECK(check.reverse_vs_forward <= 1e-10);
+  // A perturbed-parameter problem cannot ask for the adjoint.
+  c.parameter_perturbation = 0.1;
+  c.gradient_method = GradientMethod::kAdjoint;
+  CHECK_THROWS_WITH(MakeProblem(sc, c), Catch::Contains("adversary.gradient_method"));
+}
+
 TEST_CASE("adjoint gradient covers initial offsets and refuses parameter perturbations") {
   const test::FormationScenario sc = test::DefaultScenario(2.0);
   AdversaryConfig c = ShortConfig(ObjectiveKind::kMean, 0.5);

@@ -178,11 +178,14 @@ TEST_CASE("the gradient check compares reverse with forward, in full and by dire
   CHECK(sampled.compared_components.size() == 16);
   CHECK(std::isfinite(sampled.reverse_vs_forward));
   CHECK(sampled.reverse_vs_forward <= 1e-10);
-  // auto: forward up to kReverseFromVariables, reverse above.
-  CHECK(ResolveGradientMethod(GradientMethod::kAuto, kReverseFromVariables) == GradientMethod::kForward);
-  CHECK(ResolveGradientMethod(GradientMethod::kAuto, kReverseFromVariables + 1) ==
+  // auto: the adjoint where it applies; otherwise forward up to kReverseFromVariables,
+  // reverse above.
+  CHECK(ResolveGradientMethod(GradientMethod::kAuto, 10, true) == GradientMethod::kAdjoint);
+  CHECK(ResolveGradientMethod(GradientMethod::kAuto, kReverseFromVariables, false) ==
+        GradientMethod::kForward);
+  CHECK(ResolveGradientMethod(GradientMethod::kAuto, kReverseFromVariables + 1, false) ==
         GradientMethod::kReverse);
-  CHECK(ResolveGradientMethod(GradientMethod::kForward, 10000) == GradientMethod::kForward);
+  CHECK(ResolveGradientMethod(GradientMethod::kForward, 10000, true) == GradientMethod::kForward);
   // Forward mode has nothing to compare with.
   c.gradient_method = GradientMethod::kForward;
   const GradientCheck forward = CheckGradient(MakeProblem(sc, c), StartPoint(large, 3, 0), 1e-3);
