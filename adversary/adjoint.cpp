@@ -37,11 +37,12 @@ namespace {
 using NnVector = Eigen::Matrix<double, kNnInputs, 1>;
 using DoubleSystem = AdversarialSystem<double>;
 
-/// ∂T₁/∂θ and ∂T₁/∂ψ contracted with T̄₁: adds to θ̄ and ψ̄ (T₁ = R_z(ψ) R_y(θ)).
-void RotationAdjoint(double theta, double psi, const Eigen::Matrix3d& T1bar, double* theta_bar,
+/// ∂T₁/∂θ and ∂T₁/∂ψ contracted with T̄₁: adds to θ̄ and ψ̄ (T₁ = R_z(ψ) R_y(θ); its
+/// entries hold cθ, sθ, cψ, sψ, so no trigonometric function is evaluated again).
+void RotationAdjoint(const Eigen::Matrix3d& T1, const Eigen::Matrix3d& T1bar, double* theta_bar,
                      double* psi_bar) {
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
+  const double ct = T1(2, 2), st = -T1(2, 0);
+  const double cp = T1(1, 1), sp = -T1(0, 1);
   // T₁ = [[cp ct, −sp, st cp], [sp ct, cp, st sp], [−st, 0, ct]].
   *theta_bar += T1bar(0, 0) * (-cp * st) + T1bar(0, 2) * (ct * cp) + T1bar(1, 0) * (-sp * st) +
                 T1bar(1, 2) * (ct * sp) + T1bar(2, 0) * (-ct) + T1bar(2, 2) * (-st);
@@ -66,7 +67,7 @@ void OutputAdjoint(const PlantState<double>& x, const Eigen::Matrix3d& T1, doubl
   xbar[kR] += L * gbar[1];
   xbar[kW] += gbar[2];
   xbar[kQ] -= L * gbar[2];
-  RotationAdjoint(x[kTheta], x[kPsi], T1bar, &xbar[kTheta], &xbar[kPsi]);
+  RotationAdjoint(T1, T1bar, &xbar[kTheta], &xbar[kPsi]);
 }
 
 /// The NN term and tuning laws of one vehicle (FormationController::CalcNnTermSized),
@@ -274,9 +275,9 @@ class RhsAdjoint {
     Torque<double> ts_bar = Torque<double>::Zero();
     DisturbanceVec<double> w_bar = DisturbanceVec<double>::Zero();
     {
-      const double th = x[kTheta], ps = x[kPsi];
       const double u = x[kU], v = x[kV], w = x[kW], q = x[kQ], r = x[kR];
-      const double cth = std::cos(th), sth = std::sin(th), cps = std::cos(ps), sps = std::sin(ps);
+      // cθ, sθ, cψ, sψ: the entries of T₁ (CalcRotationT1 evaluates the same functions).
+      const double cth = s.T1(2, 2), sth = -s.T1(2, 0), cps = s.T1(1, 1), sps = -s.T1(0, 1);
       xb[kU] += gb[kX] * cps * cth + gb[kY] * sps * cth - gb[kZ] * sth;
       xb[kV] += -gb[kX] * sps + gb[kY] * cps;
       xb[kW] += gb[kX] * sth * cps + gb[kY] * sth * sps + gb[kZ] * cth;
@@ -554,8 +555,16 @@ double AdversaryProblem::AdjointGradient(const Eigen::VectorXd& p, Eigen::Vector
   WindowObjective<double> objective(config_.objective, config_.peak_exponent, window_first_step_,
                                     horizon_step_, dt);
   std::vector<Eigen::VectorXd> block_start;
-  Eigen::MatrixXd stages(ns, 4 * every);  // Y₁..Y₄ of each step of the block in hand
-  std::vector<PostStepRecord> post(static_cast<std::size_t>(nv * every));
+  // Y₁..Y₄ of each step of the block in hand. Kept from one gradient to the next in this
+  // thread: a fresh allocation of this size is served by mmap, and faulting its pages in
+  // again took a third of a gradient's time (measured at 820 variables).
+  thread_local Eigen::MatrixXd stage_buffer;
+  thread_local std::vector<PostStepRecord> post;
+  if (stage_buffer.rows() != ns || stage_buffer.cols() < 4 * every) {
+    stage_buffer.resize(ns, 4 * every);
+  }
+  auto stages = stage_buffer.leftCols(4 * every);
+  post.assign(static_cast<std::size_t>(nv * every), PostStepRecord{});
   VecX<double> k[4], tmp(ns);
   for (auto& ki : k) ki.resize(ns);
   // Steps from..to−1 with Integrate's calls; E(t_n) for n in [from, to] when `with_objective`;
