@@ -71,18 +71,7 @@ double Value(const ::adouble& x) { return x.getValue(); }
     (void)f;                                     \
     return Linearised(ax, f, (DERIV));           \
   }
-AUVFORM_MATH_DEFINE_ADOUBLE(sin, std::cos(x))
-AUVFORM_MATH_DEFINE_ADOUBLE(cos, -std::sin(x))
-AUVFORM_MATH_DEFINE_ADOUBLE(exp, f)
-AUVFORM_MATH_DEFINE_ADOUBLE(log, 1.0 / x)
-AUVFORM_MATH_DEFINE_ADOUBLE(sqrt, 0.5 / f)
-AUVFORM_MATH_DEFINE_ADOUBLE(tanh, 1.0 - f * f)
-AUVFORM_MATH_DEFINE_ADOUBLE(atanh, 1.0 / (1.0 - x * x))
-AUVFORM_MATH_DEFINE_ADOUBLE(acosh, 1.0 / std::sqrt(x * x - 1.0))
-AUVFORM_MATH_DEFINE_ADOUBLE(cosh, std::sinh(x))
-AUVFORM_MATH_DEFINE_ADOUBLE(sinh, std::cosh(x))
-AUVFORM_MATH_DEFINE_ADOUBLE(expm1, f + 1.0)
-AUVFORM_MATH_DEFINE_ADOUBLE(log1p, 1.0 / (1.0 + x))
+AUVFORM_MATH_DIFFERENTIABLE(AUVFORM_MATH_DEFINE_ADOUBLE)
 AUVFORM_MATH_DEFINE_ADOUBLE(abs, x < 0 ? -1.0 : 1.0)
 AUVFORM_MATH_DEFINE_ADOUBLE(Sigmoid, f*(1.0 - f))
 AUVFORM_MATH_DEFINE_ADOUBLE(LogCosh, std::tanh(x))

@@ -27,28 +27,35 @@ struct IsInterval<Interval> : std::true_type {};
 template <>
 struct IsInterval<ArbInterval> : std::true_type {};
 
+// ---- the differentiable elementary functions ------------------------------------------
+// X(NAME, DERIV) for each function of <cmath> the templates call, with its derivative
+// DERIV written in x and f = NAME(x): the one list both derivative scalars expand (forward
+// AutoDiff below, ADOL-C's adouble in adversary/reverse.cpp).
+#define AUVFORM_MATH_DIFFERENTIABLE(X) \
+  X(sin, std::cos(x))                   \
+  X(cos, -std::sin(x))                  \
+  X(exp, f)                             \
+  X(log, 1.0 / x)                       \
+  X(sqrt, 0.5 / f)                      \
+  X(tanh, 1.0 - f * f)                  \
+  X(atanh, 1.0 / (1.0 - x * x))         \
+  X(acosh, 1.0 / std::sqrt(x * x - 1.0)) \
+  X(cosh, std::sinh(x))                 \
+  X(sinh, std::cosh(x))                 \
+  X(expm1, f + 1.0)                     \
+  X(log1p, 1.0 / (1.0 + x))
+
 // ---- ADOL-C adouble (reverse mode): declared here, defined in adversary/reverse.cpp ------
 // Every elementary function is taped as its linearisation at the current point,
 // f(x₀) + f'(x₀)(x − x₀): the value is f(x₀) exactly (x − x₀ is 0), the same as for double,
 // and the derivative is f'(x₀). A tape is therefore valid only at the point it was recorded
 // at; the adversary retapes for every gradient, so it never re-evaluates one elsewhere.
 double Value(const ::adouble& x);
-#define AUVFORM_MATH_DECLARE_ADOUBLE(NAME) ::adouble NAME(const ::adouble& x);
-AUVFORM_MATH_DECLARE_ADOUBLE(sin)
-AUVFORM_MATH_DECLARE_ADOUBLE(cos)
-AUVFORM_MATH_DECLARE_ADOUBLE(exp)
-AUVFORM_MATH_DECLARE_ADOUBLE(log)
-AUVFORM_MATH_DECLARE_ADOUBLE(sqrt)
-AUVFORM_MATH_DECLARE_ADOUBLE(tanh)
-AUVFORM_MATH_DECLARE_ADOUBLE(atanh)
-AUVFORM_MATH_DECLARE_ADOUBLE(acosh)
-AUVFORM_MATH_DECLARE_ADOUBLE(cosh)
-AUVFORM_MATH_DECLARE_ADOUBLE(sinh)
-AUVFORM_MATH_DECLARE_ADOUBLE(expm1)
-AUVFORM_MATH_DECLARE_ADOUBLE(log1p)
-AUVFORM_MATH_DECLARE_ADOUBLE(abs)
-AUVFORM_MATH_DECLARE_ADOUBLE(Sigmoid)
-AUVFORM_MATH_DECLARE_ADOUBLE(LogCosh)
+#define AUVFORM_MATH_DECLARE_ADOUBLE(NAME, DERIV) ::adouble NAME(const ::adouble& x);
+AUVFORM_MATH_DIFFERENTIABLE(AUVFORM_MATH_DECLARE_ADOUBLE)
+AUVFORM_MATH_DECLARE_ADOUBLE(abs, -)
+AUVFORM_MATH_DECLARE_ADOUBLE(Sigmoid, -)
+AUVFORM_MATH_DECLARE_ADOUBLE(LogCosh, -)
 #undef AUVFORM_MATH_DECLARE_ADOUBLE
 Tribool Greater(const ::adouble& a, const ::adouble& b);
 
@@ -82,18 +89,7 @@ using PlainAutoDiff =
     (void)f;                                                                         \
     return PlainAutoDiff<D>(f, ad.derivatives() * (DERIV));                          \
   }
-AUVFORM_MATH_UNARY(sin, std::cos(x))
-AUVFORM_MATH_UNARY(cos, -std::sin(x))
-AUVFORM_MATH_UNARY(exp, f)
-AUVFORM_MATH_UNARY(log, 1.0 / x)
-AUVFORM_MATH_UNARY(sqrt, 0.5 / f)
-AUVFORM_MATH_UNARY(tanh, 1.0 - f * f)
-AUVFORM_MATH_UNARY(atanh, 1.0 / (1.0 - x * x))
-AUVFORM_MATH_UNARY(acosh, 1.0 / std::sqrt(x * x - 1.0))
-AUVFORM_MATH_UNARY(cosh, std::sinh(x))
-AUVFORM_MATH_UNARY(sinh, std::cosh(x))
-AUVFORM_MATH_UNARY(expm1, f + 1.0)
-AUVFORM_MATH_UNARY(log1p, 1.0 / (1.0 + x))
+AUVFORM_MATH_DIFFERENTIABLE(AUVFORM_MATH_UNARY)
 #undef AUVFORM_MATH_UNARY
 
 inline double abs(double x) { return std::fabs(x); }
