@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "tests/adversary/problem_fixtures.hpp"
 #include "tests/controller/default_scenario.hpp"
 #include "adversary/search.hpp"
 #include "adversary/simulation.hpp"
@@ -28,19 +29,11 @@ test::FormationScenario GentleScenario(double horizon) {
   return sc;
 }
 
-AdversaryProblem MakeProblem(const test::FormationScenario& sc, const AdversaryConfig& c) {
-  return AdversaryProblem(sc.fleet, sc.formation, test::DefaultIntegrator(c.horizon), c);
-}
+using test_fixtures::MakeProblem;
 
+/// The shared short problem with knots every second.
 AdversaryConfig ShortConfig(ObjectiveKind objective) {
-  AdversaryConfig c;
-  c.start = 1.0;
-  c.horizon = 3.0;
-  c.knot_dt = 1.0;
-  c.window = 1.0;
-  c.channels = {0, 4};  // u and r
-  c.objective = objective;
-  return c;
+  return test_fixtures::ShortConfig(objective, 1.0);
 }
 
 TEST_CASE("AutoDiff gradient of J matches central differences on a short horizon") {

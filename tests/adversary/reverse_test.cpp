@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "tests/adversary/problem_fixtures.hpp"
 #include "tests/controller/default_scenario.hpp"
 #include "adversary/search.hpp"
 #include "optim/ipopt_adapter.hpp"
@@ -16,32 +17,13 @@ namespace auvform {
 namespace adversary {
 namespace reverse_test_file {
 
-AdversaryProblem MakeProblem(const test::FormationScenario& sc, const AdversaryConfig& c) {
-  return AdversaryProblem(sc.fleet, sc.formation, test::DefaultIntegrator(c.horizon), c);
-}
+using test_fixtures::ForwardGradient;
+using test_fixtures::MakeProblem;
+using test_fixtures::RelativeError;
 
+/// The shared short problem with knots every half second.
 AdversaryConfig ShortConfig(ObjectiveKind objective) {
-  AdversaryConfig c;
-  c.start = 1.0;
-  c.horizon = 3.0;
-  c.knot_dt = 0.5;
-  c.window = 1.0;
-  c.channels = {0, 4};  // u and r (the random problems below draw any subset)
-  c.objective = objective;
-  return c;
-}
-
-/// Forward AutoDiff's J and gradient (the reference).
-double ForwardGradient(const AdversaryProblem& problem, const Eigen::VectorXd& p,
-                       Eigen::VectorXd* grad) {
-  return optim::AutoDiffGradient(
-      [&](const VecX<AutoDiff>& x) { return problem.Evaluate<AutoDiff>(x); }, p, grad);
-}
-
-/// max_j |a_j − b_j| / max(‖b‖_∞, tiny): the error relative to the gradient's size.
-double RelativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  const double scale = std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
-  return (a - b).lpNorm<Eigen::Infinity>() / scale;
+  return test_fixtures::ShortConfig(objective, 0.5);
 }
 
 TEST_CASE("reverse-mode gradient equals forward AutoDiff for every objective") {
