@@ -101,6 +101,11 @@ void RunNelderMead(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodR
   std::mt19937_64 rng = Generator(tally->settings().seed, 2);
   NloptContext c{tally, out, "neldermead", budget, budget, nullptr};
   Eigen::VectorXd start = x0;
+  if (c.remaining < n + 2) {  // its first simplex alone takes n + 1 simulations
+    out->status = "NOT_RUN: the first simplex needs n + 1 = " + std::to_string(n + 1) +
+                  " simulations, more than the budget of " + std::to_string(budget);
+    return;
+  }
   // Restart from a new seeded point whenever the simplex converges with budget left.
   while (c.remaining >= n + 2) {
     nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(n));

@@ -25,7 +25,9 @@ Json CheckError(const GradientCheck& c) {
   return worst >= 0 ? Json(worst) : Json(nullptr);
 }
 
-Json OrNull(const MethodResult* m) { return m ? Json(m->best_J) : Json(nullptr); }
+Json OrNull(const MethodResult* m) {
+  return m && std::isfinite(m->best_J) ? Json(m->best_J) : Json(nullptr);
+}
 
 Json ConfigJson(const AdversaryProblem& problem, const SearchSettings& settings) {
   const AdversaryConfig& c = problem.config();
@@ -213,8 +215,12 @@ std::string FormatComparisonTable(const SearchReport& r) {
   out += line;
   for (const MethodResult& m : r.methods) {
     if (!m.ran) continue;
-    std::snprintf(line, sizeof line, "%-11s %14.6g %10s %12.1f %8ld %8ld %9.2f\n",
-                  OptimizerName(m.optimizer), m.best_J, ratio(m.best_J).c_str(), m.simulations,
+    // A method that evaluated nothing (Nelder–Mead below n + 2 simulations) has no best J.
+    char best[32] = "-";
+    if (std::isfinite(m.best_J)) std::snprintf(best, sizeof best, "%.6g", m.best_J);
+    std::snprintf(line, sizeof line, "%-11s %14s %10s %12.1f %8ld %8ld %9.2f\n",
+                  OptimizerName(m.optimizer), best,
+                  std::isfinite(m.best_J) ? ratio(m.best_J).c_str() : "-", m.simulations,
                   m.evaluations, m.gradients, m.wall_time);
     out += line;
   }

@@ -102,6 +102,11 @@ SearchSettings MakeSettings(const AdversaryArgs& args, const AdversaryConfig& c)
 
 void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6) {
   std::printf("%s", FormatComparisonTable(r).c_str());
+  for (const MethodResult& m : r.methods) {  // a baseline its budget could not start
+    if (m.ran && m.status.rfind("NOT_RUN", 0) == 0) {
+      std::printf("%s: %s\n", OptimizerName(m.optimizer), m.status.c_str());
+    }
+  }
   for (const IpoptStart& start : r.starts) {  // a start Ipopt ended without success
     if (optim::IsSuccess(start.result.status)) continue;
     std::printf("ipopt start %d/%zu: %s after %d iterations (its best point, J = %.6g m^2, is kept)\n",
