@@ -71,9 +71,10 @@ const AdversaryProblem& WideProblem() {
   return problem;
 }
 
-/// Reverse-mode gradients (ADOL-C, checkpoint blocks of `checkpoint_steps`): the counter
-/// `simulations` is the gradient's time over one simulation's of the same problem.
-void ReverseGradient(benchmark::State& state, const AdversaryProblem& problem) {
+/// A gradient method's cost: the counter `simulations` is the gradient's wall time over one
+/// simulation's of the same problem.
+template <class Gradient>
+void GradientCost(benchmark::State& state, const AdversaryProblem& problem, Gradient gradient) {
   const Eigen::VectorXd p = StartPoint(problem, 1, 0);
   Eigen::VectorXd g;
   const auto t0 = std::chrono::steady_clock::now();
@@ -84,17 +85,37 @@ void ReverseGradient(benchmark::State& state, const AdversaryProblem& problem) {
   long runs = 0;
   for (auto _ : state) {
     const auto t1 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(problem.ReverseGradient(p, &g, state.range(0)));
+    benchmark::DoNotOptimize(gradient(p, &g));
     total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     ++runs;
   }
   state.counters["variables"] = problem.size();
   state.counters["simulations"] = total / static_cast<double>(runs) / simulation;
 }
+
+/// Reverse-mode gradients (ADOL-C, checkpoint blocks of `checkpoint_steps` = the argument).
+void ReverseGradient(benchmark::State& state, const AdversaryProblem& problem) {
+  GradientCost(state, problem, [&](const Eigen::VectorXd& p, Eigen::VectorXd* g) {
+    return problem.ReverseGradient(p, g, state.range(0));
+  });
+}
 void BM_ReverseGradient(benchmark::State& state) { ReverseGradient(state, DefaultProblem()); }
 BENCHMARK(BM_ReverseGradient)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond);
 void BM_ReverseGradientWide(benchmark::State& state) { ReverseGradient(state, WideProblem()); }
 BENCHMARK(BM_ReverseGradientWide)->Arg(20)->Unit(benchmark::kMillisecond);
+
+/// The hand-derived adjoint (issue 15 target: at most 5 simulations at 800 or more
+/// variables); the argument is `block_steps` (0: every stage stored at once).
+void AdjointGradient(benchmark::State& state, const AdversaryProblem& problem) {
+  GradientCost(state, problem, [&](const Eigen::VectorXd& p, Eigen::VectorXd* g) {
+    return problem.AdjointGradient(p, g, state.range(0));
+  });
+}
+void BM_AdjointGradient(benchmark::State& state) { AdjointGradient(state, DefaultProblem()); }
+BENCHMARK(BM_AdjointGradient)->Arg(0)->Unit(benchmark::kMillisecond);
+void BM_AdjointGradientWide(benchmark::State& state) { AdjointGradient(state, WideProblem()); }
+BENCHMARK(BM_AdjointGradientWide)->Arg(0)->Arg(500)->Unit(benchmark::kMillisecond);
+
 
 }  // namespace
 }  // namespace adversary

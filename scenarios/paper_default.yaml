@@ -74,36 +74,37 @@ vehicles:
     control: {leader: 0, offset: [-12, 0, 3]}
     initial: {slot_offset: [-3, -3, -2], theta: 0, psi: -0.5, velocity: [0, 0, 0, 0, 0]}
 
-# Worst-case disturbance search of docs/theory.md §7 (`auvform adversary`, obligation O6). The
-# default is sized to fit 120 s on the 2-core machine, measured (issue 6): one double
-# simulation of the 12 s segment costs ~13 ms CPU; one AutoDiff pass (8 directions) ~11-14
-# simulations, ~90 % of it in the NN (253 estimate states per vehicle carrying 8
-# derivatives through the tuning laws); the whole run takes about 5 x budget + 14 s (the four
-# baselines get Ipopt's simulations; 124 s with budget 22, so 20 since ESCH joined them). So the adversary acts where it matters: the
-# formation converges under the scenario's own disturbance until `start`, then the search's
-# piecewise-linear surge disturbance (the channel with the largest bound, 15 N of the
-# 15.8 N F_dist bound of docs/theory.md §3) acts on every vehicle, and J averages sum_i |e_i|^2
-# over the last 6 s. Knots every 1 s (13 per vehicle, 52 variables, 7 AutoDiff passes per
-# gradient): the worst case switches sign at every knot, and 1 s knots find J* = 0.29 m^2
-# where 4 s knots (16 variables) reach at most 0.225 m^2 (their maximum: 3 of 4 converged
-# Ipopt starts end at the same corner). One start of 15 iterations (about 17 s): J* = 0.2922 m^2,
-# the same on an idle machine and with both cores loaded; under the earlier 20 s wall-time
-# budget two starts (7 iterations each) found 0.274 m^2.
+# Worst-case disturbance search of docs/theory.md §7 (`auvform adversary`, obligation O6):
+# every channel (u, v, w, q, r) of every vehicle, piecewise linear with knots every 1 s on
+# [40, 80] s, |p| <= d_bar: 4 x 5 x 41 = 820 variables. Why from 40 s (measured with the
+# adjoint, the mean of sum_i |e_i|^2 over the last 6 s, three seeded points, knots from 10 s):
+# the summed |dJ/dp| of a knot time is largest 3-5 s before T_h (1.5e-3), falls about ten
+# times every 10 s going back, and from about 45 s on levels off at 3-5e-6 (0.3 % of the
+# peak: the slow modes of the estimates, the same at 10 s as at 40 s); 40 s takes the whole
+# fall and a stretch of the level. The formation converges under the scenario's own
+# disturbance until `start` (computed once). One gradient by the hand-derived adjoint costs
+# about 4.4 simulations of the 40 s stretch (~40 ms each). Two seeded Ipopt starts of 40
+# iterations (about 17 s; the budget is counted in iterations, so an idle and a busy machine
+# give the same witness), the baselines at Ipopt's simulations: about 70 s in all. Not
+# converged: 1,000 iterations (200 s) still improve J (0.4248 m^2, dual infeasibility 6e-3);
+# 40 iterations per start reach 0.39 m^2. Nelder-Mead cannot start at 820 variables within
+# the baselines' budget (its first simplex alone takes 821 simulations). The former default (surge only on [68, 80] s,
+# 52 variables, one start of 15 iterations) found 0.2922 m^2.
 adversary:
-  start: 68                    # s, the search's disturbance acts on [start, horizon]
+  start: 40                    # s, the search's disturbance acts on [start, horizon]
   horizon: 80                  # s, T_h (<= integrator.t_final)
-  knot_dt: 1                   # s, control points at 68, 69, ..., 80 s, |p| <= d_bar
+  knot_dt: 1                   # s, control points at 40, 41, ..., 80 s, |p| <= d_bar
   window: 6                    # s, T_w: J = (1/T_w) int_{T_h-T_w}^{T_h} sum_i |e_i|^2 dt
   vehicles: all                # or a list of names / indices
-  channels: [u]                # among u, v, w, q, r; the others keep the scenario's disturbance
+  channels: [u, v, w, q, r]    # among u, v, w, q, r; the others keep the scenario's disturbance
   objective: mean              # mean | terminal | peak (smooth p-norm over the window's steps)
                                #   | late (smooth max over steps and vehicles of |e_i|^2)
   peak_exponent: 8             # p of the smooth peak
-  starts: 1                    # seeded Ipopt starts (more: --starts N)
+  starts: 2                    # seeded Ipopt starts (more: --starts N)
   budget: 60                   # s, a safety cap on the wall time of all Ipopt starts (reported
                                #   when it stops them); each baseline (random, Nelder-Mead, CRS2,
                                #   ESCH) then gets the same measured simulations
-  max_iter: 15                 # Ipopt iterations per start: the budget, the same on a busy or
+  max_iter: 40                 # Ipopt iterations per start: the budget, the same on a busy or
                                #   an idle machine
   seed: 1                      # starts and baselines
   initial_offset: 0            # m, optional |offset| of each selected initial centre (0: off)

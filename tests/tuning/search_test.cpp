@@ -41,7 +41,7 @@ std::string ShortKeepingText() {
 std::string ShortDefaultText() {
   std::string t = test::ReadText(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/paper_default.yaml");
   t = ReplaceFirst(t, "t_final: 400 ", "t_final: 20 ");
-  t = ReplaceFirst(t, "start: 68 ", "start: 10 ");
+  t = ReplaceFirst(t, "start: 40 ", "start: 10 ");
   t = ReplaceFirst(t, "horizon: 80 ", "horizon: 20 ");
   return t;
 }
