@@ -26,8 +26,6 @@
 #include "adversary/problem.hpp"
 #include "adversary/simulation.hpp"
 #include "controller/transformation.hpp"
-#include "model/rk4.hpp"
-#include "model/simulator-inl.hpp"
 
 namespace auvform {
 namespace adversary {
@@ -541,7 +539,6 @@ double AdversaryProblem::AdjointGradient(const Eigen::VectorXd& p, Eigen::Vector
   const int ns = sys.size();
   const int nv = sys.vehicle_count();
   const double dt = integrator_.dt;
-  const double theta_max = integrator_.theta_max;
   long n0 = 0;
   Eigen::VectorXd y = StartState<double>(sys, p, true, &n0);
   const long total = std::max(1L, horizon_step_ - n0);
@@ -565,57 +562,27 @@ double AdversaryProblem::AdjointGradient(const Eigen::VectorXd& p, Eigen::Vector
   }
   auto stages = stage_buffer.leftCols(4 * every);
   post.assign(static_cast<std::size_t>(nv * every), PostStepRecord{});
-  VecX<double> k[4], tmp(ns);
-  for (auto& ki : k) ki.resize(ns);
-  // Steps from..to−1 with Integrate's calls; E(t_n) for n in [from, to] when `with_objective`;
-  // the block-start states into block_start when `starts`; stages and projections of the
-  // steps n ≥ keep_from (relative to keep_from).
+  // The double run of steps from..to (E(t_n) into the objective on the first pass): the
+  // block starts when `starts`, the stages and projections of the steps n ≥ keep_from.
   auto run = [&](long from, long to, long keep_from, bool with_objective, bool starts) {
-    for (long n = from;; ++n) {
-      const double t = static_cast<double>(n) * dt;
-      if (with_objective && objective.InWindow(n)) {
-        if (objective.PerVehicle()) {
-          for (const double e2 : CalcSquaredVehicleErrors(sys, t, y)) objective.AddVehicle(n, e2);
-        } else {
-          objective.Add(n, CalcSquaredFormationError(sys, t, y));
-        }
-      }
-      if (n == to) break;
-      if (starts && (n - from) % every == 0) block_start.push_back(y);
-      const bool keep = n >= keep_from;
-      const long j = n - keep_from;
-      if (keep) stages.col(4 * j) = y;
-      long stage = 1;
-      Rk4Step(sys, t, dt, &y, k, &tmp, [&](double ts, const VecX<double>& x) {
-        CheckPitch(sys, x, ts, theta_max, "an RK stage");
-        if (keep) stages.col(4 * j + stage++) = x;
-      });
-      if (keep) RecordPostStep(sys, y, &post[static_cast<std::size_t>(j * nv)]);
-      sys.PostStep(&y);
-      CheckState(sys, y, t + dt, theta_max);
-    }
+    StepHooks hooks;
+    hooks.before_step = [&](long n, const Eigen::VectorXd& yn) {
+      if (starts && (n - from) % every == 0) block_start.push_back(yn);
+      if (n >= keep_from) stages.col(4 * (n - keep_from)) = yn;
+    };
+    hooks.stage = [&](long n, int stage, const Eigen::VectorXd& Y) {
+      if (n >= keep_from) stages.col(4 * (n - keep_from) + stage - 1) = Y;
+    };
+    hooks.before_projection = [&](long n, const Eigen::VectorXd& yn) {
+      if (n >= keep_from) RecordPostStep(sys, yn, &post[static_cast<std::size_t>((n - keep_from) * nv)]);
+    };
+    IntegrateObserved(sys, from, to, &y, with_objective ? &objective : nullptr, hooks);
   };
   // First pass: J exactly as Evaluate<double>, the block starts, the last block's stages.
   run(n0, horizon_step_, last_from, true, true);
   const double J = objective.Result();
   const double sum_weight = objective.ResultDerivative(J);
-  const double scale = objective.Scale();
 
-  // dJ/dE_n (dJ/dE_{i,n} for `late`) of window step n with E = e2.
-  auto term_weight = [&](long n, double e2) {
-    switch (config_.objective) {
-      case ObjectiveKind::kMean:
-        return sum_weight * ((n == window_first_step_ || n == horizon_step_) ? 0.5 * dt : dt);
-      case ObjectiveKind::kTerminal:
-        return n == horizon_step_ ? sum_weight : 0.0;
-      default: {
-        const double ratio = e2 / scale;
-        double power = 1.0;
-        for (int m = 1; m < config_.peak_exponent; ++m) power *= ratio;
-        return sum_weight * static_cast<double>(config_.peak_exponent) * power / scale;
-      }
-    }
-  };
   const RhsAdjoint rhs(sys, channels_, config_);
   std::vector<VehicleSignals<double>> signals(static_cast<std::size_t>(nv));
   // λ += ∂(J's term of step n)/∂y_n.
@@ -630,7 +597,8 @@ double AdversaryProblem::AdjointGradient(const Eigen::VectorXd& p, Eigen::Vector
     }
     for (int i = 0; i < nv; ++i) {
       const Eigen::Vector3d& e = signals[static_cast<std::size_t>(i)].e;
-      const double w = term_weight(n, objective.PerVehicle() ? e.squaredNorm() : fleet_e2);
+      const double w = objective.TermDerivative(
+          n, objective.PerVehicle() ? e.squaredNorm() : fleet_e2, sum_weight);
       if (w != 0.0) rhs.ErrorAdjoint(i, ref, yn, (2.0 * w) * e, lambda->data());
     }
   };

@@ -80,8 +80,13 @@ void Record(const AdversarialSystem<double>& sys, const std::vector<SelectedChan
 /// arithmetic. With `diagnostics`, the signals at (t, y) are recorded first.
 void Step(const AdversarialSystem<double>& sys, const std::vector<SelectedChannel>& channels,
           double t, double dt, double theta_max, VecX<double>* y, VecX<double> k[4],
-          VecX<double>* tmp, FleetProbe* probe, WitnessRun* diagnostics) {
-  auto stage = [&](double ts, const VecX<double>& x) { CheckPitch(sys, x, ts, theta_max, "an RK stage"); };
+          VecX<double>* tmp, FleetProbe* probe, WitnessRun* diagnostics, long n = 0,
+          const StepHooks* hooks = nullptr) {
+  int index = 1;
+  auto stage = [&](double ts, const VecX<double>& x) {
+    CheckPitch(sys, x, ts, theta_max, "an RK stage");
+    if (hooks && hooks->stage) hooks->stage(n, ++index, x);
+  };
   if (diagnostics) {
     sys.CalcDerivative(t, *y, &k[0], probe);
     Record(sys, channels, *y, *probe, diagnostics);
@@ -89,6 +94,7 @@ void Step(const AdversarialSystem<double>& sys, const std::vector<SelectedChanne
   } else {
     Rk4Step(sys, t, dt, y, k, tmp, stage);
   }
+  if (hooks && hooks->before_projection) hooks->before_projection(n, *y);
   sys.PostStep(y);
   CheckState(sys, *y, t + dt, theta_max);
 }
@@ -111,7 +117,8 @@ template <class T>
 void Integrate(const AdversarialSystem<T>& sys, const std::vector<SelectedChannel>& channels,
                const IntegratorSettings& in, long n_from, long n_to, VecX<T>* y,
                WindowObjective<T>* objective, WitnessRun* diagnostics,
-               long checkpoint_every = 0, std::vector<VecX<T>>* checkpoints = nullptr) {
+               long checkpoint_every = 0, std::vector<VecX<T>>* checkpoints = nullptr,
+               const StepHooks* hooks = nullptr) {
   VecX<T> k[4], tmp;
   for (auto& ki : k) ki.resize(y->size());
   tmp.resize(y->size());
@@ -127,7 +134,12 @@ void Integrate(const AdversarialSystem<T>& sys, const std::vector<SelectedChanne
       }
     }
     if (n == n_to) break;
-    Step(sys, channels, t, in.dt, in.theta_max, y, k, &tmp, &probe, diagnostics);
+    if constexpr (std::is_same<T, double>::value) {
+      if (hooks && hooks->before_step) hooks->before_step(n, *y);
+      Step(sys, channels, t, in.dt, in.theta_max, y, k, &tmp, &probe, diagnostics, n, hooks);
+    } else {
+      Step(sys, channels, t, in.dt, in.theta_max, y, k, &tmp, &probe, diagnostics);
+    }
   }
 }
 
@@ -299,6 +311,14 @@ double AdversaryProblem::RunCheckpointed(const Eigen::VectorXd& p, long every,
   *sum_weight = objective.ResultDerivative(J);
   *scale = objective.Scale();
   return J;
+}
+
+void AdversaryProblem::IntegrateObserved(const AdversarialSystem<double>& sys, long n_from,
+                                         long n_to, Eigen::VectorXd* y,
+                                         WindowObjective<double>* objective,
+                                         const StepHooks& hooks) const {
+  Integrate<double>(sys, channels_, integrator_, n_from, n_to, y, objective, nullptr, 0, nullptr,
+                    &hooks);
 }
 
 template <class T>

@@ -35,6 +35,9 @@ namespace adversary {
 
 template <class TP>
 struct AdversarySource;  // adversary/simulation.hpp
+template <class T>
+class WindowObjective;   // adversary/simulation.hpp
+struct StepHooks;        // adversary/simulation.hpp
 template <class TP>
 using AdversarialSystem = ClosedLoopSystem<FormationController, AdversarySource<TP>>;
 
@@ -181,6 +184,11 @@ class AdversaryProblem {
   /// parameters searched) or y(0) with p's initial offsets added.
   template <class T, class System>
   VecX<T> StartState(const System& sys, const VecX<T>& p, bool from_cache, long* n0) const;
+  /// Steps n_from..n_to of J(p)'s double run from *y (the same calls as Evaluate<double>),
+  /// adding E(t_n) to *objective when it is given and calling `hooks` at every step.
+  void IntegrateObserved(const AdversarialSystem<double>& sys, long n_from, long n_to,
+                         Eigen::VectorXd* y, WindowObjective<double>* objective,
+                         const StepHooks& hooks) const;
   /// The double run of ReverseGradient: J, and y at n0 + b·every for each block b (n0 the
   /// first integrated step); *sum_weight is dJ/dΣ (Σ the objective's accumulated sum) and
   /// *scale the objective's scale.

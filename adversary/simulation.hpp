@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <type_traits>
 #include <vector>
 
@@ -106,11 +107,21 @@ class WindowObjective {
     return sum > 0 ? J / (static_cast<double>(exponent_) * sum) : 0.0;
   }
 
+  /// dJ/dE of window step n's term E = e2 (of the fleet, or of one vehicle for kLate),
+  /// given sum_weight = ResultDerivative(J) of the finished run (the adjoint's seed).
+  double TermDerivative(long n, double e2, double sum_weight) const {
+    if (!InWindow(n)) return 0.0;
+    if (kind_ == ObjectiveKind::kMean) return sum_weight * MeanWeight(n);
+    if (kind_ == ObjectiveKind::kTerminal) return n == last_ ? sum_weight : 0.0;
+    const double ratio = e2 / scale_;  // d/dE of (E/s)^p
+    double power = 1.0;
+    for (int k = 1; k < exponent_; ++k) power *= ratio;
+    return sum_weight * static_cast<double>(exponent_) * power / scale_;
+  }
   void Add(long n, const T& e2) {
     if (!InWindow(n)) return;
     if (kind_ == ObjectiveKind::kMean) {
-      const double w = (n == first_ || n == last_) ? 0.5 * dt_ : dt_;
-      sum_ += T(w) * e2;
+      sum_ += T(MeanWeight(n)) * e2;
     } else if (kind_ == ObjectiveKind::kTerminal) {
       if (n == last_) sum_ = e2;
     } else {
@@ -133,6 +144,8 @@ class WindowObjective {
   }
 
  private:
+  /// The trapezoid weight of step n (½ dt at both ends of the window).
+  double MeanWeight(long n) const { return (n == first_ || n == last_) ? 0.5 * dt_ : dt_; }
   // Scaled by the first sample's value s (a constant): J = s ((1/N) Σ (E/s)^p)^{1/p}.
   void AddPower(const T& e2) {
     const T ratio = e2 / T(scale_);
@@ -149,6 +162,16 @@ class WindowObjective {
   bool scaled_{false};
   long terms_{0};
   T sum_{0.0};
+};
+
+/// Observers of the double run of J(p) at each step n (AdversaryProblem::IntegrateObserved;
+/// the adjoint's first pass and its block recomputation store what they see): y_n before
+/// the step, each later RK4 stage state Y_2, Y_3, Y_4 before f is evaluated there, and the
+/// step's result before the after-step projection. Empty members are skipped.
+struct StepHooks {
+  std::function<void(long n, const Eigen::VectorXd& y)> before_step;
+  std::function<void(long n, int stage, const Eigen::VectorXd& Y)> stage;
+  std::function<void(long n, const Eigen::VectorXd& y)> before_projection;
 };
 
 /// ‖e_i‖² at (t, y) of each vehicle of the formation [m²].
