@@ -124,6 +124,26 @@ TEST_CASE("without Ipopt the budget is the wall-time budget in simulations") {
 }
 
 
+TEST_CASE("Nelder-Mead with fewer simulations than its first simplex says so and has no best J") {
+  const AdversaryProblem problem = SmallProblem();  // 6 variables: a simplex of 7 points
+  SearchSettings s;
+  s.optimizers = {Optimizer::kRandom, Optimizer::kNelderMead};
+  s.budget_seconds = 1e-9;  // a budget of a few simulations at most
+  s.gradient_check = false;
+  const SearchReport r = RunSearch(problem, s);
+  REQUIRE(r.budget_simulations < problem.size() + 2);
+  const MethodResult* nm = r.Find(Optimizer::kNelderMead);
+  REQUIRE(nm);
+  CHECK(nm->evaluations == 0);
+  CHECK_FALSE(std::isfinite(nm->best_J));
+  CHECK_THAT(nm->status, Catch::StartsWith("NOT_RUN: the first simplex needs n + 1 = 7 simulations"));
+  const std::string table = FormatComparisonTable(r);
+  CHECK(table.find("inf") == std::string::npos);
+  const std::size_t at = table.find("\nneldermead");
+  REQUIRE(at != std::string::npos);
+  CHECK_THAT(table.substr(at, table.find('\n', at + 1) - at), Catch::Contains(" - "));
+}
+
 TEST_CASE("the comparison table divides by the random search's J, or shows '-' without it") {
   SearchReport r;
   r.nominal_J = 0.15;
