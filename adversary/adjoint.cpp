@@ -216,11 +216,11 @@ class RhsAdjoint {
     }
   }
 
-  /// ȳ += ēᵀ ∂e_i/∂y for vehicle i's error e_i = ζ_i − ζ_d,i at y.
-  void ErrorAdjoint(int i, const ReferenceSample& ref, const Eigen::VectorXd& y, const Eigen::Vector3d& ebar,
-                    double* ybar) const {
-    const VehicleSignals<double> s = sys_.controller().CalcSignals(i, ref, y, sys_.layout());
-    SignalsAdjoint(i, y, s, ebar, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero(), ybar);
+  /// ȳ += ēᵀ ∂e_i/∂y for vehicle i's error e_i = ζ_i − ζ_d,i at y (s: its signals there).
+  void ErrorAdjoint(int i, const VehicleSignals<double>& s, const Eigen::VectorXd& y,
+                    const Eigen::Vector3d& ebar, double* ybar) const {
+    SignalsAdjoint(i, y, s, ebar, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                   Eigen::Matrix3d::Zero(), ybar);
   }
 
  private:
@@ -599,7 +599,9 @@ double AdversaryProblem::AdjointGradient(const Eigen::VectorXd& p, Eigen::Vector
       const Eigen::Vector3d& e = signals[static_cast<std::size_t>(i)].e;
       const double w = objective.TermDerivative(
           n, objective.PerVehicle() ? e.squaredNorm() : fleet_e2, sum_weight);
-      if (w != 0.0) rhs.ErrorAdjoint(i, ref, yn, (2.0 * w) * e, lambda->data());
+      if (w != 0.0) {
+        rhs.ErrorAdjoint(i, signals[static_cast<std::size_t>(i)], yn, (2.0 * w) * e, lambda->data());
+      }
     }
   };
 
