@@ -103,40 +103,15 @@ TEST_CASE("adjoint gradient covers initial offsets and refuses parameter perturb
 TEST_CASE("adjoint equals the reverse tape on random short problems with the branches on") {
   int saturated = 0, projected = 0, rate_limited = 0;
   ::auvform::test::FixedProp("adjoint vs reverse", [&] {
-    test::FormationScenario sc = test::DefaultScenario(2.5);
-    // The ρ̂ clamp at ρ_M within the first steps. (The balls and rotating offsets are
-    // checked stage by stage below: once a rescale has put ‖Ŵ‖ on its sphere, the side
-    // BallScale and the projection take next is decided by the last bit of ‖Ŵ‖², which the
-    // tape rounds differently, and rotating offsets drive this fleet into chattering
-    // saturation where the three gradients part at 1e-7..1e-4; docs/theory.md §7.3.)
-    const bool clamped = *rc::gen::arbitrary<bool>();
-    if (clamped) {
-      for (auto& v : sc.formation.vehicles) v.rho_max = 0.5;
-    }
-    AdversaryConfig c;
-    c.start = 0.5;
-    c.horizon = 2.5;
-    c.window = *rc::gen::element(0.5, 1.0, 2.0);
-    c.knot_dt = *rc::gen::element(0.25, 0.5, 1.0);
-    c.objective = *rc::gen::element(ObjectiveKind::kMean, ObjectiveKind::kTerminal,
-                                    ObjectiveKind::kPeak, ObjectiveKind::kLate);
-    c.channels.clear();
-    for (int k = 0; k < 5; ++k) {
-      if (*rc::gen::arbitrary<bool>()) c.channels.push_back(k);
-    }
-    if (c.channels.empty()) c.channels.push_back(*rc::gen::inRange(0, 5));
-    const bool limited = *rc::gen::arbitrary<bool>();
-    if (limited) c.rate_limit = {40.0, 40.0, 40.0, 20.0, 20.0};
-    const AdversaryProblem problem = MakeProblem(sc, c);
-    Eigen::VectorXd p = StartPoint(problem, *rc::gen::inRange<std::uint64_t>(1, 1000), 0);
-    // Tie a run of knots at +d̄ or −d̄ (the signal's clamp to its segment is then active).
-    const int from = *rc::gen::inRange(0, problem.size());
-    const int count = *rc::gen::inRange(1, 4);
-    const bool up = *rc::gen::arbitrary<bool>();
-    for (int j = from; j < std::min(problem.size(), from + count); ++j) {
-      p[j] = up ? problem.Upper()[j] : problem.Lower()[j];
-    }
-    p = problem.Repair(p);
+    // The balls and rotating offsets are checked stage by stage below: once a rescale has
+    // put ‖Ŵ‖ on its sphere, the side BallScale and the projection take next is decided by
+    // the last bit of ‖Ŵ‖², which the tape rounds differently, and rotating offsets drive
+    // this fleet into chattering saturation where the three gradients part at 1e-7..1e-4;
+    // docs/theory.md §7.3.
+    const test_fixtures::BranchCase b = test_fixtures::DrawBranchCase();
+    const bool clamped = b.clamped, limited = b.limited;
+    const AdversaryProblem problem = MakeProblem(b.scenario, b.config);
+    const Eigen::VectorXd p = test_fixtures::DrawTiedPoint(problem);
     RC_ASSERT(problem.WithinLimits(p));
     const WitnessRun run = problem.RunWitness(p);
     saturated += run.saturated ? 1 : 0;

@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include <rapidcheck.h>
+
 #include "tests/controller/default_scenario.hpp"
 #include "adversary/problem.hpp"
+#include "adversary/search.hpp"
 #include "optim/ipopt_adapter.hpp"
 
 namespace auvform {
@@ -39,6 +42,53 @@ inline double ForwardGradient(const AdversaryProblem& problem, const Eigen::Vect
 inline double RelativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const double scale = std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
   return (a - b).lpNorm<Eigen::Infinity>() / scale;
+}
+
+/// A random short problem for the gradient properties, drawn inside a RapidCheck property:
+/// the theory §8 fleet over 2.5 s with the search's disturbance from 0.5 s, a random window,
+/// knot spacing, objective and subset of channels, optionally a rate limit and ρ_M = 0.5 (the
+/// ρ̂ clamp then acts within the first steps).
+struct BranchCase {
+  test::FormationScenario scenario;
+  AdversaryConfig config;
+  bool clamped{false};  ///< ρ_M = 0.5
+  bool limited{false};  ///< a rate limit
+};
+
+inline BranchCase DrawBranchCase() {
+  BranchCase b{test::DefaultScenario(2.5), AdversaryConfig{}, false, false};
+  b.clamped = *rc::gen::arbitrary<bool>();
+  if (b.clamped) {
+    for (auto& v : b.scenario.formation.vehicles) v.rho_max = 0.5;
+  }
+  AdversaryConfig& c = b.config;
+  c.start = 0.5;
+  c.horizon = 2.5;
+  c.window = *rc::gen::element(0.5, 1.0, 2.0);
+  c.knot_dt = *rc::gen::element(0.25, 0.5, 1.0);
+  c.objective = *rc::gen::element(ObjectiveKind::kMean, ObjectiveKind::kTerminal,
+                                  ObjectiveKind::kPeak, ObjectiveKind::kLate);
+  c.channels.clear();
+  for (int k = 0; k < 5; ++k) {
+    if (*rc::gen::arbitrary<bool>()) c.channels.push_back(k);
+  }
+  if (c.channels.empty()) c.channels.push_back(*rc::gen::inRange(0, 5));
+  b.limited = *rc::gen::arbitrary<bool>();
+  if (b.limited) c.rate_limit = {40.0, 40.0, 40.0, 20.0, 20.0};
+  return b;
+}
+
+/// A seeded start point with a run of knots tied at +d̄ or −d̄ (the signal's clamp to its
+/// segment is then active), repaired into the limits.
+inline Eigen::VectorXd DrawTiedPoint(const AdversaryProblem& problem) {
+  Eigen::VectorXd p = StartPoint(problem, *rc::gen::inRange<std::uint64_t>(1, 1000), 0);
+  const int from = *rc::gen::inRange(0, problem.size());
+  const int count = *rc::gen::inRange(1, 4);
+  const bool up = *rc::gen::arbitrary<bool>();
+  for (int j = from; j < std::min(problem.size(), from + count); ++j) {
+    p[j] = up ? problem.Upper()[j] : problem.Lower()[j];
+  }
+  return problem.Repair(p);
 }
 
 }  // namespace test_fixtures
