@@ -203,11 +203,14 @@ TEST_CASE("with a rate limit every method returns a disturbance within d_bar and
   s.optimizers.push_back(Optimizer::kIsres);
   s.starts = 1;
   s.budget_seconds = 2.0;
-  s.max_iter = 6;
+  // Enough iterations that the baselines' budget (Ipopt's simulations, at the adjoint's few
+  // simulations per gradient) covers Nelder–Mead's first simplex of n + 1 = 37 points.
+  s.max_iter = 12;
   s.seed = 9;
   s.gradient_check = false;
   const SearchReport r = RunSearch(problem, s);
   REQUIRE(r.methods.size() == 6);
+  REQUIRE(r.budget_simulations >= problem.size() + 2);
   for (const MethodResult& m : r.methods) {
     INFO(OptimizerName(m.optimizer));
     REQUIRE(m.best_p.size() == problem.size());
