@@ -48,17 +48,11 @@ TEST_CASE("adjoint gradient equals the reverse tape and forward AutoDiff for eve
 TEST_CASE("adjoint gradient with stages recomputed block by block equals the one-stretch sweep") {
   const test::FormationScenario sc = test::DefaultScenario(3.0);
   const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kPeak, 0.5));
-  const Eigen::VectorXd p = StartPoint(problem, 2, 0);
-  Eigen::VectorXd whole, every1, every13;
-  AdjointStats one, many;
-  const double J0 = problem.AdjointGradient(p, &whole, 0, &one);
-  const double J1 = problem.AdjointGradient(p, &every1, 1, &many);
-  problem.AdjointGradient(p, &every13, 13);
-  CHECK(one.blocks == 1);
-  CHECK(many.blocks == 201);
-  CHECK(J0 == J1);
-  CHECK(RelativeError(every1, whole) <= 1e-14);
-  CHECK(RelativeError(every13, whole) <= 1e-14);
+  const auto [one, many] = test_fixtures::CheckBlocksAgree<AdjointStats>(
+      StartPoint(problem, 2, 0), [&](const Eigen::VectorXd& p, Eigen::VectorXd* g, long steps,
+                                     AdjointStats* stats) {
+        return problem.AdjointGradient(p, g, steps, stats);
+      });
   CHECK(many.stored_mb < one.stored_mb);
 }
 

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <catch2/catch.hpp>
 #include <rapidcheck.h>
+#include <utility>
 
 #include "tests/controller/default_scenario.hpp"
 #include "adversary/problem.hpp"
@@ -42,6 +44,24 @@ inline double ForwardGradient(const AdversaryProblem& problem, const Eigen::Vect
 inline double RelativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const double scale = std::max(b.lpNorm<Eigen::Infinity>(), 1e-300);
   return (a - b).lpNorm<Eigen::Infinity>() / scale;
+}
+
+/// A block-checkpointed gradient method (`gradient(p, &g, block_steps, &stats)`) with one
+/// block, blocks of 1 step and blocks of 13 steps: the same J and, to 1e-14, the same
+/// gradient; returns the stats of one block and of 1-step blocks (201 of them here).
+template <class Stats, class Gradient>
+std::pair<Stats, Stats> CheckBlocksAgree(const Eigen::VectorXd& p, Gradient gradient) {
+  Eigen::VectorXd whole, every1, every13;
+  Stats one, many, thirteen;
+  const double J0 = gradient(p, &whole, 0L, &one);
+  const double J1 = gradient(p, &every1, 1L, &many);
+  gradient(p, &every13, 13L, &thirteen);
+  CHECK(one.blocks == 1);
+  CHECK(many.blocks == 201);
+  CHECK(J0 == J1);
+  CHECK(RelativeError(every1, whole) <= 1e-14);
+  CHECK(RelativeError(every13, whole) <= 1e-14);
+  return {one, many};
 }
 
 /// A random short problem for the gradient properties, drawn inside a RapidCheck property:

@@ -67,17 +67,11 @@ TEST_CASE("reverse mode covers initial offsets and parameter perturbations") {
 TEST_CASE("checkpointing on and off give the same gradient") {
   const test::FormationScenario sc = test::DefaultScenario(3.0);
   const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kLate));
-  const Eigen::VectorXd p = StartPoint(problem, 9, 0);
-  Eigen::VectorXd whole, every1, every13;
-  ReverseStats one_tape, many;
-  const double J0 = problem.ReverseGradient(p, &whole, 0, &one_tape);
-  const double J1 = problem.ReverseGradient(p, &every1, 1, &many);
-  problem.ReverseGradient(p, &every13, 13);
-  CHECK(one_tape.blocks == 1);
-  CHECK(many.blocks == 201);
-  CHECK(J0 == J1);
-  CHECK(RelativeError(every1, whole) <= 1e-14);
-  CHECK(RelativeError(every13, whole) <= 1e-14);
+  const auto [one_tape, many] = test_fixtures::CheckBlocksAgree<ReverseStats>(
+      StartPoint(problem, 9, 0), [&](const Eigen::VectorXd& p, Eigen::VectorXd* g, long steps,
+                                     ReverseStats* stats) {
+        return problem.ReverseGradient(p, g, steps, stats);
+      });
   CHECK(many.max_tape_operations < one_tape.max_tape_operations);
 }
 
