@@ -95,35 +95,26 @@ TEST_CASE("adjoint gradient covers initial offsets and refuses parameter perturb
 }
 
 TEST_CASE("adjoint equals the reverse tape on random short problems with the branches on") {
-  int saturated = 0, projected = 0, rate_limited = 0;
+  test_fixtures::BranchTally tally;
   ::auvform::test::FixedProp("adjoint vs reverse", [&] {
     // The balls and rotating offsets are checked stage by stage below: once a rescale has
     // put ‖Ŵ‖ on its sphere, the side BallScale and the projection take next is decided by
     // the last bit of ‖Ŵ‖², which the tape rounds differently, and rotating offsets drive
     // this fleet into chattering saturation where the three gradients part at 1e-7..1e-4;
     // docs/theory.md §7.3.
-    const test_fixtures::BranchCase b = test_fixtures::DrawBranchCase();
-    const bool clamped = b.clamped, limited = b.limited;
-    const AdversaryProblem problem = MakeProblem(b.scenario, b.config);
-    const Eigen::VectorXd p = test_fixtures::DrawTiedPoint(problem);
-    RC_ASSERT(problem.WithinLimits(p));
-    const WitnessRun run = problem.RunWitness(p);
-    saturated += run.saturated ? 1 : 0;
-    projected += clamped && run.branch_steps > 0 ? 1 : 0;
-    rate_limited += limited ? 1 : 0;
+    const test_fixtures::DrawnCase d = test_fixtures::DrawCase(&tally);
+    const AdversaryProblem& problem = d.problem;
+    const Eigen::VectorXd& p = d.p;
     Eigen::VectorXd reverse, adjoint;
     problem.ReverseGradient(p, &reverse, 0);
     const double Ja = problem.AdjointGradient(p, &adjoint, *rc::gen::element(0L, 3L, 20L));
-    RC_ASSERT(Ja == run.J);
+    RC_ASSERT(Ja == d.run.J);
     RC_ASSERT(reverse.lpNorm<Eigen::Infinity>() > 0.0);
     const double error = RelativeError(adjoint, reverse);
     RC_LOG() << "n = " << problem.size() << ", rel error " << error;
     RC_ASSERT(error <= 1e-10);
   }, 8);
-  // The cases did reach the branches they are meant to cover.
-  CHECK(saturated > 0);
-  CHECK(projected > 0);
-  CHECK(rate_limited > 0);
+  tally.CheckCovered();
 }
 
 /// max_j |ȳ_j − FD_j| / ‖ȳ‖_∞ for the products F(y) = k̄ᵀ g(y) by central differences.

@@ -111,6 +111,39 @@ inline Eigen::VectorXd DrawTiedPoint(const AdversaryProblem& problem) {
   return problem.Repair(p);
 }
 
+/// How many drawn cases reached each branch (saturation; the ρ̂ clamp; a rate limit).
+struct BranchTally {
+  int cases{0}, saturated{0}, clamped{0}, rate_limited{0};
+  /// The cases did reach the branches they are meant to cover.
+  void CheckCovered() const {
+    CHECK(cases > 0);  // every case ties a run of knots at ±d̄
+    CHECK(saturated > 0);
+    CHECK(clamped > 0);
+    CHECK(rate_limited > 0);
+  }
+};
+
+/// A drawn problem, its tied point within the limits and the witness run there.
+struct DrawnCase {
+  AdversaryProblem problem;
+  Eigen::VectorXd p;
+  WitnessRun run;
+};
+
+/// Draws a BranchCase and its tied point (inside a property) and counts its branches.
+inline DrawnCase DrawCase(BranchTally* tally) {
+  const BranchCase b = DrawBranchCase();
+  AdversaryProblem problem = MakeProblem(b.scenario, b.config);
+  Eigen::VectorXd p = DrawTiedPoint(problem);
+  RC_ASSERT(problem.WithinLimits(p));
+  WitnessRun run = problem.RunWitness(p);
+  tally->cases++;
+  tally->saturated += run.saturated ? 1 : 0;
+  tally->clamped += b.clamped && run.branch_steps > 0 ? 1 : 0;
+  tally->rate_limited += b.limited ? 1 : 0;
+  return {std::move(problem), std::move(p), std::move(run)};
+}
+
 }  // namespace test_fixtures
 }  // namespace adversary
 }  // namespace auvform

@@ -76,39 +76,28 @@ TEST_CASE("checkpointing on and off give the same gradient") {
 }
 
 TEST_CASE("reverse equals forward on random short problems with the branches on") {
-  int saturated = 0, projected = 0, tied = 0, rate_limited = 0;  // cases with the branch on
+  test_fixtures::BranchTally tally;
   ::auvform::test::FixedProp("reverse vs forward", [&] {
     // The balls ‖Ŵ‖ ≤ W_M, ‖V̂‖ ≤ V_M are left out: after a rescale the norm sits on the
     // sphere to rounding, so which side BallScale takes next — and its one-sided
     // derivative — is decided by the last bit, where AutoDiff's products and sums round
     // differently from double's; the reverse tape follows double bit for bit,
     // docs/theory.md §7.3.
-    const test_fixtures::BranchCase b = test_fixtures::DrawBranchCase();
-    const bool clamped = b.clamped, limited = b.limited;
-    const AdversaryProblem problem = MakeProblem(b.scenario, b.config);
-    const Eigen::VectorXd p = test_fixtures::DrawTiedPoint(problem);
-    RC_ASSERT(problem.WithinLimits(p));
-    const WitnessRun run = problem.RunWitness(p);
-    saturated += run.saturated ? 1 : 0;
-    projected += clamped && run.branch_steps > 0 ? 1 : 0;
-    tied += 1;
-    rate_limited += limited ? 1 : 0;
+    const test_fixtures::DrawnCase d = test_fixtures::DrawCase(&tally);
+    const AdversaryProblem& problem = d.problem;
+    const Eigen::VectorXd& p = d.p;
     Eigen::VectorXd forward, reverse;
     const double Jf = ForwardGradient(problem, p, &forward);
     const double Jr = problem.ReverseGradient(p, &reverse, *rc::gen::element(0L, 3L, 20L));
     RC_LOG() << "J reverse " << Jr << ", forward " << Jf << ", difference " << Jr - Jf;
-    RC_ASSERT(Jr == run.J);
+    RC_ASSERT(Jr == d.run.J);
     RC_ASSERT(std::fabs(Jr - Jf) <= 1e-13 * std::fabs(Jf));
     RC_ASSERT(forward.lpNorm<Eigen::Infinity>() > 0.0);
     const double error = RelativeError(reverse, forward);
     RC_LOG() << "n = " << problem.size() << ", rel error " << error;
     RC_ASSERT(error <= 1e-10);
   }, 6);
-  // The cases did reach the branches they are meant to cover.
-  CHECK(saturated > 0);
-  CHECK(projected > 0);
-  CHECK(tied > 0);
-  CHECK(rate_limited > 0);
+  tally.CheckCovered();
 }
 
 TEST_CASE("the gradient check compares reverse with forward, in full and by directions") {
