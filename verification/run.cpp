@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <memory>
 #include <optional>
 
@@ -113,7 +114,12 @@ std::vector<Obligation> RunTask(const VerificationInputs& in, const BnbOptions& 
     throw std::out_of_range("verify: no task " + std::to_string(k) + " (the scenario has " +
                             std::to_string(in.groups.size()) + " vehicle groups)");
   }
-  return RunGroup(in, in.groups[static_cast<std::size_t>(k - 1)], bnb);
+  const VehicleGroup& group = in.groups[static_cast<std::size_t>(k - 1)];
+  // Progress on long runs (30 groups take the whole budget), and a line a caller can wait
+  // for: after it, this group's searches are running.
+  std::fprintf(stderr, "auvform verify: vehicle group %d/%zu (%s): O2, O3, O1 sectors, O4, O7\n", k,
+               in.groups.size(), GroupName(group).c_str());
+  return RunGroup(in, group, bnb);
 }
 
 }  // namespace

@@ -117,8 +117,9 @@ TEST_CASE("SIGINT during verify: a partial certificate that still re-checks, exi
   TempDir dir;
   test::WriteText(dir / "groups.yaml", ThirtyGroups());
   BackgroundAuvform cli({"verify", dir / "groups.yaml", "--out", dir / "o"}, dir);
-  std::this_thread::sleep_for(std::chrono::milliseconds(3000));  // inside the searches
-  const int code = InterruptWhen(&cli, "", 1.0);
+  // Inside the searches: group 3 has started (a fixed delay once landed before the first
+  // group, on a loaded machine, and nothing was cut short).
+  const int code = InterruptWhen(&cli, "auvform verify: vehicle group 3/30", 240.0);
   CHECK(code == 130);
   const auto c = test::ReadJsonFile(dir / "o/certificate.json");
   CHECK(c["partial"] == true);
@@ -140,7 +141,7 @@ TEST_CASE("SIGINT during verify: a partial certificate that still re-checks, exi
     }
   }
   CHECK(cut_short);
-  // The groups not reached are named, not silently missing (3 s into a 60 s search).
+  // The groups not reached are named, not silently missing (group 3 of 30).
   REQUIRE(c.contains("groups_not_evaluated"));
   CHECK(c["groups_not_evaluated"].size() >= 1);
   CHECK_THAT(cli.err(), Contains("vehicle groups not evaluated, listed in \"groups_not_evaluated\""));
