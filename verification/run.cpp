@@ -115,10 +115,12 @@ std::vector<Obligation> RunTask(const VerificationInputs& in, const BnbOptions& 
                             std::to_string(in.groups.size()) + " vehicle groups)");
   }
   const VehicleGroup& group = in.groups[static_cast<std::size_t>(k - 1)];
-  // Progress on long runs (30 groups take the whole budget), and a line a caller can wait
-  // for: after it, this group's searches are running.
-  std::fprintf(stderr, "auvform verify: vehicle group %d/%zu (%s): O2, O3, O1 sectors, O4, O7\n", k,
-               in.groups.size(), GroupName(group).c_str());
+  // Progress when there are several groups (30 take the whole budget), and a line a caller
+  // can wait for: after it, this group's searches are running.
+  if (in.groups.size() > 1) {
+    std::fprintf(stderr, "auvform verify: vehicle group %d/%zu (%s): O2, O3, O1 sectors, O4, O7\n", k,
+                 in.groups.size(), GroupName(group).c_str());
+  }
   return RunGroup(in, group, bnb);
 }
 
