@@ -74,6 +74,8 @@ Json StartsJson(const SearchReport& r) {
                       {"success", optim::IsSuccess(s.result.status)},
                       {"best_J", s.best_J},
                       {"iterations", s.result.iterations},
+                      {"final_dual_infeasibility", FiniteOrNull(true, s.result.dual_infeasibility)},
+                      {"final_barrier_mu", FiniteOrNull(true, s.result.barrier_mu)},
                       {"objective_evaluations", s.result.objective_evaluations},
                       {"gradient_evaluations", s.result.gradient_evaluations},
                       {"failed_evaluations", s.result.failed_evaluations},
@@ -146,6 +148,13 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
             {"gradients", r.total_gradients},
             {"comparison", table}};
   j["ipopt_starts"] = StartsJson(r);
+  j["ipopt_options"] = {
+      {"hessian_approximation", std::string("limited-memory, ") + kIpoptHessianUpdate + " updates"},
+      {"mu_strategy", kIpoptMuStrategy},
+      {"tol", kIpoptTol},
+      {"note", "converged means Solve_Succeeded (the scaled KKT error, dual infeasibility "
+               "included, below tol) or Solved_To_Acceptable_Level; final_dual_infeasibility "
+               "of each start says how far it stopped from that (docs/theory.md §8.4)"}};
   j["gradient"] = {
       {"method", r.gradient_method == GradientMethod::kAdjoint
                      ? "adjoint: the hand-derived discrete adjoint of the fixed-step RK4 closed "

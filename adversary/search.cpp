@@ -220,8 +220,16 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
   optim::Options options;
   options.max_iter = s.max_iter;
   options.max_wall_time = wall_limit;
-  options.tol = 1e-7;
-  options.string_options.push_back({"mu_strategy", "adaptive"});
+  options.tol = kIpoptTol;
+  // Measured on the default 820-variable search (docs/theory.md §8.4), one start of 300
+  // iterations: BFGS updates with the adaptive barrier J = 0.4149 m² (μ at its 1e-11 floor by
+  // iteration 75, then steps cut to 1e-3..1e-4 by the fraction-to-boundary rule), SR1 updates
+  // 0.4252, SR1 with the monotone (Fiacco–McCormick) barrier 0.4271 with the dual
+  // infeasibility at 3e-4..7e-4; at the default 2 × 40 iterations 0.3916 and 0.4210. SR1
+  // updates may model the negative curvature a maximisation meets; BFGS updates stay
+  // positive definite.
+  options.string_options.push_back({"mu_strategy", kIpoptMuStrategy});
+  options.string_options.push_back({"limited_memory_update_type", kIpoptHessianUpdate});
   if (!s.log_stem.empty()) options.output_file = s.log_stem + "-" + std::to_string(k) + ".log";
   options.on_iteration = [&](int, double) { tally->Report("ipopt", k + 1, s.starts, eta()); };
   start.result = optim::Solve(nlp, options);

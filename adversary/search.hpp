@@ -108,6 +108,14 @@ struct GradientCheck {
 /// Problems up to this many variables check every component (above it, a sample).
 inline constexpr int kFullCheckSize = 64;
 
+/// Ipopt's settings for every start (adversary/search.cpp says why; adversary.json
+/// `ipopt_options`): its convergence tolerance on the scaled problem (z in [−1, 1], the
+/// objective divided by the largest |∂J/∂z| at start 1's point), the limited-memory update
+/// and the barrier strategy.
+inline constexpr double kIpoptTol = 1e-7;
+inline constexpr const char* kIpoptHessianUpdate = "sr1";
+inline constexpr const char* kIpoptMuStrategy = "monotone";
+
 struct SearchReport {
   double nominal_J{0.0};              ///< [m²]
   double simulation_time{0.0};        ///< mean wall time of one simulation [s]

@@ -109,9 +109,10 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
   }
   for (const IpoptStart& start : r.starts) {  // a start Ipopt ended without success
     if (optim::IsSuccess(start.result.status)) continue;
-    std::printf("ipopt start %d/%zu: %s after %d iterations (its best point, J = %.6g m^2, is kept)\n",
+    std::printf("ipopt start %d/%zu: %s after %d iterations, dual infeasibility %.2g (tol %.0e; its best point, "
+                "J = %.6g m^2, is kept)\n",
                 start.index + 1, r.starts.size(), start.result.status_name.c_str(), start.result.iterations,
-                start.best_J);
+                start.result.dual_infeasibility, kIpoptTol, start.best_J);
   }
   char check[160] = "(not run)";
   if (r.check.ran) {

@@ -136,10 +136,12 @@ class AdapterNlp : public Ipopt::TNLP {
     });
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number, Number,
-                             Number, Number, Number, Number, Number, Index,
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj, Number, Number inf_du,
+                             Number mu, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     out_->iterations = iter;
+    out_->dual_infeasibility = inf_du;
+    out_->barrier_mu = mu;
     if (opt_.on_iteration) Guard([&] { opt_.on_iteration(iter, obj); });
     if (error_) return false;  // stop now; Solve() rethrows
     if (Seconds(start_) > opt_.max_wall_time) {

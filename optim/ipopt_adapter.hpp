@@ -183,6 +183,10 @@ struct Result {
   VectorXd x;                  ///< Ipopt's final point (inside the bounds)
   double objective{std::numeric_limits<double>::quiet_NaN()};
   int iterations{0};
+  /// Ipopt's dual infeasibility and barrier parameter μ at its last iteration (the inf_du
+  /// and mu columns of its log; in the scaled problem's units). NaN before the first.
+  double dual_infeasibility{std::numeric_limits<double>::quiet_NaN()};
+  double barrier_mu{std::numeric_limits<double>::quiet_NaN()};
   int objective_evaluations{0};   ///< double evaluations of f actually computed
   int gradient_evaluations{0};    ///< AutoDiff gradients actually computed
   int constraint_evaluations{0};

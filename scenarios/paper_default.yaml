@@ -85,11 +85,12 @@ vehicles:
 # disturbance until `start` (computed once). One gradient by the hand-derived adjoint costs
 # about 4.4 simulations of the 40 s stretch (~40 ms each). Two seeded Ipopt starts of 40
 # iterations (about 17 s; the budget is counted in iterations, so an idle and a busy machine
-# give the same witness), the baselines at Ipopt's simulations: about 70 s in all. Not
-# converged: 1,000 iterations (200 s) still improve J (0.4248 m^2, dual infeasibility 6e-3);
-# 40 iterations per start reach 0.39 m^2. Nelder-Mead cannot start at 820 variables within
-# the baselines' budget (its first simplex alone takes 821 simulations). The former default (surge only on [68, 80] s,
-# 52 variables, one start of 15 iterations) found 0.2922 m^2.
+# give the same witness), the baselines at Ipopt's simulations: about 70 s in all. 40
+# iterations per start reach 0.4210 m^2 (dual infeasibility 0.012). Not converged: one start
+# of 1,500 iterations (330 s) ends at 0.4272 m^2, dual infeasibility 2e-5 against Ipopt's
+# tolerance 1e-7 (docs/theory.md 7.4). Nelder-Mead cannot start at 820 variables within the
+# baselines' budget (its first simplex alone takes 821 simulations). The former default
+# (surge only on [68, 80] s, 52 variables, one start of 15 iterations) found 0.2922 m^2.
 adversary:
   start: 40                    # s, the search's disturbance acts on [start, horizon]
   horizon: 80                  # s, T_h (<= integrator.t_final)

@@ -204,15 +204,22 @@ TEST_CASE("Ipopt ending without success: the status is reported and the best poi
                                 "' --optimizer ipopt --no-gradient-check --out '" + (dir / "o") + "'", dir);
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.out, Contains("ipopt start 1/2: Maximum_Iterations_Exceeded after 1 iterations") &&
-                        Contains("ipopt start 2/2: Maximum_Iterations_Exceeded after 1 iterations"));
+  CHECK_THAT(r.out, Contains("ipopt start 1/2: Maximum_Iterations_Exceeded after 1 iterations, dual infeasibility ") &&
+                        Contains("ipopt start 2/2: Maximum_Iterations_Exceeded after 1 iterations, dual infeasibility ") &&
+                        Contains("(tol 1e-07; its best point"));
   const auto j = test::ReadJsonFile(dir / "o/adversary.json");
   REQUIRE(j["ipopt_starts"].size() == 2);
   for (const auto& start : j["ipopt_starts"]) {
     CHECK(start["status"] == "Maximum_Iterations_Exceeded");
     CHECK(start["success"] == false);
     CHECK(start["best_J"].get<double>() > 0.0);
+    // How far from converged it stopped: one iteration leaves the KKT error above tol.
+    REQUIRE(start["final_dual_infeasibility"].is_number());
+    CHECK(start["final_dual_infeasibility"].get<double>() > j["ipopt_options"]["tol"].get<double>());
+    CHECK(start["final_barrier_mu"].get<double>() > 0.0);
   }
+  CHECK(j["ipopt_options"]["mu_strategy"] == "monotone");
+  CHECK_THAT(j["ipopt_options"]["hessian_approximation"].get<std::string>(), Contains("sr1"));
   const auto replay = RunAuvform("replay '" + (dir / "search.yaml") + "' '" + (dir / "o/worst_disturbance.csv") + "'", dir);
   INFO(replay.err);
   CHECK(replay.exit_code == 0);
