@@ -50,3 +50,10 @@ endif()
 # mathematics referred to; every RapidCheck property has a fixed seed.
 add_test(NAME scripts_tree_rules
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/tree_rules_test.sh ${PROJECT_SOURCE_DIR})
+# These three read the sources alone, no binary of this tree: label "source", which the
+# sanitizer run leaves out (the same sources pass or fail in the Release tree; the layer
+# check takes ~27 s).
+set_tests_properties(scripts_check_layers scripts_tree_rules PROPERTIES LABELS source)
+if(DOXYGEN_EXECUTABLE)
+  set_tests_properties(docs_api_reference PROPERTIES LABELS source)
+endif()
