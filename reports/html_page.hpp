@@ -46,6 +46,10 @@ std::string RenderTerminalSummary(const ReportContent& content, const std::strin
 /// The key figures as (label, value) pairs, shared by the three renderings.
 std::vector<std::pair<std::string, std::string>> KeyFigures(const ReportContent& content);
 
+/// The key figure "worst-case search": whether every Ipopt start of adversary.json converged,
+/// else how many did not, a status and the smallest final dual infeasibility against tol.
+std::string IpoptConvergenceText(const nlohmann::json& adversary);
+
 /// Library versions and tools, as (name, version).
 std::vector<std::pair<std::string, std::string>> LibraryVersions(const ReportData& data);
 

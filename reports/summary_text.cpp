@@ -107,11 +107,34 @@ std::vector<std::pair<std::string, std::string>> KeyFigures(const ReportContent&
                    Num(o6.J) + " m² vs " + Num(r.value("nominal_J", NAN)) +
                        " m² under the scenario's own disturbance; O6 bound " +
                        (o6.verdict != Verdict::kInconclusive ? Num(o6.bound) + " m²" : "none")});
+    out.push_back({"worst-case search (Ipopt, §7.4)", IpoptConvergenceText(r)});
   }
   double total = 0.0;
   for (const auto& t : d.timings) total += t.seconds;
   out.push_back({"wall time of the four stages (figures and files not included)", Duration(total)});
   return out;
+}
+
+std::string IpoptConvergenceText(const json& adversary) {
+  const json starts = adversary.value("ipopt_starts", json::array());
+  if (starts.empty()) return "Ipopt did not run";
+  int converged = 0;
+  double smallest = INFINITY;
+  std::string status;
+  for (const json& s : starts) {
+    converged += s.value("success", false) ? 1 : 0;
+    const auto du = s.find("final_dual_infeasibility");
+    if (du != s.end() && du->is_number()) smallest = std::min(smallest, du->get<double>());
+    if (!s.value("success", false)) status = s.value("status", std::string("?"));
+  }
+  const std::string of = std::to_string(starts.size()) + " start" + (starts.size() == 1 ? "" : "s");
+  const std::string tol = adversary.contains("ipopt_options") ? Num(adversary["ipopt_options"].value("tol", NAN)) : "?";
+  if (converged == static_cast<int>(starts.size())) {
+    return "converged in " + std::string(starts.size() == 1 ? "its only start" : "all " + of) + " (tol " + tol + ")";
+  }
+  return "not converged in " + std::to_string(static_cast<int>(starts.size()) - converged) + " of " + of + " (" +
+         status + "; smallest final dual infeasibility " + (std::isfinite(smallest) ? Num(smallest) : "-") +
+         ", tol " + tol + "): J* is the best point found, a lower bound on the worst case";
 }
 
 std::string RenderSummaryMarkdown(const ReportContent& c) {

@@ -139,6 +139,16 @@ TEST_CASE("summary.md carries the verdict table and the key figures") {
   CHECK(md.find("## Key figures") != std::string::npos);
   CHECK(md.find("late formation error") != std::string::npos);
   CHECK(md.find("reconstruction of the paper") != std::string::npos);
+  // Whether the search converged, as adversary.json's starts say (the 8-variable search of
+  // this fixture converges; the default's 820 do not within their iterations).
+  const nlohmann::json adversary = ReadJson(kDir + "/adversary.json");
+  bool all_converged = true;
+  for (const auto& s : adversary.at("ipopt_starts")) all_converged = all_converged && s.at("success").get<bool>();
+  const std::string row = "| worst-case search (Ipopt, §7.4) | ";
+  REQUIRE(md.find(row) != std::string::npos);
+  const std::string text = md.substr(md.find(row) + row.size());
+  CHECK(text.rfind(all_converged ? "converged in " : "not converged in ", 0) == 0);
+  if (!all_converged) CHECK(text.find("a lower bound on the worst case") != std::string::npos);
 }
 
 TEST_CASE("the report's certificate passes the independent re-check") {

@@ -2,6 +2,7 @@
 #include "tests/common/rc_support.hpp"
 
 #include "report_test_support.hpp"
+#include "reports/html_page.hpp"
 #include "reports/report_text.hpp"
 
 namespace auvform::report {
@@ -15,6 +16,26 @@ TEST_CASE("numbers, durations and HTML escapes") {
   CHECK(Duration(75.0) == "75.0 s");
   CHECK(Duration(185.0) == "3 min 05 s");
   CHECK(HtmlEscape("<a href=\"x\">'&'</a>") == "&lt;a href=&quot;x&quot;&gt;&#39;&amp;&#39;&lt;/a&gt;");
+}
+
+TEST_CASE("the search's key figure says whether Ipopt converged, from adversary.json's starts") {
+  nlohmann::json a = {{"ipopt_options", {{"tol", 1e-7}}},
+                      {"ipopt_starts",
+                       {{{"success", false}, {"status", "Maximum_Iterations_Exceeded"}, {"final_dual_infeasibility", 0.022}},
+                        {{"success", false}, {"status", "Maximum_Iterations_Exceeded"}, {"final_dual_infeasibility", 0.012}}}}};
+  CHECK(IpoptConvergenceText(a) ==
+        "not converged in 2 of 2 starts (Maximum_Iterations_Exceeded; smallest final dual infeasibility 0.012, "
+        "tol 1e-07): J* is the best point found, a lower bound on the worst case");
+  a["ipopt_starts"][0] = {{"success", true}, {"status", "Solve_Succeeded"}, {"final_dual_infeasibility", 3e-10}};
+  CHECK(IpoptConvergenceText(a).rfind("not converged in 1 of 2 starts (Maximum_Iterations_Exceeded;", 0) == 0);
+  a["ipopt_starts"][1] = a["ipopt_starts"][0];
+  CHECK(IpoptConvergenceText(a) == "converged in all 2 starts (tol 1e-07)");
+  a["ipopt_starts"].erase(1);
+  CHECK(IpoptConvergenceText(a) == "converged in its only start (tol 1e-07)");
+  // A start without a dual infeasibility (interrupted before its first iteration).
+  a["ipopt_starts"] = {{{"success", false}, {"status", "Wall_Time_Exceeded"}, {"final_dual_infeasibility", nullptr}}};
+  CHECK(IpoptConvergenceText(a).find("smallest final dual infeasibility -, tol 1e-07") != std::string::npos);
+  CHECK(IpoptConvergenceText({{"ipopt_starts", nlohmann::json::array()}}) == "Ipopt did not run");
 }
 
 TEST_CASE("a shell word reads back as the same text in sh") {
