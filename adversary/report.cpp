@@ -154,7 +154,7 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
       {"tol", kIpoptTol},
       {"note", "converged means Solve_Succeeded (the scaled KKT error, dual infeasibility "
                "included, below tol) or Solved_To_Acceptable_Level; final_dual_infeasibility "
-               "of each start says how far it stopped from that (docs/theory.md §8.4)"}};
+               "of each start says how far it stopped from that (docs/theory.md §7.4)"}};
   j["gradient"] = {
       {"method", r.gradient_method == GradientMethod::kAdjoint
                      ? "adjoint: the hand-derived discrete adjoint of the fixed-step RK4 closed "

@@ -221,7 +221,7 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
   options.max_iter = s.max_iter;
   options.max_wall_time = wall_limit;
   options.tol = kIpoptTol;
-  // Measured on the default 820-variable search (docs/theory.md §8.4), one start of 300
+  // Measured on the default 820-variable search (docs/theory.md §7.4), one start of 300
   // iterations: BFGS updates with the adaptive barrier J = 0.4149 m² (μ at its 1e-11 floor by
   // iteration 75, then steps cut to 1e-3..1e-4 by the fraction-to-boundary rule), SR1 updates
   // 0.4252, SR1 with the monotone (Fiacco–McCormick) barrier 0.4271 with the dual
