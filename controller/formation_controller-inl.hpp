@@ -164,11 +164,12 @@ Vec3<T> FormationController::CalcNnTermSized(int i, const T* state,
   b = sw * (W.bottomRows(nh) * r).cwiseProduct(dsigma);  // σ̂′ᵀ Ŵ r
   Eigen::Map<Eigen::Matrix<T, kRowsW, 3>> dW(dstate + l.w_offset(), nh + 1, 3);
   Eigen::Map<Eigen::Matrix<T, kNnInputs, NH>> dV(dstate + l.v_offset(), kNnInputs, nh);
-  // Leakage first, then the rank-one term in place (no temporary for the outer product).
-  dW = (T(-cfg.gamma_w * cfg.kappa_w) * sw) * W;
-  dW.noalias() += (T(-cfg.gamma_w) * a) * r.transpose();
-  dV = (T(-cfg.gamma_v * cfg.kappa_v) * sv) * V;
-  dV.noalias() += xbar * (T(-cfg.gamma_v) * b).transpose();
+  // Leakage plus the rank-one term, one pass per coefficient (the outer product lazily, no
+  // temporary): the same roundings as the leakage first and the rank-one term added after.
+  const HiddenBarVec ga = T(-cfg.gamma_w) * a;
+  const HiddenVec gb = T(-cfg.gamma_v) * b;
+  dW.noalias() = (T(-cfg.gamma_w * cfg.kappa_w) * sw) * W + ga.lazyProduct(r.transpose());
+  dV.noalias() = (T(-cfg.gamma_v * cfg.kappa_v) * sv) * V + xbar.lazyProduct(gb.transpose());
   // Proj(Â, Y; A_M): remove the outward component on or past the boundary (theory §4).
   // The direction of Â is that of the clamped estimate, so tr(ÂᵀY)/‖Â‖² Â is the same.
   auto project = [](auto& dA, const auto& A, const T& norm2, double max) {
