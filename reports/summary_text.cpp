@@ -121,11 +121,14 @@ std::string IpoptConvergenceText(const json& adversary) {
   int converged = 0;
   double smallest = INFINITY;
   std::string status;
-  for (const json& s : starts) {
-    converged += s.value("success", false) ? 1 : 0;
+  for (const json& s : starts) {  // the smallest dual infeasibility among the starts that stopped short
+    if (s.value("success", false)) {
+      ++converged;
+      continue;
+    }
     const auto du = s.find("final_dual_infeasibility");
     if (du != s.end() && du->is_number()) smallest = std::min(smallest, du->get<double>());
-    if (!s.value("success", false)) status = s.value("status", std::string("?"));
+    status = s.value("status", std::string("?"));
   }
   const std::string of = std::to_string(starts.size()) + " start" + (starts.size() == 1 ? "" : "s");
   const std::string tol = adversary.contains("ipopt_options") ? Num(adversary["ipopt_options"].value("tol", NAN)) : "?";

@@ -27,7 +27,8 @@ TEST_CASE("the search's key figure says whether Ipopt converged, from adversary.
         "not converged in 2 of 2 starts (Maximum_Iterations_Exceeded; smallest final dual infeasibility 0.012, "
         "tol 1e-07): J* is the best point found, a lower bound on the worst case");
   a["ipopt_starts"][0] = {{"success", true}, {"status", "Solve_Succeeded"}, {"final_dual_infeasibility", 3e-10}};
-  CHECK(IpoptConvergenceText(a).rfind("not converged in 1 of 2 starts (Maximum_Iterations_Exceeded;", 0) == 0);
+  CHECK(IpoptConvergenceText(a).rfind("not converged in 1 of 2 starts (Maximum_Iterations_Exceeded; smallest "
+                                      "final dual infeasibility 0.012, tol 1e-07)", 0) == 0);  // not the converged 3e-10
   a["ipopt_starts"][1] = a["ipopt_starts"][0];
   CHECK(IpoptConvergenceText(a) == "converged in all 2 starts (tol 1e-07)");
   a["ipopt_starts"].erase(1);
