@@ -98,11 +98,14 @@ void Search(const ReportOptions& options, ReportData* data) {
   adv::AdversaryConfig config = AdversaryConfigOf(sc);  // the scenario's adversary: section
   config.starts = std::min(config.starts, options.adversary_starts);
   config.budget = std::min(config.budget, options.adversary_budget);
+  if (options.adversary_max_iter > 0) config.max_iter = std::min(config.max_iter, options.adversary_max_iter);
   if (const auto problem = adv::CheckConfig(config, sc.fleet, sc.integrator)) {
     throw std::invalid_argument("adversary." + problem->key + ": " + problem->message);
   }
-  std::fprintf(stderr, "auvform report:       search of [%g, %g] s: Ipopt budget %g s, %d start%s, then the baselines\n",
-               config.start, config.horizon, config.budget, config.starts, config.starts == 1 ? "" : "s");
+  std::fprintf(stderr,
+               "auvform report:       search of [%g, %g] s: Ipopt %d iterations per start (wall-time cap %g s), "
+               "%d start%s, then the baselines\n",
+               config.start, config.horizon, config.max_iter, config.budget, config.starts, config.starts == 1 ? "" : "s");
   const adv::AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
   adv::SearchSettings settings;
   settings.starts = config.starts;

@@ -25,9 +25,12 @@ struct ReportOptions {
   std::string out_dir{"out/report"};
   bool quick{false};              ///< shorter horizon and search budgets
   double verify_budget{60.0};     ///< wall time of the interval searches [s]
-  /// Caps on the scenario's adversary.budget (Ipopt wall time [s]) and adversary.starts.
+  /// Caps on the scenario's adversary.budget (the safety cap on Ipopt's wall time [s]),
+  /// adversary.starts and adversary.max_iter (Ipopt iterations per start, the budget that
+  /// makes the result the same on a busy or an idle machine; 0: the scenario's).
   double adversary_budget{40.0};
   int adversary_starts{4};
+  int adversary_max_iter{0};
   /// tune.json of `auvform tune --sweep N` (--tune DIR): the report's tuning section and its
   /// Pareto figure (docs/theory.md §8.9); empty: the section says how to make it.
   std::optional<nlohmann::json> tune;

@@ -98,7 +98,12 @@ ReportOptions MakeReportOptions(const std::string& scenario_argument, const std:
   o.quick = quick;
   if (quick) {
     o.verify_budget = 15.0;
-    o.adversary_budget = 3.0;
+    // The quick search is budgeted in iterations like the full one, so a busy machine gives
+    // the same witness; the wall time is only the safety cap. 15 lets a small search
+    // converge (tests/reports/short_formation.yaml: 8 variables, Solve_Succeeded after 13);
+    // on the default's 820 variables it is a few seconds per start.
+    o.adversary_max_iter = 15;
+    o.adversary_budget = 20.0;
     o.adversary_starts = 2;
   }
   return o;

@@ -151,6 +151,23 @@ TEST_CASE("summary.md carries the verdict table and the key figures") {
   if (!all_converged) CHECK(text.find("a lower bound on the worst case") != std::string::npos);
 }
 
+TEST_CASE("the quick report's search is budgeted in Ipopt iterations, the wall time only capped") {
+  // --quick caps the scenario's max_iter (60 by default here) at 15 per start and lowers the
+  // wall-time safety cap to 20 s, not below the scenario's own 2 s: a busy machine runs the
+  // same iterations as an idle one unless that cap stops it, which the start's status says.
+  const nlohmann::json adversary = ReadJson(kDir + "/adversary.json");
+  const nlohmann::json& config = adversary.at("config");
+  CHECK(config.at("max_iter") == 15);
+  CHECK(config.at("budget_seconds") == 2.0);
+  REQUIRE_FALSE(adversary.at("ipopt_starts").empty());
+  for (const auto& s : adversary.at("ipopt_starts")) {
+    INFO(s.dump());
+    CHECK(s.at("iterations").get<int>() <= 15);
+    const std::string status = s.at("status");
+    if (s.at("iterations").get<int>() == 15 && !s.at("success").get<bool>()) CHECK(status == "Maximum_Iterations_Exceeded");
+  }
+}
+
 TEST_CASE("the report's certificate passes the independent re-check") {
   const CommandResult r = RunShell("'" + Binary() + "' check-certificate '" + kDir + "/certificate.json'");
   INFO(r.out << r.err);
