@@ -24,7 +24,9 @@
 
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "model/auv_dynamics.hpp"
 #include "model/fleet.hpp"
@@ -59,6 +61,22 @@ class ClosedLoopSystem {
     std::vector<int> sizes;
     for (int i = 0; i < vehicle_count(); ++i) sizes.push_back(controller_.StateSize(i));
     layout_ = FleetLayout::Make(sizes);
+    // Vehicles under bit for bit the same scenario disturbance (the default: one sea for
+    // the whole fleet) share one evaluation of τ_w(t) per derivative: the same value,
+    // computed once instead of per vehicle (sin is 7.5% of the default run otherwise).
+    for (int i = 0; i < vehicle_count(); ++i) {
+      int same = i;
+      if constexpr (std::is_same_v<DisturbanceSource, FleetDisturbanceSource>) {
+        for (int j = 0; j < i; ++j) {
+          if (fleet_[static_cast<std::size_t>(j)].disturbance.SameSignals(
+                  fleet_[static_cast<std::size_t>(i)].disturbance)) {
+            same = disturbance_of_[static_cast<std::size_t>(j)];
+            break;
+          }
+        }
+      }
+      disturbance_of_.push_back(same);
+    }
   }
 
   /// Length of the stacked state y.
@@ -75,6 +93,8 @@ class ClosedLoopSystem {
   const Controller& controller() const { return controller_; }
   /// The disturbance source.
   const DisturbanceSource& source() const { return source_; }
+  /// The vehicle whose τ_w(t) vehicle i's derivative reuses (i itself when it has its own).
+  int DisturbanceOf(int i) const { return disturbance_of_[static_cast<std::size_t>(i)]; }
 
   /// y(0): each vehicle's initial plant state and its controller's initial state.
   Eigen::VectorXd InitialState() const {
@@ -115,12 +135,17 @@ class ClosedLoopSystem {
   template <class T>
   void CalcDerivative(double t, const VecX<T>& y, VecX<T>* dy, FleetProbe* probe) const {
     if (dy->size() != y.size()) dy->resize(y.size());
+    DisturbanceVec<T> tau_w = DisturbanceVec<T>::Zero();
+    int tau_w_of = -1;  // the vehicle whose τ_w(t) tau_w holds
     for (int i = 0; i < vehicle_count(); ++i) {
       const VehicleConfig& veh = fleet_[static_cast<std::size_t>(i)];
       VehicleProbe* vp = probe ? &(*probe)[static_cast<std::size_t>(i)] : nullptr;
       const Torque<T> tau_c = controller_.CalcVehicle(i, t, y, layout_, dy, vp);
       const Torque<T> tau_s = Saturate(tau_c, veh.limits);
-      const DisturbanceVec<T> tau_w = source_.template Eval<T>(veh, i, t);
+      if (disturbance_of_[static_cast<std::size_t>(i)] != tau_w_of) {
+        tau_w = source_.template Eval<T>(veh, i, t);
+        tau_w_of = disturbance_of_[static_cast<std::size_t>(i)];
+      }
       const PlantState<T> x = y.template segment<kPlantSize>(PlantOffset(i));
       dy->template segment<kPlantSize>(PlantOffset(i)) =
           CalcPlantDerivative(source_.template Params<T>(veh, i), x, tau_s, tau_w);
@@ -149,6 +174,9 @@ class ClosedLoopSystem {
   Controller controller_;
   DisturbanceSource source_;
   FleetLayout layout_;
+  /// For each vehicle, the first vehicle with bit for bit the same disturbance (itself if
+  /// none; always itself for a source other than FleetDisturbanceSource).
+  std::vector<int> disturbance_of_;
 };
 
 }  // namespace auvform

@@ -1,5 +1,7 @@
 #include "model/disturbance.hpp"
 
+#include <cstring>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -95,6 +97,43 @@ DisturbanceChannel::DisturbanceChannel(const SignalSpec& spec, double bound, dou
     magnitude_ = std::visit(MagnitudeOf{}, spec_);
   }
   if (!(magnitude_ <= bound)) throw std::invalid_argument(Describe(magnitude_, bound));  // NaN too
+}
+
+namespace {
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+}  // namespace
+
+bool DisturbanceChannel::SameSignal(const DisturbanceChannel& other) const {
+  if (spec_.index() != other.spec_.index()) return false;
+  switch (spec_.index()) {
+    case 0:
+      return SameBits(std::get<ConstantSignal>(spec_).value, std::get<ConstantSignal>(other.spec_).value);
+    case 1: {
+      const auto& a = std::get<SinusoidSignal>(spec_);
+      const auto& b = std::get<SinusoidSignal>(other.spec_);
+      if (!SameBits(a.offset, b.offset) || a.terms.size() != b.terms.size()) return false;
+      for (std::size_t j = 0; j < a.terms.size(); ++j) {
+        if (!SameBits(a.terms[j].amplitude, b.terms[j].amplitude) ||
+            !SameBits(a.terms[j].frequency, b.terms[j].frequency) || !SameBits(a.terms[j].phase, b.terms[j].phase)) {
+          return false;
+        }
+      }
+      return true;
+    }
+    case 2: {
+      const auto& a = std::get<PiecewiseLinearSignal<double>>(spec_);
+      const auto& b = std::get<PiecewiseLinearSignal<double>>(other.spec_);
+      return SameBits(a.knot_dt, b.knot_dt) && SameBits(a.points, b.points);
+    }
+    default:  // Gauss–Markov: what Eval reads is the realisation
+      return SameBits(sampled_.knot_dt, other.sampled_.knot_dt) && SameBits(sampled_.points, other.sampled_.points);
+  }
 }
 
 double DisturbanceChannel::Eval(double t) const {

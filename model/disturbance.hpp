@@ -111,6 +111,9 @@ class DisturbanceChannel {
   double Eval(double t) const;
   /// A sound upper bound of |d(t)| over all t (what Validate compared with the bound).
   double Magnitude() const { return magnitude_; }
+  /// Whether `other` gives bit for bit the same d(t) at every t: the same kind of signal
+  /// with the same numbers (compared bitwise), a Gauss–Markov channel the same realisation.
+  bool SameSignal(const DisturbanceChannel& other) const;
   /// The signal it was built from.
   const SignalSpec& spec() const { return spec_; }
 
@@ -133,6 +136,15 @@ struct VehicleDisturbance {
     DisturbanceVec<double> d;
     for (int k = 0; k < 5; ++k) d[k] = channel[k].Eval(t);
     return d;
+  }
+
+  /// Whether `other` evaluates to the same τ_w(t) at every t, bit for bit (the bounds d̄
+  /// are not compared: Eval does not use them).
+  bool SameSignals(const VehicleDisturbance& other) const {
+    for (int k = 0; k < 5; ++k) {
+      if (!channel[k].SameSignal(other.channel[k])) return false;
+    }
+    return true;
   }
 };
 

@@ -240,5 +240,42 @@ TEST_CASE("a vehicle disturbance evaluates its five channels", "[model][disturba
   for (int k = 0; k < 5; ++k) CHECK(v[k] == k + 1.0);
 }
 
+TEST_CASE("SameSignal holds for the same signal only, bit for bit", "[model][disturbance]") {
+  SinusoidSignal wave;
+  wave.offset = 1.0;
+  wave.terms = {{2.0, 0.2, 0.0}, {1.0, 0.1, 0.5}};
+  const DisturbanceChannel a(wave, 10.0, 5.0);
+  CHECK(a.SameSignal(DisturbanceChannel(wave, 20.0, 50.0)));  // bound and horizon do not matter
+  SinusoidSignal other = wave;
+  other.terms[1].phase = std::nextafter(0.5, 1.0);  // one ulp
+  CHECK_FALSE(a.SameSignal(DisturbanceChannel(other, 10.0, 5.0)));
+  other = wave;
+  other.terms.pop_back();
+  CHECK_FALSE(a.SameSignal(DisturbanceChannel(other, 10.0, 5.0)));
+  CHECK_FALSE(a.SameSignal(DisturbanceChannel(ConstantSignal{1.0}, 10.0, 5.0)));
+  // +0 and -0 evaluate differently (the sign of a zero disturbance): not the same.
+  CHECK_FALSE(DisturbanceChannel(ConstantSignal{0.0}, 1.0, 1.0).SameSignal(DisturbanceChannel(ConstantSignal{-0.0}, 1.0, 1.0)));
+  PiecewiseLinearSignal<double> pl;
+  pl.knot_dt = 1.0;
+  pl.points = {0.0, 1.0, -1.0};
+  const DisturbanceChannel p(pl, 2.0, 3.0);
+  CHECK(p.SameSignal(DisturbanceChannel(pl, 2.0, 3.0)));
+  pl.points[2] = -0.5;
+  CHECK_FALSE(p.SameSignal(DisturbanceChannel(pl, 2.0, 3.0)));
+  // Gauss-Markov: the realisation decides, so another seed is another signal.
+  GaussMarkovSignal gm;
+  gm.sigma = 0.5;
+  const DisturbanceChannel g(gm, 5.0, 20.0);
+  CHECK(g.SameSignal(DisturbanceChannel(gm, 5.0, 20.0)));
+  gm.seed = 2;
+  CHECK_FALSE(g.SameSignal(DisturbanceChannel(gm, 5.0, 20.0)));
+  // A vehicle: all five channels.
+  VehicleDisturbance u, v;
+  for (int k = 0; k < 5; ++k) u.channel[k] = v.channel[k] = a;
+  CHECK(u.SameSignals(v));
+  v.channel[4] = p;
+  CHECK_FALSE(u.SameSignals(v));
+}
+
 }  // namespace disturbance_test_file
 }  // namespace auvform
