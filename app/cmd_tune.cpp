@@ -39,6 +39,7 @@ struct TuneArgs {
   std::uint64_t seed_value{0};
   double budget{60.0};
   double adversary_budget{20.0};
+  int adversary_iterations{10};
   bool w_star_floor{false};
 };
 
@@ -139,12 +140,16 @@ void EndProgressLine() {
 }
 
 /// A budgeted Ipopt-only search for the worst-case disturbance on `sc` (theory §7).
-ordered_json AdversaryJson(const Scenario& sc, double budget) {
-  const BudgetedAdversary a = RunBudgetedAdversary(sc, budget);
+ordered_json AdversaryJson(const Scenario& sc, double budget, int max_iter) {
+  const BudgetedAdversary a = RunBudgetedAdversary(sc, budget, max_iter);
   if (!a.ran) return {{"run", false}, {"why", a.why_not}};
   return {{"run", true},
           {"variables", a.variables},
           {"budget_s", budget},
+          {"max_iter", a.max_iter},
+          {"iterations", a.iterations},
+          {"ipopt_status", a.ipopt_status},
+          {"stopped_by_wall_time_cap", a.stopped_by_cap},
           {"nominal_J_m2", a.nominal_j},
           {"J_star_m2", a.j_star},
           {"witness_saturated", a.witness_saturated},
@@ -368,7 +373,7 @@ int Tune(const TuneArgs& args) {
   }
 
   std::cerr << "auvform tune: [6/6] budgeted adversary on " << yaml_path << "\n";
-  out["adversary"] = AdversaryJson(tuned, args.adversary_budget);
+  out["adversary"] = AdversaryJson(tuned, args.adversary_budget, args.adversary_iterations);
   const bool sampled_ok = !tuned_failed && w_held && rho_held;
   const bool e_ok = std::isfinite(certified_e_inf) && certified_e_inf <= 1.0;
   const bool late_ok = !tuned_failed && late_reached && late <= 0.3;
@@ -423,9 +428,13 @@ int Tune(const TuneArgs& args) {
     }
   }
   if (out["adversary"].value("run", false)) {
-    std::printf("adversary (budgeted): J* = %.6g m^2 (nominal %.6g m^2), O6 %s\n",
-                out["adversary"]["J_star_m2"].get<double>(), out["adversary"]["nominal_J_m2"].get<double>(),
-                out["adversary"]["O6"].get<std::string>().c_str());
+    const ordered_json& a = out["adversary"];
+    std::printf("adversary (budgeted): J* = %.6g m^2 (nominal %.6g m^2), O6 %s; Ipopt %s after %d of %d iterations%s\n",
+                a["J_star_m2"].get<double>(), a["nominal_J_m2"].get<double>(), a["O6"].get<std::string>().c_str(),
+                a["ipopt_status"].get<std::string>().c_str(), a["iterations"].get<int>(), a["max_iter"].get<int>(),
+                a["stopped_by_wall_time_cap"].get<bool>()
+                    ? " (stopped by the wall-time cap: J* depends on the machine's load; raise --adversary-budget)"
+                    : "");
   }
   std::printf("goal (e_inf <= 1 m, late <= 0.3 m, no refuted or failed assumption): %s; %.1f s\n",
               out["goal"]["met"].get<bool>() ? "MET" : "not met", wall);
@@ -468,9 +477,13 @@ void RegisterTune(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--adversary-budget", args->adversary_budget,
-                  "Wall time of the budgeted worst-case search on the tuned gains [s]; 0: skip it")
+                  "Wall-time safety cap of the budgeted worst-case search on the tuned gains [s]; 0: skip it")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--adversary-iterations", args->adversary_iterations,
+                  "Ipopt iterations of that search (its budget: the same J* on a busy or an idle machine)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   cmd->add_flag("--w-star-floor", args->w_star_floor,
                "Impose W_M >= (1 + w_star_margin) times the fitted ||W*||_F of the scenario's run (the sampled "
                "check of A_NN) as a constraint; off by default, since on the shipped scenarios no configuration "

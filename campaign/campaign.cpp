@@ -235,6 +235,7 @@ nlohmann::ordered_json CampaignJson(const CampaignConfig& c, const std::vector<S
   j["partial"] = partial;
   int ok = 0;
   std::vector<double> late, tau[3], sat, jstar;
+  int capped = 0;  // budgeted adversaries stopped by the wall-time cap
   std::map<std::string, std::map<std::string, int>> verdicts;
   ordered_json failures = ordered_json::array();
   for (const auto& r : samples) {
@@ -243,6 +244,7 @@ nlohmann::ordered_json CampaignJson(const CampaignConfig& c, const std::vector<S
     for (int ch = 0; ch < 3; ++ch) tau[ch].push_back(r.peak_tau[ch]);
     sat.push_back(r.saturated_time);
     jstar.push_back(r.j_star);
+    capped += r.adversary_status == "Wall_Time_Exceeded" ? 1 : 0;
     for (const auto& [name, verdict] : r.verdicts) verdicts[name][verdict]++;
     if (!r.ok) failures.push_back({{"k", r.k}, {"error", r.error}, {"rerun", RerunCommand(c, r.k)}});
   }
@@ -252,7 +254,13 @@ nlohmann::ordered_json CampaignJson(const CampaignConfig& c, const std::vector<S
   j["peak_tau_q"] = Summary(tau[1], "N*m");
   j["peak_tau_r"] = Summary(tau[2], "N*m");
   j["saturated_time"] = Summary(sat, "s");
-  if (c.Has(Analysis::kAdversary)) j["J_star"] = Summary(jstar, "m^2");
+  if (c.Has(Analysis::kAdversary)) {
+    j["J_star"] = Summary(jstar, "m^2");
+    j["adversary_search"] = {{"iterations_per_sample", c.adversary_iterations},
+                             {"wall_time_cap_s", c.adversary_budget},
+                             {"stopped_by_wall_time_cap", capped},
+                             {"note", "a J* stopped by the cap depends on the machine's load; the others do not"}};
+  }
   // The base scenario's tightest limits: the lines of the report's torque histogram.
   Eigen::Vector3d lim = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   for (const auto& v : c.base.fleet) lim = lim.cwiseMin(v.limits.AsVector());
@@ -284,7 +292,7 @@ std::string SamplesCsv(const CampaignConfig& c, const std::vector<SampleResult>&
     for (const auto& [name, v] : r.verdicts) verdict_names.insert(name);
   }
   std::string h = "k,status,late_error[m],peak_tau_u[N],peak_tau_q[N*m],peak_tau_r[N*m],saturated_time[s]";
-  if (c.Has(Analysis::kAdversary)) h += ",J_star[m^2]";
+  if (c.Has(Analysis::kAdversary)) h += ",J_star[m^2],adversary_ipopt_status";
   const std::vector<std::string> names = c.ValueNames();
   for (const auto& n : names) h += "," + n;
   for (const auto& n : verdict_names) h += "," + n;
@@ -293,7 +301,7 @@ std::string SamplesCsv(const CampaignConfig& c, const std::vector<SampleResult>&
     h += std::to_string(r.k) + "," + (r.ok ? "ok" : "failed") + "," + CsvNumber(r.late_error) + "," +
          CsvNumber(r.peak_tau[0]) + "," + CsvNumber(r.peak_tau[1]) + "," + CsvNumber(r.peak_tau[2]) + "," +
          CsvNumber(r.saturated_time);
-    if (c.Has(Analysis::kAdversary)) h += "," + CsvNumber(r.j_star);
+    if (c.Has(Analysis::kAdversary)) h += "," + CsvNumber(r.j_star) + "," + r.adversary_status;
     for (std::size_t i = 0; i < names.size(); ++i) h += "," + (i < r.values.size() ? CsvNumber(r.values[i]) : "");
     for (const auto& n : verdict_names) {
       const auto it = r.verdicts.find(n);

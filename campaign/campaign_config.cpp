@@ -193,7 +193,7 @@ CampaignConfig LoadCampaignText(const std::string& text, const std::string& disp
     const NodeReader n = top.Get("campaign", "a mapping with name, scenario, samples, seed, analyses and vary");
     if (!n.IsMap()) n.Fail("a mapping with name, scenario, samples, seed, analyses and vary");
     n.CheckKeys({"name", "scenario", "samples", "seed", "t_final", "analyses", "verify_budget", "adversary_budget",
-                 "vary"});
+                 "adversary_iterations", "vary"});
     c.name = n.Get("name", "a string").String();
     const NodeReader sc = n.Get("scenario", "builtin or the path of a scenario file (relative to this file)");
     c.scenario_ref = sc.String();
@@ -235,6 +235,9 @@ CampaignConfig LoadCampaignText(const std::string& text, const std::string& disp
     }
     if (const auto b = n.Find("verify_budget")) c.verify_budget = b->Number(Positive("s"));
     if (const auto b = n.Find("adversary_budget")) c.adversary_budget = b->Number(Positive("s"));
+    if (const auto b = n.Find("adversary_iterations")) {
+      c.adversary_iterations = static_cast<int>(b->Integer(1, 100000, "an integer in [1, 100000] (Ipopt iterations)"));
+    }
     if (const auto v = n.Find("vary")) {
       for (const NodeReader& item : v->Items("a list of {field, distribution, vehicles, shared}")) {
         c.vary.push_back(ReadVariation(item, c.base));

@@ -60,7 +60,10 @@ struct CampaignConfig {
   std::uint64_t seed{1};
   std::vector<Analysis> analyses{Analysis::kSimulate};
   double verify_budget{10.0};    ///< [s] per sample
-  double adversary_budget{2.0};  ///< [s] per sample (Ipopt, one start)
+  /// Wall-time safety cap per sample [s] of the budgeted adversary (Ipopt, one start).
+  double adversary_budget{30.0};
+  /// Its budget: Ipopt iterations per sample (the same J* on a busy or an idle machine).
+  int adversary_iterations{10};
   std::vector<Variation> vary;
 
   bool Has(Analysis a) const;

@@ -107,6 +107,7 @@ nlohmann::json SampleResult::ToJson() const {
           {"saturated_time_s", JsonOrNull(saturated_time)},
           {"verdicts", verdicts},
           {"J_star_m2", JsonOrNull(j_star)},
+          {"adversary_ipopt_status", adversary_status.empty() ? nlohmann::json(nullptr) : nlohmann::json(adversary_status)},
           {"seconds", seconds}};
 }
 
@@ -121,6 +122,8 @@ SampleResult SampleResult::FromJson(const nlohmann::json& j) {
   r.saturated_time = NumberOf(j.at("saturated_time_s"));
   r.verdicts = j.at("verdicts").get<std::map<std::string, std::string>>();
   r.j_star = NumberOf(j.at("J_star_m2"));
+  const auto status = j.find("adversary_ipopt_status");  // absent in logs of earlier versions
+  if (status != j.end() && status->is_string()) r.adversary_status = status->get<std::string>();
   r.seconds = j.at("seconds").get<double>();
   return r;
 }
@@ -192,9 +195,10 @@ SampleResult RunSample(const CampaignConfig& c, int k) {
       for (const auto& o : vr.obligations) r.verdicts["verify." + o.id] = VerdictName(o.verdict);
     }
     if (c.Has(Analysis::kAdversary)) {
-      const BudgetedAdversary a = RunBudgetedAdversary(sc, c.adversary_budget);
+      const BudgetedAdversary a = RunBudgetedAdversary(sc, c.adversary_budget, c.adversary_iterations);
       if (a.ran) {
         r.j_star = a.j_star;
+        r.adversary_status = a.ipopt_status;
         r.verdicts["adversary.O6"] = a.o6;
       } else {
         r.error = "adversary not run: " + a.why_not;

@@ -31,6 +31,9 @@ struct SampleResult {
   /// checks: NOT REFUTED / REFUTED), "verify.<id>" (the certificate's verdicts), "adversary.O6".
   std::map<std::string, std::string> verdicts;
   double j_star{0.0};             ///< budgeted adversary's J* [m²] (NaN when not run)
+  /// Its Ipopt status ("" when not run); Wall_Time_Exceeded: the wall-time cap stopped it
+  /// before its iteration budget, so that J* depends on the machine's load.
+  std::string adversary_status;
   double seconds{0.0};            ///< wall time of the sample [s] (a timing: not compared)
 
   nlohmann::json ToJson() const;  ///< one line of samples.jsonl

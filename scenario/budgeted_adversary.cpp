@@ -1,6 +1,8 @@
 // A budgeted worst-case search (scenario/budgeted_adversary.hpp).
 #include "scenario/budgeted_adversary.hpp"
 
+#include <stdexcept>
+
 #include "adversary/o6.hpp"
 #include "adversary/problem.hpp"
 #include "adversary/search.hpp"
@@ -9,12 +11,13 @@
 
 namespace auvform {
 
-BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double budget) {
+BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double budget, int max_iter) {
   BudgetedAdversary out;
   if (!(budget > 0.0)) {
     out.why_not = "budget 0";
     return out;
   }
+  if (max_iter < 1) throw std::invalid_argument("budgeted adversary: max_iter must be at least 1");
   adversary::AdversaryConfig config;
   try {
     config = AdversaryConfigOf(sc);
@@ -27,7 +30,7 @@ BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double budget) {
   s.starts = 1;
   s.budget_seconds = budget;
   s.seed = config.seed;
-  s.max_iter = config.max_iter;
+  s.max_iter = max_iter;
   s.gradient_check = false;
   const adversary::AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
   const adversary::SearchReport rep = adversary::RunSearch(problem, s);
@@ -43,6 +46,13 @@ BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double budget) {
   out.o6_reason = o6.reason;
   out.simulations = rep.total_evaluations;
   out.wall_seconds = rep.wall_time;
+  out.max_iter = max_iter;
+  if (!rep.starts.empty()) {
+    const optim::Result& r = rep.starts.front().result;
+    out.iterations = r.iterations;
+    out.ipopt_status = r.status_name;
+    out.stopped_by_cap = r.status == optim::Status::kWallTimeExceeded;
+  }
   return out;
 }
 

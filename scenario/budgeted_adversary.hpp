@@ -1,8 +1,9 @@
 #pragma once
 /// @file
 /// A small worst-case disturbance search on a scenario (docs/theory.md §7): Ipopt, one
-/// start, no baselines, no gradient check, a wall-time budget. What `tune` runs on its
-/// tuned gains and `campaign` on each sample; the full search is `auvform adversary`.
+/// start, no baselines, no gradient check, budgeted in Ipopt iterations (the same result on
+/// a busy or an idle machine) with a wall-time safety cap. What `tune` runs on its tuned
+/// gains and `campaign` on each sample; the full search is `auvform adversary`.
 
 #include <string>
 
@@ -21,10 +22,16 @@ struct BudgetedAdversary {
   std::string o6_reason;
   long simulations{0};
   double wall_seconds{0.0};
+  int max_iter{0};            ///< the iteration budget it ran with
+  int iterations{0};          ///< Ipopt's iterations
+  std::string ipopt_status;   ///< e.g. Maximum_Iterations_Exceeded, Wall_Time_Exceeded
+  /// Whether the wall-time cap, not the iteration budget or convergence, stopped Ipopt
+  /// (then J* depends on the machine's load).
+  bool stopped_by_cap{false};
 };
 
-/// Runs the search with `budget` seconds of Ipopt wall time (0: not run). Throws
-/// Interrupted on Ctrl-C.
-BudgetedAdversary RunBudgetedAdversary(const Scenario& scenario, double budget);
+/// Runs the search with at most `max_iter` Ipopt iterations (> 0) and `cap_seconds` of
+/// Ipopt wall time as the safety cap (0: not run). Throws Interrupted on Ctrl-C.
+BudgetedAdversary RunBudgetedAdversary(const Scenario& scenario, double cap_seconds, int max_iter);
 
 }  // namespace auvform

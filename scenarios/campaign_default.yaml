@@ -14,7 +14,9 @@ campaign:
   t_final: 200                   # s (the base scenario's is 400)
   analyses: [simulate, lyapunov] # also: verify, adversary (each with a budget per sample)
   verify_budget: 10              # s per sample, when verify is listed
-  adversary_budget: 2            # s per sample, when adversary is listed
+  adversary_iterations: 10       # Ipopt iterations per sample, when adversary is listed: its
+                                 #   budget, so a busy machine gives the same J* as an idle one
+  adversary_budget: 30           # s per sample, the wall-time safety cap of that search
   vary:
     - field: initial.x           # m, added to each vehicle's initial x
       distribution: {uniform: [-2, 2]}

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -103,6 +104,36 @@ TEST_CASE("the shipped example campaign loads", "[campaign]") {
   std::vector<double> v;
   SampleScenario(c, 0, &v);
   CHECK(v.size() == c.ValueNames().size());
+}
+
+TEST_CASE("the adversary analysis stops at its iteration budget, and says when the wall-time cap stopped it", "[campaign]") {
+  auto text = [](const std::string& budget_keys) {
+    return "campaign:\n  name: adv\n  scenario: builtin\n  samples: 1\n  seed: 3\n  t_final: 80\n"
+           "  analyses: [simulate, adversary]\n" + budget_keys +
+           "  vary:\n    - field: initial.x\n      distribution: {uniform: [-1, 1]}\n";
+  };
+  CHECK_THAT(ErrorOf(text("  adversary_iterations: 0\n")),
+             Catch::Matchers::Contains("campaign.adversary_iterations") && Catch::Matchers::Contains("[1, 100000]"));
+  CHECK(Load(text("")).adversary_iterations == 10);  // the defaults: 10 iterations, a 30-s cap
+  CHECK(Load(text("")).adversary_budget == 30.0);
+  // Two iterations under a cap it does not reach: the iteration budget stops Ipopt.
+  const CampaignConfig by_iterations = Load(text("  adversary_iterations: 2\n  adversary_budget: 600\n"));
+  const SampleResult r = RunSample(by_iterations, 0);
+  INFO(r.error);
+  REQUIRE(r.ok);
+  CHECK(r.adversary_status == "Maximum_Iterations_Exceeded");
+  CHECK(std::isfinite(r.j_star));
+  CHECK(SampleResult::FromJson(r.ToJson()).adversary_status == r.adversary_status);
+  const auto summary = CampaignJson(by_iterations, {r}, Shard{}, false, 1.0, 1);
+  CHECK(summary.at("adversary_search").at("iterations_per_sample") == 2);
+  CHECK(summary.at("adversary_search").at("stopped_by_wall_time_cap") == 0);
+  CHECK_THAT(SamplesCsv(by_iterations, {r}), Catch::Matchers::Contains(",adversary_ipopt_status,") &&
+                                                 Catch::Matchers::Contains(",Maximum_Iterations_Exceeded,"));
+  // A cap of 1 ms stops it first, and the record and the summary say so.
+  SampleResult capped = r;
+  capped.adversary_status = RunSample(Load(text("  adversary_iterations: 50\n  adversary_budget: 0.001\n")), 0).adversary_status;
+  CHECK(capped.adversary_status == "Wall_Time_Exceeded");
+  CHECK(CampaignJson(by_iterations, {r, capped}, Shard{}, false, 1.0, 1).at("adversary_search").at("stopped_by_wall_time_cap") == 1);
 }
 
 TEST_CASE("sample k draws from (seed, k) alone, inside its distributions", "[campaign]") {

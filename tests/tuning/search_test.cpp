@@ -153,7 +153,7 @@ TEST_CASE("auvform tune --objective tracking --sweep writes the front, the figur
   test::WriteText(dir / "short.yaml", ShortKeepingText());
   const test::CommandResult r = test::RunAuvform(
       "tune '" + (dir / "short.yaml") + "' --objective tracking --sweep 3 --evaluations 6 --adversary-budget 1 "
-      "--budget 10 --mark '" + std::string(AUVFORM_SOURCE_DIR) + "/scenarios/o3_proved.yaml' --out '" + (dir / "t") + "'",
+      "--adversary-iterations 3 --budget 10 --mark '" + std::string(AUVFORM_SOURCE_DIR) + "/scenarios/o3_proved.yaml' --out '" + (dir / "t") + "'",
       dir);
   INFO(r.out << r.err);
   REQUIRE(r.exit_code == 0);
@@ -172,6 +172,13 @@ TEST_CASE("auvform tune --objective tracking --sweep writes the front, the figur
   CHECK(j.at("simulate").at("failed") == false);
   CHECK(j.at("adversary").at("run") == true);
   CHECK(j.at("adversary").at("J_star_m2").get<double>() >= 0.0);
+  // Budgeted in iterations; the 1-s wall-time cap, if it came first, is said.
+  const nlohmann::json& adv = j.at("adversary");
+  CHECK(adv.at("max_iter") == 3);
+  CHECK(adv.at("iterations").get<int>() <= 3);
+  CHECK(adv.at("stopped_by_wall_time_cap").get<bool>() == (adv.at("ipopt_status") == "Wall_Time_Exceeded"));
+  CHECK_THAT(r.out, Catch::Matchers::Contains("Ipopt " + adv.at("ipopt_status").get<std::string>() + " after " +
+                                              std::to_string(adv.at("iterations").get<int>()) + " of 3 iterations"));
   CHECK(j.at("goal").contains("met"));
   // tuned.yaml re-verifies as tune.json claims: `verify` on it, from scratch, certifies the
   // same e_inf and the same verdicts.
