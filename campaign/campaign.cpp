@@ -16,6 +16,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
+#include "scenario/budgeted_adversary.hpp"
 
 namespace auvform {
 namespace campaign {
@@ -244,7 +245,7 @@ nlohmann::ordered_json CampaignJson(const CampaignConfig& c, const std::vector<S
     for (int ch = 0; ch < 3; ++ch) tau[ch].push_back(r.peak_tau[ch]);
     sat.push_back(r.saturated_time);
     jstar.push_back(r.j_star);
-    capped += r.adversary_status == "Wall_Time_Exceeded" ? 1 : 0;
+    capped += StoppedByWallTimeCap(r.adversary_status) ? 1 : 0;
     for (const auto& [name, verdict] : r.verdicts) verdicts[name][verdict]++;
     if (!r.ok) failures.push_back({{"k", r.k}, {"error", r.error}, {"rerun", RerunCommand(c, r.k)}});
   }

@@ -11,6 +11,10 @@
 
 namespace auvform {
 
+bool StoppedByWallTimeCap(const std::string& ipopt_status) {
+  return ipopt_status == optim::StatusName(optim::Status::kWallTimeExceeded);
+}
+
 BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double budget, int max_iter) {
   BudgetedAdversary out;
   if (!(budget > 0.0)) {

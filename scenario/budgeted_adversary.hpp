@@ -30,6 +30,10 @@ struct BudgetedAdversary {
   bool stopped_by_cap{false};
 };
 
+/// Whether an Ipopt status name (BudgetedAdversary::ipopt_status, as a campaign sample keeps
+/// it) says the wall-time cap stopped the search.
+bool StoppedByWallTimeCap(const std::string& ipopt_status);
+
 /// Runs the search with at most `max_iter` Ipopt iterations (> 0) and `cap_seconds` of
 /// Ipopt wall time as the safety cap (0: not run). Throws Interrupted on Ctrl-C.
 BudgetedAdversary RunBudgetedAdversary(const Scenario& scenario, double cap_seconds, int max_iter);
