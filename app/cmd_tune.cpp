@@ -149,7 +149,7 @@ ordered_json AdversaryJson(const Scenario& sc, double budget, int max_iter) {
           {"max_iter", a.max_iter},
           {"iterations", a.iterations},
           {"ipopt_status", a.ipopt_status},
-          {"stopped_by_wall_time_cap", a.stopped_by_cap},
+          {"stopped_by_wall_time_cap", StoppedByWallTimeCap(a.ipopt_status)},
           {"nominal_J_m2", a.nominal_j},
           {"J_star_m2", a.j_star},
           {"witness_saturated", a.witness_saturated},

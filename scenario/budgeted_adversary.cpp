@@ -15,9 +15,9 @@ bool StoppedByWallTimeCap(const std::string& ipopt_status) {
   return ipopt_status == optim::StatusName(optim::Status::kWallTimeExceeded);
 }
 
-BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double budget, int max_iter) {
+BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double cap_seconds, int max_iter) {
   BudgetedAdversary out;
-  if (!(budget > 0.0)) {
+  if (!(cap_seconds > 0.0)) {
     out.why_not = "budget 0";
     return out;
   }
@@ -32,7 +32,7 @@ BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double budget, int ma
   adversary::SearchSettings s;
   s.optimizers = {adversary::Optimizer::kIpopt};
   s.starts = 1;
-  s.budget_seconds = budget;
+  s.budget_seconds = cap_seconds;
   s.seed = config.seed;
   s.max_iter = max_iter;
   s.gradient_check = false;
@@ -55,7 +55,6 @@ BudgetedAdversary RunBudgetedAdversary(const Scenario& sc, double budget, int ma
     const optim::Result& r = rep.starts.front().result;
     out.iterations = r.iterations;
     out.ipopt_status = r.status_name;
-    out.stopped_by_cap = r.status == optim::Status::kWallTimeExceeded;
   }
   return out;
 }

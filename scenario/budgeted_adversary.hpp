@@ -25,13 +25,11 @@ struct BudgetedAdversary {
   int max_iter{0};            ///< the iteration budget it ran with
   int iterations{0};          ///< Ipopt's iterations
   std::string ipopt_status;   ///< e.g. Maximum_Iterations_Exceeded, Wall_Time_Exceeded
-  /// Whether the wall-time cap, not the iteration budget or convergence, stopped Ipopt
-  /// (then J* depends on the machine's load).
-  bool stopped_by_cap{false};
 };
 
 /// Whether an Ipopt status name (BudgetedAdversary::ipopt_status, as a campaign sample keeps
-/// it) says the wall-time cap stopped the search.
+/// it) says the wall-time cap, not the iteration budget or convergence, stopped the search
+/// (then J* depends on the machine's load).
 bool StoppedByWallTimeCap(const std::string& ipopt_status);
 
 /// Runs the search with at most `max_iter` Ipopt iterations (> 0) and `cap_seconds` of
