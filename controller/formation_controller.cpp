@@ -103,7 +103,6 @@ std::string FormationController::StateName(int i, int k) const {
 // The law, compiled once per registered scalar (double, Interval, AutoDiff); every other
 // translation unit sees only the declarations.
 #define AUVFORM_INSTANTIATE_FORMATION_CONTROLLER(T)                                        \
-  template T BallScale<T>(const T&, double);                                              \
   template void RescaleToBall<T>(T*, int, double);                                        \
   template Eigen::Matrix<T, kNnInputs, 1> BuildNnInput<T>(                                \
       const VehicleSignals<T>&, const PlantState<T>&, const Eigen::Vector3d&);            \
@@ -114,6 +113,8 @@ std::string FormationController::StateName(int i, int k) const {
   template FormationTarget<T> FormationController::CalcTarget<T>(                         \
       int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
   template VehicleSignals<T> FormationController::CalcSignals<T>(                         \
+      int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
+  template VehicleForward<T> FormationController::ForwardVehicle<T>(                      \
       int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
   template Torque<T> FormationController::CalcVehicle<T>(                                 \
       int, double, const VecX<T>&, const FleetLayout&, VecX<T>*, VehicleProbe*) const;

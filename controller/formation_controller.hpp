@@ -8,23 +8,21 @@
 /// Controller-state layout of one vehicle: [Ŵ ((N_h+1)×3, column-major) | V̂ (n_x×N_h,
 /// column-major) | ρ̂]; Ŵ and V̂ are absent when the NN is off, ρ̂ when the robust term is.
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "common/math.hpp"
 #include "controller/formation_config.hpp"
+#include "controller/nn_term.hpp"
 #include "controller/reference.hpp"
+#include "controller/robust_term.hpp"
 #include "controller/transformation.hpp"
 #include "model/fleet.hpp"
 #include "model/fleet_layout.hpp"
 #include "model/simulator.hpp"
 
 namespace auvform {
-
-/// NN input size n_x of theory §4.
-inline constexpr int kNnInputs = 22;
-/// Largest supported hidden layer (fixed storage, no heap in the control law).
-inline constexpr int kMaxHidden = 64;
 
 /// Target of one vehicle: ζ_d and ζ̇_d (theory §3).
 template <class T>
@@ -57,24 +55,6 @@ struct EstimateLayout {
   /// Number of controller states of the vehicle.
   int size() const { return w_size() + v_size() + (robust ? 1 : 0); }
 };
-
-/// The hidden layer of theory §4 with the clamp factor s_V = min(1, V_M/‖V̂‖_F):
-/// z = s_V V̂ᵀx̄, σ̄ = [1; σ(z)] and the σ̂′ entries σ(z)(1 − σ(z)). The one evaluation of
-/// the hidden layer (the law and the Lyapunov module's fitted-weight check call it). The
-/// outputs are sized by the caller: z and dsigma N_h, sigma_bar N_h + 1.
-template <class VMatrix, class T, class Hidden, class HiddenBar>
-void EvalHiddenLayer(const Eigen::MatrixBase<VMatrix>& v_hat, const T& v_scale,
-                     const Eigen::Matrix<T, kNnInputs, 1>& xbar, Hidden* z,
-                     HiddenBar* sigma_bar, Hidden* dsigma) {
-  // z = s_V V̂ᵀx̄, σ̄ = [1; σ(z)], σ̂′ = [0; diag(σ(1 − σ))].
-  z->noalias() = v_hat.transpose().lazyProduct(xbar);
-  *z *= v_scale;
-  (*sigma_bar)[0] = T(1.0);
-  for (Eigen::Index k = 0; k < z->size(); ++k) {
-    (*sigma_bar)[k + 1] = math::Sigmoid((*z)[k]);
-    (*dsigma)[k] = (*sigma_bar)[k + 1] * (T(1.0) - (*sigma_bar)[k + 1]);
-  }
-}
 
 /// The adaptive part of τ_ζ,c of one vehicle as the law applies it (theory §4).
 template <class T>
@@ -116,6 +96,44 @@ template <class T>
 Eigen::Matrix<T, kNnInputs, 1> BuildNnInput(const VehicleSignals<T>& signals,
                                             const PlantState<T>& x,
                                             const Eigen::Vector3d& a_ff);
+
+/// Everything the law computes for one vehicle at one instant, kept for its
+/// vector–Jacobian product (FormationController::ForwardVehicle): the signals with the
+/// whole commanded force in s.tau_zeta_c and τ_c in s.tau_c, the adaptive terms, and the
+/// NN and robust terms' forwards. The NN forward holds views of the state y it was
+/// evaluated at: the record must not outlive y.
+template <class T>
+struct VehicleForward {
+  VehicleSignals<T> s;                               ///< signals, τ_ζ,c and τ_c
+  AdaptiveTerms<T> adaptive{};                       ///< x̄, NN output, ρ̂, tanh(r/ϵ)
+  std::optional<NnTermForward<T, 10>> nn10{};        ///< the NN term when N_h = 10
+  std::optional<NnTermForward<T, Eigen::Dynamic>> nnd{};  ///< the NN term for other N_h
+  RobustTermForward<T> robust{};                     ///< the robust term (when on)
+};
+
+/// Adjoints of the outputs of FormationController::CalcSignals that the rest of the law
+/// reads, for AddSignalsVjp (all zero to start with).
+struct SignalsBar {
+  Eigen::Vector3d tau_zeta_pd{Eigen::Vector3d::Zero()};  ///< of −K_p s(e) − K_d s(r)
+  Eigen::Vector3d tanh_e{Eigen::Vector3d::Zero()};       ///< of s(e)
+  Eigen::Vector3d tanh_r{Eigen::Vector3d::Zero()};       ///< of s(r)
+  Eigen::Vector3d r{Eigen::Vector3d::Zero()};            ///< of r
+  Eigen::Vector3d e_dot{Eigen::Vector3d::Zero()};        ///< of ė
+  Eigen::Vector3d target_velocity{Eigen::Vector3d::Zero()};  ///< of ζ̇_d
+  Eigen::Matrix3d T1{Eigen::Matrix3d::Zero()};           ///< of T₁
+};
+
+/// Adds to the signals' adjoints the vector–Jacobian product of BuildNnInput given x̄'s
+/// adjoint: s(e), ė, ζ̇_d, T₁'s entries cθ, sθ, cψ, sψ, and the plant's u, v, w, q, r
+/// (onto x_bar, the vehicle's plant adjoint). The only other reader of x̄'s layout.
+void AddNnInputVjp(const NnInput<double>& xbar_bar, SignalsBar* s_bar, double* x_bar);
+
+/// What the after-step projection did to one vehicle's estimates (for its adjoint).
+struct ProjectionRecord {
+  double w_factor{0.0};      ///< W_M/‖Ŵ‖ when Ŵ was rescaled onto its ball, else 0
+  double v_factor{0.0};      ///< the same for V̂
+  bool rho_clamped{false};   ///< ρ̂ was outside [0, ρ_M] and clamped
+};
 
 /// The leader–follower formation controller of docs/theory.md §3–§4 for every vehicle of
 /// a fleet; a Controller for controller/closed_loop.hpp.
@@ -171,6 +189,41 @@ class FormationController {
   FormationTarget<T> CalcTarget(int i, const ReferenceSample& ref, const VecX<T>& y,
                                 const FleetLayout& layout) const;
 
+  /// The law of vehicle i at (ref, y) as its pieces compute it (the signals, the NN and
+  /// robust terms, τ_ζ,c and τ_c), without the estimates' rates: CalcVehicle runs it, and
+  /// the adjoint keeps it for AddVehicleVjp.
+  template <class T>
+  VehicleForward<T> ForwardVehicle(int i, const ReferenceSample& ref, const VecX<T>& y,
+                                   const FleetLayout& layout) const;
+
+  // ---- vector–Jacobian products (double; formation_controller_derivatives.cpp) ----
+  /// ȳ += (∂τ_c/∂y)ᵀ τ̄_c + (∂ẏ_c/∂y)ᵀ k̄_c for vehicle i at the forward record f of y:
+  /// τ̄_c = tau_c_bar, k̄_c = dstate_bar (the adjoint of vehicle i's controller-state
+  /// rates, EstimateLayout); x_bar is the adjoint of vehicle i's plant state gathered so
+  /// far (e.g. from the plant's own VJP), added to ȳ here with the law's part.
+  void AddVehicleVjp(int i, const VehicleForward<double>& f, const VecX<double>& y,
+                     const FleetLayout& layout, const Torque<double>& tau_c_bar,
+                     const double* dstate_bar, double* x_bar, double* ybar) const;
+  /// ȳ += (∂/∂y)ᵀ of CalcSignals' outputs given their adjoints `bar`, at its result s.
+  void AddSignalsVjp(int i, const VecX<double>& y, const FleetLayout& layout,
+                     const VehicleSignals<double>& s, const SignalsBar& bar,
+                     double* ybar) const;
+  /// ȳ += ēᵀ ∂e_i/∂y for vehicle i's error e_i = ζ_i − ζ_d,i at y (s: its signals there).
+  void AddErrorVjp(int i, const VecX<double>& y, const FleetLayout& layout,
+                   const VehicleSignals<double>& s, const Eigen::Vector3d& e_bar,
+                   double* ybar) const;
+  /// ȳ += (∂ζ_d/∂y)ᵀ ζ̄_d + (∂ζ̇_d/∂y)ᵀ ζ̇̄_d of CalcTarget (the leader's plant state; nothing
+  /// when the target is the reference's).
+  void AddTargetVjp(int i, const VecX<double>& y, const FleetLayout& layout,
+                    const Eigen::Vector3d& position_bar, const Eigen::Vector3d& velocity_bar,
+                    double* ybar) const;
+  /// What ProjectEstimates is about to do to vehicle i's controller state `state`.
+  ProjectionRecord RecordProjection(int i, const double* state) const;
+  /// λ ← (∂P/∂state)ᵀ λ in place for vehicle i's after-step projection P, given its
+  /// record and the state after it (state_after); lambda is vehicle i's block.
+  void AddProjectionVjp(int i, const ProjectionRecord& rec, const double* state_after,
+                        double* lambda) const;
+
   /// The configuration it was built with.
   const FormationConfig& config() const { return config_; }
   /// The settings of vehicle i.
@@ -192,19 +245,11 @@ class FormationController {
   int NnSize(int i) const { return Layout(i).w_size() + Layout(i).v_size(); }
 
  private:
-  template <class T, int NH>
-  Vec3<T> CalcNnTermSized(int i, const T* state, const Eigen::Matrix<T, kNnInputs, 1>& xbar,
-                          const Vec3<T>& r, T* dstate) const;
   template <class T>
-  Vec3<T> CalcNnTerm(int i, const T* state, const Eigen::Matrix<T, kNnInputs, 1>& xbar,
-                     const Vec3<T>& r, T* dstate) const;
+  void ForwardAdaptive(int i, const ReferenceSample& ref, const VecX<T>& y,
+                       const FleetLayout& layout, VehicleForward<T>* f) const;
   template <class T>
-  AdaptiveTerms<T> CalcAdaptive(int i, const ReferenceSample& ref, const VecX<T>& y,
-                                const FleetLayout& layout, const VehicleSignals<T>& s,
-                                T* dstate) const;
-  template <class T>
-  T CalcRobustRate(int i, const T& rho_used, const T& rho_raw, const Vec3<T>& r,
-                   const Vec3<T>& tanh_r_eps) const;
+  void CalcRates(int i, const VehicleForward<T>& f, T* dstate) const;
 
   FormationConfig config_;
   std::vector<double> leader_L_;  ///< L of each vehicle's leader (for its ζ)
@@ -213,11 +258,6 @@ class FormationController {
 /// a ← a · min(1, max/‖a‖) over the n entries of a (theory §4 rescale after a step).
 template <class T>
 void RescaleToBall(T* a, int n, double max);
-
-/// Fraction min(1, max/‖Â‖) that puts an estimate back on its ball (theory §4 clamp),
-/// from ‖Â‖²_F. Interval: a sound enclosure of that fraction.
-template <class T>
-T BallScale(const T& norm2, double max);
 
 }  // namespace auvform
 

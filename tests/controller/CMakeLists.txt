@@ -6,6 +6,7 @@
 auvform_add_test(controller_tests
   SOURCES transformation_test.cpp projection_test.cpp formation_scenario_test.cpp
           controller_scalars_test.cpp controller_config_test.cpp closed_loop_test.cpp
+          law_derivatives_test.cpp
   LIBS auvform_controller)
 # Its own executable: it defines EIGEN_RUNTIME_NO_MALLOC before Eigen (no shared header,
 # no unity batch); not under the sanitizers, whose allocator hooks it would trip.
