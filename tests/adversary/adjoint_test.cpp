@@ -150,18 +150,7 @@ TEST_CASE("each stage's adjoint and the after-step projection's match difference
     std::normal_distribution<double> normal(0.0, 1.0);
     Eigen::VectorXd y = sys.InitialState();
     for (Eigen::Index j = 0; j < y.size(); ++j) y[j] += 0.1 * normal(rng);
-    int outside = 0;
-    for (int i = 0; i < sys.vehicle_count(); ++i) {
-      const VehicleControlConfig& cfg = sys.controller().vehicle(i);
-      const EstimateLayout l = sys.controller().Layout(i);
-      double* state = y.data() + sys.layout().ControllerOffset(i);
-      Eigen::Map<Eigen::VectorXd> W(state + l.w_offset(), l.w_size());
-      Eigen::Map<Eigen::VectorXd> V(state + l.v_offset(), l.v_size());
-      if (mode & 1) W *= 1.5 * cfg.w_max / W.norm();
-      if (mode & 2) V *= 1.2 * cfg.v_max / V.norm();
-      outside += W.norm() > cfg.w_max ? 1 : 0;
-      outside += V.norm() > cfg.v_max ? 1 : 0;
-    }
+    const int outside = test::ScaleEstimates(sys, (mode & 1) ? 1.5 : 0.0, (mode & 2) ? 1.2 : 0.0, &y);
     CHECK(outside == 4 * ((mode & 1) + (mode >> 1)));
     Eigen::VectorXd kbar(y.size());
     for (Eigen::Index j = 0; j < kbar.size(); ++j) kbar[j] = normal(rng);

@@ -170,5 +170,26 @@ inline RunFigures RunScenario(const FormationScenario& sc, double t_final) {
   return RunSystem(MakeSystem(sc), t_final);
 }
 
+/// Puts every vehicle's Ŵ and V̂ of the stacked state y at w_scale·W_M and v_scale·V_M
+/// along their own directions (a scale of 1.5 puts one outside its ball, 0.5 inside, away
+/// from the sphere where the derivative is one-sided; 0 leaves that estimate as it is);
+/// returns how many estimates ended outside their balls.
+template <class System>
+int ScaleEstimates(const System& sys, double w_scale, double v_scale, Eigen::VectorXd* y) {
+  int outside = 0;
+  for (int i = 0; i < sys.vehicle_count(); ++i) {
+    const VehicleControlConfig& cfg = sys.controller().vehicle(i);
+    const EstimateLayout l = sys.controller().Layout(i);
+    if (!l.nn) continue;
+    double* state = y->data() + sys.layout().ControllerOffset(i);
+    Eigen::Map<Eigen::VectorXd> W(state + l.w_offset(), l.w_size());
+    Eigen::Map<Eigen::VectorXd> V(state + l.v_offset(), l.v_size());
+    if (w_scale > 0.0) W *= w_scale * cfg.w_max / W.norm();
+    if (v_scale > 0.0) V *= v_scale * cfg.v_max / V.norm();
+    outside += (W.norm() > cfg.w_max ? 1 : 0) + (V.norm() > cfg.v_max ? 1 : 0);
+  }
+  return outside;
+}
+
 }  // namespace test
 }  // namespace auvform

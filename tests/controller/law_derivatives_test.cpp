@@ -185,15 +185,11 @@ TEST_CASE("the robust term and the rho law have their vector-Jacobian product, c
 Eigen::VectorXd RandomState(const test::FormationSystem& sys, int mode, std::mt19937_64* rng) {
   Eigen::VectorXd y = sys.InitialState();
   y += test::NormalVector(y.size(), rng, 0.2);
+  test::ScaleEstimates(sys, mode & 1 ? 1.5 : 0.5, mode & 2 ? 1.5 : 0.5, &y);
   for (int i = 0; i < sys.vehicle_count(); ++i) {
     const VehicleControlConfig& cfg = sys.controller().vehicle(i);
-    const EstimateLayout l = sys.controller().Layout(i);
-    double* state = y.data() + sys.layout().ControllerOffset(i);
-    Eigen::Map<Eigen::VectorXd> W(state + l.w_offset(), l.w_size());
-    Eigen::Map<Eigen::VectorXd> V(state + l.v_offset(), l.v_size());
-    W *= (mode & 1 ? 1.5 : 0.5) * cfg.w_max / W.norm();
-    V *= (mode & 2 ? 1.5 : 0.5) * cfg.v_max / V.norm();
-    state[l.rho_offset()] = mode & 4 ? 1.3 * cfg.rho_max : 0.4 * cfg.rho_max;
+    y[sys.layout().ControllerOffset(i) + sys.controller().Layout(i).rho_offset()] =
+        mode & 4 ? 1.3 * cfg.rho_max : 0.4 * cfg.rho_max;
   }
   return y;
 }
