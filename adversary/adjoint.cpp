@@ -80,7 +80,161 @@ class RhsAdjoint {
   mutable std::vector<DisturbanceVec<double>> tau_w_bar_;  ///< per vehicle, reused
 };
 
+/// λ += ∂(J's term of step n)/∂y_n: each vehicle's error's weight in J onto the vehicle
+/// and its leader (FormationController::AddErrorVjp).
+class ObjectiveAdjoint {
+ public:
+  ObjectiveAdjoint(const DoubleSystem& sys, const WindowObjective<double>& objective,
+                   double sum_weight, double dt)
+      : sys_(sys), objective_(objective), sum_weight_(sum_weight), dt_(dt),
+        signals_(static_cast<std::size_t>(sys.vehicle_count())) {}
+
+  void Add(long n, const Eigen::VectorXd& yn, Eigen::VectorXd* lambda) {
+    if (!objective_.InWindow(n)) return;
+    const int nv = sys_.vehicle_count();
+    const double t = static_cast<double>(n) * dt_;
+    const ReferenceSample ref = EvalReference(sys_.controller().config().reference, t);
+    double fleet_e2 = 0.0;
+    for (int i = 0; i < nv; ++i) {
+      signals_[static_cast<std::size_t>(i)] = sys_.controller().CalcSignals(i, ref, yn, sys_.layout());
+      fleet_e2 += signals_[static_cast<std::size_t>(i)].e.squaredNorm();
+    }
+    for (int i = 0; i < nv; ++i) {
+      const Eigen::Vector3d& e = signals_[static_cast<std::size_t>(i)].e;
+      const double w = objective_.TermDerivative(
+          n, objective_.PerVehicle() ? e.squaredNorm() : fleet_e2, sum_weight_);
+      if (w != 0.0) {
+        sys_.controller().AddErrorVjp(i, yn, sys_.layout(), signals_[static_cast<std::size_t>(i)],
+                                      (2.0 * w) * e, lambda->data());
+      }
+    }
+  }
+
+ private:
+  const DoubleSystem& sys_;
+  const WindowObjective<double>& objective_;
+  double sum_weight_;
+  double dt_;
+  std::vector<VehicleSignals<double>> signals_;
+};
+
+/// The adjoint of one RK4 step from t, y_{n+1} = P(y_n + h/6 (k₁ + 2k₂ + 2k₃ + k₄)) with
+/// Y₁ = y_n, Y₂ = y_n + h/2 k₁, Y₃ = y_n + h/2 k₂, Y₄ = y_n + h k₃ and k_s = f(t_s, Y_s):
+/// λ = ∂J/∂y_{n+1} becomes ∂J/∂y_n (without step n's own objective term) and p̄ += the
+/// knots' share. `stages` holds Y₁..Y₄, `post` the projection's records, `next` y_{n+1}.
+class StepAdjoint {
+ public:
+  StepAdjoint(const DoubleSystem& sys, const RhsAdjoint& rhs, double dt)
+      : sys_(sys), rhs_(rhs), dt_(dt), ybar_(sys.size()), stage_state_(sys.size()) {
+    for (auto& kb : kbar_) kb.resize(sys.size());
+  }
+
+  void Apply(double t, const Eigen::Ref<const Eigen::MatrixXd>& stages,
+             const ProjectionRecord* post, const Eigen::VectorXd& next, Eigen::VectorXd* lambda,
+             double* pbar) {
+    AddClosedLoopProjectionVjp(sys_, post, next, lambda);
+    kbar_[3] = (dt_ / 6.0) * *lambda;
+    kbar_[2] = (dt_ / 3.0) * *lambda;
+    kbar_[1] = (dt_ / 3.0) * *lambda;
+    kbar_[0] = (dt_ / 6.0) * *lambda;
+    const double stage_t[4] = {t, t + 0.5 * dt_, t + 0.5 * dt_, t + dt_};
+    const double feed[4] = {0.0, 0.5 * dt_, 0.5 * dt_, dt_};
+    for (int st = 3; st >= 0; --st) {
+      ybar_.setZero();
+      stage_state_ = stages.col(st);
+      rhs_.Apply(stage_t[st], stage_state_, kbar_[st], ybar_.data(), pbar);
+      *lambda += ybar_;
+      if (st > 0) kbar_[st - 1] += feed[st] * ybar_;
+    }
+  }
+
+ private:
+  const DoubleSystem& sys_;
+  const RhsAdjoint& rhs_;
+  double dt_;
+  Eigen::VectorXd kbar_[4], ybar_, stage_state_;
+};
+
 constexpr double kStoreCapMb = 512.0;  ///< stage states kept at once, at most [MB]
+
+/// Whole columns of the stage buffer.
+using StageBlock = Eigen::Block<Eigen::MatrixXd, Eigen::Dynamic, Eigen::Dynamic, true>;
+
+/// Y₁..Y₄ of each step of a block, ns × 4·every. Kept from one gradient to the next in
+/// this thread: a fresh allocation of this size is served by mmap, and faulting its pages
+/// in again took a third of a gradient's time (measured at 820 variables).
+StageBlock StageBuffer(int ns, long every) {
+  thread_local Eigen::MatrixXd buffer;
+  if (buffer.rows() != ns || buffer.cols() < 4 * every) buffer.resize(ns, 4 * every);
+  return buffer.leftCols(4 * every);
+}
+
+/// The projection's records of each step of a block, nv · every (kept as StageBuffer is).
+std::vector<ProjectionRecord>& ProjectionBuffer(int nv, long every) {
+  thread_local std::vector<ProjectionRecord> post;
+  post.assign(static_cast<std::size_t>(nv * every), ProjectionRecord{});
+  return post;
+}
+
+/// What the double run keeps for the sweep: the block-start states, and the stage states
+/// and the projection's records of each step of the block in hand.
+class StageStore {
+ public:
+  StageStore(const DoubleSystem& sys, long every)
+      : stages(StageBuffer(sys.size(), every)),
+        sys_(sys),
+        every_(every),
+        post_(ProjectionBuffer(sys.vehicle_count(), every)) {}
+
+  /// The hooks that fill the store on a run from step `from`: the block starts when
+  /// `starts`, the stages and projections of the steps n ≥ keep_from.
+  StepHooks Hooks(long from, long keep_from, bool starts) {
+    StepHooks hooks;
+    hooks.before_step = [this, from, keep_from, starts](long n, const Eigen::VectorXd& yn) {
+      if (starts && (n - from) % every_ == 0) block_start.push_back(yn);
+      if (n >= keep_from) stages.col(4 * (n - keep_from)) = yn;
+    };
+    hooks.stage = [this, keep_from](long n, int stage, const Eigen::VectorXd& Y) {
+      if (n >= keep_from) stages.col(4 * (n - keep_from) + stage - 1) = Y;
+    };
+    hooks.before_projection = [this, keep_from](long n, const Eigen::VectorXd& yn) {
+      if (n >= keep_from) RecordClosedLoopProjection(sys_, yn, Post(n - keep_from));
+    };
+    return hooks;
+  }
+
+  /// The projection's records of step j of the block (one per vehicle).
+  ProjectionRecord* Post(long j) {
+    return &post_[static_cast<std::size_t>(j * sys_.vehicle_count())];
+  }
+
+  StageBlock stages;                         ///< Y₁..Y₄ of each step of the block in hand
+  std::vector<Eigen::VectorXd> block_start;  ///< y at the start of each block
+
+ private:
+  const DoubleSystem& sys_;
+  long every_;
+  std::vector<ProjectionRecord>& post_;
+};
+
+/// How the p-dependent stretch is cut into blocks whose stage states are kept at once.
+struct BlockPlan {
+  double step_mb{0.0};  ///< the four stage states of one step [MB]
+  long every{1};        ///< steps per block
+  long blocks{1};       ///< number of blocks
+};
+
+/// `total` steps of a state of ns entries: blocks of block_steps steps when positive, else
+/// as many as fit kStoreCapMb.
+BlockPlan PlanBlocks(int ns, long total, long block_steps) {
+  BlockPlan plan;
+  plan.step_mb = 4.0 * ns * sizeof(double) / (1024.0 * 1024.0);
+  plan.every = block_steps > 0 ? block_steps
+                               : std::max(1L, static_cast<long>(kStoreCapMb / plan.step_mb));
+  plan.every = std::min(plan.every, total);
+  plan.blocks = (total + plan.every - 1) / plan.every;
+  return plan;
+}
 
 }  // namespace
 
@@ -99,58 +253,32 @@ void ApplyPostStepAdjoint(const DoubleSystem& sys, const Eigen::VectorXd& y_pre,
   AddClosedLoopProjectionVjp(sys, rec.data(), y, lambda);
 }
 
+constexpr const char* kNoParameterAdjoint =
+    "adversary: the hand-derived adjoint does not cover parameter perturbations "
+    "(gradient_method: reverse or forward)";
+
 bool AdversaryProblem::AdjointSupported() const { return parameter_first_ == size(); }
 
 double AdversaryProblem::AdjointGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad,
                                          long block_steps, AdjointStats* stats) const {
   CheckSize(p.size());
-  if (!AdjointSupported()) {
-    throw std::invalid_argument(
-        "adversary: the hand-derived adjoint does not cover parameter perturbations "
-        "(gradient_method: reverse or forward)");
-  }
+  if (!AdjointSupported()) throw std::invalid_argument(kNoParameterAdjoint);
   const DoubleSystem sys(fleet_, FormationController(formation_, fleet_), MakeSource<double>(p, false));
   const int ns = sys.size();
-  const int nv = sys.vehicle_count();
   const double dt = integrator_.dt;
   long n0 = 0;
   Eigen::VectorXd y = StartState<double>(sys, p, true, &n0);
-  const long total = std::max(1L, horizon_step_ - n0);
-  const double step_mb = 4.0 * ns * sizeof(double) / (1024.0 * 1024.0);
-  long every = block_steps > 0 ? block_steps
-                               : std::max(1L, static_cast<long>(kStoreCapMb / step_mb));
-  every = std::min(every, total);
-  const long blocks = (total + every - 1) / every;
+  const BlockPlan plan = PlanBlocks(ns, std::max(1L, horizon_step_ - n0), block_steps);
+  const long every = plan.every, blocks = plan.blocks;
   const long last_from = n0 + (blocks - 1) * every;
 
   WindowObjective<double> objective(config_.objective, config_.peak_exponent, window_first_step_,
                                     horizon_step_, dt);
-  std::vector<Eigen::VectorXd> block_start;
-  // Y₁..Y₄ of each step of the block in hand. Kept from one gradient to the next in this
-  // thread: a fresh allocation of this size is served by mmap, and faulting its pages in
-  // again took a third of a gradient's time (measured at 820 variables).
-  thread_local Eigen::MatrixXd stage_buffer;
-  thread_local std::vector<ProjectionRecord> post;
-  if (stage_buffer.rows() != ns || stage_buffer.cols() < 4 * every) {
-    stage_buffer.resize(ns, 4 * every);
-  }
-  auto stages = stage_buffer.leftCols(4 * every);
-  post.assign(static_cast<std::size_t>(nv * every), ProjectionRecord{});
-  // The double run of steps from..to (E(t_n) into the objective on the first pass): the
-  // block starts when `starts`, the stages and projections of the steps n ≥ keep_from.
+  StageStore store(sys, every);
+  // The double run of steps from..to (E(t_n) into the objective on the first pass).
   auto run = [&](long from, long to, long keep_from, bool with_objective, bool starts) {
-    StepHooks hooks;
-    hooks.before_step = [&](long n, const Eigen::VectorXd& yn) {
-      if (starts && (n - from) % every == 0) block_start.push_back(yn);
-      if (n >= keep_from) stages.col(4 * (n - keep_from)) = yn;
-    };
-    hooks.stage = [&](long n, int stage, const Eigen::VectorXd& Y) {
-      if (n >= keep_from) stages.col(4 * (n - keep_from) + stage - 1) = Y;
-    };
-    hooks.before_projection = [&](long n, const Eigen::VectorXd& yn) {
-      if (n >= keep_from) RecordClosedLoopProjection(sys, yn, &post[static_cast<std::size_t>((n - keep_from) * nv)]);
-    };
-    IntegrateObserved(sys, from, to, &y, with_objective ? &objective : nullptr, hooks);
+    IntegrateObserved(sys, from, to, &y, with_objective ? &objective : nullptr,
+                      store.Hooks(from, keep_from, starts));
   };
   // First pass: J exactly as Evaluate<double>, the block starts, the last block's stages.
   run(n0, horizon_step_, last_from, true, true);
@@ -158,62 +286,25 @@ double AdversaryProblem::AdjointGradient(const Eigen::VectorXd& p, Eigen::Vector
   const double sum_weight = objective.ResultDerivative(J);
 
   const RhsAdjoint rhs(sys, channels_, config_);
-  std::vector<VehicleSignals<double>> signals(static_cast<std::size_t>(nv));
-  // λ += ∂(J's term of step n)/∂y_n.
-  auto add_objective = [&](long n, const Eigen::VectorXd& yn, Eigen::VectorXd* lambda) {
-    if (!objective.InWindow(n)) return;
-    const double t = static_cast<double>(n) * dt;
-    const ReferenceSample ref = EvalReference(sys.controller().config().reference, t);
-    double fleet_e2 = 0.0;
-    for (int i = 0; i < nv; ++i) {
-      signals[static_cast<std::size_t>(i)] = sys.controller().CalcSignals(i, ref, yn, sys.layout());
-      fleet_e2 += signals[static_cast<std::size_t>(i)].e.squaredNorm();
-    }
-    for (int i = 0; i < nv; ++i) {
-      const Eigen::Vector3d& e = signals[static_cast<std::size_t>(i)].e;
-      const double w = objective.TermDerivative(
-          n, objective.PerVehicle() ? e.squaredNorm() : fleet_e2, sum_weight);
-      if (w != 0.0) {
-        sys.controller().AddErrorVjp(i, yn, sys.layout(), signals[static_cast<std::size_t>(i)],
-                                     (2.0 * w) * e, lambda->data());
-      }
-    }
-  };
-
+  ObjectiveAdjoint objective_adjoint(sys, objective, sum_weight, dt);
+  StepAdjoint step_adjoint(sys, rhs, dt);
   grad->setZero(size());
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(ns);  // ∂J/∂y_n
-  Eigen::VectorXd kbar[4], ybar(ns), stage_state(ns);
-  for (auto& kb : kbar) kb.resize(ns);
-  add_objective(horizon_step_, y, &lambda);
+  objective_adjoint.Add(horizon_step_, y, &lambda);
   Eigen::VectorXd next = y;  // y_{n+1}, after its projection
   for (long b = blocks - 1; b >= 0; --b) {
     const long from = n0 + b * every;
     const long to = std::min(from + every, horizon_step_);
     if (b + 1 < blocks) {  // recompute the block's stages from its stored start
-      y = block_start[static_cast<std::size_t>(b)];
+      y = store.block_start[static_cast<std::size_t>(b)];
       run(from, to, from, false, false);
     }
     for (long n = to - 1; n >= from; --n) {
       const long j = n - from;
-      const double t = static_cast<double>(n) * dt;
-      AddClosedLoopProjectionVjp(sys, &post[static_cast<std::size_t>(j * nv)], next, &lambda);
-      // y_{n+1} = y_n + h/6 (k₁ + 2k₂ + 2k₃ + k₄) with Y₁ = y_n, Y₂ = y_n + h/2 k₁,
-      // Y₃ = y_n + h/2 k₂, Y₄ = y_n + h k₃ and k_s = f(t_s, Y_s).
-      kbar[3] = (dt / 6.0) * lambda;
-      kbar[2] = (dt / 3.0) * lambda;
-      kbar[1] = (dt / 3.0) * lambda;
-      kbar[0] = (dt / 6.0) * lambda;
-      const double stage_t[4] = {t, t + 0.5 * dt, t + 0.5 * dt, t + dt};
-      const double feed[4] = {0.0, 0.5 * dt, 0.5 * dt, dt};
-      for (int st = 3; st >= 0; --st) {
-        ybar.setZero();
-        stage_state = stages.col(4 * j + st);
-        rhs.Apply(stage_t[st], stage_state, kbar[st], ybar.data(), grad->data());
-        lambda += ybar;
-        if (st > 0) kbar[st - 1] += feed[st] * ybar;
-      }
-      next = stages.col(4 * j);
-      add_objective(n, next, &lambda);
+      step_adjoint.Apply(static_cast<double>(n) * dt, store.stages.middleCols(4 * j, 4),
+                         store.Post(j), next, &lambda, grad->data());
+      next = store.stages.col(4 * j);
+      objective_adjoint.Add(n, next, &lambda);
     }
   }
   // Offsets of the initial centres enter y(0) directly.
@@ -226,8 +317,8 @@ double AdversaryProblem::AdjointGradient(const Eigen::VectorXd& p, Eigen::Vector
   if (stats) {
     stats->blocks = blocks;
     stats->steps_per_block = every;
-    stats->stored_mb = step_mb * static_cast<double>(every) +
-                       static_cast<double>(block_start.size() * static_cast<std::size_t>(ns) *
+    stats->stored_mb = plan.step_mb * static_cast<double>(every) +
+                       static_cast<double>(store.block_start.size() * static_cast<std::size_t>(ns) *
                                            sizeof(double)) / (1024.0 * 1024.0);
   }
   return J;
