@@ -84,24 +84,6 @@ double CertifyLevel(const BoundInputs<T>& in, const T& c, double v_root) {
 
 }  // namespace
 
-template <>
-double Lift<double>(double x) { return x; }
-template <>
-Interval Lift<Interval>(double x) { return EncloseDecimalAndBinary(x); }
-template <>
-ArbInterval Lift<ArbInterval>(double x) { return ArbInterval::DecimalAndBinary(x); }
-
-template <class T>
-T ArccoshExp(const T& a) {
-  const T one_minus = -math::expm1(T(-2.0) * a);  // 1 − e^{−2a} ∈ [0, 1)
-  return a + math::log1p(math::sqrt(one_minus));
-}
-
-template <class T>
-T Beta(const T& e_bar) {
-  return math::Square(math::tanh(e_bar)) / math::LogCosh(e_bar);
-}
-
 template <class T>
 BoundInputs<T> MakeBoundInputs(const VehicleControlConfig& g, const AuvParams<double>& p) {
   BoundInputs<T> in;
@@ -124,17 +106,13 @@ BoundInputs<T> MakeBoundInputs(const VehicleControlConfig& g, const AuvParams<do
 
 template <class T>
 T CalcConstantC(const BoundInputs<T>& in) {
-  const T half(0.5);
-  const T robust_per_channel = Lift<T>(0.2785);
-  return half * in.kappa_w * math::Square(in.w_max) + half * in.kappa_v * math::Square(in.v_max) +
-         half * in.kappa_rho * math::Square(in.rho_max) +
-         T(3.0) * robust_per_channel * in.rho_max * in.epsilon;
+  return ConstantC(in.kappa_w, in.w_max, in.kappa_v, in.v_max, in.kappa_rho, in.rho_max, in.epsilon);
 }
 
 template <class T>
 T CalcDecayRate(const BoundInputs<T>& in, const T& e_bar, const T& r_bar) {
   const T error_rate = Beta(e_bar) * MinEntry(in.lambda);
-  const T filtered_rate = T(2.0) * MinEntry(in.kd) * math::tanh(r_bar) / (r_bar * in.m2);
+  const T filtered_rate = FilteredErrorRate(MinEntry(in.kd), r_bar, in.m2);
   const T adaptation = Min(Min(in.kappa_w * in.gamma_w, in.kappa_v * in.gamma_v),
                            in.kappa_rho * in.gamma_rho);
   return Min(Min(error_rate, filtered_rate), adaptation);
@@ -148,7 +126,7 @@ T CalcSemiGlobalThreshold(const BoundInputs<T>& in) {
 template <class T>
 LevelBox<T> CalcLevelBox(const BoundInputs<T>& in, double v_bar) {
   const T v(v_bar);
-  return {ArccoshExp(v / MinEntry(in.kp)), math::sqrt(T(2.0) * v / in.m1)};
+  return {LevelError(v, MinEntry(in.kp)), LevelFilteredError(v, in.m1)};
 }
 
 template <class T>
@@ -167,13 +145,13 @@ T CalcInitialLevel(const BoundInputs<T>& in, const T& v_e0, const T& vhat0_frobe
 
 template <class T>
 T CalcUltimateFilteredError(const T& c, const T& alpha, const T& m1) {
-  return math::sqrt(T(2.0) * c / (alpha * m1));
+  return UltimateFilteredError(c, alpha, m1);
 }
 
 template <class T>
 T CalcUltimateError(const T& c, const T& alpha, const T& kp_k, const T& r_inf,
                     const T& lambda_k) {
-  const T from_level = ArccoshExp(c / (alpha * kp_k));
+  const T from_level = UltimateLevelError(c, alpha, kp_k);
   if (math::Greater(lambda_k, r_inf) != Tribool::kTrue) return from_level;
   return Min(from_level, math::atanh(r_inf / lambda_k));
 }
@@ -250,8 +228,6 @@ SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel(const BoundInputs<T>& in, const 
 
 
 #define AUVFORM_INSTANTIATE_BOUNDS(T)                                                      \
-  template T ArccoshExp<T>(const T&);                                                      \
-  template T Beta<T>(const T&);                                                            \
   template BoundInputs<T> MakeBoundInputs<T>(const VehicleControlConfig&,                  \
                                              const AuvParams<double>&);                    \
   template T CalcConstantC<T>(const BoundInputs<T>&);                                      \

@@ -10,29 +10,18 @@
 ///
 /// Under `Interval`, every configuration value is lifted with EncloseDecimalAndBinary, so
 /// a bound holds for the decimal the user wrote ("0.4") and for the double the simulator
-/// uses; decimal constants of the formulas (0.2785) are entered as decimal text.
+/// uses; decimal constants of the formulas (0.2785) are entered as decimal text. The
+/// formulas shared with `auvform tune` (c, arccosh∘exp, β, ē, r̄, r_∞, e_∞) are those of
+/// lyapunov/constants.hpp, which the functions here call.
 
 #include "common/interval.hpp"
 #include "controller/formation_config.hpp"
+#include "lyapunov/constants.hpp"
 #include "model/auv_params.hpp"
 #include "model/auv_state.hpp"
 
 namespace auvform {
 namespace lyapunov {
-
-/// x for double; the enclosure of x and of its printed decimal for Interval and
-/// ArbInterval.
-template <class T>
-T Lift(double x);
-
-/// arccosh(exp(a)) for a ≥ 0, as a + log1p(√(−expm1(−2a))): no overflow for large a,
-/// no cancellation for small a (theory §5). Increasing in a.
-template <class T>
-T ArccoshExp(const T& a);
-
-/// β(ē) = tanh²ē / ln cosh ē, strictly decreasing on (0, ∞), β(0⁺) = 2 (theory §5).
-template <class T>
-T Beta(const T& e_bar);
 
 /// The gains of one vehicle and its masses, lifted into T.
 template <class T>

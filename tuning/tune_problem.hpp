@@ -19,13 +19,16 @@
 ///             λ_k tanh t − r_∞, r_∞ = √(2c/(a m₁))           (branch 1, the filtered-error bound
 ///             t ≥ artanh(r_∞/λ_k), written without artanh's pole)
 /// The objective is t. e_∞ of §5.7 is the smaller of the two bounds, a min that is not
-/// smooth: the solve runs once per branch and keeps the better (tune.cpp).
+/// smooth: the solve runs once per branch and keeps the better (tune.cpp). c, ē, β, r̄,
+/// the k_d rate, r_∞ and the level bound of e_∞ are lyapunov/constants.hpp's, the
+/// formulas O4 certifies.
 
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "common/math.hpp"
+#include "lyapunov/constants.hpp"
 
 namespace auvform {
 namespace tuning {
@@ -80,23 +83,11 @@ T SupCosSin(const T& a, const T& b, double theta_max) {
   return a * T(std::cos(theta_max)) + b * T(std::sin(theta_max));
 }
 
-/// arccosh(exp(x)) for x ≥ 0 (docs/theory.md §5.7).
-template <class T>
-T ArccoshExpOf(const T& x) {
-  const T one_minus = -math::expm1(T(-2.0) * x);  // 1 − e^{−2x}
-  const T root = math::sqrt(one_minus);
-  return x + T(math::log1p(root));
-}
-
-/// c = ½κ_W W_M² + ½κ_V V_M² + ½κ_ρ ρ_M² + 3·0.2785 ρ_M ϵ (docs/theory.md §5).
+/// c of docs/theory.md §5 at the design x (lyapunov::ConstantC).
 template <class V>
 typename V::Scalar ConstantC(const V& x) {
-  using T = typename V::Scalar;
-  const T half(0.5);
-  return half * x[var::kKappaW] * x[var::kWMax] * x[var::kWMax] +
-         half * x[var::kKappaV] * x[var::kVMax] * x[var::kVMax] +
-         half * x[var::kKappaRho] * x[var::kRhoMax] * x[var::kRhoMax] +
-         T(3.0 * 0.2785) * x[var::kRhoMax] * x[var::kEpsilon];
+  return lyapunov::ConstantC(x[var::kKappaW], x[var::kWMax], x[var::kKappaV], x[var::kVMax],
+                             x[var::kKappaRho], x[var::kRhoMax], x[var::kEpsilon]);
 }
 
 /// The exact sup of |τ_c,k| over the attitude envelope and the admissible τ_ζ,c with the
@@ -133,27 +124,22 @@ void EvalConstraints(const V& x, const TuneConstants& k, V* g) {
   const T& v = x[var::kLevel];
   const T& rate = x[var::kRate];
   for (int axis = 0; axis < 3; ++axis) {
-    const T level_over_kp = v / x[var::kKp + axis];
-    const T e_bar = ArccoshExpOf<T>(level_over_kp);
-    const T tanh_e = math::tanh(e_bar);
-    const T beta = tanh_e * tanh_e / T(math::LogCosh(e_bar));
+    const T e_bar = lyapunov::LevelError(v, x[var::kKp + axis]);
+    const T beta = lyapunov::Beta(e_bar);
     for (int a = 0; a < 3; ++a) (*g)[i++] = beta * x[var::kLambda + a] - rate;
   }
-  const T two_v_over_m1 = T(2.0) * v / T(k.m1);
-  const T r_bar = math::sqrt(two_v_over_m1);
+  const T r_bar = lyapunov::LevelFilteredError(v, T(k.m1));
   for (int a = 0; a < 3; ++a) {
-    (*g)[i++] = T(2.0) * x[var::kKd + a] * math::tanh(r_bar) / (r_bar * T(k.m2)) - rate;
+    (*g)[i++] = lyapunov::FilteredErrorRate(x[var::kKd + a], r_bar, T(k.m2)) - rate;
   }
   (*g)[i++] = x[var::kKappaW] * x[var::kGammaW] - rate;
   (*g)[i++] = x[var::kKappaV] * x[var::kGammaV] - rate;
   (*g)[i++] = x[var::kKappaRho] * x[var::kGammaRho] - rate;
   (*g)[i++] = rate * v - c;
-  const T r_inf_sq = T(2.0) * c / (rate * T(k.m1));
-  const T r_inf = math::sqrt(r_inf_sq);
+  const T r_inf = lyapunov::UltimateFilteredError(c, rate, T(k.m1));
   for (int axis = 0; axis < 3; ++axis) {
     if (k.branch == 0) {
-      const T exponent = c / (rate * x[var::kKp + axis]);
-      (*g)[i++] = x[var::kBound] - ArccoshExpOf<T>(exponent);
+      (*g)[i++] = x[var::kBound] - lyapunov::UltimateLevelError(c, rate, x[var::kKp + axis]);
     } else {
       (*g)[i++] = x[var::kLambda + axis] * math::tanh(x[var::kBound]) - r_inf;
     }
