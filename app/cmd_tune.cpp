@@ -9,6 +9,7 @@
 
 #include "app/commands.hpp"
 #include "common/atomic_file.hpp"
+#include "controller/gains.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
 #include "reports/figure.hpp"
 #include "reports/figures_tune.hpp"
@@ -96,9 +97,9 @@ ordered_json ResultJson(const tuning::TuneResult& r) {
 
 ordered_json CandidateJson(const tuning::OuterSearch& search, const tuning::Candidate& c) {
   ordered_json z = ordered_json::object();
-  for (std::size_t i = 0; i < search.names().size(); ++i) {
-    z[search.names()[i] == "L" || search.names()[i] == "epsilon" ? search.names()[i]
-                                                                 : search.names()[i] + "_scale"] = c.z[i];
+  for (std::size_t i = 0; i < search.names().size(); ++i) {  // a per-axis gain is scaled
+    const std::string& name = search.names()[i];
+    z[FindGain(name)->PerAxis() ? name + "_scale" : name] = c.z[i];
   }
   return {{"z", z},
           {"certified", c.certified},

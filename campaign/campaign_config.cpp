@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "controller/gains.hpp"
 #include "scenario/node_reader.hpp"
 #include "scenario/sha256.hpp"
 
@@ -18,8 +19,14 @@ const std::vector<std::string> kStates = {"x", "y", "z", "theta", "psi", "u", "v
 const char* const kStateUnits[10] = {"m", "m", "m", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s"};
 const std::vector<std::string> kParams = {"m11", "m22", "m33", "m55", "m66", "d11", "d22", "d33", "d55", "d66"};
 const std::vector<std::string> kChannels = {"u", "v", "w", "q", "r"};
-const std::vector<std::string> kGains = {"kp", "kd", "lambda", "gamma_w", "kappa_w", "w_max", "gamma_v",
-                                         "kappa_v", "v_max", "gamma_rho", "kappa_rho", "rho_max", "epsilon"};
+/// The gains a campaign samples (controller/gains.hpp), by key.
+const std::vector<std::string> kSampledGains = [] {
+  std::vector<std::string> keys;
+  for (const GainSpec& g : kGains) {
+    if (g.Has(gain_use::kCampaign)) keys.push_back(g.key);
+  }
+  return keys;
+}();
 
 /// The 53 high bits as a double in [0, 1).
 double Unit(std::mt19937_64& gen) { return static_cast<double>(gen() >> 11) * 0x1.0p-53; }
@@ -89,14 +96,14 @@ Variation ReadVariation(const NodeReader& n, const Scenario& base) {
     v.kind = rest.substr(1) == ".amplitude" ? FieldKind::kAmplitudeScale : FieldKind::kPhaseOffset;
     v.index = index_of(kChannels, rest.substr(0, 1));
     v.unit = v.kind == FieldKind::kAmplitudeScale ? "-" : "rad";
-  } else if (group == "gains" && index_of(kGains, rest) >= 0) {
+  } else if (group == "gains" && index_of(kSampledGains, rest) >= 0) {
     if (base.controller != ControllerKind::kFormation) field.Fail("a field of a formation scenario (gains.*)");
     v.kind = FieldKind::kGain;
-    v.index = index_of(kGains, rest);
+    v.index = static_cast<int>(FindGain(rest) - kGains);  // its entry of kGains
     v.unit = "as in the control block";
   } else {
     field.Fail("initial.{" + list(kStates) + "}, params.{" + list(kParams) + "}, disturbance.{" + list(kChannels) +
-               "}.{amplitude, phase} or gains.{" + list(kGains) + "}");
+               "}.{amplitude, phase} or gains.{" + list(kSampledGains) + "}");
   }
   v.distribution = ReadDistribution(n.Get("distribution", "uniform: [lo, hi], normal: [mean, sd] or choice: [...]"));
   if (v.kind == FieldKind::kParameterScale || v.kind == FieldKind::kAmplitudeScale) {

@@ -39,7 +39,7 @@ enum class FieldKind {
 struct Variation {
   std::string field;          ///< as written, e.g. "initial.x", "params.m11", "gains.kp"
   FieldKind kind{FieldKind::kInitialOffset};
-  int index{0};               ///< state index, parameter index, channel or gain index
+  int index{0};               ///< state index, parameter index, channel or the entry of kGains (controller/gains.hpp)
   std::vector<int> vehicles;  ///< the vehicles it applies to (all when the key is absent)
   bool shared{false};         ///< one draw for all its vehicles (else one per vehicle)
   Distribution distribution;

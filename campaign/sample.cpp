@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/interrupt.hpp"
+#include "controller/gains.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
 #include "scenario/budgeted_adversary.hpp"
 #include "scenario/run_scenario.hpp"
@@ -24,24 +25,6 @@ double AuvParams<double>::*const kParamFields[10] = {
     &AuvParams<double>::m11, &AuvParams<double>::m22, &AuvParams<double>::m33, &AuvParams<double>::m55,
     &AuvParams<double>::m66, &AuvParams<double>::d11, &AuvParams<double>::d22, &AuvParams<double>::d33,
     &AuvParams<double>::d55, &AuvParams<double>::d66};
-
-void SetGain(VehicleControlConfig* g, int index, double value) {
-  switch (index) {
-    case 0: g->kp.setConstant(value); break;
-    case 1: g->kd.setConstant(value); break;
-    case 2: g->lambda.setConstant(value); break;
-    case 3: g->gamma_w = value; break;
-    case 4: g->kappa_w = value; break;
-    case 5: g->w_max = value; break;
-    case 6: g->gamma_v = value; break;
-    case 7: g->kappa_v = value; break;
-    case 8: g->v_max = value; break;
-    case 9: g->gamma_rho = value; break;
-    case 10: g->kappa_rho = value; break;
-    case 11: g->rho_max = value; break;
-    default: g->epsilon = value; break;
-  }
-}
 
 /// The channel's sinusoid with every amplitude scaled (kAmplitudeScale) or every phase
 /// shifted (kPhaseOffset); other signal classes have neither and are left as they are.
@@ -86,7 +69,7 @@ Scenario SampleScenario(const CampaignConfig& c, int k, std::vector<double>* val
         case FieldKind::kPhaseOffset:
           ChangeChannel(&vc.disturbance, v.index, v.kind, x, sc.integrator.t_final);
           break;
-        case FieldKind::kGain: SetGain(&sc.formation.vehicles[static_cast<std::size_t>(i)], v.index, x); break;
+        case FieldKind::kGain: SetGainEverywhere(sc.formation.vehicles[static_cast<std::size_t>(i)], kGains[v.index], x); break;
       }
     }
   }

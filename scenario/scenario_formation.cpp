@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "scenario/scenario_parts.hpp"
+#include "controller/gains.hpp"
 #include "controller/reference.hpp"
 
 namespace auvform::scenario_detail {
@@ -54,6 +55,20 @@ int ReadLeader(const NodeReader& n, int index, int vehicle_count) {
   return static_cast<int>(leader);
 }
 
+/// The keys of a `control:` block, in the order its messages list them: the graph, the
+/// gains of kGains with N_h after the last per-axis one, the seed and the switches.
+std::vector<std::string> ControlKeys() {
+  std::vector<std::string> keys = {"leader", "offset", "rotating_offset"};
+  std::size_t hidden_at = keys.size();
+  for (const GainSpec& g : kGains) {
+    keys.push_back(g.key);
+    if (g.PerAxis()) hidden_at = keys.size();
+  }
+  keys.insert(keys.begin() + static_cast<long>(hidden_at), "hidden");
+  for (const char* k : {"seed", "nn", "robust"}) keys.push_back(k);
+  return keys;
+}
+
 }  // namespace
 
 VehicleControlConfig ReadControl(const Layered& s, int index, int vehicle_count,
@@ -62,27 +77,19 @@ VehicleControlConfig ReadControl(const Layered& s, int index, int vehicle_count,
   c.leader = index == 0 ? -1 : 0;
   c.seed = seed + static_cast<std::uint64_t>(index);
   if (s.Empty()) return c;
-  s.CheckKeys({"leader", "offset", "rotating_offset", "L", "kp", "kd", "lambda", "hidden",
-               "gamma_w", "kappa_w", "w_max", "gamma_v", "kappa_v", "v_max", "gamma_rho",
-               "kappa_rho", "rho_max", "epsilon", "seed", "nn", "robust"});
+  s.CheckKeys(ControlKeys());
   *leader_node = s.Find("leader");
   if (*leader_node) c.leader = ReadLeader(**leader_node, index, vehicle_count);
   if (const auto n = s.Find("offset")) c.offset = n->Vector3(AnyNumber("m"), false);
   if (const auto n = s.Find("rotating_offset")) c.rotating_offset = n->Bool();
-  c.L = NumberOr(s, "L", Positive("m"), c.L);
-  if (const auto n = s.Find("kp")) c.kp = n->Vector3(Positive("N"), true);
-  if (const auto n = s.Find("kd")) c.kd = n->Vector3(Positive("N"), true);
-  if (const auto n = s.Find("lambda")) c.lambda = n->Vector3(Positive("1/s"), true);
-  c.gamma_w = NumberOr(s, "gamma_w", Positive("-"), c.gamma_w);
-  c.kappa_w = NumberOr(s, "kappa_w", NonNegative("-"), c.kappa_w);
-  c.w_max = NumberOr(s, "w_max", Positive("N"), c.w_max);
-  c.gamma_v = NumberOr(s, "gamma_v", Positive("-"), c.gamma_v);
-  c.kappa_v = NumberOr(s, "kappa_v", NonNegative("-"), c.kappa_v);
-  c.v_max = NumberOr(s, "v_max", Positive("-"), c.v_max);
-  c.gamma_rho = NumberOr(s, "gamma_rho", Positive("-"), c.gamma_rho);
-  c.kappa_rho = NumberOr(s, "kappa_rho", NonNegative("-"), c.kappa_rho);
-  c.rho_max = NumberOr(s, "rho_max", Positive("N"), c.rho_max);
-  c.epsilon = NumberOr(s, "epsilon", Positive("m/s"), c.epsilon);
+  for (const GainSpec& g : kGains) {
+    const NumberRule rule = g.sign == GainSign::kPositive ? Positive(g.unit) : NonNegative(g.unit);
+    if (!g.PerAxis()) {
+      c.*g.scalar = NumberOr(s, g.key, rule, c.*g.scalar);
+    } else if (const auto n = s.Find(g.key)) {
+      c.*g.axes = n->Vector3(rule, true);
+    }
+  }
   if (const auto n = s.Find("seed")) c.seed = n->Unsigned();
   if (const auto n = s.Find("nn")) c.nn_enabled = n->Bool();
   if (const auto n = s.Find("robust")) c.robust_enabled = n->Bool();

@@ -2,26 +2,28 @@
 #include "scenario/scenario_tune.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
+#include "controller/gains.hpp"
 #include "scenario/scenario_parts.hpp"
 
 namespace auvform {
 
 const std::vector<std::string>& TuneParameterNames() {
-  static const std::vector<std::string> names = {
-      "L", "kp", "kd", "lambda", "gamma_w", "kappa_w", "w_max", "gamma_v", "kappa_v", "v_max",
-      "gamma_rho", "kappa_rho", "rho_max", "epsilon"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const GainSpec& g : kGains) {
+      if (g.Has(gain_use::kTuneVariable) || g.Has(gain_use::kTuneGrid)) n.push_back(g.key);
+    }
+    return n;
+  }();
   return names;
 }
 
 std::array<double, 2> DefaultTuneRange(const std::string& name) {
-  static const std::map<std::string, std::array<double, 2>> ranges = {
-      {"L", {0.1, 10.0}},         {"kp", {1.0, 500.0}},       {"kd", {1.0, 500.0}},
-      {"lambda", {0.01, 10.0}},   {"gamma_w", {0.1, 100.0}},  {"kappa_w", {1e-4, 10.0}},
-      {"w_max", {0.0, 500.0}},    {"gamma_v", {0.1, 100.0}},  {"kappa_v", {1e-4, 10.0}},
-      {"v_max", {0.1, 100.0}},    {"gamma_rho", {0.1, 100.0}}, {"kappa_rho", {1e-4, 10.0}},
-      {"rho_max", {0.0, 500.0}},  {"epsilon", {0.05, 10.0}}};
-  return ranges.at(name);
+  const GainSpec* g = FindGain(name);
+  if (g == nullptr) throw std::out_of_range("no design parameter '" + name + "'");
+  return {g->tune_lo, g->tune_hi};
 }
 
 bool TuneConfig::IsFrozen(const std::string& name) const {
@@ -55,7 +57,10 @@ TuneConfig ReadTune(const NodeReader& n) {
       if (!v) continue;
       const std::vector<double> lohi = v->Numbers(NonNegative(""), 2);
       if (!(lohi[0] < lohi[1])) v->Fail("[lo, hi] with lo < hi");
-      if (name == "L" && !(lohi[0] > 0.0)) v->Fail("[lo, hi] with 0 < lo < hi (m)");
+      const GainSpec& g = *FindGain(name);
+      if (g.Has(gain_use::kTuneGrid) && !(lohi[0] > 0.0)) {  // a geometric grid
+        v->Fail(std::string("[lo, hi] with 0 < lo < hi (") + g.unit + ")");
+      }
       c.ranges[name] = {lohi[0], lohi[1]};
     }
   }

@@ -14,12 +14,14 @@
 
 namespace auvform {
 
-/// The design parameters `tune` may change, in its order (kp, kd, lambda: all three axes).
+/// The design parameters `tune` may change, in its order (kp, kd, lambda: all three axes):
+/// the gains of controller/gains.hpp that tune's solve or its L grid changes.
 const std::vector<std::string>& TuneParameterNames();
 
-/// The default search range of a design parameter (units as in the `control:` block).
-/// ϵ starts at 0.05 m/s: below it the robust term ρ̂ tanh(r/ϵ) is too stiff for the
-/// scenarios' RK4 step (a tuned ϵ = 0.001 made the run fail), which no proof sees.
+/// The default search range of a design parameter (units as in the `control:` block), as
+/// listed in controller/gains.hpp. ϵ starts at 0.05 m/s: below it the robust term
+/// ρ̂ tanh(r/ϵ) is too stiff for the scenarios' RK4 step (a tuned ϵ = 0.001 made the run
+/// fail), which no proof sees. Throws std::out_of_range for another name.
 std::array<double, 2> DefaultTuneRange(const std::string& name);
 
 /// The settings of `auvform tune` for one scenario.

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "common/interrupt.hpp"
+#include "controller/gains.hpp"
 #include "optim/nlopt_result.hpp"
 #include "scenario/run_scenario.hpp"
 #include "verification/inputs.hpp"
@@ -25,17 +26,6 @@ namespace {
 // The penalties: every counted point has |objective| far below these (ln of metres).
 constexpr double kFailedRun = 1e3;       // + 1 / (1 + t_fail [s])
 constexpr double kNotCertified = 2e3;    // + the normalised violation (capped at 1e3)
-
-Eigen::Vector3d VehicleControlConfig::*const kVectors[3] = {
-    &VehicleControlConfig::kp, &VehicleControlConfig::kd, &VehicleControlConfig::lambda};
-const char* const kVectorNames[3] = {"kp", "kd", "lambda"};
-
-int VectorIndex(const std::string& name) {
-  for (int f = 0; f < 3; ++f) {
-    if (name == kVectorNames[f]) return f;
-  }
-  return -1;
-}
 
 struct MinimiseContext {
   OuterSearch* search;
@@ -99,15 +89,16 @@ std::vector<int> ParetoFront(const std::vector<Candidate>& cs) {
 OuterSearch::OuterSearch(const Scenario& sc, double w_star_fitted) : scenario_(sc), w_star_(w_star_fitted) {
   (void)ConstantsOf(sc, w_star_fitted);  // the same checks as the certified solve
   const VehicleControlConfig& g = sc.formation.vehicles[0];
-  for (const char* name : {"L", "kp", "kd", "lambda", "epsilon"}) {
+  for (const GainSpec& gain : kGains) {
+    if (!gain.Has(gain_use::kOuterSearch)) continue;
+    const char* name = gain.key;
     if (sc.tune.IsFrozen(name)) continue;
     const auto range = sc.tune.RangeOf(name);
     std::array<double, 2> r = range;
-    const int f = VectorIndex(name);
-    if (f >= 0) {  // a scale factor: every axis stays inside [lo, hi]
+    if (gain.PerAxis()) {  // a scale factor: every axis stays inside [lo, hi]
       r = {0.0, std::numeric_limits<double>::infinity()};
       for (int a = 0; a < 3; ++a) {
-        const double base = (g.*kVectors[f])[a];
+        const double base = (g.*gain.axes)[a];
         if (!(base > 0.0)) throw std::invalid_argument(std::string("tune: ") + name + " must be positive to be scaled");
         r[0] = std::max(r[0], range[0] / base);
         r[1] = std::min(r[1], range[1] / base);
@@ -126,9 +117,8 @@ std::vector<double> OuterSearch::ScenarioPoint() const {
   const VehicleControlConfig& g = scenario_.formation.vehicles[0];
   std::vector<double> z;
   for (std::size_t i = 0; i < names_.size(); ++i) {
-    double v = 1.0;
-    if (names_[i] == "L") v = g.L;
-    if (names_[i] == "epsilon") v = g.epsilon;
+    const GainSpec& gain = *FindGain(names_[i]);
+    const double v = gain.PerAxis() ? 1.0 : GainValue(g, gain, -1);
     z.push_back(std::clamp(v, ranges_[i][0], ranges_[i][1]));
   }
   return z;
@@ -139,13 +129,11 @@ std::vector<double> OuterSearch::PointOf(const TuneResult& r) const {
   const VehicleControlConfig& t = r.tuned.at(0);
   std::vector<double> z;
   for (std::size_t i = 0; i < names_.size(); ++i) {
-    const int f = VectorIndex(names_[i]);
-    double v = 0.0;
-    if (names_[i] == "L") v = t.L;
-    if (names_[i] == "epsilon") v = t.epsilon;
-    if (f >= 0) {  // the geometric mean of the axis ratios
+    const GainSpec& gain = *FindGain(names_[i]);
+    double v = gain.PerAxis() ? 0.0 : GainValue(t, gain, -1);
+    if (gain.PerAxis()) {  // the geometric mean of the axis ratios
       double log_sum = 0.0;
-      for (int a = 0; a < 3; ++a) log_sum += std::log((t.*kVectors[f])[a] / (g.*kVectors[f])[a]);
+      for (int a = 0; a < 3; ++a) log_sum += std::log((t.*gain.axes)[a] / (g.*gain.axes)[a]);
       v = std::exp(log_sum / 3.0);
     }
     z.push_back(std::clamp(v, ranges_[i][0], ranges_[i][1]));
@@ -157,11 +145,10 @@ Scenario OuterSearch::ScenarioAt(const std::vector<double>& z) const {
   Scenario at = scenario_;
   const VehicleControlConfig& g = scenario_.formation.vehicles[0];
   for (std::size_t i = 0; i < names_.size(); ++i) {
-    const int f = VectorIndex(names_[i]);
+    const GainSpec& gain = *FindGain(names_[i]);
     for (auto& v : at.formation.vehicles) {
-      if (names_[i] == "L") v.L = z[i];
-      if (names_[i] == "epsilon") v.epsilon = z[i];
-      if (f >= 0) v.*kVectors[f] = (g.*kVectors[f]) * z[i];
+      if (!gain.PerAxis()) v.*gain.scalar = z[i];
+      if (gain.PerAxis()) v.*gain.axes = (g.*gain.axes) * z[i];
     }
     if (!at.tune.IsFrozen(names_[i])) at.tune.freeze.push_back(names_[i]);
   }

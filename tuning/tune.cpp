@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "controller/gains.hpp"
 #include "optim/ipopt_adapter.hpp"
 #include "verification/inputs.hpp"
 
@@ -18,37 +19,8 @@ namespace {
 
 const char* const kAxis[3] = {"x", "y", "z"};
 
-/// The scalar design parameters after the per-axis ones, with their variable index.
-struct ScalarParameter {
-  const char* name;
-  int index;
-  double VehicleControlConfig::*field;
-};
-const ScalarParameter kScalars[] = {
-    {"gamma_w", var::kGammaW, &VehicleControlConfig::gamma_w},
-    {"kappa_w", var::kKappaW, &VehicleControlConfig::kappa_w},
-    {"w_max", var::kWMax, &VehicleControlConfig::w_max},
-    {"gamma_v", var::kGammaV, &VehicleControlConfig::gamma_v},
-    {"kappa_v", var::kKappaV, &VehicleControlConfig::kappa_v},
-    {"v_max", var::kVMax, &VehicleControlConfig::v_max},
-    {"gamma_rho", var::kGammaRho, &VehicleControlConfig::gamma_rho},
-    {"kappa_rho", var::kKappaRho, &VehicleControlConfig::kappa_rho},
-    {"rho_max", var::kRhoMax, &VehicleControlConfig::rho_max},
-    {"epsilon", var::kEpsilon, &VehicleControlConfig::epsilon},
-};
-
-Eigen::Vector3d VehicleControlConfig::*const kAxes[3] = {
-    &VehicleControlConfig::kp, &VehicleControlConfig::kd, &VehicleControlConfig::lambda};
-const char* const kAxisNames[3] = {"kp", "kd", "lambda"};
-
 bool SameGains(const VehicleControlConfig& a, const VehicleControlConfig& b) {
-  for (auto f : kAxes) {
-    if ((a.*f) != (b.*f)) return false;
-  }
-  for (const auto& s : kScalars) {
-    if (a.*(s.field) != b.*(s.field)) return false;
-  }
-  return a.L == b.L && a.hidden == b.hidden && a.nn_enabled == b.nn_enabled &&
+  return SameGainValues(a, b) && a.hidden == b.hidden && a.nn_enabled == b.nn_enabled &&
          a.robust_enabled == b.robust_enabled;
 }
 
@@ -86,14 +58,9 @@ std::string SaturationArgument(const Eigen::VectorXd& lower, const TuneConstants
 }  // namespace
 
 double ParameterValue(const VehicleControlConfig& g, const std::string& name, int axis) {
-  if (name == "L") return g.L;
-  for (int f = 0; f < 3; ++f) {
-    if (name == kAxisNames[f]) return (g.*kAxes[f])[axis];
-  }
-  for (const auto& s : kScalars) {
-    if (name == s.name) return g.*(s.field);
-  }
-  throw std::invalid_argument("unknown design parameter '" + name + "'");
+  const GainSpec* gain = FindGain(name);
+  if (gain == nullptr) throw std::invalid_argument("unknown design parameter '" + name + "'");
+  return GainValue(g, *gain, axis);
 }
 
 std::vector<std::string> ConstraintNames() {
@@ -182,10 +149,12 @@ TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
     problem.x0[index] = std::clamp(value, problem.lower[index], problem.upper[index]);
     r.parameters.push_back({name, axis, value, value, frozen, range[0], range[1], index});
   };
-  for (int f = 0; f < 3; ++f) {
-    for (int a = 0; a < 3; ++a) set(3 * f + a, kAxisNames[f], a, (g.*kAxes[f])[a]);
+  for (const GainSpec& gain : kGains) {
+    if (!gain.Has(gain_use::kTuneVariable)) continue;
+    const int first = TuneVariableIndex(gain);
+    if (!gain.PerAxis()) set(first, gain.key, -1, GainValue(g, gain, -1));
+    for (int a = 0; gain.PerAxis() && a < 3; ++a) set(first + a, gain.key, a, GainValue(g, gain, a));
   }
-  for (const auto& s : kScalars) set(s.index, s.name, -1, g.*(s.field));
   // The level, the rate and the bound start where the start point's own values put them.
   const double c0 = ConstantC(problem.x0);
   problem.lower[var::kLevel] = 1e-9;
@@ -246,19 +215,7 @@ TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
   }
   r.tuned = sc.formation.vehicles;
   for (auto& v : r.tuned) {
-    for (const auto& p : r.parameters) {
-      if (p.variable < var::kKd) {
-        v.kp[p.axis] = p.new_value;
-      } else if (p.variable < var::kLambda) {
-        v.kd[p.axis] = p.new_value;
-      } else if (p.variable < var::kGammaW) {
-        v.lambda[p.axis] = p.new_value;
-      } else {
-        for (const auto& s : kScalars) {
-          if (s.index == p.variable) v.*(s.field) = p.new_value;
-        }
-      }
-    }
+    for (const auto& p : r.parameters) GainField(v, *FindGain(p.name), p.axis) = p.new_value;
   }
   return r;
 }
@@ -280,10 +237,11 @@ std::string SaturationArgumentAt(const Scenario& sc, const TuneConstants& k) {
   auto low = [&](int index, const std::string& name, double value) {
     lower[index] = sc.tune.IsFrozen(name) ? value : sc.tune.RangeOf(name)[0];
   };
-  for (int f = 0; f < 3; ++f) {
-    for (int a = 0; a < 3; ++a) low(3 * f + a, kAxisNames[f], (g.*kAxes[f])[a]);
+  for (const GainSpec& gain : kGains) {
+    if (!gain.Has(gain_use::kTuneVariable)) continue;
+    const int first = TuneVariableIndex(gain);
+    for (int a = 0; a < gain.Width(); ++a) low(first + a, gain.key, GainValue(g, gain, a));
   }
-  for (const auto& s : kScalars) low(s.index, s.name, g.*(s.field));
   return SaturationArgument(lower, k);
 }
 

@@ -3,9 +3,9 @@
 /// The optimisation problem of `auvform tune --objective certified` (docs/theory.md §8.8),
 /// written once over the scalar so that Ipopt gets exact derivatives by AutoDiff.
 ///
-/// Variables: the 19 design parameters (k_p, k_d, λ per axis, γ_W, κ_W, W_M, γ_V, κ_V, V_M,
-/// γ, κ_ρ, ρ_M, ϵ), then the level v (V̄* ≥ the root of α(V̄)V̄ = c), the rate a (≤ α(v))
-/// and the epigraph t of the objective. Frozen parameters have equal bounds.
+/// Variables: the 19 design parameters of controller/gains.hpp (k_p, k_d, λ per axis, γ_W,
+/// κ_W, W_M, γ_V, κ_V, V_M, γ, κ_ρ, ρ_M, ϵ), then the level v (V̄* ≥ the root of
+/// α(V̄)V̄ = c), the rate a (≤ α(v)) and the epigraph t of the objective. Frozen parameters have equal bounds.
 /// Constraints, each in the form g ≥ 0 unless noted:
 ///   sat_k     sup|τ_c,k| / τ̄_k ≤ 1 − margin    (O3, joint NN bound, exact sup, §4.8)
 ///   crit_ij   λ_i k_pj − (1 + margin) c          (the O4 criterion, min·min split)
@@ -28,31 +28,38 @@
 #include <vector>
 
 #include "common/math.hpp"
+#include "controller/gains.hpp"
 #include "lyapunov/constants.hpp"
 
 namespace auvform {
 namespace tuning {
 
-/// Variable indices.
+/// Variable indices: the kTuneVariable gains of controller/gains.hpp in their order (per
+/// axis x, y, z), then the level, the rate and the bound.
 namespace var {
-inline constexpr int kKp = 0;        ///< k_p x, y, z
-inline constexpr int kKd = 3;        ///< k_d x, y, z
-inline constexpr int kLambda = 6;    ///< λ x, y, z
-inline constexpr int kGammaW = 9;
-inline constexpr int kKappaW = 10;
-inline constexpr int kWMax = 11;
-inline constexpr int kGammaV = 12;
-inline constexpr int kKappaV = 13;
-inline constexpr int kVMax = 14;
-inline constexpr int kGammaRho = 15;
-inline constexpr int kKappaRho = 16;
-inline constexpr int kRhoMax = 17;
-inline constexpr int kEpsilon = 18;
-inline constexpr int kDesign = 19;   ///< number of design variables
-inline constexpr int kLevel = 19;    ///< v
-inline constexpr int kRate = 20;     ///< a
-inline constexpr int kBound = 21;    ///< t
-inline constexpr int kCount = 22;
+inline constexpr int kKp = TuneVariableIndex(&VehicleControlConfig::kp);          ///< k_p x, y, z
+inline constexpr int kKd = TuneVariableIndex(&VehicleControlConfig::kd);          ///< k_d x, y, z
+inline constexpr int kLambda = TuneVariableIndex(&VehicleControlConfig::lambda);  ///< λ x, y, z
+inline constexpr int kGammaW = TuneVariableIndex(&VehicleControlConfig::gamma_w);
+inline constexpr int kKappaW = TuneVariableIndex(&VehicleControlConfig::kappa_w);
+inline constexpr int kWMax = TuneVariableIndex(&VehicleControlConfig::w_max);
+inline constexpr int kGammaV = TuneVariableIndex(&VehicleControlConfig::gamma_v);
+inline constexpr int kKappaV = TuneVariableIndex(&VehicleControlConfig::kappa_v);
+inline constexpr int kVMax = TuneVariableIndex(&VehicleControlConfig::v_max);
+inline constexpr int kGammaRho = TuneVariableIndex(&VehicleControlConfig::gamma_rho);
+inline constexpr int kKappaRho = TuneVariableIndex(&VehicleControlConfig::kappa_rho);
+inline constexpr int kRhoMax = TuneVariableIndex(&VehicleControlConfig::rho_max);
+inline constexpr int kEpsilon = TuneVariableIndex(&VehicleControlConfig::epsilon);
+inline constexpr int kDesign = TuneVariableCount();  ///< number of design variables
+inline constexpr int kLevel = kDesign;               ///< v
+inline constexpr int kRate = kDesign + 1;            ///< a
+inline constexpr int kBound = kDesign + 2;           ///< t
+inline constexpr int kCount = kDesign + 3;
+// Every gain the constraints name is a tune variable of controller/gains.hpp.
+static_assert(kKp >= 0 && kKd >= 0 && kLambda >= 0 && kGammaW >= 0 && kKappaW >= 0 && kWMax >= 0 &&
+                  kGammaV >= 0 && kKappaV >= 0 && kVMax >= 0 && kGammaRho >= 0 && kKappaRho >= 0 &&
+                  kRhoMax >= 0 && kEpsilon >= 0,
+              "a gain of the constraints is not a kTuneVariable of controller/gains.hpp");
 }  // namespace var
 
 /// The numbers the constraints use that `tune` does not change.

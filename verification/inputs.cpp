@@ -7,6 +7,7 @@
 
 #include "common/math.hpp"
 #include "controller/formation_controller.hpp"
+#include "controller/gains.hpp"
 #include "controller/transformation.hpp"
 
 namespace auvform {
@@ -22,13 +23,8 @@ bool SameInputs(const VehicleConfig& a, const VehicleControlConfig& ga, const Ve
                       p.m66 == q.m66;
   const bool limits = a.limits.tau_u == b.limits.tau_u && a.limits.tau_q == b.limits.tau_q &&
                       a.limits.tau_r == b.limits.tau_r;
-  const bool gains =
-      ga.L == gb.L && ga.kp == gb.kp && ga.kd == gb.kd && ga.lambda == gb.lambda &&
-      ga.hidden == gb.hidden && ga.gamma_w == gb.gamma_w && ga.kappa_w == gb.kappa_w &&
-      ga.w_max == gb.w_max && ga.gamma_v == gb.gamma_v && ga.kappa_v == gb.kappa_v &&
-      ga.v_max == gb.v_max && ga.gamma_rho == gb.gamma_rho && ga.kappa_rho == gb.kappa_rho &&
-      ga.rho_max == gb.rho_max && ga.epsilon == gb.epsilon && ga.nn_enabled == gb.nn_enabled &&
-      ga.robust_enabled == gb.robust_enabled;
+  const bool gains = SameGainValues(ga, gb) && ga.hidden == gb.hidden &&
+                     ga.nn_enabled == gb.nn_enabled && ga.robust_enabled == gb.robust_enabled;
   return params && limits && gains && a.disturbance.bound == b.disturbance.bound;
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 
+#include "controller/gains.hpp"
 #include "lyapunov/bounds.hpp"
 #include "verification/obligations.hpp"
 #include "verification/recipes.hpp"
@@ -19,32 +20,30 @@ using nlohmann::json;
 
 IntervalClaim Pair(const Interval& x) { return {x.lower(), x.upper()}; }
 
+/// O4's inputs: every gain of kGains under its key (a per-axis one as [x, y, z]), N_h,
+/// the switches, the masses and the bounds of the group.
 json GainsJson(const VehicleGroup& g, bool saturation_free) {
   const auto& c = g.gains;
-  return {{"L", c.L}, {"kp", {c.kp[0], c.kp[1], c.kp[2]}}, {"kd", {c.kd[0], c.kd[1], c.kd[2]}},
-          {"lambda", {c.lambda[0], c.lambda[1], c.lambda[2]}}, {"gamma_w", c.gamma_w},
-          {"kappa_w", c.kappa_w}, {"w_max", c.w_max}, {"gamma_v", c.gamma_v},
-          {"kappa_v", c.kappa_v}, {"v_max", c.v_max}, {"gamma_rho", c.gamma_rho},
-          {"kappa_rho", c.kappa_rho}, {"rho_max", c.rho_max}, {"epsilon", c.epsilon},
-          {"hidden", c.hidden}, {"nn_enabled", c.nn_enabled}, {"robust_enabled", c.robust_enabled},
-          {"m11", g.params.m11}, {"m55", g.params.m55}, {"m66", g.params.m66},
-          {"v_e0_upper", g.v_e0_max}, {"vhat0_frobenius", g.vhat0_frobenius},
-          {"saturation_free", saturation_free},
-          {"disturbance_part_bound", g.f_dist_bound},
-          {"disturbance_part_source", g.f_dist_bound_source}};
+  json out = {{"hidden", c.hidden}, {"nn_enabled", c.nn_enabled}, {"robust_enabled", c.robust_enabled},
+              {"m11", g.params.m11}, {"m55", g.params.m55}, {"m66", g.params.m66},
+              {"v_e0_upper", g.v_e0_max}, {"vhat0_frobenius", g.vhat0_frobenius},
+              {"saturation_free", saturation_free},
+              {"disturbance_part_bound", g.f_dist_bound},
+              {"disturbance_part_source", g.f_dist_bound_source}};
+  for (const GainSpec& gain : kGains) {
+    out[gain.key] = gain.PerAxis() ? json{GainValue(c, gain, 0), GainValue(c, gain, 1), GainValue(c, gain, 2)}
+                                   : json(GainValue(c, gain, -1));
+  }
+  return out;
 }
 
 void GainsFrom(const json& in, VehicleControlConfig* c, AuvParams<double>* p) {
-  c->L = in.at("L").get<double>();
-  for (int k = 0; k < 3; ++k) {
-    c->kp[k] = in.at("kp")[k].get<double>();
-    c->kd[k] = in.at("kd")[k].get<double>();
-    c->lambda[k] = in.at("lambda")[k].get<double>();
+  for (const GainSpec& gain : kGains) {
+    const json& value = in.at(gain.key);
+    for (int k = 0; k < gain.Width(); ++k) {
+      GainField(*c, gain, k) = (gain.PerAxis() ? value[k] : value).get<double>();
+    }
   }
-  c->gamma_w = in.at("gamma_w"); c->kappa_w = in.at("kappa_w"); c->w_max = in.at("w_max");
-  c->gamma_v = in.at("gamma_v"); c->kappa_v = in.at("kappa_v"); c->v_max = in.at("v_max");
-  c->gamma_rho = in.at("gamma_rho"); c->kappa_rho = in.at("kappa_rho");
-  c->rho_max = in.at("rho_max"); c->epsilon = in.at("epsilon");
   c->hidden = in.at("hidden"); c->nn_enabled = in.at("nn_enabled");
   c->robust_enabled = in.at("robust_enabled");
   p->m11 = in.at("m11"); p->m55 = in.at("m55"); p->m66 = in.at("m66");

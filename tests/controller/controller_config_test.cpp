@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "controller/gains.hpp"
 #include "tests/controller/default_scenario.hpp"
 
 namespace auvform {
@@ -110,6 +111,42 @@ TEST_CASE("an unusable waypoint reference is rejected", "[controller][config]") 
                c.reference.waypoints = {Eigen::Vector3d(0, 0, 5)};
              }),
              Contains("at least 2 points"));
+}
+
+TEST_CASE("the gain list names each gain once, with one field, and tune's variables in a row", "[controller][config]") {
+  const VehicleControlConfig defaults;
+  int next_variable = 0;
+  for (int i = 0; i < kGainCount; ++i) {
+    const GainSpec& g = kGains[i];
+    INFO(g.key);
+    CHECK((g.scalar == nullptr) != (g.axes == nullptr));
+    CHECK(FindGain(g.key) == &g);
+    CHECK(g.tune_lo < g.tune_hi);
+    // Changing this gain, and only it, is seen by SameGainValues.
+    for (int a = 0; a < g.Width(); ++a) {
+      VehicleControlConfig changed = defaults;
+      GainField(changed, g, a) += 1.0;
+      CHECK_FALSE(SameGainValues(defaults, changed));
+      for (const GainSpec& other : kGains) {
+        for (int b = 0; b < other.Width(); ++b) {
+          if (&other != &g || b != a) CHECK(GainValue(changed, other, b) == GainValue(defaults, other, b));
+        }
+      }
+    }
+    // SetGainEverywhere sets every axis.
+    VehicleControlConfig set = defaults;
+    SetGainEverywhere(set, g, 7.25);
+    for (int a = 0; a < g.Width(); ++a) CHECK(GainValue(set, g, a) == 7.25);
+    if (g.Has(gain_use::kTuneVariable)) {
+      CHECK(TuneVariableIndex(g) == next_variable);
+      next_variable += g.Width();
+    } else {
+      CHECK(TuneVariableIndex(g) == -1);
+    }
+  }
+  CHECK(TuneVariableCount() == next_variable);
+  CHECK(SameGainValues(defaults, VehicleControlConfig{}));
+  CHECK(FindGain("hidden") == nullptr);
 }
 
 }  // namespace controller_config_test_file

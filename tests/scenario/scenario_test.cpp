@@ -2,6 +2,7 @@
 // value and what was expected (issue 2, issue 3); good input maps to the right structs.
 #include "scenario/scenario.hpp"
 
+#include "controller/gains.hpp"
 #include "tests/common/cli_support.hpp"
 
 namespace auvform {
@@ -72,6 +73,58 @@ TEST_CASE("the base scenario loads", "[scenario]") {
   const Eigen::Vector3d expected(20.0 - 6.0 + 1.0, 0.0 + 6.0, 10.0);
   CHECK((sc.fleet[1].initial.head<3>() - expected).norm() < 1e-12);
   CHECK(sc.fleet[0].initial.head<3>().norm() == 0.0);
+}
+
+TEST_CASE("every gain of controller/gains.hpp is read from the control block under its key, with its sign", "[scenario]") {
+  // Each gain its own value (per axis: three), all in the lead's control block.
+  std::string block;
+  auto value = [](int i, int axis) { return 1.0 + 0.5 * i + 0.125 * axis; };
+  for (int i = 0; i < kGainCount; ++i) {
+    const GainSpec& g = kGains[i];
+    block += "      " + std::string(g.key) + ": ";
+    if (g.PerAxis()) {
+      block += "[" + std::to_string(value(i, 0)) + ", " + std::to_string(value(i, 1)) + ", " +
+               std::to_string(value(i, 2)) + "]\n";
+    } else {
+      block += std::to_string(value(i, 0)) + "\n";
+    }
+  }
+  const std::string text = Replace(kBase, "      kp: 40\n      L: 1\n", block);
+  const Scenario sc = LoadScenarioText(text, "t.yaml");
+  for (int i = 0; i < kGainCount; ++i) {
+    const GainSpec& g = kGains[i];
+    INFO(g.key);
+    for (int a = 0; a < g.Width(); ++a) CHECK(GainValue(sc.formation.vehicles[0], g, a) == value(i, a));
+    // The second vehicle keeps the default.
+    for (int a = 0; a < g.Width(); ++a) {
+      CHECK(GainValue(sc.formation.vehicles[1], g, a) == GainValue(VehicleControlConfig{}, g, a));
+    }
+  }
+  // Zero: accepted for the leakages, rejected for every other gain; −1 rejected for all.
+  auto with = [](const GainSpec& g, const std::string& v) {
+    return Replace(kBase, "      kp: 40\n      L: 1\n", "      " + std::string(g.key) + ": " + v + "\n");
+  };
+  for (const GainSpec& g : kGains) {
+    INFO(g.key);
+    const std::string at_zero = ErrorOf(with(g, g.PerAxis() ? "[1, 0, 1]" : "0"));
+    if (g.sign == GainSign::kNonNegative) {
+      CHECK(at_zero == "(no error)");
+    } else {
+      CHECK(at_zero.find("'vehicles[0].control." + std::string(g.key)) != std::string::npos);
+      CHECK(at_zero.find("expected a positive number (" + std::string(g.unit) + ")") != std::string::npos);
+    }
+    const std::string negative = ErrorOf(with(g, "-1"));
+    CHECK(negative.find("'vehicles[0].control." + std::string(g.key)) != std::string::npos);
+    CHECK(negative.find(g.sign == GainSign::kNonNegative ? "expected a number >= 0" : "expected a positive number") !=
+          std::string::npos);
+  }
+}
+
+TEST_CASE("an unknown control key lists the keys in their order", "[scenario]") {
+  const std::string text = Replace(kBase, "      kp: 40\n", "      kp: 40\n      kq: 1\n");
+  CHECK(ErrorOf(text).find("expected one of: leader, offset, rotating_offset, L, kp, kd, lambda, hidden, gamma_w, "
+                           "kappa_w, w_max, gamma_v, kappa_v, v_max, gamma_rho, kappa_rho, rho_max, epsilon, seed, "
+                           "nn, robust") != std::string::npos);
 }
 
 TEST_CASE("unknown keys are rejected with the allowed ones", "[scenario]") {
