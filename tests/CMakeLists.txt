@@ -38,6 +38,10 @@ endforeach()
 add_test(NAME scripts_check_layers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layers_test.sh ${PROJECT_SOURCE_DIR})
 
+# One list of the gains (scripts/check-gain-list): the tree passes, a planted second list fails.
+add_test(NAME scripts_check_gain_list
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_gain_list_test.sh ${PROJECT_SOURCE_DIR})
+
 # The API reference (scripts/docs, docs/Doxyfile): fails on an undocumented public
 # function or member of model/, controller/, verification/. Only where doxygen is installed.
 find_program(DOXYGEN_EXECUTABLE doxygen)
@@ -50,10 +54,10 @@ endif()
 # mathematics referred to; every RapidCheck property has a fixed seed.
 add_test(NAME scripts_tree_rules
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/tree_rules_test.sh ${PROJECT_SOURCE_DIR})
-# These three read the sources alone, no binary of this tree: label "source", which the
+# These read the sources alone, no binary of this tree: label "source", which the
 # sanitizer run leaves out (the same sources pass or fail in the Release tree; the layer
 # check takes ~27 s).
-set_tests_properties(scripts_check_layers scripts_tree_rules PROPERTIES LABELS source)
+set_tests_properties(scripts_check_layers scripts_tree_rules scripts_check_gain_list PROPERTIES LABELS source)
 if(DOXYGEN_EXECUTABLE)
   set_tests_properties(docs_api_reference PROPERTIES LABELS source)
 endif()
