@@ -70,21 +70,14 @@ if(AUVFORM_PCH AND NOT AUVFORM_BUILD_FUZZERS)
   target_precompile_headers(auvform_pch PRIVATE ${AUVFORM_PCH_HEADERS})
 endif()
 
-# The layers, bottom up; each folder only includes the ones before it
-# (scripts/check-layers, run as a test): common → model → controller → lyapunov →
-# verification | optim → adversary → scenario → reports → app.
-add_subdirectory(common)
-add_subdirectory(model)
-add_subdirectory(controller)
-add_subdirectory(lyapunov)
-add_subdirectory(verification)
-add_subdirectory(optim)
-add_subdirectory(adversary)
-add_subdirectory(scenario)
-add_subdirectory(tuning)
-add_subdirectory(campaign)
-add_subdirectory(reports)
-add_subdirectory(app)
+# The layers, bottom up, in the order scripts/layers.txt writes them (scripts/check-layers
+# checks every #include against the same file).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/layers.txt)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/layers.txt auvform_layer_lines REGEX "^[a-z_]+:")
+foreach(line ${auvform_layer_lines})
+  string(REGEX REPLACE ":.*" "" folder "${line}")
+  add_subdirectory(${folder})
+endforeach()
 
 if(AUVFORM_BUILD_TESTS)
   enable_testing()
