@@ -22,7 +22,7 @@ add_executable(auvform
 if(MPI_CXX_FOUND)
   target_link_options(auvform PRIVATE "LINKER:--no-as-needed" ${MPI_CXX_LIBRARIES})
 endif()
-target_link_libraries(auvform PRIVATE auvform_stability_report auvform_scenario
+target_link_libraries(auvform PRIVATE auvform_stability_report auvform_run
   auvform_lyapunov auvform_verification auvform_adversary auvform_tuning auvform_campaign CLI11::CLI11)
 # Every command parses CLI11 (header-only, ~6 s a translation unit): precompile it with the
 # tree's common headers.

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "common/interrupt.hpp"
 
 namespace auvform::cli {

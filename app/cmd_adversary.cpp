@@ -10,7 +10,7 @@
 
 #include "app/commands.hpp"
 #include "scenario/scenario_adversary.hpp"
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "adversary/report.hpp"

@@ -12,7 +12,7 @@
 #include "common/interrupt.hpp"
 #include "common/task_farm.hpp"
 #include "reports/report_campaign.hpp"
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 
 namespace auvform::cli {
 namespace {

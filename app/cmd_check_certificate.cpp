@@ -12,7 +12,7 @@
 #include "common/one_line.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_error.hpp"
-#include "scenario/sha256.hpp"
+#include "common/sha256.hpp"
 #include "verification/certificate.hpp"
 #include "verification/inputs.hpp"
 

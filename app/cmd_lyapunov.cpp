@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 #include "common/atomic_file.hpp"
 #include "lyapunov/monitor_output.hpp"
 

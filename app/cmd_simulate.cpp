@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "scenario/ablation.hpp"
+#include "run/ablation.hpp"
 #include "app/commands.hpp"
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 #include "common/atomic_file.hpp"
 
 namespace auvform::cli {

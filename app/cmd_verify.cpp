@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "common/task_farm.hpp"

@@ -11,6 +11,6 @@ function(auvform_add_bench name)
 endfunction()
 
 auvform_add_bench(open_loop_bench SOURCES open_loop_bench.cpp LIBS auvform_controller)
-auvform_add_bench(formation_bench SOURCES formation_bench.cpp LIBS auvform_scenario)
+auvform_add_bench(formation_bench SOURCES formation_bench.cpp LIBS auvform_run)
 # Worst-case disturbance search (issue 6): simulation vs AutoDiff gradient cost.
-auvform_add_bench(adversary_bench SOURCES adversary_bench.cpp LIBS auvform_adversary auvform_scenario)
+auvform_add_bench(adversary_bench SOURCES adversary_bench.cpp LIBS auvform_adversary auvform_run)

@@ -16,7 +16,7 @@
 
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
-#include "scenario/budgeted_adversary.hpp"
+#include "run/budgeted_adversary.hpp"
 
 namespace auvform {
 namespace campaign {

@@ -9,7 +9,7 @@
 
 #include "controller/gains.hpp"
 #include "scenario/node_reader.hpp"
-#include "scenario/sha256.hpp"
+#include "common/sha256.hpp"
 
 namespace auvform {
 namespace campaign {

@@ -10,8 +10,8 @@
 #include "common/interrupt.hpp"
 #include "controller/gains.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
-#include "scenario/budgeted_adversary.hpp"
-#include "scenario/run_scenario.hpp"
+#include "run/budgeted_adversary.hpp"
+#include "run/run_scenario.hpp"
 #include "verification/inputs.hpp"
 #include "verification/run.hpp"
 

@@ -19,7 +19,7 @@
 #include <string_view>
 
 #include "scenario/scenario.hpp"
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "verification/certificate.hpp"
 #include "verification/inputs.hpp"

@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <ctime>
 
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "reports/report_text.hpp"
 
 namespace auvform {

@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "scenario/scenario_adversary.hpp"
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "controller/formation_controller.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/report_stages.hpp"

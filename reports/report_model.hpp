@@ -13,7 +13,7 @@
 
 #include "adversary/o6_result.hpp"
 #include "common/task_farm.hpp"
-#include "scenario/ablation.hpp"
+#include "run/ablation.hpp"
 #include "scenario/scenario.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "scenario/scenario_adversary.hpp"
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "common/interrupt.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/report_text.hpp"

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "lyapunov/monitor_output.hpp"

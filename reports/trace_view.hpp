@@ -1,12 +1,12 @@
 #pragma once
 /// @file
-/// Column access to a recorded run (scenario/trajectory_recorder.hpp) by vehicle and name,
+/// Column access to a recorded run (run/trajectory_recorder.hpp) by vehicle and name,
 /// for the report's figures: e.g. Column(i, "e_x", "m") reads "NAME.e_x[m]".
 
 #include <string>
 #include <vector>
 
-#include "scenario/trajectory_recorder.hpp"
+#include "run/trajectory_recorder.hpp"
 
 namespace auvform {
 namespace report {

@@ -12,7 +12,7 @@
 
 #include "scenario/scenario_adversary.hpp"
 #include "scenario/scenario_parts.hpp"
-#include "scenario/sha256.hpp"
+#include "common/sha256.hpp"
 #include "controller/reference.hpp"
 
 namespace auvform {

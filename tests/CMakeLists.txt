@@ -26,7 +26,7 @@ endfunction()
 
 # Each folder mirrors a source folder and owns its own list; reports (issue 7) and
 # reliability (issue 8) test the CLI end to end.
-set(auvform_test_dirs common model controller lyapunov verification optim adversary scenario tuning campaign app
+set(auvform_test_dirs common model controller lyapunov verification optim adversary scenario run tuning campaign app
     reports reliability)
 foreach(dir ${auvform_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

@@ -14,7 +14,7 @@
 #include "common/interrupt.hpp"
 #include "controller/gains.hpp"
 #include "optim/nlopt_result.hpp"
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 #include "verification/inputs.hpp"
 #include "verification/obligations.hpp"
 #include "verification/results.hpp"

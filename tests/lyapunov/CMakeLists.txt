@@ -4,5 +4,5 @@
 # (monitor_test), and the built `auvform lyapunov` (lyapunov_cli_test).
 auvform_add_test(lyapunov_tests
   SOURCES bounds_test.cpp identity_test.cpp monitor_test.cpp lyapunov_cli_test.cpp
-  LIBS auvform_scenario auvform_lyapunov)
+  LIBS auvform_run auvform_lyapunov)
 add_dependencies(lyapunov_tests auvform)

@@ -3,7 +3,7 @@
 auvform_add_test(reliability_tests
   SOURCES interrupt_test.cpp fuzz_regression_test.cpp fault_cli_test.cpp signal_cli_test.cpp
           determinism_test.cpp
-  LIBS auvform_scenario auvform_verification auvform_adversary)
+  LIBS auvform_run auvform_verification auvform_adversary)
 add_dependencies(reliability_tests auvform)
 add_library(auvform_baseline_figures STATIC baseline_figures.cpp)
 target_include_directories(auvform_baseline_figures PUBLIC ${PROJECT_SOURCE_DIR})
@@ -17,6 +17,6 @@ catch_discover_tests(reliability_baseline_test TEST_PREFIX "reliability_baseline
 add_dependencies(reliability_baseline_test auvform)
 
 add_executable(auvform_baseline baseline_tool.cpp)
-target_link_libraries(auvform_baseline PRIVATE auvform_baseline_figures auvform_scenario)
+target_link_libraries(auvform_baseline PRIVATE auvform_baseline_figures auvform_run)
 target_compile_definitions(auvform_baseline PRIVATE AUVFORM_BINARY="$<TARGET_FILE_DIR:auvform>/auvform")
 add_dependencies(auvform_baseline auvform)

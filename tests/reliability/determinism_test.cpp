@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "scenario/scenario.hpp"
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "tests/reliability/reliability_support.hpp"
 #include "verification/certificate.hpp"
 #include "verification/recipes.hpp"

@@ -7,7 +7,7 @@
 
 #include <signal.h>
 
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_adversary.hpp"
 #include "common/interrupt.hpp"

@@ -6,7 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "scenario/ablation.hpp"
+#include "run/ablation.hpp"
 #include "report_test_support.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/report_stages.hpp"

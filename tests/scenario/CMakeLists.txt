@@ -1,5 +1,4 @@
-# The scenario layer: the YAML loader and its errors, the shipped paper default, the
-# trajectory recorder.
+# The scenario layer: the YAML loader and its errors, the shipped paper default.
 auvform_add_test(scenario_tests
-  SOURCES scenario_test.cpp paper_default_test.cpp trajectory_recorder_test.cpp
+  SOURCES scenario_test.cpp paper_default_test.cpp
   LIBS auvform_scenario)

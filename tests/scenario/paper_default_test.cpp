@@ -4,7 +4,7 @@
 
 #include "tests/common/cli_support.hpp"
 #include "scenario/scenario.hpp"
-#include "scenario/sha256.hpp"
+#include "common/sha256.hpp"
 #include "controller/reference.hpp"
 
 namespace auvform {

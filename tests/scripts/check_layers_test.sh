@@ -54,9 +54,9 @@ rejects() {  # file sed-expression expected-message: the edited copy must fail w
 }
 rejects scripts/layers.txt 's/^adversary: lyapunov optim$/adversary: lyapunov optim runner/' \
   "adversary builds on 'runner', which no earlier line defines"
-rejects scripts/layers.txt 's/^campaign: scenario$/campaign: scenario tuning/;s/^tuning: scenario$/tuning: scenario campaign/' \
+rejects scripts/layers.txt 's/^campaign: run$/campaign: run tuning/;s/^tuning: run$/tuning: run campaign/' \
   "tuning builds on 'campaign', which no earlier line defines"
-rejects README.md 's/^\| 8a \| `tuning\/`/| 8a | `campaign\/`/;s/^\| 8b \| `campaign\/`/| 8b | `tuning\/`/' \
+rejects README.md 's/^\| 9a \| `tuning\/`/| 9a | `campaign\/`/;s/^\| 9b \| `campaign\/`/| 9b | `tuning\/`/' \
   "README.md: the layer table lists"
 "${checker}" "${scratch}" >/dev/null || fail "the checker rejects the restored copy"
 echo "check_layers_test: the tree passes, every planted include, layer-file error and README table order is caught"

@@ -12,7 +12,7 @@
 #include <map>
 #include <string>
 
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 #include "scenario/scenario.hpp"
 #include "tests/common/cli_support.hpp"
 #include "tuning/search.hpp"

@@ -6,7 +6,7 @@ auvform_add_test(verification_tests
           obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp results_test.cpp
           hypotheses_test.cpp arb_checker_test.cpp
           verify_cli_test.cpp task_map_test.cpp
-  LIBS auvform_verification auvform_scenario)
+  LIBS auvform_verification auvform_run)
 add_dependencies(verification_tests auvform)
 # verify on MPI ranks (task_map_test.cpp): not in the sanitizer tree, where Open MPI's own
 # allocations would be reported.

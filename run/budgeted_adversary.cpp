@@ -1,5 +1,5 @@
-// A budgeted worst-case search (scenario/budgeted_adversary.hpp).
-#include "scenario/budgeted_adversary.hpp"
+// A budgeted worst-case search (run/budgeted_adversary.hpp).
+#include "run/budgeted_adversary.hpp"
 
 #include <stdexcept>
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "scenario/scenario.hpp"
-#include "scenario/trajectory_recorder.hpp"
+#include "run/trajectory_recorder.hpp"
 
 namespace auvform {
 

@@ -1,11 +1,11 @@
 // TrajectoryRecorder: statistics over every step, computed independently here.
-#include "scenario/trajectory_recorder.hpp"
+#include "run/trajectory_recorder.hpp"
 
 #include <cmath>
 #include <cstdlib>
 
 #include "tests/common/cli_support.hpp"
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 
 namespace auvform {
 namespace trajectory_recorder_test_file {

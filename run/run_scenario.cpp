@@ -1,11 +1,11 @@
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "controller/closed_loop.hpp"

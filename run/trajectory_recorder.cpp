@@ -1,4 +1,4 @@
-#include "scenario/trajectory_recorder.hpp"
+#include "run/trajectory_recorder.hpp"
 
 #include <charconv>
 #include <cmath>

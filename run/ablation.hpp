@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 
 namespace auvform {
 

@@ -1,9 +1,9 @@
-#include "scenario/ablation.hpp"
+#include "run/ablation.hpp"
 
 #include <cstdio>
 #include <stdexcept>
 
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 
 namespace auvform {
 
