@@ -1,7 +1,5 @@
 // `auvform report` failing cleanly: an unwritable target or a full disk gives one clear
 // error line and leaves no half-written report (the previous one stays as it was).
-#include <unistd.h>
-
 #include "report_test_support.hpp"
 
 namespace auvform::report_test {
@@ -37,13 +35,24 @@ TEST_CASE("an unwritable report directory is one clear error before any stage ru
   CHECK(lines[0].find(root / "file") != std::string::npos);
   CHECK(r.err.find("[1/4]") == std::string::npos);  // failed before the simulation
   CHECK(Entries(root.path()) == std::vector<std::string>{"file"});
-  if (::geteuid() != 0) {  // root may write into a read-only folder, others may not
-    fs::create_directories(root / "ro");
-    fs::permissions(root / "ro", fs::perms::owner_read | fs::perms::owner_exec);
-    const CommandResult ro = RunShell("'" + Binary() + "' report '" + kScenario + "' --quick --out '" + root / "ro/report" + "'");
-    CHECK(ro.exit_code == 1);
-    CHECK(ErrorLines(ro.err).size() == 1);
-  }
+}
+
+TEST_CASE("a read-only parent folder is one clear error before any stage runs, also for root") {
+  TempDir root;
+  fs::create_directories(root / "ro");
+  fs::permissions(root / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+  // Root would write into it anyway: the run gives up the capabilities that allow that.
+  const CommandResult r = RunShellWithoutFileOverride("'" + Binary() + "' report '" + kScenario +
+                                                      "' --quick --out '" + root / "ro/report" + "'");
+  INFO(r.err);
+  CHECK(r.exit_code == 1);
+  const auto lines = ErrorLines(r.err);
+  REQUIRE(lines.size() == 1);
+  CHECK(lines[0].rfind("auvform: error: ", 0) == 0);
+  CHECK(lines[0].find(root / "ro") != std::string::npos);
+  CHECK(lines[0].find("Permission denied") != std::string::npos);
+  CHECK(r.err.find("[1/4]") == std::string::npos);  // failed before the simulation
+  CHECK(Entries(root / "ro").empty());
 }
 
 TEST_CASE("a full disk is one clear error and leaves the previous report as it was") {

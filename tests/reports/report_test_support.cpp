@@ -1,10 +1,58 @@
 #include "report_test_support.hpp"
 
+#include <linux/capability.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
 
 namespace auvform::report_test {
 namespace {
+
+// ---- the capabilities that override file permissions -----------------------------------
+
+constexpr int kFileOverrides[] = {CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH, CAP_FOWNER};
+using CapData = __user_cap_data_struct[_LINUX_CAPABILITY_U32S_3];
+
+bool GetCaps(CapData& d) {
+  __user_cap_header_struct h{_LINUX_CAPABILITY_VERSION_3, 0};
+  return ::syscall(SYS_capget, &h, d) == 0;
+}
+
+bool SetCaps(CapData& d) {
+  __user_cap_header_struct h{_LINUX_CAPABILITY_VERSION_3, 0};
+  return ::syscall(SYS_capset, &h, d) == 0;
+}
+
+void ClearOverrides(__u32 __user_cap_data_struct::*set, CapData& d) {
+  for (const int cap : kFileOverrides) d[cap / 32].*set &= ~(1u << (cap % 32));
+}
+
+bool HoldsOverride(__u32 __user_cap_data_struct::*set, const CapData& d) {
+  for (const int cap : kFileOverrides) {
+    if ((d[cap / 32].*set >> (cap % 32)) & 1u) return true;
+  }
+  return false;
+}
+
+/// In the child of RunShellWithoutFileOverride: drops the overrides from every set.
+bool DropOverridesForGood() {
+  for (const int cap : kFileOverrides) {
+    if (::prctl(PR_CAPBSET_READ, cap) == 1 && ::prctl(PR_CAPBSET_DROP, cap) != 0) {
+      if (::geteuid() == 0) return false;  // root would regain them at exec
+    }
+  }
+  CapData d{};
+  if (!GetCaps(d)) return false;
+  ClearOverrides(&__user_cap_data_struct::effective, d);
+  ClearOverrides(&__user_cap_data_struct::permitted, d);
+  ClearOverrides(&__user_cap_data_struct::inheritable, d);
+  return SetCaps(d) && GetCaps(d) && !HoldsOverride(&__user_cap_data_struct::permitted, d);
+}
+
 
 std::string DecodeEntities(const std::string& s) {
   std::string out;
@@ -134,6 +182,49 @@ PageLoad LoadPage(const std::string& html, const std::string& screenshot) {
     page.log += shot.err;
   }
   return page;
+}
+
+WithoutFileOverride::WithoutFileOverride() {
+  CapData d{};
+  if (!GetCaps(d)) throw std::runtime_error("capget failed");
+  for (int i = 0; i < _LINUX_CAPABILITY_U32S_3; ++i) saved_effective_[i] = d[i].effective;
+  ClearOverrides(&__user_cap_data_struct::effective, d);
+  if (!SetCaps(d) || !GetCaps(d) || HoldsOverride(&__user_cap_data_struct::effective, d)) {
+    throw std::runtime_error("cannot lower CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH, CAP_FOWNER");
+  }
+}
+
+WithoutFileOverride::~WithoutFileOverride() {
+  CapData d{};
+  if (!GetCaps(d)) return;
+  for (int i = 0; i < _LINUX_CAPABILITY_U32S_3; ++i) d[i].effective = saved_effective_[i];
+  SetCaps(d);
+}
+
+CommandResult RunShellWithoutFileOverride(const std::string& command) {
+  constexpr int kCannotDrop = 125;
+  TempDir scratch;
+  const std::string out = scratch / "stdout", err = scratch / "stderr";
+  const std::string line = command + " >'" + out + "' 2>'" + err + "'";
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    if (!DropOverridesForGood()) ::_exit(kCannotDrop);
+    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error("waitpid failed");
+  }
+  CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (r.exit_code == kCannotDrop) {
+    throw std::runtime_error("cannot drop CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH, CAP_FOWNER");
+  }
+  r.out = ReadText(out);
+  r.err = ReadText(err);
+  return r;
 }
 
 }  // namespace auvform::report_test

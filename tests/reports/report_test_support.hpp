@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -67,6 +68,25 @@ inline CommandResult RunShell(const std::string& command) {
   r.err = ReadText(err);
   return r;
 }
+
+/// Lowers, for the calling thread until scope exit, the capabilities by which root writes
+/// where a folder's mode forbids it (CAP_DAC_OVERRIDE, CAP_DAC_READ_SEARCH, CAP_FOWNER): a
+/// read-only folder is then read-only also when the tests run as root, as CI does. Another
+/// user holds none of them and is unchanged. Throws if they cannot be lowered.
+class WithoutFileOverride {
+ public:
+  WithoutFileOverride();
+  ~WithoutFileOverride();
+  WithoutFileOverride(const WithoutFileOverride&) = delete;
+  WithoutFileOverride& operator=(const WithoutFileOverride&) = delete;
+
+ private:
+  std::uint32_t saved_effective_[2]{};
+};
+
+/// RunShell in a child that gives up those capabilities for good (its bounding set too, so
+/// the programs it starts as root do not regain them). Throws if the child cannot.
+CommandResult RunShellWithoutFileOverride(const std::string& command);
 
 inline std::string Binary() { return AUVFORM_BINARY; }
 inline std::string SourcePath(const std::string& relative) { return std::string(AUVFORM_SOURCE_DIR) + "/" + relative; }

@@ -1,7 +1,5 @@
 // The staged write of the report folder (reports/staging_dir.hpp): nothing half-written,
 // a previous report replaced as a whole, clear errors.
-#include <unistd.h>
-
 #include "report_test_support.hpp"
 #include "reports/staging_dir.hpp"
 
@@ -90,11 +88,19 @@ TEST_CASE("an unwritable destination is a one-line error naming the path") {
       CHECK(std::string(e.what()).find('\n') == std::string::npos);
     }
   }
-  SECTION("the parent is read-only (not meaningful as root, who may write anywhere)") {
-    if (::geteuid() == 0) return;
+  SECTION("the parent is read-only") {
     fs::create_directories(root / "ro");
     fs::permissions(root / "ro", fs::perms::owner_read | fs::perms::owner_exec);
-    CHECK_THROWS_AS(StagingDirectory(root / "ro/report"), ReportWriteError);
+    const report_test::WithoutFileOverride as_plain_owner;  // root too is refused
+    try {
+      StagingDirectory staging(root / "ro/report");
+      FAIL("no error");
+    } catch (const ReportWriteError& e) {
+      CHECK(std::string(e.what()).find(root / "ro") != std::string::npos);
+      CHECK(std::string(e.what()).find("Permission denied") != std::string::npos);
+      CHECK(std::string(e.what()).find('\n') == std::string::npos);
+    }
+    CHECK(Entries(root / "ro").empty());
   }
   CHECK(fs::is_regular_file(root / "file"));
 }
