@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The math shim (STYLE.md): templated code calls math::tanh, math::Select, math::Value,
+/// The math shim (docs/style.md): templated code calls math::tanh, math::Select, math::Value,
 /// ... and never compares a scalar in a bare `if`, so the same source runs under double,
 /// the rigorous Interval and forward-mode AutoDiff.
 ///

@@ -2,7 +2,7 @@
 /// @file
 /// The scalar registry: the only header that names the concrete scalar types.
 /// Every model, controller and Lyapunov function is a template over `T` and is
-/// instantiated for the types listed here (STYLE.md, "One model, three scalars").
+/// instantiated for the types listed here (docs/style.md, "One model, three scalars").
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The one Ipopt adapter of the project (STYLE.md "Ipopt behind one adapter"; theory §7).
+/// The one Ipopt adapter of the project (docs/style.md, "Ipopt behind one adapter"; theory §7).
 /// The user writes a templated objective `template <class T> T operator()(const VecX<T>&)`
 /// (and optionally templated constraints) plus bounds; MakeAutoDiffObjective turns it into
 /// a value in double and an exact gradient by forward-mode AutoDiff in chunks of
