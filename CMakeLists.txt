@@ -125,7 +125,7 @@ if(TARGET auvform_pch)
   endforeach()
 endif()
 
-# Unity builds (issue 12): the libraries and the CLI compile a few sources per translation
+# Unity builds: the libraries and the CLI compile a few sources per translation
 # unit, so the headers each source shares (Eigen, Boost.Interval, nlohmann-json, the
 # project's own) are parsed and their inline code generated once per batch instead of
 # once per file. Sources therefore keep their file-local names distinct. Tests keep one

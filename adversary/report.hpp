@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// adversary.json (issue 6): the comparison table of theory §7 at equal measured budget,
+/// adversary.json: the comparison table of theory §7 at equal measured budget,
 /// the Ipopt starts, the gradient check and cost, the witness run and obligation O6; and
 /// the same table as text for the terminal.
 

@@ -365,7 +365,7 @@ SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& se
   SearchReport report;
   try {
     RunPhases(problem, settings, tally, report);
-  } catch (const Interrupted&) {  // Ctrl-C: keep the best point seen so far (issue 8)
+  } catch (const Interrupted&) {  // Ctrl-C: keep the best point seen so far
     report.interrupted = true;
   }
   const Eigen::VectorXd x0 = problem.Repair(StartPoint(problem, settings.seed, 0));

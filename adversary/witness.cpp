@@ -32,7 +32,7 @@ std::string Short(double v) {
 }
 
 /// j[key] if it is a string, "" if absent; json::value() would throw a type_error for a
-/// key of another type, which is no one-line WitnessError (issue 8, tests/reliability/corpus/witness/).
+/// key of another type, which is no one-line WitnessError (tests/reliability/corpus/witness/).
 std::string StringOr(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
@@ -195,7 +195,7 @@ Sidecar ReadSidecar(const std::string& path, const std::string& scenario_hash) {
   } catch (const nlohmann::json::parse_error& e) {
     Fail(path, 1, static_cast<long>(e.byte), std::string("not valid JSON: ") + e.what());
   } catch (const nlohmann::json::exception& e) {
-    // e.g. out_of_range 406, a number beyond double (found by fuzz_witness, issue 8:
+    // e.g. out_of_range 406, a number beyond double (found by fuzz_witness:
     // tests/reliability/corpus/witness/sidecar-number-overflow)
     Fail(path, 1, 1, std::string("not valid JSON: ") + e.what());
   }

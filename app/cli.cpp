@@ -49,7 +49,7 @@ int RunCommand(CLI::App& app, int argc, char** argv) {
 int Run(CLI::App& app, int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(AuvformVersion()));
-  InstallInterruptHandlers();  // Ctrl-C: stop, write partial results, exit 130 (issue 8)
+  InstallInterruptHandlers();  // Ctrl-C: stop, write partial results, exit 130
   const int code = RunCommand(app, argc, argv);
   // A command stopped by Ctrl-C (its partial outputs marked) ends with 128 + signal.
   return InterruptRequested() && code != kExitBadInput ? InterruptExitCode() : code;

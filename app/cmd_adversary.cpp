@@ -1,6 +1,6 @@
 // auvform adversary [SCENARIO] [--out DIR] [--starts N] [--budget SECONDS]
 //                   [--objective mean|terminal|peak|late] [--optimizer ipopt|random|neldermead|crs2|esch|isres|LIST|all]
-// The worst-case disturbance search of theory §7 and obligation O6 (issue 6).
+// The worst-case disturbance search of theory §7 and obligation O6.
 #include <unistd.h>
 
 #include <cmath>
@@ -152,7 +152,7 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
 
 /// Ctrl-C stopped the search: the best point found so far becomes the witness (its J was
 /// evaluated, so `replay` reproduces it), without the witness run and O6; adversary.json
-/// is marked "partial": true, "interrupted": true (issue 8).
+/// is marked "partial": true, "interrupted": true.
 int WriteInterrupted(const AdversaryArgs& args, const Scenario& sc, const AdversaryProblem& problem,
                      const SearchSettings& settings, const SearchReport& report,
                      const ReportContext& context) {

@@ -1,7 +1,7 @@
 // auvform lyapunov [SCENARIO] [--out DIR] [--seed N]: obligation O5 of theory §6 on one
 // run — the F and dV_e/dt identities, the §5 constants and the semi-global verdict, the
 // finite-time envelope, A0, saturation events, the late error against e_inf and the
-// a-posteriori assumptions (issue 4). Writes DIR/lyapunov.csv and DIR/lyapunov.json.
+// a-posteriori assumptions. Writes DIR/lyapunov.csv and DIR/lyapunov.json.
 #include <cmath>
 #include <cstdio>
 #include <iostream>

@@ -13,7 +13,7 @@ namespace {
 
 using namespace auvform::adversary;
 
-/// Relative tolerance of the replayed J (issue 6).
+/// Relative tolerance of the replayed J.
 constexpr double kReplayTolerance = 1e-9;
 
 int Replay(const std::string& scenario_path, const std::string& csv_path) {

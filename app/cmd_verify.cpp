@@ -105,7 +105,7 @@ int Verify(const VerifyArgs& args) {
   const std::string path = args.out + "/certificate.json";
   nlohmann::json certificate = verification::MakeCertificate(result, meta);
   // Ctrl-C ends every search like its budget: what was decided is kept, the rest is
-  // INCONCLUSIVE ("not evaluated (interrupted)") and the file says so (issue 8).
+  // INCONCLUSIVE ("not evaluated (interrupted)") and the file says so.
   const bool interrupted = InterruptRequested();
   certificate["partial"] = interrupted;
   certificate["interrupted"] = interrupted;

@@ -42,10 +42,10 @@ void RegisterLyapunov(CLI::App& app);
 void RegisterVerify(CLI::App& app);
 void RegisterCheckCertificate(CLI::App& app);
 void RegisterReport(CLI::App& app);
-void RegisterAdversary(CLI::App& app);  // app/cmd_adversary.cpp (theory §7, issue 6)
+void RegisterAdversary(CLI::App& app);  // app/cmd_adversary.cpp (theory §7)
 void RegisterReplay(CLI::App& app);     // app/cmd_replay.cpp
-void RegisterTune(CLI::App& app);       // app/cmd_tune.cpp (docs/theory.md §8.8, issue 16)
-void RegisterCampaign(CLI::App& app);   // app/cmd_campaign.cpp (docs/theory.md §8.10, issue 17)
+void RegisterTune(CLI::App& app);       // app/cmd_tune.cpp (docs/theory.md §8.8)
+void RegisterCampaign(CLI::App& app);   // app/cmd_campaign.cpp (docs/theory.md §8.10)
 
 /// Parses argv, runs the chosen subcommand and returns the exit code. Never throws.
 int Run(CLI::App& app, int argc, char** argv);

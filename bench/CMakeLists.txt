@@ -12,5 +12,5 @@ endfunction()
 
 auvform_add_bench(open_loop_bench SOURCES open_loop_bench.cpp LIBS auvform_controller)
 auvform_add_bench(formation_bench SOURCES formation_bench.cpp LIBS auvform_scenario)
-# Worst-case disturbance search (issue 6): simulation vs AutoDiff gradient cost.
+# Worst-case disturbance search: simulation vs AutoDiff gradient cost.
 auvform_add_bench(adversary_bench SOURCES adversary_bench.cpp LIBS auvform_adversary auvform_scenario)

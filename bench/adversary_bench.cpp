@@ -104,7 +104,7 @@ BENCHMARK(BM_ReverseGradient)->Arg(20)->Arg(100)->Unit(benchmark::kMillisecond);
 void BM_ReverseGradientWide(benchmark::State& state) { ReverseGradient(state, WideProblem()); }
 BENCHMARK(BM_ReverseGradientWide)->Arg(20)->Unit(benchmark::kMillisecond);
 
-/// The hand-derived adjoint (issue 15 target: at most 5 simulations at 800 or more
+/// The hand-derived adjoint (target: at most 5 simulations at 800 or more
 /// variables); the argument is `block_steps` (0: every stage stored at once).
 void AdjointGradient(benchmark::State& state, const AdversaryProblem& problem) {
   GradientCost(state, problem, [&](const Eigen::VectorXd& p, Eigen::VectorXd* g) {

@@ -1,6 +1,6 @@
 /// @file
 /// Wall time of the theory §8 default run under the formation controller of theory §4:
-/// 4 AUVs, fixed-step RK4, dt = 0.01 s, 400 s, single thread (issue 3 target: < 0.3 s per
+/// 4 AUVs, fixed-step RK4, dt = 0.01 s, 400 s, single thread (target: < 0.3 s per
 /// run on the 2-core reference machine), and the same run with the NN off.
 ///
 /// Reported per benchmark: the wall time per 400 s run (ms),

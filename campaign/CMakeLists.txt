@@ -1,4 +1,4 @@
-# Campaigns (docs/theory.md §8.10, issue 17): the campaign file, one sample's scenario and
+# Campaigns (docs/theory.md §8.10): the campaign file, one sample's scenario and
 # analyses, the run of a shard with its incremental log, the merge, and the samples handed
 # to MPI ranks through common/task_farm.
 add_library(auvform_campaign STATIC campaign.cpp campaign_config.cpp mpi_runner.cpp sample.cpp)

@@ -69,7 +69,7 @@ void EnsureWritableDirectory(const std::string& dir) {
     throw IoError("cannot write to output directory", dir, errno);
   }
   // access() says yes to root on a read-only or special file system (sysfs): create and
-  // remove a probe file, so the command fails now and not after its run (issue 8).
+  // remove a probe file, so the command fails now and not after its run.
   const std::string probe = TempSibling(fs::path(dir) / ".auvform-write-probe");
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError("cannot write to output directory", dir, errno);

@@ -2,7 +2,7 @@
 /// @file
 /// Atomic file output: a file is written to a temporary sibling and renamed over its
 /// destination, so readers see either the old file or the complete new one, never a
-/// partial write (issue 2: "files are written atomically").
+/// partial write. Every output file of the tool is written this way.
 
 #include <string>
 

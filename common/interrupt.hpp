@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Ctrl-C handling (issue 8): the CLI installs a SIGINT/SIGTERM handler that only sets a
+/// Ctrl-C handling: the CLI installs a SIGINT/SIGTERM handler that only sets a
 /// flag; long loops poll it and stop, and the command writes what it has, marked
 /// "partial": true, "interrupted": true, then exits with 128 + signal (130 for SIGINT).
 /// A second signal ends the process at once (same exit code); files already written stay

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Error messages that stay one line whatever the input they quote contains (issue 8: a
+/// Error messages that stay one line whatever the input they quote contains (a
 /// scenario or witness value may hold a newline or other control characters).
 
 #include <cstdio>

@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 8; clang only, option AUVFORM_BUILD_FUZZERS, flags in
+# libFuzzer targets (clang only, option AUVFORM_BUILD_FUZZERS, flags in
 # fuzz_flags.cmake). Each is run for a bounded time by scripts/test; a crash input found
 # becomes a regression file in tests/reliability/corpus/.
 #   fuzz_scenario     the scenario parser (LoadScenarioText)

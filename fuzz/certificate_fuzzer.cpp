@@ -1,4 +1,4 @@
-// libFuzzer target: the certificate re-check of `auvform check-certificate` (issue 8).
+// libFuzzer target: the certificate re-check of `auvform check-certificate`.
 // Contract: fuzz/certificate_target.hpp.
 //
 // Seeds: AUVFORM_FUZZ_WRITE_SEEDS=DIR fuzz_certificate verifies the built-in scenario with

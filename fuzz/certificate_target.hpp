@@ -2,7 +2,7 @@
 /// @file
 /// The contract the certificate fuzzer checks (fuzz/certificate_fuzzer.cpp): the re-check
 /// of `auvform check-certificate` (nlohmann::json::parse + CheckCertificate), shared with
-/// the regression test of tests/reliability (issue 8).
+/// the regression test of tests/reliability.
 ///
 /// Text that is not JSON is a json::exception from parse (parse_error, or out_of_range for a
 /// number beyond double): exit 2 "is not valid JSON". Any JSON value goes

@@ -1,4 +1,4 @@
-# Included by the top-level CMakeLists.txt when AUVFORM_BUILD_FUZZERS is ON (issue 8), before
+# Included by the top-level CMakeLists.txt when AUVFORM_BUILD_FUZZERS is ON, before
 # any target is defined: every project library is compiled with libFuzzer's coverage
 # instrumentation and with AddressSanitizer + UndefinedBehaviorSanitizer, so the fuzzers
 # see the code they drive. Debian's yaml-cpp, nlohmann-json, Ipopt and NLopt are linked

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Shared helpers of the libFuzzer targets in fuzz/ (issue 8): a finding is reported with
+/// Shared helpers of the libFuzzer targets in fuzz/: a finding is reported with
 /// Fail (message on stderr, then abort, which libFuzzer records as a crash and saves the
 /// input), path-based readers get their input through a per-process scratch folder, and
 /// each target can write its own seed corpus (AUVFORM_FUZZ_WRITE_SEEDS=DIR) because the

@@ -1,4 +1,4 @@
-// libFuzzer target: the scenario parser (scenario/scenario.hpp, LoadScenarioText) (issue 8).
+// libFuzzer target: the scenario parser (scenario/scenario.hpp, LoadScenarioText).
 // The contract is in fuzz/scenario_target.hpp.
 //
 // Run: build-fuzz/fuzz/fuzz_scenario -dict=fuzz/scenario.dict CORPUS_DIR scenarios/

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The contract the scenario fuzzer checks (fuzz/scenario_fuzzer.cpp), shared with the
-/// regression test of tests/reliability that replays the saved inputs (issue 8).
+/// regression test of tests/reliability that replays the saved inputs.
 ///
 /// Any byte string either loads or is rejected with a ScenarioError whose message is ONE
 /// line starting with "FILE:LINE:COL: " (README.md "Scenario files"). Any other exception

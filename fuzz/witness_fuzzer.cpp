@@ -1,4 +1,4 @@
-// libFuzzer target: the witness reader of `auvform replay` (issue 8). Input layout and
+// libFuzzer target: the witness reader of `auvform replay`. Input layout and
 // contract: fuzz/witness_target.hpp.
 //
 // Seeds: AUVFORM_FUZZ_WRITE_SEEDS=DIR fuzz_witness writes valid inputs to DIR and exits.

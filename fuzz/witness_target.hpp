@@ -2,7 +2,7 @@
 /// @file
 /// The contract the witness fuzzer checks (fuzz/witness_fuzzer.cpp): the reader of
 /// `auvform replay` (adversary/witness.hpp, ReadSidecar + ReadWitness), shared
-/// with the regression test of tests/reliability (issue 8).
+/// with the regression test of tests/reliability.
 ///
 /// Input layout: byte 0 picks the problem (bit 0 clear: the built-in scenario's adversary
 /// section; set: the same with initial_offset and parameter_perturbation searched, so the

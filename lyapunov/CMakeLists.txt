@@ -1,8 +1,8 @@
 # The Lyapunov module (docs/theory.md §5). bounds.cpp: the §5 constants for double and Interval
-# (used by the trajectory checks of issue 4 and by obligation O4 of issue 5).
+# (used by the trajectory checks, O5, and by obligation O4).
 add_library(auvform_lyapunov
   bounds.cpp
-  # Trajectory checks of issue 4 (docs/theory.md §3, §5, O5).
+  # Trajectory checks (docs/theory.md §3, §5, O5).
   assumptions.cpp
   monitor_output.cpp
   nn_features.cpp

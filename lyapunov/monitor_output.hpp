@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// lyapunov.json and lyapunov.csv of `auvform lyapunov` (issue 4) from a MonitorResult.
+/// lyapunov.json and lyapunov.csv of `auvform lyapunov` from a MonitorResult.
 
 #include <nlohmann/json.hpp>
 

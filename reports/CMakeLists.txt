@@ -1,4 +1,4 @@
-# The stability report of issue 7 (`auvform report`): its stages, the gnuplot figures,
+# The stability report (`auvform report`): its stages, the gnuplot figures,
 # index.html, summary.md and the staged write of the report folder.
 # docs/theory.md, embedded so that every report folder carries the account of the
 # mathematics its verdicts refer to (index.html links it).

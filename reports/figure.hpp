@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One figure of the report (issue 7): a gnuplot script and its data files, drawn to an
+/// One figure of the report: a gnuplot script and its data files, drawn to an
 /// SVG beside them, so `cd figures && gnuplot ID.gp` redraws it from the kept data.
 
 #include <nlohmann/json.hpp>

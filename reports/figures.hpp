@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The figures of the stability report (issue 7), each built from the report's data as a
+/// The figures of the stability report, each built from the report's data as a
 /// gnuplot script plus data files (reports/figure.hpp). Builders whose input is missing
 /// return an Absence that the page shows in the figure's place.
 

@@ -1,5 +1,5 @@
 // The Lyapunov function against the theorem's envelope, and the adaptive estimates
-// against their bounds (issue 7; theory §4 projection, §5 envelope).
+// against their bounds (theory §4 projection, §5 envelope).
 #include <algorithm>
 #include <cmath>
 #include <set>

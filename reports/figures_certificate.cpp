@@ -1,4 +1,4 @@
-// The verification figures of the report (issue 7): O3's torque sup over the attitude
+// The verification figures of the report: O3's torque sup over the attitude
 // envelope (theory §4) and O7's boxes in the (e, r) plane (theory §6).
 #include <algorithm>
 #include <cmath>

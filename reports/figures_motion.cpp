@@ -1,4 +1,4 @@
-// The motion figures of the report: 3-D trajectories, formation error, ablation (issue 7).
+// The motion figures of the report: 3-D trajectories, formation error, ablation.
 #include <algorithm>
 #include <cmath>
 

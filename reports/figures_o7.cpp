@@ -1,5 +1,5 @@
 // O7's branch-and-bound boxes in the (e, r) plane with the level sets of V_core
-// (issue 7; theory §6 O7, the simplified core loop).
+// (theory §6 O7, the simplified core loop).
 #include <algorithm>
 #include <cmath>
 

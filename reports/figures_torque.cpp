@@ -1,5 +1,5 @@
 // Commanded vs applied torques per channel, with the limits and the saturated intervals
-// (issue 7; theory §1 actuators, §3 τ_c vs τ_s).
+// (theory §1 actuators, §3 τ_c vs τ_s).
 #include <algorithm>
 #include <cmath>
 

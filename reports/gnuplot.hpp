@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// gnuplot as a subprocess (issue 7): every figure of the report is a generated script plus
+/// gnuplot as a subprocess: every figure of the report is a generated script plus
 /// data files, run by the Debian gnuplot (package gnuplot-nox) with the SVG terminal.
 
 #include <stdexcept>

@@ -95,7 +95,7 @@ std::string KeyFigureSection(const ReportContent& c) {
   h += "</table>\n";
   const ReportData& d = *c.data;
   if (d.runs.size() > 1) {
-    h += "<h3>Ablation (issue 3)</h3>\n<table><tr><th>variant</th><th>vehicle</th><th>late max ‖e‖ [m] (t ≥ " +
+    h += "<h3>Ablation: full controller, NN off, NN and robust term off</h3>\n<table><tr><th>variant</th><th>vehicle</th><th>late max ‖e‖ [m] (t ≥ " +
          Num(0.5 * d.scenario.integrator.t_final) +
          " s)</th><th>peak |τ_u| [N]</th><th>peak |τ_q| [N·m]</th><th>peak |τ_r| [N·m]</th><th>status</th></tr>\n";
     for (const AblationVariant& v : d.runs) {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// index.html and summary.md of the stability report (issue 7). The page is self-contained
+/// index.html and summary.md of the stability report. The page is self-contained
 /// and works offline: inline CSS, figures as SVG files beside it (<img>), no network
 /// fetches (a Content-Security-Policy forbids them), and a small inline load check that
 /// records failed images and script errors in data attributes of <html> for the browser

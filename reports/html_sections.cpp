@@ -1,5 +1,5 @@
 // The sections of index.html: verdicts, figures, bounds vs findings, assumptions and how
-// to reproduce each figure (issue 7).
+// to reproduce each figure.
 #include <cmath>
 
 #include "reports/figures_tune.hpp"

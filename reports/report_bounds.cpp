@@ -1,5 +1,5 @@
 // The theorem's bounds against what simulation found, and the assumptions measured on the
-// run (issue 7; theory §5, O4, O5, O7 of §6).
+// run (theory §5, O4, O5, O7 of §6).
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// What the report states, derived from its data (issue 7): the verdict rows of O1–O7, the
+/// What the report states, derived from its data: the verdict rows of O1–O7, the
 /// ultimate bound to draw, the theorem's bounds against what simulation and the adversary
 /// found (tightness), and the assumptions measured on the run.
 

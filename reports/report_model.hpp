@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Everything the stability report (issue 7) shows, as produced by its stages: the runs of
+/// Everything the stability report shows, as produced by its stages: the runs of
 /// the ablation (the first is the full controller, observed by the Lyapunov monitor), the
 /// monitor's O5 result, the certificate of O1–O4 and O7, and the adversarial search (O6).
 /// A stage that did not run leaves its part empty and says why and which command makes it.
@@ -91,7 +91,7 @@ struct ReportData {
   Absence adversary_absence;
   std::vector<StageTiming> timings;
   /// Ctrl-C cut the stages short (common/interrupt.hpp): the report is written from what
-  /// the stages have, marked "partial" and "interrupted", without its figures (issue 8).
+  /// the stages have, marked "partial" and "interrupted", without its figures.
   bool interrupted{false};
 };
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The stages of `auvform report` (issue 7), run in-process on one scenario: the full
+/// The stages of `auvform report`, run in-process on one scenario: the full
 /// simulation observed by the Lyapunov monitor (O5), the ablation, the interval
 /// verification (O1–O4, O7) and a budgeted adversarial search (O6). A stage that fails
 /// leaves its part of the report empty with the reason; progress goes to stderr.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Writes the stability report (issue 7) into a temporary sibling of its folder and renames
+/// Writes the stability report into a temporary sibling of its folder and renames
 /// it into place when complete: index.html, summary.md, report.json (the verdict rows),
 /// certificate.json, the CSV traces and JSON outputs of the stages, and figures/ with one
 /// SVG per figure plus the gnuplot script and data it was drawn from.

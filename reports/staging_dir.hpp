@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The report is written into a temporary sibling of its destination and renamed onto it
-/// when complete (issue 7): a reader finds the previous report or the new one, never a
+/// when complete: a reader finds the previous report or the new one, never a
 /// half-written folder, and a failure (unwritable target, full disk) leaves nothing behind.
 
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// summary.md, the terminal summary and the key figures shared with index.html (issue 7).
+// summary.md, the terminal summary and the key figures shared with index.html.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

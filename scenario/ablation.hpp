@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The ablation of issue 3: a formation scenario run three times — the full controller,
+/// The ablation (docs/theory.md §4.1): a formation scenario run three times — the full controller,
 /// NN off, and NN and robust term off — compared by late formation error and peak torque.
 
 #include <nlohmann/json.hpp>

@@ -3,7 +3,7 @@
 /// A checked reader over a yaml-cpp node that knows its key path ("vehicles[1].control.kp")
 /// and its position in the file, so every scenario error is one line
 ///   FILE:LINE:COL: key 'vehicles[1].control.kp': value '-3' — expected a positive number (N)
-/// (issue 2, "Scenario files and CLI"). All typed reads go through here.
+/// (README.md, "Scenario files"). All typed reads go through here.
 
 #include <yaml-cpp/yaml.h>
 

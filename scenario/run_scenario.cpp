@@ -77,7 +77,7 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   } catch (const SimulationError& e) {
     result.failed = true;
     result.error = e.what();
-  } catch (const Interrupted& e) {  // Ctrl-C: keep the steps so far (issue 8)
+  } catch (const Interrupted& e) {  // Ctrl-C: keep the steps so far
     result.failed = result.interrupted = true;
     result.error = e.what();
   }

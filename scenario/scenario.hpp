@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// A scenario file (YAML, schema in README.md) turned into the model's and the
-/// controllers' configuration structs, with every key validated (issue 2, issue 3).
+/// controllers' configuration structs, with every key validated.
 
 #include <cstdint>
 #include <optional>

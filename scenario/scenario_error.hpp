@@ -10,7 +10,7 @@ namespace auvform {
 
 /// A bad scenario: what() is one line starting with "FILE:LINE:COL: ". Control characters
 /// of echoed keys and values are escaped ("\n", "\x01"), so a multi-line YAML value cannot
-/// break the line (issue 8: tests/reliability/corpus/scenario/multiline-value.yaml).
+/// break the line (tests/reliability/corpus/scenario/multiline-value.yaml).
 class ScenarioError : public std::runtime_error {
  public:
   explicit ScenarioError(const std::string& message);

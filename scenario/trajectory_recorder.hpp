@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Records a simulation for trajectory.csv and summary.json (issue 2, issue 3): the output
+/// Records a simulation for trajectory.csv and summary.json: the output
 /// rows (only at output samples) and statistics over every integrator step — per vehicle
 /// and channel the peak commanded |τ_c| and applied |τ_s|, the time spent saturated, and
 /// for formation runs the late formation error and the settle time of ‖e‖.

@@ -85,7 +85,7 @@ vehicles:
     initial: {slot_offset: [-3, -3, -2], theta: 0, psi: -0.5, velocity: [0, 0, 0, 0, 0]}
 
 # Worst-case disturbance search of docs/theory.md §7 (`auvform adversary`, obligation O6). The
-# default is sized to fit about 120 s on a 2-core machine, measured (issue 6): one double
+# default is sized to fit about 120 s on a 2-core machine, measured: one double
 # simulation of the 12 s segment costs ~0.02-0.03 s; one AutoDiff pass (8 directions)
 # costs ~14-15 simulations, dominated by the NN estimates (253 states per vehicle carrying
 # 8 derivatives through the tuning laws). So the adversary acts where it matters: the

@@ -24,8 +24,8 @@ function(auvform_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
 endfunction()
 
-# Each folder mirrors a source folder and owns its own list; reports (issue 7) and
-# reliability (issue 8) test the CLI end to end.
+# Each folder mirrors a source folder and owns its own list; tests/reports and
+# tests/reliability test the CLI end to end.
 set(auvform_test_dirs common model controller lyapunov verification optim adversary scenario tuning campaign app
     reports reliability)
 foreach(dir ${auvform_test_dirs})

@@ -1,4 +1,4 @@
-# Interval verification of the proof obligations O1–O4, O7 (docs/theory.md §6, issue 5): the
+# Interval verification of the proof obligations O1–O4, O7 (docs/theory.md §6): the
 # branch-and-bound engine, the obligations, certificate.json and its independent re-check.
 add_library(auvform_verification
   attitude.cpp

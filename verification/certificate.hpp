@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// certificate.json (issue 5): every obligation with its verdict, inputs, claims, split
+/// certificate.json: every obligation with its verdict, inputs, claims, split
 /// trees and boxes, plus the arithmetic it was computed with (rounding mode, library
 /// versions) and the scenario it belongs to — and its independent re-check.
 

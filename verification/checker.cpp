@@ -19,7 +19,7 @@ using nlohmann::json;
 namespace {
 
 /// j[key] if j is an object holding a string there, else `fallback`: json::value() throws
-/// for another type, which must not escape the checker (issue 8, tests/reliability/corpus/certificate/).
+/// for another type, which must not escape the checker (tests/reliability/corpus/certificate/).
 std::string StringOr(const json& j, const char* key, const std::string& fallback) {
   if (!j.is_object()) return fallback;
   const auto it = j.find(key);

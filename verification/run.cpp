@@ -153,7 +153,7 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
   } else {
     for (int k = 0; k < count; ++k) {
       // After Ctrl-C every further search would end at once, but 30 groups of O2–O7 set-up
-      // still cost about a second: stop here and say which groups were left (issue 8).
+      // still cost about a second: stop here and say which groups were left.
       if (k > 0 && InterruptRequested()) break;
       tasks[static_cast<std::size_t>(k)] = RunTask(in, bnb, k);
     }

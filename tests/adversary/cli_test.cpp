@@ -1,4 +1,4 @@
-// `auvform adversary` and `auvform replay` end to end (issue 6): outputs, the replayed J,
+// `auvform adversary` and `auvform replay` end to end: outputs, the replayed J,
 // rejected witnesses (exit 2, one line naming file, line and column), and the checked
 // `adversary:` section of a scenario.
 #include <catch2/catch.hpp>

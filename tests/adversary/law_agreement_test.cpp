@@ -1,4 +1,4 @@
-// One law, three users (issue 12): the controller, the Lyapunov monitor and the adversary's
+// One law, three users: the controller, the Lyapunov monitor and the adversary's
 // simulation evaluate the same x̄, NN output, ρ̂, state derivative and after-step
 // projection for the same state, bit for bit. A second copy of any §4 piece (theory §4.2–
 // §4.5) that drifts from the controller's fails here.

@@ -49,7 +49,7 @@ TEST_CASE("AutoDiff gradient of J matches central differences on a short horizon
   }
 }
 
-TEST_CASE("the gradient check sets apart a component whose +-h crosses a switch (issue 13, item 8)") {
+TEST_CASE("the gradient check sets apart a component whose +-h crosses a switch") {
   const test::FormationScenario sc = GentleScenario(3.0);
   const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kMean));
   Eigen::VectorXd p = StartPoint(problem, 7, 0);

@@ -1,4 +1,4 @@
-# Campaigns (docs/theory.md §8.10, issue 17): the file's checks, the draws, failing samples,
+# Campaigns (docs/theory.md §8.10): the file's checks, the draws, failing samples,
 # shards + merge, interrupt + resume, the CLI; with MPI (not in the sanitizer tree, where
 # Open MPI's own allocations would be reported) mpirun -np 2 and 4 against one process.
 auvform_add_test(campaign_tests

@@ -1,4 +1,4 @@
-# Formation-controller tests (issue 3); the default-scenario helpers (default_scenario.hpp,
+# Formation-controller tests; the default-scenario helpers (default_scenario.hpp,
 # trajectory_samples.hpp) build docs/theory.md §8 in C++. no_malloc_test replaces the
 # global operator new/delete, which AddressSanitizer interposes itself (ASan then reports
 # alloc-dealloc-mismatch on Catch's own objects), so the sanitizer tree leaves it out; it

@@ -1,5 +1,5 @@
 /// @file
-/// Bad controller configurations (issue 3) are rejected by the FormationController
+/// Bad controller configurations are rejected by the FormationController
 /// constructor with a std::invalid_argument that names the vehicle and the problem.
 
 #include <catch2/catch.hpp>

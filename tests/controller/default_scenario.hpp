@@ -118,7 +118,7 @@ struct RunFigures {
   }
 };
 
-/// Threshold of the settle time and of the tests (issue 3) [m].
+/// Threshold of the settle time and of the tests [m].
 inline constexpr double kFormationTolerance = 0.5;
 
 /// Runs a closed loop (any System of model/simulator.hpp) for t_final seconds and reduces

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// A test-only controller with one deliberate sign error in the theory §4 law, to show
-/// that the tests catch wrong signs (issues 3, 4). It wraps the production
-/// FormationController and corrects its outputs by the difference the wrong sign makes, so
-/// the production types carry no test switches (issue 12, item 5).
+/// that the tests of tests/controller and tests/lyapunov catch wrong signs. It wraps the
+/// production FormationController and corrects its outputs by the difference the wrong
+/// sign makes, so the production types carry no test switches.
 
 #include <Eigen/Core>
 

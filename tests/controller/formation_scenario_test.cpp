@@ -1,5 +1,5 @@
 /// @file
-/// The default scenario of theory §8 (issue 3): every vehicle's ‖e‖ below 0.5 m from
+/// The default scenario of theory §8: every vehicle's ‖e‖ below 0.5 m from
 /// t = 100 s to 400 s; the NN-off ablation clearly worse; each test-only sign flip (K_d
 /// term, NN output, Ŵ law) clearly worse or divergent; and runs are bit-reproducible.
 
@@ -17,7 +17,7 @@ namespace auvform {
 namespace formation_scenario_test_file {
 
 constexpr double kHorizon = 400.0;  // s (theory §8)
-/// A wrong controller must be at least this many times worse in late error (issue 3).
+/// A wrong controller must be at least this many times worse in late error.
 constexpr double kClearlyWorse = 3.0;
 
 std::string Describe(const test::RunFigures& f) {

@@ -1,4 +1,4 @@
-# Lyapunov-module tests (issue 4): the §5 constants (bounds_test), the F and dV_e/dt
+# Lyapunov-module tests: the §5 constants (bounds_test), the F and dV_e/dt
 # identities on random scenarios and their failure for a wrong law sign or a wrong J̇ term
 # (identity_test), the monitor's verdicts, envelope, saturation and JSON/CSV plumbing
 # (monitor_test), and the built `auvform lyapunov` (lyapunov_cli_test).

@@ -1,5 +1,5 @@
-// `auvform lyapunov [SCENARIO] [--out DIR]` (issue 4): the files, the JSON keys the issue
-// names, and the shipped scenarios/semi_global.yaml satisfying the semi-global condition.
+// `auvform lyapunov [SCENARIO] [--out DIR]`: the files, the JSON keys README.md
+// documents, and the shipped scenarios/semi_global.yaml satisfying the semi-global condition.
 #include <catch2/catch.hpp>
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-// The O5 verdicts of one run and their JSON/CSV plumbing (issue 4): the semi-global
+// The O5 verdicts of one run and their JSON/CSV plumbing: the semi-global
 // verdict with its numbers, the envelope (PROVED / REFUTED / INCONCLUSIVE), saturation
 // events, A0 and the CSV columns, checked against the theory §5 formulas written out here.
 #include <catch2/catch.hpp>

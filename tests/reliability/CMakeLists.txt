@@ -1,4 +1,4 @@
-# Reliability (issue 8): fault handling of the CLI, Ctrl-C, the fuzzers' contracts on saved
+# Reliability: fault handling of the CLI, Ctrl-C, the fuzzers' contracts on saved
 # inputs, determinism, and the regression baseline of the default scenario.
 auvform_add_test(reliability_tests
   SOURCES interrupt_test.cpp fuzz_regression_test.cpp fault_cli_test.cpp signal_cli_test.cpp

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The regression baseline of the default scenario (issue 8, tests/baseline/default.json):
+/// The regression baseline of the default scenario (tests/baseline/default.json):
 /// the key figures of `auvform simulate`, `auvform lyapunov` and `auvform verify` on the
 /// built-in scenario, each with its tolerance. The test recomputes them and reports every
 /// figure that drifted (old versus new); scripts/update-baseline rewrites the file on

@@ -1,4 +1,4 @@
-// Regression baseline of the default scenario (issue 8): recomputes the key figures with
+// Regression baseline of the default scenario: recomputes the key figures with
 // the built CLI and compares them with tests/baseline/default.json, printing old versus new
 // for every figure beyond its tolerance. The file is only read here; scripts/update-baseline
 // regenerates it on purpose.

@@ -1,4 +1,4 @@
-// auvform_baseline: regenerates tests/baseline/default.json (issue 8) — run by
+// auvform_baseline: regenerates tests/baseline/default.json — run by
 // scripts/update-baseline, never by a test.
 //   auvform_baseline --write FILE   recompute the figures, keep FILE's tolerances, rewrite FILE
 //   auvform_baseline --check FILE   recompute and print the drift (exit 1 if any)

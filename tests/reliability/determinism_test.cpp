@@ -1,4 +1,4 @@
-// Determinism (issue 8). The simulator is single-threaded: the same scenario and seed give
+// Determinism. The simulator is single-threaded: the same scenario and seed give
 // bit-identical trajectory.csv across runs of the CLI (and a different seed a different
 // one, so the seed is really used). Threads are used by the branch-and-bound of `verify`
 // (BnbOptions::threads, 2 by default): every part of every obligation of the default

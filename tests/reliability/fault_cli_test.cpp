@@ -1,4 +1,4 @@
-// Fault handling of the CLI (issue 8), through the built binary: a run that produces inf or
+// Fault handling of the CLI, through the built binary: a run that produces inf or
 // NaN mid-way and one that reaches the pitch guard stop with a message naming vehicle,
 // time and state and keep the trajectory up to the last good step; an output folder that
 // cannot be written is one line and exit 1 for every command that writes, with nothing

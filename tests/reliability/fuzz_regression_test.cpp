@@ -1,4 +1,4 @@
-// The fuzzers' contracts (fuzz/*_target.hpp) replayed on fixed inputs (issue 8): the
+// The fuzzers' contracts (fuzz/*_target.hpp) replayed on fixed inputs: the
 // shipped scenarios, the valid witness and certificate seeds, and every input saved in
 // tests/reliability/corpus/<target>/ — the crashes the fuzzers found (kept as regression
 // tests once fixed) and hand-written hostile inputs.

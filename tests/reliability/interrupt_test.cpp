@@ -1,4 +1,4 @@
-// The Ctrl-C mechanism in-process (common/interrupt.hpp, issue 8): every loop that polls it
+// The Ctrl-C mechanism in-process (common/interrupt.hpp): every loop that polls it
 // stops and keeps what it has — the simulator (via RunScenario: the trajectory up to the
 // last step, summary "interrupted"), the branch-and-bound (the boxes left undecided,
 // "not evaluated (interrupted)") and the adversary's search (the best point so far, the

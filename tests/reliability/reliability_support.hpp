@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the reliability tests (issue 8): the CLI started in the background (to send
+// Helpers of the reliability tests: the CLI started in the background (to send
 // it signals), waiting with a deadline, CSV checks and scenario texts derived from the
 // shipped ones. Builds on tests/app/app_test_support.hpp (TempDir, RunAuvform, ReadText).
 
@@ -26,8 +26,8 @@ extern char** environ;
 
 namespace auvform::test {
 
-/// The latency allowed between a signal and the process's exit [s] (issue 8: "stops within
-/// a second"). Under AddressSanitizer every allocation and the partial writes are several
+/// The latency allowed between a signal and the process's exit [s]: a command stops within
+/// a second. Under AddressSanitizer every allocation and the partial writes are several
 /// times slower, so that build allows 5 s; the Release tree checks the second.
 #if defined(__SANITIZE_ADDRESS__)
 inline constexpr double kStopLatency = 5.0;

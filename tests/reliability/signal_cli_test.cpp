@@ -1,4 +1,4 @@
-// Ctrl-C during long commands (issue 8), through the built binary started in the
+// Ctrl-C during long commands, through the built binary started in the
 // background: after SIGINT the process ends within kStopLatency with exit code 130, and
 // what it wrote is whole, parses and says "partial": true, "interrupted": true; a second
 // SIGINT ends it at once. For `adversary` the signal lands inside Ipopt's callbacks (an

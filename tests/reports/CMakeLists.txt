@@ -1,4 +1,4 @@
-# Tests of the stability report (issue 7). Two ctest fixtures run the real command once
+# Tests of the stability report. Two ctest fixtures run the real command once
 # each; the tests that read a finished report require them:
 #   report_quick    auvform report short_formation.yaml --quick (every stage runs)
 #   report_refuted  auvform report refuted_core.yaml --quick --campaign DIR (O7 REFUTED, no

@@ -99,6 +99,8 @@ TEST_CASE("the page's provenance matches the scenario file and the binary") {
   for (const char* section : {"provenance", "verdicts", "key-figures", "figures", "bounds", "assumptions", "reproduce"}) {
     CHECK(html.find(std::string("<h2 id=\"") + section + "\"") != std::string::npos);
   }
+  // The ablation table's heading names its three runs.
+  CHECK(html.find("<h3>Ablation: full controller, NN off, NN and robust term off</h3>") != std::string::npos);
 }
 
 TEST_CASE("the verdict table carries every obligation with its verdict, in colour and text") {

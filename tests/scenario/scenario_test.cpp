@@ -1,5 +1,5 @@
 // Scenario loader: every kind of bad input gives one line with file:line:col, the key, the
-// value and what was expected (issue 2, issue 3); good input maps to the right structs.
+// value and what was expected; good input maps to the right structs.
 #include "scenario/scenario.hpp"
 
 #include "tests/common/cli_support.hpp"

@@ -1,4 +1,4 @@
-# auvform tune (docs/theory.md §8.8, issue 16): a closed-form optimum, frozen parameters,
+# auvform tune (docs/theory.md §8.8): a closed-form optimum, frozen parameters,
 # infeasibility, re-verification of the tuned scenario, bad `tune:` sections, the CLI; the
 # outer search (A0 as a constraint, the Pareto filter, --objective tracking, --sweep).
 auvform_add_test(tuning_tests

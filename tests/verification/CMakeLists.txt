@@ -1,4 +1,4 @@
-# Interval verification of O1–O4, O7 and certificate.json (docs/theory.md §6, issue 5):
+# Interval verification of O1–O4, O7 and certificate.json (docs/theory.md §6):
 # branch and bound, interval additions, attitude facts, the obligations, the follower
 # disturbance bound, the certificate and its checker, typed results, and the CLI.
 auvform_add_test(verification_tests

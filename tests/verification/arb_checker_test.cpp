@@ -1,5 +1,5 @@
 /// @file
-/// The checker's second arithmetic on the real predicates (issue 13).
+/// The checker's second arithmetic on the real predicates (docs/theory.md §9.7).
 /// - On random sub-boxes of every part of every obligation of the default certificate,
 ///   Arb and Boost.Interval never contradict each other (one kTrue, the other kFalse).
 ///   Where Boost proves a box, Arb proves it too: its enclosures are inside Boost's.

@@ -176,7 +176,7 @@ TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gi
     }
     const CheckReport unbound = CheckCertificate(cert);
     INFO("unbound: " << json(unbound.problems).dump());
-    CHECK(unbound.Accepted());  // the hole issue 13 describes
+    CHECK(unbound.Accepted());  // without its scenario, a self-consistent edit passes
     const CheckReport bound = CheckCertificate(cert, &DefaultInputs());
     INFO("bound: " << json(bound.problems).dump());
     CHECK_FALSE(bound.Accepted());

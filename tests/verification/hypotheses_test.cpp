@@ -1,4 +1,4 @@
-// Hypothesis accounting (issue 13, docs/theory.md §6.9): O4 lists H_sat, A_rho, A_NN, A0 and
+// Hypothesis accounting (docs/theory.md §6.9): O4 lists H_sat, A_rho, A_NN, A0 and
 // the lemmas it uses, each PROVED (by which obligation), REFUTED (with the numbers) or
 // ASSUMED; a REFUTED hypothesis downgrades a PROVED derivation; "PROVED given …" names the
 // ASSUMED ones. Cases: the default scenario, scenarios/o3_proved.yaml (rho_M = 16 N against a

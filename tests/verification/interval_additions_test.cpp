@@ -1,5 +1,5 @@
 /// @file
-/// Soundness of what issue 5 added to common/interval.hpp — sinh, the decimal/binary hull
+/// Soundness of what verification needs of common/interval.hpp — sinh, the decimal/binary hull
 /// of configuration values, the integer constructor — and Eigen matrices of intervals
 /// (products, transposes) as used by O2/O3 (theory §9). For random boxes and random points
 /// in them the interval result contains the long double result at the point.

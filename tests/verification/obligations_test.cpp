@@ -95,7 +95,7 @@ TEST_CASE("O2 transformation facts are PROVED", "[verification][o2]") {
     CHECK(o.verdict == Verdict::kProved);
   }
   CHECK(o2[0].margin > 0.0);  // det J >= its certified lower bound > 0
-  // The exact facts (issue 13, item 5): no tolerance, no box, an algebraic reduction.
+  // The exact facts (docs/theory.md §6.2): no tolerance, no box, an algebraic reduction.
   CHECK(o2[1].id == "O2.orthonormal");
   CHECK(o2[1].arithmetic == "exact algebra");
   CHECK(o2[1].parts.empty());
@@ -206,7 +206,7 @@ TEST_CASE("O7 level agrees with a dense sampling of the dV/dt >= 0 set", "[verif
 }
 
 TEST_CASE("O2 and O7 enclose the decimal a scenario number stands for, not only its double", "[verification][o2][o7]") {
-  // One enclosure policy (issue 13, item 6): m11 = 50.1 has no exact double; every
+  // One enclosure policy (docs/theory.md §9.2): m11 = 50.1 has no exact double; every
   // bound that uses it must hold for the decimal 50.1 and for the double the simulator uses.
   VehicleGroup group = DefaultInputs().groups[0];
   group.params.m11 = 50.1;

@@ -1,4 +1,4 @@
-// Typed obligation results (verification/results.hpp, issue 12 item 4): every struct
+// Typed obligation results (verification/results.hpp): every struct
 // survives ToJson → FromJson unchanged, a renamed or missing key fails at parse time with
 // the key named, and the typed views of a stored obligation refuse another recipe.
 #include <catch2/catch.hpp>

@@ -38,7 +38,7 @@ TEST_CASE("verify writes a certificate that check-certificate accepts", "[verifi
   CHECK(tampered.exit_code == 1);
   CHECK(tampered.out.find("REJECTED  O1.robust: margin") != std::string::npos);
 
-  // An id holding a newline is printed escaped: one line per obligation (issue 8).
+  // An id holding a newline is printed escaped: one line per obligation.
   for (auto& o : cert.at("obligations")) {
     if (o.at("id") == "O1.robust") o["id"] = "O1.robust\nok        forged";
   }

@@ -1,4 +1,4 @@
-# One AUV driven by step torques, no disturbance (issue 2): a plain check of the 5-DOF
+# One AUV driven by step torques, no disturbance: a plain check of the 5-DOF
 # model of docs/theory.md §1 against other implementations. Units: SI, angles in rad.
 name: open_loop_step
 seed: 18446744073709551616
