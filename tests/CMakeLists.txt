@@ -47,7 +47,9 @@ if(DOXYGEN_EXECUTABLE)
     ENVIRONMENT "AUVFORM_DOCS_DIR=${CMAKE_BINARY_DIR}/docs")
 endif()
 # Tree rules (tests/scripts/tree_rules_test.sh): docs/theory.md is the only account of the
-# mathematics referred to; every RapidCheck property has a fixed seed.
+# mathematics referred to and docs/style.md of the conventions; no file cites a work-tracker
+# issue; every RapidCheck property has a fixed seed; each rule is shown to fail on a copy of
+# the tree with one planted violation.
 add_test(NAME scripts_tree_rules
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/tree_rules_test.sh ${PROJECT_SOURCE_DIR})
 # These three read the sources alone, no binary of this tree: label "source", which the
