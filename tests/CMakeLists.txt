@@ -24,8 +24,8 @@ function(auvform_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
 endfunction()
 
-# Each folder mirrors a source folder and owns its own list; reports (issue 7) and
-# reliability (issue 8) test the CLI end to end.
+# Each folder mirrors a source folder and owns its own list; tests/reports and
+# tests/reliability test the CLI end to end.
 set(auvform_test_dirs common model controller lyapunov verification optim adversary scenario run tuning campaign app
     reports reliability)
 foreach(dir ${auvform_test_dirs})
@@ -51,7 +51,9 @@ if(DOXYGEN_EXECUTABLE)
     ENVIRONMENT "AUVFORM_DOCS_DIR=${CMAKE_BINARY_DIR}/docs")
 endif()
 # Tree rules (tests/scripts/tree_rules_test.sh): docs/theory.md is the only account of the
-# mathematics referred to; every RapidCheck property has a fixed seed.
+# mathematics referred to and docs/style.md of the conventions; no file cites a work-tracker
+# issue; every RapidCheck property has a fixed seed; each rule is shown to fail on a copy of
+# the tree with one planted violation.
 add_test(NAME scripts_tree_rules
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/tree_rules_test.sh ${PROJECT_SOURCE_DIR})
 # These read the sources alone, no binary of this tree: label "source", which the
