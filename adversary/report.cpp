@@ -109,53 +109,20 @@ Json WitnessJson(const AdversaryProblem& problem, const SearchReport& r, const W
                    "follower i of j"}};
 }
 
-}  // namespace
-
-nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const SearchSettings& settings,
-                                     const SearchReport& r, const WitnessRun& witness,
-                                     const O6Result& o6, const ReportContext& context) {
-  const MethodResult* random = r.Find(Optimizer::kRandom);
-  const double random_best = random ? random->best_J : 0.0;
-  Json table = Json::array();
-  for (const MethodResult& m : r.methods) table.push_back(MethodJson(m, random_best));
-  table.push_back({{"optimizer", "nominal"}, {"best_J", r.nominal_J}, {"simulations", 1}});
-  const MethodResult* ipopt = r.Find(Optimizer::kIpopt);
-  long simulations = r.total_evaluations;
-  Json j = {{"scenario", context.scenario},
-            {"scenario_file", context.scenario_file},
-            {"scenario_hash", context.scenario_hash},
-            {"version", context.version},
-            {"spec", "docs/theory.md §7 (reconstruction [R] of Shojaei 2016 after eq. 6), O6 of §6"},
-            {"config", ConfigJson(problem, settings)},
-            {"ipopt_best_J", OrNull(ipopt)},
-            {"random_best_J", OrNull(random)},
-            {"neldermead_best_J", OrNull(r.Find(Optimizer::kNelderMead))},
-            {"crs2_best_J", OrNull(r.Find(Optimizer::kCrs2))},
-            {"esch_best_J", OrNull(r.Find(Optimizer::kEsch))},
-            {"isres_best_J", OrNull(r.Find(Optimizer::kIsres))},
-            {"nominal_J", r.nominal_J},
-            {"budget_simulations", r.budget_simulations},
-            {"n_variables", problem.size()},
-            {"gradient_method", GradientMethodName(r.gradient_method)},
-            {"gradient_check_max_rel_error", CheckError(r.check)},
-            {"gradient_check_reverse_vs_forward", FiniteOrNull(r.check.ran, r.check.reverse_vs_forward)},
-            {"gradient_check_vs_central", FiniteOrNull(r.check.ran, r.check.max_rel_error)},
-            {"gradient_cost_in_simulations", r.gradient_cost},
-            {"peak_memory_mb", r.peak_memory_mb},
-            {"wall_time", r.wall_time},
-            {"iterations", ipopt ? ipopt->iterations : 0},
-            {"simulations", simulations},
-            {"gradients", r.total_gradients},
-            {"comparison", table}};
-  j["ipopt_starts"] = StartsJson(r);
-  j["ipopt_options"] = {
+/// adversary.json's "ipopt_options": the options every start runs with (docs/theory.md §7.4).
+Json IpoptOptionsJson() {
+  return {
       {"hessian_approximation", std::string("limited-memory, ") + kIpoptHessianUpdate + " updates"},
       {"mu_strategy", kIpoptMuStrategy},
       {"tol", kIpoptTol},
       {"note", "converged means Solve_Succeeded (the scaled KKT error, dual infeasibility "
                "included, below tol) or Solved_To_Acceptable_Level; final_dual_infeasibility "
                "of each start says how far it stopped from that (docs/theory.md §7.4)"}};
-  j["gradient"] = {
+}
+
+/// adversary.json's "gradient": how the gradients were taken, what they cost and the check.
+Json GradientJson(const SearchReport& r) {
+  return {
       {"method", r.gradient_method == GradientMethod::kAdjoint
                      ? "adjoint: the hand-derived discrete adjoint of the fixed-step RK4 closed "
                        "loop, stored stage states swept backwards (docs/theory.md §7.3)"
@@ -201,6 +168,49 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
                                  "other branches than at p (saturation, ||W|| >= W_M, ||V|| >= V_M, "
                                  "rho_hat clamp, at a step start) or p_j +- h_j leaves |p_j| <= d_bar_j"},
                  {"wall_time", r.check.wall_time}}}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const SearchSettings& settings,
+                                     const SearchReport& r, const WitnessRun& witness,
+                                     const O6Result& o6, const ReportContext& context) {
+  const MethodResult* random = r.Find(Optimizer::kRandom);
+  const double random_best = random ? random->best_J : 0.0;
+  Json table = Json::array();
+  for (const MethodResult& m : r.methods) table.push_back(MethodJson(m, random_best));
+  table.push_back({{"optimizer", "nominal"}, {"best_J", r.nominal_J}, {"simulations", 1}});
+  const MethodResult* ipopt = r.Find(Optimizer::kIpopt);
+  long simulations = r.total_evaluations;
+  Json j = {{"scenario", context.scenario},
+            {"scenario_file", context.scenario_file},
+            {"scenario_hash", context.scenario_hash},
+            {"version", context.version},
+            {"spec", "docs/theory.md §7 (reconstruction [R] of Shojaei 2016 after eq. 6), O6 of §6"},
+            {"config", ConfigJson(problem, settings)},
+            {"ipopt_best_J", OrNull(ipopt)},
+            {"random_best_J", OrNull(random)},
+            {"neldermead_best_J", OrNull(r.Find(Optimizer::kNelderMead))},
+            {"crs2_best_J", OrNull(r.Find(Optimizer::kCrs2))},
+            {"esch_best_J", OrNull(r.Find(Optimizer::kEsch))},
+            {"isres_best_J", OrNull(r.Find(Optimizer::kIsres))},
+            {"nominal_J", r.nominal_J},
+            {"budget_simulations", r.budget_simulations},
+            {"n_variables", problem.size()},
+            {"gradient_method", GradientMethodName(r.gradient_method)},
+            {"gradient_check_max_rel_error", CheckError(r.check)},
+            {"gradient_check_reverse_vs_forward", FiniteOrNull(r.check.ran, r.check.reverse_vs_forward)},
+            {"gradient_check_vs_central", FiniteOrNull(r.check.ran, r.check.max_rel_error)},
+            {"gradient_cost_in_simulations", r.gradient_cost},
+            {"peak_memory_mb", r.peak_memory_mb},
+            {"wall_time", r.wall_time},
+            {"iterations", ipopt ? ipopt->iterations : 0},
+            {"simulations", simulations},
+            {"gradients", r.total_gradients},
+            {"comparison", table}};
+  j["ipopt_starts"] = StartsJson(r);
+  j["ipopt_options"] = IpoptOptionsJson();
+  j["gradient"] = GradientJson(r);
   j["witness"] = WitnessJson(problem, r, witness, context);
   j["O6"] = O6Json(o6);
   j["units"] = {{"J", "m^2 (sum over vehicles of |e_i|^2, e = zeta - zeta_d)"},

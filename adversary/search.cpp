@@ -52,6 +52,58 @@ Eigen::VectorXd StartPoint(const AdversaryProblem& problem, std::uint64_t seed, 
 
 namespace {
 
+/// The components a gradient check compares: all up to kFullCheckSize, else the 8 largest
+/// |g_j| and 8 seeded random others; `order` gets the indices by decreasing |g_j| (or in
+/// order for a small problem).
+std::vector<int> ComparedComponents(const Eigen::VectorXd& g, std::uint64_t seed,
+                                    std::vector<int>* order_out) {
+  const int n = static_cast<int>(g.size());
+  std::vector<int>& order = *order_out;
+  order.resize(static_cast<std::size_t>(n));
+  for (int j = 0; j < n; ++j) order[static_cast<std::size_t>(j)] = j;
+  if (n <= kFullCheckSize) return order;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return std::fabs(g[a]) > std::fabs(g[b]); });
+  std::vector<int> compared(order.begin(), order.begin() + 8);
+  std::mt19937_64 rng = detail::Generator(seed, 77);
+  std::vector<int> rest(order.begin() + 8, order.end());
+  std::shuffle(rest.begin(), rest.end(), rng);
+  compared.insert(compared.end(), rest.begin(), rest.begin() + 8);
+  return compared;
+}
+
+/// The reverse (or adjoint) gradient g against forward AutoDiff: in full up to
+/// kFullCheckSize, else along 8 directions of one forward pass (the 4 largest components'
+/// unit vectors, 4 seeded ±1 vectors).
+double ReverseVsForward(Tally* tally, const Eigen::VectorXd& point, const Eigen::VectorXd& g,
+                        const std::vector<int>& order) {
+  const int n = static_cast<int>(point.size());
+  if (n <= kFullCheckSize) {
+    Eigen::VectorXd forward;
+    tally->ForwardGradient(point, &forward);
+    return (g - forward).lpNorm<Eigen::Infinity>() / std::max(forward.lpNorm<Eigen::Infinity>(), 1e-300);
+  }
+  Eigen::MatrixXd directions = Eigen::MatrixXd::Zero(n, kAutoDiffChunk);
+  std::mt19937_64 rng = detail::Generator(tally->settings().seed, 78);
+  for (int d = 0; d < kAutoDiffChunk; ++d) {
+    if (d < kAutoDiffChunk / 2) {
+      directions(order[static_cast<std::size_t>(d)], d) = 1.0;
+    } else {
+      for (int j = 0; j < n; ++j) directions(j, d) = (rng() & 1u) ? 1.0 : -1.0;
+    }
+  }
+  VecX<AutoDiff> xa(n);
+  for (int j = 0; j < n; ++j) xa[j] = AutoDiff(point[j], directions.row(j).transpose());
+  const AutoDiff forward = tally->problem().Evaluate<AutoDiff>(xa);
+  double worst = 0.0;
+  for (int d = 0; d < kAutoDiffChunk; ++d) {
+    const double rev = g.dot(directions.col(d));
+    const double size = g.cwiseProduct(directions.col(d)).lpNorm<1>();
+    worst = std::max(worst, std::fabs(rev - forward.derivatives()[d]) / std::max(size, 1e-300));
+  }
+  return worst;
+}
+
 GradientCheck Check(Tally* tally, const Eigen::VectorXd& point, double relative_step) {
   const AdversaryProblem& problem = tally->problem();
   GradientCheck c;
@@ -63,51 +115,10 @@ GradientCheck Check(Tally* tally, const Eigen::VectorXd& point, double relative_
   const Eigen::VectorXd half = 0.5 * (problem.Upper() - problem.Lower());
   const Eigen::VectorXd lower = problem.Lower(), upper = problem.Upper();
   const std::uint64_t at_p = tally->EvaluateWitness(point).branch_signature;
-  const int n = static_cast<int>(point.size());
-  // The components compared: all, or the largest |g_j| and seeded random ones.
-  std::vector<int> order(static_cast<std::size_t>(n));
-  for (int j = 0; j < n; ++j) order[static_cast<std::size_t>(j)] = j;
-  if (n <= kFullCheckSize) {
-    c.compared_components = order;
-  } else {
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return std::fabs(c.autodiff[a]) > std::fabs(c.autodiff[b]);
-    });
-    c.compared_components.assign(order.begin(), order.begin() + 8);
-    std::mt19937_64 rng = detail::Generator(tally->settings().seed, 77);
-    std::vector<int> rest(order.begin() + 8, order.end());
-    std::shuffle(rest.begin(), rest.end(), rng);
-    c.compared_components.insert(c.compared_components.end(), rest.begin(), rest.begin() + 8);
-  }
+  std::vector<int> order;
+  c.compared_components = ComparedComponents(c.autodiff, tally->settings().seed, &order);
   if (tally->Method() != GradientMethod::kForward) {
-    if (n <= kFullCheckSize) {
-      Eigen::VectorXd forward;
-      tally->ForwardGradient(point, &forward);
-      c.reverse_vs_forward = (c.autodiff - forward).lpNorm<Eigen::Infinity>() /
-                             std::max(forward.lpNorm<Eigen::Infinity>(), 1e-300);
-    } else {
-      // One forward pass carrying 8 directions.
-      Eigen::MatrixXd directions = Eigen::MatrixXd::Zero(n, kAutoDiffChunk);
-      std::mt19937_64 rng = detail::Generator(tally->settings().seed, 78);
-      for (int d = 0; d < kAutoDiffChunk; ++d) {
-        if (d < kAutoDiffChunk / 2) {
-          directions(order[static_cast<std::size_t>(d)], d) = 1.0;
-        } else {
-          for (int j = 0; j < n; ++j) directions(j, d) = (rng() & 1u) ? 1.0 : -1.0;
-        }
-      }
-      VecX<AutoDiff> xa(n);
-      for (int j = 0; j < n; ++j) xa[j] = AutoDiff(point[j], directions.row(j).transpose());
-      const AutoDiff forward = problem.Evaluate<AutoDiff>(xa);
-      c.reverse_vs_forward = 0.0;
-      for (int d = 0; d < kAutoDiffChunk; ++d) {
-        const double rev = c.autodiff.dot(directions.col(d));
-        const double size = c.autodiff.cwiseProduct(directions.col(d)).lpNorm<1>();
-        c.reverse_vs_forward = std::max(c.reverse_vs_forward,
-                                        std::fabs(rev - forward.derivatives()[d]) /
-                                            std::max(size, 1e-300));
-      }
-    }
+    c.reverse_vs_forward = ReverseVsForward(tally, point, c.autodiff, order);
   }
   c.central = Eigen::VectorXd::Constant(point.size(), std::numeric_limits<double>::quiet_NaN());
   const double scale = std::max(c.autodiff.lpNorm<Eigen::Infinity>(), 1e-300);
@@ -156,6 +167,52 @@ struct Scaling {
   }
 };
 
+/// The rate limits p_{j+1} − p_j within ±rate·Δt_k as linear constraints in z.
+void AddRateLimitConstraints(const AdversaryProblem& problem, const Scaling& scaling,
+                             optim::Problem* nlp) {
+  // p_{j+1} − p_j within ±rate·Δt_k: linear in z (p = mid + half ∘ z inside the box).
+  const int m = problem.RateRows();
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(m, problem.size());
+  Eigen::VectorXd limit(m);
+  int row = 0;
+  for (const SelectedChannel& c : problem.channels()) {
+    for (int j = 1; j < problem.config().KnotCount(); ++j, ++row) {
+      jac(row, c.offset + j) = scaling.half[c.offset + j];
+      jac(row, c.offset + j - 1) = -scaling.half[c.offset + j - 1];
+      limit[row] = problem.config().KnotStepLimit(c.channel);
+    }
+  }
+  optim::Constraints g;
+  g.count = m;
+  g.value = [&problem, &scaling](const Eigen::VectorXd& z, Eigen::VectorXd* out) {
+    *out = problem.KnotSteps(scaling.mid + scaling.half.cwiseProduct(z));
+  };
+  g.jacobian = [jac](const Eigen::VectorXd&, Eigen::MatrixXd* out) { *out = jac; };
+  nlp->constraints = g;
+  nlp->g_lower = -limit;
+  nlp->g_upper = limit;
+}
+
+/// Ipopt's options for start k (docs/theory.md §7.4): the iteration budget, the wall-time
+/// cap, tol, the Hessian update and the barrier, the start's log file.
+optim::Options IpoptOptions(const SearchSettings& s, double wall_limit, int k) {
+  optim::Options options;
+  options.max_iter = s.max_iter;
+  options.max_wall_time = wall_limit;
+  options.tol = kIpoptTol;
+  // Measured on the default 820-variable search (docs/theory.md §7.4), one start of 300
+  // iterations: BFGS updates with the adaptive barrier J = 0.4149 m² (μ at its 1e-11 floor by
+  // iteration 75, then steps cut to 1e-3..1e-4 by the fraction-to-boundary rule), SR1 updates
+  // 0.4252, SR1 with the monotone (Fiacco–McCormick) barrier 0.4271 with the dual
+  // infeasibility at 3e-4..7e-4; at the default 2 × 40 iterations 0.3916 and 0.4210. SR1
+  // updates may model the negative curvature a maximisation meets; BFGS updates stay
+  // positive definite.
+  options.string_options.push_back({"mu_strategy", kIpoptMuStrategy});
+  options.string_options.push_back({"limited_memory_update_type", kIpoptHessianUpdate});
+  if (!s.log_stem.empty()) options.output_file = s.log_stem + "-" + std::to_string(k) + ".log";
+  return options;
+}
+
 /// One Ipopt start maximising J.
 IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& scaling,
                          const std::function<double()>& eta, MethodResult* method,
@@ -178,29 +235,7 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
   nlp.lower = Eigen::VectorXd::Constant(problem.size(), -1.0);
   nlp.upper = Eigen::VectorXd::Constant(problem.size(), 1.0);
   nlp.x0 = (start.x0 - scaling.mid).cwiseQuotient(scaling.half);
-  if (problem.HasRateLimit()) {
-    // p_{j+1} − p_j within ±rate·Δt_k: linear in z (p = mid + half ∘ z inside the box).
-    const int m = problem.RateRows();
-    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(m, problem.size());
-    Eigen::VectorXd limit(m);
-    int row = 0;
-    for (const SelectedChannel& c : problem.channels()) {
-      for (int j = 1; j < problem.config().KnotCount(); ++j, ++row) {
-        jac(row, c.offset + j) = scaling.half[c.offset + j];
-        jac(row, c.offset + j - 1) = -scaling.half[c.offset + j - 1];
-        limit[row] = problem.config().KnotStepLimit(c.channel);
-      }
-    }
-    optim::Constraints g;
-    g.count = m;
-    g.value = [&problem, &scaling](const Eigen::VectorXd& z, Eigen::VectorXd* out) {
-      *out = problem.KnotSteps(scaling.mid + scaling.half.cwiseProduct(z));
-    };
-    g.jacobian = [jac](const Eigen::VectorXd&, Eigen::MatrixXd* out) { *out = jac; };
-    nlp.constraints = g;
-    nlp.g_lower = -limit;
-    nlp.g_upper = limit;
-  }
+  if (problem.HasRateLimit()) AddRateLimitConstraints(problem, scaling, &nlp);
   nlp.objective.value = [&](const Eigen::VectorXd& z) {
     try {
       return -tally->Evaluate(scaling.ToP(z, problem), method) / scaling.scale;
@@ -217,20 +252,7 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
       throw optim::EvaluationFailure(e.what());
     }
   };
-  optim::Options options;
-  options.max_iter = s.max_iter;
-  options.max_wall_time = wall_limit;
-  options.tol = kIpoptTol;
-  // Measured on the default 820-variable search (docs/theory.md §7.4), one start of 300
-  // iterations: BFGS updates with the adaptive barrier J = 0.4149 m² (μ at its 1e-11 floor by
-  // iteration 75, then steps cut to 1e-3..1e-4 by the fraction-to-boundary rule), SR1 updates
-  // 0.4252, SR1 with the monotone (Fiacco–McCormick) barrier 0.4271 with the dual
-  // infeasibility at 3e-4..7e-4; at the default 2 × 40 iterations 0.3916 and 0.4210. SR1
-  // updates may model the negative curvature a maximisation meets; BFGS updates stay
-  // positive definite.
-  options.string_options.push_back({"mu_strategy", kIpoptMuStrategy});
-  options.string_options.push_back({"limited_memory_update_type", kIpoptHessianUpdate});
-  if (!s.log_stem.empty()) options.output_file = s.log_stem + "-" + std::to_string(k) + ".log";
+  optim::Options options = IpoptOptions(s, wall_limit, k);
   options.on_iteration = [&](int, double) { tally->Report("ipopt", k + 1, s.starts, eta()); };
   start.result = optim::Solve(nlp, options);
   start.best_J = start.result.has_best ? -start.result.best_objective * scaling.scale : 0.0;
