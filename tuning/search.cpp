@@ -238,6 +238,99 @@ int OuterSearch::Evaluate(const std::vector<double>& z) {
   return index;
 }
 
+namespace {
+
+/// The best evaluation for `weight` over everything evaluated (the cache is shared by the
+/// weights), the starts and `samples` seeded uniform points in log coordinates, these at
+/// most `max_evaluations` new evaluations.
+int BestStart(OuterSearch* search, double weight, const std::vector<std::vector<double>>& starts, int samples,
+              std::uint64_t seed, int max_evaluations) {
+  const std::size_t before = search->evaluated().size();
+  auto better = [&](int a, int b) {
+    return b < 0 || WeightedObjective(search->evaluated()[static_cast<std::size_t>(a)], weight) <
+                        WeightedObjective(search->evaluated()[static_cast<std::size_t>(b)], weight);
+  };
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(search->evaluated().size()); ++i) {
+    if (better(i, best)) best = i;
+  }
+  for (const auto& z : starts) {
+    const int i = search->Evaluate(z);
+    if (better(i, best)) best = i;
+  }
+  std::mt19937_64 gen(seed * 0x9E3779B97F4A7C15ULL + 0x5EED);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const std::size_t n = search->names().size();
+  for (int s = 0; s < samples && static_cast<int>(search->evaluated().size() - before) < max_evaluations; ++s) {
+    std::vector<double> z(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double lo = std::log(search->ranges()[i][0]), hi = std::log(search->ranges()[i][1]);
+      z[i] = std::exp(lo + (hi - lo) * unit(gen));
+    }
+    const int i = search->Evaluate(z);
+    if (better(i, best)) best = i;
+  }
+  return best;
+}
+
+/// NLopt's objective for Sbplx: the weighted objective at z = exp(u), counting the new
+/// evaluations against the budget and keeping the best; errors are carried out of NLopt.
+double SbplxObjective(const std::vector<double>& u, std::vector<double>& /*grad*/, void* data) {
+  auto* c = static_cast<MinimiseContext*>(data);
+  if (c->remaining <= 0) throw nlopt::forced_stop();
+  std::vector<double> z(u.size());
+  for (std::size_t i = 0; i < u.size(); ++i) z[i] = std::exp(u[i]);
+  try {
+    const std::size_t size = c->search->evaluated().size();
+    const int i = c->search->Evaluate(z);
+    if (c->search->evaluated().size() > size) c->remaining--;
+    const double f = WeightedObjective(c->search->evaluated()[static_cast<std::size_t>(i)], c->weight);
+    if (f < WeightedObjective(c->search->evaluated()[static_cast<std::size_t>(c->best)], c->weight)) {
+      c->best = i;
+    }
+    return f;
+  } catch (...) {
+    c->error = std::current_exception();
+    throw nlopt::forced_stop();
+  }
+}
+
+/// NLopt Sbplx in log coordinates from evaluation *best, at most `budget` new evaluations;
+/// *best becomes the best it found. Returns the status name.
+std::string RunSbplx(OuterSearch* search, double weight, int budget, int* best) {
+  const std::size_t n = search->names().size();
+  nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n));
+  std::vector<double> lo(n), hi(n), x(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    lo[i] = std::log(search->ranges()[i][0]);
+    hi[i] = std::log(search->ranges()[i][1]);
+    x[i] = std::clamp(std::log(search->evaluated()[static_cast<std::size_t>(*best)].z[i]), lo[i], hi[i]);
+  }
+  opt.set_lower_bounds(lo);
+  opt.set_upper_bounds(hi);
+  std::vector<double> step(n);
+  for (std::size_t i = 0; i < n; ++i) step[i] = 0.15 * (hi[i] - lo[i]);
+  opt.set_initial_step(step);
+  opt.set_xtol_abs(1e-3);  // 0.1 % in every value
+  opt.set_ftol_abs(1e-4);
+  MinimiseContext ctx{search, weight, budget, *best, nullptr};
+  opt.set_min_objective(SbplxObjective, &ctx);
+  double f = 0.0;
+  nlopt::result result = nlopt::FAILURE;
+  try {
+    result = opt.optimize(x, f);
+  } catch (const nlopt::forced_stop&) {
+    result = nlopt::FORCED_STOP;
+  } catch (const std::exception&) {
+    result = nlopt::FAILURE;
+  }
+  if (ctx.error) std::rethrow_exception(ctx.error);
+  *best = ctx.best;
+  return ctx.remaining <= 0 ? "MAXEVAL_REACHED" : optim::NloptResultName(result);
+}
+
+}  // namespace
+
 SearchOutcome OuterSearch::Minimise(double weight, const std::vector<std::vector<double>>& starts, int samples,
                                     std::uint64_t seed, int max_evaluations) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -245,80 +338,10 @@ SearchOutcome OuterSearch::Minimise(double weight, const std::vector<std::vector
   out.weight = weight;
   const std::size_t before = evaluated_.size();
   const std::size_t n = names_.size();
-  auto better = [&](int a, int b) {
-    return b < 0 || WeightedObjective(evaluated_[static_cast<std::size_t>(a)], weight) <
-                        WeightedObjective(evaluated_[static_cast<std::size_t>(b)], weight);
-  };
-  // The best point so far over everything evaluated (the cache is shared by the weights).
-  int best = -1;
-  for (int i = 0; i < static_cast<int>(evaluated_.size()); ++i) {
-    if (better(i, best)) best = i;
-  }
-  for (const auto& z : starts) {
-    const int i = Evaluate(z);
-    if (better(i, best)) best = i;
-  }
-  std::mt19937_64 gen(seed * 0x9E3779B97F4A7C15ULL + 0x5EED);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int s = 0; s < samples && static_cast<int>(evaluated_.size() - before) < max_evaluations; ++s) {
-    std::vector<double> z(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double lo = std::log(ranges_[i][0]), hi = std::log(ranges_[i][1]);
-      z[i] = std::exp(lo + (hi - lo) * unit(gen));
-    }
-    const int i = Evaluate(z);
-    if (better(i, best)) best = i;
-  }
+  int best = BestStart(this, weight, starts, samples, seed, max_evaluations);
   const int used = static_cast<int>(evaluated_.size() - before);
   if (n > 0 && best >= 0 && used < max_evaluations) {
-    nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n));
-    std::vector<double> lo(n), hi(n), x(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      lo[i] = std::log(ranges_[i][0]);
-      hi[i] = std::log(ranges_[i][1]);
-      x[i] = std::clamp(std::log(evaluated_[static_cast<std::size_t>(best)].z[i]), lo[i], hi[i]);
-    }
-    opt.set_lower_bounds(lo);
-    opt.set_upper_bounds(hi);
-    std::vector<double> step(n);
-    for (std::size_t i = 0; i < n; ++i) step[i] = 0.15 * (hi[i] - lo[i]);
-    opt.set_initial_step(step);
-    opt.set_xtol_abs(1e-3);  // 0.1 % in every value
-    opt.set_ftol_abs(1e-4);
-    MinimiseContext ctx{this, weight, max_evaluations - used, best, nullptr};
-    opt.set_min_objective(
-        [](const std::vector<double>& u, std::vector<double>&, void* data) -> double {
-          auto* c = static_cast<MinimiseContext*>(data);
-          if (c->remaining <= 0) throw nlopt::forced_stop();
-          std::vector<double> z(u.size());
-          for (std::size_t i = 0; i < u.size(); ++i) z[i] = std::exp(u[i]);
-          try {
-            const std::size_t size = c->search->evaluated().size();
-            const int i = c->search->Evaluate(z);
-            if (c->search->evaluated().size() > size) c->remaining--;
-            const double f = WeightedObjective(c->search->evaluated()[static_cast<std::size_t>(i)], c->weight);
-            if (f < WeightedObjective(c->search->evaluated()[static_cast<std::size_t>(c->best)], c->weight)) {
-              c->best = i;
-            }
-            return f;
-          } catch (...) {
-            c->error = std::current_exception();
-            throw nlopt::forced_stop();
-          }
-        },
-        &ctx);
-    double f = 0.0;
-    nlopt::result result = nlopt::FAILURE;
-    try {
-      result = opt.optimize(x, f);
-    } catch (const nlopt::forced_stop&) {
-      result = nlopt::FORCED_STOP;
-    } catch (const std::exception&) {
-      result = nlopt::FAILURE;
-    }
-    if (ctx.error) std::rethrow_exception(ctx.error);
-    out.status = ctx.remaining <= 0 ? "MAXEVAL_REACHED" : optim::NloptResultName(result);
-    best = ctx.best;
+    out.status = RunSbplx(this, weight, max_evaluations - used, &best);
   } else {
     out.status = n == 0 ? "no outer variables" : "no start point";
   }

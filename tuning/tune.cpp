@@ -161,55 +161,103 @@ TuneConstants ConstantsOf(const Scenario& sc, double w_star_fitted) {
 
 namespace {
 
+/// The design variables' bounds and start (frozen ones fixed at the scenario's value), each
+/// recorded as a parameter of `r`.
+void SetDesignBounds(const VehicleControlConfig& g, const TuneConfig& cfg, optim::Problem* problem, TuneResult* r) {
+  auto set = [&](int index, const std::string& name, int axis, double value) {
+    const auto range = cfg.RangeOf(name);
+    const bool frozen = cfg.IsFrozen(name);
+    problem->lower[index] = frozen ? value : range[0];
+    problem->upper[index] = frozen ? value : range[1];
+    problem->x0[index] = std::clamp(value, problem->lower[index], problem->upper[index]);
+    r->parameters.push_back({name, axis, value, value, frozen, range[0], range[1], index});
+  };
+  for (int f = 0; f < 3; ++f) {
+    for (int a = 0; a < 3; ++a) set(3 * f + a, kAxisNames[f], a, (g.*kAxes[f])[a]);
+  }
+  for (const auto& s : kScalars) set(s.index, s.name, -1, g.*(s.field));
+}
+
+/// The level, the rate and the bound start where the start point's own values put them.
+void SetAuxiliaryStart(int branch, optim::Problem* problem) {
+  const double c0 = ConstantC(problem->x0);
+  problem->lower[var::kLevel] = 1e-9;
+  problem->upper[var::kLevel] = 1e9;
+  problem->lower[var::kRate] = 1e-9;
+  problem->upper[var::kRate] = 1e3;
+  problem->lower[var::kBound] = 0.0;
+  problem->upper[var::kBound] = 1e6;
+  problem->x0[var::kRate] = std::min({problem->x0[var::kKappaW] * problem->x0[var::kGammaW],
+                                      problem->x0[var::kKappaV] * problem->x0[var::kGammaV],
+                                      problem->x0[var::kKappaRho] * problem->x0[var::kGammaRho]});
+  problem->x0[var::kLevel] = std::max(1.0, 2.0 * c0 / problem->x0[var::kRate]);
+  problem->x0[var::kBound] = branch == 0 ? 1e3 : 3.0;  // tanh t must not start saturated
+}
+
+/// Minimise t subject to EvalConstraints ≥ 0 (the saturation rows: ratios ≤ 1 − margin).
+void SetObjectiveAndConstraints(const TuneConstants& k, optim::Problem* problem) {
+  problem->objective = optim::MakeAutoDiffObjective(
+      [](const auto& x) { return x[var::kBound]; });
+  problem->constraints = optim::MakeAutoDiffConstraints(
+      kConstraintCount, [k](const auto& x, auto* gx) { EvalConstraints(x, k, gx); });
+  problem->g_lower = Eigen::VectorXd::Zero(kConstraintCount);
+  problem->g_upper = Eigen::VectorXd::Constant(kConstraintCount, std::numeric_limits<double>::infinity());
+  for (int ch = 0; ch < 3; ++ch) {
+    problem->g_lower[ch] = -std::numeric_limits<double>::infinity();
+    problem->g_upper[ch] = 1.0 - k.saturation_margin;
+  }
+}
+
+/// Every constraint's slack at x and whether all hold within Ipopt's feasibility tolerance.
+void RecordSlacks(const Eigen::VectorXd& x, const TuneConstants& k, TuneResult* r) {
+  Eigen::VectorXd gx;
+  EvalConstraints(x, k, &gx);
+  const std::vector<std::string> names = ConstraintNames();
+  r->feasible = true;
+  for (int i = 0; i < kConstraintCount; ++i) {
+    const double slack = i < 3 ? (1.0 - k.saturation_margin) - gx[i] : gx[i];
+    r->slacks.push_back({names[static_cast<std::size_t>(i)], slack});
+    // Ipopt's feasibility tolerance, relative to the row's scale.
+    if (slack < -1e-7 * std::max(1.0, std::fabs(gx[i]))) r->feasible = false;
+  }
+}
+
+/// The scenario's control configurations with the tuned values of `parameters`.
+std::vector<VehicleControlConfig> TunedConfigs(const Scenario& sc, const std::vector<TunedParameter>& parameters) {
+  std::vector<VehicleControlConfig> tuned = sc.formation.vehicles;
+  for (auto& v : tuned) {
+    for (const auto& p : parameters) {
+      if (p.variable < var::kKd) {
+        v.kp[p.axis] = p.new_value;
+      } else if (p.variable < var::kLambda) {
+        v.kd[p.axis] = p.new_value;
+      } else if (p.variable < var::kGammaW) {
+        v.lambda[p.axis] = p.new_value;
+      } else {
+        for (const auto& s : kScalars) {
+          if (s.index == p.variable) v.*(s.field) = p.new_value;
+        }
+      }
+    }
+  }
+  return tuned;
+}
+
 /// The solve at the scenario's L with the epigraph of one e_∞ bound (tune_problem.hpp).
 TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
   TuneResult r;
   r.constants = ConstantsOf(sc, w_star_fitted);
   r.constants.branch = branch;
   const TuneConstants k = r.constants;
-  const VehicleControlConfig& g = sc.formation.vehicles[0];
   const TuneConfig& cfg = sc.tune;
 
   optim::Problem problem;
   problem.lower.resize(var::kCount);
   problem.upper.resize(var::kCount);
   problem.x0.resize(var::kCount);
-  auto set = [&](int index, const std::string& name, int axis, double value) {
-    const auto range = cfg.RangeOf(name);
-    const bool frozen = cfg.IsFrozen(name);
-    problem.lower[index] = frozen ? value : range[0];
-    problem.upper[index] = frozen ? value : range[1];
-    problem.x0[index] = std::clamp(value, problem.lower[index], problem.upper[index]);
-    r.parameters.push_back({name, axis, value, value, frozen, range[0], range[1], index});
-  };
-  for (int f = 0; f < 3; ++f) {
-    for (int a = 0; a < 3; ++a) set(3 * f + a, kAxisNames[f], a, (g.*kAxes[f])[a]);
-  }
-  for (const auto& s : kScalars) set(s.index, s.name, -1, g.*(s.field));
-  // The level, the rate and the bound start where the start point's own values put them.
-  const double c0 = ConstantC(problem.x0);
-  problem.lower[var::kLevel] = 1e-9;
-  problem.upper[var::kLevel] = 1e9;
-  problem.lower[var::kRate] = 1e-9;
-  problem.upper[var::kRate] = 1e3;
-  problem.lower[var::kBound] = 0.0;
-  problem.upper[var::kBound] = 1e6;
-  problem.x0[var::kRate] = std::min({problem.x0[var::kKappaW] * problem.x0[var::kGammaW],
-                                     problem.x0[var::kKappaV] * problem.x0[var::kGammaV],
-                                     problem.x0[var::kKappaRho] * problem.x0[var::kGammaRho]});
-  problem.x0[var::kLevel] = std::max(1.0, 2.0 * c0 / problem.x0[var::kRate]);
-  problem.x0[var::kBound] = branch == 0 ? 1e3 : 3.0;  // tanh t must not start saturated
-
-  problem.objective = optim::MakeAutoDiffObjective(
-      [](const auto& x) { return x[var::kBound]; });
-  problem.constraints = optim::MakeAutoDiffConstraints(
-      kConstraintCount, [k](const auto& x, auto* gx) { EvalConstraints(x, k, gx); });
-  problem.g_lower = Eigen::VectorXd::Zero(kConstraintCount);
-  problem.g_upper = Eigen::VectorXd::Constant(kConstraintCount, std::numeric_limits<double>::infinity());
-  for (int ch = 0; ch < 3; ++ch) {  // the saturation rows are ratios ≤ 1 − margin
-    problem.g_lower[ch] = -std::numeric_limits<double>::infinity();
-    problem.g_upper[ch] = 1.0 - k.saturation_margin;
-  }
+  SetDesignBounds(sc.formation.vehicles[0], cfg, &problem, &r);
+  SetAuxiliaryStart(branch, &problem);
+  SetObjectiveAndConstraints(k, &problem);
   optim::Options options;
   options.max_iter = cfg.max_iter;
   options.tol = 1e-10;
@@ -220,16 +268,7 @@ TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
   r.solved = optim::IsSuccess(res.status);
   const Eigen::VectorXd x = res.x.size() == var::kCount ? res.x : problem.x0;
 
-  Eigen::VectorXd gx;
-  EvalConstraints(x, k, &gx);
-  const std::vector<std::string> names = ConstraintNames();
-  r.feasible = true;
-  for (int i = 0; i < kConstraintCount; ++i) {
-    const double slack = i < 3 ? (1.0 - k.saturation_margin) - gx[i] : gx[i];
-    r.slacks.push_back({names[static_cast<std::size_t>(i)], slack});
-    // Ipopt's feasibility tolerance, relative to the row's scale.
-    if (slack < -1e-7 * std::max(1.0, std::fabs(gx[i]))) r.feasible = false;
-  }
+  RecordSlacks(x, k, &r);
   for (auto& p : r.parameters) p.new_value = p.frozen ? p.old_value : x[p.variable];
   r.design_e_inf = x[var::kBound];
   r.level = x[var::kLevel];
@@ -244,22 +283,7 @@ TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
                         "(widen the ranges or the limits, or raise max_iter)";
     }
   }
-  r.tuned = sc.formation.vehicles;
-  for (auto& v : r.tuned) {
-    for (const auto& p : r.parameters) {
-      if (p.variable < var::kKd) {
-        v.kp[p.axis] = p.new_value;
-      } else if (p.variable < var::kLambda) {
-        v.kd[p.axis] = p.new_value;
-      } else if (p.variable < var::kGammaW) {
-        v.lambda[p.axis] = p.new_value;
-      } else {
-        for (const auto& s : kScalars) {
-          if (s.index == p.variable) v.*(s.field) = p.new_value;
-        }
-      }
-    }
-  }
+  r.tuned = TunedConfigs(sc, r.parameters);
   return r;
 }
 
