@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 
 #include "app/commands.hpp"
 #include "common/interrupt.hpp"
@@ -12,6 +13,7 @@
 #include "reports/report_stages.hpp"
 #include "reports/report_writer.hpp"
 #include "reports/staging_dir.hpp"
+#include "tuning/tune_report.hpp"
 #include "verification/inputs.hpp"
 #include "verification/run.hpp"
 
@@ -64,7 +66,13 @@ int Report(const ReportArgs& args) {
   report::ReportOptions options = report::MakeReportOptions(args.scenario, args.out, args.quick);
   options.verify_map = mpi::FarmMap();
   if (!args.tune_dir.empty()) {
-    options.tune = ReadRunJson("--tune", args.tune_dir, "tune.json", "objective", "auvform tune", "--sweep N --out");
+    const nlohmann::json tune =
+        ReadRunJson("--tune", args.tune_dir, "tune.json", "objective", "auvform tune", "--sweep N --out");
+    try {
+      options.tune = tuning::TuneReport::FromJson(tune);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(args.tune_dir + "/" + e.what());  // "DIR/tune.json: missing key ..."
+    }
     options.tune_dir = args.tune_dir;
   }
   if (!args.campaign_dir.empty()) {

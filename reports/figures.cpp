@@ -17,7 +17,7 @@ FigureSlot MakeParetoSlot(const ReportData& data) {
   const std::string command = "auvform tune --sweep 10 --out DIR, then auvform report --tune DIR";
   if (!data.options.tune) {
     slot.content = Absence{command, "no tune.json was given (--tune DIR)"};
-  } else if (!data.options.tune->contains("sweep")) {
+  } else if (!(data.options.tune->searched && data.options.tune->searched->sweep)) {
     slot.content = Absence{command, "the tune.json given was written without --sweep"};
   } else {
     try {

@@ -137,8 +137,8 @@ std::string HtmlTuneSection(const ReportContent& c) {
                "its table and Pareto figure here.</p>\n";
   }
   h += "<p>From " + Code(d.options.tune_dir + "/tune.json") + " (scenario " +
-       HtmlEscape(d.options.tune->value("scenario", std::string("?"))) + ", objective " +
-       HtmlEscape(d.options.tune->value("objective", std::string("?"))) +
+       HtmlEscape(d.options.tune->scenario) + ", objective " +
+       HtmlEscape(d.options.tune->objective) +
        "). The tuned gains were re-verified by <code>verify</code>, simulated with the Lyapunov monitor and attacked "
        "by a budgeted adversary; the numbers below are theirs, not the solve's (<a href=\"theory.md\">theory.md</a> "
        "§8.9). The Pareto figure is in <a href=\"#fig-pareto\">Figures</a>.</p>\n";

@@ -15,6 +15,7 @@
 #include "common/task_farm.hpp"
 #include "scenario/ablation.hpp"
 #include "scenario/scenario.hpp"
+#include "tuning/tune_report.hpp"
 #include "lyapunov/trajectory_monitor.hpp"
 
 namespace auvform {
@@ -33,7 +34,7 @@ struct ReportOptions {
   int adversary_max_iter{0};
   /// tune.json of `auvform tune --sweep N` (--tune DIR): the report's tuning section and its
   /// Pareto figure (docs/theory.md §8.9); empty: the section says how to make it.
-  std::optional<nlohmann::json> tune;
+  std::optional<tuning::TuneReport> tune;
   std::string tune_dir;  ///< DIR as given
   /// campaign.json of `auvform campaign` (--campaign DIR): the report's campaign section and
   /// its histograms (reports/report_campaign.hpp); empty: the section says how to make one.

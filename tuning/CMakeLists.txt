@@ -1,5 +1,5 @@
 # auvform tune (docs/theory.md §8.8, issue 16): gains the proof covers, by Ipopt with exact
 # derivatives, over the scenario layer; re-verified by the CLI (app/cmd_tune.cpp).
-add_library(auvform_tuning STATIC search.cpp tune.cpp)
+add_library(auvform_tuning STATIC search.cpp tune.cpp tune_pipeline.cpp tune_report.cpp)
 target_link_libraries(auvform_tuning PUBLIC auvform_scenario auvform_verification auvform_ipopt
                       PRIVATE ${auvform_nlopt})

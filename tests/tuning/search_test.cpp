@@ -16,6 +16,7 @@
 #include "scenario/scenario.hpp"
 #include "tests/common/cli_support.hpp"
 #include "tuning/search.hpp"
+#include "tuning/tune_report.hpp"
 
 namespace auvform {
 namespace tuning {
@@ -158,6 +159,10 @@ TEST_CASE("auvform tune --objective tracking --sweep writes the front, the figur
   INFO(r.out << r.err);
   REQUIRE(r.exit_code == 0);
   const nlohmann::json j = nlohmann::json::parse(test::ReadText(dir / "t/tune.json"));
+  // The file is the text of its typed form (tuning/tune_report.hpp).
+  CHECK(TuneReport::FromJson(nlohmann::ordered_json::parse(test::ReadText(dir / "t/tune.json"))).ToJson().dump(2) +
+            "\n" ==
+        test::ReadText(dir / "t/tune.json"));
   CHECK(j.at("objective") == "tracking");
   CHECK(j.at("search").at("weight").get<double>() == 0.0);
   REQUIRE(j.at("sweep").at("optima").size() == 3);

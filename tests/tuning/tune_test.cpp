@@ -16,6 +16,7 @@
 #include "scenario/scenario_error.hpp"
 #include "tests/common/cli_support.hpp"
 #include "tuning/tune.hpp"
+#include "tuning/tune_report.hpp"
 #include "verification/inputs.hpp"
 #include "verification/results.hpp"
 #include "verification/run.hpp"
@@ -27,6 +28,12 @@ namespace tune_test_file {
 using test::ReadText;
 
 using test::ReplaceFirst;
+
+/// tune.json as `tune` wrote it is the text of its typed form: FromJson then ToJson gives it back.
+void CheckTypedRoundTrip(const std::string& text) {
+  const TuneReport r = TuneReport::FromJson(nlohmann::ordered_json::parse(text));
+  CHECK(r.ToJson().dump(2) + "\n" == text);
+}
 
 /// scenarios/semi_global.yaml with ρ_M = 40 N (above d_F), torque limits 3000/1500/1500 and
 /// every design parameter frozen except k_p (range [1, 1000]).
@@ -142,6 +149,7 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   INFO(ok.out << ok.err);
   REQUIRE(ok.exit_code == 0);
   const nlohmann::json j = nlohmann::json::parse(test::ReadText(dir / "ok/tune.json"));
+  CheckTypedRoundTrip(test::ReadText(dir / "ok/tune.json"));
   CHECK(j.at("solve").at("feasible").get<bool>());
   CHECK(j.at("verify").at("certified_e_inf_m").is_number());
   CHECK(std::ifstream(dir / "ok/tuned.yaml").good());
@@ -154,6 +162,7 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   CHECK(no.out.find("no configuration found") != std::string::npos);
   CHECK_FALSE(std::ifstream(dir / "no/tuned.yaml").good());
   CHECK(nlohmann::json::parse(test::ReadText(dir / "no/tune.json")).at("tuned_yaml").is_null());
+  CheckTypedRoundTrip(test::ReadText(dir / "no/tune.json"));
   // The fitted ||W*||_F as a floor of W_M (--w-star-floor): no configuration under the
   // limits, and the argument names the W_M it needs.
   const test::CommandResult floor =
@@ -162,6 +171,7 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   CHECK(floor.exit_code == 0);
   CHECK(floor.out.find("no configuration found") != std::string::npos);
   const nlohmann::json f = nlohmann::json::parse(test::ReadText(dir / "floor/tune.json"));
+  CheckTypedRoundTrip(test::ReadText(dir / "floor/tune.json"));
   const double w_star = f.at("w_star_fitted_before").get<double>();
   CHECK(f.at("w_star_floor_in_solve").get<double>() == w_star);
   CHECK(w_star > 30.0);  // above the scenario's W_M: the floor binds
