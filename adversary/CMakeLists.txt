@@ -20,6 +20,3 @@ target_link_libraries(auvform_adversary
   PUBLIC auvform_adversary_config auvform_controller auvform_lyapunov auvform_ipopt
          nlohmann_json::nlohmann_json
   PRIVATE ${auvform_nlopt} auvform_adolc)
-# The one translation unit that runs the closed loop in ADOL-C's adouble; alone, so that its
-# Eigen::NumTraits<adouble> precedes every use.
-set_source_files_properties(reverse.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

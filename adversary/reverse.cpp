@@ -3,46 +3,22 @@
 //
 // The closed loop's templates run here in ADOL-C's adouble. Every elementary
 // function is taped as its linearisation at the current point
-// (common/math.hpp): the values are those of the double run bit for bit, so the
+// (adversary/adouble.hpp): the values are those of the double run bit for bit, so the
 // tape records the branches the double run took, and the sweep gives the
 // derivative of that branch — as forward AutoDiff does.
-#include <adolc/adouble.h>
 #include <adolc/interfaces.h>
 #include <adolc/taping.h>
-
-#include <Eigen/Core>
-
-namespace Eigen {
-/// adouble as an Eigen scalar (a real, signed, non-integer number that needs
-/// construction).
-template <>
-struct NumTraits<adouble> : NumTraits<double> {
-  using Real = adouble;
-  using NonInteger = adouble;
-  using Nested = adouble;
-  using Literal = adouble;
-  enum {
-    IsComplex = 0,
-    IsInteger = 0,
-    IsSigned = 1,
-    RequireInitialization = 1,
-    ReadCost = 1,
-    AddCost = 3,
-    MulCost = 3
-  };
-};
-}  // namespace Eigen
 
 #include <malloc.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "adversary/adouble.hpp"
 #include "adversary/problem-inl.hpp"
 #include "adversary/problem.hpp"
 #include "adversary/simulation.hpp"
@@ -50,7 +26,7 @@ struct NumTraits<adouble> : NumTraits<double> {
 #include "model/rk4.hpp"
 
 namespace auvform {
-namespace math {
+namespace adversary {
 
 namespace {
 /// f(x₀) + f'(x₀)(x − x₀) with x₀ = x's value: value f(x₀) exactly, derivative
@@ -62,14 +38,14 @@ namespace {
 }
 }  // namespace
 
-double Value(const ::adouble& x) { return x.getValue(); }
+double AdoubleMath::Value(const ::adouble& x) { return x.getValue(); }
 
-#define AUVFORM_MATH_DEFINE_ADOUBLE(NAME, DERIV) \
-  ::adouble NAME(const ::adouble& ax) {          \
-    const double x = ax.getValue();              \
-    const double f = NAME(x);                    \
-    (void)f;                                     \
-    return Linearised(ax, f, (DERIV));           \
+#define AUVFORM_MATH_DEFINE_ADOUBLE(NAME, DERIV)      \
+  ::adouble AdoubleMath::NAME(const ::adouble& ax) {  \
+    const double x = ax.getValue();                   \
+    const double f = math::NAME(x);                   \
+    (void)f;                                          \
+    return Linearised(ax, f, (DERIV));                \
   }
 AUVFORM_MATH_DIFFERENTIABLE(AUVFORM_MATH_DEFINE_ADOUBLE)
 AUVFORM_MATH_DEFINE_ADOUBLE(abs, x < 0 ? -1.0 : 1.0)
@@ -77,13 +53,9 @@ AUVFORM_MATH_DEFINE_ADOUBLE(Sigmoid, f*(1.0 - f))
 AUVFORM_MATH_DEFINE_ADOUBLE(LogCosh, std::tanh(x))
 #undef AUVFORM_MATH_DEFINE_ADOUBLE
 
-Tribool Greater(const ::adouble& a, const ::adouble& b) {
+Tribool AdoubleMath::Greater(const ::adouble& a, const ::adouble& b) {
   return ToTribool(a.getValue() > b.getValue());
 }
-
-}  // namespace math
-
-namespace adversary {
 
 namespace {
 

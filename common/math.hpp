@@ -14,8 +14,6 @@
 #include "common/arb_interval.hpp"
 #include "common/scalar.hpp"
 
-class adouble;  // ADOL-C (adolc/adouble.h), global namespace
-
 namespace auvform {
 namespace math {
 
@@ -30,7 +28,7 @@ struct IsInterval<ArbInterval> : std::true_type {};
 // ---- the differentiable elementary functions ------------------------------------------
 // X(NAME, DERIV) for each function of <cmath> the templates call, with its derivative
 // DERIV written in x and f = NAME(x): the one list both derivative scalars expand (forward
-// AutoDiff below, ADOL-C's adouble in adversary/reverse.cpp).
+// AutoDiff below; a taping scalar of a layer above through ScalarMath, further down).
 #define AUVFORM_MATH_DIFFERENTIABLE(X) \
   X(sin, std::cos(x))                   \
   X(cos, -std::sin(x))                  \
@@ -44,20 +42,6 @@ struct IsInterval<ArbInterval> : std::true_type {};
   X(sinh, std::cosh(x))                 \
   X(expm1, f + 1.0)                     \
   X(log1p, 1.0 / (1.0 + x))
-
-// ---- ADOL-C adouble (reverse mode): declared here, defined in adversary/reverse.cpp ------
-// Every elementary function is taped as its linearisation at the current point,
-// f(x₀) + f'(x₀)(x − x₀): the value is f(x₀) exactly (x − x₀ is 0), the same as for double,
-// and the derivative is f'(x₀). A tape is therefore valid only at the point it was recorded
-// at; the adversary retapes for every gradient, so it never re-evaluates one elsewhere.
-double Value(const ::adouble& x);
-#define AUVFORM_MATH_DECLARE_ADOUBLE(NAME, DERIV) ::adouble NAME(const ::adouble& x);
-AUVFORM_MATH_DIFFERENTIABLE(AUVFORM_MATH_DECLARE_ADOUBLE)
-AUVFORM_MATH_DECLARE_ADOUBLE(abs, -)
-AUVFORM_MATH_DECLARE_ADOUBLE(Sigmoid, -)
-AUVFORM_MATH_DECLARE_ADOUBLE(LogCosh, -)
-#undef AUVFORM_MATH_DECLARE_ADOUBLE
-Tribool Greater(const ::adouble& a, const ::adouble& b);
 
 // ---- value extraction --------------------------------------------------------------
 inline double Value(double x) { return x; }
@@ -131,6 +115,37 @@ I LogCosh(const I& x) {
 template <class D>
 PlainAutoDiff<D> LogCosh(const Eigen::AutoDiffScalar<D>& x) {
   return PlainAutoDiff<D>(LogCosh(x.value()), x.derivatives() * std::tanh(x.value()));
+}
+
+// ---- scalars of the layers above -----------------------------------------------------
+/// The extension point for a scalar this layer does not know. Its own layer specialises
+/// ScalarMath<S> (a partial specialisation may take a family of types, such as a scalar's
+/// expression types) with static members Value(x), Greater(a, b), abs, Sigmoid, LogCosh and
+/// one per function of AUVFORM_MATH_DIFFERENTIABLE (the adversary's reverse-mode taping
+/// scalar does so). The templates below hand math::tanh(x) and the others to it. They are
+/// resolved where a model template is instantiated for S, not where it is defined, so the
+/// extension's header may come after the models' (as in a unity batch). The primary
+/// template has no members: for the scalars above the templates drop out of overloading.
+template <class S, class Enable = void>
+struct ScalarMath {};
+
+template <class S>
+auto Value(const S& x) -> decltype(ScalarMath<S>::Value(x)) {
+  return ScalarMath<S>::Value(x);
+}
+#define AUVFORM_MATH_EXTENSION(NAME, DERIV)                         \
+  template <class S>                                                \
+  auto NAME(const S& x) -> decltype(ScalarMath<S>::NAME(x)) {       \
+    return ScalarMath<S>::NAME(x);                                  \
+  }
+AUVFORM_MATH_DIFFERENTIABLE(AUVFORM_MATH_EXTENSION)
+AUVFORM_MATH_EXTENSION(abs, -)
+AUVFORM_MATH_EXTENSION(Sigmoid, -)
+AUVFORM_MATH_EXTENSION(LogCosh, -)
+#undef AUVFORM_MATH_EXTENSION
+template <class S, class B>
+auto Greater(const S& a, const B& b) -> decltype(ScalarMath<S>::Greater(a, b)) {
+  return ScalarMath<S>::Greater(a, b);
 }
 
 // ---- comparisons and branches --------------------------------------------------------
