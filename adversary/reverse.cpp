@@ -9,8 +9,6 @@
 #include <adolc/interfaces.h>
 #include <adolc/taping.h>
 
-#include <malloc.h>
-
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -66,18 +64,6 @@ std::mutex& TapeLock() {
   return lock;
 }
 
-/// ADOL-C allocates a block's buffers afresh on every trace_on; served by mmap, each
-/// allocation faults its pages in again (a quarter of a gradient's time, measured). Keep
-/// large blocks in the heap instead, so freed buffers are reused.
-void KeepLargeBuffersInHeap() {
-  static const bool done = [] {
-    mallopt(M_MMAP_THRESHOLD, 512 * 1024 * 1024);
-    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
-    return true;
-  }();
-  (void)done;
-}
-
 constexpr short kTapeTag = 7;
 
 /// ADOL-C's counts per RK4 step of one vehicle — operations, locations, values
@@ -117,7 +103,6 @@ bool Fitted(const std::size_t counts[], const unsigned buffers[4], long vehicle_
 double AdversaryProblem::ReverseGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad,
                                          long checkpoint_steps, ReverseStats* stats) const {
   std::lock_guard<std::mutex> guard(TapeLock());
-  KeepLargeBuffersInHeap();
   const long total_steps = horizon_step_ - (cache_prefix_ ? cached_step_ : 0);
   const long every = checkpoint_steps > 0 ? checkpoint_steps : std::max(1L, total_steps);
   std::vector<Eigen::VectorXd> states;

@@ -14,6 +14,7 @@
 #include <chrono>
 
 #include "adversary/search.hpp"
+#include "common/heap.hpp"
 #include "scenario/scenario.hpp"
 
 namespace auvform {
@@ -121,4 +122,13 @@ BENCHMARK(BM_AdjointGradientWide)->Arg(0)->Arg(500)->Unit(benchmark::kMillisecon
 }  // namespace adversary
 }  // namespace auvform
 
-BENCHMARK_MAIN();
+// The allocator setting of the CLI (app/main.cpp, common/heap.hpp), so that the reverse-mode
+// figures are those of `auvform adversary`.
+int main(int argc, char** argv) {
+  auvform::KeepLargeBuffersInHeap();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
