@@ -10,6 +10,7 @@
 #include <adolc/taping.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
@@ -66,32 +67,42 @@ std::mutex& TapeLock() {
 
 constexpr short kTapeTag = 7;
 
-/// ADOL-C's counts per RK4 step of one vehicle — operations, locations, values
-/// and Taylor entries — as largest seen so far in this process (a first guess
-/// before the first tape). A block's buffers are sized from them so that its
-/// tape stays in memory: ADOL-C writes what does not fit to tape files in the
-/// working directory.
+/// ADOL-C's counts per RK4 step of one vehicle: operations, locations, values and Taylor
+/// entries.
 struct PerStepCounts {
-  double operations{40000.0}, locations{120000.0}, values{40000.0}, taylors{40000.0};
+  double operations{0.0}, locations{0.0}, values{0.0}, taylors{0.0};
 };
-PerStepCounts& Counts() {
-  static PerStepCounts counts;
-  return counts;
-}
 
+/// ADOL-C writes what does not fit a tape's buffers to tape files in the working directory.
+/// So that it never does, a gradient first tapes one step alone (the probe) in buffers
+/// kProbeHeadroom times this first guess, and sizes its blocks' buffers from the probe's
+/// counts. The default scenario needs about 26k operations, 62k locations, 0.5k values and
+/// 27k Taylor entries per vehicle-step: the probe fits up to a law some 25 times larger.
+constexpr PerStepCounts kFirstGuess{40000.0, 120000.0, 40000.0, 40000.0};
+constexpr double kProbeHeadroom = 16.0;
+
+/// Entries for `vehicle_steps` vehicle-steps of `per_step` each, with a margin for the steps
+/// that take other branches than those measured.
 unsigned BufferSize(double per_step, long vehicle_steps) {
   const double want = per_step * static_cast<double>(vehicle_steps) * 1.25 + 65536.0;
   return static_cast<unsigned>(std::min(want, 4.0e9));
 }
 
-/// Folds a tape's counts into Counts(); true when the tape fitted its buffers.
-bool Fitted(const std::size_t counts[], const unsigned buffers[4], long vehicle_steps) {
-  PerStepCounts& c = Counts();
+/// Buffers for `vehicle_steps` vehicle-steps of `c`.
+std::array<unsigned, 4> Buffers(const PerStepCounts& c, long vehicle_steps) {
+  return {BufferSize(c.operations, vehicle_steps), BufferSize(c.locations, vehicle_steps),
+          BufferSize(c.values, vehicle_steps), BufferSize(c.taylors, vehicle_steps)};
+}
+
+/// Folds a tape of `vehicle_steps` vehicle-steps into *c (the largest per vehicle-step);
+/// true when the tape fitted its buffers, in memory.
+bool Fitted(const std::size_t counts[], const std::array<unsigned, 4>& buffers,
+            long vehicle_steps, PerStepCounts* c) {
   const double n = static_cast<double>(std::max(1L, vehicle_steps));
-  c.operations = std::max(c.operations, static_cast<double>(counts[NUM_OPERATIONS]) / n);
-  c.locations = std::max(c.locations, static_cast<double>(counts[NUM_LOCATIONS]) / n);
-  c.values = std::max(c.values, static_cast<double>(counts[NUM_VALUES]) / n);
-  c.taylors = std::max(c.taylors, static_cast<double>(counts[TAY_STACK_SIZE]) / n);
+  c->operations = std::max(c->operations, static_cast<double>(counts[NUM_OPERATIONS]) / n);
+  c->locations = std::max(c->locations, static_cast<double>(counts[NUM_LOCATIONS]) / n);
+  c->values = std::max(c->values, static_cast<double>(counts[NUM_VALUES]) / n);
+  c->taylors = std::max(c->taylors, static_cast<double>(counts[TAY_STACK_SIZE]) / n);
   return counts[NUM_OPERATIONS] <= buffers[0] && counts[NUM_LOCATIONS] <= buffers[1] &&
          counts[NUM_VALUES] <= buffers[2] && counts[TAY_STACK_SIZE] <= buffers[3] &&
          counts[OP_FILE_ACCESS] == 0 && counts[LOC_FILE_ACCESS] == 0 &&
@@ -123,75 +134,93 @@ double AdversaryProblem::ReverseGradient(const Eigen::VectorXd& p, Eigen::Vector
   ReverseStats s;
   s.steps_per_block = every;
   const long blocks = static_cast<long>(states.size());
+  const long vehicles = static_cast<long>(fleet_.size());
+  std::size_t counts[STAT_SIZE];
+  // Tapes steps first..last from the stored state of block b (from y(0) for the first block
+  // of a run that starts at step 0) in `buffers`, with ADOL-C's counts in `counts`.
+  auto tape = [&](long b, long first, long last, const std::array<unsigned, 4>& buffers) {
+    const bool from_zero = b == 0 && !cache_prefix_;
+    trace_on(kTapeTag, 1, buffers[0], buffers[1], buffers[2], buffers[3]);
+    {
+      VecX<adouble> pa(np);
+      for (int j = 0; j < np; ++j) pa[j] <<= p[j];
+      VecX<adouble> y(ns);
+      if (from_zero) {
+        long first_step = 0;
+        y = StartState<adouble>(shape, pa, false, &first_step);
+      } else {
+        const Eigen::VectorXd& start = states[static_cast<std::size_t>(b)];
+        for (int k = 0; k < ns; ++k) y[k] <<= start[k];
+      }
+      const AdversarialSystem<adouble> sys(fleet_, controller, MakeSource<adouble>(pa, false));
+      WindowObjective<adouble> objective(config_.objective, config_.peak_exponent,
+                                         window_first_step_, horizon_step_, integrator_.dt);
+      objective.FixScale(scale);
+      VecX<adouble> k[4], tmp(ns);
+      for (auto& ki : k) ki.resize(ns);
+      for (long n = first;; ++n) {
+        const double t = static_cast<double>(n) * integrator_.dt;
+        // E(t_last) belongs to the next block, except at the end of the run.
+        if (objective.InWindow(n) && (n < last || last == horizon_step_)) {
+          if (objective.PerVehicle()) {
+            for (const adouble& e2 : CalcSquaredVehicleErrors(sys, t, y))
+              objective.AddVehicle(n, e2);
+          } else {
+            objective.Add(n, CalcSquaredFormationError(sys, t, y));
+          }
+        }
+        if (n == last) break;
+        Rk4Step(sys, t, integrator_.dt, &y, k, &tmp);
+        PostStepAll(sys.controller(), sys.layout(), &y);
+      }
+      double sink = 0.0;
+      for (int j = 0; j < ns; ++j) y[j] >>= sink;
+      adouble block_sum = objective.Sum();
+      block_sum >>= sink;
+    }
+    trace_off();
+    tapestats(kTapeTag, counts);
+  };
+  // A tape that outgrew its buffers was written to files by ADOL-C: removed with the tape,
+  // and the gradient fails (the probe's headroom is there so that none does; kFirstGuess).
+  auto did_not_fit = [&](long first, long last) {
+    removeTape(kTapeTag, ADOLC_REMOVE_COMPLETELY);
+    return std::runtime_error("adversary: the reverse-mode tape of steps " +
+                              std::to_string(first) + ".." + std::to_string(last) +
+                              " outgrew its memory buffers (a control law far larger than"
+                              " the reverse mode's first guess)");
+  };
+  PerStepCounts per_step;  // the largest per RK4 step of one vehicle in this gradient
+  {
+    // The probe: the last block's first step alone, in buffers for kProbeHeadroom times
+    // the first guess. (Outside the objective's window it misses the objective's few
+    // entries a step, which BufferSize's margin holds.)
+    const long first = n0 + (blocks - 1) * every, last = std::min(first + 1, horizon_step_);
+    const PerStepCounts guess{kFirstGuess.operations * kProbeHeadroom,
+                              kFirstGuess.locations * kProbeHeadroom,
+                              kFirstGuess.values * kProbeHeadroom,
+                              kFirstGuess.taylors * kProbeHeadroom};
+    const std::array<unsigned, 4> buffers = Buffers(guess, (last - first + 1) * vehicles);
+    tape(blocks - 1, first, last, buffers);
+    if (!Fitted(counts, buffers, std::max(1L, last - first) * vehicles, &per_step)) {
+      throw did_not_fit(first, last);
+    }
+  }
   for (long b = blocks - 1; b >= 0; --b) {
     const long first = n0 + b * every;
     const long last = std::min(first + every, horizon_step_);
     const bool from_zero = b == 0 && !cache_prefix_;  // y(0) depends on the offsets in p
-    const long vehicle_steps = (last - first + 1) * static_cast<long>(fleet_.size());
-    for (int attempt = 0;; ++attempt) {
-      const PerStepCounts& c = Counts();
-      unsigned buffers[4] = {
-          BufferSize(c.operations, vehicle_steps), BufferSize(c.locations, vehicle_steps),
-          BufferSize(c.values, vehicle_steps), BufferSize(c.taylors, vehicle_steps)};
-      trace_on(kTapeTag, 1, buffers[0], buffers[1], buffers[2], buffers[3]);
-      {
-        VecX<adouble> pa(np);
-        for (int j = 0; j < np; ++j) pa[j] <<= p[j];
-        VecX<adouble> y(ns);
-        if (from_zero) {
-          long first_step = 0;
-          y = StartState<adouble>(shape, pa, false, &first_step);
-        } else {
-          const Eigen::VectorXd& start = states[static_cast<std::size_t>(b)];
-          for (int k = 0; k < ns; ++k) y[k] <<= start[k];
-        }
-        const AdversarialSystem<adouble> sys(fleet_, controller, MakeSource<adouble>(pa, false));
-        WindowObjective<adouble> objective(config_.objective, config_.peak_exponent,
-                                           window_first_step_, horizon_step_, integrator_.dt);
-        objective.FixScale(scale);
-        VecX<adouble> k[4], tmp(ns);
-        for (auto& ki : k) ki.resize(ns);
-        for (long n = first;; ++n) {
-          const double t = static_cast<double>(n) * integrator_.dt;
-          // E(t_last) belongs to the next block, except at the end of the run.
-          if (objective.InWindow(n) && (n < last || last == horizon_step_)) {
-            if (objective.PerVehicle()) {
-              for (const adouble& e2 : CalcSquaredVehicleErrors(sys, t, y))
-                objective.AddVehicle(n, e2);
-            } else {
-              objective.Add(n, CalcSquaredFormationError(sys, t, y));
-            }
-          }
-          if (n == last) break;
-          Rk4Step(sys, t, integrator_.dt, &y, k, &tmp);
-          PostStepAll(sys.controller(), sys.layout(), &y);
-        }
-        double sink = 0.0;
-        for (int j = 0; j < ns; ++j) y[j] >>= sink;
-        adouble block_sum = objective.Sum();
-        block_sum >>= sink;
-      }
-      trace_off();
-      std::size_t counts[STAT_SIZE];
-      tapestats(kTapeTag, counts);
-      if (!Fitted(counts, buffers, vehicle_steps)) {
-        // Spilled to tape files: remove them and record the block again in
-        // larger buffers.
-        removeTape(kTapeTag, ADOLC_REMOVE_COMPLETELY);
-        std::remove(("ADOLC-Taylors_" + std::to_string(kTapeTag) + ".tap").c_str());
-        if (attempt < 2) continue;
-        throw std::runtime_error("adversary: the reverse-mode tape of steps " +
-                                 std::to_string(first) + ".." + std::to_string(last) +
-                                 " does not fit in memory buffers");
-      }
-      s.max_tape_operations =
-          std::max(s.max_tape_operations, static_cast<long>(counts[NUM_OPERATIONS]));
-      s.tape_memory_mb =
-          std::max(s.tape_memory_mb, (static_cast<double>(buffers[0]) + 4.0 * buffers[1] +
-                                      8.0 * buffers[2] + 8.0 * buffers[3]) /
-                                         (1024.0 * 1024.0));
-      break;
+    const std::array<unsigned, 4> buffers = Buffers(per_step, (last - first + 1) * vehicles);
+    tape(b, first, last, buffers);
+    if (!Fitted(counts, buffers, std::max(1L, last - first) * vehicles, &per_step)) {
+      throw did_not_fit(first, last);
     }
+    s.max_tape_operations =
+        std::max(s.max_tape_operations, static_cast<long>(counts[NUM_OPERATIONS]));
+    s.tape_memory_mb =
+        std::max(s.tape_memory_mb, (static_cast<double>(buffers[0]) + 4.0 * buffers[1] +
+                                    8.0 * buffers[2] + 8.0 * buffers[3]) /
+                                       (1024.0 * 1024.0));
     for (int j = 0; j < ns; ++j) weights[static_cast<std::size_t>(j)] = lambda[j];
     weights[static_cast<std::size_t>(ns)] = sum_weight;
     const int inputs = from_zero ? np : np + ns;
