@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/scalar.hpp"
 #include "controller/transformation.hpp"
 #include "lyapunov/second_order.hpp"
 #include "adversary/problem-inl.hpp"
@@ -367,8 +368,9 @@ double AdversaryProblem::ChannelValue(const Eigen::VectorXd& p, int c, double t)
   return signal.Eval(t - config_.start);
 }
 
-template double AdversaryProblem::Evaluate<double>(const VecX<double>&) const;
-template AutoDiff AdversaryProblem::Evaluate<AutoDiff>(const VecX<AutoDiff>&) const;
+#define AUVFORM_INSTANTIATE_EVALUATE(T) template T AdversaryProblem::Evaluate<T>(const VecX<T>&) const;
+AUVFORM_FOR_EACH_POINT_SCALAR(AUVFORM_INSTANTIATE_EVALUATE)
+#undef AUVFORM_INSTANTIATE_EVALUATE
 
 }  // namespace adversary
 }  // namespace auvform

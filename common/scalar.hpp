@@ -1,14 +1,25 @@
 #pragma once
 /// @file
-/// The scalar registry: the only header that names the concrete scalar types.
-/// Every model, controller and Lyapunov function is a template over `T` and is
-/// instantiated for the types listed here (STYLE.md, "One model, three scalars").
+/// The scalar registry: the only header of this layer that names the concrete scalar types.
+/// Every model, controller and Lyapunov function is a template over `T`; every explicit
+/// instantiation in the tree names its scalars through the lists below, one per role:
+///
+///   double       the simulation, the objective and the bounds' plain values
+///   Interval     the rigorous enclosures (Boost.Interval, outward rounding; theory §9)
+///   ArbInterval  the checker's second arithmetic (Arb balls; common/arb_interval.hpp)
+///   AutoDiff     forward-mode derivatives (the adversary's gradients, the tests' Jacobians)
+///
+/// One more scalar lives in a layer above: the taping scalar of the adversary's reverse mode,
+/// which runs the closed loop in the one translation unit that tapes (instantiated there
+/// implicitly) and extends the math shim for itself (common/math.hpp, ScalarMath). Expression
+/// types of the derivative scalars reach the math shim too and are evaluated there.
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
 #include <tuple>
 
+#include "common/arb_interval.hpp"
 #include "common/interval.hpp"
 
 namespace auvform {
@@ -19,14 +30,31 @@ inline constexpr int kAutoDiffChunk = 8;
 
 using AutoDiff = Eigen::AutoDiffScalar<Eigen::Matrix<double, kAutoDiffChunk, 1>>;
 
-/// The scalars every templated model is instantiated for.
+/// The closed loop's scalars (model, controller, adversary): the plain run, its rigorous
+/// enclosure and its forward derivative; the plant and the law are instantiated for these.
 using AllScalars = std::tuple<double, Interval, AutoDiff>;
 
-/// Instantiate `MACRO(T)` once per registered scalar; used in the .cpp files so the slow
-/// interval and autodiff code compiles once.
+/// Instantiate `MACRO(T)` once per scalar of the closed loop (AllScalars); used in the .cpp
+/// files so the slow interval and autodiff code compiles once.
 #define AUVFORM_FOR_EACH_SCALAR(MACRO) \
   MACRO(double)                        \
   MACRO(::auvform::Interval)           \
+  MACRO(::auvform::AutoDiff)
+
+/// Both interval arithmetics: the checker's enclosures (verification/attitude.hpp).
+#define AUVFORM_FOR_EACH_INTERVAL(MACRO) \
+  MACRO(::auvform::Interval)             \
+  MACRO(::auvform::ArbInterval)
+
+/// The closed-form bounds (lyapunov/bounds.hpp): plain values and both enclosures.
+#define AUVFORM_FOR_EACH_BOUND_SCALAR(MACRO) \
+  MACRO(double)                              \
+  AUVFORM_FOR_EACH_INTERVAL(MACRO)
+
+/// A point evaluation and its forward derivative (the adversary's objective J(p); its
+/// reverse mode is instantiated implicitly where it tapes).
+#define AUVFORM_FOR_EACH_POINT_SCALAR(MACRO) \
+  MACRO(double)                              \
   MACRO(::auvform::AutoDiff)
 
 }  // namespace auvform

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/math.hpp"
+#include "common/scalar.hpp"
 
 namespace auvform {
 namespace lyapunov {
@@ -268,10 +269,8 @@ SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel(const BoundInputs<T>& in, const 
                                                        const T&);                          \
   template SemiGlobalBounds<T> CalcSemiGlobalBoundsAtLevel<T>(const BoundInputs<T>&, const T&, \
                                                               const T&, double);
-AUVFORM_INSTANTIATE_BOUNDS(double)
-AUVFORM_INSTANTIATE_BOUNDS(Interval)
-// The checker's second arithmetic: the O1.sector_e constant β(ē) and O4's numbers.
-AUVFORM_INSTANTIATE_BOUNDS(ArbInterval)
+// ArbInterval, the checker's second arithmetic: the O1.sector_e constant β(ē) and O4's numbers.
+AUVFORM_FOR_EACH_BOUND_SCALAR(AUVFORM_INSTANTIATE_BOUNDS)
 #undef AUVFORM_INSTANTIATE_BOUNDS
 
 }  // namespace lyapunov

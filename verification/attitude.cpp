@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/scalar.hpp"
+
 namespace auvform {
 namespace verification {
 namespace {
@@ -65,12 +67,11 @@ I EncloseTorqueBound(const std::vector<I>& b, int k, double L, const Vec3<I>& w,
   return smooth + rest + n * norm;
 }
 
-template Mat3<Interval> EncloseGram<Interval>(const std::vector<Interval>&);
-template Mat3<ArbInterval> EncloseGram<ArbInterval>(const std::vector<ArbInterval>&);
-template Interval EncloseTorqueBound<Interval>(const std::vector<Interval>&, int, double,
-                                               const Vec3<Interval>&, const Interval&);
-template ArbInterval EncloseTorqueBound<ArbInterval>(const std::vector<ArbInterval>&, int, double,
-                                                     const Vec3<ArbInterval>&, const ArbInterval&);
+#define AUVFORM_INSTANTIATE_ATTITUDE(I)                                                    \
+  template Mat3<I> EncloseGram<I>(const std::vector<I>&);                                 \
+  template I EncloseTorqueBound<I>(const std::vector<I>&, int, double, const Vec3<I>&, const I&);
+AUVFORM_FOR_EACH_INTERVAL(AUVFORM_INSTANTIATE_ATTITUDE)
+#undef AUVFORM_INSTANTIATE_ATTITUDE
 
 int TorqueSplitDimension(const Box& b, int k, double L, const Vec3<Interval>& w) {
   const Vec3<Interval> col_th = JacobianColumn(CalcRotationT1DTheta(b[0], b[1]), k, L);
