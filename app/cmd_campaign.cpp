@@ -80,7 +80,7 @@ int RunOneSample(const campaign::CampaignConfig& c, const CampaignArgs& args) {
 }
 
 int Campaign(const CampaignArgs& args) {
-  const mpi::Session session;
+  mpi::Session session;
   const int size = session.size();
   const campaign::CampaignConfig c = campaign::LoadCampaignFile(args.file);
   if (args.sample >= 0) {
@@ -94,7 +94,7 @@ int Campaign(const CampaignArgs& args) {
     throw UsageError(e.what());
   }
   if (session.worker()) {  // a worker: no files, no output
-    campaign::mpi::ServeWorker(c);
+    campaign::mpi::ServeWorker(c, session);
     return kExitOk;
   }
   double start = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -109,7 +109,7 @@ int Campaign(const CampaignArgs& args) {
   std::fprintf(stderr, ", %d rank%s\n", size, size == 1 ? "" : "s");
   campaign::RunOutcome o;
   try {
-    o = campaign::RunCampaign(c, settings, size > 1 ? campaign::mpi::MasterExecutor(c) : campaign::Executor{},
+    o = campaign::RunCampaign(c, settings, size > 1 ? campaign::mpi::MasterExecutor(c, session) : campaign::Executor{},
                               size);
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const Interrupted*>(&e) != nullptr) throw;

@@ -48,7 +48,7 @@ nlohmann::json ReadRunJson(const std::string& flag, const std::string& dir, cons
 int Report(const ReportArgs& args) {
   // Under mpirun rank 0 writes the report; the other ranks serve the vehicle groups of its
   // verification stage (common/task_farm.hpp) and write nothing.
-  const mpi::Session session;
+  mpi::Session session;
   const Scenario sc = LoadScenarioArgument(args.scenario, std::nullopt);
   if (sc.controller != ControllerKind::kFormation) {
     throw UsageError("report needs a formation scenario; " + sc.display_path + " uses controller open_loop");
@@ -57,12 +57,12 @@ int Report(const ReportArgs& args) {
     const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
     verification::VerifyOptions verify;
     verify.budget_seconds = report::MakeReportOptions(args.scenario, args.out, args.quick).verify_budget;
-    mpi::ServeTasks(verification::VerifyTask(inputs, verify));
+    session.ServeTasks(verification::VerifyTask(inputs, verify));
     return kExitOk;
   }
   { report::StagingDirectory probe(args.out); }  // an unwritable target fails now, not after the run
   report::ReportOptions options = report::MakeReportOptions(args.scenario, args.out, args.quick);
-  options.verify_map = mpi::FarmMap();
+  options.verify_map = session.FarmMap();
   if (!args.tune_dir.empty()) {
     options.tune = ReadRunJson("--tune", args.tune_dir, "tune.json", "objective", "auvform tune", "--sweep N --out");
     options.tune_dir = args.tune_dir;

@@ -85,7 +85,7 @@ void PrintFigures(const verification::VerifyResult& result) {
 int Verify(const VerifyArgs& args) {
   // Under mpirun every rank reads the scenario; rank 0 hands the vehicle groups out and
   // writes the certificate, the others serve groups (common/task_farm.hpp).
-  const mpi::Session session;
+  mpi::Session session;
   const Scenario sc = LoadScenarioArgument(args.scenario, std::nullopt);
   if (sc.controller != ControllerKind::kFormation) {
     throw UsageError("verify needs a formation scenario; " + sc.display_path + " uses controller open_loop");
@@ -96,10 +96,10 @@ int Verify(const VerifyArgs& args) {
   options.budget_seconds = args.budget;
   options.threads = args.threads;
   if (session.worker()) {
-    mpi::ServeTasks(verification::VerifyTask(inputs, options));
+    session.ServeTasks(verification::VerifyTask(inputs, options));
     return kExitOk;
   }
-  options.map = mpi::FarmMap();
+  options.map = session.FarmMap();
   const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
   verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(), sc.text};
   const std::string path = args.out + "/certificate.json";

@@ -7,15 +7,17 @@
 /// SampleResult JSON line.
 
 #include "campaign/campaign.hpp"
+#include "common/task_farm.hpp"
 
 namespace auvform {
 namespace campaign {
 namespace mpi {
 
-/// Rank 0's executor over the ranks of the MPI session (common/task_farm.hpp).
-Executor MasterExecutor(const CampaignConfig& config);
+/// Rank 0's executor over the ranks of the MPI session (common/task_farm.hpp); it refers
+/// to `config` and `session`, which must outlive it.
+Executor MasterExecutor(const CampaignConfig& config, auvform::mpi::Session& session);
 /// Ranks > 0: runs the samples rank 0 sends until it says stop.
-void ServeWorker(const CampaignConfig& config);
+void ServeWorker(const CampaignConfig& config, const auvform::mpi::Session& session);
 
 }  // namespace mpi
 }  // namespace campaign

@@ -39,20 +39,27 @@ namespace {
 constexpr int kTagWork = 2;    // rank 0 → worker: task k (−1: stop)
 constexpr int kTagResult = 3;  // worker → rank 0: 'R' + result, 'I' (interrupted) or 'E' + error
 
-bool g_started = false;
-bool g_farmed = false;  // rank 0 has run its farm: every worker was told to stop
-
 void SendTask(int k, int rank) { MPI_Send(&k, 1, MPI_INT, rank, kTagWork, MPI_COMM_WORLD); }
+
+/// MPI's own state, not a copy of it: initialised and not yet finalised.
+bool Running() {
+  int initialised = 0, finalised = 0;
+  MPI_Initialized(&initialised);
+  MPI_Finalized(&finalised);
+  return initialised != 0 && finalised == 0;
+}
 
 }  // namespace
 
-int Init() {
+Session::Session() {
   const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMI_SIZE") != nullptr;
-  if (!launched || g_started) return Size();
+  int initialised = 0;
+  MPI_Initialized(&initialised);
+  if (!launched || initialised != 0) return;
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-  g_started = true;
-  const int size = Size(), rank = Rank();
+  initialised_ = true;
+  const int size = this->size(), rank = this->rank();
   // Every rank must see its own number: if the binary bound MPI to the placeholder
   // functions of a sequential library (MUMPS's libmpiseq), the ranks would all be 0.
   int sum = 0;
@@ -62,38 +69,36 @@ int Init() {
                              " processes do not add up (the binary's MPI calls do not reach Open MPI; "
                              "see app/CMakeLists.txt on the link order)");
   }
-  return size;
 }
 
-int Rank() {
-  if (!g_started) return 0;
+int Session::rank() const {
+  if (!Running()) return 0;
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   return rank;
 }
 
-int Size() {
-  if (!g_started) return 1;
+int Session::size() const {
+  if (!Running()) return 1;
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   return size;
 }
 
-void Finalize() {
-  if (!g_started) return;
-  if (Rank() == 0 && !g_farmed) {
-    for (int w = 1; w < Size(); ++w) SendTask(-1, w);
+Session::~Session() {
+  if (!initialised_ || !Running()) return;
+  if (rank() == 0 && !farmed_) {
+    for (int w = 1; w < size(); ++w) SendTask(-1, w);
   }
-  g_farmed = true;
+  farmed_ = true;
   MPI_Finalize();
-  g_started = false;
 }
 
-bool FarmTasks(const std::vector<int>& tasks, const Task& run,
-               const std::function<void(int, const std::string&)>& record) {
-  if (!g_started || Size() == 1) return RunHere(tasks, run, record);
-  if (g_farmed) throw std::logic_error("mpi::FarmTasks: one farm per process (the workers have stopped)");
-  g_farmed = true;
+bool Session::FarmTasks(const std::vector<int>& tasks, const Task& run,
+                        const std::function<void(int, const std::string&)>& record) {
+  if (size() == 1) return RunHere(tasks, run, record);
+  if (farmed_) throw std::logic_error("mpi::Session::FarmTasks: one farm per session (the workers have stopped)");
+  farmed_ = true;
   std::mutex mutex;
   std::deque<int> queue(tasks.begin(), tasks.end());
   std::deque<std::pair<int, std::string>> local_results;
@@ -110,7 +115,7 @@ bool FarmTasks(const std::vector<int>& tasks, const Task& run,
     std::lock_guard<std::mutex> lock(mutex);
     queue.clear();
   };
-  const int size = Size();
+  const int size = this->size();
   std::vector<int> in_flight(static_cast<std::size_t>(size), -1);
   int busy = 0;
   for (int w = 1; w < size; ++w) {
@@ -197,7 +202,7 @@ bool FarmTasks(const std::vector<int>& tasks, const Task& run,
   return recorded == static_cast<int>(tasks.size());
 }
 
-void ServeTasks(const Task& run) {
+void Session::ServeTasks(const Task& run) const {
   for (;;) {
     int flag = 0;
     while (MPI_Iprobe(0, kTagWork, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE), !flag) {
@@ -220,21 +225,21 @@ void ServeTasks(const Task& run) {
 
 #else
 
-int Init() { return 1; }
-int Rank() { return 0; }
-int Size() { return 1; }
-void Finalize() {}
-bool FarmTasks(const std::vector<int>& tasks, const Task& run,
-               const std::function<void(int, const std::string&)>& record) {
+Session::Session() {}
+Session::~Session() {}
+int Session::rank() const { return 0; }
+int Session::size() const { return 1; }
+bool Session::FarmTasks(const std::vector<int>& tasks, const Task& run,
+                        const std::function<void(int, const std::string&)>& record) {
   return RunHere(tasks, run, record);
 }
-void ServeTasks(const Task&) {}
+void Session::ServeTasks(const Task&) const {}
 
 #endif
 
-TaskMap FarmMap() {
-  if (Size() <= 1 || Rank() != 0) return {};
-  return [](int count, const Task& run) {
+TaskMap Session::FarmMap() {
+  if (size() <= 1 || rank() != 0) return {};
+  return [this](int count, const Task& run) {
     std::vector<std::string> out(static_cast<std::size_t>(count));
     std::vector<int> tasks(static_cast<std::size_t>(count));
     for (int k = 0; k < count; ++k) tasks[static_cast<std::size_t>(k)] = k;

@@ -40,7 +40,7 @@ struct ReportOptions {
   std::optional<nlohmann::json> campaign;
   std::string campaign_dir;  ///< DIR as given
   /// How the verification stage runs its tasks (verification::VerifyOptions::map): empty in
-  /// one process, mpi::FarmMap() under mpirun.
+  /// one process, mpi::Session::FarmMap() under mpirun.
   mpi::TaskMap verify_map;
 };
 

@@ -20,8 +20,8 @@ struct VerifyOptions {
   /// Worker threads of each branch-and-bound search.
   int threads{2};
   /// How the tasks run: task 0 is O1's general lemmas, task g + 1 vehicle group g. Empty:
-  /// one after the other in this process. Under mpirun the CLI gives mpi::FarmMap(), which
-  /// hands tasks to ranks; every rank serves VerifyTask. The certificate is the same
+  /// one after the other in this process. Under mpirun the CLI gives its session's
+  /// mpi::Session::FarmMap(), which hands tasks to ranks; every rank serves VerifyTask. The certificate is the same
   /// either way (the verdicts of a search do not depend on who runs it, only a budget that
   /// runs out does).
   mpi::TaskMap map;
