@@ -56,18 +56,24 @@ if(AUVFORM_BUILD_FUZZERS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_flags.cmake)  # coverage + sanitizers on every project target
 endif()
 
-# One precompiled header for the whole tree (off for the fuzz tree, whose per-target clang
-# flags make a shared PCH brittle): the standard, Eigen, Boost.Interval and nlohmann-json
-# headers that nearly every translation unit includes. Only third-party headers: a change
-# to a project header never rebuilds it.
+# Precompiled headers (off for the fuzz tree, whose per-target clang flags make a shared PCH
+# brittle): the standard, Eigen and Boost.Interval headers that nearly every translation unit
+# includes, and a second one with nlohmann-json on top. Only third-party headers: a change to
+# a project header never rebuilds them. They add no dependency: each is reused only by the
+# targets that already link its libraries (below, after every target is defined).
 if(AUVFORM_PCH AND NOT AUVFORM_BUILD_FUZZERS)
-  add_library(auvform_pch OBJECT common/pch.cpp)
-  target_link_libraries(auvform_pch PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
-  set(AUVFORM_PCH_HEADERS
+  set(AUVFORM_PCH_STD_HEADERS
     <algorithm> <array> <chrono> <cmath> <cstdint> <cstdio> <functional> <limits> <memory>
-    <optional> <sstream> <stdexcept> <string> <utility> <vector>
-    <Eigen/Core> <unsupported/Eigen/AutoDiff> <boost/numeric/interval.hpp> <nlohmann/json.hpp>)
-  target_precompile_headers(auvform_pch PRIVATE ${AUVFORM_PCH_HEADERS})
+    <optional> <sstream> <stdexcept> <string> <utility> <vector>)
+  set(AUVFORM_PCH_NUMERIC_HEADERS ${AUVFORM_PCH_STD_HEADERS}
+    <Eigen/Core> <unsupported/Eigen/AutoDiff> <boost/numeric/interval.hpp>)
+  set(AUVFORM_PCH_HEADERS ${AUVFORM_PCH_NUMERIC_HEADERS} <nlohmann/json.hpp>)
+  add_library(auvform_pch OBJECT common/pch.cpp)
+  target_link_libraries(auvform_pch PRIVATE Eigen3::Eigen Boost::boost)
+  target_precompile_headers(auvform_pch PRIVATE ${AUVFORM_PCH_NUMERIC_HEADERS})
+  add_library(auvform_pch_json OBJECT common/pch.cpp)
+  target_link_libraries(auvform_pch_json PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
+  target_precompile_headers(auvform_pch_json PRIVATE ${AUVFORM_PCH_HEADERS})
 endif()
 
 # The layers, bottom up; each folder only includes the ones before it
@@ -97,8 +103,11 @@ if(AUVFORM_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
-# Every compiled project target reuses the precompiled header, except those that must see
-# their own macros before Eigen (the no-allocation test defines EIGEN_RUNTIME_NO_MALLOC).
+# A compiled project target reuses the precompiled header whose libraries it links (directly
+# or through the public dependencies of what it links), so the header hides no missing
+# dependency: -DAUVFORM_PCH=OFF builds the same tree. Not reused by the targets that must see
+# their own macros before Eigen (the no-allocation test defines EIGEN_RUNTIME_NO_MALLOC) and
+# the CLI, which has its own header with CLI11 on top (app/CMakeLists.txt).
 function(auvform_collect_targets dir out)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
   get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
@@ -108,18 +117,46 @@ function(auvform_collect_targets dir out)
   endforeach()
   set(${out} ${targets} PARENT_SCOPE)
 endfunction()
+# The libraries target t links: its own LINK_LIBRARIES and, transitively, the
+# INTERFACE_LINK_LIBRARIES of each (a private dependency, $<LINK_ONLY:...>, passes no headers on).
+function(auvform_link_closure t out)
+  get_target_property(queue ${t} LINK_LIBRARIES)
+  if(NOT queue)
+    set(queue "")
+  endif()
+  set(seen "")
+  while(queue)
+    list(POP_FRONT queue lib)
+    if(lib IN_LIST seen OR lib MATCHES "^\\$<")
+      continue()
+    endif()
+    list(APPEND seen ${lib})
+    if(TARGET ${lib})
+      get_target_property(next ${lib} INTERFACE_LINK_LIBRARIES)
+      if(next)
+        list(APPEND queue ${next})
+      endif()
+    endif()
+  endwhile()
+  set(${out} ${seen} PARENT_SCOPE)
+endfunction()
 if(TARGET auvform_pch)
   auvform_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} all_targets)
   foreach(t ${all_targets})
     get_target_property(type ${t} TYPE)
-    # The CLI has its own header with CLI11 on top (app/CMakeLists.txt).
-    if(t STREQUAL auvform_pch OR t STREQUAL controller_no_malloc_test OR t STREQUAL auvform)
+    if(t MATCHES "^auvform_pch" OR t STREQUAL controller_no_malloc_test OR t STREQUAL auvform)
       continue()
     endif()
-    if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
-      # The header is only valid with the same macros and include paths it was built with
-      # (Boost's BOOST_ALL_NO_LIB among them), so every user gets its three libraries.
-      target_link_libraries(${t} PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
+    if(NOT type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")
+      continue()
+    endif()
+    auvform_link_closure(${t} linked)
+    if(NOT "Eigen3::Eigen" IN_LIST linked OR NOT "Boost::boost" IN_LIST linked)
+      continue()
+    endif()
+    if("nlohmann_json::nlohmann_json" IN_LIST linked)
+      target_precompile_headers(${t} REUSE_FROM auvform_pch_json)
+    else()
       target_precompile_headers(${t} REUSE_FROM auvform_pch)
     endif()
   endforeach()
