@@ -1,11 +1,11 @@
 // auvform: simulation and verification of NN formation control of underactuated AUVs.
 // Each subcommand lives in app/cmd_<name>.cpp and registers itself here.
+#include "adversary/heap.hpp"
 #include "app/commands.hpp"
-#include "common/heap.hpp"
 
 int main(int argc, char** argv) {
-  // The reverse-mode gradient's tape buffers (common/heap.hpp): a third of its time.
-  auvform::KeepLargeBuffersInHeap();
+  // The reverse-mode gradient's tape buffers (adversary/heap.hpp): a third of its time.
+  auvform::adversary::KeepLargeBuffersInHeap();
   CLI::App app{"auvform: NN formation control of underactuated AUVs (Shojaei 2016)", "auvform"};
   auvform::cli::RegisterSimulate(app);
   auvform::cli::RegisterValidate(app);

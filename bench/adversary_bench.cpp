@@ -13,8 +13,8 @@
 
 #include <chrono>
 
+#include "adversary/heap.hpp"
 #include "adversary/search.hpp"
-#include "common/heap.hpp"
 #include "scenario/scenario.hpp"
 
 namespace auvform {
@@ -122,10 +122,10 @@ BENCHMARK(BM_AdjointGradientWide)->Arg(0)->Arg(500)->Unit(benchmark::kMillisecon
 }  // namespace adversary
 }  // namespace auvform
 
-// The allocator setting of the CLI (app/main.cpp, common/heap.hpp), so that the reverse-mode
-// figures are those of `auvform adversary`.
+// The allocator setting of the CLI (app/main.cpp, adversary/heap.hpp), so that the
+// reverse-mode figures are those of `auvform adversary`.
 int main(int argc, char** argv) {
-  auvform::KeepLargeBuffersInHeap();
+  auvform::adversary::KeepLargeBuffersInHeap();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
