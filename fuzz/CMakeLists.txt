@@ -1,4 +1,4 @@
-# libFuzzer targets (issue 8; clang only, option AUVFORM_BUILD_FUZZERS, flags in
+# libFuzzer targets (clang only, option AUVFORM_BUILD_FUZZERS, flags in
 # fuzz_flags.cmake). Each is run for a bounded time by scripts/test; a crash input found
 # becomes a regression file in tests/reliability/corpus/.
 #   fuzz_scenario     the scenario parser (LoadScenarioText)
@@ -11,6 +11,6 @@ function(auvform_add_fuzzer name source)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
-auvform_add_fuzzer(fuzz_scenario scenario_fuzzer.cpp auvform_scenario)
-auvform_add_fuzzer(fuzz_witness witness_fuzzer.cpp auvform_scenario auvform_adversary)
-auvform_add_fuzzer(fuzz_certificate certificate_fuzzer.cpp auvform_scenario auvform_verification)
+auvform_add_fuzzer(fuzz_scenario scenario_fuzzer.cpp auvform_run)
+auvform_add_fuzzer(fuzz_witness witness_fuzzer.cpp auvform_run auvform_adversary)
+auvform_add_fuzzer(fuzz_certificate certificate_fuzzer.cpp auvform_run auvform_verification)

@@ -24,9 +24,9 @@ function(auvform_add_test name)
   catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
 endfunction()
 
-# Each folder mirrors a source folder and owns its own list; reports (issue 7) and
-# reliability (issue 8) test the CLI end to end.
-set(auvform_test_dirs common model controller lyapunov verification optim adversary scenario tuning campaign app
+# Each folder mirrors a source folder and owns its own list; tests/reports and
+# tests/reliability test the CLI end to end.
+set(auvform_test_dirs common model controller lyapunov verification optim adversary scenario run tuning campaign app
     reports reliability)
 foreach(dir ${auvform_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
@@ -38,6 +38,10 @@ endforeach()
 add_test(NAME scripts_check_layers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layers_test.sh ${PROJECT_SOURCE_DIR})
 
+# One list of the gains (scripts/check-gain-list): the tree passes, a planted second list fails.
+add_test(NAME scripts_check_gain_list
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_gain_list_test.sh ${PROJECT_SOURCE_DIR})
+
 # The API reference (scripts/docs, docs/Doxyfile): fails on an undocumented public
 # function or member of model/, controller/, verification/. Only where doxygen is installed.
 find_program(DOXYGEN_EXECUTABLE doxygen)
@@ -47,13 +51,15 @@ if(DOXYGEN_EXECUTABLE)
     ENVIRONMENT "AUVFORM_DOCS_DIR=${CMAKE_BINARY_DIR}/docs")
 endif()
 # Tree rules (tests/scripts/tree_rules_test.sh): docs/theory.md is the only account of the
-# mathematics referred to; every RapidCheck property has a fixed seed.
+# mathematics referred to and docs/style.md of the conventions; no file cites a work-tracker
+# issue; every RapidCheck property has a fixed seed; each rule is shown to fail on a copy of
+# the tree with one planted violation.
 add_test(NAME scripts_tree_rules
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/tree_rules_test.sh ${PROJECT_SOURCE_DIR})
-# These three read the sources alone, no binary of this tree: label "source", which the
+# These read the sources alone, no binary of this tree: label "source", which the
 # sanitizer run leaves out (the same sources pass or fail in the Release tree; the layer
 # check takes ~27 s).
-set_tests_properties(scripts_check_layers scripts_tree_rules PROPERTIES LABELS source)
+set_tests_properties(scripts_check_layers scripts_tree_rules scripts_check_gain_list PROPERTIES LABELS source)
 if(DOXYGEN_EXECUTABLE)
   set_tests_properties(docs_api_reference PROPERTIES LABELS source)
 endif()

@@ -1,4 +1,4 @@
-// The Ctrl-C mechanism in-process (common/interrupt.hpp, issue 8): every loop that polls it
+// The Ctrl-C mechanism in-process (common/interrupt.hpp): every loop that polls it
 // stops and keeps what it has — the simulator (via RunScenario: the trajectory up to the
 // last step, summary "interrupted"), the branch-and-bound (the boxes left undecided,
 // "not evaluated (interrupted)") and the adversary's search (the best point so far, the
@@ -7,7 +7,7 @@
 
 #include <signal.h>
 
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_adversary.hpp"
 #include "common/interrupt.hpp"

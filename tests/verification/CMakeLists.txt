@@ -1,4 +1,4 @@
-# Interval verification of O1–O4, O7 and certificate.json (docs/theory.md §6, issue 5):
+# Interval verification of O1–O4, O7 and certificate.json (docs/theory.md §6):
 # branch and bound, interval additions, attitude facts, the obligations, the follower
 # disturbance bound, the certificate and its checker, typed results, and the CLI.
 auvform_add_test(verification_tests
@@ -6,7 +6,7 @@ auvform_add_test(verification_tests
           obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp results_test.cpp
           hypotheses_test.cpp arb_checker_test.cpp
           verify_cli_test.cpp task_map_test.cpp
-  LIBS auvform_verification auvform_scenario)
+  LIBS auvform_verification auvform_run)
 add_dependencies(verification_tests auvform)
 # verify on MPI ranks (task_map_test.cpp): not in the sanitizer tree, where Open MPI's own
 # allocations would be reported.

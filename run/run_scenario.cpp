@@ -1,11 +1,11 @@
-#include "scenario/run_scenario.hpp"
+#include "run/run_scenario.hpp"
 
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 
-#include "scenario/version.hpp"
+#include "common/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "controller/closed_loop.hpp"
@@ -77,7 +77,7 @@ RunResult RunScenario(const Scenario& sc, const RunOptions& options) {
   } catch (const SimulationError& e) {
     result.failed = true;
     result.error = e.what();
-  } catch (const Interrupted& e) {  // Ctrl-C: keep the steps so far (issue 8)
+  } catch (const Interrupted& e) {  // Ctrl-C: keep the steps so far
     result.failed = result.interrupted = true;
     result.error = e.what();
   }
