@@ -120,12 +120,14 @@ PlainAutoDiff<D> LogCosh(const Eigen::AutoDiffScalar<D>& x) {
 // ---- scalars of the layers above -----------------------------------------------------
 /// The extension point for a scalar this layer does not know. Its own layer specialises
 /// ScalarMath<S> (a partial specialisation may take a family of types, such as a scalar's
-/// expression types) with static members Value(x), Greater(a, b), abs, Sigmoid, LogCosh and
-/// one per function of AUVFORM_MATH_DIFFERENTIABLE (the adversary's reverse-mode taping
-/// scalar does so). The templates below hand math::tanh(x) and the others to it. They are
-/// resolved where a model template is instantiated for S, not where it is defined, so the
-/// extension's header may come after the models' (as in a unity batch). The primary
-/// template has no members: for the scalars above the templates drop out of overloading.
+/// expression types) with the static members it needs of Value(x), Greater(a, b), abs,
+/// Sigmoid, LogCosh and the functions of AUVFORM_MATH_DIFFERENTIABLE; math::NAME(x) then
+/// exists for S exactly where ScalarMath<S>::NAME does (the adversary's reverse-mode taping
+/// scalar has them all, verification's symbolic TrigPoly cos and sin). The templates below
+/// hand math::tanh(x) and the others to it. They are resolved where a model template is
+/// instantiated for S, not where it is defined, so the extension's header may come after
+/// the models' (as in a unity batch). The primary template has no members: for the scalars
+/// above the templates drop out of overloading.
 template <class S, class Enable = void>
 struct ScalarMath {};
 

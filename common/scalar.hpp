@@ -9,10 +9,12 @@
 ///   ArbInterval  the checker's second arithmetic (Arb balls; common/arb_interval.hpp)
 ///   AutoDiff     forward-mode derivatives (the adversary's gradients, the tests' Jacobians)
 ///
-/// One more scalar lives in a layer above: the taping scalar of the adversary's reverse mode,
-/// which runs the closed loop in the one translation unit that tapes (instantiated there
-/// implicitly) and extends the math shim for itself (common/math.hpp, ScalarMath). Expression
-/// types of the derivative scalars reach the math shim too and are evaluated there.
+/// Two more scalars live in layers above and extend the math shim for themselves
+/// (common/math.hpp, ScalarMath); each is instantiated implicitly in the one translation unit
+/// that uses it: the taping scalar of the adversary's reverse mode, which runs the closed
+/// loop, and verification's symbolic TrigPoly, which runs the rotation T₁ for the exact O2
+/// identities. Expression types of the derivative scalars reach the math shim too and are
+/// evaluated there.
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>

@@ -19,8 +19,5 @@ add_library(auvform_verification
   split_tree.cpp
   trig_identity.cpp
 )
-# Declares math::cos/sin for its symbolic scalar before including the transformation
-# templates, so it must not share a unity batch with a file that includes them first.
-set_source_files_properties(trig_identity.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(auvform_verification
   PUBLIC auvform_controller auvform_lyapunov nlohmann_json::nlohmann_json)

@@ -1,7 +1,4 @@
-// Symbolic proofs of the T₁ identities (trig_identity.hpp). Its header declares the
-// math::cos/sin overloads for the symbolic scalar and comes first, before
-// controller/transformation.hpp, so that CalcRotationT1's qualified calls find them (this
-// file is built outside the unity batches).
+// Symbolic proofs of the T₁ identities (trig_identity.hpp).
 #include "verification/trig_identity.hpp"
 
 #include <cmath>
@@ -11,18 +8,16 @@
 #include "controller/transformation.hpp"
 
 namespace auvform {
-namespace math {
-verification::TrigPoly cos(const verification::TrigPoly& x) {
-  if (x.angle() < 0) throw std::invalid_argument("TrigPoly: cos of a non-symbol");
-  return verification::TrigPoly::Variable(2 * x.angle());
-}
-verification::TrigPoly sin(const verification::TrigPoly& x) {
-  if (x.angle() < 0) throw std::invalid_argument("TrigPoly: sin of a non-symbol");
-  return verification::TrigPoly::Variable(2 * x.angle() + 1);
-}
-}  // namespace math
-
 namespace verification {
+
+TrigPoly TrigPolyMath::cos(const TrigPoly& x) {
+  if (x.angle() < 0) throw std::invalid_argument("TrigPoly: cos of a non-symbol");
+  return TrigPoly::Variable(2 * x.angle());
+}
+TrigPoly TrigPolyMath::sin(const TrigPoly& x) {
+  if (x.angle() < 0) throw std::invalid_argument("TrigPoly: sin of a non-symbol");
+  return TrigPoly::Variable(2 * x.angle() + 1);
+}
 
 TrigPoly::TrigPoly(double constant) {
   if (constant != std::floor(constant) || std::fabs(constant) > 1e15) {

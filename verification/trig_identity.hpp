@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "common/interval.hpp"
+#include "common/math.hpp"
 
 namespace auvform {
 namespace verification {
@@ -82,16 +83,19 @@ using RotationBuilder = Eigen::Matrix<TrigPoly, 3, 3> (*)(const TrigPoly& theta,
 /// T₁ᵀT₁ = I and T₁T₁ᵀ = I for `build`, which is called with the angle symbols θ, ψ.
 IdentityCheck CheckOrthonormal(RotationBuilder build);
 
+/// cos and sin of an angle symbol: its variables c and s (throws for any other TrigPoly).
+struct TrigPolyMath {
+  static TrigPoly cos(const TrigPoly& x);
+  static TrigPoly sin(const TrigPoly& x);
+};
 }  // namespace verification
 
 namespace math {
-/// cos and sin of an angle symbol: its variables c and s (throws for any other TrigPoly).
-/// Declared before controller/transformation.hpp in trig_identity.cpp, so that the
-/// qualified math::cos calls of CalcRotationT1 find them.
-///@{
-verification::TrigPoly cos(const verification::TrigPoly& x);
-verification::TrigPoly sin(const verification::TrigPoly& x);
-///@}
+/// CalcRotationT1's math::cos and math::sin reach TrigPolyMath through the math shim's
+/// extension point, resolved where CalcRotationT1<TrigPoly> is instantiated: this header
+/// may come before or after controller/transformation.hpp.
+template <>
+struct ScalarMath<verification::TrigPoly> : verification::TrigPolyMath {};
 }  // namespace math
 }  // namespace auvform
 
