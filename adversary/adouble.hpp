@@ -45,13 +45,15 @@ namespace adversary {
 
 /// The elementary functions of adouble, linearised; defined in adversary/reverse.cpp.
 struct AdoubleMath {
-  static double Value(const ::adouble& x);
+  static double Value(const ::adouble& x);  ///< the value, untaped
+/// One linearised elementary function.
 #define AUVFORM_MATH_DECLARE_ADOUBLE(NAME, DERIV) static ::adouble NAME(const ::adouble& x);
   AUVFORM_MATH_DIFFERENTIABLE(AUVFORM_MATH_DECLARE_ADOUBLE)
   AUVFORM_MATH_DECLARE_ADOUBLE(abs, -)
   AUVFORM_MATH_DECLARE_ADOUBLE(Sigmoid, -)
   AUVFORM_MATH_DECLARE_ADOUBLE(LogCosh, -)
 #undef AUVFORM_MATH_DECLARE_ADOUBLE
+  /// Decided on the values: the tape records the branch the double run takes.
   static Tribool Greater(const ::adouble& a, const ::adouble& b);
 };
 

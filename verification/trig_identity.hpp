@@ -83,10 +83,10 @@ using RotationBuilder = Eigen::Matrix<TrigPoly, 3, 3> (*)(const TrigPoly& theta,
 /// T₁ᵀT₁ = I and T₁T₁ᵀ = I for `build`, which is called with the angle symbols θ, ψ.
 IdentityCheck CheckOrthonormal(RotationBuilder build);
 
-/// cos and sin of an angle symbol: its variables c and s (throws for any other TrigPoly).
+/// cos and sin of an angle symbol (throws for any other TrigPoly).
 struct TrigPolyMath {
-  static TrigPoly cos(const TrigPoly& x);
-  static TrigPoly sin(const TrigPoly& x);
+  static TrigPoly cos(const TrigPoly& x);  ///< the symbol's cosine variable c
+  static TrigPoly sin(const TrigPoly& x);  ///< the symbol's sine variable s
 };
 }  // namespace verification
 
