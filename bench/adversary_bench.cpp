@@ -13,6 +13,7 @@
 
 #include <chrono>
 
+#include "adversary/heap.hpp"
 #include "adversary/search.hpp"
 #include "scenario/scenario.hpp"
 
@@ -121,4 +122,13 @@ BENCHMARK(BM_AdjointGradientWide)->Arg(0)->Arg(500)->Unit(benchmark::kMillisecon
 }  // namespace adversary
 }  // namespace auvform
 
-BENCHMARK_MAIN();
+// The allocator setting of the CLI (app/main.cpp, adversary/heap.hpp), so that the
+// reverse-mode figures are those of `auvform adversary`.
+int main(int argc, char** argv) {
+  auvform::adversary::KeepLargeBuffersInHeap();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
