@@ -21,24 +21,6 @@ cp "${root}/scripts/layers.txt" "${scratch}/scripts/layers.txt"
 cp "${root}/README.md" "${scratch}/README.md"
 "${checker}" "${scratch}" >/dev/null || fail "the checker rejects an unchanged copy"
 
-plant() {  # file line expected-message
-  local file="$1" include="$2" expected="$3" out rc
-  cp "${scratch}/${file}" "${scratch}/${file}.orig"
-  printf '%s\n' "${include}" >>"${scratch}/${file}"
-  set +e
-  out="$("${checker}" "${scratch}" 2>&1)"
-  rc=$?
-  set -e
-  mv "${scratch}/${file}.orig" "${scratch}/${file}"
-  [[ ${rc} -eq 1 ]] || fail "planted '${include}' in ${file}: exit ${rc}, expected 1"
-  grep -qF "${expected}" <<<"${out}" || fail "planted '${include}' in ${file}: output was: ${out}"
-}
-plant model/auv_dynamics.hpp '#include "app/commands.hpp"' "model/auv_dynamics.hpp:"
-plant lyapunov/bounds.hpp '#include "verification/obligation.hpp"' "lyapunov/ includes verification/"
-plant optim/ipopt_adapter.hpp '#include "model/auv_state.hpp"' "optim/ includes model/"
-plant reports/figure.hpp '#include "tests/common/cli_support.hpp"' "reports/ includes tests/"
-plant campaign/sample.hpp '#include "tuning/tune.hpp"' "campaign/ includes tuning/"
-
 rejects() {  # file sed-expression expected-message: the edited copy must fail with it
   local file="$1" edit="$2" expected="$3" out rc
   cp "${scratch}/${file}" "${scratch}/${file}.orig"
@@ -52,6 +34,14 @@ rejects() {  # file sed-expression expected-message: the edited copy must fail w
   [[ ${rc} -eq 1 ]] || fail "edit '${edit}' of ${file}: exit ${rc}, expected 1"
   grep -qF "${expected}" <<<"${out}" || fail "edit '${edit}' of ${file}: output was: ${out}"
 }
+plant() {  # file include-line expected-message: the line appended must be caught
+  rejects "$1" "\$a $2" "$3"
+}
+plant model/auv_dynamics.hpp '#include "app/commands.hpp"' "model/auv_dynamics.hpp:"
+plant lyapunov/bounds.hpp '#include "verification/obligation.hpp"' "lyapunov/ includes verification/"
+plant optim/ipopt_adapter.hpp '#include "model/auv_state.hpp"' "optim/ includes model/"
+plant reports/figure.hpp '#include "tests/common/cli_support.hpp"' "reports/ includes tests/"
+plant campaign/sample.hpp '#include "tuning/tune.hpp"' "campaign/ includes tuning/"
 rejects scripts/layers.txt 's/^adversary: lyapunov optim$/adversary: lyapunov optim runner/' \
   "adversary builds on 'runner', which no earlier line defines"
 rejects scripts/layers.txt 's/^campaign: run$/campaign: run tuning/;s/^tuning: run$/tuning: run campaign/' \
