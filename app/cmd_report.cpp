@@ -68,9 +68,14 @@ int Report(const ReportArgs& args) {
     options.tune_dir = args.tune_dir;
   }
   if (!args.campaign_dir.empty()) {
-    options.campaign =
+    const nlohmann::json campaign_json =
         ReadRunJson("--campaign", args.campaign_dir, "campaign.json", "campaign_sha256", "auvform campaign",
                     "FILE --out");
+    try {
+      options.campaign = campaign::CampaignSummary::FromJson(campaign_json);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(args.campaign_dir + "/" + e.what());  // "DIR/campaign.json: \"KEY\" is missing"
+    }
     options.campaign_dir = args.campaign_dir;
   }
   const report::ReportData data = report::RunReportStages(sc, options);

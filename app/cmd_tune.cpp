@@ -141,23 +141,7 @@ void EndProgressLine() {
 
 /// A budgeted Ipopt-only search for the worst-case disturbance on `sc` (theory §7).
 ordered_json AdversaryJson(const Scenario& sc, double budget, int max_iter) {
-  const BudgetedAdversary a = RunBudgetedAdversary(sc, budget, max_iter);
-  if (!a.ran) return {{"run", false}, {"why", a.why_not}};
-  return {{"run", true},
-          {"variables", a.variables},
-          {"budget_s", budget},
-          {"max_iter", a.max_iter},
-          {"iterations", a.iterations},
-          {"ipopt_status", a.ipopt_status},
-          {"stopped_by_wall_time_cap", StoppedByWallTimeCap(a.ipopt_status)},
-          {"nominal_J_m2", a.nominal_j},
-          {"J_star_m2", a.j_star},
-          {"witness_saturated", a.witness_saturated},
-          {"O6", a.o6},
-          {"O6_reason", a.o6_reason},
-          {"simulations", a.simulations},
-          {"wall_seconds", a.wall_seconds},
-          {"how", "Ipopt, one start, no baselines; the full search is `auvform adversary`"}};
+  return RunBudgetedAdversary(sc, budget, max_iter).ToJson();
 }
 
 int Tune(const TuneArgs& args) {

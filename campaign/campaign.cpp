@@ -31,23 +31,27 @@ constexpr int kWorst = 5;
 std::string ManifestPath(const std::string& dir) { return dir + "/manifest.json"; }
 std::string LogPath(const std::string& dir) { return dir + "/samples.jsonl"; }
 
-ordered_json Manifest(const CampaignConfig& c, const Shard& shard) {
-  return {{"campaign", c.name},
-          {"campaign_file", c.display_path},
-          {"campaign_sha256", c.hash},
-          {"scenario", c.base.name},
-          {"scenario_sha256", c.base.hash},
-          {"samples", c.samples},
-          {"seed", c.seed},
-          {"shard", shard.Text()}};
-}
-
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
+
+CampaignManifest Manifest(const CampaignConfig& c, const Shard& shard) {
+  return {c.name, c.display_path, c.hash, c.base.name, c.base.hash, c.samples, c.seed, shard.Text()};
+}
+
+/// DIR/manifest.json as written by Manifest; throws std::runtime_error for a file that is
+/// not one (with the key at fault).
+CampaignManifest ReadManifest(const std::string& dir) {
+  try {
+    return CampaignManifest::FromJson(json::parse(ReadAll(ManifestPath(dir))), ManifestPath(dir));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(ManifestPath(dir) + ": not a campaign manifest (" + e.what() + ")");
+  }
+}
+
 
 bool Exists(const std::string& path) {
   struct stat st {};
@@ -86,29 +90,31 @@ double Quantile(std::vector<double> v, double q) {
 
 
 /// Statistics and a 20-bin histogram over [min, max] of the finite values.
-ordered_json Summary(const std::vector<double>& all, const char* unit) {
+ValueSummary Summary(const std::vector<double>& all, const char* unit) {
   std::vector<double> v;
   for (double x : all) {
     if (std::isfinite(x)) v.push_back(x);
   }
-  ordered_json j = {{"unit", unit}, {"count", v.size()}};
-  if (v.empty()) return j;
+  ValueSummary s;
+  s.unit = unit;
+  s.count = v.size();
+  if (v.empty()) return s;
   const double lo = *std::min_element(v.begin(), v.end()), hi = *std::max_element(v.begin(), v.end());
   double sum = 0.0;
   for (double x : v) sum += x;
-  j["min"] = lo;
-  j["median"] = Quantile(v, 0.5);
-  j["p95"] = Quantile(v, 0.95);
-  j["max"] = hi;
-  j["mean"] = sum / static_cast<double>(v.size());
+  s.min = lo;
+  s.median = Quantile(v, 0.5);
+  s.p95 = Quantile(v, 0.95);
+  s.max = hi;
+  s.mean = sum / static_cast<double>(v.size());
   std::vector<int> counts(kHistogramBins, 0);
   const double width = hi > lo ? (hi - lo) / kHistogramBins : 1.0;
   for (double x : v) {
     const int b = hi > lo ? std::min(kHistogramBins - 1, static_cast<int>((x - lo) / width)) : 0;
     counts[static_cast<std::size_t>(b)]++;
   }
-  j["histogram"] = {{"lo", lo}, {"bin_width", width}, {"counts", counts}};
-  return j;
+  s.histogram = {lo, width, counts};
+  return s;
 }
 
 std::string CsvNumber(double x) {
@@ -162,18 +168,13 @@ RunOutcome RunCampaign(const CampaignConfig& c, const RunSettings& s, const Exec
   out.ranks = ranks;
   const std::string& dir = s.out_dir;
   EnsureWritableDirectory(dir);
-  const ordered_json manifest = Manifest(c, s.shard);
+  const CampaignManifest manifest = Manifest(c, s.shard);
   std::map<int, SampleResult> done;
   if (Exists(ManifestPath(dir))) {
-    json old;
-    try {
-      old = json::parse(ReadAll(ManifestPath(dir)));
-    } catch (const std::exception& e) {
-      throw std::runtime_error(ManifestPath(dir) + ": not a campaign manifest (" + e.what() + ")");
-    }
-    if (old.value("campaign_sha256", "") != c.hash || old.value("shard", "") != s.shard.Text()) {
-      throw std::runtime_error(dir + " holds another campaign or shard (" + old.value("campaign_file", std::string("?")) +
-                               ", shard " + old.value("shard", std::string("?")) + "): use an empty --out directory");
+    const CampaignManifest old = ReadManifest(dir);
+    if (old.campaign_sha256 != c.hash || old.shard != s.shard.Text()) {
+      throw std::runtime_error(dir + " holds another campaign or shard (" + old.campaign_file + ", shard " + old.shard +
+                               "): use an empty --out directory");
     }
     if (!s.resume) {
       throw std::runtime_error(dir + " already holds this campaign's results: add --resume to continue it, or use an "
@@ -183,7 +184,7 @@ RunOutcome RunCampaign(const CampaignConfig& c, const RunSettings& s, const Exec
   } else if (s.resume && Exists(LogPath(dir))) {
     throw std::runtime_error(LogPath(dir) + " exists without a manifest: not a campaign directory");
   }
-  WriteFileAtomic(ManifestPath(dir), manifest.dump(2) + "\n");
+  WriteFileAtomic(ManifestPath(dir), manifest.ToJson().dump(2) + "\n");
   // Rewrite the log from what is kept (dropping a torn last line), then append.
   {
     std::string kept;
@@ -221,24 +222,16 @@ RunOutcome RunCampaign(const CampaignConfig& c, const RunSettings& s, const Exec
   return out;
 }
 
-nlohmann::ordered_json CampaignJson(const CampaignConfig& c, const std::vector<SampleResult>& samples,
-                                    const Shard& shard, bool partial, double wall, int ranks) {
-  ordered_json j = Manifest(c, shard);
-  ordered_json analyses = ordered_json::array();
-  for (Analysis a : c.analyses) analyses.push_back(AnalysisName(a));
-  j["analyses"] = analyses;
-  ordered_json vary = ordered_json::array();
-  for (const auto& v : c.vary) {
-    vary.push_back({{"field", v.field}, {"distribution", v.distribution.Text()}, {"unit", v.unit},
-                    {"shared", v.shared}, {"vehicles", v.vehicles.size()}});
-  }
-  j["vary"] = vary;
-  j["partial"] = partial;
+CampaignSummary SummarizeCampaign(const CampaignConfig& c, const std::vector<SampleResult>& samples,
+                                  const Shard& shard, bool partial, double wall, int ranks) {
+  CampaignSummary out;
+  out.manifest = Manifest(c, shard);
+  out.analyses = c.analyses;
+  for (const auto& v : c.vary) out.vary.push_back({v.field, v.distribution.Text(), v.unit, v.shared, v.vehicles.size()});
+  out.partial = partial;
   int ok = 0;
   std::vector<double> late, tau[3], sat, jstar;
   int capped = 0;  // budgeted adversaries stopped by the wall-time cap
-  std::map<std::string, std::map<std::string, int>> verdicts;
-  ordered_json failures = ordered_json::array();
   for (const auto& r : samples) {
     ok += r.ok ? 1 : 0;
     late.push_back(r.late_error);
@@ -246,49 +239,43 @@ nlohmann::ordered_json CampaignJson(const CampaignConfig& c, const std::vector<S
     sat.push_back(r.saturated_time);
     jstar.push_back(r.j_star);
     capped += StoppedByWallTimeCap(r.adversary_status) ? 1 : 0;
-    for (const auto& [name, verdict] : r.verdicts) verdicts[name][verdict]++;
-    if (!r.ok) failures.push_back({{"k", r.k}, {"error", r.error}, {"rerun", RerunCommand(c, r.k)}});
+    for (const auto& [id, verdict] : r.verdicts) out.verdict_counts[id][verdict]++;
+    if (!r.ok) out.failures.push_back({r.k, r.error, RerunCommand(c, r.k)});
   }
-  j["counts"] = {{"samples", samples.size()}, {"ok", ok}, {"failed", static_cast<int>(samples.size()) - ok}};
-  j["late_error"] = Summary(late, "m");
-  j["peak_tau_u"] = Summary(tau[0], "N");
-  j["peak_tau_q"] = Summary(tau[1], "N*m");
-  j["peak_tau_r"] = Summary(tau[2], "N*m");
-  j["saturated_time"] = Summary(sat, "s");
+  out.counts = {samples.size(), ok, static_cast<int>(samples.size()) - ok};
+  out.late_error = Summary(late, "m");
+  out.peak_tau_u = Summary(tau[0], "N");
+  out.peak_tau_q = Summary(tau[1], "N*m");
+  out.peak_tau_r = Summary(tau[2], "N*m");
+  out.saturated_time = Summary(sat, "s");
   if (c.Has(Analysis::kAdversary)) {
-    j["J_star"] = Summary(jstar, "m^2");
-    j["adversary_search"] = {{"iterations_per_sample", c.adversary_iterations},
-                             {"wall_time_cap_s", c.adversary_budget},
-                             {"stopped_by_wall_time_cap", capped},
-                             {"note", "a J* stopped by the cap depends on the machine's load; the others do not"}};
+    out.j_star = Summary(jstar, "m^2");
+    out.adversary_search = AdversarySearchSummary{c.adversary_iterations, c.adversary_budget, capped};
   }
   // The base scenario's tightest limits: the lines of the report's torque histogram.
   Eigen::Vector3d lim = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   for (const auto& v : c.base.fleet) lim = lim.cwiseMin(v.limits.AsVector());
-  if (!c.base.fleet.empty()) j["torque_limits"] = {{"tau_u", lim[0]}, {"tau_q", lim[1]}, {"tau_r", lim[2]}, {"unit", "N, N*m, N*m"}};
-  ordered_json vj = ordered_json::object();
-  for (const auto& [name, counts] : verdicts) vj[name] = counts;
-  j["verdict_counts"] = vj;
+  if (!c.base.fleet.empty()) out.torque_limits = TorqueLimits{lim[0], lim[1], lim[2]};
   std::vector<const SampleResult*> order;
   for (const auto& r : samples) {
     if (std::isfinite(r.late_error)) order.push_back(&r);
   }
   std::stable_sort(order.begin(), order.end(),
                    [](const SampleResult* a, const SampleResult* b) { return a->late_error > b->late_error; });
-  ordered_json worst = ordered_json::array();
   for (std::size_t i = 0; i < order.size() && i < static_cast<std::size_t>(kWorst); ++i) {
-    worst.push_back({{"k", order[i]->k}, {"late_error_m", order[i]->late_error}, {"rerun", RerunCommand(c, order[i]->k)}});
+    out.worst_late_error.push_back({order[i]->k, order[i]->late_error, RerunCommand(c, order[i]->k)});
   }
-  j["worst_late_error"] = worst;
-  j["failures"] = failures;
-  j["timing"] = {{"wall_seconds", wall}, {"ranks", ranks},
-                 {"samples_per_second", wall > 0.0 ? static_cast<double>(samples.size()) / wall : 0.0},
-                 {"note", "the only part that depends on the process layout and the machine"}};
-  return j;
+  out.timing = {wall, ranks, wall > 0.0 ? static_cast<double>(samples.size()) / wall : 0.0};
+  return out;
+}
+
+nlohmann::ordered_json CampaignJson(const CampaignConfig& c, const std::vector<SampleResult>& samples,
+                                    const Shard& shard, bool partial, double wall, int ranks) {
+  return SummarizeCampaign(c, samples, shard, partial, wall, ranks).ToJson();
 }
 
 std::string SamplesCsv(const CampaignConfig& c, const std::vector<SampleResult>& samples) {
-  std::set<std::string> verdict_names;
+  std::set<CheckId> verdict_names;
   for (const auto& r : samples) {
     for (const auto& [name, v] : r.verdicts) verdict_names.insert(name);
   }
@@ -296,17 +283,19 @@ std::string SamplesCsv(const CampaignConfig& c, const std::vector<SampleResult>&
   if (c.Has(Analysis::kAdversary)) h += ",J_star[m^2],adversary_ipopt_status";
   const std::vector<std::string> names = c.ValueNames();
   for (const auto& n : names) h += "," + n;
-  for (const auto& n : verdict_names) h += "," + n;
+  for (const auto& n : verdict_names) h += "," + n.Text();
   h += ",error\n";
   for (const auto& r : samples) {
     h += std::to_string(r.k) + "," + (r.ok ? "ok" : "failed") + "," + CsvNumber(r.late_error) + "," +
          CsvNumber(r.peak_tau[0]) + "," + CsvNumber(r.peak_tau[1]) + "," + CsvNumber(r.peak_tau[2]) + "," +
          CsvNumber(r.saturated_time);
-    if (c.Has(Analysis::kAdversary)) h += "," + CsvNumber(r.j_star) + "," + r.adversary_status;
+    if (c.Has(Analysis::kAdversary)) {
+      h += "," + CsvNumber(r.j_star) + "," + (r.adversary_status ? optim::StatusName(*r.adversary_status) : "");
+    }
     for (std::size_t i = 0; i < names.size(); ++i) h += "," + (i < r.values.size() ? CsvNumber(r.values[i]) : "");
     for (const auto& n : verdict_names) {
       const auto it = r.verdicts.find(n);
-      h += "," + (it == r.verdicts.end() ? std::string() : it->second);
+      h += "," + (it == r.verdicts.end() ? std::string() : std::string(VerdictName(it->second)));
     }
     h += "," + (r.ok ? std::string() : CsvText(r.error)) + "\n";
   }
@@ -321,17 +310,12 @@ void MergeShards(const CampaignConfig& c, const std::vector<std::string>& dirs, 
   double wall = 0.0;
   for (const auto& dir : dirs) {
     if (!Exists(ManifestPath(dir))) throw std::runtime_error(dir + ": no manifest.json (not a campaign directory)");
-    json m;
-    try {
-      m = json::parse(ReadAll(ManifestPath(dir)));
-    } catch (const std::exception& e) {
-      throw std::runtime_error(ManifestPath(dir) + ": not a campaign manifest (" + e.what() + ")");
+    const CampaignManifest m = ReadManifest(dir);
+    if (m.campaign_sha256 != c.hash) {
+      throw std::runtime_error(dir + ": a shard of another campaign (" + m.campaign_file + ") or of another version of " +
+                               c.display_path);
     }
-    if (m.value("campaign_sha256", "") != c.hash) {
-      throw std::runtime_error(dir + ": a shard of another campaign (" + m.value("campaign_file", std::string("?")) +
-                               ") or of another version of " + c.display_path);
-    }
-    const Shard s = ParseShard(m.value("shard", std::string("?")));
+    const Shard s = ParseShard(m.shard);
     if (count >= 0 && s.count != count) {
       throw std::runtime_error(dir + ": shard " + s.Text() + " does not split the campaign like the others (N = " +
                                std::to_string(count) + ")");
@@ -353,7 +337,7 @@ void MergeShards(const CampaignConfig& c, const std::vector<std::string>& dirs, 
                                std::to_string(expected) + " samples (finish it with --resume)");
     }
     try {
-      wall = std::max(wall, json::parse(ReadAll(dir + "/campaign.json")).at("timing").at("wall_seconds").get<double>());
+      wall = std::max(wall, CampaignTiming::FromJson(json::parse(ReadAll(dir + "/campaign.json"))).wall_seconds);
     } catch (const std::exception&) {
     }
   }
@@ -371,7 +355,7 @@ void MergeShards(const CampaignConfig& c, const std::vector<std::string>& dirs, 
     log += r.ToJson().dump() + "\n";
   }
   const Shard whole;
-  WriteFileAtomic(ManifestPath(out_dir), Manifest(c, whole).dump(2) + "\n");
+  WriteFileAtomic(ManifestPath(out_dir), Manifest(c, whole).ToJson().dump(2) + "\n");
   WriteFileAtomic(LogPath(out_dir), log);
   WriteOutputs(c, samples, whole, out_dir, false, wall, count);
 }

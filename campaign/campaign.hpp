@@ -59,9 +59,12 @@ Executor LocalExecutor(const CampaignConfig& config);
 RunOutcome RunCampaign(const CampaignConfig& config, const RunSettings& settings, const Executor& executor = {},
                        int ranks = 1);
 
-/// campaign.json of `samples` (sorted by k): counts, statistics, histograms, verdict
-/// counts, the worst samples with the command that re-runs each, the failures; the
-/// "timing" object is the only part that depends on the process layout.
+/// The summary of `samples` (sorted by k) that campaign.json holds: counts, statistics,
+/// histograms, verdict counts, the worst samples with the command that re-runs each, the
+/// failures; the timing is the only part that depends on the process layout.
+CampaignSummary SummarizeCampaign(const CampaignConfig& config, const std::vector<SampleResult>& samples,
+                                  const Shard& shard, bool partial, double wall_seconds, int ranks);
+/// campaign.json: SummarizeCampaign(...).ToJson().
 nlohmann::ordered_json CampaignJson(const CampaignConfig& config, const std::vector<SampleResult>& samples,
                                     const Shard& shard, bool partial, double wall_seconds, int ranks);
 /// samples.csv (sorted by k): k, status, the figures with units, the drawn values, the

@@ -56,10 +56,6 @@ void ChangeChannel(VehicleDisturbance* d, int channel, FieldKind kind, double va
   d->channel[channel] = DisturbanceChannel(spec, d->bound[channel], horizon);  // throws above the bound
 }
 
-/// null for NaN (JSON has no NaN), the number otherwise.
-nlohmann::json JsonOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-double NumberOf(const nlohmann::json& j) { return j.is_null() ? kNaN : j.get<double>(); }
-
 }  // namespace
 
 Scenario SampleScenario(const CampaignConfig& c, int k, std::vector<double>* values) {
@@ -93,39 +89,6 @@ Scenario SampleScenario(const CampaignConfig& c, int k, std::vector<double>* val
   // Gauss–Markov currents keep their scenario seeds: a campaign varies what its file
   // names, nothing else.
   return sc;
-}
-
-nlohmann::json SampleResult::ToJson() const {
-  nlohmann::json v = nlohmann::json::array();
-  for (double x : values) v.push_back(JsonOrNull(x));
-  return {{"k", k},
-          {"ok", ok},
-          {"error", ok ? nlohmann::json(nullptr) : nlohmann::json(error)},
-          {"values", v},
-          {"late_error_m", JsonOrNull(late_error)},
-          {"peak_tau", {JsonOrNull(peak_tau[0]), JsonOrNull(peak_tau[1]), JsonOrNull(peak_tau[2])}},
-          {"saturated_time_s", JsonOrNull(saturated_time)},
-          {"verdicts", verdicts},
-          {"J_star_m2", JsonOrNull(j_star)},
-          {"adversary_ipopt_status", adversary_status.empty() ? nlohmann::json(nullptr) : nlohmann::json(adversary_status)},
-          {"seconds", seconds}};
-}
-
-SampleResult SampleResult::FromJson(const nlohmann::json& j) {
-  SampleResult r;
-  r.k = j.at("k").get<int>();
-  r.ok = j.at("ok").get<bool>();
-  if (!r.ok) r.error = j.at("error").get<std::string>();
-  for (const auto& x : j.at("values")) r.values.push_back(NumberOf(x));
-  r.late_error = NumberOf(j.at("late_error_m"));
-  for (int c = 0; c < 3; ++c) r.peak_tau[c] = NumberOf(j.at("peak_tau").at(static_cast<std::size_t>(c)));
-  r.saturated_time = NumberOf(j.at("saturated_time_s"));
-  r.verdicts = j.at("verdicts").get<std::map<std::string, std::string>>();
-  r.j_star = NumberOf(j.at("J_star_m2"));
-  const auto status = j.find("adversary_ipopt_status");  // absent in logs of earlier versions
-  if (status != j.end() && status->is_string()) r.adversary_status = status->get<std::string>();
-  r.seconds = j.at("seconds").get<double>();
-  return r;
 }
 
 SampleResult RunSample(const CampaignConfig& c, int k) {
@@ -180,11 +143,11 @@ SampleResult RunSample(const CampaignConfig& c, int k) {
         w = w && v.assumptions.w_held;
         rho = rho && v.assumptions.rho_held;
       }
-      auto sampled = [](bool held) { return std::string(held ? "NOT REFUTED" : "REFUTED"); };
-      r.verdicts["lyapunov.envelope"] = sampled(envelope);
-      r.verdicts["lyapunov.A0"] = sampled(a0);
-      r.verdicts["lyapunov.A_NN"] = sampled(w);
-      r.verdicts["lyapunov.A_rho"] = sampled(rho);
+      auto sampled = [](bool held) { return held ? Verdict::kNotRefuted : Verdict::kRefuted; };
+      r.verdicts[check::LyapunovEnvelope()] = sampled(envelope);
+      r.verdicts[check::LyapunovA0()] = sampled(a0);
+      r.verdicts[check::LyapunovANN()] = sampled(w);
+      r.verdicts[check::LyapunovARho()] = sampled(rho);
     }
     if (c.Has(Analysis::kVerify)) {
       const auto in = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
@@ -192,14 +155,14 @@ SampleResult RunSample(const CampaignConfig& c, int k) {
       vo.budget_seconds = c.verify_budget;
       vo.threads = 1;  // one sample per process: the ranks are the parallelism
       const verification::VerifyResult vr = verification::RunAllObligations(in, vo);
-      for (const auto& o : vr.obligations) r.verdicts["verify." + o.id] = VerdictName(o.verdict);
+      for (const auto& o : vr.obligations) r.verdicts[check::Verify(o.id)] = o.verdict;
     }
     if (c.Has(Analysis::kAdversary)) {
       const BudgetedAdversary a = RunBudgetedAdversary(sc, c.adversary_budget, c.adversary_iterations);
       if (a.ran) {
         r.j_star = a.j_star;
         r.adversary_status = a.ipopt_status;
-        r.verdicts["adversary.O6"] = a.o6;
+        r.verdicts[check::AdversaryO6()] = a.o6;
       } else {
         r.error = "adversary not run: " + a.why_not;
         return finish();

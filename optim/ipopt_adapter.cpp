@@ -295,6 +295,20 @@ const char* StatusName(Status s) {
   return "Internal_Error";
 }
 
+std::optional<Status> StatusFromName(const std::string& name) {
+  for (Status s : {Status::kSolveSucceeded, Status::kSolvedToAcceptableLevel, Status::kInfeasibleProblemDetected,
+                   Status::kSearchDirectionBecomesTooSmall, Status::kDivergingIterates, Status::kUserRequestedStop,
+                   Status::kFeasiblePointFound, Status::kMaximumIterationsExceeded, Status::kRestorationFailed,
+                   Status::kErrorInStepComputation, Status::kMaximumCpuTimeExceeded,
+                   Status::kNotEnoughDegreesOfFreedom, Status::kInvalidProblemDefinition, Status::kInvalidOption,
+                   Status::kInvalidNumberDetected, Status::kUnrecoverableException,
+                   Status::kNonIpoptExceptionThrown, Status::kInsufficientMemory, Status::kInternalError,
+                   Status::kWallTimeExceeded}) {
+    if (name == StatusName(s)) return s;
+  }
+  return std::nullopt;
+}
+
 bool IsSuccess(Status s) {
   return s == Status::kSolveSucceeded || s == Status::kSolvedToAcceptableLevel;
 }

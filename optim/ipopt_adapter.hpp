@@ -174,6 +174,8 @@ enum class Status : int {
 
 /// "Solve_Succeeded", "Maximum_Iterations_Exceeded", ..., "Wall_Time_Exceeded".
 const char* StatusName(Status s);
+/// Inverse of StatusName (for results read back from JSON); nullopt for any other text.
+std::optional<Status> StatusFromName(const std::string& name);
 /// True for Solve_Succeeded and Solved_To_Acceptable_Level.
 bool IsSuccess(Status s);
 

@@ -39,7 +39,7 @@ add_library(auvform_stability_report
 target_include_directories(auvform_stability_report PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(CLI11 REQUIRED)
 target_link_libraries(auvform_stability_report
-  PUBLIC auvform_scenario auvform_lyapunov auvform_verification auvform_adversary CLI11::CLI11)
+  PUBLIC auvform_scenario auvform_lyapunov auvform_verification auvform_adversary auvform_campaign CLI11::CLI11)
 # Versions shown in the report's provenance (Ipopt is linked only by auvform_ipopt).
 target_compile_definitions(auvform_stability_report PRIVATE
   AUVFORM_IPOPT_VERSION="${IPOPT_VERSION}" AUVFORM_YAML_CPP_VERSION="${yaml-cpp_VERSION}")

@@ -17,25 +17,21 @@ namespace auvform {
 namespace report {
 namespace {
 
-using nlohmann::json;
+using campaign::CampaignSummary;
+using campaign::ValueSummary;
 
 std::string CodeTag(const std::string& s) { return "<code>" + HtmlEscape(s) + "</code>"; }
 
-double Field(const json& j, const char* key) {
-  return j.is_object() && j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>()
-                                                                    : std::numeric_limits<double>::quiet_NaN();
-}
-
 /// The bars of one summary's histogram (bin centre, count, width) and its x range; false
 /// when the summary has no finite sample.
-bool HistogramBars(const json& summary, DataWriter* out, double* x_lo, double* x_hi) {
-  if (!summary.is_object() || !summary.contains("histogram") || summary.value("count", 0) == 0) return false;
-  const json& h = summary.at("histogram");
-  const double lo = h.at("lo").get<double>(), hi = Field(summary, "max");
-  const auto counts = h.at("counts").get<std::vector<int>>();
+bool HistogramBars(const ValueSummary& summary, DataWriter* out, double* x_lo, double* x_hi) {
+  if (summary.count == 0) return false;
+  const campaign::Histogram& h = summary.histogram;
+  const double lo = h.lo, hi = summary.max;
+  const std::vector<int>& counts = h.counts;
   // All samples equal (or within rounding): one bar of a visible width around the value.
   const double spread = hi - lo, floor = 1e-3 * std::max(1.0, std::fabs(lo));
-  const double width = spread > floor ? h.at("bin_width").get<double>() : floor;
+  const double width = spread > floor ? h.bin_width : floor;
   if (spread > floor) {
     for (std::size_t i = 0; i < counts.size(); ++i) out->Row({lo + (static_cast<double>(i) + 0.5) * width, double(counts[i]), width});
     *x_lo = lo - 0.5 * width;
@@ -54,13 +50,13 @@ std::string HistogramPlot(const std::string& file, const std::string& colour, co
   return "plot '" + file + "' using 1:2:3 with boxes fs solid 0.6 lc rgb '" + colour + "' title " + Enh(title);
 }
 
-/// A one-panel histogram figure of summary `key` of a campaign.json; false when it has no
-/// finite sample.
-bool SingleHistogram(const json& c, const char* key, const std::string& id, const std::string& title,
+/// A one-panel histogram figure of `summary` (named `key` in campaign.json); false when it
+/// has no finite sample.
+bool SingleHistogram(const ValueSummary& summary, const char* key, const std::string& id, const std::string& title,
                      const std::string& x_label, const std::string& colour, Figure* f) {
   DataWriter bars(std::string(key) + " samples width");
   double lo = 0, hi = 0;
-  if (!HistogramBars(c.value(key, json::object()), &bars, &lo, &hi)) return false;
+  if (!HistogramBars(summary, &bars, &lo, &hi)) return false;
   f->id = id;
   f->title = title;
   f->axis_labels = {x_label, "samples"};
@@ -72,13 +68,13 @@ bool SingleHistogram(const json& c, const char* key, const std::string& id, cons
   return true;
 }
 
-std::string CampaignSummaryRow(const std::string& label, const json& s) {
-  if (!s.is_object() || s.value("count", 0) == 0) {
+std::string CampaignSummaryRow(const std::string& label, const ValueSummary& s) {
+  if (s.count == 0) {
     return "<tr><td>" + label + "</td><td colspan=\"5\">no finite value</td></tr>\n";
   }
-  const std::string unit = " " + HtmlEscape(s.value("unit", std::string()));
+  const std::string unit = " " + HtmlEscape(s.unit);
   std::string h = "<tr><td>" + label + "</td>";
-  for (const char* key : {"min", "median", "p95", "max", "mean"}) h += "<td class=\"num\">" + Num(Field(s, key)) + unit + "</td>";
+  for (double x : {s.min, s.median, s.p95, s.max, s.mean}) h += "<td class=\"num\">" + Num(x) + unit + "</td>";
   return h + "</tr>\n";
 }
 
@@ -86,12 +82,12 @@ std::string TorqueChannel(int ch) { return ch == 0 ? "u" : ch == 1 ? "q" : "r"; 
 
 }  // namespace
 
-std::vector<Figure> MakeCampaignFigures(const json& c) {
+std::vector<Figure> MakeCampaignFigures(const CampaignSummary& c) {
   std::vector<Figure> out;
   const std::string source = "campaign.json (\"histogram\" of each summary) written by auvform campaign";
   {
     Figure f;
-    if (!SingleHistogram(c, "late_error", "campaign-late-error", "Late error over the campaign's samples",
+    if (!SingleHistogram(c.late_error, "late_error", "campaign-late-error", "Late error over the campaign's samples",
                          "late error max_i ‖e_i(t)‖, t ≥ t_f/2 [m]", "#0072B2", &f)) {
       throw std::invalid_argument("the campaign has no sample with a finite late error (nothing to draw)");
     }
@@ -105,16 +101,20 @@ std::vector<Figure> MakeCampaignFigures(const json& c) {
     f.title = "Peak commanded torque over the campaign's samples, against the limits";
     f.axis_labels = {"peak |τ_{c,u}| [N]; peak |τ_{c,q}|, |τ_{c,r}| [N·m]", "samples"};
     f.height = 760;
-    const json limits = c.value("torque_limits", json::object());
     std::string script = "set multiplot layout 3,1 title " + Enh(f.title) + " font ',12'\nset grid\nset yrange [0:*]\n"
                          "set ylabel 'samples'\nset key top left\n";
     const char* units[3] = {"N", "N·m", "N·m"};
+    const ValueSummary* peaks[3] = {&c.peak_tau_u, &c.peak_tau_q, &c.peak_tau_r};
+    const double nan = std::numeric_limits<double>::quiet_NaN();
     for (int ch = 0; ch < 3; ++ch) {
-      const std::string name = "peak_tau_" + TorqueChannel(ch), file = "campaign-peak-tau-" + TorqueChannel(ch) + ".dat";
+      const std::string file = "campaign-peak-tau-" + TorqueChannel(ch) + ".dat";
       DataWriter bars("peak_tau_" + TorqueChannel(ch) + " samples width");
       double lo = 0, hi = 0;
-      if (!HistogramBars(c.value(name, json::object()), &bars, &lo, &hi)) continue;
-      const double limit = Field(limits, ("tau_" + TorqueChannel(ch)).c_str());
+      if (!HistogramBars(*peaks[ch], &bars, &lo, &hi)) continue;
+      const double limit = !c.torque_limits ? nan
+                           : ch == 0        ? c.torque_limits->tau_u
+                           : ch == 1        ? c.torque_limits->tau_q
+                                            : c.torque_limits->tau_r;
       if (std::isfinite(limit)) {
         lo = std::min(lo, limit - 0.02 * std::fabs(limit));
         hi = std::max(hi, limit + 0.02 * std::fabs(limit));
@@ -144,7 +144,7 @@ std::vector<Figure> MakeCampaignFigures(const json& c) {
   }
   {
     Figure f;
-    if (SingleHistogram(c, "saturated_time", "campaign-saturated-time", "Time in saturation over the campaign's samples",
+    if (SingleHistogram(c.saturated_time, "saturated_time", "campaign-saturated-time", "Time in saturation over the campaign's samples",
                         "time with some |τ_c,k| above its limit [s]", "#009E73", &f)) {
       f.caption = "Total time of each run during which at least one actuator saturated.";
       out.push_back(std::move(f));
@@ -153,58 +153,53 @@ std::vector<Figure> MakeCampaignFigures(const json& c) {
   return out;
 }
 
-std::string CampaignTablesHtml(const json& c) {
+std::string CampaignTablesHtml(const CampaignSummary& c) {
   std::string h;
-  const json counts = c.value("counts", json::object());
-  h += "<p>Campaign " + CodeTag(c.value("campaign", std::string("?"))) + " (" + CodeTag(c.value("campaign_file", std::string("?"))) +
-       ") over scenario " + CodeTag(c.value("scenario", std::string("?"))) + ": " + std::to_string(counts.value("samples", 0)) +
-       " samples (" + std::to_string(counts.value("ok", 0)) + " ok, " + std::to_string(counts.value("failed", 0)) +
-       " failed), campaign seed " + std::to_string(c.value("seed", 0)) + ", analyses";
-  for (const auto& a : c.value("analyses", json::array())) h += " " + CodeTag(a.get<std::string>());
+  const campaign::CampaignManifest& m = c.manifest;
+  h += "<p>Campaign " + CodeTag(m.campaign) + " (" + CodeTag(m.campaign_file) + ") over scenario " + CodeTag(m.scenario) +
+       ": " + std::to_string(c.counts.samples) + " samples (" + std::to_string(c.counts.ok) + " ok, " +
+       std::to_string(c.counts.failed) + " failed), campaign seed " + std::to_string(m.seed) + ", analyses";
+  for (campaign::Analysis a : c.analyses) h += " " + CodeTag(campaign::AnalysisName(a));
   h += ". Sample k draws from a seed derived from (campaign seed, k) alone, so these numbers do not depend on how "
        "the samples were spread over processes (docs/theory.md §8.10).</p>\n";
-  if (c.value("partial", false)) {
+  if (c.partial) {
     h += "<p class=\"warn\"><strong>Partial:</strong> the campaign was interrupted; <code>--resume</code> finishes it.</p>\n";
   }
   h += "<h3>What varies</h3>\n<table>\n<tr><th>field</th><th>distribution</th><th>unit</th><th>drawn</th></tr>\n";
-  for (const auto& v : c.value("vary", json::array())) {
-    h += "<tr><td>" + CodeTag(v.value("field", std::string())) + "</td><td>" + HtmlEscape(v.value("distribution", std::string())) +
-         "</td><td>" + HtmlEscape(v.value("unit", std::string())) + "</td><td>" +
-         (v.value("shared", false) ? std::string("once per sample, shared") :
-                                     "per vehicle (" + std::to_string(v.value("vehicles", 0)) + ")") + "</td></tr>\n";
+  for (const auto& v : c.vary) {
+    h += "<tr><td>" + CodeTag(v.field) + "</td><td>" + HtmlEscape(v.distribution) + "</td><td>" + HtmlEscape(v.unit) +
+         "</td><td>" +
+         (v.shared ? std::string("once per sample, shared") : "per vehicle (" + std::to_string(v.vehicles) + ")") +
+         "</td></tr>\n";
   }
   h += "</table>\n<h3>Summaries</h3>\n<table>\n<tr><th>quantity</th><th>min</th><th>median</th><th>95 %</th><th>max</th>"
        "<th>mean</th></tr>\n";
-  h += CampaignSummaryRow("late error", c.value("late_error", json::object()));
-  h += CampaignSummaryRow("peak |τ<sub>c,u</sub>|", c.value("peak_tau_u", json::object()));
-  h += CampaignSummaryRow("peak |τ<sub>c,q</sub>|", c.value("peak_tau_q", json::object()));
-  h += CampaignSummaryRow("peak |τ<sub>c,r</sub>|", c.value("peak_tau_r", json::object()));
-  h += CampaignSummaryRow("saturated time", c.value("saturated_time", json::object()));
-  if (c.contains("J_star")) h += CampaignSummaryRow("J* (budgeted adversary)", c.at("J_star"));
+  h += CampaignSummaryRow("late error", c.late_error);
+  h += CampaignSummaryRow("peak |τ<sub>c,u</sub>|", c.peak_tau_u);
+  h += CampaignSummaryRow("peak |τ<sub>c,q</sub>|", c.peak_tau_q);
+  h += CampaignSummaryRow("peak |τ<sub>c,r</sub>|", c.peak_tau_r);
+  h += CampaignSummaryRow("saturated time", c.saturated_time);
+  if (c.j_star) h += CampaignSummaryRow("J* (budgeted adversary)", *c.j_star);
   h += "</table>\n";
-  const json limits = c.value("torque_limits", json::object());
-  if (!limits.empty()) {
-    h += "<p>Torque limits of the base scenario: τ<sub>u</sub> " + Num(Field(limits, "tau_u")) + " N, τ<sub>q</sub> " +
-         Num(Field(limits, "tau_q")) + " N·m, τ<sub>r</sub> " + Num(Field(limits, "tau_r")) + " N·m.</p>\n";
+  if (c.torque_limits) {
+    h += "<p>Torque limits of the base scenario: τ<sub>u</sub> " + Num(c.torque_limits->tau_u) + " N, τ<sub>q</sub> " +
+         Num(c.torque_limits->tau_q) + " N·m, τ<sub>r</sub> " + Num(c.torque_limits->tau_r) + " N·m.</p>\n";
   }
   h += "<h3>Verdicts per obligation</h3>\n";
-  const json vc = c.value("verdict_counts", json::object());
-  if (vc.empty()) {
+  if (c.verdict_counts.empty()) {
     h += "<p>No analysis with verdicts ran (add <code>lyapunov</code>, <code>verify</code> or <code>adversary</code> to "
          "<code>analyses</code>).</p>\n";
   } else {
-    std::vector<std::string> kinds = {"PROVED", "REFUTED", "NOT REFUTED", "INCONCLUSIVE"};
-    for (const auto& [name, per] : vc.items()) {
-      for (const auto& [verdict, n] : per.items()) {
-        if (std::find(kinds.begin(), kinds.end(), verdict) == kinds.end()) kinds.push_back(verdict);
-      }
-    }
+    const Verdict kinds[] = {Verdict::kProved, Verdict::kRefuted, Verdict::kNotRefuted, Verdict::kInconclusive};
     h += "<table>\n<tr><th>obligation / check</th>";
-    for (const auto& k : kinds) h += "<th>" + HtmlEscape(k) + "</th>";
+    for (Verdict k : kinds) h += "<th>" + HtmlEscape(VerdictName(k)) + "</th>";
     h += "</tr>\n";
-    for (const auto& [name, per] : vc.items()) {
-      h += "<tr><td>" + CodeTag(name) + "</td>";
-      for (const auto& k : kinds) h += "<td class=\"num\">" + std::to_string(per.value(k, 0)) + "</td>";
+    for (const auto& [id, per] : c.verdict_counts) {
+      h += "<tr><td>" + CodeTag(id.Text()) + "</td>";
+      for (Verdict k : kinds) {
+        const auto n = per.find(k);
+        h += "<td class=\"num\">" + std::to_string(n == per.end() ? 0 : n->second) + "</td>";
+      }
       h += "</tr>\n";
     }
     h += "</table>\n<p class=\"note\">Counts of samples. A sampled check (<code>lyapunov.*</code>) that is NOT REFUTED "
@@ -212,33 +207,31 @@ std::string CampaignTablesHtml(const json& c) {
          "scenario (docs/theory.md §6).</p>\n";
   }
   h += "<h3>Worst samples</h3>\n<table>\n<tr><th>k</th><th>late error</th><th>re-run it alone (trajectory, summary)</th></tr>\n";
-  for (const auto& w : c.value("worst_late_error", json::array())) {
-    h += "<tr><td class=\"num\">" + std::to_string(w.value("k", -1)) + "</td><td class=\"num\">" + Num(Field(w, "late_error_m")) +
-         " m</td><td>" + CodeTag(w.value("rerun", std::string())) + "</td></tr>\n";
+  for (const auto& w : c.worst_late_error) {
+    h += "<tr><td class=\"num\">" + std::to_string(w.k) + "</td><td class=\"num\">" + Num(w.late_error_m) +
+         " m</td><td>" + CodeTag(w.rerun) + "</td></tr>\n";
   }
   h += "</table>\n";
-  const json failures = c.value("failures", json::array());
-  if (!failures.empty()) {
+  if (!c.failures.empty()) {
     h += "<h3>Failed samples</h3>\n<table>\n<tr><th>k</th><th>error</th><th>re-run</th></tr>\n";
-    for (const auto& f : failures) {
-      h += "<tr><td class=\"num\">" + std::to_string(f.value("k", -1)) + "</td><td>" + HtmlEscape(f.value("error", std::string())) +
-           "</td><td>" + CodeTag(f.value("rerun", std::string())) + "</td></tr>\n";
+    for (const auto& f : c.failures) {
+      h += "<tr><td class=\"num\">" + std::to_string(f.k) + "</td><td>" + HtmlEscape(f.error) + "</td><td>" +
+           CodeTag(f.rerun) + "</td></tr>\n";
     }
     h += "</table>\n";
   }
-  const json t = c.value("timing", json::object());
-  h += "<h3>Throughput</h3>\n<p>" + Num(Field(t, "wall_seconds")) + " s wall on " + std::to_string(t.value("ranks", 1)) +
-       " rank(s) (or shards): " + Num(Field(t, "samples_per_second")) +
+  h += "<h3>Throughput</h3>\n<p>" + Num(c.timing.wall_seconds) + " s wall on " + std::to_string(c.timing.ranks) +
+       " rank(s) (or shards): " + Num(c.timing.samples_per_second) +
        " samples/s. The only part of the campaign that depends on the process layout and the machine.</p>\n";
   return h;
 }
 
 std::string WriteCampaignPage(const std::string& dir) {
-  json c;
+  CampaignSummary c;
   {
     std::ifstream in(dir + "/campaign.json");
     if (!in) throw std::runtime_error("cannot read " + dir + "/campaign.json");
-    c = json::parse(in);
+    c = CampaignSummary::FromJson(nlohmann::json::parse(in));
   }
   std::string figures;
   try {
@@ -259,7 +252,7 @@ std::string WriteCampaignPage(const std::string& dir) {
   } catch (const std::invalid_argument& e) {
     figures = "<div class=\"absent\"><p><strong>No figures:</strong> " + HtmlEscape(e.what()) + "</p></div>\n";
   }
-  const std::string name = c.value("campaign", std::string("?"));
+  const std::string& name = c.manifest.campaign;
   std::string h = PageHead("auvform campaign: " + name);
   h += "<h1>Campaign: " + HtmlEscape(name) + "</h1>\n";
   h += CampaignTablesHtml(c);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "adversary/o6_result.hpp"
+#include "campaign/campaign_results.hpp"
 #include "common/task_farm.hpp"
 #include "scenario/ablation.hpp"
 #include "scenario/scenario.hpp"
@@ -37,7 +38,7 @@ struct ReportOptions {
   std::string tune_dir;  ///< DIR as given
   /// campaign.json of `auvform campaign` (--campaign DIR): the report's campaign section and
   /// its histograms (reports/report_campaign.hpp); empty: the section says how to make one.
-  std::optional<nlohmann::json> campaign;
+  std::optional<auvform::campaign::CampaignSummary> campaign;
   std::string campaign_dir;  ///< DIR as given
   /// How the verification stage runs its tasks (verification::VerifyOptions::map): empty in
   /// one process, mpi::FarmMap() under mpirun.

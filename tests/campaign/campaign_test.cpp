@@ -121,7 +121,7 @@ TEST_CASE("the adversary analysis stops at its iteration budget, and says when t
   const SampleResult r = RunSample(by_iterations, 0);
   INFO(r.error);
   REQUIRE(r.ok);
-  CHECK(r.adversary_status == "Maximum_Iterations_Exceeded");
+  CHECK(r.adversary_status == optim::Status::kMaximumIterationsExceeded);
   CHECK(std::isfinite(r.j_star));
   CHECK(SampleResult::FromJson(r.ToJson()).adversary_status == r.adversary_status);
   const auto summary = CampaignJson(by_iterations, {r}, Shard{}, false, 1.0, 1);
@@ -132,7 +132,7 @@ TEST_CASE("the adversary analysis stops at its iteration budget, and says when t
   // A cap of 1 ms stops it first, and the record and the summary say so.
   SampleResult capped = r;
   capped.adversary_status = RunSample(Load(text("  adversary_iterations: 50\n  adversary_budget: 0.001\n")), 0).adversary_status;
-  CHECK(capped.adversary_status == "Wall_Time_Exceeded");
+  CHECK(capped.adversary_status == optim::Status::kWallTimeExceeded);
   CHECK(CampaignJson(by_iterations, {r, capped}, Shard{}, false, 1.0, 1).at("adversary_search").at("stopped_by_wall_time_cap") == 1);
 }
 

@@ -21,9 +21,10 @@ nlohmann::json Summary(double lo, double width, std::vector<int> counts, double 
           {"histogram", {{"lo", lo}, {"bin_width", width}, {"counts", counts}}}};
 }
 
-nlohmann::json Campaign() {
-  return {{"campaign", "demo<&>"}, {"campaign_file", "demo.yaml"}, {"scenario", "paper_default"}, {"seed", 3},
-          {"analyses", {"simulate", "lyapunov"}},
+nlohmann::json CampaignJson() {
+  return {{"campaign", "demo<&>"}, {"campaign_file", "demo.yaml"}, {"campaign_sha256", "ab12"},
+          {"scenario", "paper_default"}, {"scenario_sha256", "cd34"}, {"samples", 5}, {"seed", 3}, {"shard", "0/1"},
+          {"analyses", {"simulate", "lyapunov"}}, {"partial", false},
           {"vary", {{{"field", "initial.x"}, {"distribution", "uniform [-1, 1]"}, {"unit", "m"}, {"shared", false}, {"vehicles", 4}}}},
           {"counts", {{"samples", 5}, {"ok", 4}, {"failed", 1}}},
           {"late_error", Summary(0.1, 0.05, {1, 0, 3}, 0.25, "m")},
@@ -37,6 +38,9 @@ nlohmann::json Campaign() {
           {"failures", {{{"k", 4}, {"error", "pitch guard: |theta| > 1.4 rad at t = 3 s"}, {"rerun", "./auvform campaign demo.yaml --sample 4"}}}},
           {"timing", {{"wall_seconds", 2.0}, {"ranks", 2}, {"samples_per_second", 2.5}}}};
 }
+
+/// The campaign.json above as the report reads it.
+campaign::CampaignSummary Campaign() { return campaign::CampaignSummary::FromJson(CampaignJson()); }
 
 std::string DataOf(const report::Figure& f, const std::string& name) {
   for (const auto& d : f.data_files) {
@@ -66,9 +70,9 @@ TEST_CASE("campaign histograms: bars from the bins, one bar for equal samples, l
   CHECK(torque.script.find("limit 150 N·m") != std::string::npos);
   // The x range reaches the limit even when every sample is above it.
   CHECK(torque.script.find("set xrange [29") != std::string::npos);
-  nlohmann::json empty = Campaign();
+  nlohmann::json empty = CampaignJson();
   empty["late_error"] = {{"unit", "m"}, {"count", 0}};
-  CHECK_THROWS_WITH(report::MakeCampaignFigures(empty), Catch::Matchers::Contains("no sample with a finite late error"));
+  CHECK_THROWS_WITH(report::MakeCampaignFigures(campaign::CampaignSummary::FromJson(empty)), Catch::Matchers::Contains("no sample with a finite late error"));
 }
 
 TEST_CASE("campaign tables: summaries with units, verdict counts, worst samples, failures, throughput",
@@ -85,7 +89,7 @@ TEST_CASE("campaign tables: summaries with units, verdict counts, worst samples,
   CHECK(h.find("2.5 samples/s") != std::string::npos);
 }
 
-TEST_CASE("report --campaign with no campaign.json there, or another file, is one clear error", "[reports][campaign][cli]") {
+TEST_CASE("report --campaign with no campaign.json there, another file or a torn one, is one clear error", "[reports][campaign][cli]") {
   TempDir root;
   const CommandResult none = RunShell("'" + Binary() + "' report --campaign '" + root / "nothing" + "' --out '" +
                                       root / "report" + "'");
@@ -97,6 +101,13 @@ TEST_CASE("report --campaign with no campaign.json there, or another file, is on
   const CommandResult wrong = RunShell("'" + Binary() + "' report --campaign '" + other + "' --out '" + root / "report" + "'");
   CHECK(wrong.exit_code == 2);
   CHECK(wrong.err.find("not a campaign.json of `auvform campaign` (no \"campaign_sha256\")") != std::string::npos);
+  // A campaign.json with the key but not the rest: refused with the first key it lacks.
+  const std::string torn = root / "torn";
+  REQUIRE(std::system(("mkdir -p '" + torn + "' && echo '{\"campaign_sha256\": \"ab\", \"campaign\": 3}' > '" + torn +
+                       "/campaign.json'").c_str()) == 0);
+  const CommandResult partial = RunShell("'" + Binary() + "' report --campaign '" + torn + "' --out '" + root / "report" + "'");
+  CHECK(partial.exit_code == 2);
+  CHECK(partial.err.find(torn + "/campaign.json: \"campaign\" should be a string, not 3") != std::string::npos);
 }
 
 }  // namespace auvform::report_test
