@@ -96,7 +96,7 @@ TEST_CASE("every Ipopt status name reads back as its status", "[campaign][result
   CHECK_FALSE(optim::StatusFromName("").has_value());
 }
 
-TEST_CASE("a sample result survives its JSON line; NaN is null; the verdicts keep their words", "[campaign][results]") {
+TEST_CASE("a sample result survives its JSON line, NaN as null, the verdicts as their words", "[campaign][results]") {
   const SampleResult r = ASample();
   const json j = r.ToJson();
   CHECK(SampleResult::FromJson(j) == r);
