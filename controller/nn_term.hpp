@@ -108,21 +108,16 @@ struct NnTermForward {
 };
 
 /// The factors of the Ŵ and V̂ laws of theory §4 at a forward NN term and r:
-/// a = σ̄ − σ̂′∘z with a₀ = 1, c = Ŵ₁:r (Ŵ without its bias row, times r), b = s_W c∘σ̂′.
+/// a = σ̄ − σ̂′∘z with a₀ = 1 and b = s_W (Ŵ₁:r)∘σ̂′ (Ŵ₁: Ŵ without its bias row).
 template <class T, int NH>
 void NnRateFactors(const NnTermForward<T, NH>& f, const Vec3<T>& r,
                    typename NnTermForward<T, NH>::HiddenBarVec* a,
-                   typename NnTermForward<T, NH>::HiddenVec* c,
                    typename NnTermForward<T, NH>::HiddenVec* b) {
   const int nh = f.nh;
   a->resize(nh + 1);
   (*a)[0] = T(1.0);
   a->tail(nh) = f.sigma_bar.tail(nh) - f.dsigma.cwiseProduct(f.z);
-  *c = f.W.bottomRows(nh) * r;
-  // σ̂′ᵀ Ŵ r. The product is evaluated inside the expression, not read from c: Eigen
-  // rounds the two differently in the last bit, and the law's trajectory is kept bit for
-  // bit.
-  *b = f.sw * (f.W.bottomRows(nh) * r).cwiseProduct(f.dsigma);
+  *b = f.sw * (f.W.bottomRows(nh) * r).cwiseProduct(f.dsigma);  // σ̂′ᵀ Ŵ r
 }
 
 /// Proj(Â, Y; A_M) of theory §4 in place: removes the outward component of the rate dA on
@@ -149,8 +144,8 @@ template <class T, int NH, class DW, class DV>
 void CalcNnRates(const VehicleControlConfig& cfg, const NnTermForward<T, NH>& f,
                  const NnInput<T>& xbar, const Vec3<T>& r, DW* dW, DV* dV, bool project) {
   typename NnTermForward<T, NH>::HiddenBarVec a;
-  typename NnTermForward<T, NH>::HiddenVec c(f.nh), b(f.nh);
-  NnRateFactors(f, r, &a, &c, &b);
+  typename NnTermForward<T, NH>::HiddenVec b(f.nh);
+  NnRateFactors(f, r, &a, &b);
   // Leakage plus the rank-one term, one pass per coefficient (the outer product lazily, no
   // temporary): the same roundings as the leakage first and the rank-one term added after.
   const typename NnTermForward<T, NH>::HiddenBarVec ga = T(-cfg.gamma_w) * a;

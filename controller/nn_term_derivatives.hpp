@@ -28,8 +28,9 @@ void AddNnTermVjp(const VehicleControlConfig& cfg, const NnTermForward<double, N
   const double gw = -cfg.gamma_w, gv = -cfg.gamma_v;
   // The laws' factors and their unprojected rates, as CalcNnRates computes them.
   HiddenBarVec a;
-  HiddenVec c(nh), b(nh);
-  NnRateFactors(f, r, &a, &c, &b);
+  HiddenVec b(nh);
+  NnRateFactors(f, r, &a, &b);
+  const HiddenVec c = f.W.bottomRows(nh) * r;  // Ŵ₁: r, b = s_W c∘σ̂′
   WMat dW(nh + 1, 3);
   VMat dV(kNnInputs, nh);
   CalcNnRates(cfg, f, xbar, r, &dW, &dV, false);

@@ -354,12 +354,12 @@ AdversaryReport AttackTuned(const Scenario& tuned, const std::string& yaml_path,
   r.budget_s = budget;
   r.max_iter = a.max_iter;
   r.iterations = a.iterations;
-  r.ipopt_status = a.ipopt_status;
+  r.ipopt_status = a.ipopt_status ? optim::StatusName(*a.ipopt_status) : "";
   r.stopped_by_wall_time_cap = StoppedByWallTimeCap(a.ipopt_status);
   r.nominal_J_m2 = a.nominal_j;
   r.J_star_m2 = a.j_star;
   r.witness_saturated = a.witness_saturated;
-  r.O6 = a.o6;
+  r.O6 = VerdictName(a.o6);
   r.O6_reason = a.o6_reason;
   r.simulations = a.simulations;
   r.wall_seconds = a.wall_seconds;
