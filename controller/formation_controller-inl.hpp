@@ -110,8 +110,8 @@ VehicleSignals<T> FormationController::CalcSignals(int i, const ReferenceSample&
 
 template <class T>
 void FormationController::ForwardAdaptive(int i, const ReferenceSample& ref, const VecX<T>& y,
-                                          const FleetLayout& layout,
-                                          VehicleForward<T>* f) const {
+                                          const FleetLayout& layout, VehicleForward<T>* f,
+                                          T* dstate) const {
   const VehicleControlConfig& cfg = vehicle(i);
   const EstimateLayout l = Layout(i);
   const T* state = y.data() + (l.size() > 0 ? layout.ControllerOffset(i) : 0);
@@ -121,18 +121,29 @@ void FormationController::ForwardAdaptive(int i, const ReferenceSample& ref, con
     out.xbar = BuildNnInput(f->s, x, ref.acceleration);
     // The theory §8 size N_h = 10 gets fixed-size matrices (unrolled, vectorised);
     // every other size runs the same code with dynamic sizes on bounded storage.
+    // The rates right after the forward, while its hidden layer is at hand.
+    auto rates = [&](const auto& nn) {
+      if (dstate == nullptr) return;
+      using Fwd = std::decay_t<decltype(nn)>;
+      Eigen::Map<Eigen::Matrix<T, Fwd::kRowsW, 3>> dW(dstate + l.w_offset(), nn.nh + 1, 3);
+      Eigen::Map<typename Fwd::VMatrix> dV(dstate + l.v_offset(), kNnInputs, nn.nh);
+      CalcNnRates(cfg, nn, out.xbar, f->s.r, &dW, &dV, true);
+    };
     if (cfg.hidden == 10) {
       f->nn10.emplace(cfg, state + l.w_offset(), state + l.v_offset(), out.xbar);
       out.nn_output = f->nn10->out;
+      rates(*f->nn10);
     } else {
       f->nnd.emplace(cfg, state + l.w_offset(), state + l.v_offset(), out.xbar);
       out.nn_output = f->nnd->out;
+      rates(*f->nnd);
     }
   }
   if (l.robust) {
     f->robust = EvalRobustTerm(cfg, state[l.rho_offset()], f->s.r);
     out.rho_hat = f->robust.rho_hat;
     out.tanh_r_eps = f->robust.tanh_r_eps;
+    if (dstate != nullptr) dstate[l.rho_offset()] = CalcRobustRate(cfg, f->robust, f->s.r);
   }
 }
 
@@ -142,18 +153,19 @@ AdaptiveTerms<T> FormationController::CalcAdaptiveTerms(int i, const ReferenceSa
                                                         const FleetLayout& layout,
                                                         const VehicleSignals<T>& s) const {
   VehicleForward<T> f{s};
-  ForwardAdaptive(i, ref, y, layout, &f);
+  ForwardAdaptive(i, ref, y, layout, &f, static_cast<T*>(nullptr));
   return f.adaptive;
 }
 
 template <class T>
 VehicleForward<T> FormationController::ForwardVehicle(int i, const ReferenceSample& ref,
                                                       const VecX<T>& y,
-                                                      const FleetLayout& layout) const {
+                                                      const FleetLayout& layout,
+                                                      T* dstate) const {
   const VehicleControlConfig& cfg = vehicle(i);
   const EstimateLayout l = Layout(i);
   VehicleForward<T> f{CalcSignals(i, ref, y, layout)};
-  ForwardAdaptive(i, ref, y, layout, &f);
+  ForwardAdaptive(i, ref, y, layout, &f, dstate);
   VehicleSignals<T>& s = f.s;
   if (l.nn) {
     s.nn_output = f.adaptive.nn_output;
@@ -168,29 +180,14 @@ VehicleForward<T> FormationController::ForwardVehicle(int i, const ReferenceSamp
 }
 
 template <class T>
-void FormationController::CalcRates(int i, const VehicleForward<T>& f, T* dstate) const {
-  const VehicleControlConfig& cfg = vehicle(i);
-  const EstimateLayout l = Layout(i);
-  auto nn_rates = [&](const auto& nn) {
-    using Fwd = std::decay_t<decltype(nn)>;
-    Eigen::Map<Eigen::Matrix<T, Fwd::kRowsW, 3>> dW(dstate + l.w_offset(), nn.nh + 1, 3);
-    Eigen::Map<typename Fwd::VMatrix> dV(dstate + l.v_offset(), kNnInputs, nn.nh);
-    CalcNnRates(cfg, nn, f.adaptive.xbar, f.s.r, &dW, &dV, true);
-  };
-  if (f.nn10) nn_rates(*f.nn10);
-  if (f.nnd) nn_rates(*f.nnd);
-  if (l.robust) dstate[l.rho_offset()] = CalcRobustRate(cfg, f.robust, f.s.r);
-}
-
-template <class T>
 Torque<T> FormationController::CalcVehicle(int i, double t, const VecX<T>& y,
                                            const FleetLayout& layout, VecX<T>* dy,
                                            VehicleProbe* probe) const {
   const ReferenceSample ref = EvalReference(config_.reference, t);
-  const VehicleForward<T> f = ForwardVehicle(i, ref, y, layout);
-  const VehicleSignals<T>& s = f.s;
   const EstimateLayout l = Layout(i);
-  if (dy && l.size() > 0) CalcRates(i, f, dy->data() + layout.ControllerOffset(i));
+  T* dstate = (dy && l.size() > 0) ? dy->data() + layout.ControllerOffset(i) : nullptr;
+  const VehicleForward<T> f = ForwardVehicle(i, ref, y, layout, dstate);
+  const VehicleSignals<T>& s = f.s;
   if (probe) {
     for (int k = 0; k < 3; ++k) {
       probe->zeta[k] = math::Value(s.zeta[k]);

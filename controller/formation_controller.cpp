@@ -115,7 +115,7 @@ std::string FormationController::StateName(int i, int k) const {
   template VehicleSignals<T> FormationController::CalcSignals<T>(                         \
       int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
   template VehicleForward<T> FormationController::ForwardVehicle<T>(                      \
-      int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
+      int, const ReferenceSample&, const VecX<T>&, const FleetLayout&, T*) const;         \
   template Torque<T> FormationController::CalcVehicle<T>(                                 \
       int, double, const VecX<T>&, const FleetLayout&, VecX<T>*, VehicleProbe*) const;
 AUVFORM_FOR_EACH_SCALAR(AUVFORM_INSTANTIATE_FORMATION_CONTROLLER)

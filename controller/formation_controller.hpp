@@ -190,11 +190,12 @@ class FormationController {
                                 const FleetLayout& layout) const;
 
   /// The law of vehicle i at (ref, y) as its pieces compute it (the signals, the NN and
-  /// robust terms, τ_ζ,c and τ_c), without the estimates' rates: CalcVehicle runs it, and
-  /// the adjoint keeps it for AddVehicleVjp.
+  /// robust terms, τ_ζ,c and τ_c) and, when dstate is non-null, the estimates' rates
+  /// written there (vehicle i's block of ẏ): CalcVehicle runs it, and the adjoint keeps
+  /// the record for AddVehicleVjp.
   template <class T>
   VehicleForward<T> ForwardVehicle(int i, const ReferenceSample& ref, const VecX<T>& y,
-                                   const FleetLayout& layout) const;
+                                   const FleetLayout& layout, T* dstate = nullptr) const;
 
   // ---- vector–Jacobian products (double; formation_controller_derivatives.cpp) ----
   /// ȳ += (∂τ_c/∂y)ᵀ τ̄_c + (∂ẏ_c/∂y)ᵀ k̄_c for vehicle i at the forward record f of y:
@@ -247,9 +248,7 @@ class FormationController {
  private:
   template <class T>
   void ForwardAdaptive(int i, const ReferenceSample& ref, const VecX<T>& y,
-                       const FleetLayout& layout, VehicleForward<T>* f) const;
-  template <class T>
-  void CalcRates(int i, const VehicleForward<T>& f, T* dstate) const;
+                       const FleetLayout& layout, VehicleForward<T>* f, T* dstate) const;
 
   FormationConfig config_;
   std::vector<double> leader_L_;  ///< L of each vehicle's leader (for its ζ)
