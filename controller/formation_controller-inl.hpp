@@ -152,7 +152,7 @@ AdaptiveTerms<T> FormationController::CalcAdaptiveTerms(int i, const ReferenceSa
                                                         const VecX<T>& y,
                                                         const FleetLayout& layout,
                                                         const VehicleSignals<T>& s) const {
-  VehicleForward<T> f{s};
+  VehicleForward<T> f(s);
   ForwardAdaptive(i, ref, y, layout, &f, static_cast<T*>(nullptr));
   return f.adaptive;
 }
@@ -164,7 +164,7 @@ VehicleForward<T> FormationController::ForwardVehicle(int i, const ReferenceSamp
                                                       T* dstate) const {
   const VehicleControlConfig& cfg = vehicle(i);
   const EstimateLayout l = Layout(i);
-  VehicleForward<T> f{CalcSignals(i, ref, y, layout)};
+  VehicleForward<T> f(CalcSignals(i, ref, y, layout));
   ForwardAdaptive(i, ref, y, layout, &f, dstate);
   VehicleSignals<T>& s = f.s;
   if (l.nn) {

@@ -104,11 +104,16 @@ Eigen::Matrix<T, kNnInputs, 1> BuildNnInput(const VehicleSignals<T>& signals,
 /// evaluated at: the record must not outlive y.
 template <class T>
 struct VehicleForward {
+  /// A record holding the signals; every other member starts at its own default (a
+  /// constructor, not aggregate initialisation, which would also zero the disengaged
+  /// optionals' bounded storage, 2.7 kB per vehicle and stage).
+  explicit VehicleForward(const VehicleSignals<T>& signals) : s(signals) {}
+
   VehicleSignals<T> s;                               ///< signals, τ_ζ,c and τ_c
-  AdaptiveTerms<T> adaptive{};                       ///< x̄, NN output, ρ̂, tanh(r/ϵ)
-  std::optional<NnTermForward<T, 10>> nn10{};        ///< the NN term when N_h = 10
-  std::optional<NnTermForward<T, Eigen::Dynamic>> nnd{};  ///< the NN term for other N_h
-  RobustTermForward<T> robust{};                     ///< the robust term (when on)
+  AdaptiveTerms<T> adaptive;                         ///< x̄, NN output, ρ̂, tanh(r/ϵ)
+  std::optional<NnTermForward<T, 10>> nn10;          ///< the NN term when N_h = 10
+  std::optional<NnTermForward<T, Eigen::Dynamic>> nnd;  ///< the NN term for other N_h
+  RobustTermForward<T> robust;                       ///< the robust term (when on)
 };
 
 /// Adjoints of the outputs of FormationController::CalcSignals that the rest of the law
