@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <string>
+#include <array>
 #include <vector>
 
 #include "controller/formation_config.hpp"
@@ -194,6 +195,12 @@ class AdversaryProblem {
   /// *scale the objective's scale.
   double RunCheckpointed(const Eigen::VectorXd& p, long every, std::vector<Eigen::VectorXd>* states,
                          long* n0, double* sum_weight, double* scale) const;
+  /// ADOL-C's tape of steps first..last of ReverseGradient's run at p: from `start` (y at
+  /// step `first`, the tape's independents after p's), or from y(0) when start is null;
+  /// the dependents are y at `last` and the objective's block sum at `scale`. The tape's
+  /// four buffers are `buffers`; ADOL-C's counts are written to counts[0..STAT_SIZE).
+  void TapeBlock(const Eigen::VectorXd& p, const Eigen::VectorXd* start, long first, long last,
+                 double scale, const std::array<unsigned, 4>& buffers, std::size_t* counts) const;
 
   Fleet fleet_;
   FormationConfig formation_;

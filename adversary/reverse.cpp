@@ -109,7 +109,73 @@ bool Fitted(const std::size_t counts[], const std::array<unsigned, 4>& buffers,
          counts[VAL_FILE_ACCESS] == 0;
 }
 
+
+/// The error of a tape that outgrew its buffers (ADOL-C wrote it to files): the tape is
+/// removed, and the gradient fails (the probe's headroom is there so that none does).
+std::runtime_error TapeOutgrew(long first, long last) {
+  removeTape(kTapeTag, ADOLC_REMOVE_COMPLETELY);
+  return std::runtime_error("adversary: the reverse-mode tape of steps " + std::to_string(first) +
+                            ".." + std::to_string(last) +
+                            " outgrew its memory buffers (a control law far larger than"
+                            " the reverse mode's first guess)");
+}
+
+/// The memory of a tape's buffers [MB]: operations 1 byte, locations 4, values and Taylor
+/// entries 8 each.
+double TapeMemoryMb(const std::array<unsigned, 4>& buffers) {
+  return (static_cast<double>(buffers[0]) + 4.0 * buffers[1] + 8.0 * buffers[2] +
+          8.0 * buffers[3]) /
+         (1024.0 * 1024.0);
+}
+
 }  // namespace
+
+void AdversaryProblem::TapeBlock(const Eigen::VectorXd& p, const Eigen::VectorXd* start,
+                                 long first, long last, double scale,
+                                 const std::array<unsigned, 4>& buffers,
+                                 std::size_t* counts) const {
+  const int np = size();
+  const FormationController controller(formation_, fleet_);
+  trace_on(kTapeTag, 1, buffers[0], buffers[1], buffers[2], buffers[3]);
+  {
+    VecX<adouble> pa(np);
+    for (int j = 0; j < np; ++j) pa[j] <<= p[j];
+    const AdversarialSystem<adouble> sys(fleet_, controller, MakeSource<adouble>(pa, false));
+    const int ns = sys.size();
+    VecX<adouble> y(ns);
+    if (start == nullptr) {
+      long first_step = 0;
+      y = StartState<adouble>(sys, pa, false, &first_step);
+    } else {
+      for (int k = 0; k < ns; ++k) y[k] <<= (*start)[k];
+    }
+    WindowObjective<adouble> objective(config_.objective, config_.peak_exponent,
+                                       window_first_step_, horizon_step_, integrator_.dt);
+    objective.FixScale(scale);
+    VecX<adouble> k[4], tmp(ns);
+    for (auto& ki : k) ki.resize(ns);
+    for (long n = first;; ++n) {
+      const double t = static_cast<double>(n) * integrator_.dt;
+      // E(t_last) belongs to the next block, except at the end of the run.
+      if (objective.InWindow(n) && (n < last || last == horizon_step_)) {
+        if (objective.PerVehicle()) {
+          for (const adouble& e2 : CalcSquaredVehicleErrors(sys, t, y)) objective.AddVehicle(n, e2);
+        } else {
+          objective.Add(n, CalcSquaredFormationError(sys, t, y));
+        }
+      }
+      if (n == last) break;
+      Rk4Step(sys, t, integrator_.dt, &y, k, &tmp);
+      PostStepAll(sys.controller(), sys.layout(), &y);
+    }
+    double sink = 0.0;
+    for (int j = 0; j < ns; ++j) y[j] >>= sink;
+    adouble block_sum = objective.Sum();
+    block_sum >>= sink;
+  }
+  trace_off();
+  tapestats(kTapeTag, counts);
+}
 
 double AdversaryProblem::ReverseGradient(const Eigen::VectorXd& p, Eigen::VectorXd* grad,
                                          long checkpoint_steps, ReverseStats* stats) const {
@@ -123,10 +189,9 @@ double AdversaryProblem::ReverseGradient(const Eigen::VectorXd& p, Eigen::Vector
   const double J = RunCheckpointed(p, every, &states, &n0, &sum_weight, &scale);
 
   const int np = size();
-  const AdversarialSystem<double> shape(fleet_, FormationController(formation_, fleet_),
-                                        MakeSource<double>(p, false));
-  const int ns = shape.size();
-  const FormationController controller(formation_, fleet_);
+  const int ns = AdversarialSystem<double>(fleet_, FormationController(formation_, fleet_),
+                                           MakeSource<double>(p, false))
+                     .size();
   grad->setZero(np);
   Eigen::VectorXd lambda = Eigen::VectorXd::Zero(ns);  // ∂J/∂y at the end of the block
   std::vector<double> weights(static_cast<std::size_t>(ns) + 1);
@@ -136,61 +201,18 @@ double AdversaryProblem::ReverseGradient(const Eigen::VectorXd& p, Eigen::Vector
   const long blocks = static_cast<long>(states.size());
   const long vehicles = static_cast<long>(fleet_.size());
   std::size_t counts[STAT_SIZE];
-  // Tapes steps first..last from the stored state of block b (from y(0) for the first block
-  // of a run that starts at step 0) in `buffers`, with ADOL-C's counts in `counts`.
+  PerStepCounts per_step;  // the largest per RK4 step of one vehicle in this gradient
+  // Tapes block b's steps first..last (from y(0) for the first block of a run that starts
+  // at step 0, which depends on the offsets in p) and folds its counts into per_step.
   auto tape = [&](long b, long first, long last, const std::array<unsigned, 4>& buffers) {
     const bool from_zero = b == 0 && !cache_prefix_;
-    trace_on(kTapeTag, 1, buffers[0], buffers[1], buffers[2], buffers[3]);
-    {
-      VecX<adouble> pa(np);
-      for (int j = 0; j < np; ++j) pa[j] <<= p[j];
-      VecX<adouble> y(ns);
-      if (from_zero) {
-        long first_step = 0;
-        y = StartState<adouble>(shape, pa, false, &first_step);
-      } else {
-        const Eigen::VectorXd& start = states[static_cast<std::size_t>(b)];
-        for (int k = 0; k < ns; ++k) y[k] <<= start[k];
-      }
-      const AdversarialSystem<adouble> sys(fleet_, controller, MakeSource<adouble>(pa, false));
-      WindowObjective<adouble> objective(config_.objective, config_.peak_exponent,
-                                         window_first_step_, horizon_step_, integrator_.dt);
-      objective.FixScale(scale);
-      VecX<adouble> k[4], tmp(ns);
-      for (auto& ki : k) ki.resize(ns);
-      for (long n = first;; ++n) {
-        const double t = static_cast<double>(n) * integrator_.dt;
-        // E(t_last) belongs to the next block, except at the end of the run.
-        if (objective.InWindow(n) && (n < last || last == horizon_step_)) {
-          if (objective.PerVehicle()) {
-            for (const adouble& e2 : CalcSquaredVehicleErrors(sys, t, y))
-              objective.AddVehicle(n, e2);
-          } else {
-            objective.Add(n, CalcSquaredFormationError(sys, t, y));
-          }
-        }
-        if (n == last) break;
-        Rk4Step(sys, t, integrator_.dt, &y, k, &tmp);
-        PostStepAll(sys.controller(), sys.layout(), &y);
-      }
-      double sink = 0.0;
-      for (int j = 0; j < ns; ++j) y[j] >>= sink;
-      adouble block_sum = objective.Sum();
-      block_sum >>= sink;
+    TapeBlock(p, from_zero ? nullptr : &states[static_cast<std::size_t>(b)], first, last, scale,
+              buffers, counts);
+    if (!Fitted(counts, buffers, std::max(1L, last - first) * vehicles, &per_step)) {
+      throw TapeOutgrew(first, last);
     }
-    trace_off();
-    tapestats(kTapeTag, counts);
+    return from_zero;
   };
-  // A tape that outgrew its buffers was written to files by ADOL-C: removed with the tape,
-  // and the gradient fails (the probe's headroom is there so that none does; kFirstGuess).
-  auto did_not_fit = [&](long first, long last) {
-    removeTape(kTapeTag, ADOLC_REMOVE_COMPLETELY);
-    return std::runtime_error("adversary: the reverse-mode tape of steps " +
-                              std::to_string(first) + ".." + std::to_string(last) +
-                              " outgrew its memory buffers (a control law far larger than"
-                              " the reverse mode's first guess)");
-  };
-  PerStepCounts per_step;  // the largest per RK4 step of one vehicle in this gradient
   {
     // The probe: the last block's first step alone, in buffers for kProbeHeadroom times
     // the first guess. (Outside the objective's window it misses the objective's few
@@ -200,27 +222,16 @@ double AdversaryProblem::ReverseGradient(const Eigen::VectorXd& p, Eigen::Vector
                               kFirstGuess.locations * kProbeHeadroom,
                               kFirstGuess.values * kProbeHeadroom,
                               kFirstGuess.taylors * kProbeHeadroom};
-    const std::array<unsigned, 4> buffers = Buffers(guess, (last - first + 1) * vehicles);
-    tape(blocks - 1, first, last, buffers);
-    if (!Fitted(counts, buffers, std::max(1L, last - first) * vehicles, &per_step)) {
-      throw did_not_fit(first, last);
-    }
+    tape(blocks - 1, first, last, Buffers(guess, (last - first + 1) * vehicles));
   }
   for (long b = blocks - 1; b >= 0; --b) {
     const long first = n0 + b * every;
     const long last = std::min(first + every, horizon_step_);
-    const bool from_zero = b == 0 && !cache_prefix_;  // y(0) depends on the offsets in p
     const std::array<unsigned, 4> buffers = Buffers(per_step, (last - first + 1) * vehicles);
-    tape(b, first, last, buffers);
-    if (!Fitted(counts, buffers, std::max(1L, last - first) * vehicles, &per_step)) {
-      throw did_not_fit(first, last);
-    }
+    const bool from_zero = tape(b, first, last, buffers);
     s.max_tape_operations =
         std::max(s.max_tape_operations, static_cast<long>(counts[NUM_OPERATIONS]));
-    s.tape_memory_mb =
-        std::max(s.tape_memory_mb, (static_cast<double>(buffers[0]) + 4.0 * buffers[1] +
-                                    8.0 * buffers[2] + 8.0 * buffers[3]) /
-                                       (1024.0 * 1024.0));
+    s.tape_memory_mb = std::max(s.tape_memory_mb, TapeMemoryMb(buffers));
     for (int j = 0; j < ns; ++j) weights[static_cast<std::size_t>(j)] = lambda[j];
     weights[static_cast<std::size_t>(ns)] = sum_weight;
     const int inputs = from_zero ? np : np + ns;

@@ -74,6 +74,62 @@ Scenario SampleScenario(const CampaignConfig& c, int k, std::vector<double>* val
   return sc;
 }
 
+namespace {
+
+/// The run's peak commanded torques and saturated time over the fleet, and its late error.
+void RecordRun(const RunResult& run, int vehicles, SampleResult* r) {
+  for (int v = 0; v < vehicles; ++v) {
+    const VehicleRunStats& s = run.recorder->stats(v);
+    for (int ch = 0; ch < 3; ++ch) {
+      r->peak_tau[ch] = std::max(r->peak_tau[ch], s.peak_tau_commanded[ch]);
+      r->saturated_time += s.saturated_time[ch];
+    }
+  }
+  r->late_error = run.recorder->FleetLateErrorMax().value_or(kNaN);
+}
+
+/// The Lyapunov monitor's sampled checks over the fleet: each held at every sample of every
+/// vehicle, or was refuted by one.
+void RecordMonitor(const lyapunov::MonitorResult& m, SampleResult* r) {
+  bool envelope = true, a0 = true, w = true, rho = true;
+  for (const auto& v : m.vehicles) {
+    envelope = envelope && !v.envelope.violated;
+    a0 = a0 && v.a0.held;
+    w = w && v.assumptions.w_held;
+    rho = rho && v.assumptions.rho_held;
+  }
+  auto sampled = [](bool held) { return held ? Verdict::kNotRefuted : Verdict::kRefuted; };
+  r->verdicts[check::LyapunovEnvelope()] = sampled(envelope);
+  r->verdicts[check::LyapunovA0()] = sampled(a0);
+  r->verdicts[check::LyapunovANN()] = sampled(w);
+  r->verdicts[check::LyapunovARho()] = sampled(rho);
+}
+
+/// Every obligation's verdict of the drawn scenario, within the campaign's budget.
+void RecordVerify(const CampaignConfig& c, const Scenario& sc, SampleResult* r) {
+  const auto in = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  verification::VerifyOptions vo;
+  vo.budget_seconds = c.verify_budget;
+  vo.threads = 1;  // one sample per process: the ranks are the parallelism
+  const verification::VerifyResult vr = verification::RunAllObligations(in, vo);
+  for (const auto& o : vr.obligations) r->verdicts[check::Verify(o.id)] = o.verdict;
+}
+
+/// The budgeted adversary's J* and O6; false (with r->error) when it could not run.
+bool RecordAdversary(const CampaignConfig& c, const Scenario& sc, SampleResult* r) {
+  const BudgetedAdversary a = RunBudgetedAdversary(sc, c.adversary_budget, c.adversary_iterations);
+  if (!a.ran) {
+    r->error = "adversary not run: " + a.why_not;
+    return false;
+  }
+  r->j_star = a.j_star;
+  r->adversary_status = a.ipopt_status;
+  r->verdicts[check::AdversaryO6()] = a.o6;
+  return true;
+}
+
+}  // namespace
+
 SampleResult RunSample(const CampaignConfig& c, int k) {
   const auto start = std::chrono::steady_clock::now();
   SampleResult r;
@@ -104,53 +160,15 @@ SampleResult RunSample(const CampaignConfig& c, int k) {
   }
   const RunResult run = RunScenario(sc, options);
   if (run.interrupted) throw Interrupted(run.error);
-  for (int v = 0; v < static_cast<int>(sc.fleet.size()); ++v) {
-    const VehicleRunStats& s = run.recorder->stats(v);
-    for (int ch = 0; ch < 3; ++ch) {
-      r.peak_tau[ch] = std::max(r.peak_tau[ch], s.peak_tau_commanded[ch]);
-      r.saturated_time += s.saturated_time[ch];
-    }
-  }
-  r.late_error = run.recorder->FleetLateErrorMax().value_or(kNaN);
+  RecordRun(run, static_cast<int>(sc.fleet.size()), &r);
   if (run.failed) {
     r.error = run.error.substr(0, run.error.find('\n'));
     return finish();
   }
   try {
-    if (monitor) {
-      const lyapunov::MonitorResult m = monitor->Finish(true);
-      bool envelope = true, a0 = true, w = true, rho = true;
-      for (const auto& v : m.vehicles) {
-        envelope = envelope && !v.envelope.violated;
-        a0 = a0 && v.a0.held;
-        w = w && v.assumptions.w_held;
-        rho = rho && v.assumptions.rho_held;
-      }
-      auto sampled = [](bool held) { return held ? Verdict::kNotRefuted : Verdict::kRefuted; };
-      r.verdicts[check::LyapunovEnvelope()] = sampled(envelope);
-      r.verdicts[check::LyapunovA0()] = sampled(a0);
-      r.verdicts[check::LyapunovANN()] = sampled(w);
-      r.verdicts[check::LyapunovARho()] = sampled(rho);
-    }
-    if (c.Has(Analysis::kVerify)) {
-      const auto in = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-      verification::VerifyOptions vo;
-      vo.budget_seconds = c.verify_budget;
-      vo.threads = 1;  // one sample per process: the ranks are the parallelism
-      const verification::VerifyResult vr = verification::RunAllObligations(in, vo);
-      for (const auto& o : vr.obligations) r.verdicts[check::Verify(o.id)] = o.verdict;
-    }
-    if (c.Has(Analysis::kAdversary)) {
-      const BudgetedAdversary a = RunBudgetedAdversary(sc, c.adversary_budget, c.adversary_iterations);
-      if (a.ran) {
-        r.j_star = a.j_star;
-        r.adversary_status = a.ipopt_status;
-        r.verdicts[check::AdversaryO6()] = a.o6;
-      } else {
-        r.error = "adversary not run: " + a.why_not;
-        return finish();
-      }
-    }
+    if (monitor) RecordMonitor(monitor->Finish(true), &r);
+    if (c.Has(Analysis::kVerify)) RecordVerify(c, sc, &r);
+    if (c.Has(Analysis::kAdversary) && !RecordAdversary(c, sc, &r)) return finish();
   } catch (const Interrupted&) {
     throw;
   } catch (const std::exception& e) {

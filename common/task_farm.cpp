@@ -94,58 +94,81 @@ Session::~Session() {
   MPI_Finalize();
 }
 
-bool Session::FarmTasks(const std::vector<int>& tasks, const Task& run,
-                        const std::function<void(int, const std::string&)>& record) {
-  if (size() == 1) return RunHere(tasks, run, record);
-  if (farmed_) throw std::logic_error("mpi::Session::FarmTasks: one farm per session (the workers have stopped)");
-  farmed_ = true;
-  std::mutex mutex;
-  std::deque<int> queue(tasks.begin(), tasks.end());
-  std::deque<std::pair<int, std::string>> local_results;
-  std::exception_ptr local_error;
-  std::atomic<bool> local_done{false};
-  auto take = [&]() {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (queue.empty()) return -1;
-    const int k = queue.front();
-    queue.pop_front();
+namespace {
+
+using Record = std::function<void(int, const std::string&)>;
+
+/// Rank 0's own share of a farm: the tasks not yet handed out (to a worker or to rank 0's
+/// computing thread) and the results that thread produced, behind one mutex.
+class LocalShare {
+ public:
+  explicit LocalShare(const std::vector<int>& tasks) : queue_(tasks.begin(), tasks.end()) {}
+
+  /// The next task to hand out, or −1 when none is left.
+  int Take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (queue_.empty()) return -1;
+    const int k = queue_.front();
+    queue_.pop_front();
     return k;
-  };
-  auto stop_handing_out = [&]() {
-    std::lock_guard<std::mutex> lock(mutex);
-    queue.clear();
-  };
-  const int size = this->size();
-  std::vector<int> in_flight(static_cast<std::size_t>(size), -1);
-  int busy = 0;
-  for (int w = 1; w < size; ++w) {
-    const int k = take();
-    SendTask(k, w);
-    in_flight[static_cast<std::size_t>(w)] = k;
-    busy += k >= 0 ? 1 : 0;
   }
-  // Rank 0 computes too, on its own thread; MPI stays on this one.
-  std::thread local([&]() {
+  /// Ctrl-C, a lost task or an error: nothing more is handed out.
+  void StopHandingOut() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    queue_.clear();
+  }
+  /// The computing thread's body: runs tasks until none is left; Ctrl-C loses the task at
+  /// hand, an error is kept for RethrowError, and either stops the hand-out.
+  void Compute(const Task& run) {
     try {
-      for (int k = take(); k >= 0; k = take()) {
+      for (int k = Take(); k >= 0; k = Take()) {
         std::string text = run(k);
-        std::lock_guard<std::mutex> lock(mutex);
-        local_results.emplace_back(k, std::move(text));
+        std::lock_guard<std::mutex> lock(mutex_);
+        results_.emplace_back(k, std::move(text));
       }
-    } catch (const Interrupted&) {  // the task is lost; hand out nothing more
-      std::lock_guard<std::mutex> lock(mutex);
-      queue.clear();
+    } catch (const Interrupted&) {
+      StopHandingOut();
     } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      local_error = std::current_exception();
-      queue.clear();
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+      queue_.clear();
     }
-    local_done = true;
-  });
-  int recorded = 0;
-  bool stopping = false;  // Ctrl-C, a lost task or an error: hand out nothing more
-  std::string error;
-  auto record_safely = [&](int k, const std::string& text) {
+    done_ = true;
+  }
+  /// The results computed since the last call.
+  std::deque<std::pair<int, std::string>> TakeResults() {
+    std::deque<std::pair<int, std::string>> mine;
+    std::lock_guard<std::mutex> lock(mutex_);
+    mine.swap(results_);
+    return mine;
+  }
+  bool done() const { return done_; }
+  void RethrowError() const {
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::deque<int> queue_;
+  std::deque<std::pair<int, std::string>> results_;
+  std::exception_ptr error_;
+  std::atomic<bool> done_{false};
+};
+
+/// Rank 0's account of the workers: the task each holds (−1: none), how many hold one, the
+/// results recorded and the first error, after which nothing more is handed out.
+struct WorkerBook {
+  explicit WorkerBook(int ranks) : in_flight(static_cast<std::size_t>(ranks), -1) {}
+
+  /// Hands worker w the task k (−1: stop).
+  void Hand(int w, int k) {
+    SendTask(k, w);
+    const int before = in_flight[static_cast<std::size_t>(w)];
+    in_flight[static_cast<std::size_t>(w)] = k;
+    busy += (k >= 0 ? 1 : 0) - (before >= 0 ? 1 : 0);
+  }
+  /// Records a result; a failing record stops the farm with its message.
+  void RecordSafely(const Record& record, int k, const std::string& text) {
     try {
       record(k, text);
       ++recorded;
@@ -153,53 +176,65 @@ bool Session::FarmTasks(const std::vector<int>& tasks, const Task& run,
       if (error.empty()) error = e.what();
       stopping = true;
     }
-  };
-  for (;;) {
-    const bool done = local_done;  // read before draining: no result can slip in after
-    bool idle = true;
-    if (InterruptRequested()) stopping = true;
-    if (stopping) stop_handing_out();
+  }
+  /// Receives one worker's message if one waits, records it and hands that worker its
+  /// next task (a result is also a request); false when none waited.
+  bool ServeOne(LocalShare* share, const Record& record) {
     int flag = 0;
     MPI_Status status;
     MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &status);
-    if (flag) {
-      idle = false;
-      int length = 0;
-      MPI_Get_count(&status, MPI_CHAR, &length);
-      std::string text(static_cast<std::size_t>(length), '\0');
-      const int w = status.MPI_SOURCE;
-      MPI_Recv(text.data(), length, MPI_CHAR, w, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      const int k = in_flight[static_cast<std::size_t>(w)];
-      if (!text.empty() && text[0] == 'R') {
-        record_safely(k, text.substr(1));
-      } else {
-        stopping = true;
-        if (!text.empty() && text[0] == 'E' && error.empty()) {
-          error = "rank " + std::to_string(w) + ", task " + std::to_string(k) + ": " + text.substr(1);
-        }
+    if (!flag) return false;
+    int length = 0;
+    MPI_Get_count(&status, MPI_CHAR, &length);
+    std::string text(static_cast<std::size_t>(length), '\0');
+    const int w = status.MPI_SOURCE;
+    MPI_Recv(text.data(), length, MPI_CHAR, w, kTagResult, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    const int k = in_flight[static_cast<std::size_t>(w)];
+    if (!text.empty() && text[0] == 'R') {
+      RecordSafely(record, k, text.substr(1));
+    } else {
+      stopping = true;
+      if (!text.empty() && text[0] == 'E' && error.empty()) {
+        error = "rank " + std::to_string(w) + ", task " + std::to_string(k) + ": " + text.substr(1);
       }
-      // A result is also a request for the next task.
-      const int next = stopping ? -1 : take();
-      SendTask(next, w);
-      in_flight[static_cast<std::size_t>(w)] = next;
-      if (next < 0) --busy;
     }
-    std::deque<std::pair<int, std::string>> mine;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      mine.swap(local_results);
-    }
-    for (const auto& [k, text] : mine) {
-      record_safely(k, text);
-      idle = false;
-    }
-    if (done && busy == 0 && mine.empty()) break;
+    Hand(w, stopping ? -1 : share->Take());
+    return true;
+  }
+
+  std::vector<int> in_flight;
+  int busy = 0;
+  int recorded = 0;
+  bool stopping = false;
+  std::string error;
+};
+
+}  // namespace
+
+bool Session::FarmTasks(const std::vector<int>& tasks, const Task& run, const Record& record) {
+  if (size() == 1) return RunHere(tasks, run, record);
+  if (farmed_) throw std::logic_error("mpi::Session::FarmTasks: one farm per session (the workers have stopped)");
+  farmed_ = true;
+  LocalShare share(tasks);
+  WorkerBook book(size());
+  for (int w = 1; w < size(); ++w) book.Hand(w, share.Take());
+  // Rank 0 computes too, on its own thread; MPI stays on this one.
+  std::thread local([&]() { share.Compute(run); });
+  for (;;) {
+    const bool done = share.done();  // read before draining: no result can slip in after
+    if (InterruptRequested()) book.stopping = true;
+    if (book.stopping) share.StopHandingOut();
+    bool idle = !book.ServeOne(&share, record);
+    const auto mine = share.TakeResults();
+    for (const auto& [k, text] : mine) book.RecordSafely(record, k, text);
+    idle = idle && mine.empty();
+    if (done && book.busy == 0 && mine.empty()) break;
     if (idle) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   local.join();
-  if (local_error) std::rethrow_exception(local_error);
-  if (!error.empty()) throw std::runtime_error(error);
-  return recorded == static_cast<int>(tasks.size());
+  share.RethrowError();
+  if (!book.error.empty()) throw std::runtime_error(book.error);
+  return book.recorded == static_cast<int>(tasks.size());
 }
 
 void Session::ServeTasks(const Task& run) const {

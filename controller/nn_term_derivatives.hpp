@@ -9,6 +9,25 @@
 
 namespace auvform {
 
+/// Vector–Jacobian product of ProjectRate, Y − (tr(ÂᵀY)/‖Â‖²) Â on or past the boundary
+/// ‖Â‖ ≥ max with tr > 0: given the projected rate's adjoint *dA_bar (replaced by the
+/// unprojected rate's), adds to Â's adjoint *A_bar and to ‖Â‖²'s *norm2_bar, at the
+/// estimate A and its unprojected rate dA.
+template <class Estimate, class Rate, class Adjoint>
+void AddProjectRateVjp(const Estimate& A, const Rate& dA, double norm2, double max,
+                       Adjoint* A_bar, Adjoint* dA_bar, double* norm2_bar) {
+  if (!(norm2 >= max * max)) return;
+  const double tr = A.cwiseProduct(dA).sum();
+  if (!(tr > 0.0)) return;
+  const double factor = tr / norm2;
+  const double fbar = -A.cwiseProduct(*dA_bar).sum();
+  *A_bar -= factor * *dA_bar;
+  const double trbar = fbar / norm2;
+  *norm2_bar -= fbar * factor / norm2;
+  *A_bar += trbar * dA;
+  *dA_bar += trbar * A;
+}
+
 /// Given ō (out_bar, adjoint of the output s_W Ŵᵀσ̄) and the adjoints of the projected
 /// rates Ŵ̇, V̂̇ (dw_bar, dv_bar: (N_h+1)×3 and n_x×N_h, column-major), adds to the estimates'
 /// adjoints w_bar, v_bar, to x̄'s (xbar_bar) and to r's (r_bar), at the forward term `f` of
@@ -40,22 +59,8 @@ void AddNnTermVjp(const VehicleControlConfig& cfg, const NnTermForward<double, N
   double w2bar = 0.0, v2bar = 0.0, swbar = 0.0, svbar = 0.0;
   WMat dWbar = Eigen::Map<const Eigen::Matrix<double, Fwd::kRowsW, 3>>(dw_bar, nh + 1, 3);
   VMat dVbar = Eigen::Map<const Eigen::Matrix<double, kNnInputs, NH>>(dv_bar, kNnInputs, nh);
-  // Projection Y − (tr(ÂᵀY)/‖Â‖²) Â on or past the boundary with tr > 0 (ProjectRate).
-  auto project = [](const auto& A, const auto& dA, double norm2, double max, auto* Abar,
-                    auto* dAbar, double* norm2bar) {
-    if (!(norm2 >= max * max)) return;
-    const double tr = A.cwiseProduct(dA).sum();
-    if (!(tr > 0.0)) return;
-    const double factor = tr / norm2;
-    const double fbar = -A.cwiseProduct(*dAbar).sum();
-    *Abar -= factor * *dAbar;
-    const double trbar = fbar / norm2;
-    *norm2bar -= fbar * factor / norm2;
-    *Abar += trbar * dA;
-    *dAbar += trbar * A;
-  };
-  project(f.W, dW, f.w2, cfg.w_max, &Wbar, &dWbar, &w2bar);
-  project(f.V, dV, f.v2, cfg.v_max, &Vbar, &dVbar, &v2bar);
+  AddProjectRateVjp(f.W, dW, f.w2, cfg.w_max, &Wbar, &dWbar, &w2bar);
+  AddProjectRateVjp(f.V, dV, f.v2, cfg.v_max, &Vbar, &dVbar, &v2bar);
   // dŴ = −γκ sw Ŵ + (−γ a) rᵀ;  dV̂ = −γκ sv V̂ + x̄ (−γ b)ᵀ.
   Wbar += (-cfg.gamma_w * cfg.kappa_w * f.sw) * dWbar;
   swbar += -cfg.gamma_w * cfg.kappa_w * f.W.cwiseProduct(dWbar).sum();
