@@ -11,8 +11,10 @@ fail() { echo "FAILED: $*" >&2; exit 1; }
 
 scratch="$(mktemp -d)"
 trap 'rm -rf "${scratch}"' EXIT
-for folder in common model controller lyapunov verification optim adversary scenario tuning \
-              campaign reports app bench fuzz; do
+mkdir -p "${scratch}/scripts"
+cp "${root}/scripts/layers.txt" "${scratch}/scripts/"
+mapfile -t folders < <(sed -nE 's/^([a-z_]+):.*/\1/p' "${root}/scripts/layers.txt")
+for folder in "${folders[@]}" bench fuzz; do
   [[ -d "${root}/${folder}" ]] && cp -r "${root}/${folder}" "${scratch}/${folder}"
 done
 "${checker}" "${scratch}" >/dev/null || fail "the checker rejects an unchanged copy"
@@ -42,6 +44,14 @@ plant tuning/search.cpp \
   &VehicleControlConfig::w_max, &VehicleControlConfig::gamma_v, &VehicleControlConfig::kappa_v,
   &VehicleControlConfig::v_max, &VehicleControlConfig::gamma_rho};' \
   "tuning/search.cpp: names 7 of the 14 gains as member pointers"
+# run/ is a layer too (read from scripts/layers.txt, not a list of folders of its own).
+plant run/run_scenario.cpp \
+  'const char* const kG[] = {"kp", "kd", "lambda", "gamma_w", "kappa_w", "w_max", "gamma_v"};' \
+  "run/run_scenario.cpp: names 7 of the 14 gains as string literals"
+# Without the layer list there is nothing to check: an error, not a pass.
+mv "${scratch}/scripts/layers.txt" "${scratch}/scripts/layers.txt.orig"
+expect_failure "no scripts/layers.txt" "read 0 layers from scripts/layers.txt"
+mv "${scratch}/scripts/layers.txt.orig" "${scratch}/scripts/layers.txt"
 # A gain added to the list is checked too: 15 gains, a file naming 8 of them fails.
 mkdir -p "${scratch}/app"
 cp "${scratch}/controller/gains.hpp" "${scratch}/controller/gains.hpp.orig"
