@@ -59,9 +59,17 @@ TEST_CASE("SIGINT during simulate: partial trajectory and summary, exit 130", "[
 }
 
 /// paper_default with 30 vehicles of 30 different k_p: `verify` checks 30 vehicle groups,
-/// which takes its whole 60 s budget (the default scenario's one group takes ~2 s).
-std::string ThirtyGroups() {
-  std::string text = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
+/// which takes its whole 60 s budget (the default scenario's one group takes ~2 s). With
+/// `short_run` the run is 40 s (adversary horizon 20 s) instead of 400 s (80 s): the same
+/// groups to verify, reached sooner.
+std::string ThirtyGroups(bool short_run = false) {
+  std::string text = short_run ? test::PaperDefaultWith("t_final: 400", "t_final: 40")
+                               : test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
+  if (short_run) {
+    const std::size_t at = text.find("horizon: 80");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, 11, "horizon: 20");
+  }
   text = text.substr(0, text.find("\nvehicles:\n") + 1) +
          "vehicles:\n  - name: leader\n    control: {leader: reference}\n    initial: {slot_offset: [3, -3, 2]}\n";
   for (int i = 1; i < 30; ++i) {
@@ -187,7 +195,8 @@ TEST_CASE("SIGINT inside Ipopt during adversary: partial result whose witness re
 TEST_CASE("SIGINT during report: the partial report is complete and marked, exit 130",
           "[reliability][signal]") {
   TempDir dir;
-  test::WriteText(dir / "groups.yaml", ThirtyGroups());
+  // The simulation and Lyapunov stages before it are not what is tested: a 40 s run.
+  test::WriteText(dir / "groups.yaml", ThirtyGroups(true));
   BackgroundAuvform cli({"report", dir / "groups.yaml", "--quick", "--out", dir / "report"}, dir);
   // During the interval verification of the 30 groups (stage 3 of 4, its whole budget):
   // the adversarial stage is then cut at once and no figure is drawn.
