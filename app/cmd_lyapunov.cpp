@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 
 #include "app/commands.hpp"
 #include "run/run_scenario.hpp"
@@ -44,20 +45,36 @@ std::string Fmt(double x, const char* format = "%.3g") {
 }
 
 void PrintTable(const lyapunov::MonitorResult& mr) {
-  std::printf("%-10s %9s %9s %14s %14s %9s %9s %9s %11s %9s\n", "vehicle", "F_res", "dV_res",
+  std::printf("%-10s %9s %9s %28s %21s %9s %9s %9s %11s %9s\n", "vehicle", "F_res", "dV_res",
               "semi_global", "envelope", "c", "lam*kp", "late|e|", "e_inf", "sat[s]");
   for (const lyapunov::VehicleResult& v : mr.vehicles) {
     const auto& b = v.semi_global.bounds;
-    const bool ok = v.semi_global.verdict == Verdict::kProved;
-    std::printf("%-10s %9s %9s %14s %14s %9s %9s %9s %11s %9s\n", v.name.c_str(),
+    const bool ok = v.semi_global.Holds();
+    std::printf("%-10s %9s %9s %28s %21s %9s %9s %9s %11s %9s\n", v.name.c_str(),
                 Fmt(v.f_check.residual.value, "%.2e").c_str(),
                 Fmt(v.dvdt_check.residual.value, "%.2e").c_str(),
-                VerdictName(v.semi_global.verdict), VerdictName(v.envelope.verdict),
+                VerdictDisplay(v.semi_global.verdict, Evidence::kFloatingPoint).c_str(),
+                VerdictDisplay(v.envelope.verdict, Evidence::kSampled).c_str(),
                 Fmt(b.c, "%.4g").c_str(), Fmt(b.threshold, "%.4g").c_str(),
                 Fmt(v.late_window_reached ? v.late_error_max : NAN).c_str(),
                 Fmt(ok ? b.e_inf.maxCoeff() : NAN).c_str(),
                 Fmt(v.saturation.time.sum(), "%.2f").c_str());
   }
+  // Every INCONCLUSIVE with its reason (the envelope's is the semi-global condition's).
+  std::map<std::string, std::string> why;  // reason -> the vehicles it applies to
+  for (const lyapunov::VehicleResult& v : mr.vehicles) {
+    if (v.semi_global.verdict != Verdict::kInconclusive) continue;
+    std::string& names = why[v.semi_global.reason];
+    names += (names.empty() ? "" : ", ") + v.name;
+  }
+  for (const auto& [reason, names] : why) {
+    std::printf("semi_global and envelope INCONCLUSIVE (%s): %s\n", names.c_str(), reason.c_str());
+  }
+  // The fleet's sampled checks, in the words a campaign counts them in (lyapunov.*).
+  const lyapunov::FleetVerdicts f = lyapunov::SummarizeFleet(mr);
+  std::printf("fleet: envelope %s, A0 %s, A_NN %s, A_rho %s\n", VerdictDisplay(f.envelope, Evidence::kSampled).c_str(),
+              VerdictDisplay(f.a0, Evidence::kSampled).c_str(), VerdictDisplay(f.a_nn, Evidence::kSampled).c_str(),
+              VerdictDisplay(f.a_rho, Evidence::kSampled).c_str());
 }
 
 int Lyapunov(const LyapunovArgs& args) {

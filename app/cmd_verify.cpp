@@ -24,28 +24,11 @@ struct VerifyArgs {
 
 void PrintTable(const verification::VerifyResult& result) {
   std::printf("%-22s %-13s %14s  %-28s %8s  %s\n", "obligation", "verdict", "margin", "unit", "time[s]",
-              "rests on (ASSUMED hypotheses, or why not PROVED)");
+              "reason (the ASSUMED hypotheses a PROVED rests on, or why not PROVED)");
   for (const auto& o : result.obligations) {
     // "PROVED given A_NN, A0": the verdict word, then what it assumes (docs/theory.md §6.9).
-    const std::string text = verification::VerdictText(o.verdict, o.hypotheses);
-    const std::string word = VerdictName(o.verdict);
-    std::string rests = text.size() > word.size() ? text.substr(word.size() + 1) : "";
-    if (o.verdict != Verdict::kProved && !o.details.contains("downgraded")) {
-      for (const char* key : {"reason", "blocking", "note"}) {
-        if (rests.empty() && o.details.contains(key) && o.details.at(key).is_string()) {
-          rests = o.details.at(key).get<std::string>();
-        }
-      }
-    }
-    if (o.details.contains("downgraded")) {
-      for (const auto& h : o.hypotheses) {
-        if (h.status == verification::HypothesisStatus::kRefuted) {
-          rests += (rests.empty() ? "" : "; ") + h.name + " REFUTED: " + h.evidence;
-        }
-      }
-    }
-    std::printf("%-22s %-13s %14.6g  %-28.28s %8.3f  %s\n", o.id.c_str(), word.c_str(), o.margin,
-                o.margin_unit.c_str(), o.seconds, rests.c_str());
+    std::printf("%-22s %-13s %14.6g  %-28.28s %8.3f  %s\n", o.id.c_str(), VerdictName(o.verdict), o.margin,
+                o.margin_unit.c_str(), o.seconds, verification::VerdictReason(o).c_str());
   }
 }
 

@@ -36,6 +36,9 @@ struct CheckId {
   std::string name;  ///< after the prefix: "envelope", "A0", an obligation id, "O6"
 
   std::string Text() const;  ///< "lyapunov.A0"
+  /// Rigorous for verify's obligations, sampled for lyapunov's checks and O6: the qualifier
+  /// a verdict of this check is displayed with (common/verdict.hpp).
+  Evidence evidence() const { return source == CheckSource::kVerify ? Evidence::kRigorous : Evidence::kSampled; }
   /// Inverse of Text; throws std::invalid_argument for an unknown prefix or an empty name.
   static CheckId Parse(const std::string& text);
   bool operator<(const CheckId& o) const { return Text() < o.Text(); }

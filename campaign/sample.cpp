@@ -88,21 +88,14 @@ void RecordRun(const RunResult& run, int vehicles, SampleResult* r) {
   r->late_error = run.recorder->FleetLateErrorMax().value_or(kNaN);
 }
 
-/// The Lyapunov monitor's sampled checks over the fleet: each held at every sample of every
-/// vehicle, or was refuted by one.
+/// The Lyapunov monitor's sampled checks over the fleet, the verdicts `auvform lyapunov`
+/// prints for the same run (the envelope INCONCLUSIVE when no envelope exists).
 void RecordMonitor(const lyapunov::MonitorResult& m, SampleResult* r) {
-  bool envelope = true, a0 = true, w = true, rho = true;
-  for (const auto& v : m.vehicles) {
-    envelope = envelope && !v.envelope.violated;
-    a0 = a0 && v.a0.held;
-    w = w && v.assumptions.w_held;
-    rho = rho && v.assumptions.rho_held;
-  }
-  auto sampled = [](bool held) { return held ? Verdict::kNotRefuted : Verdict::kRefuted; };
-  r->verdicts[check::LyapunovEnvelope()] = sampled(envelope);
-  r->verdicts[check::LyapunovA0()] = sampled(a0);
-  r->verdicts[check::LyapunovANN()] = sampled(w);
-  r->verdicts[check::LyapunovARho()] = sampled(rho);
+  const lyapunov::FleetVerdicts f = lyapunov::SummarizeFleet(m);
+  r->verdicts[check::LyapunovEnvelope()] = f.envelope;
+  r->verdicts[check::LyapunovA0()] = f.a0;
+  r->verdicts[check::LyapunovANN()] = f.a_nn;
+  r->verdicts[check::LyapunovARho()] = f.a_rho;
 }
 
 /// Every obligation's verdict of the drawn scenario, within the campaign's budget.

@@ -24,6 +24,34 @@ inline const char* VerdictName(Verdict v) {
   return "INCONCLUSIVE";
 }
 
+/// How a verdict was reached; it decides the qualifier the verdict is printed with.
+enum class Evidence {
+  kRigorous,       ///< outward-rounded interval arithmetic or exact algebra (verify's O1–O4, O7)
+  kSampled,        ///< floating point along a run or over a search (lyapunov's O5 checks, O6)
+  kFloatingPoint,  ///< a condition evaluated once in floating point (lyapunov's semi-global condition)
+};
+
+/// The one display form of a verdict, used by every command and the report: the bare word
+/// for rigorous evidence and for INCONCLUSIVE (which claims nothing), else the word and its
+/// qualifier ("REFUTED (sampled)", "NOT REFUTED (floating point)"). A check that is not
+/// rigorous is never PROVED: that pair throws std::logic_error.
+inline std::string VerdictDisplay(Verdict v, Evidence e) {
+  if (e == Evidence::kRigorous || v == Verdict::kInconclusive) return VerdictName(v);
+  if (v == Verdict::kProved) throw std::logic_error("a sampled or floating-point check cannot be PROVED");
+  return std::string(VerdictName(v)) + (e == Evidence::kSampled ? " (sampled)" : " (floating point)");
+}
+
+/// What each verdict word promises, in one line (README "Reading the results", theory §6.9).
+inline const char* VerdictMeaning(Verdict v) {
+  switch (v) {
+    case Verdict::kProved: return "holds on the whole stated domain, in rigorous interval arithmetic or exact algebra";
+    case Verdict::kRefuted: return "a confirmed counterexample (for a sampled check: the first violating step or witness)";
+    case Verdict::kInconclusive: return "not decided: a budget ran out or the theorem does not apply; the reason is printed";
+    case Verdict::kNotRefuted: return "checked in floating point on samples and not contradicted; never a proof";
+  }
+  return "";
+}
+
 /// Inverse of VerdictName; throws std::invalid_argument for any other text.
 inline Verdict ParseVerdict(const std::string& text) {
   if (text == "PROVED") return Verdict::kProved;

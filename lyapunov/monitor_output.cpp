@@ -25,7 +25,8 @@ Json State(const PlantState<double>& x) {
 
 Json Record(const MaxRecord& r) { return {{"value", Num(r.value)}, {"t", r.t}}; }
 
-const char* Held(bool held) { return held ? "held" : "did not hold"; }
+/// A sampled measurement's verdict word (its record says "label": "sampled").
+const char* Held(bool held) { return VerdictName(held ? Verdict::kNotRefuted : Verdict::kRefuted); }
 
 Json IdentityJson(const IdentityCheck& c) {
   return {{"verdict", VerdictName(c.verdict)},
@@ -38,7 +39,7 @@ Json IdentityJson(const IdentityCheck& c) {
 
 Json SemiGlobalJson(const SemiGlobalResult& sg) {
   const SemiGlobalBounds<double>& b = sg.bounds;
-  const bool ok = sg.verdict == Verdict::kProved;
+  const bool ok = sg.Holds();
   return {{"verdict", VerdictName(sg.verdict)},
           {"reason", sg.reason},
           {"c", b.c},
@@ -147,7 +148,7 @@ Json AssumptionsJson(const AssumptionCheck& a) {
 }
 
 Json VehicleJson(const VehicleResult& v) {
-  const bool ok = v.semi_global.verdict == Verdict::kProved;
+  const bool ok = v.semi_global.Holds();
   const SemiGlobalBounds<double>& b = v.semi_global.bounds;
   const double ratio = ok ? TightnessRatio(v.late_abs_error, b.e_inf) : std::nan("");
   const double formal_ratio = TightnessRatio(v.late_abs_error, v.semi_global.formal_e_inf);
@@ -167,7 +168,7 @@ Json VehicleJson(const VehicleResult& v) {
           {"tightness_ratio", v.late_window_reached ? Num(ratio) : Json(nullptr)},
           {"formal_bounds",
            {{"note", "alpha at the initial level V_bar0 and the r_inf, e_inf it would give; NOT "
-                     "implied by the theorem unless semi_global is PROVED; for scale only"},
+                     "implied by the theorem unless semi_global is NOT REFUTED; for scale only"},
             {"alpha", Num(v.semi_global.formal_alpha)},
             {"r_inf", Num(v.semi_global.formal_r_inf)},
             {"e_inf", Vec(v.semi_global.formal_e_inf)},

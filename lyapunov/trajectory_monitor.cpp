@@ -34,7 +34,7 @@ void JudgeSemiGlobal(const VehicleControlConfig& cfg, SemiGlobalResult* sg) {
     sg->reason = "c < min lambda * min k_p but no finite V_bar with c <= alpha(V_bar) V_bar "
                  "was found";
   } else {
-    sg->verdict = Verdict::kProved;
+    sg->verdict = Verdict::kNotRefuted;  // floating point: never PROVED (its rigorous form is O4)
     sg->reason = "c = " + Number(b.c) + " < min lambda * min k_p = " + Number(b.threshold) +
                  " (floating point); {V <= V_bar} is invariant, conditional on H_sat and the "
                  "NN approximation assumptions of docs/theory.md §5";
@@ -44,7 +44,7 @@ void JudgeSemiGlobal(const VehicleControlConfig& cfg, SemiGlobalResult* sg) {
 /// The envelope verdict: INCONCLUSIVE without the semi-global condition, else REFUTED at
 /// the first violation or NOT REFUTED (sampled at every step: never a proof).
 void JudgeEnvelope(const SemiGlobalResult& sg, EnvelopeResult* env) {
-  if (sg.verdict != Verdict::kProved) {
+  if (!sg.Holds()) {
     env->verdict = Verdict::kInconclusive;
     env->reason = "the semi-global condition does not hold, so there is no envelope: " + sg.reason;
   } else if (env->violated) {
@@ -108,7 +108,7 @@ void TrajectoryMonitor::InitBounds() {
 
 double TrajectoryMonitor::EnvelopeAt(int i, double t) const {
   const SemiGlobalResult& sg = results_[static_cast<std::size_t>(i)].semi_global;
-  if (sg.verdict != Verdict::kProved) return kNaN;
+  if (!sg.Holds()) return kNaN;
   return CalcEnvelope(sg.bounds.v_bar, sg.bounds.alpha, sg.bounds.c, t);
 }
 
@@ -206,7 +206,7 @@ AssumptionCheck TrajectoryMonitor::FitAssumptions(int i, const VehicleResult& re
   const VehicleControlConfig& cfg = evaluator_.controller().vehicle(i);
   const SemiGlobalBounds<double>& b = res.semi_global.bounds;
   OmegaBox box;
-  if (res.semi_global.verdict == Verdict::kProved) {
+  if (res.semi_global.Holds()) {
     box = {b.e_bar, b.r_bar, "V_bar"};
   } else {  // no admissible V̄: the box of the start's level V̄₀
     const LevelBox<double> lb = CalcLevelBox(bound_inputs_[static_cast<std::size_t>(i)], b.v_bar0);
@@ -217,6 +217,23 @@ AssumptionCheck TrajectoryMonitor::FitAssumptions(int i, const VehicleResult& re
                      : Eigen::MatrixXd();
   return CheckAssumptions(samples_[static_cast<std::size_t>(i)], cfg, v_hat, box,
                           res.late_window_start);
+}
+
+FleetVerdicts SummarizeFleet(const MonitorResult& result) {
+  FleetVerdicts f;
+  auto refute_if = [](bool held, Verdict* v) {
+    if (!held) *v = Verdict::kRefuted;
+  };
+  for (const VehicleResult& v : result.vehicles) {
+    if (v.envelope.verdict == Verdict::kRefuted) f.envelope = Verdict::kRefuted;
+    if (v.envelope.verdict == Verdict::kInconclusive && f.envelope != Verdict::kRefuted) {
+      f.envelope = Verdict::kInconclusive;
+    }
+    refute_if(v.a0.held, &f.a0);
+    refute_if(v.assumptions.w_held, &f.a_nn);
+    refute_if(v.assumptions.rho_held, &f.a_rho);
+  }
+  return f;
 }
 
 MonitorResult TrajectoryMonitor::Finish(bool completed) const {

@@ -43,9 +43,14 @@ struct IdentityCheck {
   Verdict verdict{Verdict::kNotRefuted};
 };
 
+/// The semi-global condition c < min λ · min k_p with its level V̄, evaluated in floating
+/// point: NOT REFUTED (floating point) when it holds, INCONCLUSIVE when the theorem does
+/// not apply. Never PROVED: its rigorous form is obligation O4.
 struct SemiGlobalResult {
   Verdict verdict{Verdict::kInconclusive};
   std::string reason;
+  /// Whether the condition holds, so that the envelope and the ultimate bounds exist.
+  bool Holds() const { return verdict == Verdict::kNotRefuted; }
   SemiGlobalBounds<double> bounds;  ///< c, threshold, V̄, α, ē, r̄, r_∞, e_∞ (floating)
   /// α at the level V̄₀ of the start and the r_∞, e_∞ it would give: NOT implied by the
   /// theorem when the semi-global condition fails, reported for scale only.
@@ -104,6 +109,18 @@ struct MonitorResult {
   double t_end{0.0};
   bool completed{false};                         ///< the run reached t_final
 };
+
+/// The fleet's sampled checks, the verdicts `auvform lyapunov` prints under its table and a
+/// campaign counts per sample: the envelope REFUTED if one vehicle's is, else INCONCLUSIVE
+/// if one vehicle's is (no envelope), else NOT REFUTED; A0, A_NN (‖W*‖_F ≤ W_M) and A_ρ
+/// (ρ needed ≤ ρ_M) NOT REFUTED on every vehicle, else REFUTED.
+struct FleetVerdicts {
+  Verdict envelope{Verdict::kNotRefuted};
+  Verdict a0{Verdict::kNotRefuted};
+  Verdict a_nn{Verdict::kNotRefuted};
+  Verdict a_rho{Verdict::kNotRefuted};
+};
+FleetVerdicts SummarizeFleet(const MonitorResult& result);
 
 class TrajectoryMonitor {
  public:

@@ -195,7 +195,7 @@ std::string CampaignTablesHtml(const CampaignSummary& c) {
     for (Verdict k : kinds) h += "<th>" + HtmlEscape(VerdictName(k)) + "</th>";
     h += "</tr>\n";
     for (const auto& [id, per] : c.verdict_counts) {
-      h += "<tr><td>" + CodeTag(id.Text()) + "</td>";
+      h += "<tr><td>" + CodeTag(id.Text()) + (id.evidence() == Evidence::kSampled ? " (sampled)" : "") + "</td>";
       for (Verdict k : kinds) {
         const auto n = per.find(k);
         h += "<td class=\"num\">" + std::to_string(n == per.end() ? 0 : n->second) + "</td>";

@@ -56,6 +56,49 @@ std::string HypothesisSummary(const std::vector<Hypothesis>& hypotheses) {
   return out.empty() ? "none" : out;
 }
 
+namespace {
+
+/// The undecided boxes of an obligation's parts and what stopped their search ("" if none).
+std::string UndecidedReason(const Obligation& o) {
+  long undecided = 0, evaluations = 0;
+  bool exhausted = false;
+  std::string blocking;
+  for (const ProofPart& p : o.parts) {
+    undecided += p.result.undecided;
+    evaluations += p.result.evaluations;
+    exhausted = exhausted || p.result.budget_exhausted;
+    if (blocking.empty() && p.result.undecided > 0) blocking = p.result.blocking;
+  }
+  if (undecided == 0) return "";
+  return std::to_string(undecided) + " boxes undecided after " + std::to_string(evaluations) + " evaluations (" +
+         (exhausted ? "the box or time budget ran out" : "the depth or width limit was reached") +
+         "; the margin is over the decided boxes only); widest: " + blocking;
+}
+
+}  // namespace
+
+std::string VerdictReason(const Obligation& o) {
+  const std::string text = VerdictText(o.verdict, o.hypotheses);
+  const std::string word = VerdictName(o.verdict);
+  std::string why = text.size() > word.size() ? text.substr(word.size() + 1) : "";
+  if (o.details.contains("downgraded")) {
+    for (const Hypothesis& h : o.hypotheses) {
+      if (h.status == HypothesisStatus::kRefuted) why += (why.empty() ? "" : "; ") + h.name + " REFUTED: " + h.evidence;
+    }
+    return why;
+  }
+  if (o.verdict == Verdict::kProved) return why;
+  if (o.details.contains("reason") && o.details.at("reason").is_string()) return o.details.at("reason").get<std::string>();
+  if (o.verdict == Verdict::kInconclusive) {
+    const std::string undecided = UndecidedReason(o);
+    if (!undecided.empty()) return undecided;
+  }
+  for (const char* key : {"blocking", "note"}) {
+    if (o.details.contains(key) && o.details.at(key).is_string()) return o.details.at(key).get<std::string>();
+  }
+  return why;
+}
+
 json HypothesesJson(const std::vector<Hypothesis>& hypotheses) {
   json out = json::array();
   for (const Hypothesis& h : hypotheses) {

@@ -91,6 +91,13 @@ struct Obligation {
   int MaxDepth() const;
 };
 
+/// Why the verdict is what it is, in one line (verify's "reason" column): the ASSUMED
+/// hypotheses a PROVED rests on; for a verdict downgraded by a REFUTED hypothesis, that
+/// hypothesis and its evidence; else the obligation's stated reason; else, for undecided
+/// boxes, how many and what stopped the search, with the blocking term. Every INCONCLUSIVE
+/// gets a reason, also one whose margin (over its decided boxes) is positive.
+std::string VerdictReason(const Obligation& o);
+
 /// JSON of an obligation. Parts list their leaf boxes explicitly (17 significant digits)
 /// while their total stays within `explicit_box_limit`; beyond it only the split tree is
 /// written, from which the checker rebuilds every box.

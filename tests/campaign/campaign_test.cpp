@@ -136,6 +136,22 @@ TEST_CASE("the adversary analysis stops at its iteration budget, and says when t
   CHECK(CampaignJson(by_iterations, {r, capped}, Shard{}, false, 1.0, 1).at("adversary_search").at("stopped_by_wall_time_cap") == 1);
 }
 
+TEST_CASE("a sample of the default gains gets the envelope verdict auvform lyapunov gives: INCONCLUSIVE", "[campaign]") {
+  // c = 304.5 >= min lambda * min k_p = 16: no envelope exists, so the sampled check is
+  // undecided on every sample, never NOT REFUTED (docs/theory.md §5.9, §6.5).
+  const CampaignConfig c = Load(test::ReplaceFirst(CampaignText(1), "t_final: 20", "t_final: 3"));
+  const SampleResult r = RunSample(c, 0);
+  INFO(r.error);
+  REQUIRE(r.ok);
+  CHECK(r.verdicts.at(check::LyapunovEnvelope()) == Verdict::kInconclusive);
+  CHECK(r.ToJson().at("verdicts").at("lyapunov.envelope") == "INCONCLUSIVE");
+  for (const CheckId& id : {check::LyapunovA0(), check::LyapunovANN(), check::LyapunovARho()}) {
+    CHECK(id.evidence() == Evidence::kSampled);  // displayed "REFUTED (sampled)" / "NOT REFUTED (sampled)"
+    CHECK(r.verdicts.at(id) != Verdict::kProved);
+  }
+  CHECK(check::Verify("O1.lncosh").evidence() == Evidence::kRigorous);
+}
+
 TEST_CASE("sample k draws from (seed, k) alone, inside its distributions", "[campaign]") {
   const CampaignConfig c = Load(CampaignText(5));
   REQUIRE(c.ValueNames().size() == 4 + 1 + 1);

@@ -57,7 +57,18 @@ TEST_CASE("lyapunov writes lyapunov.csv and lyapunov.json with the per-vehicle v
     CHECK(v["F_check"]["verdict"] == "NOT REFUTED");
     CHECK(v["dVdt_check"]["verdict"] == "NOT REFUTED");
     CHECK(v["assumptions"]["label"] == "sampled");
+    // The sampled measurements speak the verdict words, never "held" / "did not hold".
+    for (const Json* m : {&v["A0"], &v["assumptions"]["rho"], &v["assumptions"]["Omega_bar"]}) {
+      CHECK(((*m)["verdict"] == "NOT REFUTED" || (*m)["verdict"] == "REFUTED"));
+    }
   }
+  // The terminal table: the INCONCLUSIVE columns, then each one's reason (c >= min lambda min k_p).
+  CHECK(r.out.find("INCONCLUSIVE") != std::string::npos);
+  CHECK(r.out.find("semi_global and envelope INCONCLUSIVE (leader, follower1, follower2, follower3): c = 304.526 >= "
+                   "min lambda * min k_p = 16") != std::string::npos);
+  // The fleet's line, in the words a campaign counts (lyapunov.envelope INCONCLUSIVE, not NOT REFUTED).
+  CHECK(r.out.find("fleet: envelope INCONCLUSIVE, A0 ") != std::string::npos);
+  CHECK(r.out.find("A_NN REFUTED (sampled)") != std::string::npos);  // ||W*||_F far above W_M = 200
   const auto lines = test::Lines(test::ReadText(dir / "out/lyapunov.csv"));
   CHECK(lines.size() == 1 + 61);
 }
@@ -70,9 +81,15 @@ TEST_CASE("scenarios/semi_global.yaml satisfies the semi-global condition", "[cl
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const Json j = Json::parse(test::ReadText(dir / "out/lyapunov.json"));
+  // The condition is checked in floating point: NOT REFUTED, never PROVED (its rigorous
+  // form is verify's O4), in the JSON and in the terminal table.
+  CHECK(r.out.find("NOT REFUTED (floating point)") != std::string::npos);
+  CHECK(r.out.find("PROVED") == std::string::npos);
+  CHECK(r.out.find("NOT REFUTED (sampled)") != std::string::npos);  // the envelope
+  CHECK(j.dump().find("\"PROVED\"") == std::string::npos);
   for (const Json& v : j["vehicles"]) {
     const Json& sg = v["semi_global"];
-    CHECK(sg["verdict"] == "PROVED");
+    CHECK(sg["verdict"] == "NOT REFUTED");
     CHECK(sg["c"].get<double>() < sg["threshold"].get<double>());
     CHECK(v["r_inf"].is_number());
     CHECK(v["envelope"]["verdict"] != "INCONCLUSIVE");

@@ -75,7 +75,7 @@ TEST_CASE("semi-global gains: the JSON numbers satisfy the docs/theory.md §5 fo
     const Json& v = j["vehicles"][i];
     const Json& sg = v["semi_global"];
     INFO(v["name"].get<std::string>());
-    REQUIRE(sg["verdict"] == "PROVED");
+    REQUIRE(sg["verdict"] == "NOT REFUTED");  // the condition holds, in floating point
     CHECK(RelErr(sg["c"].get<double>(), c) < 1e-14);
     CHECK(sg["threshold"].get<double>() == Approx(18.0).epsilon(1e-14));
     const double v_bar = sg["V_bar"].get<double>(), alpha = sg["alpha"].get<double>();
@@ -137,7 +137,7 @@ TEST_CASE("a surge disturbance beyond rho_M refutes the envelope and names the h
   d.channel[0] = DisturbanceChannel(ConstantSignal{450.0}, 450.0, horizon);
   const test::MonitoredRun run = test::RunMonitored(sc, horizon);
   const lyapunov::VehicleResult& leader = run.result.vehicles[0];
-  CHECK(leader.semi_global.verdict == Verdict::kProved);
+  CHECK(leader.semi_global.verdict == Verdict::kNotRefuted);  // floating point: never PROVED
   REQUIRE(leader.envelope.verdict == Verdict::kRefuted);
   CHECK(leader.envelope.v_e_at > leader.envelope.v_env_at);
   CHECK(leader.envelope.t_violation > 0.0);
@@ -182,7 +182,7 @@ TEST_CASE("a vehicle without the NN: the theorem does not apply, all of F is lef
   CHECK(v.envelope.verdict == Verdict::kInconclusive);
   CHECK_FALSE(v.assumptions.nn_fitted);
   CHECK(v.dvdt_check.verdict == Verdict::kNotRefuted);
-  CHECK(run.result.vehicles[0].semi_global.verdict == Verdict::kProved);
+  CHECK(run.result.vehicles[0].semi_global.verdict == Verdict::kNotRefuted);
   const Json j = lyapunov::MonitorJson(run.result);
   CHECK(j["vehicles"][1]["assumptions"]["W"].is_null());
   CHECK(j["vehicles"][1]["assumptions"]["rho"]["needed"].get<double>() > 0.0);

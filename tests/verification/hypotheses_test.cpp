@@ -145,6 +145,39 @@ TEST_CASE("a REFUTED hypothesis downgrades PROVED, and ASSUMED ones are named", 
   CHECK(VerdictText(Verdict::kProved, {}) == "PROVED");
 }
 
+TEST_CASE("verify's reason column: every INCONCLUSIVE says why, also with a positive margin", "[verification][hypotheses]") {
+  // O7 on o3_proved.yaml: INCONCLUSIVE with margin +1.5e-4 W, the box cap reached.
+  Obligation o7;
+  o7.verdict = Verdict::kInconclusive;
+  o7.margin = 1.5e-4;
+  o7.details = {{"blocking", "-sup_d Vdot_core in [-1.93, -1.92]"}};
+  ProofPart part;
+  part.result.undecided = 78975;
+  part.result.evaluations = 399999;
+  part.result.budget_exhausted = true;
+  part.result.blocking = "-sup_d Vdot_core in [-1.93, -1.92]";
+  o7.parts = {part};
+  CHECK(VerdictReason(o7) == "78975 boxes undecided after 399999 evaluations (the box or time budget ran out; the "
+                             "margin is over the decided boxes only); widest: -sup_d Vdot_core in [-1.93, -1.92]");
+  o7.parts[0].result.budget_exhausted = false;
+  CHECK_THAT(VerdictReason(o7), Contains("the depth or width limit was reached"));
+  // O4 on semi_global.yaml: a positive margin, downgraded by a REFUTED A_rho.
+  Obligation o4;
+  o4.verdict = Verdict::kInconclusive;
+  o4.margin = 4.329;
+  o4.details = {{"downgraded", "the derivation gives PROVED"}};
+  o4.hypotheses = {{"A_NN", "", HypothesisStatus::kAssumed, "why"},
+                   {"A_rho", "", HypothesisStatus::kRefuted, "rho_M = 10 N, d_F = 35.87 N"}};
+  CHECK(VerdictReason(o4) == "A_rho REFUTED: rho_M = 10 N, d_F = 35.87 N");
+  // A stated reason wins over the boxes; PROVED names what it assumes.
+  o7.details["reason"] = "c >= min lambda * min k_p";
+  CHECK(VerdictReason(o7) == "c >= min lambda * min k_p");
+  o4.verdict = Verdict::kProved;
+  o4.details = json::object();
+  o4.hypotheses[1].status = HypothesisStatus::kProved;
+  CHECK(VerdictReason(o4) == "given A_NN");
+}
+
 }  // namespace hypotheses_test_file
 }  // namespace verification
 }  // namespace auvform
