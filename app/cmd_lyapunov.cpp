@@ -10,6 +10,7 @@
 #include "app/commands.hpp"
 #include "run/run_scenario.hpp"
 #include "common/atomic_file.hpp"
+#include "common/verdict.hpp"
 #include "lyapunov/monitor_output.hpp"
 
 namespace auvform::cli {

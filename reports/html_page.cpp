@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <ctime>
 
+#include "common/verdict.hpp"
 #include "common/version.hpp"
 #include "reports/report_text.hpp"
 
@@ -166,12 +167,13 @@ std::string RenderIndexHtml(const ReportContent& c) {
     h += "<p class=\"warn\"><strong>Quick report (--quick):</strong> shortened horizon and search budgets; run without "
          "--quick for the full report.</p>\n";
   }
-  h += "<p class=\"note\">Verdicts: <span class=\"badge v-proved\">✔ PROVED</span> holds (rigorously, unless marked "
-       "<em>sampled</em>: then measured on this run only) · <span class=\"badge v-refuted\">✘ REFUTED</span> a witness "
-       "shows the claim false · <span class=\"badge v-notrefuted\">○ NOT REFUTED</span> a search found no "
-       "counterexample — <strong>not a proof</strong> · <span class=\"badge v-inconclusive\">? INCONCLUSIVE</span> "
-       "neither — <strong>not a pass</strong> · <span class=\"badge v-notrun\">– NOT RUN</span> the stage did not "
-       "run.</p>\n";
+  h += "<p class=\"note\">Verdicts: <span class=\"badge v-proved\">✔ PROVED</span> " +
+       HtmlEscape(VerdictMeaning(Verdict::kProved)) + " · <span class=\"badge v-refuted\">✘ REFUTED</span> " +
+       HtmlEscape(VerdictMeaning(Verdict::kRefuted)) + " · <span class=\"badge v-notrefuted\">○ NOT REFUTED</span> " +
+       HtmlEscape(VerdictMeaning(Verdict::kNotRefuted)) + " — <strong>not a proof</strong> · <span class=\"badge "
+       "v-inconclusive\">? INCONCLUSIVE</span> " + HtmlEscape(VerdictMeaning(Verdict::kInconclusive)) +
+       " — <strong>not a pass</strong> · <span class=\"badge v-notrun\">– NOT RUN</span> the stage did not run. "
+       "A check marked <em>sampled</em> was measured on this run only and is never PROVED.</p>\n";
   h += ProvenanceSection(c);
   h += HtmlVerdictSection(c);
   h += KeyFigureSection(c);

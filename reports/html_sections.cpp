@@ -2,6 +2,7 @@
 // to reproduce each figure.
 #include <cmath>
 
+#include "common/verdict.hpp"
 #include "reports/figures_tune.hpp"
 #include "reports/report_campaign.hpp"
 #include "reports/html_page.hpp"
@@ -119,9 +120,10 @@ std::string HtmlAssumptionSection(const ReportContent& c) {
        "checked along this one trajectory, not proved. The ideal weights W* are fitted by least squares.</p>\n"
        "<table><tr><th>vehicle</th><th>assumption</th><th>measured</th><th>required</th><th>status</th></tr>\n";
   for (const AssumptionRow& a : c.assumptions) {
-    const std::string status = a.status == "held"       ? "<span class=\"badge v-proved\">✔ held</span>"
-                               : a.status == "violated" ? "<span class=\"badge v-refuted\">✘ violated</span>"
-                                                        : "<span class=\"badge v-notrun\">measured</span>";
+    const bool refuted = a.status.rfind(VerdictName(Verdict::kRefuted), 0) == 0;
+    const std::string status = a.status == "measured" ? "<span class=\"badge v-notrun\">measured</span>"
+                               : refuted ? "<span class=\"badge v-refuted\">✘ " + HtmlEscape(a.status) + "</span>"
+                                         : "<span class=\"badge v-notrefuted\">○ " + HtmlEscape(a.status) + "</span>";
     h += "<tr><td>" + HtmlEscape(a.vehicle) + "</td><td>" + HtmlEscape(a.assumption) + "</td><td>" + HtmlEscape(a.measured) +
          "</td><td>" + HtmlEscape(a.required) + "</td><td>" + status + "</td></tr>\n";
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/verdict.hpp"
 #include "reports/report_facts.hpp"
 #include "reports/report_text.hpp"
 
@@ -133,7 +134,7 @@ std::vector<TightnessRow> CollectTightness(const ReportData& data) {
 std::vector<AssumptionRow> CollectAssumptions(const ReportData& data) {
   std::vector<AssumptionRow> rows;
   if (!data.monitor) return rows;
-  auto status = [](bool held) { return std::string(held ? "held" : "violated"); };
+  auto status = [](bool held) { return VerdictDisplay(held ? Verdict::kNotRefuted : Verdict::kRefuted, Evidence::kSampled); };
   for (const auto& v : data.monitor->vehicles) {
     const auto& a = v.assumptions;
     rows.push_back({v.name, "A0: |θ| < π/2", "max |θ| = " + Num(v.a0.theta.value) + " rad at t = " + Num(v.a0.theta.t) + " s",

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/atomic_file.hpp"
+#include "common/verdict.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/html_page.hpp"
 #include "reports/report_text.hpp"

@@ -70,7 +70,9 @@ std::vector<TightnessRow> CollectTightness(const ReportData& data);
 /// One assumption measured on the run (theory §2 A0, §5 H_sat and the NN assumptions).
 struct AssumptionRow {
   std::string vehicle, assumption, measured, required;
-  std::string status;  ///< "held", "violated" or "measured" (no requirement to compare with)
+  /// "NOT REFUTED (sampled)", "REFUTED (sampled)" (common/verdict.hpp) or "measured" (no
+  /// requirement to compare with).
+  std::string status;
 };
 std::vector<AssumptionRow> CollectAssumptions(const ReportData& data);
 

@@ -82,8 +82,8 @@ TEST_CASE("campaign tables: summaries with units, verdict counts, worst samples,
   CHECK(h.find("demo<&>") == std::string::npos);
   CHECK(h.find("5 samples (4 ok, 1 failed)") != std::string::npos);
   CHECK(h.find("<td class=\"num\">0.25 m</td>") != std::string::npos);
-  CHECK(h.find("<code>lyapunov.A0</code></td><td class=\"num\">0</td><td class=\"num\">1</td><td class=\"num\">3</td>") !=
-        std::string::npos);  // PROVED 0, REFUTED 1, NOT REFUTED 3
+  CHECK(h.find("<code>lyapunov.A0</code> (sampled)</td><td class=\"num\">0</td><td class=\"num\">1</td><td "
+               "class=\"num\">3</td>") != std::string::npos);  // PROVED 0, REFUTED 1, NOT REFUTED 3: a sampled check
   CHECK(h.find("--sample 2 --out out/sample-2") != std::string::npos);
   CHECK(h.find("pitch guard: |theta| &gt; 1.4 rad") != std::string::npos);
   CHECK(h.find("2.5 samples/s") != std::string::npos);

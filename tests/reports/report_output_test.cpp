@@ -123,15 +123,20 @@ TEST_CASE("the verdict table carries every obligation with its verdict, in colou
   for (const char* g : {"O1", "O2", "O3", "O4", "O5", "O6", "O7"}) {
     CHECK(html.find(std::string("<td><strong>") + g + "</strong></td>") != std::string::npos);
   }
-  // A badge's colour class always matches its text: INCONCLUSIVE never looks like a pass.
-  const std::regex badge("<span class=\"badge (v-[a-z]+)\">[^< ]* (PROVED|NOT REFUTED|REFUTED|INCONCLUSIVE|NOT RUN)</span>");
+  // A badge's colour class always matches its text: INCONCLUSIVE never looks like a pass
+  // (the assumptions' badges carry "(sampled)", and are never PROVED).
+  const std::regex badge(
+      "<span class=\"badge (v-[a-z]+)\">[^< ]* (PROVED|NOT REFUTED|REFUTED|INCONCLUSIVE|NOT RUN)( \\(sampled\\))?</span>");
   const std::map<std::string, std::string> cls = {{"PROVED", "v-proved"}, {"REFUTED", "v-refuted"},
                                                   {"INCONCLUSIVE", "v-inconclusive"}, {"NOT RUN", "v-notrun"},
                                                   {"NOT REFUTED", "v-notrefuted"}};
   int badges = 0;
   for (auto it = std::sregex_iterator(html.begin(), html.end(), badge); it != std::sregex_iterator(); ++it, ++badges) {
     CHECK((*it)[1].str() == cls.at((*it)[2].str()));
+    if ((*it)[3].matched) CHECK((*it)[2].str() != "PROVED");
   }
+  CHECK(html.find("(sampled)</span>") != std::string::npos);  // the assumptions measured on the run
+  CHECK(html.find("✔ held") == std::string::npos);
   CHECK(badges > static_cast<int>(cert.at("obligations").size()));
 }
 

@@ -23,6 +23,13 @@ TEST_CASE("verify writes a certificate that check-certificate accepts", "[verifi
   for (const char* id : {"O1.lncosh", "O2.detJ", "O3.tau_u", "O4.ultimate_bound", "O7.core"}) {
     CHECK(verify.out.find(id) != std::string::npos);
   }
+  // The table's reason column: the default's O4 is INCONCLUSIVE and says why on its row.
+  CHECK(verify.out.find("  reason (the ASSUMED hypotheses a PROVED rests on, or why not PROVED)") != std::string::npos);
+  const std::size_t o4 = verify.out.find("\nO4.ultimate_bound ");
+  REQUIRE(o4 != std::string::npos);
+  const std::string o4_row = verify.out.substr(o4 + 1, verify.out.find('\n', o4 + 1) - o4 - 1);
+  CHECK(o4_row.find("INCONCLUSIVE") != std::string::npos);
+  CHECK(o4_row.find("criterion fails: c = 304.526") != std::string::npos);
   const std::string cert_path = dir / "v/certificate.json";
   const auto check = RunAuvform("check-certificate '" + cert_path + "'", dir);
   INFO(check.out);
