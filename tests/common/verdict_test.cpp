@@ -12,7 +12,7 @@
 namespace auvform {
 namespace verdict_test_file {
 
-TEST_CASE("verdicts display with their kind of evidence; a check that is not rigorous is never PROVED", "[verdict]") {
+TEST_CASE("verdicts display with their kind of evidence: a check that is not rigorous is never PROVED", "[verdict]") {
   CHECK(VerdictDisplay(Verdict::kProved, Evidence::kRigorous) == "PROVED");
   CHECK(VerdictDisplay(Verdict::kRefuted, Evidence::kRigorous) == "REFUTED");
   CHECK(VerdictDisplay(Verdict::kRefuted, Evidence::kSampled) == "REFUTED (sampled)");
