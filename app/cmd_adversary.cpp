@@ -10,6 +10,7 @@
 
 #include "app/commands.hpp"
 #include "scenario/scenario_adversary.hpp"
+#include "common/verdict.hpp"
 #include "common/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
@@ -147,7 +148,7 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
               "peak memory %.0f MB\n", method, r.gradient_cost, check, versus, r.peak_memory_mb);
   std::printf("worst case: J* = %.10g m^2 by %s; witness run %s\n", w.J,
               OptimizerName(r.best_method), w.saturated ? "saturated (H_sat void)" : "unsaturated");
-  std::printf("O6 %s: %s\n", VerdictName(o6.verdict), o6.reason.c_str());
+  std::printf("O6 %s: %s\n", VerdictDisplay(o6.verdict, Evidence::kSampled).c_str(), o6.reason.c_str());
 }
 
 /// Ctrl-C stopped the search: the best point found so far becomes the witness (its J was

@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/commands.hpp"
+#include "common/verdict.hpp"
 #include "reports/figure.hpp"
 #include "reports/figures_tune.hpp"
 #include "tuning/tune_pipeline.hpp"
@@ -69,10 +70,14 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
   if (s.failed) {
     std::printf("simulate: FAILED: %s\n", s.error.value_or("").c_str());
   } else {
-    std::printf("simulate: late error %.4g m, %d saturation events; sampled checks: W* %s W_M, "
-                "rho_needed %s rho_M\n",
-                s.late_error_max_m, s.saturation_events, s.w_star_within_W_M ? "within" : "ABOVE",
-                s.rho_needed_within_rho_M ? "within" : "ABOVE");
+    auto sampled = [](bool held) {
+      return VerdictDisplay(held ? Verdict::kNotRefuted : Verdict::kRefuted, Evidence::kSampled);
+    };
+    std::printf("simulate: late error %.4g m, %d saturation events; A_NN %s (W* %s W_M), A_rho %s (rho_needed %s "
+                "rho_M)\n",
+                s.late_error_max_m, s.saturation_events, sampled(s.w_star_within_W_M).c_str(),
+                s.w_star_within_W_M ? "within" : "above", sampled(s.rho_needed_within_rho_M).c_str(),
+                s.rho_needed_within_rho_M ? "within" : "above");
     if (s.bound && s.bound->bound_contradicted_by_run) {
       std::printf("simulate: the late error is %.3g times sqrt(3) e_inf: the run does not obey the certified bound, "
                   "so a hypothesis it rests on fails on this run (the sampled checks above)\n",
@@ -82,7 +87,8 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
   const tuning::AdversaryReport& a = t.adversary;
   if (a.run) {
     std::printf("adversary (budgeted): J* = %.6g m^2 (nominal %.6g m^2), O6 %s; Ipopt %s after %d of %d iterations%s\n",
-                a.J_star_m2, a.nominal_J_m2, a.O6.c_str(), a.ipopt_status.c_str(), a.iterations, a.max_iter,
+                a.J_star_m2, a.nominal_J_m2, VerdictDisplay(ParseVerdict(a.O6), Evidence::kSampled).c_str(),
+                a.ipopt_status.c_str(), a.iterations, a.max_iter,
                 a.stopped_by_wall_time_cap
                     ? " (stopped by the wall-time cap: J* depends on the machine's load; raise --adversary-budget)"
                     : "");

@@ -66,7 +66,7 @@ struct SampleResult {
   double late_error{0.0};         ///< max over vehicles of max ‖e‖ over t ≥ t_final/2 [m] (NaN: none)
   double peak_tau[3]{0, 0, 0};    ///< max over vehicles of max |τ_c,k| [N, N·m, N·m]
   double saturated_time{0.0};     ///< Σ over vehicles and channels of the time |τ_c,k| > τ̄_k [s]
-  /// Lyapunov's sampled checks (NOT REFUTED / REFUTED), the certificate's verdicts, O6.
+  /// Lyapunov's sampled checks (as `auvform lyapunov` gives them), the certificate's verdicts, O6.
   SampleVerdicts verdicts;
   double j_star{0.0};             ///< budgeted adversary's J* [m²] (NaN when not run)
   /// Its Ipopt status (nullopt when not run); kWallTimeExceeded: the wall-time cap stopped
