@@ -94,7 +94,9 @@ int CheckCertificateFile(const std::string& path, const std::string& scenario_pa
   }
   std::cout << "certificate accepted: " << report.accepted.size() << " obligations re-checked, "
             << report.boost_leaves << " leaf boxes in Boost.Interval and " << report.arb_leaves
-            << " in Arb (both must hold; docs/theory.md §9.7)\n";
+            << " in Arb, " << report.boost_witnesses << " and " << report.arb_witnesses << " witnesses, "
+            << report.boost_derived << " and " << report.arb_derived
+            << " derived numbers (both must hold; docs/theory.md §9.7)\n";
   return kExitOk;
 }
 

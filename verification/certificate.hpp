@@ -45,6 +45,12 @@ struct CheckReport {
   std::vector<std::string> accepted;     ///< ids re-checked without problems
   long boost_leaves{0};  ///< leaves re-evaluated in Boost.Interval
   long arb_leaves{0};    ///< leaves re-evaluated in Arb too (those Boost accepted)
+  /// Witness points (O3: attained attitudes; O7: divergence conditions) re-evaluated in
+  /// Boost.Interval and in Arb.
+  long boost_witnesses{0}, arb_witnesses{0};
+  /// Derived numbers (O3's attained value and limit, O7's level box and error bound, ...)
+  /// re-evaluated in Boost.Interval and in Arb.
+  long boost_derived{0}, arb_derived{0};
   /// True when the file is a certificate and no problem was found.
   bool Accepted() const { return !malformed && problems.empty(); }
 };

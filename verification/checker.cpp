@@ -257,6 +257,10 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
   if (problems.empty()) {
     Expectation e = recipe->expect(ob, specs, replayed);
     problems.insert(problems.end(), e.problems.begin(), e.problems.end());
+    report->boost_witnesses += e.boost.witnesses;
+    report->arb_witnesses += e.arb.witnesses;
+    report->boost_derived += e.boost.derived;
+    report->arb_derived += e.arb.derived;
     // A PROVED derivation whose hypothesis is REFUTED may not say PROVED.
     const std::vector<Hypothesis> hypotheses = CheckHypotheses(ob, *earlier, &problems);
     e.verdict = VerdictGiven(e.verdict, hypotheses);

@@ -252,7 +252,7 @@ Obligation FrobeniusIdentity() {
 }
 
 Expectation ExpectIdentity(const json&, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
-  return {Verdict::kProved, 0.0, {}};
+  return {Verdict::kProved, 0.0, {}, {}, {}};
 }
 
 }  // namespace

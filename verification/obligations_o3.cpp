@@ -72,10 +72,16 @@ std::vector<PartSpec> SupParts(const json& inputs, const json& claims) {
   return {{"attitude", AttitudeDomain(in), p}};
 }
 
+/// Enclosure of the bound at one attitude (a point box), in arithmetic I.
+template <class I>
+I AttainedEnclosure(const O3Inputs& in, double theta, double psi) {
+  const Weights<I> wt = CalcWeights<I>(in);
+  return EncloseTorqueBound<I>({I(theta), I(psi)}, in.channel, in.L, wt.w, wt.n);
+}
+
 /// Rigorous lower end of the bound at one attitude (a point box).
 double AttainedLower(const O3Inputs& in, double theta, double psi) {
-  const Weights<Interval> wt = CalcWeights(in);
-  return EncloseTorqueBound({Interval(theta), Interval(psi)}, in.channel, in.L, wt.w, wt.n).lower();
+  return AttainedEnclosure<Interval>(in, theta, psi).lower();
 }
 
 /// Grid search then a coordinate pattern search from the best grid points.
@@ -84,8 +90,9 @@ std::array<double, 3> FindAttained(const std::function<double(double, double)>& 
   std::vector<std::array<double, 3>> grid;
   for (int i = 0; i < nt; ++i) {
     for (int j = 0; j < np; ++j) {
-      const double t = dom[0].lower() + dom[0].width() * i / (nt - 1);
-      const double p = dom[1].lower() + dom[1].width() * j / (np - 1);
+      // width() is rounded up: the last grid point is clamped into the envelope.
+      const double t = std::min(dom[0].lower() + dom[0].width() * i / (nt - 1), dom[0].upper());
+      const double p = std::min(dom[1].lower() + dom[1].width() * j / (np - 1), dom[1].upper());
       grid.push_back({t, p, f(t, p)});
     }
   }
@@ -111,6 +118,16 @@ std::array<double, 3> FindAttained(const std::function<double(double, double)>& 
   return best;
 }
 
+/// The attitude search of `verify` (FindAttained on the floating bound): deterministic,
+/// so the checker re-runs it to see that no higher attained value was left out.
+std::array<double, 3> SearchAttained(const O3Inputs& in) {
+  const Weights<Interval> wt = CalcWeights(in);
+  const Eigen::Vector3d w_mid = Mid(wt.w);
+  const double n_mid = wt.n.mid();
+  auto f = [&](double t, double p) { return TorqueBound(t, p, in.channel, in.L, w_mid, n_mid); };
+  return FindAttained(f, AttitudeDomain(in));
+}
+
 /// The refuting witness at (θ, ψ): the corner of the τ_ζ set that attains the bound there.
 O3Witness MakeWitness(const O3Inputs& in, double theta, double psi, double attained, double lower) {
   const Weights<Interval> wt = CalcWeights(in);
@@ -125,6 +142,69 @@ O3Witness MakeWitness(const O3Inputs& in, double theta, double psi, double attai
   w.tau_c = attained;
   w.attained_lower = lower;
   return w;
+}
+
+std::string Pair(double a, double b) { return json{a, b}.dump(); }
+
+/// The stored attitude lies in the envelope and attains at least what the search finds: a
+/// lower, non-maximal attitude could turn a REFUTED channel into INCONCLUSIVE.
+void CheckAttainedIsMaximum(const O3Inputs& in, const O3Claims& claims, Expectation* e) {
+  const auto& att = claims.attained_attitude;
+  if (!InBox(AttitudeDomain(in), {att[0], att[1]})) {
+    e->problems.push_back("attained_attitude " + Pair(att[0], att[1]) + " lies outside the attitude envelope " +
+                          BoxJson(AttitudeDomain(in)).dump());
+  }
+  const std::array<double, 3> found = SearchAttained(in);
+  if (claims.attained < found[2] - 1e-12 * std::max(1.0, std::fabs(found[2]))) {
+    e->problems.push_back("attained " + NumberJson(claims.attained).dump() + " at " + Pair(att[0], att[1]) +
+                          " is below the " + NumberJson(found[2]).dump() + " that verify's attitude search finds at " +
+                          Pair(found[0], found[1]) + ": not the attained maximum (a refutation may be hidden)");
+  }
+}
+
+/// The attained value and its comparison with τ̄ in Arb: the stored (Boost) lower end may
+/// not exceed Arb's enclosure, and a REFUTED or PROVED comparison must hold in Arb too.
+void CheckSupInArb(const O3Inputs& in, const O3Claims& claims, Verdict boost_verdict, Expectation* e) {
+  const auto& att = claims.attained_attitude;
+  const ArbInterval at = AttainedEnclosure<ArbInterval>(in, att[0], att[1]);
+  const ArbInterval limit = ArbInterval::DecimalAndBinary(in.tau_limit);
+  e->arb.derived += 2;
+  e->boost.derived += 2;
+  if (claims.attained_lower > at.upper()) {
+    e->problems.push_back("attained_lower " + NumberJson(claims.attained_lower).dump() +
+                          " exceeds Arb's enclosure " + Pair(at.lower(), at.upper()) + " of the bound at the attitude");
+  }
+  if (boost_verdict == Verdict::kRefuted && !(at.lower() > limit.upper())) {
+    e->problems.push_back("REFUTED in Boost.Interval, but Arb does not confirm the attained value " +
+                          Pair(at.lower(), at.upper()) + " above tau_limit " + Pair(limit.lower(), limit.upper()));
+  }
+  if (boost_verdict == Verdict::kProved && !(claims.certified_sup <= limit.lower())) {
+    e->problems.push_back("PROVED in Boost.Interval, but Arb does not confirm certified_sup <= tau_limit " +
+                          Pair(limit.lower(), limit.upper()));
+  }
+  if (boost_verdict == Verdict::kRefuted) {
+    ++e->boost.witnesses;
+    ++e->arb.witnesses;
+  }
+}
+
+/// The stored witness: the attained attitude and value, the commanded torque and the corner
+/// of the tau_zeta set it uses.
+void CheckSupWitness(const json& w, const O3Inputs& in, const O3Claims& claims, double lower, Expectation* e) {
+  const auto& att = claims.attained_attitude;
+  if (e->verdict == Verdict::kRefuted && w.is_null()) e->problems.push_back("REFUTED without a witness");
+  if (w.is_null()) return;
+  if (w.at("attitude") != json{att[0], att[1]} || NumberFrom(w.at("attained_lower")) != lower) {
+    e->problems.push_back("witness attitude or value differs from its re-evaluation");
+  }
+  const O3Witness stored = O3Witness::FromJson(w);
+  const O3Witness again = MakeWitness(in, att[0], att[1], claims.attained, lower);
+  bool same = std::fabs(stored.tau_c - again.tau_c) <= 1e-12 * std::max(1.0, std::fabs(again.tau_c));
+  for (int j = 0; j < 3; ++j) {
+    same = same && std::fabs(stored.tau_zeta[j] - again.tau_zeta[j]) <=
+                       1e-12 * std::max(1.0, std::fabs(again.tau_zeta[j]));
+  }
+  if (!same) e->problems.push_back("witness tau_c or tau_zeta differs from its re-evaluation");
 }
 
 Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
@@ -144,6 +224,7 @@ Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::v
       e.problems.push_back("attained does not match the bound at the stored attitude");
     }
   }
+  CheckAttainedIsMaximum(in, claims, &e);
   const Interval limit = EncloseDecimalAndBinary(in.tau_limit);
   const bool certified = !parts.empty() && parts.front().proved;
   if (certified && sup <= limit.lower()) {
@@ -152,22 +233,8 @@ Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::v
     e.verdict = Verdict::kRefuted;
   }
   e.margin = e.verdict == Verdict::kRefuted ? limit.mid() - lower : limit.mid() - sup;
-  const json& w = ob.at("witness");
-  if (e.verdict == Verdict::kRefuted && w.is_null()) e.problems.push_back("REFUTED without a witness");
-  if (!w.is_null() && (w.at("attitude") != json{att[0], att[1]} ||
-                       NumberFrom(w.at("attained_lower")) != lower)) {
-    e.problems.push_back("witness attitude or value differs from its re-evaluation");
-  }
-  if (!w.is_null()) {  // the commanded torque and the corner of the tau_zeta set it uses
-    const O3Witness stored = O3Witness::FromJson(w);
-    const O3Witness again = MakeWitness(in, att[0], att[1], claims.attained, lower);
-    bool same = std::fabs(stored.tau_c - again.tau_c) <= 1e-12 * std::max(1.0, std::fabs(again.tau_c));
-    for (int j = 0; j < 3; ++j) {
-      same = same && std::fabs(stored.tau_zeta[j] - again.tau_zeta[j]) <=
-                         1e-12 * std::max(1.0, std::fabs(again.tau_zeta[j]));
-    }
-    if (!same) e.problems.push_back("witness tau_c or tau_zeta differs from its re-evaluation");
-  }
+  CheckSupInArb(in, claims, e.verdict, &e);
+  CheckSupWitness(ob.at("witness"), in, claims, lower, &e);
   return e;
 }
 
@@ -238,8 +305,7 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   const Weights wt = CalcWeights(inputs);
   const Eigen::Vector3d w_mid = Mid(wt.w);
   const double L = g.gains.L;
-  auto f = [&](double t, double p) { return TorqueBound(t, p, k, L, w_mid, wt.n.mid()); };
-  std::array<double, 3> best = FindAttained(f, AttitudeDomain(inputs));
+  std::array<double, 3> best = SearchAttained(inputs);
   CertifySup(options, &best, &o);
   const double lower = AttainedLower(inputs, best[0], best[1]);
   O3Claims claims = O3Claims::FromJson(o.claims);

@@ -99,7 +99,7 @@ O4Result Compute(const json& in) {
 
 Expectation ExpectO4(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
   const O4Result r = Compute(ob.at("inputs"));
-  Expectation e{r.verdict, r.margin, {}};
+  Expectation e{r.verdict, r.margin, {}, {}, {}};
   for (const auto& item : r.claims.items()) {
     if (!ob.at("claims").contains(item.key()) || ob.at("claims").at(item.key()) != item.value()) {
       e.problems.push_back("claim '" + item.key() + "' does not match its recomputation " +

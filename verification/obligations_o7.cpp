@@ -48,12 +48,18 @@ I MassEnclosure(const O7Inputs& in, const std::string& part) {
   return part == "m1" ? min(min(a, b), c) : max(max(a, b), c);
 }
 
+/// Enclosure of min(½ m r̄², k_p ln cosh ē) in arithmetic I.
+template <class I>
+I LevelBoxEnclosure(const CoreLoopT<I>& loop, const I& m, double e_box, double r_box) {
+  const I by_r = I(0.5) * m * square(I(r_box));
+  const I by_e = loop.kp * math::LogCosh(I(e_box));
+  return min(by_r, by_e);
+}
+
 /// ℓ_box = min(½ m r̄², k_p ln cosh ē), rounded down: {V_core ≤ ℓ_box} ⊂ B for every m
 /// in the mass enclosure.
 double LevelBox(const CoreLoop& loop, const Interval& m, double e_box, double r_box) {
-  const Interval by_r = Interval(0.5) * m * square(Interval(r_box));
-  const Interval by_e = loop.kp * math::LogCosh(Interval(e_box));
-  return min(by_r, by_e).lower();
+  return LevelBoxEnclosure(loop, m, e_box, r_box).lower();
 }
 
 Predicate CorePredicate(const O7Inputs& in, const std::string& part, double level, double level_box) {
@@ -128,8 +134,56 @@ O7Replay ReplayDivergence(const O7Inputs& in, double e0, double r0, double dt, l
 }
 
 /// d̄ > k_p + k_d tanh λ, certainly.
-bool DivergenceCondition(const CoreLoop& loop) {
+template <class I>
+bool DivergenceCondition(const CoreLoopT<I>& loop) {
   return Less(loop.kp + loop.kd * tanh(loop.lambda), loop.d_bar) == Tribool::kTrue;
+}
+
+/// The level box and the error bound of each part again in Arb: the stored level box (a
+/// lower bound) may not exceed Arb's lower end, the error bound (an upper bound) may not be
+/// below Arb's upper end.
+void CheckLevelsInArb(const O7Inputs& in, const O7Claims& claims, Expectation* e) {
+  const CoreLoopT<ArbInterval> loop = LoopFrom<ArbInterval>(in);
+  for (const char* name : {"m2", "m1"}) {
+    const O7Level& c = claims.Of(name);
+    const ArbInterval box = LevelBoxEnclosure(loop, MassEnclosure<ArbInterval>(in, name), in.e_box, in.r_box);
+    const ArbInterval bound = lyapunov::ArccoshExp(ArbInterval(c.level) / loop.kp);
+    e->arb.derived += 2;
+    e->boost.derived += 2;
+    if (!(c.level_box <= box.lower())) {
+      e->problems.push_back(std::string(name) + ": level_box " + NumberJson(c.level_box).dump() +
+                            " is above Arb's lower end " + NumberJson(box.lower()).dump() +
+                            " of min(m r_box^2 / 2, k_p ln cosh e_box)");
+    }
+    if (!(c.error_bound >= bound.upper())) {
+      e->problems.push_back(std::string(name) + ": error_bound " + NumberJson(c.error_bound).dump() +
+                            " is below Arb's upper end " + NumberJson(bound.upper()).dump() +
+                            " of arccosh(exp(level / k_p))");
+    }
+  }
+}
+
+/// The divergence witness: it starts in B, replays as stored, leaves B, and the condition
+/// that makes it diverge holds in Boost.Interval and in Arb.
+bool DivergenceRefutes(const json& w, const O7Inputs& in, Expectation* e) {
+  const O7Replay r = O7Replay::FromJson(w.at("replay"));
+  const O7Replay again = ReplayDivergence(in, r.e0, r.r0, r.dt, r.steps);
+  ++e->boost.witnesses;
+  ++e->arb.witnesses;
+  if (!InBox(CoreDomain(in), {r.e0, r.r0})) {
+    e->problems.push_back("the divergence witness starts outside B = " + BoxJson(CoreDomain(in)).dump());
+    return false;
+  }
+  if (again.ToJson() != w.at("replay") || !DivergenceCondition(LoopFrom(in)) || !(again.e_final > in.e_box)) {
+    e->problems.push_back("the divergence witness does not replay");
+    return false;
+  }
+  if (!DivergenceCondition(LoopFrom<ArbInterval>(in))) {
+    e->problems.push_back("the divergence condition d_bar > k_p + k_d tanh(lambda) holds in Boost.Interval "
+                          "but not in Arb");
+    return false;
+  }
+  return true;
 }
 
 Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
@@ -150,18 +204,11 @@ Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::ve
       e.problems.push_back(part.name + ": 'certified' does not match the replayed boxes");
     }
   }
+  CheckLevelsInArb(in, claims, &e);
   e.margin = parts.empty() ? 0.0 : parts.front().margin;
   e.verdict = !parts.empty() && parts.front().proved ? Verdict::kProved : Verdict::kInconclusive;
   const json& w = ob.at("witness");
-  if (!w.is_null()) {
-    const O7Replay r = O7Replay::FromJson(w.at("replay"));
-    const O7Replay again = ReplayDivergence(in, r.e0, r.r0, r.dt, r.steps);
-    if (again.ToJson() != w.at("replay") || !DivergenceCondition(loop) || !(again.e_final > in.e_box)) {
-      e.problems.push_back("the divergence witness does not replay");
-    } else {
-      e.verdict = Verdict::kRefuted;
-    }
-  }
+  if (!w.is_null() && DivergenceRefutes(w, in, &e)) e.verdict = Verdict::kRefuted;
   return e;
 }
 

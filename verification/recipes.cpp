@@ -46,6 +46,86 @@ json WitnessJson(const std::string& part, const Witness& w) {
           {"reason", w.reason}};
 }
 
+bool InBox(const Box& box, const Point& point) {
+  if (box.size() != point.size()) return false;
+  for (std::size_t i = 0; i < box.size(); ++i) {
+    if (!(box[i].lower() <= point[i] && point[i] <= box[i].upper())) return false;
+  }
+  return true;
+}
+
+WitnessCheck CheckWitness(const Predicate& predicate, const Point& point) {
+  WitnessCheck c;
+  c.boost = ConfirmWitness(predicate, point);
+  if (predicate.evaluate_arb) {
+    ArbBox box;
+    for (double x : point) box.emplace_back(x);
+    const BoxVerdict v = predicate.evaluate_arb(box);
+    c.arb_false = v.value == Tribool::kFalse;
+    c.arb_reason = v.value == Tribool::kTrue ? "the claim holds there" : v.blocking;
+  } else {
+    c.arb_reason = "the predicate has no Arb evaluation";
+  }
+  return c;
+}
+
+namespace {
+
+/// Whether the stored witness refutes the part it names, re-checked like a proof: in the
+/// part's domain, outside every leaf the part proves, its floating slack as stored, and
+/// certainly false at the point in Boost.Interval and in Arb. Problems go to `e`.
+bool WitnessRefutes(const json& w, const std::vector<PartSpec>& specs, const std::vector<ReplayedPart>& replayed,
+                    Expectation* e) {
+  const std::string part = w.at("part").get<std::string>();
+  const auto spec = std::find_if(specs.begin(), specs.end(), [&](const PartSpec& s) { return s.name == part; });
+  if (spec == specs.end()) {
+    e->problems.push_back("witness names an unknown part '" + part + "'");
+    return false;
+  }
+  Point point;
+  for (const auto& x : w.at("point")) point.push_back(NumberFrom(x));
+  const std::string where = "witness of part '" + part + "' at " + w.at("point").dump();
+  if (point.size() != spec->domain.size()) {
+    e->problems.push_back(where + " has the wrong dimension");
+    return false;
+  }
+  if (!InBox(spec->domain, point)) {
+    e->problems.push_back(where + " lies outside the part's domain " + BoxJson(spec->domain).dump() +
+                          ": it refutes nothing this obligation claims");
+    return false;
+  }
+  const WitnessCheck c = CheckWitness(spec->predicate, point);
+  ++e->boost.witnesses;
+  ++e->arb.witnesses;
+  bool ok = true;
+  if (!c.boost) {
+    e->problems.push_back(where + " is not confirmed: the claim holds there (Boost.Interval)");
+    ok = false;
+  } else if (NumberFrom(w.at("float_slack")) != c.boost->float_slack) {
+    e->problems.push_back(where + ": float_slack differs from its re-evaluation");
+    ok = false;
+  }
+  if (c.boost && !c.arb_false) {
+    e->problems.push_back(where + " is confirmed in Boost.Interval but not in Arb (" + c.arb_reason + ")");
+    ok = false;
+  }
+  const std::size_t index = static_cast<std::size_t>(spec - specs.begin());
+  if (index < replayed.size()) {
+    const std::vector<Leaf>& leaves = replayed[index].leaves;
+    for (std::size_t i = 0; i < leaves.size(); ++i) {
+      const bool proves = leaves[i].kind == LeafKind::kProved || leaves[i].kind == LeafKind::kTangent;
+      if (proves && InBox(leaves[i].box, point)) {
+        e->problems.push_back(where + " lies in leaf " + std::to_string(i) + ", which the part proves");
+        ok = false;
+        break;
+      }
+    }
+  }
+  return ok;
+}
+
+}  // namespace
+
 Expectation ExpectAllParts(const json& obligation, const std::vector<PartSpec>& specs,
                            const std::vector<ReplayedPart>& replayed) {
   Expectation e;
@@ -57,25 +137,7 @@ Expectation ExpectAllParts(const json& obligation, const std::vector<PartSpec>& 
   }
   e.verdict = all ? Verdict::kProved : Verdict::kInconclusive;
   const json& w = obligation.at("witness");
-  if (w.is_null()) return e;
-  const std::string part = w.at("part").get<std::string>();
-  const auto spec = std::find_if(specs.begin(), specs.end(),
-                                 [&](const PartSpec& s) { return s.name == part; });
-  if (spec == specs.end()) {
-    e.problems.push_back("witness names an unknown part '" + part + "'");
-    return e;
-  }
-  Point point;
-  for (const auto& x : w.at("point")) point.push_back(NumberFrom(x));
-  if (point.size() != spec->domain.size()) {
-    e.problems.push_back("witness point has the wrong dimension");
-    return e;
-  }
-  if (ConfirmWitness(spec->predicate, point)) {
-    e.verdict = Verdict::kRefuted;
-  } else {
-    e.problems.push_back("witness of part '" + part + "' is not confirmed: the claim holds there");
-  }
+  if (!w.is_null() && WitnessRefutes(w, specs, replayed, &e)) e.verdict = Verdict::kRefuted;
   return e;
 }
 

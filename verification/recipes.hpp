@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,12 @@ struct ReplayedPart {
   double margin{0.0};        ///< recomputed minimum slack
 };
 
+/// What one arithmetic evaluated for an expectation besides the leaves.
+struct EvaluationCounts {
+  long witnesses{0};  ///< witness points (or attitudes, replays) re-evaluated
+  long derived{0};    ///< derived numbers re-evaluated (attained values, levels, bounds, limits)
+};
+
 /// What the checker expects the stored obligation to say.
 struct Expectation {
   /// The verdict the stored obligation must state.
@@ -43,6 +50,8 @@ struct Expectation {
   /// The margin it must state (in its margin_unit).
   double margin{0.0};
   std::vector<std::string> problems;  ///< mismatches found by the recipe itself
+  EvaluationCounts boost;  ///< evaluated in Boost.Interval
+  EvaluationCounts arb;    ///< evaluated in Arb
 };
 
 /// How to rebuild and judge one kind of obligation (looked up by Obligation::recipe).
@@ -60,8 +69,9 @@ struct Recipe {
 const Recipe* FindRecipe(const std::string& name);
 
 /// Expectation of an obligation whose claim is the conjunction of its parts: PROVED when
-/// every part is proved, REFUTED when the stored witness is confirmed on its part's
-/// predicate, else INCONCLUSIVE; margin = the minimum part margin.
+/// every part is proved, REFUTED when the stored witness lies in its part's domain, in no
+/// leaf the part proves, and is confirmed on its part's predicate in both arithmetics
+/// (Boost.Interval and Arb), else INCONCLUSIVE; margin = the minimum part margin.
 Expectation ExpectAllParts(const nlohmann::json& obligation, const std::vector<PartSpec>& specs,
                            const std::vector<ReplayedPart>& replayed);
 
@@ -83,6 +93,20 @@ struct LeafCheck {
 
 /// Re-evaluates a leaf of kind T, H or F in both arithmetics (U leaves are not judged).
 LeafCheck CheckLeaf(const Predicate& predicate, const Leaf& leaf);
+
+/// Whether `point` lies in `box` (closed; same dimension).
+bool InBox(const Box& box, const Point& point);
+
+/// How both arithmetics judge a witness point: Boost.Interval (ConfirmWitness: the point
+/// box certainly false and the floating slack negative) and Arb (the point box certainly
+/// false), with Arb's reason when it does not confirm.
+struct WitnessCheck {
+  std::optional<Witness> boost;  ///< set when Boost.Interval confirms it
+  bool arb_false{false};         ///< Arb's evaluation of the point box is certainly false
+  std::string arb_reason;        ///< Arb's blocking term when it is not
+};
+/// Evaluates a witness point in both arithmetics.
+WitnessCheck CheckWitness(const Predicate& predicate, const Point& point);
 
 /// A tail (or any box that is not split): one evaluation, tree "T"/"H"/"F"/"U".
 BnbResult EvaluateSingleBox(const Box& domain, const Predicate& predicate);

@@ -5,9 +5,12 @@ auvform_add_test(verification_tests
   SOURCES branch_and_bound_test.cpp interval_additions_test.cpp attitude_test.cpp
           obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp results_test.cpp
           hypotheses_test.cpp arb_checker_test.cpp
-          verify_cli_test.cpp task_map_test.cpp
-  LIBS auvform_verification auvform_run)
+          verify_cli_test.cpp task_map_test.cpp refutation_test.cpp libm_fault.cpp
+  LIBS auvform_verification auvform_run ${CMAKE_DL_LIBS})
 add_dependencies(verification_tests auvform)
+# libm_fault.cpp defines libm's tanh and log1p for this program (test-only): kept out of
+# the unity batches, so no other test file sees those definitions.
+set_source_files_properties(libm_fault.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # verify on MPI ranks (task_map_test.cpp): not in the sanitizer tree, where Open MPI's own
 # allocations would be reported.
 find_program(AUVFORM_MPIRUN mpirun)
