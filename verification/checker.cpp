@@ -117,7 +117,7 @@ ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::str
 /// The hypotheses the obligation must list, re-derived from its inputs and the obligations
 /// before it; a mismatch or an unusable entry is a problem.
 std::vector<Hypothesis> CheckHypotheses(const json& ob, const EarlierObligations& earlier,
-                                        std::vector<std::string>* problems) {
+                                        std::vector<std::string>* problems, CheckReport* report) {
   std::vector<Hypothesis> want;
   try {
     want = DeriveHypotheses(ob.at("recipe").get<std::string>(), ob.at("id").get<std::string>(),
@@ -133,6 +133,11 @@ std::vector<Hypothesis> CheckHypotheses(const json& ob, const EarlierObligations
   } else if (!want.empty() && StringOr(ob, "hypothesis", "") != HypothesisSummary(want)) {
     problems->push_back("the hypothesis text differs from its list");
   }
+  long margins = 0;  // A_rho's margin, decided in Boost.Interval by DeriveHypotheses
+  const std::string arb = CrossCheckHypothesesInArb(ob.at("inputs"), want, &margins);
+  if (!arb.empty()) problems->push_back(arb);
+  report->boost_derived += margins;
+  report->arb_derived += margins;
   return want;
 }
 
@@ -149,6 +154,21 @@ std::string FirstDifference(const json& stored, const json& expected) {
   return "";
 }
 
+/// The inputs derived from the scenario that rest on rounding (d̄_F of each group, O7's d̄
+/// and O4's disturbance_part_bound) against their Arb enclosures: an upper bound below
+/// Arb's upper end is not vouched for.
+void CheckDerivedInputsInArb(const VerificationInputs& scenario, CheckReport* report) {
+  for (const VehicleGroup& g : scenario.groups) {
+    ++report->boost_derived;
+    ++report->arb_derived;
+    if (!(g.f_dist_bound >= g.f_dist_bound_arb)) {
+      report->problems.push_back("scenario: the disturbance bound d_F " + NumberJson(g.f_dist_bound).dump() +
+                                 (g.tag.empty() ? "" : " of group " + g.tag) +
+                                 " is below Arb's upper end " + NumberJson(g.f_dist_bound_arb).dump());
+    }
+  }
+}
+
 /// Binding to the scenario: the obligation set, their descriptions and the summary.
 void CheckAgainstScenario(const json& certificate, const VerificationInputs& scenario,
                           const EarlierObligations& earlier, CheckReport* report) {
@@ -162,6 +182,7 @@ void CheckAgainstScenario(const json& certificate, const VerificationInputs& sce
     const auto it = earlier.find(id);
     return it == earlier.end() ? Verdict::kInconclusive : it->second.verdict;
   };
+  CheckDerivedInputsInArb(scenario, report);
   const std::vector<Obligation> expected = DescribeAllObligations(scenario, verdict_of, skipped);
   const json& stored = certificate.at("obligations");
   const std::size_t n = std::max(expected.size(), stored.size());
@@ -262,7 +283,7 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
     report->boost_derived += e.boost.derived;
     report->arb_derived += e.arb.derived;
     // A PROVED derivation whose hypothesis is REFUTED may not say PROVED.
-    const std::vector<Hypothesis> hypotheses = CheckHypotheses(ob, *earlier, &problems);
+    const std::vector<Hypothesis> hypotheses = CheckHypotheses(ob, *earlier, &problems, report);
     e.verdict = VerdictGiven(e.verdict, hypotheses);
     if (!ob.contains("verdict_text") || ob.at("verdict_text") != VerdictText(stored, hypotheses)) {
       problems.push_back("verdict_text differs from \"" + VerdictText(stored, hypotheses) + "\"");

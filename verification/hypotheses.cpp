@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "common/arb_interval.hpp"
 #include "common/interval.hpp"
 #include "verification/results.hpp"
 
@@ -153,6 +154,22 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
 }
 
 }  // namespace
+
+std::string CrossCheckHypothesesInArb(const json& inputs, const std::vector<Hypothesis>& hypotheses,
+                                      long* evaluated) {
+  for (const Hypothesis& h : hypotheses) {
+    if (h.name != "A_rho" || h.status == HypothesisStatus::kAssumed) continue;
+    ++*evaluated;
+    const ArbInterval margin = ArbInterval::DecimalAndBinary(inputs.at("rho_max").get<double>()) -
+                               ArbInterval(inputs.at("disturbance_part_bound").get<double>());
+    const bool agrees = h.status == HypothesisStatus::kProved ? margin.lower() >= 0.0 : margin.upper() < 0.0;
+    if (!agrees) {
+      return std::string("A_rho is ") + HypothesisStatusName(h.status) + " in Boost.Interval, but Arb's margin "
+             "rho_M - d_F is [" + Fmt(margin.lower()) + ", " + Fmt(margin.upper()) + "] N";
+    }
+  }
+  return "";
+}
 
 std::vector<Hypothesis> DeriveHypotheses(const std::string& recipe_id, const std::string& id,
                                          const json& inputs, const json& claims,

@@ -42,5 +42,13 @@ std::vector<Hypothesis> DeriveHypotheses(const std::string& recipe_id, const std
                                          const nlohmann::json& claims,
                                          const EarlierObligations& earlier);
 
+/// The checker's second look at the numbers behind the hypotheses: A_rho's margin
+/// rho_M - d_F again in Arb, which must give the status Boost.Interval gave (PROVED: the
+/// margin certainly >= 0, REFUTED: certainly < 0). Returns the problem, or "" when Arb
+/// agrees or the obligation has no such hypothesis. `evaluated` is raised by the margins
+/// compared.
+std::string CrossCheckHypothesesInArb(const nlohmann::json& inputs, const std::vector<Hypothesis>& hypotheses,
+                                      long* evaluated);
+
 }  // namespace verification
 }  // namespace auvform

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/arb_interval.hpp"
 #include "common/math.hpp"
 #include "controller/formation_controller.hpp"
 #include "controller/gains.hpp"
@@ -43,28 +44,57 @@ double CalcComputableLyapunov(const FormationController& controller, int v,
   return v_e.upper();
 }
 
-Interval Lift(double x) { return EncloseDecimalAndBinary(x); }
+/// A scenario number enclosed as decimal and binary, in arithmetic I.
+template <class I = Interval>
+I Lift(double x) { return I::DecimalAndBinary(x); }
 
-Interval Norm(const Interval& a, const Interval& b, const Interval& c) {
+template <class I>
+I Norm(const I& a, const I& b, const I& c) {
   return sqrt(square(a) + square(b) + square(c));
 }
 
 /// One vehicle's body-frame bounds, decimal inputs enclosed: b̄ = [d̄_u,
 /// d̄_r/L + m66 d̄_v/(L²m22), d̄_q/L + m55 d̄_w/(L²m33)] (theory §3) and
 /// Λ_M = diag(m11, m66/L², m55/L²) (§2).
+template <class I = Interval>
 struct BodyBounds {
-  std::array<Interval, 3> b, lambda_m;
+  std::array<I, 3> b, lambda_m;
 };
 
-BodyBounds CalcBodyBounds(const AuvParams<double>& p, double L_value,
-                          const Eigen::Matrix<double, 5, 1>& d) {
-  const Interval L = Lift(L_value);
-  const Interval L2 = L * L;
-  BodyBounds v;
-  v.b = {Lift(d[0]), Lift(d[4]) / L + Lift(p.m66) * Lift(d[1]) / (L2 * Lift(p.m22)),
-         Lift(d[3]) / L + Lift(p.m55) * Lift(d[2]) / (L2 * Lift(p.m33))};
-  v.lambda_m = {Lift(p.m11), Lift(p.m66) / L2, Lift(p.m55) / L2};
+template <class I = Interval>
+BodyBounds<I> CalcBodyBounds(const AuvParams<double>& p, double L_value, const Eigen::Matrix<double, 5, 1>& d) {
+  const I L = Lift<I>(L_value);
+  const I L2 = L * L;
+  BodyBounds<I> v;
+  v.b = {Lift<I>(d[0]), Lift<I>(d[4]) / L + Lift<I>(p.m66) * Lift<I>(d[1]) / (L2 * Lift<I>(p.m22)),
+         Lift<I>(d[3]) / L + Lift<I>(p.m55) * Lift<I>(d[2]) / (L2 * Lift<I>(p.m33))};
+  v.lambda_m = {Lift<I>(p.m11), Lift<I>(p.m66) / L2, Lift<I>(p.m55) / L2};
   return v;
+}
+
+/// CalcDisturbancePartBound in arithmetic I.
+template <class I>
+I DisturbancePartBound(const Fleet& fleet, const FormationConfig& formation, int i, double theta_max) {
+  const auto iu = static_cast<std::size_t>(i);
+  const VehicleControlConfig& gi = formation.vehicles.at(iu);
+  const BodyBounds<I> vi = CalcBodyBounds<I>(fleet.at(iu).params, gi.L, fleet[iu].disturbance.bound);
+  const I own = Norm(vi.b[0], vi.b[1], vi.b[2]);
+  if (gi.leader < 0) return own;
+  const auto j = static_cast<std::size_t>(gi.leader);
+  const BodyBounds<I> vj = CalcBodyBounds<I>(fleet.at(j).params, formation.vehicles.at(j).L, fleet[j].disturbance.bound);
+  // ‖Λ_M,j⁻¹ b̄_j‖₂
+  I leader_acc = Norm(vj.b[0] / vj.lambda_m[0], vj.b[1] / vj.lambda_m[1], vj.b[2] / vj.lambda_m[2]);
+  if (gi.rotating_offset) {
+    const I cos_min(cos(I(theta_max)).lower());
+    if (!(cos_min.lower() > 0.0)) {
+      throw std::invalid_argument("the rotating-offset disturbance bound needs theta_max < pi/2 rad");
+    }
+    const auto& dj = fleet[j].disturbance.bound;
+    leader_acc += Lift<I>(dj[4]) * sqrt(square(Lift<I>(gi.offset[0])) + square(Lift<I>(gi.offset[1]))) /
+                  (Lift<I>(fleet[j].params.m66) * cos_min);
+  }
+  const I m2 = max(vi.lambda_m[0], max(vi.lambda_m[1], vi.lambda_m[2]));
+  return own + m2 * leader_acc;
 }
 
 }  // namespace
@@ -133,6 +163,8 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
     group->vhat0_frobenius = std::max(group->vhat0_frobenius, initial[i].vhat_frobenius);
     const Interval part = CalcDisturbancePartBound(fleet, formation, static_cast<int>(i), theta_max);
     group->f_dist_bound = std::max(group->f_dist_bound, part.upper());
+    group->f_dist_bound_arb =
+        std::max(group->f_dist_bound_arb, CalcDisturbancePartBoundArb(fleet, formation, static_cast<int>(i), theta_max).upper());
     const bool follower = formation.vehicles[i].leader >= 0;
     if (group->f_dist_bound_source.empty() || follower) {
       group->f_dist_bound_source = follower ? "follower" : "leader";
@@ -150,32 +182,18 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
 
 Interval CalcDisturbanceForceBound(const AuvParams<double>& p, double L,
                                    const Eigen::Matrix<double, 5, 1>& d_bar) {
-  const BodyBounds v = CalcBodyBounds(p, L, d_bar);
+  const BodyBounds<> v = CalcBodyBounds(p, L, d_bar);
   return Norm(v.b[0], v.b[1], v.b[2]);
 }
 
 Interval CalcDisturbancePartBound(const Fleet& fleet, const FormationConfig& formation, int i,
                                   double theta_max) {
-  const auto iu = static_cast<std::size_t>(i);
-  const VehicleControlConfig& gi = formation.vehicles.at(iu);
-  const BodyBounds vi = CalcBodyBounds(fleet.at(iu).params, gi.L, fleet[iu].disturbance.bound);
-  const Interval own = Norm(vi.b[0], vi.b[1], vi.b[2]);
-  if (gi.leader < 0) return own;
-  const auto j = static_cast<std::size_t>(gi.leader);
-  const BodyBounds vj = CalcBodyBounds(fleet.at(j).params, formation.vehicles.at(j).L, fleet[j].disturbance.bound);
-  // ‖Λ_M,j⁻¹ b̄_j‖₂
-  Interval leader_acc = Norm(vj.b[0] / vj.lambda_m[0], vj.b[1] / vj.lambda_m[1], vj.b[2] / vj.lambda_m[2]);
-  if (gi.rotating_offset) {
-    const Interval cos_min(cos(Interval(theta_max)).lower());
-    if (!(cos_min.lower() > 0.0)) {
-      throw std::invalid_argument("the rotating-offset disturbance bound needs theta_max < pi/2 rad");
-    }
-    const auto& dj = fleet[j].disturbance.bound;
-    leader_acc += Lift(dj[4]) * sqrt(square(Lift(gi.offset[0])) + square(Lift(gi.offset[1]))) /
-                  (Lift(fleet[j].params.m66) * cos_min);
-  }
-  const Interval m2 = max(vi.lambda_m[0], max(vi.lambda_m[1], vi.lambda_m[2]));
-  return own + m2 * leader_acc;
+  return DisturbancePartBound<Interval>(fleet, formation, i, theta_max);
+}
+
+ArbInterval CalcDisturbancePartBoundArb(const Fleet& fleet, const FormationConfig& formation, int i,
+                                        double theta_max) {
+  return DisturbancePartBound<ArbInterval>(fleet, formation, i, theta_max);
 }
 
 }  // namespace verification

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "common/arb_interval.hpp"
 #include "controller/formation_config.hpp"
 #include "model/fleet.hpp"
 
@@ -31,6 +32,9 @@ struct VehicleGroup {
   double vhat0_frobenius{0.0};         ///< max of ‖V̂(0)‖_F from the controller's initial state
   /// max over the group of the upper end of CalcDisturbancePartBound: the d̄ of O7 [N]
   double f_dist_bound{0.0};
+  /// The same maximum of Arb's upper ends (CalcDisturbancePartBoundArb): the checker
+  /// requires f_dist_bound >= it, so the derived d̄ does not rest on Boost.Interval alone.
+  double f_dist_bound_arb{0.0};
   /// "leader" when every member tracks the reference, else "follower" (its leader's
   /// disturbances enter its F too) — the source of f_dist_bound, for the certificate
   std::string f_dist_bound_source;
@@ -83,6 +87,9 @@ Interval CalcDisturbanceForceBound(const AuvParams<double>& params, double L,
 /// m₂,i d̄_r,j ‖(Δᵇ_x, Δᵇ_y)‖₂ / (m66,j cos θ_max). The sum bounds every component.
 Interval CalcDisturbancePartBound(const Fleet& fleet, const FormationConfig& formation, int i,
                                   double theta_max);
+/// CalcDisturbancePartBound in the checker's second arithmetic (common/arb_interval.hpp).
+ArbInterval CalcDisturbancePartBoundArb(const Fleet& fleet, const FormationConfig& formation, int i,
+                                        double theta_max);
 
 }  // namespace verification
 }  // namespace auvform

@@ -52,7 +52,9 @@ Obligation RunO4(const VehicleGroup& group, bool saturation_free);
 /// formulas in ArbInterval at the levels V̄, V̄* the claims name and returns one line per
 /// certified interval that does not contain Arb's enclosure (Arb's is the tighter one), or
 /// per decision (criterion, level certification) Arb does not confirm. Empty: confirmed.
-std::vector<std::string> CrossCheckO4InArb(const nlohmann::json& inputs, const nlohmann::json& claims);
+/// `evaluated`, if set, is raised by the number of intervals compared.
+std::vector<std::string> CrossCheckO4InArb(const nlohmann::json& inputs, const nlohmann::json& claims,
+                                           long* evaluated = nullptr);
 
 /// O7 (§6): region certificate of the saturated core loop (simplified loop, per axis).
 std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options);

@@ -68,15 +68,38 @@ Expectation ExpectOrthonormal(const json&, const std::vector<PartSpec>&, const s
 
 /// Λ_M = diag(m11, m66/L², m55/L²) with every scenario number enclosed as decimal and
 /// binary (one policy for all obligations); m1 = min λ_i, m2 = max λ_i.
+template <class I = Interval>
 struct MassEnclosure {
-  Interval m1, m2;
+  I m1, m2;
 };
-MassEnclosure EncloseMasses(const json& in) {
-  auto lift = [&](const char* key) { return EncloseDecimalAndBinary(in.at(key).get<double>()); };
-  const Interval L = lift("L");
-  const Interval l2 = L * L;
-  const Interval lam[3] = {lift("m11"), lift("m66") / l2, lift("m55") / l2};
+template <class I = Interval>
+MassEnclosure<I> EncloseMasses(const json& in) {
+  auto lift = [&](const char* key) { return I::DecimalAndBinary(in.at(key).get<double>()); };
+  const I L = lift("L");
+  const I l2 = L * L;
+  const I lam[3] = {lift("m11"), lift("m66") / l2, lift("m55") / l2};
   return {min(min(lam[0], lam[1]), lam[2]), max(max(lam[0], lam[1]), lam[2])};
+}
+
+/// m1 and m2 again in Arb: each claimed [lo, hi] must contain Arb's enclosure, and a
+/// PROVED m1 > 0 must hold there too.
+void CheckMassesInArb(const json& in, const MassEnclosure<>& boost, Expectation* e) {
+  const MassEnclosure<ArbInterval> arb = EncloseMasses<ArbInterval>(in);
+  e->boost.derived += 2;
+  e->arb.derived += 2;
+  const std::pair<const char*, std::pair<Interval, ArbInterval>> pairs[2] = {{"m1", {boost.m1, arb.m1}},
+                                                                             {"m2", {boost.m2, arb.m2}}};
+  for (const auto& [name, both] : pairs) {
+    if (!(both.first.lower() <= both.second.lower() && both.second.upper() <= both.first.upper())) {
+      e->problems.push_back(std::string(name) + " [" + NumberJson(both.first.lower()).dump() + ", " +
+                            NumberJson(both.first.upper()).dump() + "] does not contain Arb's enclosure [" +
+                            NumberJson(both.second.lower()).dump() + ", " + NumberJson(both.second.upper()).dump() +
+                            "]");
+    }
+  }
+  if (e->verdict == Verdict::kProved && !(arb.m1.lower() > 0.0)) {
+    e->problems.push_back("m1 > 0 holds in Boost.Interval but not in Arb");
+  }
 }
 
 /// Margin: the certified lower bound of m1 (M ⪰ m1 I ≻ 0 needs m1 > 0).
@@ -84,6 +107,7 @@ Expectation ExpectMass(const json& ob, const std::vector<PartSpec>&, const std::
   const MassEnclosure m = EncloseMasses(ob.at("inputs"));
   Expectation e = ExpectIdentity(CheckRotationOrthonormal(), m.m1.lower());
   if (e.verdict == Verdict::kProved && !(m.m1.lower() > 0.0)) e.verdict = Verdict::kInconclusive;
+  CheckMassesInArb(ob.at("inputs"), m, &e);
   const json& claims = ob.at("claims");
   if (!claims.is_object() || !claims.contains("m1") || !claims.contains("m2") ||
       claims.at("m1") != json::array({m.m1.lower(), m.m1.upper()}) ||

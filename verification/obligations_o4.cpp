@@ -108,7 +108,10 @@ Expectation ExpectO4(const json& ob, const std::vector<PartSpec>&, const std::ve
   }
   if (ob.at("claims").size() != r.claims.size()) e.problems.push_back("unexpected extra claims");
   if (e.problems.empty()) {
-    for (const std::string& p : CrossCheckO4InArb(ob.at("inputs"), ob.at("claims"))) e.problems.push_back(p);
+    for (const std::string& p : CrossCheckO4InArb(ob.at("inputs"), ob.at("claims"), &e.arb.derived)) {
+      e.problems.push_back(p);
+    }
+    e.boost.derived = e.arb.derived;  // the same claims, recomputed in Boost.Interval above
   }
   return e;
 }
@@ -132,8 +135,13 @@ void RequireInside(const char* name, const std::optional<IntervalClaim>& claim, 
 
 }  // namespace
 
-std::vector<std::string> CrossCheckO4InArb(const json& inputs, const json& stored_claims) {
+std::vector<std::string> CrossCheckO4InArb(const json& inputs, const json& stored_claims, long* evaluated) {
   std::vector<std::string> problems;
+  long count = 0;
+  auto inside = [&](const char* name, const std::optional<IntervalClaim>& claim, const ArbInterval& arb) {
+    ++count;
+    RequireInside(name, claim, arb, &problems);
+  };
   VehicleControlConfig gains;
   AuvParams<double> params;
   GainsFrom(inputs, &gains, &params);
@@ -144,11 +152,11 @@ std::vector<std::string> CrossCheckO4InArb(const json& inputs, const json& store
   const ArbInterval v_e0(inputs.at("v_e0_upper").get<double>());
   const double v_star = claims.v_bar_star.value_or(std::numeric_limits<double>::infinity());
   const auto b = lyapunov::CalcSemiGlobalBoundsAtLevel<ArbInterval>(bi, v_e0, vhat_iv, v_star);
-  RequireInside("c", claims.c, b.c, &problems);
-  RequireInside("threshold", claims.threshold, b.threshold, &problems);
-  RequireInside("v_bar0", claims.v_bar0, b.v_bar0, &problems);
-  RequireInside("m1", claims.m1, bi.m1, &problems);
-  RequireInside("m2", claims.m2, bi.m2, &problems);
+  inside("c", claims.c, b.c);
+  inside("threshold", claims.threshold, b.threshold);
+  inside("v_bar0", claims.v_bar0, b.v_bar0);
+  inside("m1", claims.m1, bi.m1);
+  inside("m2", claims.m2, bi.m2);
   if (claims.criterion != Tribool::kUnknown && b.exists != Tribool::kUnknown && b.exists != claims.criterion) {
     problems.push_back(std::string("criterion: Arb decides c < threshold as ") + Word(b.exists) +
                        ", the claim says " + Word(claims.criterion));
@@ -161,22 +169,23 @@ std::vector<std::string> CrossCheckO4InArb(const json& inputs, const json& store
       problems.push_back("level: Arb does not confirm c <= alpha(V_bar) V_bar and c <= alpha(V_bar*) V_bar* at "
                          "the stored levels");
     } else {
-      RequireInside("alpha", claims.alpha, b.alpha, &problems);
-      RequireInside("alpha_star", claims.alpha_star, b.alpha_star, &problems);
-      RequireInside("e_bar", claims.e_bar, b.e_bar, &problems);
-      RequireInside("r_bar", claims.r_bar, b.r_bar, &problems);
-      RequireInside("r_inf", claims.r_inf, b.r_inf, &problems);
+      inside("alpha", claims.alpha, b.alpha);
+      inside("alpha_star", claims.alpha_star, b.alpha_star);
+      inside("e_bar", claims.e_bar, b.e_bar);
+      inside("r_bar", claims.r_bar, b.r_bar);
+      inside("r_inf", claims.r_inf, b.r_inf);
       for (int k = 0; k < 3; ++k) {
         const std::string e = "e_inf[" + std::to_string(k) + "]";
         const std::string ev = "e_inf_at_v_bar[" + std::to_string(k) + "]";
-        RequireInside(e.c_str(), claims.e_inf ? std::optional<IntervalClaim>((*claims.e_inf)[k]) : std::nullopt,
-                      b.e_inf[k], &problems);
-        RequireInside(ev.c_str(),
+        inside(e.c_str(), claims.e_inf ? std::optional<IntervalClaim>((*claims.e_inf)[k]) : std::nullopt,
+                      b.e_inf[k]);
+        inside(ev.c_str(),
                       claims.e_inf_at_v_bar ? std::optional<IntervalClaim>((*claims.e_inf_at_v_bar)[k]) : std::nullopt,
-                      b.e_inf_at_v_bar[k], &problems);
+                      b.e_inf_at_v_bar[k]);
       }
     }
   }
+  if (evaluated != nullptr) *evaluated += count;
   return problems;
 }
 

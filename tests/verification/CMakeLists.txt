@@ -8,7 +8,7 @@ auvform_add_test(verification_tests
           verify_cli_test.cpp task_map_test.cpp refutation_test.cpp libm_fault.cpp
   LIBS auvform_verification auvform_run ${CMAKE_DL_LIBS})
 add_dependencies(verification_tests auvform)
-# libm_fault.cpp defines libm's tanh and log1p for this program (test-only): kept out of
+# libm_fault.cpp defines libm's tanh, cos and log1p for this program (test-only): kept out of
 # the unity batches, so no other test file sees those definitions.
 set_source_files_properties(libm_fault.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # verify on MPI ranks (task_map_test.cpp): not in the sanitizer tree, where Open MPI's own

@@ -47,6 +47,11 @@ extern "C" double tanh(double x) noexcept {
   return Evaluate("tanh", libm, x);
 }
 
+extern "C" double cos(double x) noexcept {
+  static const Function libm = Libm("cos");
+  return Evaluate("cos", libm, x);
+}
+
 extern "C" double log1p(double x) noexcept {
   static const Function libm = Libm("log1p");
   return Evaluate("log1p", libm, x);

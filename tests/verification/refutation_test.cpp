@@ -5,7 +5,9 @@
 /// - O3's attained attitude must be the maximum verify's search finds (semi_global: a
 ///   lower attitude from a smaller envelope would hide the REFUTED O3.tau_u);
 /// - O7's error bound computed with a log1p 1e-9 too small, in verify and the checker
-///   alike, is rejected by Arb.
+///   alike, is rejected by Arb;
+/// - a derived input (d_F, with a rotating offset) from a cos 1e-3 too large is rejected
+///   by Arb.
 
 #include <catch2/catch.hpp>
 
@@ -172,6 +174,25 @@ TEST_CASE("O7's error bound from a log1p 1e-9 too small is rejected by Arb", "[v
   INFO(json(report.problems).dump());
   CHECK(ProblemWith(report, "error_bound mismatch").empty());
   CHECK_FALSE(ProblemWith(report, "O7.core: m2: error_bound ").empty());
+  CHECK_FALSE(ProblemWith(report, "is below Arb's upper end").empty());
+}
+
+TEST_CASE("a derived d_F from a cos 1e-3 too large is rejected by Arb", "[verification][refutation][arb]") {
+  Scenario sc = LoadBuiltinScenario();
+  sc.formation.vehicles.at(1).rotating_offset = true;  // d_F then needs cos(theta_max)
+  const double theta_max = sc.integrator.theta_max;
+  const VerificationInputs honest = MakeVerificationInputs(sc.fleet, sc.formation, theta_max);
+  REQUIRE(honest.groups.size() == 1);
+  CHECK(honest.groups[0].f_dist_bound >= honest.groups[0].f_dist_bound_arb);
+  json cert = fixtures::DefaultCertificate();
+  cert["obligations"] = json::array();  // the derived inputs are checked before the obligations
+  CHECK(ProblemWith(CheckCertificate(cert, &honest), "d_F").empty());
+  test::ScopedLibmFault fault("cos", theta_max, 1 + 1e-3);
+  const VerificationInputs faulty = MakeVerificationInputs(sc.fleet, sc.formation, theta_max);
+  REQUIRE(faulty.groups[0].f_dist_bound < honest.groups[0].f_dist_bound);
+  const CheckReport report = CheckCertificate(cert, &faulty);
+  INFO(json(report.problems).dump());
+  CHECK_FALSE(ProblemWith(report, "scenario: the disturbance bound d_F ").empty());
   CHECK_FALSE(ProblemWith(report, "is below Arb's upper end").empty());
 }
 
