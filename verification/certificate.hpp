@@ -46,11 +46,13 @@ struct CheckReport {
   long boost_leaves{0};  ///< leaves re-evaluated in Boost.Interval
   long arb_leaves{0};    ///< leaves re-evaluated in Arb too (those Boost accepted)
   /// Witness points (O3: attained attitudes; O7: divergence conditions) re-evaluated in
-  /// Boost.Interval and in Arb.
-  long boost_witnesses{0}, arb_witnesses{0};
-  /// Derived numbers (O3's attained value and limit, O7's level box and error bound, ...)
-  /// re-evaluated in Boost.Interval and in Arb.
-  long boost_derived{0}, arb_derived{0};
+  /// Boost.Interval.
+  long boost_witnesses{0};
+  long arb_witnesses{0};  ///< the same in Arb
+  /// Derived numbers (O3's attained value and limit, O7's level box and error bound,
+  /// m1/m2, O4's claims, A_rho's margin, d_F) re-evaluated in Boost.Interval.
+  long boost_derived{0};
+  long arb_derived{0};  ///< the same in Arb
   /// True when the file is a certificate and no problem was found.
   bool Accepted() const { return !malformed && problems.empty(); }
 };
@@ -61,7 +63,10 @@ struct CheckReport {
 /// each leaf (T: predicate true, H: tangent handler true, F: predicate false) twice, in
 /// Boost.Interval and in Arb (common/arb_interval.hpp), accepting it only when both
 /// decide it as stored, and
-/// re-derives each verdict, margin, certified number and hypothesis.
+/// re-derives each verdict, margin, certified number and hypothesis. A REFUTED is
+/// re-checked like a PROVED: its witness must lie in its part's domain and be confirmed in
+/// both arithmetics, and O3's attained attitude must attain what verify's (deterministic)
+/// attitude search finds, so no refutation is hidden (docs/theory.md §6.8).
 ///
 /// With `scenario` (the verification inputs of the scenario the certificate names, whose
 /// hash the caller has matched) it is also bound to that scenario: the certificate must

@@ -1,5 +1,6 @@
-// Independent re-check of certificate.json (verification/certificate.hpp): no search, only
-// the stored split trees replayed and every leaf re-evaluated with the interval layer.
+// Independent re-check of certificate.json (verification/certificate.hpp): no branch and
+// bound, only the stored split trees replayed and every leaf re-evaluated with the interval
+// layer, and each witness and derived number re-checked in both arithmetics (the recipes).
 #include <algorithm>
 #include <cmath>
 #include <set>
