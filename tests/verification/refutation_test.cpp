@@ -184,8 +184,8 @@ TEST_CASE("a derived d_F from a cos 1e-3 too large is rejected by Arb", "[verifi
   const VerificationInputs honest = MakeVerificationInputs(sc.fleet, sc.formation, theta_max);
   REQUIRE(honest.groups.size() == 1);
   CHECK(honest.groups[0].f_dist_bound >= honest.groups[0].f_dist_bound_arb);
-  json cert = fixtures::DefaultCertificate();
-  cert["obligations"] = json::array();  // the derived inputs are checked before the obligations
+  // The derived inputs are checked before the obligations: a certificate without any will do.
+  const json cert = {{"format", "auvform-certificate"}, {"obligations", json::array()}};
   CHECK(ProblemWith(CheckCertificate(cert, &honest), "d_F").empty());
   test::ScopedLibmFault fault("cos", theta_max, 1 + 1e-3);
   const VerificationInputs faulty = MakeVerificationInputs(sc.fleet, sc.formation, theta_max);
