@@ -1,9 +1,14 @@
 // Entry point of the command line: exception → exit code mapping (app/commands.hpp).
+#include <algorithm>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "app/commands.hpp"
-#include "common/version.hpp"
 #include "common/interrupt.hpp"
+#include "common/nearest_name.hpp"
+#include "common/version.hpp"
 
 namespace auvform::cli {
 
@@ -15,8 +20,29 @@ Scenario LoadScenarioArgument(const std::string& path, std::optional<std::uint64
 
 namespace {
 
+/// "unknown command 'X'" with the nearest command and the list, when the first argument is
+/// a word that names none (CLI11 would say only "A subcommand is required"); empty otherwise.
+std::string UnknownCommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return {};
+  const std::string word = argv[1];
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    names.push_back(sub->get_name());
+  }
+  if (std::find(names.begin(), names.end(), word) != names.end()) return {};
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  const std::optional<std::string> near = NearestName(word, names);
+  return "unknown command '" + word + "'" + (near ? "; did you mean '" + *near + "'?" : "") +
+         " (the commands: " + list + ")";
+}
+
 int RunCommand(CLI::App& app, int argc, char** argv) {
   try {
+    if (const std::string unknown = UnknownCommand(app, argc, argv); !unknown.empty()) {
+      std::cerr << "auvform: error: " << unknown << "\n";
+      return kExitBadInput;
+    }
     app.parse(argc, argv);
     return kExitOk;
   } catch (const CLI::RuntimeError& e) {  // a command's own exit code

@@ -56,6 +56,16 @@ TEST_CASE("bad command-line use exits 2", "[cli]") {
   CHECK(seed.err == "auvform: error: --seed: value '-4' — expected an integer >= 0\n");
   CHECK_FALSE(std::filesystem::exists(dir / "s"));
   CHECK(RunAuvform("--help", dir).exit_code == 0);
+  // An unknown command is named, with the nearest real one and the list.
+  const auto unknown = RunAuvform("frobnicate", dir);
+  CHECK(unknown.exit_code == 2);
+  CHECK_THAT(unknown.err, Catch::StartsWith("auvform: error: unknown command 'frobnicate' (the commands: "));
+  CHECK_THAT(unknown.err, Catch::Contains("check-certificate"));
+  const auto typo = RunAuvform("simulat '" + kOpenLoop + "'", dir);
+  CHECK(typo.exit_code == 2);
+  CHECK_THAT(typo.err, Catch::StartsWith("auvform: error: unknown command 'simulat'; did you mean 'simulate'?"));
+  CHECK_THAT(RunAuvform("verfy", dir).err, Catch::Contains("did you mean 'verify'?"));
+  CHECK_THAT(RunAuvform("", dir).err, Catch::Contains("A subcommand is required"));
   const auto abl = RunAuvform("simulate --ablation '" + kOpenLoop + "' --out '" + (dir / "o") + "'", dir);
   CHECK(abl.exit_code == 2);
   CHECK(abl.err.find("--ablation needs a formation scenario") != std::string::npos);
