@@ -1,7 +1,9 @@
 // auvform check-certificate FILE [--scenario PATH]: re-checks certificate.json without
 // searching, bound to its scenario (the text it embeds, PATH, or the built-in default known
 // by its hash): docs/theory.md §6.8.
-// Exit 0: accepted · 1: rejected (reasons printed) · 2: not a readable certificate.
+// Exit 0: accepted (also a partial certificate, said so) · 1: rejected (reasons printed) ·
+// 2: not a readable certificate (one line; verification/certificate_input.hpp).
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -14,10 +16,17 @@
 #include "scenario/scenario_error.hpp"
 #include "common/sha256.hpp"
 #include "verification/certificate.hpp"
+#include "verification/certificate_input.hpp"
 #include "verification/inputs.hpp"
 
 namespace auvform::cli {
 namespace {
+
+/// REJECTED and ok lines printed at most (a file of millions of wrong leaves or copied
+/// obligations gives a short report: the first ones and a count). verify writes about 13
+/// obligations per vehicle group.
+constexpr std::size_t kMaxListedLines = 50;
+constexpr std::size_t kMaxOkLines = 1000;
 
 /// The scenario the certificate is bound to, or the reason there is none (one line).
 std::optional<Scenario> BoundScenario(const nlohmann::json& cert, const std::string& scenario_path,
@@ -54,21 +63,66 @@ std::optional<Scenario> BoundScenario(const nlohmann::json& cert, const std::str
   return std::nullopt;
 }
 
-int CheckCertificateFile(const std::string& path, const std::string& scenario_path) {
+/// Reads and parses the file strictly (verification/certificate_input.hpp); nullopt after
+/// printing the one line of why not.
+std::optional<nlohmann::json> ReadCertificate(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  const std::string oversized = ec ? "" : verification::OversizedCertificate(bytes);
+  if (!oversized.empty()) {  // refused before reading it
+    std::cerr << "auvform: error: " << path << ": " << oversized << "\n";
+    return std::nullopt;
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     std::cerr << "auvform: error: cannot read certificate '" << path << "'\n";
-    return kExitBadInput;
+    return std::nullopt;
   }
   std::stringstream text;
   text << file.rdbuf();
-  nlohmann::json cert;
   try {
-    cert = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number beyond double
-    std::cerr << "auvform: error: " << path << " is not valid JSON: " << e.what() << "\n";
-    return kExitBadInput;
+    return verification::ParseCertificateText(text.str());
+  } catch (const verification::CertificateInputError& e) {
+    std::cerr << "auvform: error: " << path << ": " << OneLine(e.what()) << "\n";
+    return std::nullopt;
   }
+}
+
+/// At most `cap` of `lines`, each after `prefix`, then how many were left out.
+void PrintCapped(const char* prefix, const std::vector<std::string>& lines, std::size_t cap) {
+  for (std::size_t i = 0; i < lines.size() && i < cap; ++i) std::cout << prefix << OneLine(lines[i]) << "\n";
+  if (lines.size() > cap) {
+    std::cout << prefix << "... and " << lines.size() - cap << " more (the first " << cap << " are listed)\n";
+  }
+}
+
+/// The verdict lines of a certificate that is not malformed; the exit code.
+int PrintReport(const verification::CheckReport& report) {
+  // One line per obligation, whatever its (untrusted) id and values contain.
+  PrintCapped("ok        ", report.accepted, kMaxOkLines);
+  PrintCapped("REJECTED  ", report.problems, kMaxListedLines);
+  if (!report.Accepted()) {
+    std::cout << "certificate REJECTED (" << report.problems.size() << " problems)\n";
+    return kExitError;
+  }
+  std::cout << "certificate accepted" << (report.partial ? " as PARTIAL (verify was interrupted: it vouches only "
+                                                           "for the obligations it holds)" : "")
+            << ": " << report.accepted.size() << " obligations re-checked, "
+            << report.boost_leaves << " leaf boxes in Boost.Interval and " << report.arb_leaves
+            << " in Arb (both must hold; docs/theory.md §9.7)\n";
+  if (!report.groups_not_rechecked.empty()) {
+    std::string groups;
+    for (const auto& g : report.groups_not_rechecked) groups += (groups.empty() ? "" : "; ") + g;
+    std::cout << "not re-checked: the obligations of " << report.groups_not_rechecked.size()
+              << " vehicle groups verify did not reach (groups_not_evaluated): " << OneLine(groups) << "\n";
+  }
+  return kExitOk;
+}
+
+int CheckCertificateFile(const std::string& path, const std::string& scenario_path) {
+  const std::optional<nlohmann::json> read = ReadCertificate(path);
+  if (!read) return kExitBadInput;
+  const nlohmann::json& cert = *read;
   std::string why;
   const std::optional<Scenario> sc = cert.is_object() ? BoundScenario(cert, scenario_path, &why) : std::nullopt;
   std::optional<verification::VerificationInputs> inputs;
@@ -78,24 +132,17 @@ int CheckCertificateFile(const std::string& path, const std::string& scenario_pa
     inputs = verification::MakeVerificationInputs(sc->fleet, sc->formation, sc->integrator.theta_max);
   }
   verification::CheckReport report = verification::CheckCertificate(cert, inputs ? &*inputs : nullptr);
-  if (!report.malformed && !inputs) {
-    report.problems.insert(report.problems.begin(), "scenario: " + why);
-  }
-  // One line per obligation, whatever its (untrusted) id and values contain.
-  for (const auto& id : report.accepted) std::cout << "ok        " << OneLine(id) << "\n";
-  for (const auto& p : report.problems) std::cout << "REJECTED  " << OneLine(p) << "\n";
-  if (report.malformed) {
-    std::cerr << "auvform: error: " << path << " is malformed\n";
+  if (report.malformed) {  // one line when there is one reason (every strict-input refusal)
+    if (report.problems.size() == 1) {
+      std::cerr << "auvform: error: " << path << " is malformed: " << OneLine(report.problems.front()) << "\n";
+    } else {
+      PrintCapped("REJECTED  ", report.problems, kMaxListedLines);
+      std::cerr << "auvform: error: " << path << " is malformed (" << report.problems.size() << " problems)\n";
+    }
     return kExitBadInput;
   }
-  if (!report.Accepted()) {
-    std::cout << "certificate REJECTED (" << report.problems.size() << " problems)\n";
-    return kExitError;
-  }
-  std::cout << "certificate accepted: " << report.accepted.size() << " obligations re-checked, "
-            << report.boost_leaves << " leaf boxes in Boost.Interval and " << report.arb_leaves
-            << " in Arb (both must hold; docs/theory.md §9.7)\n";
-  return kExitOk;
+  if (!inputs) report.problems.insert(report.problems.begin(), "scenario: " + why);
+  return PrintReport(report);
 }
 
 }  // namespace

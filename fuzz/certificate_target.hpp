@@ -1,11 +1,12 @@
 #pragma once
 /// @file
 /// The contract the certificate fuzzer checks (fuzz/certificate_fuzzer.cpp): the re-check
-/// of `auvform check-certificate` (nlohmann::json::parse + CheckCertificate), shared with
+/// of `auvform check-certificate` (ParseCertificateText + CheckCertificate), shared with
 /// the regression test of tests/reliability.
 ///
-/// Text that is not JSON is a json::exception from parse (parse_error, or out_of_range for a
-/// number beyond double): exit 2 "is not valid JSON". Any JSON value goes
+/// Text that is not JSON, or too large, too deep, with a too long string or a repeated key,
+/// is a CertificateInputError with a one-line reason from ParseCertificateText (exit 2);
+/// any other exception out of it is a finding. Any JSON value it accepts goes
 /// through CheckCertificate, which never throws (verification/certificate.hpp): a document
 /// that is no certificate, or an obligation entry of the wrong shape, sets `malformed` with
 /// a reason (exit 2); a wrong claim is a rejection (exit 1). An exception out of
@@ -22,6 +23,7 @@
 #include "common/version.hpp"
 #include "fuzz/fuzz_support.hpp"
 #include "verification/certificate.hpp"
+#include "verification/certificate_input.hpp"
 #include "verification/inputs.hpp"
 
 namespace auvform::fuzz {
@@ -55,11 +57,13 @@ inline void WriteCertificateSeeds(const std::string& dir) {
 inline std::optional<std::string> CheckCertificateInput(std::string_view text) {
   nlohmann::json certificate;
   try {
-    certificate = nlohmann::json::parse(text.begin(), text.end());
-  } catch (const nlohmann::json::exception&) {  // parse_error, or out_of_range 406 (a number beyond double)
+    certificate = verification::ParseCertificateText(text);
+  } catch (const verification::CertificateInputError& e) {
+    const std::string why = e.what();
+    if (why.empty() || why.find('\n') != std::string::npos) return "refused without a one-line reason: " + why;
     return std::nullopt;
   } catch (const std::exception& e) {
-    return std::string("json::parse threw a non-json exception: ") + e.what();
+    return std::string("ParseCertificateText threw another exception: ") + e.what();
   }
   // Unbound and bound to the built-in scenario (check-certificate binds whenever it finds
   // the scenario): neither may throw.

@@ -4,6 +4,7 @@ add_library(auvform_verification
   attitude.cpp
   branch_and_bound.cpp
   certificate.cpp
+  certificate_input.cpp
   checker.cpp
   inputs.cpp
   obligation.cpp

@@ -71,10 +71,12 @@ json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, lo
         {"compiler", std::string("g++ ") + __VERSION__}}},
       {"total_seconds", result.seconds},
       {"summary", Summary(result.obligations)},
+      {"partial", result.interrupted},
+      {"interrupted", result.interrupted},
       {"obligations", obligations}};
   if (!result.groups_not_evaluated.empty()) {
     cert["groups_not_evaluated"] = result.groups_not_evaluated;
-    cert["groups_not_evaluated_reason"] = "interrupted before their obligations ran";
+    cert["groups_not_evaluated_reason"] = kGroupsNotEvaluatedReason;
   }
   return cert;
 }

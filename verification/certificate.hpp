@@ -30,8 +30,12 @@ struct CertificateMeta {
 /// Leaf boxes are listed explicitly while an obligation has at most this many.
 inline constexpr long kExplicitBoxLimit = 4000;
 
+/// "groups_not_evaluated_reason" of a certificate that Ctrl-C cut short before some groups.
+inline constexpr char kGroupsNotEvaluatedReason[] = "interrupted before their obligations ran";
+
 /// certificate.json of a verify run (docs/theory.md §6.8): format, origin, arithmetic and
-/// library versions, summary and every obligation (ToJson with `explicit_box_limit`).
+/// library versions, summary, whether it is partial and every obligation (ToJson with
+/// `explicit_box_limit`).
 nlohmann::json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta,
                                long explicit_box_limit = kExplicitBoxLimit);
 
@@ -45,9 +49,17 @@ struct CheckReport {
   std::vector<std::string> accepted;     ///< ids re-checked without problems
   long boost_leaves{0};  ///< leaves re-evaluated in Boost.Interval
   long arb_leaves{0};    ///< leaves re-evaluated in Arb too (those Boost accepted)
+  /// The certificate says verify was cut short ("partial"): it vouches only for what it holds.
+  bool partial{false};
+  /// The vehicle groups whose obligations it does not hold ("groups_not_evaluated").
+  std::vector<std::string> groups_not_rechecked;
   /// True when the file is a certificate and no problem was found.
   bool Accepted() const { return !malformed && problems.empty(); }
 };
+
+/// Failing leaves of one part listed one by one in CheckReport::problems; the others are
+/// counted in one more line (a file of millions of wrong leaves stays a short report).
+inline constexpr long kLeafProblemsListed = 20;
 
 /// Re-checks a certificate without searching: rebuilds each obligation's predicates from
 /// its stored inputs, replays every split tree from its domain (so the leaves cover the
@@ -61,7 +73,10 @@ struct CheckReport {
 /// hash the caller has matched) it is also bound to that scenario: the certificate must
 /// hold exactly the obligations verify produces for it, in order, each with the statement,
 /// section, method, arithmetic, hypothesis, unit and inputs verify gives it, and a summary
-/// that counts the verdicts (docs/theory.md §6.8).
+/// that counts the verdicts (docs/theory.md §6.8). Before that, a key verify does not write
+/// makes the file malformed, and a file without some groups' obligations must say it is
+/// partial (verification/certificate_input.hpp). At most kLeafProblemsListed failing leaves
+/// of one part are listed, the rest counted in one line.
 CheckReport CheckCertificate(const nlohmann::json& certificate,
                              const VerificationInputs* scenario = nullptr);
 

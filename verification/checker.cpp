@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "verification/certificate.hpp"
+#include "verification/certificate_input.hpp"
 #include "verification/hypotheses.hpp"
 #include "verification/run.hpp"
 #include "verification/recipes.hpp"
@@ -74,6 +75,11 @@ ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::str
     }
   }
   bool all = true;
+  long failing = 0;  // leaves that do not re-evaluate as stored; the first kLeafProblemsListed listed
+  auto fail = [&](const std::string& line) {
+    if (++failing <= kLeafProblemsListed) problems->push_back(line);
+    all = false;
+  };
   for (std::size_t i = 0; i < out.leaves.size(); ++i) {
     Leaf& leaf = out.leaves[i];
     BoxVerdict v;
@@ -84,23 +90,24 @@ ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::str
       const std::string head = where + ": leaf " + std::to_string(i) + " (" +
                                std::string(1, static_cast<char>(leaf.kind)) + ")";
       if (!check.boost_ok) {
-        problems->push_back(head + " does not re-evaluate as claimed" +
-                            (v.blocking.empty() ? "" : ": " + v.blocking));
-        all = false;
+        fail(head + " does not re-evaluate as claimed" + (v.blocking.empty() ? "" : ": " + v.blocking));
       } else if (!check.has_arb) {
-        problems->push_back(head + ": the predicate has no Arb evaluation");
-        all = false;
+        fail(head + ": the predicate has no Arb evaluation");
       } else {
         ++*arb_leaves;
         if (!check.arb_ok) {
-          problems->push_back(head + " holds in Boost.Interval but not in Arb" +
-                              (check.arb.blocking.empty() ? "" : ": " + check.arb.blocking));
-          all = false;
+          fail(head + " holds in Boost.Interval but not in Arb" +
+               (check.arb.blocking.empty() ? "" : ": " + check.arb.blocking));
         }
       }
     }
     leaf.slack = v.slack;
     all = all && (leaf.kind == LeafKind::kProved || leaf.kind == LeafKind::kTangent);
+  }
+  if (failing > kLeafProblemsListed) {
+    problems->push_back(where + ": " + std::to_string(failing - kLeafProblemsListed) + " more leaves (of " +
+                        std::to_string(failing) + " failing) do not re-evaluate as stored; the first " +
+                        std::to_string(kLeafProblemsListed) + " are listed");
   }
   out.proved = all;
   out.margin = MinSlack(out.leaves);
@@ -286,6 +293,13 @@ CheckReport CheckCertificate(const json& certificate, const VerificationInputs* 
     report.problems.push_back("not an auvform certificate (format / obligations missing)");
     return report;
   }
+  std::optional<std::string> strict = TooDeepCertificate(certificate);
+  if (!strict) strict = UnknownCertificateKey(certificate);
+  if (strict) {
+    report.malformed = true;
+    report.problems.push_back(*strict);
+    return report;
+  }
   EarlierObligations earlier;
   for (const json& ob : certificate.at("obligations")) {
     try {
@@ -303,6 +317,7 @@ CheckReport CheckCertificate(const json& certificate, const VerificationInputs* 
       report.problems.push_back(std::string("scenario: the obligations cannot be re-derived: ") + e.what());
     }
   }
+  if (!report.malformed) CheckPartialClaims(certificate, scenario, &report);
   return report;
 }
 

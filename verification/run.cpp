@@ -186,6 +186,7 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
     for (auto& o : tasks[static_cast<std::size_t>(k)]) push(std::move(o));
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.interrupted = InterruptRequested() || !result.groups_not_evaluated.empty();
   return result;
 }
 

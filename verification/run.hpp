@@ -36,6 +36,8 @@ struct VerifyResult {
   /// Vehicle groups whose obligations were not run because Ctrl-C arrived first (the
   /// searches already started end at once with their boxes undecided); their vehicles.
   std::vector<std::string> groups_not_evaluated;
+  /// Ctrl-C arrived before the run ended (searches cut short, groups left out): partial.
+  bool interrupted{false};
 };
 
 /// O2 and O3 per vehicle group, O4 (hypothesis from O3), O7, then O1 with the sector box

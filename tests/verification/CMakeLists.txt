@@ -3,7 +3,7 @@
 # disturbance bound, the certificate and its checker, typed results, and the CLI.
 auvform_add_test(verification_tests
   SOURCES branch_and_bound_test.cpp interval_additions_test.cpp attitude_test.cpp
-          obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp results_test.cpp
+          obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp certificate_input_test.cpp results_test.cpp
           hypotheses_test.cpp arb_checker_test.cpp
           verify_cli_test.cpp task_map_test.cpp
   LIBS auvform_verification auvform_run)
