@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include "app/commands.hpp"
 #include "common/one_line.hpp"
@@ -78,10 +78,11 @@ std::optional<nlohmann::json> ReadCertificate(const std::string& path) {
     std::cerr << "auvform: error: cannot read certificate '" << path << "'\n";
     return std::nullopt;
   }
-  std::stringstream text;
-  text << file.rdbuf();
+  std::string text;
+  if (!ec) text.reserve(static_cast<std::size_t>(bytes));
+  text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
   try {
-    return verification::ParseCertificateText(text.str());
+    return verification::ParseCertificateText(text);
   } catch (const verification::CertificateInputError& e) {
     std::cerr << "auvform: error: " << path << ": " << OneLine(e.what()) << "\n";
     return std::nullopt;
