@@ -103,12 +103,11 @@ int Verify(const VerifyArgs& args) {
   const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
   verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(), sc.text};
   const std::string path = args.out + "/certificate.json";
-  nlohmann::json certificate = verification::MakeCertificate(result, meta);
   // Ctrl-C ends every search like its budget: what was decided is kept, the rest is
-  // INCONCLUSIVE ("not evaluated (interrupted)") and the file says so.
-  const bool interrupted = InterruptRequested();
-  certificate["partial"] = interrupted;
-  certificate["interrupted"] = interrupted;
+  // INCONCLUSIVE ("not evaluated (interrupted)"), and MakeCertificate marks the file partial
+  // (also when a group was not reached, which only an interruption leaves).
+  const nlohmann::json certificate = verification::MakeCertificate(result, meta);
+  const bool interrupted = result.interrupted;
   WriteFileAtomic(path, certificate.dump(1) + "\n");
   PrintTable(result);
   PrintFigures(result);
