@@ -69,11 +69,11 @@ Expectation ExpectOrthonormal(const json&, const std::vector<PartSpec>&, const s
 /// Λ_M = diag(m11, m66/L², m55/L²) with every scenario number enclosed as decimal and
 /// binary (one policy for all obligations); m1 = min λ_i, m2 = max λ_i.
 template <class I = Interval>
-struct MassEnclosure {
+struct MassBounds {
   I m1, m2;
 };
 template <class I = Interval>
-MassEnclosure<I> EncloseMasses(const json& in) {
+MassBounds<I> EncloseMasses(const json& in) {
   auto lift = [&](const char* key) { return I::DecimalAndBinary(in.at(key).get<double>()); };
   const I L = lift("L");
   const I l2 = L * L;
@@ -83,8 +83,8 @@ MassEnclosure<I> EncloseMasses(const json& in) {
 
 /// m1 and m2 again in Arb: each claimed [lo, hi] must contain Arb's enclosure, and a
 /// PROVED m1 > 0 must hold there too.
-void CheckMassesInArb(const json& in, const MassEnclosure<>& boost, Expectation* e) {
-  const MassEnclosure<ArbInterval> arb = EncloseMasses<ArbInterval>(in);
+void CheckMassesInArb(const json& in, const MassBounds<>& boost, Expectation* e) {
+  const MassBounds<ArbInterval> arb = EncloseMasses<ArbInterval>(in);
   e->boost.derived += 2;
   e->arb.derived += 2;
   const std::pair<const char*, std::pair<Interval, ArbInterval>> pairs[2] = {{"m1", {boost.m1, arb.m1}},
@@ -104,7 +104,7 @@ void CheckMassesInArb(const json& in, const MassEnclosure<>& boost, Expectation*
 
 /// Margin: the certified lower bound of m1 (M ⪰ m1 I ≻ 0 needs m1 > 0).
 Expectation ExpectMass(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
-  const MassEnclosure m = EncloseMasses(ob.at("inputs"));
+  const MassBounds m = EncloseMasses(ob.at("inputs"));
   Expectation e = ExpectIdentity(CheckRotationOrthonormal(), m.m1.lower());
   if (e.verdict == Verdict::kProved && !(m.m1.lower() > 0.0)) e.verdict = Verdict::kInconclusive;
   CheckMassesInArb(ob.at("inputs"), m, &e);
@@ -169,7 +169,7 @@ std::vector<Obligation> DescribeO2(const VerificationInputs& in, const VehicleGr
                       "lambda_i, m1, m2 enclosed from the decimal and binary scenario values",
                       "kg (certified lower bound of m1)", mass, sfx);
   m.arithmetic = "exact algebra and rigorous interval";
-  const MassEnclosure enc = EncloseMasses(mass);
+  const MassBounds enc = EncloseMasses(mass);
   m.claims = {{"m1", {enc.m1.lower(), enc.m1.upper()}}, {"m2", {enc.m2.lower(), enc.m2.upper()}}};
   out.push_back(std::move(m));
   return out;
