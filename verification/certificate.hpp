@@ -30,8 +30,12 @@ struct CertificateMeta {
 /// Leaf boxes are listed explicitly while an obligation has at most this many.
 inline constexpr long kExplicitBoxLimit = 4000;
 
+/// "groups_not_evaluated_reason" of a certificate that Ctrl-C cut short before some groups.
+inline constexpr char kGroupsNotEvaluatedReason[] = "interrupted before their obligations ran";
+
 /// certificate.json of a verify run (docs/theory.md §6.8): format, origin, arithmetic and
-/// library versions, summary and every obligation (ToJson with `explicit_box_limit`).
+/// library versions, summary, whether it is partial and every obligation (ToJson with
+/// `explicit_box_limit`).
 nlohmann::json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta,
                                long explicit_box_limit = kExplicitBoxLimit);
 
@@ -45,9 +49,25 @@ struct CheckReport {
   std::vector<std::string> accepted;     ///< ids re-checked without problems
   long boost_leaves{0};  ///< leaves re-evaluated in Boost.Interval
   long arb_leaves{0};    ///< leaves re-evaluated in Arb too (those Boost accepted)
+  /// Witness points (O3: attained attitudes; O7: divergence conditions) re-evaluated in
+  /// Boost.Interval.
+  long boost_witnesses{0};
+  long arb_witnesses{0};  ///< the same in Arb
+  /// Derived numbers (O3's attained value and limit, O7's level box and error bound,
+  /// m1/m2, O4's claims, A_rho's margin, d_F) re-evaluated in Boost.Interval.
+  long boost_derived{0};
+  long arb_derived{0};  ///< the same in Arb
+  /// The certificate says verify was cut short ("partial"): it vouches only for what it holds.
+  bool partial{false};
+  /// The vehicle groups whose obligations it does not hold ("groups_not_evaluated").
+  std::vector<std::string> groups_not_rechecked;
   /// True when the file is a certificate and no problem was found.
   bool Accepted() const { return !malformed && problems.empty(); }
 };
+
+/// Failing leaves of one part listed one by one in CheckReport::problems; the others are
+/// counted in one more line (a file of millions of wrong leaves stays a short report).
+inline constexpr long kLeafProblemsListed = 20;
 
 /// Re-checks a certificate without searching: rebuilds each obligation's predicates from
 /// its stored inputs, replays every split tree from its domain (so the leaves cover the
@@ -55,13 +75,19 @@ struct CheckReport {
 /// each leaf (T: predicate true, H: tangent handler true, F: predicate false) twice, in
 /// Boost.Interval and in Arb (common/arb_interval.hpp), accepting it only when both
 /// decide it as stored, and
-/// re-derives each verdict, margin, certified number and hypothesis.
+/// re-derives each verdict, margin, certified number and hypothesis. A REFUTED is
+/// re-checked like a PROVED: its witness must lie in its part's domain and be confirmed in
+/// both arithmetics, and O3's attained attitude must attain what verify's (deterministic)
+/// attitude search finds, so no refutation is hidden (docs/theory.md §6.8).
 ///
 /// With `scenario` (the verification inputs of the scenario the certificate names, whose
 /// hash the caller has matched) it is also bound to that scenario: the certificate must
 /// hold exactly the obligations verify produces for it, in order, each with the statement,
 /// section, method, arithmetic, hypothesis, unit and inputs verify gives it, and a summary
-/// that counts the verdicts (docs/theory.md §6.8).
+/// that counts the verdicts (docs/theory.md §6.8). Before that, a key verify does not write
+/// makes the file malformed, and a file without some groups' obligations must say it is
+/// partial (verification/certificate_input.hpp). At most kLeafProblemsListed failing leaves
+/// of one part are listed, the rest counted in one line.
 CheckReport CheckCertificate(const nlohmann::json& certificate,
                              const VerificationInputs* scenario = nullptr);
 

@@ -1,11 +1,13 @@
-// Independent re-check of certificate.json (verification/certificate.hpp): no search, only
-// the stored split trees replayed and every leaf re-evaluated with the interval layer.
+// Independent re-check of certificate.json (verification/certificate.hpp): no branch and
+// bound, only the stored split trees replayed and every leaf re-evaluated with the interval
+// layer, and each witness and derived number re-checked in both arithmetics (the recipes).
 #include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
 
 #include "verification/certificate.hpp"
+#include "verification/certificate_input.hpp"
 #include "verification/hypotheses.hpp"
 #include "verification/run.hpp"
 #include "verification/recipes.hpp"
@@ -74,6 +76,11 @@ ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::str
     }
   }
   bool all = true;
+  long failing = 0;  // leaves that do not re-evaluate as stored; the first kLeafProblemsListed listed
+  auto fail = [&](const std::string& line) {
+    if (++failing <= kLeafProblemsListed) problems->push_back(line);
+    all = false;
+  };
   for (std::size_t i = 0; i < out.leaves.size(); ++i) {
     Leaf& leaf = out.leaves[i];
     BoxVerdict v;
@@ -84,23 +91,24 @@ ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::str
       const std::string head = where + ": leaf " + std::to_string(i) + " (" +
                                std::string(1, static_cast<char>(leaf.kind)) + ")";
       if (!check.boost_ok) {
-        problems->push_back(head + " does not re-evaluate as claimed" +
-                            (v.blocking.empty() ? "" : ": " + v.blocking));
-        all = false;
+        fail(head + " does not re-evaluate as claimed" + (v.blocking.empty() ? "" : ": " + v.blocking));
       } else if (!check.has_arb) {
-        problems->push_back(head + ": the predicate has no Arb evaluation");
-        all = false;
+        fail(head + ": the predicate has no Arb evaluation");
       } else {
         ++*arb_leaves;
         if (!check.arb_ok) {
-          problems->push_back(head + " holds in Boost.Interval but not in Arb" +
-                              (check.arb.blocking.empty() ? "" : ": " + check.arb.blocking));
-          all = false;
+          fail(head + " holds in Boost.Interval but not in Arb" +
+               (check.arb.blocking.empty() ? "" : ": " + check.arb.blocking));
         }
       }
     }
     leaf.slack = v.slack;
     all = all && (leaf.kind == LeafKind::kProved || leaf.kind == LeafKind::kTangent);
+  }
+  if (failing > kLeafProblemsListed) {
+    problems->push_back(where + ": " + std::to_string(failing - kLeafProblemsListed) + " more leaves (of " +
+                        std::to_string(failing) + " failing) do not re-evaluate as stored; the first " +
+                        std::to_string(kLeafProblemsListed) + " are listed");
   }
   out.proved = all;
   out.margin = MinSlack(out.leaves);
@@ -117,7 +125,7 @@ ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::str
 /// The hypotheses the obligation must list, re-derived from its inputs and the obligations
 /// before it; a mismatch or an unusable entry is a problem.
 std::vector<Hypothesis> CheckHypotheses(const json& ob, const EarlierObligations& earlier,
-                                        std::vector<std::string>* problems) {
+                                        std::vector<std::string>* problems, CheckReport* report) {
   std::vector<Hypothesis> want;
   try {
     want = DeriveHypotheses(ob.at("recipe").get<std::string>(), ob.at("id").get<std::string>(),
@@ -133,6 +141,11 @@ std::vector<Hypothesis> CheckHypotheses(const json& ob, const EarlierObligations
   } else if (!want.empty() && StringOr(ob, "hypothesis", "") != HypothesisSummary(want)) {
     problems->push_back("the hypothesis text differs from its list");
   }
+  long margins = 0;  // A_rho's margin, decided in Boost.Interval by DeriveHypotheses
+  const std::string arb = CrossCheckHypothesesInArb(ob.at("inputs"), want, &margins);
+  if (!arb.empty()) problems->push_back(arb);
+  report->boost_derived += margins;
+  report->arb_derived += margins;
   return want;
 }
 
@@ -149,6 +162,21 @@ std::string FirstDifference(const json& stored, const json& expected) {
   return "";
 }
 
+/// The inputs derived from the scenario that rest on rounding (d̄_F of each group, O7's d̄
+/// and O4's disturbance_part_bound) against their Arb enclosures: an upper bound below
+/// Arb's upper end is not vouched for.
+void CheckDerivedInputsInArb(const VerificationInputs& scenario, CheckReport* report) {
+  for (const VehicleGroup& g : scenario.groups) {
+    ++report->boost_derived;
+    ++report->arb_derived;
+    if (!(g.f_dist_bound >= g.f_dist_bound_arb)) {
+      report->problems.push_back("scenario: the disturbance bound d_F " + NumberJson(g.f_dist_bound).dump() +
+                                 (g.tag.empty() ? "" : " of group " + g.tag) +
+                                 " is below Arb's upper end " + NumberJson(g.f_dist_bound_arb).dump());
+    }
+  }
+}
+
 /// Binding to the scenario: the obligation set, their descriptions and the summary.
 void CheckAgainstScenario(const json& certificate, const VerificationInputs& scenario,
                           const EarlierObligations& earlier, CheckReport* report) {
@@ -162,6 +190,7 @@ void CheckAgainstScenario(const json& certificate, const VerificationInputs& sce
     const auto it = earlier.find(id);
     return it == earlier.end() ? Verdict::kInconclusive : it->second.verdict;
   };
+  CheckDerivedInputsInArb(scenario, report);
   const std::vector<Obligation> expected = DescribeAllObligations(scenario, verdict_of, skipped);
   const json& stored = certificate.at("obligations");
   const std::size_t n = std::max(expected.size(), stored.size());
@@ -257,8 +286,12 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
   if (problems.empty()) {
     Expectation e = recipe->expect(ob, specs, replayed);
     problems.insert(problems.end(), e.problems.begin(), e.problems.end());
+    report->boost_witnesses += e.boost.witnesses;
+    report->arb_witnesses += e.arb.witnesses;
+    report->boost_derived += e.boost.derived;
+    report->arb_derived += e.arb.derived;
     // A PROVED derivation whose hypothesis is REFUTED may not say PROVED.
-    const std::vector<Hypothesis> hypotheses = CheckHypotheses(ob, *earlier, &problems);
+    const std::vector<Hypothesis> hypotheses = CheckHypotheses(ob, *earlier, &problems, report);
     e.verdict = VerdictGiven(e.verdict, hypotheses);
     if (!ob.contains("verdict_text") || ob.at("verdict_text") != VerdictText(stored, hypotheses)) {
       problems.push_back("verdict_text differs from \"" + VerdictText(stored, hypotheses) + "\"");
@@ -286,6 +319,13 @@ CheckReport CheckCertificate(const json& certificate, const VerificationInputs* 
     report.problems.push_back("not an auvform certificate (format / obligations missing)");
     return report;
   }
+  std::optional<std::string> strict = TooDeepCertificate(certificate);
+  if (!strict) strict = UnknownCertificateKey(certificate);
+  if (strict) {
+    report.malformed = true;
+    report.problems.push_back(*strict);
+    return report;
+  }
   EarlierObligations earlier;
   for (const json& ob : certificate.at("obligations")) {
     try {
@@ -303,6 +343,7 @@ CheckReport CheckCertificate(const json& certificate, const VerificationInputs* 
       report.problems.push_back(std::string("scenario: the obligations cannot be re-derived: ") + e.what());
     }
   }
+  if (!report.malformed) CheckPartialClaims(certificate, scenario, &report);
   return report;
 }
 
