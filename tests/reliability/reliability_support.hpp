@@ -144,11 +144,7 @@ inline std::vector<double> CheckCsvRows(const std::string& text) {
 
 /// scenarios/paper_default.yaml with `from` replaced by `to` (which must occur once).
 inline std::string PaperDefaultWith(const std::string& from, const std::string& to) {
-  std::string text = ReadText(SourcePath("scenarios/paper_default.yaml"));
-  const std::size_t at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  text.replace(at, from.size(), to);
-  return text;
+  return ReplaceFirst(ReadText(SourcePath("scenarios/paper_default.yaml")), from, to);
 }
 
 inline nlohmann::json ReadJsonFile(const std::string& path) {

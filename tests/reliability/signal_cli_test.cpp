@@ -63,12 +63,9 @@ TEST_CASE("SIGINT during simulate: partial trajectory and summary, exit 130", "[
 /// `short_run` the run is 40 s (adversary horizon 20 s) instead of 400 s (80 s): the same
 /// groups to verify, reached sooner.
 std::string ThirtyGroups(bool short_run = false) {
-  std::string text = short_run ? test::PaperDefaultWith("t_final: 400", "t_final: 40")
-                               : test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
+  std::string text = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
   if (short_run) {
-    const std::size_t at = text.find("horizon: 80");
-    REQUIRE(at != std::string::npos);
-    text.replace(at, 11, "horizon: 20");
+    text = test::ReplaceFirst(test::ReplaceFirst(text, "t_final: 400", "t_final: 40"), "horizon: 80", "horizon: 20");
   }
   text = text.substr(0, text.find("\nvehicles:\n") + 1) +
          "vehicles:\n  - name: leader\n    control: {leader: reference}\n    initial: {slot_offset: [3, -3, 2]}\n";
