@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace auvform {
@@ -94,6 +95,24 @@ void FitOutputWeights(const std::vector<FitSample>& samples, const VehicleContro
   out->nn_fitted = true;
 }
 
+BudgetTest TestBudget(const std::vector<FitSample>& samples, const VehicleControlConfig& cfg) {
+  BudgetTest best;
+  best.nn_cover = cfg.nn_enabled ? cfg.w_max * std::sqrt(static_cast<double>(cfg.hidden + 1)) : 0.0;
+  best.rho_max = cfg.robust_enabled ? cfg.rho_max : 0.0;
+  best.excess = -std::numeric_limits<double>::infinity();
+  for (const FitSample& s : samples) {
+    const double norm = s.f_free.norm();
+    const double excess = norm - best.nn_cover - best.rho_max;
+    if (excess > best.excess) {
+      best.excess = excess;
+      best.t = s.t;
+      best.free_force_norm = norm;
+    }
+  }
+  best.refutes = best.excess > 0.0;
+  return best;
+}
+
 }  // namespace
 
 AssumptionCheck CheckAssumptions(const std::vector<FitSample>& samples,
@@ -124,6 +143,7 @@ AssumptionCheck CheckAssumptions(const std::vector<FitSample>& samples,
     }
   }
   out.rho_held = cfg.robust_enabled && out.rho_needed <= cfg.rho_max;
+  out.budget = TestBudget(samples, cfg);
   out.omega = omega;
   int inside = 0;
   for (const FitSample& s : samples) inside += InsideBox(s, omega) ? 1 : 0;

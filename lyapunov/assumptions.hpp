@@ -47,6 +47,16 @@ struct WeightFit {
   double rho_needed_late{0.0};  ///< the same maximum over samples with t ≥ late_start [N]
 };
 
+/// The sample with the largest ‖F_free‖₂ − W_M√(N_h+1) − ρ_M (AssumptionCheck::budget).
+struct BudgetTest {
+  double t{0.0};                ///< its time [s]
+  double free_force_norm{0.0};  ///< ‖F_free‖₂ there [N]
+  double nn_cover{0.0};         ///< W_M√(N_h+1), 0 with the NN off [N]
+  double rho_max{0.0};          ///< ρ_M, 0 with the robust term off [N]
+  double excess{0.0};           ///< ‖F_free‖₂ − W_M√(N_h+1) − ρ_M [N]
+  bool refutes{false};          ///< excess > 0
+};
+
 struct AssumptionCheck {
   int samples{0};
   bool nn_fitted{false};     ///< false when the NN is off (no σ̄ to fit on)
@@ -68,6 +78,11 @@ struct AssumptionCheck {
   double rho_needed_late{0.0};   ///< the same over t ≥ late_start [N]
   double rho_max{0.0};           ///< ρ_M [N]
   bool rho_held{false};          ///< ρ_needed ≤ ρ_M and the robust term is on
+  /// The weight-independent test of A_NN with the budget A_rho leaves it (docs/theory.md
+  /// §5.1): at any point ‖ε‖ ≥ ‖F_free‖₂ − W_M√(N_h+1), and the budget ρ_M − d̄_F is at most
+  /// ρ_M, so a sample with ‖F_free‖₂ − W_M√(N_h+1) > ρ_M refutes the pair for every W
+  /// within W_M and every d̄_F ≥ 0 (sampled: the states are the run's).
+  BudgetTest budget;
   OmegaBox omega;
   double omega_fraction{0.0};    ///< fraction of samples in Ω̄
   bool omega_held{false};        ///< every sample in Ω̄

@@ -140,6 +140,15 @@ Json AssumptionsJson(const AssumptionCheck& a) {
                    {"definition", "max over samples of ||F - W^T sigma_bar||_inf with W = W_bounded "
                                   "(residual plus disturbance part, including the leader's "
                                   "through zeta_dd_d); NN off: max ||F||_inf"}}},
+          {"budget_test", {{"verdict", a.budget.refutes ? "REFUTED" : "NOT REFUTED"},
+                           {"t", a.budget.t},
+                           {"free_force_norm", a.budget.free_force_norm},
+                           {"nn_cover", a.budget.nn_cover},
+                           {"rho_M", a.budget.rho_max},
+                           {"excess", a.budget.excess},
+                           {"definition", "the sample with the largest ||F_free||_2 - W_M sqrt(N_h+1) - rho_M; "
+                                          "above 0 it refutes A_NN with A_rho's budget for every W with "
+                                          "||W||_F <= W_M (rho_M - d_F <= rho_M)"}}},
           {"Omega_bar", {{"verdict", Held(a.omega_held)},
                          {"fraction_inside", a.omega_fraction},
                          {"e_bar", a.omega.e_bar},

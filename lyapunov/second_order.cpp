@@ -1,7 +1,12 @@
 #include "lyapunov/second_order.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
+#include "common/arb_interval.hpp"
+#include "common/interval.hpp"
+#include "controller/formation_controller-inl.hpp"
 #include "model/auv_dynamics.hpp"
 
 namespace auvform {
@@ -9,12 +14,11 @@ namespace lyapunov {
 namespace {
 
 /// J̇ν + δ̇ = Ṫ₁g + T₁[0, v̇, ẇ]ᵀ (theory §2).
-Eigen::Vector3d CalcAccelerationBias(const Eigen::Matrix3d& T1, const PlantState<double>& x,
-                                     const PlantState<double>& x_dot, double L) {
-  const Eigen::Vector3d omega = CalcBodyAngularVelocity(x);
-  const Eigen::Vector3d g = CalcOutputBodyVelocity(x, L);
-  return T1 * (CrossMatrix(omega) * g +
-               Eigen::Vector3d(0.0, x_dot[plant::kV], x_dot[plant::kW]));
+template <class T>
+Vec3<T> CalcAccelerationBias(const Mat3<T>& T1, const PlantState<T>& x, const T& v_dot,
+                             const T& w_dot, double L) {
+  return CalcOutputAccelerationBias(T1, CalcBodyAngularVelocity(x), CalcOutputBodyVelocity(x, L),
+                                    v_dot, w_dot);
 }
 
 /// Rotation of a yaw-frame offset: R_z(ψ)Δᵇ.
@@ -30,7 +34,7 @@ Eigen::Vector3d CalcOutputAcceleration(const PlantState<double>& x,
   const Eigen::Matrix3d T1 = CalcRotationT1(x[plant::kTheta], x[plant::kPsi]);
   // B_L ν̇ = [u̇, L ṙ, −L q̇]ᵀ (theory §2).
   const Eigen::Vector3d bl_nu_dot(x_dot[plant::kU], L * x_dot[plant::kR], -L * x_dot[plant::kQ]);
-  return T1 * bl_nu_dot + CalcAccelerationBias(T1, x, x_dot, L);
+  return T1 * bl_nu_dot + CalcAccelerationBias(T1, x, x_dot[plant::kV], x_dot[plant::kW], L);
 }
 
 Eigen::Vector3d CalcTargetAcceleration(const FormationController& ctl, int i,
@@ -55,41 +59,83 @@ Eigen::Vector3d CalcTargetAcceleration(const FormationController& ctl, int i,
   return acc;
 }
 
+template <class T>
+SecondOrderTerms<T> CalcSecondOrderTerms(const AuvParams<double>& p, const VehicleControlConfig& cfg,
+                                         const VehicleSignals<T>& s, const PlantState<T>& x,
+                                         const T& v_dot, const T& w_dot,
+                                         const DisturbanceVec<T>& tau_w,
+                                         const Vec3<T>& target_acceleration) {
+  using namespace plant;
+  const double L = cfg.L;
+  const T &u = x[kU], &v = x[kV], &w = x[kW], &q = x[kQ], &r = x[kR];
+  const T m11(p.m11), m22(p.m22), m33(p.m33);
+  // Paper eq. (6) in the order ν = [u, q, r] (theory §1).
+  const Torque<T> coriolis(-m22 * v * r + m33 * w * q, -(m33 - m11) * u * w, -(m11 - m22) * u * v);
+  const Torque<T> damping(Damping(T(p.d11), T(p.d11q), u), Damping(T(p.d55), T(p.d55q), q),
+                          Damping(T(p.d66), T(p.d66q), r));
+  const Torque<T> gravity(T(0.0), T(p.rho_g_nabla_gml) * math::sin(x[kTheta]), T(0.0));
+  const Torque<T> tau_w1(tau_w[0], tau_w[3], tau_w[4]);
+  const Vec3<T> lambda_m = CalcLambdaM<T>(p, L);
+  const Vec3<T> omega = CalcBodyAngularVelocity(x);
+  SecondOrderTerms<T> m;
+  m.M = CalcInertiaM(s.T1, lambda_m);
+  m.M_dot = CalcInertiaMDot(s.T1, lambda_m, omega);
+  const Vec3<T> bias = CalcAccelerationBias(s.T1, x, v_dot, w_dot, L);
+  // h = J⁻ᵀ(C₁ν + D₁ν + G₁ + τ_w1) − M(J̇ν + δ̇) − ½Ṁζ̇ (theory §3).
+  m.h = CalcOutputForce(s.T1, Torque<T>(coriolis + damping + gravity + tau_w1), L) - m.M * bias -
+        T(0.5) * m.M_dot * s.zeta_dot;
+  // F = h + ½Ṁ(ζ̇_d − Λs(e)) + Mζ̈_d − MΛs′(e)ė, s′ = 1 − tanh² (theory §3).
+  Vec3<T> lambda_s, lambda_ds_edot;
+  for (int k = 0; k < 3; ++k) {
+    const T lambda(cfg.lambda[k]);
+    lambda_s[k] = lambda * s.tanh_e[k];
+    lambda_ds_edot[k] = lambda * (T(1.0) - s.tanh_e[k] * s.tanh_e[k]) * s.e_dot[k];
+  }
+  m.F = m.h + T(0.5) * m.M_dot * (s.target.velocity - lambda_s) + m.M * target_acceleration -
+        m.M * lambda_ds_edot;
+  return m;
+}
+
 SecondOrderModel CalcSecondOrderModel(const AuvParams<double>& p, const VehicleControlConfig& cfg,
                                       const VehicleSignals<double>& s,
                                       const PlantState<double>& x,
                                       const PlantState<double>& x_dot,
                                       const DisturbanceVec<double>& tau_w,
                                       const Eigen::Vector3d& target_acceleration) {
-  using namespace plant;
-  const double L = cfg.L;
-  const double u = x[kU], v = x[kV], w = x[kW], q = x[kQ], r = x[kR];
-  // Paper eq. (6) in the order ν = [u, q, r] (theory §1).
-  const Torque<double> coriolis(-p.m22 * v * r + p.m33 * w * q, -(p.m33 - p.m11) * u * w,
-                                -(p.m11 - p.m22) * u * v);
-  const Torque<double> damping(Damping(p.d11, p.d11q, u), Damping(p.d55, p.d55q, q),
-                               Damping(p.d66, p.d66q, r));
-  const Torque<double> gravity(0.0, p.rho_g_nabla_gml * std::sin(x[kTheta]), 0.0);
-  const Torque<double> tau_w1(tau_w[0], tau_w[3], tau_w[4]);
-  const Eigen::Vector3d lambda_m = CalcLambdaM<double>(p, L);
-  const Eigen::Vector3d omega = CalcBodyAngularVelocity(x);
-  SecondOrderModel m;
-  m.M = CalcInertiaM(s.T1, lambda_m);
-  m.M_dot = CalcInertiaMDot(s.T1, lambda_m, omega);
-  const Eigen::Vector3d bias = CalcAccelerationBias(s.T1, x, x_dot, L);
-  // h = J⁻ᵀ(C₁ν + D₁ν + G₁ + τ_w1) − M(J̇ν + δ̇) − ½Ṁζ̇ (theory §3).
-  m.h = CalcOutputForce(s.T1, Torque<double>(coriolis + damping + gravity + tau_w1), L) -
-        m.M * bias - 0.5 * m.M_dot * s.zeta_dot;
-  // F = h + ½Ṁ(ζ̇_d − Λs(e)) + Mζ̈_d − MΛs′(e)ė, s′ = 1 − tanh² (theory §3).
-  const Eigen::Vector3d lambda_s = cfg.lambda.cwiseProduct(s.tanh_e);
-  Eigen::Vector3d lambda_ds_edot;
-  for (int k = 0; k < 3; ++k) {
-    lambda_ds_edot[k] = cfg.lambda[k] * (1.0 - s.tanh_e[k] * s.tanh_e[k]) * s.e_dot[k];
-  }
-  m.F = m.h + 0.5 * m.M_dot * (s.target.velocity - lambda_s) + m.M * target_acceleration -
-        m.M * lambda_ds_edot;
-  return m;
+  return CalcSecondOrderTerms<double>(p, cfg, s, x, x_dot[plant::kV], x_dot[plant::kW], tau_w,
+                                      target_acceleration);
 }
+
+template <class T>
+Vec3<T> CalcFreeForceOnReference(const FormationController& controller, int i,
+                                 const ReferenceSample& ref, const VecX<T>& y,
+                                 const FleetLayout& layout, const AuvParams<double>& params) {
+  const VehicleControlConfig& cfg = controller.vehicle(i);
+  if (cfg.leader >= 0) {
+    throw std::invalid_argument("F_free from the state alone: vehicle " + std::to_string(i) +
+                                " follows a leader, whose applied force enters its F");
+  }
+  const PlantState<T> x = y.template segment<kPlantSize>(layout.PlantOffset(i));
+  const VehicleSignals<T> s = controller.CalcSignals<T>(i, ref, y, layout);
+  // v̇ and ẇ do not depend on the torque (theory §1.3): any τ gives the same two rows.
+  const DisturbanceVec<T> none = DisturbanceVec<T>::Constant(T(0.0));
+  const Torque<T> no_torque = Torque<T>::Constant(T(0.0));
+  const PlantState<T> x_dot = CalcPlantDerivative(params, x, no_torque, none);
+  const Vec3<T> acc(T(ref.acceleration[0]), T(ref.acceleration[1]), T(ref.acceleration[2]));
+  return CalcSecondOrderTerms<T>(params, cfg, s, x, x_dot[plant::kV], x_dot[plant::kW], none, acc).F;
+}
+
+#define AUVFORM_INSTANTIATE_FREE_FORCE(T)                                                        \
+  template SecondOrderTerms<T> CalcSecondOrderTerms<T>(                                         \
+      const AuvParams<double>&, const VehicleControlConfig&, const VehicleSignals<T>&,          \
+      const PlantState<T>&, const T&, const T&, const DisturbanceVec<T>&, const Vec3<T>&);      \
+  template Vec3<T> CalcFreeForceOnReference<T>(const FormationController&, int,                 \
+                                               const ReferenceSample&, const VecX<T>&,          \
+                                               const FleetLayout&, const AuvParams<double>&);
+AUVFORM_INSTANTIATE_FREE_FORCE(double)
+AUVFORM_INSTANTIATE_FREE_FORCE(Interval)
+AUVFORM_INSTANTIATE_FREE_FORCE(ArbInterval)
+#undef AUVFORM_INSTANTIATE_FREE_FORCE
 
 Eigen::Vector3d CalcDisturbanceForce(const AuvParams<double>& p, double L,
                                      const Eigen::Matrix3d& T1,

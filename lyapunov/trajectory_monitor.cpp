@@ -231,6 +231,11 @@ FleetVerdicts SummarizeFleet(const MonitorResult& result) {
     }
     refute_if(v.a0.held, &f.a0);
     refute_if(v.assumptions.w_held, &f.a_nn);
+    refute_if(!v.assumptions.budget.refutes, &f.a_nn);
+    if (v.assumptions.budget.refutes && (f.budget_vehicle.empty() || v.assumptions.budget.excess > f.budget.excess)) {
+      f.budget = v.assumptions.budget;
+      f.budget_vehicle = v.name;
+    }
     refute_if(v.assumptions.rho_held, &f.a_rho);
   }
   return f;

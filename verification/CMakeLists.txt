@@ -13,6 +13,7 @@ add_library(auvform_verification
   obligations_o3.cpp
   obligations_o4.cpp
   obligations_o7.cpp
+  obligations_nn_budget.cpp
   hypotheses.cpp
   recipes.cpp
   results.cpp

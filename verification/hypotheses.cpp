@@ -1,6 +1,7 @@
 // The hypotheses of a verdict (verification/hypotheses.hpp, docs/theory.md §6.9).
 #include "verification/hypotheses.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -106,18 +107,42 @@ Hypothesis DisturbanceHypothesis(const json& inputs) {
   return h;
 }
 
+/// A_NN with the budget A_rho leaves it, decided by O4.nn_budget of the group.
+Hypothesis NnHypothesis(const std::string& suffix, const EarlierObligations& earlier) {
+  Hypothesis h{"A_NN",
+               "ideal weights W, V with ||W||_F <= W_M, ||V||_F <= V_M approximate the "
+               "disturbance-free smooth part of F on Omega_x with eps_N + |omega| <= rho_M - d_F "
+               "(docs/theory.md §5.1)",
+               HypothesisStatus::kAssumed, ""};
+  const std::string id = recipe::kO4NnBudget + suffix;
+  const auto it = earlier.find(id);
+  if (it == earlier.end()) {
+    h.evidence = id + " is not in the certificate";
+    return h;
+  }
+  double largest = 0.0;
+  for (const json& p : it->second.inputs.value("start_forces", json::array())) {
+    largest = std::max(largest, p.value("norm_lower", 0.0));
+  }
+  const std::string start = "||F_free|| >= " + Fmt(largest) + " N at a start state";
+  if (it->second.verdict == Verdict::kRefuted) {
+    h.status = HypothesisStatus::kRefuted;
+    h.evidence = id + " is REFUTED (" + start + " exceeds W_M sqrt(N_h+1) + rho_M - d_F): no admissible W";
+  } else {
+    h.evidence = id + " is " + VerdictName(it->second.verdict) + ": " +
+                 (largest > 0.0 ? start + " does not refute it; " : std::string()) +
+                 "the sup of ||F_free|| over Omega is not bounded (auvform lyapunov samples it on a run)";
+  }
+  return h;
+}
+
 std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, const json& claims,
                                      const EarlierObligations& earlier) {
   const std::string suffix = id.substr(std::string(recipe::kO4UltimateBound).size());
   std::vector<Hypothesis> out;
   out.push_back(SaturationHypothesis(suffix, earlier));
   out.push_back(DisturbanceHypothesis(inputs));
-  out.push_back({"A_NN",
-                 "ideal weights W, V with ||W||_F <= W_M, ||V||_F <= V_M approximate the "
-                 "disturbance-free smooth part of F on Omega_x with eps_N + |omega| <= rho_M - d_F "
-                 "(docs/theory.md §5.1)",
-                 HypothesisStatus::kAssumed,
-                 "not checkable here (auvform lyapunov fits W on a run: sampled)"});
+  out.push_back(NnHypothesis(suffix, earlier));
   out.push_back({"A0",
                  "the closed loop stays in the attitude envelope |theta| <= theta_max with v, w "
                  "bounded, so x-bar stays in the compact Omega_x (docs/theory.md §2, §5.1)",

@@ -32,7 +32,9 @@ using EarlierObligations = std::map<std::string, EarlierObligation>;
 ///  * A_rho — its checkable part ρ_M ≥ d̄_F, the certified bound of the whole disturbance
 ///    part of F (inputs "rho_max", "disturbance_part_bound"): PROVED or REFUTED with the
 ///    margin;
-///  * A_NN — ideal weights within W_M, V_M with ε_N + |ω| ≤ ρ_M − d̄_F on Ω_x: ASSUMED;
+///  * A_NN — ideal weights within W_M, V_M with ε_N + |ω| ≤ ρ_M − d̄_F on Ω_x: REFUTED
+///    when O4.nn_budget of the group is (a start state no admissible W covers), else
+///    ASSUMED with O4.nn_budget's numbers;
 ///  * A0 — the closed loop stays in the attitude envelope with v, w bounded: ASSUMED;
 ///  * the lemmas it uses — O1.robust, O1.frobenius, O1.sector_e/r of its group on the box
 ///    of its level set, O2.M_bounds of its group — PROVED by those obligations, REFUTED when

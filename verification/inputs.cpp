@@ -10,6 +10,7 @@
 #include "controller/formation_controller.hpp"
 #include "controller/gains.hpp"
 #include "controller/transformation.hpp"
+#include "lyapunov/second_order.hpp"
 
 namespace auvform {
 namespace verification {
@@ -97,6 +98,24 @@ I DisturbancePartBound(const Fleet& fleet, const FormationConfig& formation, int
   return own + m2 * leader_acc;
 }
 
+/// F_free(x̄(0)) of a vehicle on the reference in both arithmetics (the state is the
+/// scenario's binary doubles, the reference at t = 0 as the controller evaluates it).
+StartForce CalcStartForce(const FormationController& controller, int v, const VecX<double>& y,
+                          const FleetLayout& layout, const VehicleConfig& vehicle) {
+  const ReferenceSample ref = EvalReference(controller.config().reference, 0.0);
+  StartForce out;
+  out.vehicle = vehicle.name;
+  out.value = lyapunov::CalcFreeForceOnReference<double>(controller, v, ref, y, layout, vehicle.params);
+  const Vec3<Interval> boost =
+      lyapunov::CalcFreeForceOnReference<Interval>(controller, v, ref, y.cast<Interval>(), layout, vehicle.params);
+  const VecX<ArbInterval> y_arb = y.unaryExpr([](double x) { return ArbInterval(x); });
+  const Vec3<ArbInterval> arb =
+      lyapunov::CalcFreeForceOnReference<ArbInterval>(controller, v, ref, y_arb, layout, vehicle.params);
+  out.norm_lower = Norm(boost[0], boost[1], boost[2]).lower();
+  out.norm_lower_arb = Norm(arb[0], arb[1], arb[2]).lower();
+  return out;
+}
+
 }  // namespace
 
 std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
@@ -125,6 +144,7 @@ std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
       const Eigen::Map<const Eigen::VectorXd> vhat(state.data() + l.v_offset(), l.v_size());
       c.vhat_frobenius = vhat.norm();
     }
+    if (formation.vehicles[i].leader < 0) c.start_force = CalcStartForce(controller, v, y, layout, fleet[i]);
     states.push_back(c);
   }
   return states;
@@ -165,6 +185,11 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
     group->f_dist_bound = std::max(group->f_dist_bound, part.upper());
     group->f_dist_bound_arb =
         std::max(group->f_dist_bound_arb, CalcDisturbancePartBoundArb(fleet, formation, static_cast<int>(i), theta_max).upper());
+    if (initial[i].start_force) {
+      group->start_forces.push_back(*initial[i].start_force);
+    } else {
+      ++group->followers;
+    }
     const bool follower = formation.vehicles[i].leader >= 0;
     if (group->f_dist_bound_source.empty() || follower) {
       group->f_dist_bound_source = follower ? "follower" : "leader";

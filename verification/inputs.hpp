@@ -4,6 +4,7 @@
 /// group of vehicles that share gains, masses, limits and disturbance bounds, those
 /// values plus the initial core states (e(0), r(0), V_e(0)) of §3 and §5.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,16 @@
 
 namespace auvform {
 namespace verification {
+
+/// F_free (F with τ_w ≡ 0, docs/theory.md §5.1) of one vehicle on the reference at t = 0,
+/// enclosed in both arithmetics: a point every trajectory of the scenario starts at, so
+/// one that O4.nn_budget may take as a witness.
+struct StartForce {
+  std::string vehicle;         ///< the vehicle's name
+  double norm_lower{0.0};      ///< lower end of ‖F_free(x̄(0))‖₂ in Boost.Interval [N]
+  double norm_lower_arb{0.0};  ///< the same lower end in Arb [N]
+  Eigen::Vector3d value{0, 0, 0};  ///< F_free(x̄(0)) in double, for the reader [N]
+};
 
 /// Vehicles with identical verification inputs; obligations O3, O4, O7 run once per group.
 struct VehicleGroup {
@@ -38,6 +49,10 @@ struct VehicleGroup {
   /// "leader" when every member tracks the reference, else "follower" (its leader's
   /// disturbances enter its F too) — the source of f_dist_bound, for the certificate
   std::string f_dist_bound_source;
+  /// F_free at t = 0 of the members on the reference (none for followers, whose F carries
+  /// their leader's applied force): the witnesses of O4.nn_budget.
+  std::vector<StartForce> start_forces;
+  int followers{0};  ///< members that follow a leader (no start force evaluated)
 };
 
 /// Everything the obligations O1–O4, O7 read from a scenario (docs/theory.md §6).
@@ -61,6 +76,8 @@ struct InitialCoreState {
   /// (docs/theory.md §5).
   double v_e{0.0};
   double vhat_frobenius{0.0};  ///< ‖V̂(0)‖_F (0 when the NN is off)
+  /// F_free(x̄(0)) when the vehicle tracks the reference (StartForce::vehicle unset then).
+  std::optional<StartForce> start_force;
 };
 
 /// Evaluates e(0), r(0), V_e(0) of every vehicle from the fleet's initial states, the

@@ -56,6 +56,13 @@ Obligation RunO4(const VehicleGroup& group, bool saturation_free);
 std::vector<std::string> CrossCheckO4InArb(const nlohmann::json& inputs, const nlohmann::json& claims,
                                            long* evaluated = nullptr);
 
+/// O4.nn_budget (§5.1, §6.4): A_NN with the budget A_rho leaves it, refuted at a start
+/// state on the reference where ||F_free|| - W_M sqrt(N_h+1) > rho_M - d_F in both
+/// arithmetics, else INCONCLUSIVE with the numbers. Formula-only.
+Obligation RunNnBudget(const VehicleGroup& group);
+/// RunNnBudget without its evaluation.
+Obligation DescribeNnBudget(const VehicleGroup& group);
+
 /// O7 (§6): region certificate of the saturated core loop (simplified loop, per axis).
 std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options);
 

@@ -18,6 +18,7 @@ std::vector<std::pair<std::string, Recipe>> BuildTable() {
   AddO2Recipes(&table);
   AddO3Recipes(&table);
   AddO4Recipes(&table);
+  AddNnBudgetRecipes(&table);
   AddO7Recipes(&table);
   return table;
 }

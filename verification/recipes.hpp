@@ -115,13 +115,14 @@ BnbResult EvaluateSingleBox(const Box& domain, const Predicate& predicate);
 nlohmann::json WitnessJson(const std::string& part, const Witness& w);
 
 // Registration hooks of the obligation files.
-/// Each adds the recipes of its obligation (O1, O2, O3, O4, O7; defined in
-/// obligations_oN.cpp) to `table`, keyed by recipe name.
+/// Each adds the recipes of its obligation (O1, O2, O3, O4, O4.nn_budget, O7; defined in
+/// obligations_oN.cpp and obligations_nn_budget.cpp) to `table`, keyed by recipe name.
 ///@{
 void AddO1Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO2Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO3Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO4Recipes(std::vector<std::pair<std::string, Recipe>>* table);
+void AddNnBudgetRecipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO7Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 ///@}
 

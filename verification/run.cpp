@@ -65,6 +65,7 @@ std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
     // O4 is formula-only: its derived verdict picks the sector box, as in RunAllObligations.
     Obligation o4 = RunO4(group, box_free || joint_free);
     add(DescribeO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group)));
+    out.push_back(DescribeNnBudget(group));
     out.push_back(std::move(o4));
     add(DescribeO7(group));
   }
@@ -96,6 +97,7 @@ std::vector<Obligation> RunGroup(const VerificationInputs& in, const VehicleGrou
   // O4's lemmas run first: the sector bounds on the box of its level set, then O4 itself
   // with the verdicts of O1, O2, O3 as its hypotheses.
   for (auto& o : RunO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group), bnb)) out.push_back(std::move(o));
+  out.push_back(RunNnBudget(group));
   out.push_back(std::move(o4));
   for (auto& o : RunO7(group, bnb)) out.push_back(std::move(o));
   return out;

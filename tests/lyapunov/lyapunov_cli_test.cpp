@@ -69,8 +69,41 @@ TEST_CASE("lyapunov writes lyapunov.csv and lyapunov.json with the per-vehicle v
   // The fleet's line, in the words a campaign counts (lyapunov.envelope INCONCLUSIVE, not NOT REFUTED).
   CHECK(r.out.find("fleet: envelope INCONCLUSIVE, A0 ") != std::string::npos);
   CHECK(r.out.find("A_NN REFUTED (sampled)") != std::string::npos);  // ||W*||_F far above W_M = 200
+  // ... but W_M sqrt(11) = 663 N covers every sampled ||F_free||: the budget test does not refute.
+  CHECK(r.out.find("budget REFUTED by the run") == std::string::npos);
+  for (const Json& v : j["vehicles"]) CHECK(v["assumptions"]["budget_test"]["verdict"] == "NOT REFUTED");
   const auto lines = test::Lines(test::ReadText(dir / "out/lyapunov.csv"));
   CHECK(lines.size() == 1 + 61);
+}
+
+TEST_CASE("the run refutes A_NN with A_rho's budget for a tuner's small W_M and large lambda", "[cli]") {
+  const test::TempDir dir;
+  std::string text = Shortened("scenarios/paper_default.yaml", "3");
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"    w_max: 200 ", "    w_max: 4.4e-5 "},
+                                 {"    rho_max: 60 ", "    rho_max: 36.36 "},
+                                 {"    lambda: 0.4 ", "    lambda: 10 "}}) {
+    text = test::ReplaceFirst(text, from, to);
+  }
+  test::WriteText(dir / "tuned.yaml", text);
+  const test::CommandResult r =
+      test::RunAuvform("lyapunov '" + (dir / "tuned.yaml") + "' --out '" + (dir / "out") + "'", dir);
+  INFO(r.out << r.err);
+  // These gains also leave the attitude envelope (A0 is false for them): the run stops at
+  // theta_max, exit 3, and what it measured up to there is written and speaks.
+  CHECK(r.exit_code == 3);
+  CHECK(r.err.find("reached theta_max") != std::string::npos);
+  CHECK(r.out.find("A_NN with A_rho's budget REFUTED by the run for every W with ||W||_F <= W_M (sampled): at t = ") !=
+        std::string::npos);
+  const Json j = Json::parse(test::ReadText(dir / "out/lyapunov.json"));
+  int refuting = 0;
+  for (const Json& v : j["vehicles"]) {
+    const Json& b = v["assumptions"]["budget_test"];
+    if (b["verdict"] != "REFUTED") continue;
+    ++refuting;
+    CHECK(b["free_force_norm"].get<double>() > b["nn_cover"].get<double>() + b["rho_M"].get<double>());
+    CHECK(b["excess"].get<double>() > 100.0);  // lambda = 10 puts M Lambda s'(e) e_dot in F
+  }
+  CHECK(refuting >= 1);
 }
 
 TEST_CASE("scenarios/semi_global.yaml satisfies the semi-global condition", "[cli]") {

@@ -215,5 +215,32 @@ TEST_CASE("A0 maxima and saturation time agree with an independent pass over the
   }
 }
 
+TEST_CASE("the weight-independent budget test refutes A_NN on a sample beyond W_M sqrt(N_h+1) + rho_M") {
+  VehicleControlConfig cfg;
+  cfg.nn_enabled = false;  // no fit: the cover is 0 and all of F_free is left to rho_M
+  cfg.rho_max = 60.0;
+  std::vector<lyapunov::FitSample> samples(3);
+  samples[0].t = 0.0;
+  samples[0].f_free = Eigen::Vector3d(30.0, 0.0, 40.0);  // 50 N
+  samples[1].t = 0.5;
+  samples[1].f_free = Eigen::Vector3d(0.0, 59.0, 0.0);
+  samples[2].t = 1.0;
+  samples[2].f_free = Eigen::Vector3d(36.0, 48.0, 0.0);  // 60 N: on the budget, not beyond
+  const lyapunov::OmegaBox box{1.0, 1.0, "V_bar0"};
+  lyapunov::AssumptionCheck a = lyapunov::CheckAssumptions(samples, cfg, Eigen::MatrixXd(), box, 0.5);
+  CHECK_FALSE(a.budget.refutes);
+  CHECK(a.budget.excess == Approx(0.0).margin(1e-12));
+  samples[1].f_free = Eigen::Vector3d(0.0, 61.5, 0.0);
+  a = lyapunov::CheckAssumptions(samples, cfg, Eigen::MatrixXd(), box, 0.5);
+  CHECK(a.budget.refutes);
+  CHECK(a.budget.t == 0.5);
+  CHECK(a.budget.free_force_norm == Approx(61.5));
+  CHECK(a.budget.excess == Approx(1.5));
+  cfg.robust_enabled = false;  // nothing left: every nonzero F_free refutes
+  a = lyapunov::CheckAssumptions(samples, cfg, Eigen::MatrixXd(), box, 0.5);
+  CHECK(a.budget.rho_max == 0.0);
+  CHECK(a.budget.excess == Approx(61.5));
+}
+
 }  // namespace monitor_test_file
 }  // namespace auvform

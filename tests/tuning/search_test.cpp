@@ -196,7 +196,7 @@ TEST_CASE("auvform tune --objective tracking --sweep writes the front, the figur
   std::map<std::string, std::string> verdicts;
   for (const auto& o : cert.at("obligations")) {
     verdicts[o.at("id").get<std::string>()] = o.at("verdict").get<std::string>();
-    if (o.at("id").get<std::string>().rfind("O4", 0) != 0) continue;
+    if (o.at("id").get<std::string>().rfind("O4.ultimate_bound", 0) != 0) continue;
     for (const auto& e : o.at("claims").at("e_inf")) e_inf = std::max(e_inf, e.at(1).get<double>());  // [lo, hi]
   }
   CHECK(e_inf == j.at("verify").at("certified_e_inf_m").get<double>());
