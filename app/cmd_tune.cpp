@@ -63,9 +63,15 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
                   ? "its run keeps the attitude envelope"
                   : "its run leaves the attitude envelope (A0), so the outer search chose another point");
   const double e_inf = t.verify.certified_e_inf_m;
-  std::printf("verify: %s, certified e_inf %s m\n",
-              t.verify.all_proved ? "every obligation PROVED (some given ASSUMED hypotheses)" : "not every obligation PROVED",
-              std::isnan(e_inf) ? "none" : std::to_string(e_inf).c_str());
+  const double conditional = t.verify.conditional_e_inf_m;
+  std::printf("verify: %s, certified e_inf %s m%s\n",
+              t.verify.all_proved ? "every obligation PROVED" : "not every obligation PROVED",
+              std::isnan(e_inf) ? "none" : std::to_string(e_inf).c_str(),
+              std::isnan(conditional)
+                  ? ""
+                  : (" (O4 is INCONCLUSIVE: its derivation gives e_inf " + std::to_string(conditional) +
+                     " m only if hypotheses it rests on hold, and one is REFUTED or undecided: see certificate.json)")
+                        .c_str());
   const tuning::SimulateReport& s = t.simulate;
   if (s.failed) {
     std::printf("simulate: FAILED: %s\n", s.error.value_or("").c_str());
@@ -79,9 +85,9 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
                 s.w_star_within_W_M ? "within" : "above", sampled(s.rho_needed_within_rho_M).c_str(),
                 s.rho_needed_within_rho_M ? "within" : "above");
     if (s.bound && s.bound->bound_contradicted_by_run) {
-      std::printf("simulate: the late error is %.3g times sqrt(3) e_inf: the run does not obey the certified bound, "
+      std::printf("simulate: the late error is %.3g times sqrt(3) e_inf: the run contradicts the %s bound, "
                   "so a hypothesis it rests on fails on this run (the sampled checks above)\n",
-                  s.bound->late_error_over_sqrt3_e_inf);
+                  s.bound->late_error_over_sqrt3_e_inf, std::isnan(e_inf) ? "conditional" : "certified");
     }
   }
   const tuning::AdversaryReport& a = t.adversary;

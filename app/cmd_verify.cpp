@@ -24,7 +24,7 @@ struct VerifyArgs {
 
 void PrintTable(const verification::VerifyResult& result) {
   std::printf("%-22s %-13s %14s  %-28s %8s  %s\n", "obligation", "verdict", "margin", "unit", "time[s]",
-              "reason (the ASSUMED hypotheses a PROVED rests on, or why not PROVED)");
+              "reason (why not PROVED: the hypotheses a PROVED derivation rests on that are not decided, or the obligation's own)");
   for (const auto& o : result.obligations) {
     // "PROVED given A_NN, A0": the verdict word, then what it assumes (docs/theory.md §6.9).
     std::printf("%-22s %-13s %14.6g  %-28.28s %8.3f  %s\n", o.id.c_str(), VerdictName(o.verdict), o.margin,

@@ -49,6 +49,16 @@ double CertifiedEInf(const Scenario& sc) {
   return e;
 }
 
+double NnBudgetExcess(const Scenario& sc) {
+  const auto in = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  double excess = 0.0;
+  for (const auto& group : in.groups) {
+    const verification::Obligation o = verification::RunNnBudget(group);
+    if (o.verdict == Verdict::kRefuted) excess = std::max(excess, -o.margin);
+  }
+  return excess;
+}
+
 double WeightedObjective(const Candidate& c, double weight) {
   if (!c.certified) return kNotCertified + std::min(c.violation, 1e3);
   if (!c.counts()) return kFailedRun + 1.0 / (1.0 + c.fail_time);  // a later failure is better
@@ -197,6 +207,11 @@ int OuterSearch::Evaluate(const std::vector<double>& z) {
     if (!std::isfinite(c.certified_e_inf)) {  // O4 does not confirm the solve: it does not count
       c.certified = false;
       c.violation = 1e-6;
+    } else if (const double excess = NnBudgetExcess(run); excess > 0.0) {
+      // A start state refutes A_NN for these gains (O4.nn_budget): O4 cannot be PROVED.
+      c.certified = false;
+      c.nn_budget_excess = excess;
+      c.violation = std::max(1e-6, excess / (1.0 + excess));
     }
   }
   if (c.certified) {

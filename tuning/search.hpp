@@ -33,6 +33,8 @@ struct Candidate {
   std::vector<double> z;           ///< outer values (not logs), in OuterSearch::names() order
   bool certified{false};           ///< the certified solve found a feasible configuration
   double violation{0.0};           ///< else: the sum of its negative slacks (normalised)
+  /// > 0: O4.nn_budget refutes A_NN at a start state by this much [N] (not certified)
+  double nn_budget_excess{0.0};
   bool ran{false};                 ///< the run was simulated (only when certified)
   bool run_failed{false};          ///< the run stopped with an error (A0 or the integrator)
   double fail_time{0.0};           ///< when [s]
@@ -50,6 +52,10 @@ struct Candidate {
 /// The largest certified e_∞,k of O4 over the vehicle groups of `scenario`, in intervals
 /// (verification::RunO4, the upper ends); NaN when O4 certifies none.
 double CertifiedEInf(const Scenario& scenario);
+
+/// The largest excess ‖F_free‖ − W_M√(N_h+1) − (ρ_M − d_F) by which O4.nn_budget refutes
+/// A_NN at a start state of `scenario` over its vehicle groups [N]; 0 when none refutes it.
+double NnBudgetExcess(const Scenario& scenario);
 
 /// The objective of weight w of a candidate (the penalties of the file comment).
 double WeightedObjective(const Candidate& c, double weight);

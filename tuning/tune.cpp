@@ -69,6 +69,7 @@ std::vector<std::string> ConstraintNames() {
     for (int b = 0; b < 3; ++b) n.push_back(std::string("crit_lambda_") + kAxis[a] + "_kp_" + kAxis[b]);
   }
   n.push_back("rho");
+  for (int p = 0; p < TuneConstants::kStartPoints; ++p) n.push_back("nn_budget_start_" + std::to_string(p));
   n.push_back("w_star");
   for (int e = 0; e < 3; ++e) {
     for (int a = 0; a < 3; ++a) n.push_back(std::string("beta_e_") + kAxis[e] + "_lambda_" + kAxis[a]);
@@ -81,6 +82,45 @@ std::vector<std::string> ConstraintNames() {
   for (int a = 0; a < 3; ++a) n.push_back(std::string("epigraph_") + kAxis[a]);
   return n;
 }
+
+namespace {
+
+/// F_free at t = 0 of every vehicle on the reference (O4.nn_budget's start points) with
+/// every vehicle's λ set to `lambda` [N].
+std::vector<Eigen::Vector3d> StartForcesAt(const Scenario& sc, const Eigen::Vector3d& lambda) {
+  FormationConfig formation = sc.formation;
+  for (auto& v : formation.vehicles) v.lambda = lambda;
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& g : verification::MakeVerificationInputs(sc.fleet, formation, sc.integrator.theta_max).groups) {
+    for (const auto& p : g.start_forces) out.push_back(p.value);
+  }
+  return out;
+}
+
+/// F_free at the start is affine in λ (docs/theory.md §3.6: λ enters through ½ṀΛs(e) and
+/// MΛs′(e)ė only): its value extrapolated to λ = 0 and its change per unit λ_j, for the first
+/// TuneConstants::kStartPoints start points.
+void SetStartForces(const Scenario& sc, TuneConstants* k) {
+  // The controller takes λ > 0 only: differences from λ = (1, 1, 1), then back to λ = 0.
+  const Eigen::Vector3d ones = Eigen::Vector3d::Ones();
+  const std::vector<Eigen::Vector3d> base = StartForcesAt(sc, ones);
+  k->start_points = std::min<int>(static_cast<int>(base.size()), TuneConstants::kStartPoints);
+  for (int p = 0; p < k->start_points; ++p) {
+    for (int r = 0; r < 3; ++r) k->start_a[p][r] = base[static_cast<std::size_t>(p)][r];
+  }
+  for (int j = 0; j < 3; ++j) {
+    const std::vector<Eigen::Vector3d> unit = StartForcesAt(sc, ones + Eigen::Vector3d::Unit(j));
+    for (int p = 0; p < k->start_points; ++p) {
+      for (int r = 0; r < 3; ++r) {
+        const double slope = unit[static_cast<std::size_t>(p)][r] - base[static_cast<std::size_t>(p)][r];
+        k->start_b[p][r][j] = slope;
+        k->start_a[p][r] -= slope;
+      }
+    }
+  }
+}
+
+}  // namespace
 
 TuneConstants ConstantsOf(const Scenario& sc, double w_star_fitted) {
   if (sc.controller != ControllerKind::kFormation || sc.formation.vehicles.empty()) {
@@ -119,6 +159,7 @@ TuneConstants ConstantsOf(const Scenario& sc, double w_star_fitted) {
       verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
   for (const auto& group : in.groups) k.d_f = std::max(k.d_f, group.f_dist_bound);
   k.w_star = w_star_fitted;
+  SetStartForces(sc, &k);
   k.saturation_margin = sc.tune.saturation_margin;
   k.criterion_margin = sc.tune.criterion_margin;
   k.rho_margin = sc.tune.rho_margin;
@@ -183,7 +224,9 @@ void RecordSlacks(const Eigen::VectorXd& x, const TuneConstants& k, TuneResult* 
   EvalConstraints(x, k, &gx);
   const std::vector<std::string> names = ConstraintNames();
   r->feasible = true;
+  const int first_start = 3 + 9 + 1;  // the nn_budget rows (tuning/tune_problem.hpp)
   for (int i = 0; i < kConstraintCount; ++i) {
+    if (i >= first_start + k.start_points && i < first_start + TuneConstants::kStartPoints) continue;  // unused
     const double slack = i < 3 ? (1.0 - k.saturation_margin) - gx[i] : gx[i];
     r->slacks.push_back({names[static_cast<std::size_t>(i)], slack});
     // Ipopt's feasibility tolerance, relative to the row's scale.

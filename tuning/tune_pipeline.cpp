@@ -67,11 +67,13 @@ std::function<void(const Candidate&, int)> SearchProgress(const char* phase) {
     if (!tty && count % 10 != 0) return;
     char line[200];
     if (c.counts()) {
-      std::snprintf(line, sizeof line, "auvform tune: %s evaluation %d: certified e_inf %.4g m, late error %.4g m",
+      std::snprintf(line, sizeof line, "auvform tune: %s evaluation %d: e_inf %.4g m (O4 derivation), late error %.4g m",
                     phase, count, c.certified_e_inf, c.late_error);
     } else {
       std::snprintf(line, sizeof line, "auvform tune: %s evaluation %d: %s", phase, count,
-                    !c.certified ? "no certified configuration" : "run left the envelope (A0)");
+                    c.nn_budget_excess > 0.0 ? "A_NN refuted at a start state (O4.nn_budget)"
+                    : !c.certified          ? "no certified configuration"
+                                            : "run left the envelope (A0)");
     }
     std::cerr << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n") << std::flush;
   };
@@ -269,10 +271,12 @@ Scenario WriteTunedScenario(const TuneRequest& rq, const OuterSearch& search, co
   return tuned;
 }
 
-/// The verdicts of `verify` as tune.json has them, and O4's certified e_∞ (the largest).
+/// The verdicts of `verify` as tune.json has them, and O4's e_∞ (the largest): certified
+/// when every O4 is PROVED, else conditional.
 VerifyReport VerifyReportOf(const verification::VerifyResult& result) {
   VerifyReport v;
   v.certified_e_inf_m = NAN;
+  bool o4_proved = true;
   for (const auto& o : result.obligations) {
     VerdictReport verdict{o.id, VerdictName(o.verdict), verification::VerdictText(o.verdict, o.hypotheses), {}};
     for (const auto& h : o.hypotheses) {
@@ -282,6 +286,7 @@ VerifyReport VerifyReportOf(const verification::VerifyResult& result) {
     v.all_proved = v.all_proved && o.verdict == Verdict::kProved;
     v.obligations.push_back(verdict);
     if (o.recipe == verification::recipe::kO4UltimateBound) {
+      o4_proved = o4_proved && o.verdict == Verdict::kProved;
       const verification::O4Claims c = verification::O4Claims::FromJson(o.claims);
       if (c.e_inf) {
         for (const auto& e : *c.e_inf) {
@@ -290,6 +295,7 @@ VerifyReport VerifyReportOf(const verification::VerifyResult& result) {
       }
     }
   }
+  if (!o4_proved) std::swap(v.certified_e_inf_m, v.conditional_e_inf_m);
   return v;
 }
 
@@ -374,7 +380,10 @@ TunedStage ReverifyChosen(const TuneRequest& rq, const OuterSearch& search, cons
   const Scenario tuned = WriteTunedScenario(rq, search, pick, &t);
   t.verify = VerifyTuned(rq, tuned, t.tuned_yaml);
   double mark_late = NAN;
-  t.simulate = SimulateTuned(tuned, t.tuned_yaml, t.verify.certified_e_inf_m, &mark_late);
+  // The run is compared with O4's bound, certified or conditional (a conditional bound the
+  // run exceeds shows which way the undecided hypotheses go).
+  const double e_inf = std::isfinite(t.verify.certified_e_inf_m) ? t.verify.certified_e_inf_m : t.verify.conditional_e_inf_m;
+  t.simulate = SimulateTuned(tuned, t.tuned_yaml, e_inf, &mark_late);
   t.adversary = AttackTuned(tuned, t.tuned_yaml, rq.adversary_budget, rq.adversary_iterations);
   t.goal = GoalReport::Of(kTuneGoal, t.verify, t.simulate);
   t.wall_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();

@@ -10,6 +10,8 @@
 ///   sat_k     sup|τ_c,k| / τ̄_k ≤ 1 − margin    (O3, joint NN bound, exact sup, §4.8)
 ///   crit_ij   λ_i k_pj − (1 + margin) c          (the O4 criterion, min·min split)
 ///   rho       ρ_M − (1 + margin) d_F              (A_ρ)
+///   budget_p  W_M√(N_h+1) + ρ_M − d_F − (1 + margin)‖F_free,p(λ)‖  (O4.nn_budget at start
+///             point p: F_free there is affine in λ, a_p + B_p λ; unused rows are 1)
 ///   wstar     W_M − (1 + margin) ‖W*‖_F           (the sampled A_NN check)
 ///   beta_ik   β(ē_k(v)) λ_i − a,  ē_k = arccosh(exp(v/k_pk))
 ///   kd_i      2 k_di tanh(r̄)/(r̄ m₂) − a,  r̄ = √(2v/m₁)
@@ -74,11 +76,16 @@ struct TuneConstants {
   double saturation_margin{0.02}, criterion_margin{0.05}, rho_margin{0.02}, w_star_margin{0.1};
   /// Which e_∞ bound the epigraph holds: 0 the level bound, 1 the filtered-error bound.
   int branch{0};
+  /// Start points of O4.nn_budget the solve keeps within the budget (at most kStartPoints).
+  static constexpr int kStartPoints = 4;
+  int start_points{0};                 ///< rows in use
+  double start_a[kStartPoints][3]{};   ///< F_free at λ = 0 [N]
+  double start_b[kStartPoints][3][3]{};  ///< ∂F_free,k/∂λ_j [N·s]
 };
 
 
 /// Number of constraints and their names, in order.
-inline constexpr int kConstraintCount = 3 + 9 + 1 + 1 + 9 + 3 + 3 + 1 + 3;
+inline constexpr int kConstraintCount = 3 + 9 + 1 + TuneConstants::kStartPoints + 1 + 9 + 3 + 3 + 1 + 3;
 std::vector<std::string> ConstraintNames();
 
 /// sup over θ ∈ [−θ_m, θ_m] of a cos θ + b |sin θ| for a, b ≥ 0.
@@ -127,6 +134,20 @@ void EvalConstraints(const V& x, const TuneConstants& k, V* g) {
     }
   }
   (*g)[i++] = x[var::kRhoMax] - T((1.0 + k.rho_margin) * k.d_f);
+  const T budget = x[var::kWMax] * T(std::sqrt(k.hidden + 1.0)) + x[var::kRhoMax] - T(k.d_f);
+  for (int p = 0; p < TuneConstants::kStartPoints; ++p) {
+    if (p >= k.start_points) {
+      (*g)[i++] = T(1.0);  // unused: a constant row kept inactive (at 0 it would be active with no gradient)
+      continue;
+    }
+    T norm_sq(1e-12);  // keeps the root smooth at 0
+    for (int r = 0; r < 3; ++r) {
+      T f(k.start_a[p][r]);
+      for (int j = 0; j < 3; ++j) f = f + T(k.start_b[p][r][j]) * x[var::kLambda + j];
+      norm_sq = norm_sq + f * f;
+    }
+    (*g)[i++] = budget - T(1.0 + k.rho_margin) * math::sqrt(norm_sq);
+  }
   (*g)[i++] = x[var::kWMax] - T((1.0 + k.w_star_margin) * k.w_star);
   const T& v = x[var::kLevel];
   const T& rate = x[var::kRate];

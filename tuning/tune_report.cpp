@@ -382,7 +382,7 @@ ordered_json VerifyReport::ToJson() const {
     verdicts.push_back({{"id", o.id}, {"verdict", o.verdict}, {"verdict_text", o.verdict_text}, {"hypotheses", hyps}});
   }
   return {{"obligations", verdicts}, {"all_proved", all_proved}, {"any_refuted_hypothesis", any_refuted_hypothesis},
-          {"certified_e_inf_m", certified_e_inf_m}};
+          {"certified_e_inf_m", certified_e_inf_m}, {"conditional_e_inf_m", conditional_e_inf_m}};
 }
 
 VerifyReport VerifyReport::FromJson(const ordered_json& j, const std::string& w) {
@@ -394,6 +394,7 @@ VerifyReport VerifyReport::FromJson(const ordered_json& j, const std::string& w)
   v.all_proved = Bool(j, w, "all_proved");
   v.any_refuted_hypothesis = Bool(j, w, "any_refuted_hypothesis");
   v.certified_e_inf_m = Number(j, w, "certified_e_inf_m");
+  v.conditional_e_inf_m = Number(j, w, "conditional_e_inf_m");
   return v;
 }
 
@@ -480,7 +481,7 @@ AdversaryReport AdversaryReport::FromJson(const ordered_json& j, const std::stri
 
 GoalReport GoalReport::Of(const TuneGoal& goal, const VerifyReport& verify, const SimulateReport& simulate) {
   GoalReport g;
-  g.statement = "every obligation PROVED or PROVED given ASSUMED hypotheses, none REFUTED, no failed sampled "
+  g.statement = "every obligation PROVED (O4 with every hypothesis it rests on PROVED), none REFUTED, no failed sampled "
                 "assumption, certified e_inf <= " + GoalNumber(goal.e_inf_max_m) + " m, late error <= " +
                 GoalNumber(goal.late_error_max_m) + " m (docs/theory.md §8.9)";
   g.no_refuted_hypothesis = !verify.any_refuted_hypothesis;

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,8 +29,8 @@
 namespace auvform {
 namespace tuning {
 
-/// The goal of `auvform tune` (docs/theory.md §8.9): every obligation PROVED (possibly given
-/// ASSUMED hypotheses), none REFUTED, no failed sampled assumption, the certified e_∞ and the
+/// The goal of `auvform tune` (docs/theory.md §8.9): every obligation PROVED (O4 with every
+/// hypothesis it rests on PROVED), none REFUTED, no failed sampled assumption, the certified e_∞ and the
 /// simulated late error within these bounds. The one definition of its thresholds.
 struct TuneGoal {
   double e_inf_max_m{1.0};       ///< certified e_∞ ≤ this [m]
@@ -151,7 +152,10 @@ struct VerifyReport {
   std::vector<VerdictReport> obligations;
   bool all_proved{true};
   bool any_refuted_hypothesis{false};
-  double certified_e_inf_m{0.0};  ///< NaN: O4 certified none
+  double certified_e_inf_m{0.0};  ///< NaN: O4 certified none (O4 not PROVED)
+  /// O4's derived e_∞ when its derivation holds but O4 is not PROVED (a hypothesis it rests
+  /// on is REFUTED or undecided): a conditional bound, never shown as certified [m]; NaN else
+  double conditional_e_inf_m{std::numeric_limits<double>::quiet_NaN()};
 
   nlohmann::ordered_json ToJson() const;
   static VerifyReport FromJson(const nlohmann::ordered_json& j, const std::string& where);

@@ -26,7 +26,7 @@ std::string Fmt(double x) {
 /// The status a hypothesis gets from the obligation `lemma` that proves it.
 Hypothesis FromLemma(const std::string& name, const std::string& statement, const std::string& lemma,
                      const EarlierObligations& earlier) {
-  Hypothesis h{name, statement, HypothesisStatus::kAssumed, ""};
+  Hypothesis h{name, statement, HypothesisStatus::kInconclusive, ""};
   const auto it = earlier.find(lemma);
   if (it == earlier.end()) {
     h.evidence = lemma + " is not in the certificate";
@@ -52,7 +52,7 @@ Hypothesis FromLemma(const std::string& name, const std::string& statement, cons
 Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligations& earlier) {
   Hypothesis h{"H_sat",
                "no actuator saturation along the run (tau_s = tau_c), docs/theory.md §5.1",
-               HypothesisStatus::kAssumed, ""};
+               HypothesisStatus::kInconclusive, ""};
   std::string not_proved;
   for (const char* variant : {"O3.tau_", "O3.joint_"}) {
     std::string ids;
@@ -66,6 +66,7 @@ Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligati
         all = false;
         not_proved += (not_proved.empty() ? "" : ", ") + id + " " +
                       (it == earlier.end() ? std::string("missing") : VerdictName(v));
+        if (it != earlier.end() && std::isfinite(it->second.margin)) not_proved += " by " + Fmt(it->second.margin);
       }
     }
     if (all) {
@@ -75,7 +76,9 @@ Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligati
     }
   }
   h.evidence = "O3 does not prove it (" + not_proved +
-               "): the bounds hold only while the run stays unsaturated";
+               "): the certified sup of |tau_c| over the envelope exceeds the limit, so whether the loop "
+               "saturates is not decided (O3's point is a worst case of that bound, not a state of the loop); "
+               "the bounds hold only while the run stays unsaturated";
   return h;
 }
 
@@ -84,7 +87,7 @@ Hypothesis DisturbanceHypothesis(const json& inputs) {
   Hypothesis h{"A_rho",
                "rho_M >= d_F, the certified bound of sup_k |disturbance part of F_k| over the "
                "group (the checkable part of A_rho, docs/theory.md §10.6)",
-               HypothesisStatus::kAssumed, ""};
+               HypothesisStatus::kInconclusive, ""};
   if (!inputs.contains("disturbance_part_bound")) {
     h.evidence = "no disturbance bound among the inputs";
     return h;
@@ -113,7 +116,7 @@ Hypothesis NnHypothesis(const std::string& suffix, const EarlierObligations& ear
                "ideal weights W, V with ||W||_F <= W_M, ||V||_F <= V_M approximate the "
                "disturbance-free smooth part of F on Omega_x with eps_N + |omega| <= rho_M - d_F "
                "(docs/theory.md §5.1)",
-               HypothesisStatus::kAssumed, ""};
+               HypothesisStatus::kInconclusive, ""};
   const std::string id = recipe::kO4NnBudget + suffix;
   const auto it = earlier.find(id);
   if (it == earlier.end()) {
@@ -146,8 +149,9 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
   out.push_back({"A0",
                  "the closed loop stays in the attitude envelope |theta| <= theta_max with v, w "
                  "bounded, so x-bar stays in the compact Omega_x (docs/theory.md §2, §5.1)",
-                 HypothesisStatus::kAssumed,
-                 "not proved here (the simulator stops at theta_max; O5 measures it on a run)"});
+                 HypothesisStatus::kInconclusive,
+                 "not decided: no certified invariant box of the internal states theta, v, w (the simulator "
+                 "stops at theta_max; O5 measures them on a run)"});
   out.push_back(FromLemma("O1.robust", "|x| - x tanh(x/eps) <= 0.2785 eps (the constant in c)",
                           recipe::kO1Robust, earlier));
   out.push_back(FromLemma("O1.frobenius", "the Frobenius-norm inequality of the leakage terms",
@@ -166,7 +170,7 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
     const auto it = earlier.find(lemma);
     if (h.status == HypothesisStatus::kProved && sectors[k].second &&
         it->second.inputs.value(keys[k], -1.0) != sectors[k].second->hi) {
-      h.status = HypothesisStatus::kAssumed;
+      h.status = HypothesisStatus::kInconclusive;
       h.evidence = lemma + " is proved on another box (" + keys[k] + " = " +
                    Fmt(it->second.inputs.value(keys[k], -1.0)) + ", the level set needs " +
                    Fmt(sectors[k].second->hi) + ")";
@@ -183,7 +187,7 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
 std::string CrossCheckHypothesesInArb(const json& inputs, const std::vector<Hypothesis>& hypotheses,
                                       long* evaluated) {
   for (const Hypothesis& h : hypotheses) {
-    if (h.name != "A_rho" || h.status == HypothesisStatus::kAssumed) continue;
+    if (h.name != "A_rho" || (h.status != HypothesisStatus::kProved && h.status != HypothesisStatus::kRefuted)) continue;
     ++*evaluated;
     const ArbInterval margin = ArbInterval::DecimalAndBinary(inputs.at("rho_max").get<double>()) -
                                ArbInterval(inputs.at("disturbance_part_bound").get<double>());

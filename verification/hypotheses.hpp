@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@ namespace verification {
 struct EarlierObligation {
   Verdict verdict{Verdict::kInconclusive};  ///< its (re-checked) verdict
   nlohmann::json inputs;                    ///< its inputs
+  double margin{std::numeric_limits<double>::quiet_NaN()};  ///< its margin (NaN: not known)
 };
 
 /// Earlier obligations by id.
@@ -28,17 +30,19 @@ using EarlierObligations = std::map<std::string, EarlierObligation>;
 /// The hypotheses of the obligation `id` of recipe `recipe` with `inputs`, given the
 /// obligations before it. O4 (docs/theory.md §5.1, §6.4, §10.6):
 ///  * H_sat — PROVED by the three O3 channels of its group (box or joint variant), else
-///    ASSUMED (the bounds hold while the run stays unsaturated);
+///    INCONCLUSIVE with O3's verdicts and margins (the bounds hold while the run stays
+///    unsaturated);
 ///  * A_rho — its checkable part ρ_M ≥ d̄_F, the certified bound of the whole disturbance
 ///    part of F (inputs "rho_max", "disturbance_part_bound"): PROVED or REFUTED with the
-///    margin;
+///    margin (INCONCLUSIVE when the enclosures overlap);
 ///  * A_NN — ideal weights within W_M, V_M with ε_N + |ω| ≤ ρ_M − d̄_F on Ω_x: REFUTED
 ///    when O4.nn_budget of the group is (a start state no admissible W covers), else
-///    ASSUMED with O4.nn_budget's numbers;
-///  * A0 — the closed loop stays in the attitude envelope with v, w bounded: ASSUMED;
+///    INCONCLUSIVE with O4.nn_budget's numbers;
+///  * A0 — the closed loop stays in the attitude envelope with v, w bounded: INCONCLUSIVE;
 ///  * the lemmas it uses — O1.robust, O1.frobenius, O1.sector_e/r of its group on the box
 ///    of its level set, O2.M_bounds of its group — PROVED by those obligations, REFUTED when
-///    one is REFUTED, ASSUMED (with the reason) otherwise.
+///    one is REFUTED, INCONCLUSIVE (with the reason) otherwise.
+/// None is ASSUMED: a PROVED derivation with an INCONCLUSIVE hypothesis is INCONCLUSIVE.
 std::vector<Hypothesis> DeriveHypotheses(const std::string& recipe_id, const std::string& id,
                                          const nlohmann::json& inputs,
                                          const nlohmann::json& claims,

@@ -17,6 +17,7 @@ const char* HypothesisStatusName(HypothesisStatus s) {
   switch (s) {
     case HypothesisStatus::kProved: return "PROVED";
     case HypothesisStatus::kRefuted: return "REFUTED";
+    case HypothesisStatus::kInconclusive: return "INCONCLUSIVE";
     case HypothesisStatus::kAssumed: return "ASSUMED";
   }
   return "ASSUMED";
@@ -25,6 +26,7 @@ const char* HypothesisStatusName(HypothesisStatus s) {
 HypothesisStatus ParseHypothesisStatus(const std::string& text) {
   if (text == "PROVED") return HypothesisStatus::kProved;
   if (text == "REFUTED") return HypothesisStatus::kRefuted;
+  if (text == "INCONCLUSIVE") return HypothesisStatus::kInconclusive;
   if (text == "ASSUMED") return HypothesisStatus::kAssumed;
   throw std::invalid_argument("unknown hypothesis status '" + text + "'");
 }
@@ -32,7 +34,9 @@ HypothesisStatus ParseHypothesisStatus(const std::string& text) {
 Verdict VerdictGiven(Verdict derived, const std::vector<Hypothesis>& hypotheses) {
   if (derived != Verdict::kProved) return derived;
   for (const Hypothesis& h : hypotheses) {
-    if (h.status == HypothesisStatus::kRefuted) return Verdict::kInconclusive;
+    if (h.status == HypothesisStatus::kRefuted || h.status == HypothesisStatus::kInconclusive) {
+      return Verdict::kInconclusive;
+    }
   }
   return derived;
 }
@@ -45,6 +49,20 @@ std::string VerdictText(Verdict verdict, const std::vector<Hypothesis>& hypothes
     if (h.status == HypothesisStatus::kAssumed) assumed += (assumed.empty() ? "" : ", ") + h.name;
   }
   return assumed.empty() ? text : text + " given " + assumed;
+}
+
+std::string DowngradeNote(Verdict derived, const std::vector<Hypothesis>& hypotheses) {
+  std::string refuted, undecided;
+  for (const Hypothesis& h : hypotheses) {
+    std::string* list = h.status == HypothesisStatus::kRefuted        ? &refuted
+                        : h.status == HypothesisStatus::kInconclusive ? &undecided
+                                                                      : nullptr;
+    if (list != nullptr) *list += (list->empty() ? "" : ", ") + h.name;
+  }
+  std::string out = std::string("the derivation gives ") + VerdictName(derived) + " but it rests on";
+  if (!refuted.empty()) out += " REFUTED " + refuted + (undecided.empty() ? "" : " and on");
+  if (!undecided.empty()) out += " INCONCLUSIVE (undecided) " + undecided;
+  return out;
 }
 
 std::string HypothesisSummary(const std::vector<Hypothesis>& hypotheses) {
@@ -83,7 +101,9 @@ std::string VerdictReason(const Obligation& o) {
   std::string why = text.size() > word.size() ? text.substr(word.size() + 1) : "";
   if (o.details.contains("downgraded")) {
     for (const Hypothesis& h : o.hypotheses) {
-      if (h.status == HypothesisStatus::kRefuted) why += (why.empty() ? "" : "; ") + h.name + " REFUTED: " + h.evidence;
+      if (h.status == HypothesisStatus::kRefuted || h.status == HypothesisStatus::kInconclusive) {
+        why += (why.empty() ? "" : "; ") + h.name + " " + HypothesisStatusName(h.status) + ": " + h.evidence;
+      }
     }
     return why;
   }

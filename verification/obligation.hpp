@@ -20,10 +20,15 @@ namespace verification {
 enum class HypothesisStatus {
   kProved,   ///< shown by another obligation of the certificate (named in the evidence)
   kRefuted,  ///< shown false by the tool's own numbers (given in the evidence)
-  kAssumed,  ///< not checkable here; the verdict reads "PROVED given …"
+  /// decided neither way: the obligation that would decide it is not PROVED or REFUTED (the
+  /// evidence gives its numbers); a PROVED derivation resting on it is INCONCLUSIVE
+  kInconclusive,
+  /// not a question the tool can decide (kept for the plant model and the disturbance
+  /// class); the verdict reads "PROVED given …". No hypothesis of O4 is ASSUMED.
+  kAssumed,
 };
 
-/// "PROVED", "REFUTED" or "ASSUMED".
+/// "PROVED", "REFUTED", "INCONCLUSIVE" or "ASSUMED".
 const char* HypothesisStatusName(HypothesisStatus s);
 /// Inverse of HypothesisStatusName; throws std::invalid_argument for any other text.
 HypothesisStatus ParseHypothesisStatus(const std::string& text);
@@ -32,16 +37,21 @@ HypothesisStatus ParseHypothesisStatus(const std::string& text);
 struct Hypothesis {
   std::string name;       ///< "H_sat", "A_rho", "A_NN", "A0" or the id of a lemma's obligation
   std::string statement;  ///< what it says
-  HypothesisStatus status{HypothesisStatus::kAssumed};  ///< PROVED, REFUTED or ASSUMED
-  std::string evidence;   ///< PROVED: by which obligation; REFUTED: the numbers; ASSUMED: why
+  HypothesisStatus status{HypothesisStatus::kInconclusive};  ///< PROVED, REFUTED, INCONCLUSIVE, ASSUMED
+  /// PROVED: by which obligation; REFUTED: the numbers; INCONCLUSIVE: what is missing, in numbers
+  std::string evidence;
 };
 
-/// The verdict an obligation may state given its hypotheses: a PROVED derivation whose
-/// hypothesis is REFUTED is INCONCLUSIVE (the claim is not established); else `derived`.
+/// The verdict an obligation may state given its hypotheses: a PROVED derivation with a
+/// REFUTED or INCONCLUSIVE hypothesis is INCONCLUSIVE (the claim is not established); else
+/// `derived`.
 Verdict VerdictGiven(Verdict derived, const std::vector<Hypothesis>& hypotheses);
 /// The verdict in words: "PROVED given A_NN, A0" when PROVED rests on ASSUMED hypotheses,
 /// else the verdict's name.
 std::string VerdictText(Verdict verdict, const std::vector<Hypothesis>& hypotheses);
+/// details.downgraded of a derivation VerdictGiven turned into INCONCLUSIVE: "the derivation
+/// gives PROVED but it rests on REFUTED … and on INCONCLUSIVE …" (the hypotheses by name).
+std::string DowngradeNote(Verdict derived, const std::vector<Hypothesis>& hypotheses);
 /// One line per hypothesis: "name STATUS (evidence)", joined by "; ".
 std::string HypothesisSummary(const std::vector<Hypothesis>& hypotheses);
 

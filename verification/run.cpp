@@ -172,12 +172,9 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
       const Verdict derived = o.verdict;
       o.verdict = VerdictGiven(derived, o.hypotheses);
       o.hypothesis = HypothesisSummary(o.hypotheses);
-      if (o.verdict != derived) {
-        o.details["downgraded"] = std::string("the derivation gives ") + VerdictName(derived) +
-                                  " but a hypothesis it rests on is REFUTED";
-      }
+      if (o.verdict != derived) o.details["downgraded"] = DowngradeNote(derived, o.hypotheses);
     }
-    earlier[o.id] = {o.verdict, o.inputs};
+    earlier[o.id] = {o.verdict, o.inputs, o.margin};
     result.obligations.push_back(std::move(o));
   };
   for (int k = 0; k < count; ++k) {

@@ -151,7 +151,11 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   const nlohmann::json j = nlohmann::json::parse(test::ReadText(dir / "ok/tune.json"));
   CheckTypedRoundTrip(test::ReadText(dir / "ok/tune.json"));
   CHECK(j.at("solve").at("feasible").get<bool>());
-  CHECK(j.at("verify").at("certified_e_inf_m").is_number());
+  // O4's derivation holds, but A_NN and A0 are undecided there: its e_inf is conditional,
+  // never reported as certified.
+  CHECK(j.at("verify").at("conditional_e_inf_m").is_number());
+  CHECK(j.at("verify").at("certified_e_inf_m").is_null());
+  CHECK_THAT(ok.out, Catch::Matchers::Contains("certified e_inf none m (O4 is INCONCLUSIVE: its derivation gives e_inf"));
   CHECK(std::ifstream(dir / "ok/tuned.yaml").good());
   CHECK(std::ifstream(dir / "ok/certificate.json").good());
   test::WriteText(dir / "tiny.yaml", ReplaceFirst(KpOnlyText(), "tau_q: 1500", "tau_q: 20"));

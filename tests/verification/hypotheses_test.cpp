@@ -59,9 +59,11 @@ TEST_CASE("H_sat is PROVED only by three PROVED O3 channels of one variant", "[v
   CHECK(Derived(o4, e, "H_sat").status ==
         HypothesisStatus::kProved);
   e["O3.tau_q"].verdict = Verdict::kRefuted;
+  e["O3.tau_q"].margin = -1310.68;
   const Hypothesis h = Derived(o4, e, "H_sat");
-  CHECK(h.status == HypothesisStatus::kAssumed);
-  CHECK_THAT(h.evidence, Contains("O3.tau_q REFUTED") && Contains("unsaturated"));
+  // O3's bound is a sufficient condition: its failure leaves H_sat undecided, with the gap.
+  CHECK(h.status == HypothesisStatus::kInconclusive);
+  CHECK_THAT(h.evidence, Contains("O3.tau_q REFUTED by -1311") && Contains("unsaturated"));
   for (const char* ch : {"u", "q", "r"}) e[std::string("O3.joint_") + ch] = {Verdict::kProved, json::object()};
   const Hypothesis joint = Derived(o4, e, "H_sat");
   CHECK(joint.status == HypothesisStatus::kProved);
@@ -88,7 +90,7 @@ TEST_CASE("A_rho compares rho_M with the certified disturbance bound", "[verific
   CHECK(o4.inputs.at("disturbance_part_bound").get<double>() == Approx(35.87).epsilon(1e-3));
 }
 
-TEST_CASE("o3_proved.yaml: O4's derivation holds but A_rho is REFUTED, so O4 is not PROVED", "[verification][hypotheses]") {
+TEST_CASE("o3_proved.yaml: O4's derivation holds but A_rho is REFUTED or A_NN, A0 undecided, so O4 is not PROVED", "[verification][hypotheses]") {
   const Scenario sc = LoadScenarioFile(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/o3_proved.yaml");
   const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
   bool follower_seen = false;
@@ -106,15 +108,17 @@ TEST_CASE("o3_proved.yaml: O4's derivation holds but A_rho is REFUTED, so O4 is 
       CHECK(VerdictGiven(o4.verdict, hyps) == Verdict::kInconclusive);
     } else {
       CHECK(rho.status == HypothesisStatus::kProved);
-      CHECK(VerdictGiven(o4.verdict, hyps) == Verdict::kProved);
-      CHECK_THAT(VerdictText(Verdict::kProved, hyps), Contains("PROVED given") && Contains("A_NN") &&
-                                                         Contains("A0"));
+      // A_NN and A0 are not decided here (no O4.nn_budget among the earlier obligations, no
+      // invariant box of the internal states): the derivation is not a PROVED.
+      CHECK(VerdictGiven(o4.verdict, hyps) == Verdict::kInconclusive);
+      CHECK_THAT(DowngradeNote(o4.verdict, hyps), Contains("INCONCLUSIVE (undecided)") && Contains("A_NN") &&
+                                                      Contains("A0"));
     }
   }
   CHECK(follower_seen);
 }
 
-TEST_CASE("lemmas: PROVED by their obligation, REFUTED with it, ASSUMED when not proved or on another box", "[verification][hypotheses]") {
+TEST_CASE("lemmas: PROVED by their obligation, REFUTED with it, INCONCLUSIVE when not proved or on another box", "[verification][hypotheses]") {
   const Obligation& o4 = DefaultO4();
   EarlierObligations e = Lemmas(o4, "", Verdict::kProved);
   CHECK(Derived(o4, e, "O1.robust").status ==
@@ -125,20 +129,30 @@ TEST_CASE("lemmas: PROVED by their obligation, REFUTED with it, ASSUMED when not
   e.erase("O1.frobenius");
   CHECK_THAT(Derived(o4, e, "O1.frobenius").evidence,
              Contains("not in the certificate"));
+  CHECK(Derived(o4, e, "O1.frobenius").status == HypothesisStatus::kInconclusive);
   CHECK(Derived(o4, e, "O2.M_bounds").status == HypothesisStatus::kProved);
   e["O2.M_bounds"].verdict = Verdict::kInconclusive;
-  CHECK(Derived(o4, e, "O2.M_bounds").status == HypothesisStatus::kAssumed);
+  CHECK(Derived(o4, e, "O2.M_bounds").status == HypothesisStatus::kInconclusive);
+  // No hypothesis of O4 is ASSUMED: each is decided or INCONCLUSIVE with its numbers.
+  for (const Hypothesis& h : DeriveHypotheses(o4.recipe, o4.id, o4.inputs, o4.claims, e)) {
+    INFO(h.name);
+    CHECK(h.status != HypothesisStatus::kAssumed);
+  }
 }
 
-TEST_CASE("a REFUTED hypothesis downgrades PROVED, and ASSUMED ones are named", "[verification][hypotheses]") {
+TEST_CASE("a REFUTED or INCONCLUSIVE hypothesis downgrades PROVED, and ASSUMED ones are named", "[verification][hypotheses]") {
   std::vector<Hypothesis> h = {{"A", "", HypothesisStatus::kProved, "by X"},
                                {"B", "", HypothesisStatus::kAssumed, "why"},
                                {"C", "", HypothesisStatus::kAssumed, "why"}};
   CHECK(VerdictGiven(Verdict::kProved, h) == Verdict::kProved);
   CHECK(VerdictText(Verdict::kProved, h) == "PROVED given B, C");
   CHECK(VerdictText(Verdict::kInconclusive, h) == "INCONCLUSIVE");
+  h[0].status = HypothesisStatus::kInconclusive;
+  CHECK(VerdictGiven(Verdict::kProved, h) == Verdict::kInconclusive);
+  CHECK(DowngradeNote(Verdict::kProved, h) == "the derivation gives PROVED but it rests on INCONCLUSIVE (undecided) A");
   h[0].status = HypothesisStatus::kRefuted;
   CHECK(VerdictGiven(Verdict::kProved, h) == Verdict::kInconclusive);
+  CHECK(DowngradeNote(Verdict::kProved, h) == "the derivation gives PROVED but it rests on REFUTED A");
   CHECK(VerdictGiven(Verdict::kRefuted, h) == Verdict::kRefuted);
   CHECK(HypothesesFrom(HypothesesJson(h)).size() == 3);
   CHECK(HypothesesJson(HypothesesFrom(HypothesesJson(h))) == HypothesesJson(h));

@@ -24,7 +24,7 @@ TEST_CASE("verify writes a certificate that check-certificate accepts", "[verifi
     CHECK(verify.out.find(id) != std::string::npos);
   }
   // The table's reason column: the default's O4 is INCONCLUSIVE and says why on its row.
-  CHECK(verify.out.find("  reason (the ASSUMED hypotheses a PROVED rests on, or why not PROVED)") != std::string::npos);
+  CHECK(verify.out.find("  reason (why not PROVED: the hypotheses a PROVED derivation rests on that are not decided, or the obligation's own)") != std::string::npos);
   const std::size_t o4 = verify.out.find("\nO4.ultimate_bound ");
   REQUIRE(o4 != std::string::npos);
   const std::string o4_row = verify.out.substr(o4 + 1, verify.out.find('\n', o4 + 1) - o4 - 1);
