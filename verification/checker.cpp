@@ -304,7 +304,7 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
       problems.push_back("margin " + ob.at("margin").dump() + " but the re-check gives " + NumberJson(e.margin).dump());
     }
   }
-  (*earlier)[id] = {stored, ob.at("inputs")};
+  (*earlier)[id] = {stored, ob.at("inputs"), ob.at("claims")};
   for (const auto& p : problems) report->problems.push_back(id + ": " + p);
   if (problems.empty()) report->accepted.push_back(id);
 }

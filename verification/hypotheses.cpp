@@ -7,6 +7,7 @@
 
 #include "common/arb_interval.hpp"
 #include "common/interval.hpp"
+#include "verification/obligations_o8.hpp"
 #include "verification/results.hpp"
 
 namespace auvform {
@@ -106,6 +107,21 @@ Hypothesis DisturbanceHypothesis(const json& inputs) {
   return h;
 }
 
+/// A0 from O8 of the same group: its verdict, and when it is not proved O8's reason.
+Hypothesis AttitudeHypothesis(const std::string& suffix, const EarlierObligations& earlier) {
+  const std::string lemma = std::string(recipe::kO8InvariantBox) + suffix;
+  Hypothesis h = FromLemma("A0",
+                           "the closed loop stays in the attitude envelope |theta| <= theta_max with v, w "
+                           "bounded, so x-bar stays in the compact Omega_x (docs/theory.md §2, §5.1)",
+                           lemma, earlier);
+  const auto it = earlier.find(lemma);
+  if (h.status == HypothesisStatus::kAssumed && it != earlier.end() && it->second.claims.is_object()) {
+    const std::string why = O8Reason(it->second.inputs, it->second.claims);
+    if (!why.empty()) h.evidence += ": " + why;
+  }
+  return h;
+}
+
 std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, const json& claims,
                                      const EarlierObligations& earlier) {
   const std::string suffix = id.substr(std::string(recipe::kO4UltimateBound).size());
@@ -118,11 +134,7 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
                  "(docs/theory.md §5.1)",
                  HypothesisStatus::kAssumed,
                  "not checkable here (auvform lyapunov fits W on a run: sampled)"});
-  out.push_back({"A0",
-                 "the closed loop stays in the attitude envelope |theta| <= theta_max with v, w "
-                 "bounded, so x-bar stays in the compact Omega_x (docs/theory.md §2, §5.1)",
-                 HypothesisStatus::kAssumed,
-                 "not proved here (the simulator stops at theta_max; O5 measures it on a run)"});
+  out.push_back(AttitudeHypothesis(suffix, earlier));
   out.push_back(FromLemma("O1.robust", "|x| - x tanh(x/eps) <= 0.2785 eps (the constant in c)",
                           recipe::kO1Robust, earlier));
   out.push_back(FromLemma("O1.frobenius", "the Frobenius-norm inequality of the leakage terms",

@@ -20,6 +20,7 @@ namespace verification {
 struct EarlierObligation {
   Verdict verdict{Verdict::kInconclusive};  ///< its (re-checked) verdict
   nlohmann::json inputs;                    ///< its inputs
+  nlohmann::json claims;                    ///< its claims (O8's blocking face for A0's evidence)
 };
 
 /// Earlier obligations by id.
@@ -33,7 +34,8 @@ using EarlierObligations = std::map<std::string, EarlierObligation>;
 ///    part of F (inputs "rho_max", "disturbance_part_bound"): PROVED or REFUTED with the
 ///    margin;
 ///  * A_NN — ideal weights within W_M, V_M with ε_N + |ω| ≤ ρ_M − d̄_F on Ω_x: ASSUMED;
-///  * A0 — the closed loop stays in the attitude envelope with v, w bounded: ASSUMED;
+///  * A0 — the closed loop stays in the attitude envelope with v, w bounded: PROVED by
+///    O8.invariant_box of its group, REFUTED when O8 is, else ASSUMED with O8's reason;
 ///  * the lemmas it uses — O1.robust, O1.frobenius, O1.sector_e/r of its group on the box
 ///    of its level set, O2.M_bounds of its group — PROVED by those obligations, REFUTED when
 ///    one is REFUTED, ASSUMED (with the reason) otherwise.

@@ -155,8 +155,10 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
       group->params = fleet[i].params;
       group->limits = fleet[i].limits;
       group->disturbance_bound = fleet[i].disturbance.bound;
+      group->reference = formation.reference;
     }
     group->vehicles.push_back(static_cast<int>(i));
+    AddInternalInputs(fleet, formation, static_cast<int>(i), group->params, &group->internal);
     group->e0_max = group->e0_max.cwiseMax(initial[i].e.cwiseAbs());
     group->r0_max = group->r0_max.cwiseMax(initial[i].r.cwiseAbs());
     group->v_e0_max = std::max(group->v_e0_max, initial[i].v_e);

@@ -12,6 +12,7 @@
 #include "common/arb_interval.hpp"
 #include "controller/formation_config.hpp"
 #include "model/fleet.hpp"
+#include "verification/obligations_o8.hpp"
 
 namespace auvform {
 namespace verification {
@@ -38,6 +39,10 @@ struct VehicleGroup {
   /// "leader" when every member tracks the reference, else "follower" (its leader's
   /// disturbances enter its F too) — the source of f_dist_bound, for the certificate
   std::string f_dist_bound_source;
+  /// The leader's reference (O8 bounds its speed, climb and heading rate).
+  ReferenceConfig reference;
+  /// The members' initial internal states and roles, for O8 (verification/obligations_o8.hpp).
+  InternalGroupInputs internal;
 };
 
 /// Everything the obligations O1–O4, O7 read from a scenario (docs/theory.md §6).

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "verification/obligations_o8.hpp"
+
 namespace auvform {
 namespace verification {
 
@@ -19,6 +21,7 @@ std::vector<std::pair<std::string, Recipe>> BuildTable() {
   AddO3Recipes(&table);
   AddO4Recipes(&table);
   AddO7Recipes(&table);
+  AddO8Recipes(&table);
   return table;
 }
 

@@ -9,6 +9,7 @@
 #include "common/interrupt.hpp"
 #include "verification/hypotheses.hpp"
 #include "verification/obligations.hpp"
+#include "verification/obligations_o8.hpp"
 #include "verification/results.hpp"
 
 namespace auvform {
@@ -65,6 +66,7 @@ std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
     // O4 is formula-only: its derived verdict picks the sector box, as in RunAllObligations.
     Obligation o4 = RunO4(group, box_free || joint_free);
     add(DescribeO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group)));
+    out.push_back(DescribeO8(in, group, o4));  // before O4: its A0 is O8's verdict
     out.push_back(std::move(o4));
     add(DescribeO7(group));
   }
@@ -96,6 +98,8 @@ std::vector<Obligation> RunGroup(const VerificationInputs& in, const VehicleGrou
   // O4's lemmas run first: the sector bounds on the box of its level set, then O4 itself
   // with the verdicts of O1, O2, O3 as its hypotheses.
   for (auto& o : RunO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group), bnb)) out.push_back(std::move(o));
+  // O8 on O4's level box, before O4: O4's hypothesis A0 is O8's verdict.
+  out.push_back(RunO8(in, group, o4, bnb));
   out.push_back(std::move(o4));
   for (auto& o : RunO7(group, bnb)) out.push_back(std::move(o));
   return out;
@@ -118,7 +122,7 @@ std::vector<Obligation> RunTask(const VerificationInputs& in, const BnbOptions& 
   // Progress when there are several groups (30 take the whole budget), and a line a caller
   // can wait for: after it, this group's searches are running.
   if (in.groups.size() > 1) {
-    std::fprintf(stderr, "auvform verify: vehicle group %d/%zu (%s): O2, O3, O1 sectors, O4, O7\n", k,
+    std::fprintf(stderr, "auvform verify: vehicle group %d/%zu (%s): O2, O3, O1 sectors, O8, O4, O7\n", k,
                  in.groups.size(), GroupName(group).c_str());
   }
   return RunGroup(in, group, bnb);
@@ -175,7 +179,7 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
                                   " but a hypothesis it rests on is REFUTED";
       }
     }
-    earlier[o.id] = {o.verdict, o.inputs};
+    earlier[o.id] = {o.verdict, o.inputs, o.claims};
     result.obligations.push_back(std::move(o));
   };
   for (int k = 0; k < count; ++k) {

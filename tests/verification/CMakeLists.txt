@@ -1,10 +1,10 @@
-# Interval verification of O1–O4, O7 and certificate.json (docs/theory.md §6):
+# Interval verification of O1–O4, O7, O8 and certificate.json (docs/theory.md §6):
 # branch and bound, interval additions, attitude facts, the obligations, the follower
 # disturbance bound, the certificate and its checker, typed results, and the CLI.
 auvform_add_test(verification_tests
   SOURCES branch_and_bound_test.cpp interval_additions_test.cpp attitude_test.cpp
           obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp certificate_input_test.cpp results_test.cpp
-          hypotheses_test.cpp arb_checker_test.cpp
+          hypotheses_test.cpp arb_checker_test.cpp o8_test.cpp
           verify_cli_test.cpp task_map_test.cpp refutation_test.cpp libm_fault.cpp
   LIBS auvform_verification auvform_run ${CMAKE_DL_LIBS})
 add_dependencies(verification_tests auvform)

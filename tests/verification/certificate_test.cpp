@@ -172,7 +172,7 @@ TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gi
         entry["hypothesis"] = HypothesisSummary(hyps);
         entry["verdict_text"] = VerdictText(ParseVerdict(entry.at("verdict")), hyps);
       }
-      earlier[entry.at("id")] = {ParseVerdict(entry.at("verdict")), entry.at("inputs")};
+      earlier[entry.at("id")] = {ParseVerdict(entry.at("verdict")), entry.at("inputs"), entry.at("claims")};
     }
     const CheckReport unbound = CheckCertificate(cert);
     INFO("unbound: " << json(unbound.problems).dump());

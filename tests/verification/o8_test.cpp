@@ -1,0 +1,199 @@
+/// @file
+/// O8 (docs/theory.md §6.10): the internal-dynamics field against the plant's own derivative,
+/// the face check (a box with an outward face is not PROVED and names that face), a mild case
+/// that is PROVED, the default scenario's O8 and A0, and the checker's view of forged claims.
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "model/auv_dynamics.hpp"
+#include "verification/certificate.hpp"
+#include "verification/hypotheses.hpp"
+#include "verification/internal_dynamics.hpp"
+#include "verification/obligations_o8.hpp"
+#include "verification/results.hpp"
+#include "tests/verification/verification_fixtures.hpp"
+
+namespace auvform {
+namespace verification {
+namespace o8_test_file {
+
+using nlohmann::json;
+using Catch::Matchers::Contains;
+
+TEST_CASE("the internal field is the plant's derivative when u, q, r follow from g", "[verification][o8]") {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  AuvParams<double> p;
+  p.d22q = 12.0;
+  p.d33q = 7.0;
+  const double L = 1.3;
+  for (int trial = 0; trial < 200; ++trial) {
+    PlantState<double> s;
+    for (int k = 0; k < kPlantSize; ++k) s[k] = 2.0 * unit(rng);
+    s[plant::kTheta] = 1.2 * unit(rng);
+    s[plant::kPsi] = 3.0 * unit(rng);
+    const double chi = 3.0 * unit(rng), chi_dot = 0.2 * unit(rng);
+    DisturbanceVec<double> tau_w;
+    for (int k = 0; k < 5; ++k) tau_w[k] = 10.0 * unit(rng);
+    const Torque<double> tau(50.0 * unit(rng), 20.0 * unit(rng), 20.0 * unit(rng));
+    const PlantState<double> ds = CalcPlantDerivative(p, s, tau, tau_w);
+    // ζ̇ in the earth frame, then in the path frame of heading χ.
+    const Vec3<double> zeta_dot = CalcOutputVelocity(CalcRotationT1(s[plant::kTheta], s[plant::kPsi]), s, L);
+    const Vec3<double> path = CalcRotationT1(0.0, chi).transpose() * zeta_dot;
+    const InternalState<double> x{s[plant::kTheta], s[plant::kPsi] - chi, s[plant::kV], s[plant::kW]};
+    const InternalState<double> f =
+        CalcInternalDerivative(p, L, x, InternalDrive<double>{path[0], path[1], path[2], chi_dot, tau_w[1], tau_w[2]});
+    INFO("trial " << trial);
+    CHECK(f[internal::kTheta] == Approx(ds[plant::kTheta]).margin(1e-9));
+    CHECK(f[internal::kBeta] == Approx(ds[plant::kPsi] - chi_dot).margin(1e-9));
+    CHECK(f[internal::kV] == Approx(ds[plant::kV]).margin(1e-9));
+    CHECK(f[internal::kW] == Approx(ds[plant::kW]).margin(1e-9));
+    // The interval field encloses the double one.
+    const AuvParams<Interval> pi = p.Cast<Interval>();
+    const InternalState<Interval> xi{Interval(x[0]), Interval(x[1]), Interval(x[2]), Interval(x[3])};
+    const InternalState<Interval> fi = CalcInternalDerivative(
+        pi, Interval(L), xi,
+        InternalDrive<Interval>{Interval(path[0]), Interval(path[1]), Interval(path[2]), Interval(chi_dot),
+                                Interval(tau_w[1]), Interval(tau_w[2])});
+    for (std::size_t k = 0; k < 4; ++k) CHECK((fi[k].lower() <= f[k] && f[k] <= fi[k].upper()));
+  }
+}
+
+/// A mild case: a straight line at 1 m/s, strong sway and heave damping (1000 kg/s), a tight
+/// O4 level box (ē = r̄ = 0.02, so |ė_k| ≤ 0.028 m/s) and small disturbances (1 N). The
+/// output point then moves forward at 0.96..1.04 m/s, and the first-order condition for a
+/// box, d > 2 m11 U / L (docs/theory.md §6.10), holds with room: 1000 > 2 · 215 · 1.04 = 447.
+O8Inputs MildInputs() {
+  O8Inputs in;
+  in.L = 1.0;
+  in.m11 = 215;
+  in.m22 = 265;
+  in.m33 = 265;
+  in.d22 = 1000;
+  in.d33 = 1000;
+  in.d_bar_v = 1.0;
+  in.d_bar_w = 1.0;
+  in.theta_max = 1.4;
+  in.reference = "line";
+  in.reference_numbers = {1.0, 0.0, 0.0};
+  in.lambda = {0.4, 0.4, 0.4};
+  in.e_bar = 0.02;
+  in.r_bar = 0.02;
+  in.initial = {{0.0, 0.0, 0.0, 0.0}};
+  return in;
+}
+
+Obligation O8Of(const O8Inputs& in) {
+  Obligation o;
+  o.id = recipe::kO8InvariantBox;
+  o.recipe = recipe::kO8InvariantBox;
+  o.inputs = in.ToJson();
+  return o;
+}
+
+BnbOptions TestOptions() {
+  BnbOptions opt;
+  opt.max_boxes = 20'000;
+  opt.threads = 1;
+  return opt;
+}
+
+/// O8 of the mild case, searched once.
+const Obligation& MildO8() {
+  static const Obligation o = [] {
+    Obligation out = O8Of(MildInputs());
+    SearchO8(TestOptions(), &out);
+    return out;
+  }();
+  return o;
+}
+
+TEST_CASE("O8 proves an invariant box on the mild case, and the checker accepts it", "[verification][o8]") {
+  const Obligation& o = MildO8();
+  INFO(o.details.dump());
+  REQUIRE(o.verdict == Verdict::kProved);
+  CHECK(o.margin > 0.0);
+  const O8Claims c = O8Claims::FromJson(o.claims);
+  CHECK(c.initial_inside);
+  CHECK(c.theta_inside);
+  CHECK_FALSE(c.blocking);
+  CHECK(c.faces.size() == 8);
+  VerifyResult result;
+  result.obligations.push_back(o);
+  json cert = MakeCertificate(result, {"mild", "0", "test", UtcTimestamp(), ""});
+  const CheckReport report = CheckCertificate(cert);
+  INFO(json(report.problems).dump());
+  CHECK(report.Accepted());
+  SECTION("a forged box is rejected") {
+    cert["obligations"][0]["claims"]["box"][2][1] = 5.0;
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+  SECTION("a forged face is rejected") {
+    cert["obligations"][0]["claims"]["faces"][3]["inward"] = false;
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+  SECTION("a box not holding the initial set is not PROVED") {
+    cert["obligations"][0]["claims"]["initial_inside"] = false;
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+}
+
+TEST_CASE("a box with an outward face is not PROVED and names that face", "[verification][o8]") {
+  // The mild case's proved box with its v side cut to its lowest tenth: the disturbance and
+  // the turn push v above that new upper face somewhere on it, so the field points outward
+  // there, while the other faces (theta and w do not see v; beta's see a narrower v range)
+  // stay inward.
+  REQUIRE(MildO8().verdict == Verdict::kProved);
+  std::array<std::array<double, 2>, 4> box = O8Claims::FromJson(MildO8().claims).box;
+  box[2][1] = box[2][0] + 0.1 * (box[2][1] - box[2][0]);
+  Obligation o = O8Of(MildInputs());
+  CheckO8Box(box, TestOptions(), &o);
+  CHECK(o.verdict != Verdict::kProved);
+  const O8Claims c = O8Claims::FromJson(o.claims);
+  REQUIRE(c.blocking);
+  CHECK(c.blocking->face == "v_hi");
+  CHECK(c.blocking->confirmed);
+  CHECK(c.blocking->field > 0.0);  // outward on an upper face
+  CHECK(c.blocking->point[2] == box[2][1]);
+  CHECK(o.margin < 0.0);
+  VerifyResult result;
+  result.obligations.push_back(o);
+  json cert = MakeCertificate(result, {"outward", "0", "test", UtcTimestamp(), ""});
+  CHECK(CheckCertificate(cert).Accepted());
+  SECTION("a forged PROVED is rejected") {
+    cert["obligations"][0]["verdict"] = "PROVED";
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+  SECTION("a forged blocking point is rejected") {
+    cert["obligations"][0]["claims"]["blocking"]["point"][0] = box[0][1] + 1.0;
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+}
+
+TEST_CASE("O8 on the default scenario is not PROVED, and O4's A0 says why", "[verification][o8]") {
+  const json& cert = fixtures::DefaultCertificate();
+  const json* o8 = nullptr;
+  const json* o4 = nullptr;
+  for (const json& ob : cert.at("obligations")) {
+    if (ob.at("id") == recipe::kO8InvariantBox) o8 = &ob;
+    if (ob.at("id") == recipe::kO4UltimateBound) o4 = &ob;
+    if (ob.at("id") == recipe::kO4UltimateBound) CHECK(o8 != nullptr);  // O8 comes first
+  }
+  REQUIRE(o8 != nullptr);
+  REQUIRE(o4 != nullptr);
+  CHECK(o8->at("verdict") == "INCONCLUSIVE");
+  const std::string reason = O8Reason(o8->at("inputs"), o8->at("claims"));
+  CHECK_FALSE(reason.empty());
+  for (const json& h : o4->at("hypotheses")) {
+    if (h.at("name") != "A0") continue;
+    CHECK(h.at("status") == "ASSUMED");
+    CHECK_THAT(h.at("evidence").get<std::string>(), Contains("O8.invariant_box") && Contains(reason));
+  }
+}
+
+}  // namespace o8_test_file
+}  // namespace verification
+}  // namespace auvform
