@@ -185,36 +185,37 @@ std::array<I, 6> DriveRanges(const O8Inputs& in) {
     for (int k = 0; k < 3; ++k) e_dot[k] = r_bar + Lift<I>(in.lambda[k]) * tanh(e_bar);
   }
   const I rho = sqrt(square(e_dot[0]) + square(e_dot[1]));
-  return {speed + sym * rho, sym * rho, climb + sym * e_dot[2], rate, sym * Lift<I>(in.d_bar_v),
-          sym * Lift<I>(in.d_bar_w)};
+  // c ± radius (c itself for a zero radius: outward rounding would widen 0 · [−1, 1]).
+  auto spread = [&sym](const I& c, const I& radius) { return radius.upper() == 0.0 ? c : c + sym * radius; };
+  return {spread(speed, rho), spread(I(0.0), rho), spread(climb, e_dot[2]), rate,
+          spread(I(0.0), Lift<I>(in.d_bar_v)), spread(I(0.0), Lift<I>(in.d_bar_w))};
 }
 
-/// The masses and damping that enter θ̇, β̇, v̇, ẇ, enclosed; the surge, pitch and yaw
-/// coefficients do not enter them (m55 = m66 = 1 only keeps their unused rows finite).
+/// The masses and damping that enter θ̇, β̇, v̇, ẇ, each through `lift`; the surge, pitch and
+/// yaw coefficients do not enter them (m55 = m66 = 1 only keeps their unused rows finite).
+template <class T, class LiftFn>
+AuvParams<T> ParamsWith(const O8Inputs& in, LiftFn lift) {
+  AuvParams<T> p = AuvParams<double>{}.Cast<T>();
+  p.m11 = lift(in.m11);
+  p.m22 = lift(in.m22);
+  p.m33 = lift(in.m33);
+  p.d22 = lift(in.d22);
+  p.d33 = lift(in.d33);
+  p.d22q = lift(in.d22q);
+  p.d33q = lift(in.d33q);
+  p.m55 = p.m66 = T(1.0);
+  return p;
+}
+
+/// Enclosed as decimal and binary, in arithmetic I.
 template <class I>
 AuvParams<I> ParamsOf(const O8Inputs& in) {
-  AuvParams<I> p = AuvParams<double>{}.Cast<I>();
-  p.m11 = Lift<I>(in.m11);
-  p.m22 = Lift<I>(in.m22);
-  p.m33 = Lift<I>(in.m33);
-  p.d22 = Lift<I>(in.d22);
-  p.d33 = Lift<I>(in.d33);
-  p.d22q = Lift<I>(in.d22q);
-  p.d33q = Lift<I>(in.d33q);
-  p.m55 = p.m66 = I(1.0);
-  return p;
+  return ParamsWith<I>(in, [](double x) { return Lift<I>(x); });
 }
 
+/// The same numbers in double (the point slack, the equilibrium and the blocking value).
 AuvParams<double> ParamsOfDouble(const O8Inputs& in) {
-  AuvParams<double> p;
-  p.m11 = in.m11;
-  p.m22 = in.m22;
-  p.m33 = in.m33;
-  p.d22 = in.d22;
-  p.d33 = in.d33;
-  p.d22q = in.d22q;
-  p.d33q = in.d33q;
-  return p;
+  return ParamsWith<double>(in, [](double x) { return x; });
 }
 
 /// Field component k at a 10-D point or box (θ, β, v, w, along, across, down, χ̇_d, τ_wv, τ_ww).

@@ -141,14 +141,19 @@ TEST_CASE("O8 proves an invariant box on the mild case, and the checker accepts 
   }
 }
 
-TEST_CASE("a box with an outward face is not PROVED and names that face", "[verification][o8]") {
-  // The mild case's proved box with its v side cut to its lowest tenth: the disturbance and
-  // the turn push v above that new upper face somewhere on it, so the field points outward
-  // there, while the other faces (theta and w do not see v; beta's see a narrower v range)
-  // stay inward.
-  REQUIRE(MildO8().verdict == Verdict::kProved);
+/// The mild case's proved box with its v side cut to its lowest tenth: the disturbance and
+/// the coupling push v above that new upper face somewhere on it, so the field points outward
+/// there, while the other faces (theta's and w's do not see v; beta's see a narrower v range)
+/// stay inward.
+std::array<std::array<double, 2>, 4> BlockedBox() {
   std::array<std::array<double, 2>, 4> box = O8Claims::FromJson(MildO8().claims).box;
   box[2][1] = box[2][0] + 0.1 * (box[2][1] - box[2][0]);
+  return box;
+}
+
+TEST_CASE("a box with an outward face is not PROVED and names that face", "[verification][o8]") {
+  REQUIRE(MildO8().verdict == Verdict::kProved);
+  const std::array<std::array<double, 2>, 4> box = BlockedBox();
   Obligation o = O8Of(MildInputs());
   CheckO8Box(box, TestOptions(), &o);
   CHECK(o.verdict != Verdict::kProved);
@@ -192,6 +197,37 @@ TEST_CASE("O8 on the default scenario is not PROVED, and O4's A0 says why", "[ve
     CHECK(h.at("status") == "ASSUMED");
     CHECK_THAT(h.at("evidence").get<std::string>(), Contains("O8.invariant_box") && Contains(reason));
   }
+}
+
+TEST_CASE("O4's A0 is PROVED by a PROVED O8 of its group and carries an INCONCLUSIVE O8's reason",
+          "[verification][o8]") {
+  const json& cert = fixtures::DefaultCertificate();
+  const json* o4 = nullptr;
+  for (const json& ob : cert.at("obligations")) {
+    if (ob.at("id") == recipe::kO4UltimateBound) o4 = &ob;
+  }
+  REQUIRE(o4 != nullptr);
+  auto a0 = [&](const EarlierObligations& earlier) {
+    for (const Hypothesis& h : DeriveHypotheses(o4->at("recipe"), o4->at("id"), o4->at("inputs"), o4->at("claims"),
+                                                earlier)) {
+      if (h.name == "A0") return h;
+    }
+    FAIL("no A0");
+    return Hypothesis{};
+  };
+  const Obligation& mild = MildO8();
+  EarlierObligations earlier;
+  earlier[recipe::kO8InvariantBox] = {Verdict::kProved, mild.inputs, mild.claims};
+  CHECK(a0(earlier).status == HypothesisStatus::kProved);
+  CHECK(a0(earlier).evidence == "by O8.invariant_box");
+  earlier[recipe::kO8InvariantBox] = {Verdict::kRefuted, mild.inputs, mild.claims};
+  CHECK(a0(earlier).status == HypothesisStatus::kRefuted);
+  Obligation blocked = O8Of(MildInputs());
+  CheckO8Box(BlockedBox(), TestOptions(), &blocked);
+  earlier[recipe::kO8InvariantBox] = {blocked.verdict, blocked.inputs, blocked.claims};
+  CHECK(a0(earlier).status == HypothesisStatus::kAssumed);
+  CHECK_THAT(a0(earlier).evidence, Contains("blocking face v_hi"));
+  CHECK(a0(EarlierObligations{}).status == HypothesisStatus::kAssumed);
 }
 
 }  // namespace o8_test_file
