@@ -305,10 +305,13 @@ bool ThetaInside(const O8Inputs& in, const Box4& box) {
   return -t <= box[0][0] && box[0][1] <= t;
 }
 
+/// Whether every initial state lies in the box with room 10⁻¹²(1 + |x|) on each side: β(0)
+/// is ψ(0) − χ_r(0) rounded, so a state on a face would not certainly be inside.
 bool InitialInside(const O8Inputs& in, const Box4& box) {
   for (const auto& x : in.initial) {
     for (std::size_t k = 0; k < 4; ++k) {
-      if (!(box[k][0] <= x[k] && x[k] <= box[k][1])) return false;
+      const double room = 1e-12 * (1.0 + std::fabs(x[k]));
+      if (!(box[k][0] <= x[k] - room && x[k] + room <= box[k][1])) return false;
     }
   }
   return true;
