@@ -172,6 +172,7 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
       group->f_dist_bound_source = follower ? "follower" : "leader";
     }
   }
+  FinishInternalInputs(&in);
   if (in.groups.size() > 1) {
     for (auto& g : in.groups) {
       for (int v : g.vehicles) {

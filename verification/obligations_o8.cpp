@@ -70,7 +70,8 @@ json O8Inputs::ToJson() const {
           {"reference_numbers", Numbers({reference_numbers.begin(), reference_numbers.end()})},
           {"lambda", Numbers({lambda.begin(), lambda.end()})},
           {"e_bar", e_bar ? NumberJson(*e_bar) : json()}, {"r_bar", r_bar ? NumberJson(*r_bar) : json()},
-          {"initial", init}, {"followers", followers}, {"damping_differs", damping_differs}};
+          {"initial", init}, {"followers", followers}, {"follower_depth", follower_depth},
+          {"damping_differs", damping_differs}};
 }
 
 O8Inputs O8Inputs::FromJson(const json& j) {
@@ -88,6 +89,7 @@ O8Inputs O8Inputs::FromJson(const json& j) {
   if (!j.at("r_bar").is_null()) in.r_bar = NumberFrom(j.at("r_bar"));
   for (const json& x : j.at("initial")) in.initial.push_back(FixedFrom<4>(x));
   in.followers = j.at("followers").get<int>();
+  in.follower_depth = j.at("follower_depth").get<int>();
   in.damping_differs = j.at("damping_differs").get<bool>();
   return in;
 }
@@ -133,22 +135,54 @@ void AddInternalInputs(const Fleet& fleet, const FormationConfig& formation, int
   if (p.d22 != params.d22 || p.d33 != params.d33 || p.d22q != params.d22q || p.d33q != params.d33q) {
     group->damping_differs = true;
   }
-  if (formation.vehicles.at(iu).leader >= 0) {
-    ++group->followers;
-    return;
-  }
   const PlantState<double>& x = fleet[iu].initial;
   const Eigen::Vector3d vel = EvalReference(formation.reference, 0.0).velocity;
   const double chi = std::hypot(vel[0], vel[1]) > 0.0 ? std::atan2(vel[1], vel[0]) : 0.0;
   const double beta = std::remainder(x[plant::kPsi] - chi, 2.0 * kPi);
-  group->initial.push_back({x[plant::kTheta], beta, x[plant::kV], x[plant::kW]});
+  const std::array<double, 4> initial{x[plant::kTheta], beta, x[plant::kV], x[plant::kW]};
+  if (formation.vehicles.at(iu).leader < 0) {
+    group->initial.push_back(initial);
+    return;
+  }
+  FollowerChain chain;
+  chain.initial = initial;
+  for (int k = i; formation.vehicles.at(static_cast<std::size_t>(k)).leader >= 0;
+       k = formation.vehicles[static_cast<std::size_t>(k)].leader) {
+    chain.rotating = chain.rotating || formation.vehicles[static_cast<std::size_t>(k)].rotating_offset;
+    chain.leaders.push_back(formation.vehicles[static_cast<std::size_t>(k)].leader);
+    if (chain.leaders.size() > formation.vehicles.size()) {  // a cycle (the loader refuses them)
+      chain.rotating = true;
+      break;
+    }
+  }
+  group->chains.push_back(std::move(chain));
+}
+
+void FinishInternalInputs(VerificationInputs* in) {
+  for (VehicleGroup& g : in->groups) {
+    for (const FollowerChain& chain : g.internal.chains) {
+      bool inside = !chain.rotating;
+      for (int j : chain.leaders) {
+        inside = inside && std::find(g.vehicles.begin(), g.vehicles.end(), j) != g.vehicles.end();
+      }
+      if (!inside) {
+        ++g.internal.followers;
+        continue;
+      }
+      g.internal.initial.push_back(chain.initial);
+      g.internal.follower_depth = std::max(g.internal.follower_depth, static_cast<int>(chain.leaders.size()));
+    }
+  }
 }
 
 std::string O8NotCheckedReason(const O8Inputs& in) {
   if (in.reference == "waypoints") {
     return "waypoint reference: it starts at rest and turns at its corners, so its heading rate is not bounded here";
   }
-  if (in.initial.empty()) return "follower: the target velocity is the leader's, not bounded here";
+  if (in.initial.empty()) {
+    return "follower: the target velocity is the leader's (in another group, or with a rotating offset), "
+           "not bounded here";
+  }
   if (in.damping_differs) return "the group's vehicles differ in sway or heave damping";
   if (!(in.theta_max < kPi / 2)) return "theta_max >= pi/2: psi_dot = r / cos(theta) is singular in the envelope";
   return "";
@@ -178,13 +212,15 @@ std::array<I, 6> DriveRanges(const O8Inputs& in) {
     climb = Lift<I>(n[2]);
     rate = I(0.0);
   }
-  // Without O4's level box the box is checked for perfect tracking (e_dot = 0) only.
+  // Without O4's level box the box is checked for perfect tracking (e_dot = 0) only. A
+  // follower k links from the reference sees the k leaders' e_dot too.
   std::array<I, 3> e_dot{I(0.0), I(0.0), I(0.0)};
+  I rho(0.0);
   if (in.e_bar && in.r_bar) {
-    const I e_bar(*in.e_bar), r_bar(*in.r_bar);
-    for (int k = 0; k < 3; ++k) e_dot[k] = r_bar + Lift<I>(in.lambda[k]) * tanh(e_bar);
+    const I e_bar(*in.e_bar), r_bar(*in.r_bar), links(static_cast<double>(1 + in.follower_depth));
+    for (int k = 0; k < 3; ++k) e_dot[k] = links * (r_bar + Lift<I>(in.lambda[k]) * tanh(e_bar));
+    rho = sqrt(square(e_dot[0]) + square(e_dot[1]));
   }
-  const I rho = sqrt(square(e_dot[0]) + square(e_dot[1]));
   // c ± radius (c itself for a zero radius: outward rounding would widen 0 · [−1, 1]).
   auto spread = [&sym](const I& c, const I& radius) { return radius.upper() == 0.0 ? c : c + sym * radius; };
   return {spread(speed, rho), spread(I(0.0), rho), spread(climb, e_dot[2]), rate,
@@ -591,6 +627,7 @@ Obligation DescribeO8(const VerificationInputs& vin, const VehicleGroup& group, 
   }
   in.initial = group.internal.initial;
   in.followers = group.internal.followers;
+  in.follower_depth = group.internal.follower_depth;
   in.damping_differs = group.internal.damping_differs;
   o.inputs = in.ToJson();
   return o;
@@ -619,8 +656,9 @@ std::string NotProvedText(const O8Inputs& in, const O8Claims& c) {
   if (!c.initial_inside) return "the box does not hold the initial internal states";
   if (!c.theta_inside) return "the box leaves |theta| <= theta_max";
   if (in.followers > 0) {
-    return "the box is invariant for the vehicles on the reference; follower: the target velocity is the "
-           "leader's, not bounded here";
+    return "the box is invariant for the members it covers; " + std::to_string(in.followers) +
+           " follower(s) not covered: the target velocity is a leader's in another group, or with a "
+           "rotating offset, not bounded here";
   }
   return "";
 }

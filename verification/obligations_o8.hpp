@@ -28,19 +28,36 @@ namespace recipe {
 inline constexpr const char kO8InvariantBox[] = "O8.invariant_box";  ///< O8
 }  // namespace recipe
 
+/// A follower of a group: its chain of leaders up to the one on the reference.
+struct FollowerChain {
+  std::vector<int> leaders;            ///< j, j's leader, ..., the vehicle on the reference
+  /// An offset on the chain rotates with its leader's yaw (or the chain is a cycle): not covered.
+  bool rotating{false};
+  std::array<double, 4> initial{};     ///< its initial (θ, β, v, w), β against χ_r(0)
+};
+
 /// What a vehicle group gives O8 besides its gains and masses (filled vehicle by vehicle
-/// by AddInternalInputs).
+/// by AddInternalInputs, then FinishInternalInputs).
 struct InternalGroupInputs {
-  /// The initial internal states (θ, β, v, w) of the group's vehicles on the reference,
-  /// β = ψ(0) − χ_r(0) wrapped to [−π, π] [rad, rad, m/s, m/s].
+  /// The initial internal states (θ, β, v, w) of the members O8 covers: those on the
+  /// reference and the covered followers, β = ψ(0) − χ_r(0) wrapped to [−π, π].
   std::vector<std::array<double, 4>> initial;
-  int followers{0};             ///< members that follow another vehicle
+  /// Followers not covered: a rotating offset on the chain, or a leader in another group.
+  int followers{0};
+  /// The longest covered chain: a follower k links from the reference with earth-frame
+  /// offsets has ζ̇_d = ζ̇_r + the k leaders' ė, so ė's bound counts k + 1 times.
+  int follower_depth{0};
   bool damping_differs{false};  ///< a member's sway/heave damping differs from the first's
+  std::vector<FollowerChain> chains;  ///< the followers, resolved by FinishInternalInputs
 };
 
 /// Adds vehicle i of the fleet to `group` (whose masses and damping are `params`).
 void AddInternalInputs(const Fleet& fleet, const FormationConfig& formation, int i,
                        const AuvParams<double>& params, InternalGroupInputs* group);
+
+/// Once every vehicle is grouped: a follower is covered when its whole chain of leaders is in
+/// its own group (one O4 level box bounds every ė on it) and no offset on it rotates.
+void FinishInternalInputs(VerificationInputs* in);
 
 /// Everything O8's predicates and its verdict depend on.
 struct O8Inputs {
@@ -57,6 +74,7 @@ struct O8Inputs {
   std::optional<double> e_bar, r_bar;
   std::vector<std::array<double, 4>> initial;    ///< InternalGroupInputs::initial
   int followers{0};                              ///< InternalGroupInputs::followers
+  int follower_depth{0};                         ///< InternalGroupInputs::follower_depth
   bool damping_differs{false};                   ///< InternalGroupInputs::damping_differs
   nlohmann::json ToJson() const;                 ///< its JSON form
   static O8Inputs FromJson(const nlohmann::json& j);  ///< inverse of ToJson; throws on a bad field

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <random>
 
+#include "verification/inputs.hpp"
+
 #include "model/auv_dynamics.hpp"
 #include "verification/certificate.hpp"
 #include "verification/hypotheses.hpp"
@@ -176,6 +178,35 @@ TEST_CASE("a box with an outward face is not PROVED and names that face", "[veri
     cert["obligations"][0]["claims"]["blocking"]["point"][0] = box[0][1] + 1.0;
     CHECK_FALSE(CheckCertificate(cert).Accepted());
   }
+}
+
+TEST_CASE("followers linked to the reference inside their group are covered, with e_dot counted per link",
+          "[verification][o8]") {
+  // The default: one group, the leader on the reference and three followers of it with
+  // earth-frame offsets.
+  const VehicleGroup& g = fixtures::DefaultInputs().groups.at(0);
+  CHECK(g.internal.followers == 0);
+  CHECK(g.internal.follower_depth == 1);
+  REQUIRE(g.internal.initial.size() == 4);
+  // follower3 starts at psi = -0.5 rad, the reference heads along +y at t = 0.
+  CHECK(g.internal.initial[3][1] == Approx(-0.5 - M_PI / 2));
+  // With e_dot bounded, one link doubles its range in the drive.
+  O8Inputs one = MildInputs(), two = MildInputs();
+  two.follower_depth = 1;
+  const Box d1 = O8FaceDomain(one, O8Claims::FromJson(MildO8().claims).box, 0);
+  const Box d2 = O8FaceDomain(two, O8Claims::FromJson(MildO8().claims).box, 0);
+  CHECK(d2[5].upper() == Approx(2.0 * d1[5].upper()));
+  CHECK(d2[6].upper() == Approx(2.0 * d1[6].upper()));
+  // A follower whose leader is in another group is not covered.
+  VerificationInputs split;
+  split.groups.push_back(g);
+  split.groups[0].vehicles = {1, 2, 3};
+  split.groups[0].internal.initial.clear();
+  split.groups[0].internal.followers = 0;
+  split.groups[0].internal.follower_depth = 0;
+  FinishInternalInputs(&split);
+  CHECK(split.groups[0].internal.followers == 3);
+  CHECK(split.groups[0].internal.initial.empty());
 }
 
 TEST_CASE("O8 on the default scenario is not PROVED, and O4's A0 says why", "[verification][o8]") {
