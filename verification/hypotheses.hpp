@@ -21,6 +21,7 @@ namespace verification {
 struct EarlierObligation {
   Verdict verdict{Verdict::kInconclusive};  ///< its (re-checked) verdict
   nlohmann::json inputs;                    ///< its inputs
+  nlohmann::json claims;                    ///< its claims (O8's blocking face for A0's evidence)
   double margin{std::numeric_limits<double>::quiet_NaN()};  ///< its margin (NaN: not known)
 };
 
@@ -38,7 +39,8 @@ using EarlierObligations = std::map<std::string, EarlierObligation>;
 ///  * A_NN — ideal weights within W_M, V_M with ε_N + |ω| ≤ ρ_M − d̄_F on Ω_x: REFUTED
 ///    when O4.nn_budget of the group is (a start state no admissible W covers), else
 ///    INCONCLUSIVE with O4.nn_budget's numbers;
-///  * A0 — the closed loop stays in the attitude envelope with v, w bounded: INCONCLUSIVE;
+///  * A0 — the closed loop stays in the attitude envelope with v, w bounded: PROVED by
+///    O8.invariant_box of its group, REFUTED when O8 is, else INCONCLUSIVE with O8's reason;
 ///  * the lemmas it uses — O1.robust, O1.frobenius, O1.sector_e/r of its group on the box
 ///    of its level set, O2.M_bounds of its group — PROVED by those obligations, REFUTED when
 ///    one is REFUTED, INCONCLUSIVE (with the reason) otherwise.

@@ -13,6 +13,7 @@
 #include "common/arb_interval.hpp"
 #include "controller/formation_config.hpp"
 #include "model/fleet.hpp"
+#include "verification/obligations_o8.hpp"
 
 namespace auvform {
 namespace verification {
@@ -53,6 +54,10 @@ struct VehicleGroup {
   /// their leader's applied force): the witnesses of O4.nn_budget.
   std::vector<StartForce> start_forces;
   int followers{0};  ///< members that follow a leader (no start force evaluated)
+  /// The leader's reference (O8 bounds its speed, climb and heading rate).
+  ReferenceConfig reference;
+  /// The members' initial internal states and roles, for O8 (verification/obligations_o8.hpp).
+  InternalGroupInputs internal;
 };
 
 /// Everything the obligations O1–O4, O7 read from a scenario (docs/theory.md §6).

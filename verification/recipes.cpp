@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "verification/obligations_o8.hpp"
+
 namespace auvform {
 namespace verification {
 
@@ -20,6 +22,7 @@ std::vector<std::pair<std::string, Recipe>> BuildTable() {
   AddO4Recipes(&table);
   AddNnBudgetRecipes(&table);
   AddO7Recipes(&table);
+  AddO8Recipes(&table);
   return table;
 }
 
