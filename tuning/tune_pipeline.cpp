@@ -411,6 +411,52 @@ const TuneReport& WriteTuneJson(const TuneRequest& rq, const TuneReport& report)
   return report;
 }
 
+/// Why no evaluated configuration counts, in numbers: how many failed for each reason, the
+/// constraints the closest uncertified solve violates (and by how much), the smallest start-
+/// state excess of O4.nn_budget and the latest time a run left the envelope.
+std::string InfeasibilityArgument(const OuterSearch& search) {
+  int no_solve = 0, budget = 0, envelope = 0;
+  const Candidate* closest = nullptr;
+  double least_excess = NAN, latest_exit = NAN;
+  for (const Candidate& c : search.evaluated()) {
+    if (c.nn_budget_excess > 0.0) {
+      ++budget;
+      least_excess = std::isnan(least_excess) ? c.nn_budget_excess : std::min(least_excess, c.nn_budget_excess);
+    } else if (!c.certified) {
+      ++no_solve;
+      if (closest == nullptr || c.violation < closest->violation) closest = &c;
+    } else if (c.run_failed) {
+      ++envelope;
+      latest_exit = std::isnan(latest_exit) ? c.fail_time : std::max(latest_exit, c.fail_time);
+    }
+  }
+  char buf[160];
+  std::string out = "of the " + std::to_string(search.evaluated().size()) + " configurations evaluated, " +
+                    std::to_string(no_solve) + " have no certified solve";
+  if (closest != nullptr) {
+    std::string violated;
+    for (const auto& s : closest->solve.slacks) {
+      if (s.slack >= 0.0) continue;
+      std::snprintf(buf, sizeof buf, "%s by %.3g", s.name.c_str(), -s.slack);
+      violated += (violated.empty() ? "" : ", ") + std::string(buf);
+    }
+    if (!violated.empty()) out += " (the closest violates " + violated + ")";
+  }
+  std::snprintf(buf, sizeof buf, ", %d are refuted by O4.nn_budget at a start state", budget);
+  out += buf;
+  if (!std::isnan(least_excess)) {
+    std::snprintf(buf, sizeof buf, " (||F_free|| beyond W_M sqrt(N_h+1) + rho_M - d_F by %.4g N at least)", least_excess);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, ", %d leave the attitude envelope on the run (A0)", envelope);
+  out += buf;
+  if (!std::isnan(latest_exit)) {
+    std::snprintf(buf, sizeof buf, " (at t = %.3g s at the latest)", latest_exit);
+    out += buf;
+  }
+  return out;
+}
+
 }  // namespace
 
 TuneReport RunTunePipeline(const TuneRequest& rq) {
@@ -435,9 +481,7 @@ TuneReport RunTunePipeline(const TuneRequest& rq) {
   OuterSearch& search = *solve.search;
   const int chosen = RunOuterSearch(rq, solve.full, &search, &*report.searched);
   if (chosen < 0 || !At(search, chosen).counts()) {
-    report.searched->infeasibility =
-        "every configuration the certified solve allows, of the " + std::to_string(search.evaluated().size()) +
-        " evaluated, either has no certified solve or leaves the attitude envelope on the run (A0)";
+    report.searched->infeasibility = InfeasibilityArgument(search);
     return WriteTuneJson(rq, report);
   }
   SweepReport* sweep = report.searched->sweep ? &*report.searched->sweep : nullptr;
