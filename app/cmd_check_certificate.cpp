@@ -110,9 +110,11 @@ int PrintReport(const verification::CheckReport& report) {
                                                            "for the obligations it holds)" : "")
             << ": " << report.accepted.size() << " obligations re-checked, "
             << report.boost_leaves << " leaf boxes in Boost.Interval and " << report.arb_leaves
-            << " in Arb, " << report.boost_witnesses << " and " << report.arb_witnesses << " witnesses, "
-            << report.boost_derived << " and " << report.arb_derived
-            << " derived numbers (both must hold; docs/theory.md §9.7)\n";
+            << " in Arb (of them " << report.undecided_leaves << " undecided, in both), " << report.boost_witnesses
+            << " and " << report.arb_witnesses << " witnesses, " << report.boost_derived << " and "
+            << report.arb_derived << " derived numbers (both must hold; docs/theory.md §9.7)\n";
+  // Every other stored field is the one verify writes for this scenario (docs/theory.md §6.8).
+  for (const std::string& field : report.not_vouched) std::cout << "not vouched for: " << OneLine(field) << "\n";
   if (!report.groups_not_rechecked.empty()) {
     std::string groups;
     for (const auto& g : report.groups_not_rechecked) groups += (groups.empty() ? "" : "; ") + g;
@@ -145,6 +147,11 @@ int CheckCertificateFile(const std::string& path, const std::string& scenario_pa
     return kExitBadInput;
   }
   if (!inputs) report.problems.insert(report.problems.begin(), "scenario: " + why);
+  const nlohmann::json name = sc ? cert.at("scenario").value("name", nlohmann::json()) : nlohmann::json();
+  if (sc && name != sc->name) {
+    report.problems.insert(report.problems.begin(), "scenario: its name " + name.dump() + " is not the bound scenario's \"" +
+                                                        sc->name + "\"");
+  }
   return PrintReport(report);
 }
 

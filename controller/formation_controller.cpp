@@ -1,5 +1,6 @@
 #include "controller/formation_controller.hpp"
 #include "controller/formation_controller-inl.hpp"
+#include "common/arb_interval.hpp"
 
 #include <random>
 #include <sstream>
@@ -120,5 +121,9 @@ std::string FormationController::StateName(int i, int k) const {
       int, double, const VecX<T>&, const FleetLayout&, VecX<T>*, VehicleProbe*) const;
 AUVFORM_FOR_EACH_SCALAR(AUVFORM_INSTANTIATE_FORMATION_CONTROLLER)
 #undef AUVFORM_INSTANTIATE_FORMATION_CONTROLLER
+
+// The error signals in the checker's second arithmetic: V_e(0) in Arb (verification/inputs.cpp).
+template VehicleSignals<ArbInterval> FormationController::CalcSignals<ArbInterval>(
+    int, const ReferenceSample&, const VecX<ArbInterval>&, const FleetLayout&) const;
 
 }  // namespace auvform

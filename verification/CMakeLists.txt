@@ -6,6 +6,7 @@ add_library(auvform_verification
   certificate.cpp
   certificate_input.cpp
   checker.cpp
+  checker_fields.cpp
   inputs.cpp
   obligation.cpp
   obligations_o1.cpp

@@ -142,7 +142,7 @@ void Search::TryWitness(int index) {
   }
   witness_ = ConfirmWitness(predicate_, mid);
   if (witness_ && node.kind != 'F' && witness_->reason.empty()) {
-    witness_->reason = "point of an undecided box";
+    witness_->reason = kUndecidedWitnessReason;
   }
 }
 

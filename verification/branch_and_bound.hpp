@@ -153,6 +153,10 @@ BnbResult RunBranchAndBound(const Box& domain, const Predicate& predicate,
 /// there, returns the witness (used by the search and by obligations' own witnesses).
 std::optional<Witness> ConfirmWitness(const Predicate& predicate, const Point& point);
 
+/// The reason of a witness found at the midpoint of an undecided box whose point evaluation
+/// names no blocking term.
+inline constexpr char kUndecidedWitnessReason[] = "point of an undecided box";
+
 /// Product of the widths.
 double Volume(const Box& box);
 

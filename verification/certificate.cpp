@@ -40,18 +40,9 @@ std::string UtcTimestamp() {
   return buf;
 }
 
-json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, long explicit_box_limit) {
-  json obligations = json::array();
-  for (const auto& o : result.obligations) obligations.push_back(ToJson(o, explicit_box_limit));
-  json cert = {
-      {"format", "auvform-certificate"},
+json CertificateConstants() {
+  return {
       {"format_version", 1},
-      {"auvform_version", meta.auvform_version},
-      {"created", meta.created},
-      {"scenario", meta.scenario_text.empty()
-                       ? json{{"name", meta.scenario_name}, {"sha256", meta.scenario_hash}}
-                       : json{{"name", meta.scenario_name}, {"sha256", meta.scenario_hash},
-                              {"text", meta.scenario_text}}},
       {"note", "docs/theory.md §§2-8 are a reconstruction of Shojaei (2016); O7 certifies a simplified loop"},
       {"arithmetic",
        {{"rounding_mode_outside_interval_ops", RoundingModeName()},
@@ -60,7 +51,20 @@ json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, lo
         {"transcendental_widening_ulps", kTranscUlps},
         {"transcendental_method", "libm in round-to-nearest, each endpoint widened outward by "
                                   "nextafter (glibc documents <= 2 ulp); sin/cos period-aware"},
-        {"decimal_inputs", "gains and constants enclose both the decimal text and its double"}}},
+        {"decimal_inputs", "gains and constants enclose both the decimal text and its double"}}}};
+}
+
+json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, long explicit_box_limit) {
+  json obligations = json::array();
+  for (const auto& o : result.obligations) obligations.push_back(ToJson(o, explicit_box_limit));
+  json cert = {
+      {"format", "auvform-certificate"},
+      {"auvform_version", meta.auvform_version},
+      {"created", meta.created},
+      {"scenario", meta.scenario_text.empty()
+                       ? json{{"name", meta.scenario_name}, {"sha256", meta.scenario_hash}}
+                       : json{{"name", meta.scenario_name}, {"sha256", meta.scenario_hash},
+                              {"text", meta.scenario_text}}},
       {"libraries",
        {{"boost", BOOST_LIB_VERSION},
         {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
@@ -74,6 +78,7 @@ json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta, lo
       {"partial", result.interrupted},
       {"interrupted", result.interrupted},
       {"obligations", obligations}};
+  cert.update(CertificateConstants());
   if (!result.groups_not_evaluated.empty()) {
     cert["groups_not_evaluated"] = result.groups_not_evaluated;
     cert["groups_not_evaluated_reason"] = kGroupsNotEvaluatedReason;

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,11 @@ inline constexpr char kGroupsNotEvaluatedReason[] = "interrupted before their ob
 nlohmann::json MakeCertificate(const VerifyResult& result, const CertificateMeta& meta,
                                long explicit_box_limit = kExplicitBoxLimit);
 
+/// The top-level fields of certificate.json that are the same for every run of this build
+/// and that the checker requires as they are: "format_version", "note" and "arithmetic"
+/// (the rounding mode is read when called).
+nlohmann::json CertificateConstants();
+
 /// The current time as "2024-01-31T12:00:00Z".
 std::string UtcTimestamp();
 
@@ -57,6 +63,11 @@ struct CheckReport {
   /// m1/m2, O4's claims, A_rho's margin, d_F) re-evaluated in Boost.Interval.
   long boost_derived{0};
   long arb_derived{0};  ///< the same in Arb
+  /// Of the leaves, those stored undecided (U), re-evaluated in both arithmetics too.
+  long undecided_leaves{0};
+  /// The stored fields the check does not vouch for (timings and provenance always; any
+  /// field a recipe does not re-derive), one line each.
+  std::set<std::string> not_vouched;
   /// The certificate says verify was cut short ("partial"): it vouches only for what it holds.
   bool partial{false};
   /// The vehicle groups whose obligations it does not hold ("groups_not_evaluated").

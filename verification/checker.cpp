@@ -8,6 +8,7 @@
 
 #include "verification/certificate.hpp"
 #include "verification/certificate_input.hpp"
+#include "verification/checker_fields.hpp"
 #include "verification/hypotheses.hpp"
 #include "verification/run.hpp"
 #include "verification/recipes.hpp"
@@ -26,100 +27,6 @@ std::string StringOr(const json& j, const char* key, const std::string& fallback
   if (!j.is_object()) return fallback;
   const auto it = j.find(key);
   return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
-}
-
-/// Numbers that both sides compute the same way must agree (they are deterministic; the
-/// tolerance only absorbs a difference in the last bit, never a tampered value).
-bool Same(double a, double b) {
-  if (std::isinf(a) || std::isinf(b)) return a == b;
-  return std::fabs(a - b) <= 1e-12 * std::max(1.0, std::fabs(b));
-}
-
-bool SameBox(const Box& a, const Box& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i].lower() != b[i].lower() || a[i].upper() != b[i].upper()) return false;
-  }
-  return true;
-}
-
-/// Re-evaluates the leaves of one stored part; appends problems prefixed with `where`.
-ReplayedPart ReplayPart(const json& stored, const PartSpec& spec, const std::string& where,
-                        std::vector<std::string>* problems, long* boost_leaves, long* arb_leaves) {
-  ReplayedPart out;
-  out.name = spec.name;
-  if (!SameBox(BoxFrom(stored.at("domain")), spec.domain)) {
-    problems->push_back(where + ": domain does not match the one the inputs define");
-    return out;
-  }
-  try {
-    out.leaves = ReplayTree(spec.domain, stored.at("tree").get<std::string>());
-  } catch (const std::invalid_argument& e) {
-    problems->push_back(where + ": " + e.what());
-    return out;
-  }
-  if (stored.contains("boxes")) {
-    const json& boxes = stored.at("boxes");
-    if (boxes.size() != out.leaves.size()) {
-      problems->push_back(where + ": " + std::to_string(boxes.size()) + " boxes listed but the split tree has " +
-                          std::to_string(out.leaves.size()) + " leaves (a box was removed or added)");
-      return out;
-    }
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      const std::string kind = boxes[i].at("kind").get<std::string>();
-      if (!SameBox(BoxFrom(boxes[i].at("box")), out.leaves[i].box) ||
-          kind != std::string(1, static_cast<char>(out.leaves[i].kind))) {
-        problems->push_back(where + ": box " + std::to_string(i) + " differs from leaf " + std::to_string(i) +
-                            " of the split tree (edited bound or kind)");
-        return out;
-      }
-    }
-  }
-  bool all = true;
-  long failing = 0;  // leaves that do not re-evaluate as stored; the first kLeafProblemsListed listed
-  auto fail = [&](const std::string& line) {
-    if (++failing <= kLeafProblemsListed) problems->push_back(line);
-    all = false;
-  };
-  for (std::size_t i = 0; i < out.leaves.size(); ++i) {
-    Leaf& leaf = out.leaves[i];
-    BoxVerdict v;
-    if (leaf.kind != LeafKind::kUndecided) {
-      const LeafCheck check = CheckLeaf(spec.predicate, leaf);
-      ++*boost_leaves;
-      v = check.boost;
-      const std::string head = where + ": leaf " + std::to_string(i) + " (" +
-                               std::string(1, static_cast<char>(leaf.kind)) + ")";
-      if (!check.boost_ok) {
-        fail(head + " does not re-evaluate as claimed" + (v.blocking.empty() ? "" : ": " + v.blocking));
-      } else if (!check.has_arb) {
-        fail(head + ": the predicate has no Arb evaluation");
-      } else {
-        ++*arb_leaves;
-        if (!check.arb_ok) {
-          fail(head + " holds in Boost.Interval but not in Arb" +
-               (check.arb.blocking.empty() ? "" : ": " + check.arb.blocking));
-        }
-      }
-    }
-    leaf.slack = v.slack;
-    all = all && (leaf.kind == LeafKind::kProved || leaf.kind == LeafKind::kTangent);
-  }
-  if (failing > kLeafProblemsListed) {
-    problems->push_back(where + ": " + std::to_string(failing - kLeafProblemsListed) + " more leaves (of " +
-                        std::to_string(failing) + " failing) do not re-evaluate as stored; the first " +
-                        std::to_string(kLeafProblemsListed) + " are listed");
-  }
-  out.proved = all;
-  out.margin = MinSlack(out.leaves);
-  if (!Same(NumberFrom(stored.at("margin")), out.margin)) {
-    problems->push_back(where + ": stored margin differs from the re-evaluated one");
-  }
-  if (ParseVerdict(stored.at("verdict").get<std::string>()) != (all ? Verdict::kProved : Verdict::kInconclusive) &&
-      all) {
-    problems->push_back(where + ": stored part verdict differs from its leaves");
-  }
-  return out;
 }
 
 /// The hypotheses the obligation must list, re-derived from its inputs and the obligations
@@ -163,7 +70,7 @@ std::string FirstDifference(const json& stored, const json& expected) {
 }
 
 /// The inputs derived from the scenario that rest on rounding (d̄_F of each group, O7's d̄
-/// and O4's disturbance_part_bound) against their Arb enclosures: an upper bound below
+/// and O4's disturbance_part_bound; V_e(0), O4's v_e0_upper) against their Arb enclosures: an upper bound below
 /// Arb's upper end is not vouched for.
 void CheckDerivedInputsInArb(const VerificationInputs& scenario, CheckReport* report) {
   for (const VehicleGroup& g : scenario.groups) {
@@ -173,6 +80,14 @@ void CheckDerivedInputsInArb(const VerificationInputs& scenario, CheckReport* re
       report->problems.push_back("scenario: the disturbance bound d_F " + NumberJson(g.f_dist_bound).dump() +
                                  (g.tag.empty() ? "" : " of group " + g.tag) +
                                  " is below Arb's upper end " + NumberJson(g.f_dist_bound_arb).dump());
+    }
+    ++report->boost_derived;  // O4's v_e0_upper: the upper end of V_e(0) over the group
+    ++report->arb_derived;
+    if (!(g.v_e0_max >= g.v_e0_max_arb)) {
+      report->problems.push_back("scenario: O4's v_e0_upper " + NumberJson(g.v_e0_max).dump() +
+                                 (g.tag.empty() ? "" : " of group " + g.tag) +
+                                 " (V_e(0) in Boost.Interval) is below Arb's upper end " +
+                                 NumberJson(g.v_e0_max_arb).dump());
     }
   }
 }
@@ -240,6 +155,13 @@ void CheckAgainstScenario(const json& certificate, const VerificationInputs& sce
                                  stored[i].value("inputs", json()).value(key, json()).dump() + ", scenario " +
                                  want.inputs.value(key, json()).dump() + ")");
     }
+    for (const auto& item : want.details.items()) {  // the details the scenario alone decides
+      const json have = stored[i].value("details", json::object()).value(item.key(), json());
+      if (have != item.value()) {
+        report->problems.push_back(id + ": details." + item.key() + " is " + have.dump() +
+                                   ", not the one verify gives it for this scenario " + item.value().dump());
+      }
+    }
   }
   json counts = {{"PROVED", 0}, {"REFUTED", 0}, {"INCONCLUSIVE", 0}};
   for (const json& o : stored) {
@@ -250,6 +172,79 @@ void CheckAgainstScenario(const json& certificate, const VerificationInputs& sce
     report->problems.push_back("summary: " + certificate.value("summary", json()).dump() +
                                " does not count the obligations' verdicts " + counts.dump());
   }
+}
+
+/// The parts of an obligation replayed against its recipe's specs, with each part's
+/// verdict, the obligation's box count and depth, and verify's rule for listing the boxes.
+std::vector<ReplayedPart> ReplayParts(const json& ob, const std::vector<PartSpec>& specs,
+                                      std::vector<std::string>* problems, CheckReport* report) {
+  std::vector<ReplayedPart> replayed;
+  const json& parts = ob.at("parts");
+  if (parts.size() != specs.size()) {
+    problems->push_back("has " + std::to_string(parts.size()) + " parts, its recipe defines " +
+                        std::to_string(specs.size()));
+    return replayed;
+  }
+  const std::string witness_part = StringOr(ob.at("witness"), "part", "");
+  long boxes = 0;
+  int depth = 0;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const std::string where = "part '" + specs[i].name + "'";
+    if (parts[i].at("name") != specs[i].name) problems->push_back("part " + std::to_string(i) + " misnamed");
+    LeafTally tally;
+    replayed.push_back(ReplayPart(parts[i], specs[i], where, problems, &tally));
+    report->boost_leaves += tally.boost;
+    report->arb_leaves += tally.arb;
+    report->undecided_leaves += tally.undecided;
+    CheckPartVerdict(parts[i], specs[i], replayed.back(), witness_part == specs[i].name, where, problems);
+    boxes += static_cast<long>(replayed.back().leaves.size());
+    for (const Leaf& l : replayed.back().leaves) depth = std::max(depth, l.depth);
+  }
+  if (ob.at("counts").at("boxes").get<long>() != boxes) problems->push_back("box count differs from the trees");
+  if (ob.at("counts").value("depth", json()) != depth) {
+    problems->push_back("counts.depth is " + ob.at("counts").value("depth", json()).dump() +
+                        " but the trees give " + std::to_string(depth));
+  }
+  const bool listed = boxes <= kExplicitBoxLimit;  // verify's rule (ToJson)
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const bool has = parts[i].contains("boxes");
+    const bool omitted = parts[i].value("boxes_omitted", json()) == kBoxesOmittedText;
+    if (has != listed || omitted == listed || (has && parts[i].contains("boxes_omitted"))) {
+      problems->push_back("part '" + specs[i].name + "': verify " +
+                          (listed ? "lists the boxes of an obligation of " : "omits the boxes of one of ") +
+                          std::to_string(boxes) + " boxes (limit " + std::to_string(kExplicitBoxLimit) +
+                          (listed ? "), without boxes_omitted" : ") with boxes_omitted \"" +
+                                                                     std::string(kBoxesOmittedText) + "\""));
+    }
+  }
+  return replayed;
+}
+
+/// The stored claims, details and witness against the values the recipe re-derives;
+/// `derived` is the recipe's verdict before the hypotheses (a downgrade adds its note).
+void CheckDerivedFields(const json& ob, const Expectation& e, Verdict derived, Verdict given,
+                        std::vector<std::string>* problems, CheckReport* report) {
+  const std::string recipe = ob.at("recipe").get<std::string>();
+  auto compare = [&](const char* key, const json& want, const std::vector<std::string>& skip) {
+    if (auto d = FirstJsonDifference(ob.at(key), want, key, skip)) problems->push_back(DifferenceLine(*d));
+  };
+  if (e.claims.is_null()) {
+    report->not_vouched.insert(recipe + ": claims (not re-derived)");
+  } else {
+    compare("claims", e.claims, {});
+  }
+  if (e.details.is_null()) {
+    report->not_vouched.insert(recipe + ": details (not re-derived)");
+  } else {
+    json details = e.details;
+    if (given != derived) details["downgraded"] = DowngradedNote(derived);
+    for (const std::string& key : e.unvouched_details) {
+      if (!ob.at("details").contains(key)) problems->push_back("details." + key + " is missing");
+      report->not_vouched.insert(recipe + ": details." + key + " (a record of verify's search)");
+    }
+    compare("details", details, e.unvouched_details);
+  }
+  compare("witness", e.witness_derived ? e.witness : json(), {});
 }
 
 void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* report) {
@@ -267,21 +262,7 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
     report->problems.push_back(id + ": inputs or claims unusable: " + e.what());
     return;
   }
-  const json& parts = ob.at("parts");
-  std::vector<ReplayedPart> replayed;
-  if (parts.size() != specs.size()) {
-    problems.push_back("has " + std::to_string(parts.size()) + " parts, its recipe defines " +
-                       std::to_string(specs.size()));
-  } else {
-    long boxes = 0;
-    for (std::size_t i = 0; i < specs.size(); ++i) {
-      if (parts[i].at("name") != specs[i].name) problems.push_back("part " + std::to_string(i) + " misnamed");
-      replayed.push_back(ReplayPart(parts[i], specs[i], "part '" + specs[i].name + "'", &problems,
-                                    &report->boost_leaves, &report->arb_leaves));
-      boxes += static_cast<long>(replayed.back().leaves.size());
-    }
-    if (ob.at("counts").at("boxes").get<long>() != boxes) problems.push_back("box count differs from the trees");
-  }
+  const std::vector<ReplayedPart> replayed = ReplayParts(ob, specs, &problems, report);
   const Verdict stored = ParseVerdict(ob.at("verdict").get<std::string>());
   if (problems.empty()) {
     Expectation e = recipe->expect(ob, specs, replayed);
@@ -292,6 +273,7 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
     report->arb_derived += e.arb.derived;
     // A PROVED derivation whose hypothesis is REFUTED may not say PROVED.
     const std::vector<Hypothesis> hypotheses = CheckHypotheses(ob, *earlier, &problems, report);
+    const Verdict derived = e.verdict;
     e.verdict = VerdictGiven(e.verdict, hypotheses);
     if (!ob.contains("verdict_text") || ob.at("verdict_text") != VerdictText(stored, hypotheses)) {
       problems.push_back("verdict_text differs from \"" + VerdictText(stored, hypotheses) + "\"");
@@ -300,13 +282,27 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
       problems.push_back(std::string("verdict ") + VerdictName(stored) + " but the re-check gives " +
                          VerdictName(e.verdict));
     }
-    if (!Same(NumberFrom(ob.at("margin")), e.margin)) {
+    if (!SameNumber(NumberFrom(ob.at("margin")), e.margin)) {
       problems.push_back("margin " + ob.at("margin").dump() + " but the re-check gives " + NumberJson(e.margin).dump());
     }
+    if (problems.empty()) CheckDerivedFields(ob, e, derived, e.verdict, &problems, report);
   }
   (*earlier)[id] = {stored, ob.at("inputs")};
   for (const auto& p : problems) report->problems.push_back(id + ": " + p);
   if (problems.empty()) report->accepted.push_back(id);
+}
+
+/// The top-level fields every certificate of this build holds as they are
+/// (CertificateConstants); the timings and provenance are listed as not vouched for.
+void CheckConstants(const json& certificate, CheckReport* report) {
+  const json constants = CertificateConstants();
+  for (const auto& item : constants.items()) {
+    if (auto d = FirstJsonDifference(certificate.value(item.key(), json()), item.value(), item.key())) {
+      report->problems.push_back("top level: " + DifferenceLine(*d));
+    }
+  }
+  report->not_vouched.insert("timings: total_seconds and every obligation's and part's seconds");
+  report->not_vouched.insert("provenance: auvform_version, created and libraries (which build wrote the file)");
 }
 
 }  // namespace
@@ -326,6 +322,7 @@ CheckReport CheckCertificate(const json& certificate, const VerificationInputs* 
     report.problems.push_back(*strict);
     return report;
   }
+  CheckConstants(certificate, &report);
   EarlierObligations earlier;
   for (const json& ob : certificate.at("obligations")) {
     try {

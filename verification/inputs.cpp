@@ -30,17 +30,18 @@ bool SameInputs(const VehicleConfig& a, const VehicleControlConfig& ga, const Ve
 }
 
 /// Upper end of the interval enclosure of V_e = ½rᵀMr + Σ k_pk ln cosh e_k (theory §5),
-/// evaluated with the controller's own error signals under Interval.
+/// evaluated with the controller's own error signals in arithmetic I (Interval or ArbInterval).
+template <class I>
 double CalcComputableLyapunov(const FormationController& controller, int v,
                               const VecX<double>& y, const FleetLayout& layout,
                               const VehicleControlConfig& g, const AuvParams<double>& params) {
-  const VecX<Interval> yi = y.cast<Interval>();
-  const VehicleSignals<Interval> s = controller.CalcSignals<Interval>(v, 0.0, yi, layout);
-  const Vec3<Interval> lambda_m = CalcLambdaM<Interval>(params, g.L);
-  const Mat3<Interval> M = CalcInertiaM(s.T1, lambda_m);
-  const Vec3<Interval> Mr = M * s.r;
-  Interval v_e = Interval(0.5) * s.r.dot(Mr);
-  for (int k = 0; k < 3; ++k) v_e += EncloseDecimalAndBinary(g.kp[k]) * math::LogCosh(s.e[k]);
+  const VecX<I> yi = y.cast<I>();
+  const VehicleSignals<I> s = controller.CalcSignals<I>(v, 0.0, yi, layout);
+  const Vec3<I> lambda_m = CalcLambdaM<I>(params, g.L);
+  const Mat3<I> M = CalcInertiaM(s.T1, lambda_m);
+  const Vec3<I> Mr = M * s.r;
+  I v_e = I(0.5) * s.r.dot(Mr);
+  for (int k = 0; k < 3; ++k) v_e += I::DecimalAndBinary(g.kp[k]) * math::LogCosh(s.e[k]);
   return v_e.upper();
 }
 
@@ -116,8 +117,9 @@ std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
     const int v = static_cast<int>(i);
     const VehicleSignals<double> s = controller.CalcSignals<double>(v, 0.0, y, layout);
     const VehicleControlConfig& g = formation.vehicles[i];
-    InitialCoreState c{s.e, s.e_dot, s.r, CalcComputableLyapunov(controller, v, y, layout, g,
-                                                                 fleet[i].params)};
+    InitialCoreState c{s.e, s.e_dot, s.r,
+                       CalcComputableLyapunov<Interval>(controller, v, y, layout, g, fleet[i].params)};
+    c.v_e_arb = CalcComputableLyapunov<ArbInterval>(controller, v, y, layout, g, fleet[i].params);
     const EstimateLayout l = controller.Layout(v);
     if (l.nn) {
       std::vector<double> state(static_cast<std::size_t>(l.size()));
@@ -160,6 +162,7 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
     group->e0_max = group->e0_max.cwiseMax(initial[i].e.cwiseAbs());
     group->r0_max = group->r0_max.cwiseMax(initial[i].r.cwiseAbs());
     group->v_e0_max = std::max(group->v_e0_max, initial[i].v_e);
+    group->v_e0_max_arb = std::max(group->v_e0_max_arb, initial[i].v_e_arb);
     group->vhat0_frobenius = std::max(group->vhat0_frobenius, initial[i].vhat_frobenius);
     const Interval part = CalcDisturbancePartBound(fleet, formation, static_cast<int>(i), theta_max);
     group->f_dist_bound = std::max(group->f_dist_bound, part.upper());

@@ -35,6 +35,8 @@ struct VehicleGroup {
   /// The same maximum of Arb's upper ends (CalcDisturbancePartBoundArb): the checker
   /// requires f_dist_bound >= it, so the derived d̄ does not rest on Boost.Interval alone.
   double f_dist_bound_arb{0.0};
+  /// The same maximum of V_e(0) evaluated in Arb: the checker requires v_e0_max >= it.
+  double v_e0_max_arb{0.0};
   /// "leader" when every member tracks the reference, else "follower" (its leader's
   /// disturbances enter its F too) — the source of f_dist_bound, for the certificate
   std::string f_dist_bound_source;
@@ -60,6 +62,7 @@ struct InitialCoreState {
   /// Upper end of an interval enclosure of V_e(0) = ½rᵀMr + Σ_k k_p,k ln cosh e_k [J]
   /// (docs/theory.md §5).
   double v_e{0.0};
+  double v_e_arb{0.0};         ///< the same upper end from an Arb enclosure
   double vhat_frobenius{0.0};  ///< ‖V̂(0)‖_F (0 when the NN is off)
 };
 

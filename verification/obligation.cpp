@@ -198,12 +198,16 @@ json PartJson(const ProofPart& p, bool explicit_boxes) {
     }
     j["boxes"] = std::move(boxes);
   } else {
-    j["boxes_omitted"] = "rebuild them from 'tree' (split_tree.hpp)";
+    j["boxes_omitted"] = kBoxesOmittedText;
   }
   return j;
 }
 
 }  // namespace
+
+std::string DowngradedNote(Verdict derived) {
+  return std::string("the derivation gives ") + VerdictName(derived) + " but a hypothesis it rests on is REFUTED";
+}
 
 json ToJson(const Obligation& o, long explicit_box_limit) {
   const bool explicit_boxes = o.BoxCount() <= explicit_box_limit;

@@ -98,6 +98,13 @@ struct Obligation {
 /// gets a reason, also one whose margin (over its decided boxes) is positive.
 std::string VerdictReason(const Obligation& o);
 
+/// What a part says instead of its leaf boxes when an obligation has too many to list.
+inline constexpr char kBoxesOmittedText[] = "rebuild them from 'tree' (split_tree.hpp)";
+
+/// details.downgraded of an obligation whose derivation gives `derived` but rests on a
+/// REFUTED hypothesis.
+std::string DowngradedNote(Verdict derived);
+
 /// JSON of an obligation. Parts list their leaf boxes explicitly (17 significant digits)
 /// while their total stays within `explicit_box_limit`; beyond it only the split tree is
 /// written, from which the checker rebuilds every box.

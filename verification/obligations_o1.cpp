@@ -252,13 +252,25 @@ Obligation FrobeniusIdentity() {
 }
 
 Expectation ExpectIdentity(const json&, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
-  return {Verdict::kProved, 0.0, {}, {}, {}};
+  Expectation e{Verdict::kProved, 0.0, {}, {}, {}};
+  e.claims = json::object();
+  e.details = json::object();
+  return e;
+}
+
+/// The note verify gives x tanh x >= 0, whose margin is 0.
+constexpr char kTightAtZero[] = "margin 0: the claim is tight at x = 0";
+
+Expectation ExpectXTanhX(const json& ob, const std::vector<PartSpec>& specs, const std::vector<ReplayedPart>& parts) {
+  Expectation e = ExpectAllParts(ob, specs, parts);
+  e.details = {{"note", kTightAtZero}};
+  return e;
 }
 
 }  // namespace
 
 void AddO1Recipes(std::vector<std::pair<std::string, Recipe>>* table) {
-  table->push_back({recipe::kO1XTanhX, {XTanhXParts, ExpectAllParts}});
+  table->push_back({recipe::kO1XTanhX, {XTanhXParts, ExpectXTanhX}});
   table->push_back({recipe::kO1LnCosh, {LogCoshParts, ExpectAllParts}});
   table->push_back({recipe::kO1Robust, {RobustParts, ExpectAllParts}});
   table->push_back({recipe::kO1SectorE, {SectorEParts, ExpectAllParts}});
@@ -294,7 +306,7 @@ std::vector<Obligation> RunO1General(const BnbOptions& options) {
   for (auto& o : out) {
     if (o.recipe != recipe::kO1Frobenius) RunParts(FindRecipe(o.recipe)->parts(o.inputs, o.claims), tight, &o);
   }
-  out.front().details["note"] = "margin 0: the claim is tight at x = 0";
+  out.front().details["note"] = kTightAtZero;
   return out;
 }
 

@@ -57,6 +57,8 @@ Expectation ExpectIdentity(const IdentityCheck& check, double margin) {
   Expectation e;
   e.verdict = check.holds ? Verdict::kProved : Verdict::kRefuted;
   e.margin = check.holds ? margin : 0.0;
+  e.claims = json::object();  // verify writes none and no details for these two
+  e.details = json::object();
   return e;
 }
 
@@ -102,16 +104,21 @@ void CheckMassesInArb(const json& in, const MassBounds<>& boost, Expectation* e)
   }
 }
 
+/// O2.M_bounds' claims: the enclosures [lo, hi] of m1 and m2.
+json MassClaims(const MassBounds<>& m) {
+  return {{"m1", {m.m1.lower(), m.m1.upper()}}, {"m2", {m.m2.lower(), m.m2.upper()}}};
+}
+
 /// Margin: the certified lower bound of m1 (M ⪰ m1 I ≻ 0 needs m1 > 0).
 Expectation ExpectMass(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
   const MassBounds m = EncloseMasses(ob.at("inputs"));
   Expectation e = ExpectIdentity(CheckRotationOrthonormal(), m.m1.lower());
   if (e.verdict == Verdict::kProved && !(m.m1.lower() > 0.0)) e.verdict = Verdict::kInconclusive;
   CheckMassesInArb(ob.at("inputs"), m, &e);
+  e.claims = MassClaims(m);
   const json& claims = ob.at("claims");
-  if (!claims.is_object() || !claims.contains("m1") || !claims.contains("m2") ||
-      claims.at("m1") != json::array({m.m1.lower(), m.m1.upper()}) ||
-      claims.at("m2") != json::array({m.m2.lower(), m.m2.upper()})) {
+  if (!claims.is_object() || claims.value("m1", json()) != e.claims.at("m1") ||
+      claims.value("m2", json()) != e.claims.at("m2")) {
     e.problems.push_back("claims m1, m2 differ from the enclosures of min and max lambda_i");
   }
   return e;
@@ -170,7 +177,7 @@ std::vector<Obligation> DescribeO2(const VerificationInputs& in, const VehicleGr
                       "kg (certified lower bound of m1)", mass, sfx);
   m.arithmetic = "exact algebra and rigorous interval";
   const MassBounds enc = EncloseMasses(mass);
-  m.claims = {{"m1", {enc.m1.lower(), enc.m1.upper()}}, {"m2", {enc.m2.lower(), enc.m2.upper()}}};
+  m.claims = MassClaims(enc);
   out.push_back(std::move(m));
   return out;
 }

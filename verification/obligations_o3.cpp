@@ -205,6 +205,27 @@ void CheckSupWitness(const json& w, const O3Inputs& in, const O3Claims& claims, 
                        1e-12 * std::max(1.0, std::fabs(again.tau_zeta[j]));
   }
   if (!same) e->problems.push_back("witness tau_c or tau_zeta differs from its re-evaluation");
+  e->witness = again.ToJson();
+  e->witness_derived = true;
+}
+
+/// O3's details, figures for people: all from the inputs, the claims and whether the sup
+/// over the attitude envelope was certified.
+json O3DetailsOf(const O3Inputs& in, const O3Claims& claims, bool certified) {
+  const Weights wt = CalcWeights(in);
+  const Eigen::Vector3d w_mid = Mid(wt.w);
+  const double tmax = std::max({wt.w[0].mid(), wt.w[1].mid(), wt.w[2].mid()});
+  const double scale = in.channel == 0 ? 1.0 : in.L;
+  O3Details details;
+  details.tau_limit = in.tau_limit;
+  details.sup_certified = certified;
+  details.certified_sup = claims.certified_sup;
+  details.attained = claims.attained;
+  details.tightness = claims.attained / claims.certified_sup;
+  details.weights_T = {w_mid[0], w_mid[1], w_mid[2]};
+  details.nn_ball = wt.n.mid();
+  details.crude_closed_form = scale * std::sqrt(3.0) * tmax + scale * wt.n.mid();
+  return details.ToJson();
 }
 
 Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
@@ -235,6 +256,8 @@ Expectation ExpectSup(const json& ob, const std::vector<PartSpec>&, const std::v
   e.margin = e.verdict == Verdict::kRefuted ? limit.mid() - lower : limit.mid() - sup;
   CheckSupInArb(in, claims, e.verdict, &e);
   CheckSupWitness(ob.at("witness"), in, claims, lower, &e);
+  e.claims = claims.ToJson();  // its keys as verify writes them; the values checked above
+  e.details = O3DetailsOf(in, claims, certified);
   return e;
 }
 
@@ -302,9 +325,6 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   const auto start = std::chrono::steady_clock::now();
   Obligation o = DescribeChannel(in, g, k, joint);
   const O3Inputs inputs = O3Inputs::FromJson(o.inputs);
-  const Weights wt = CalcWeights(inputs);
-  const Eigen::Vector3d w_mid = Mid(wt.w);
-  const double L = g.gains.L;
   std::array<double, 3> best = SearchAttained(inputs);
   CertifySup(options, &best, &o);
   const double lower = AttainedLower(inputs, best[0], best[1]);
@@ -319,18 +339,7 @@ Obligation RunChannel(const VerificationInputs& in, const VehicleGroup& g, int k
   o.margin = e.margin;
   o.witness = nullptr;
   if (o.verdict == Verdict::kRefuted) o.witness = MakeWitness(inputs, best[0], best[1], best[2], lower).ToJson();
-  const double tmax = std::max({wt.w[0].mid(), wt.w[1].mid(), wt.w[2].mid()});
-  const double scale = k == 0 ? 1.0 : L;
-  O3Details details;
-  details.tau_limit = inputs.tau_limit;
-  details.sup_certified = certified;
-  details.certified_sup = claims.certified_sup;
-  details.attained = best[2];
-  details.tightness = best[2] / claims.certified_sup;
-  details.weights_T = {w_mid[0], w_mid[1], w_mid[2]};
-  details.nn_ball = wt.n.mid();
-  details.crude_closed_form = scale * std::sqrt(3.0) * tmax + scale * wt.n.mid();
-  o.details = details.ToJson();
+  o.details = O3DetailsOf(inputs, claims, certified);
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return o;
 }

@@ -97,9 +97,40 @@ O4Result Compute(const json& in) {
   return r;
 }
 
+/// O4's details, from its inputs and their interval evaluation: why it is not PROVED (the
+/// switches, the criterion) and the §5 figures in double arithmetic, for people.
+json DetailsOf(const json& in, const O4Result& r) {
+  VehicleControlConfig gains;
+  AuvParams<double> params;
+  GainsFrom(in, &gains, &params);
+  O4Details details;
+  if (!gains.nn_enabled || !gains.robust_enabled) {
+    details.note = "§5 assumes the NN and the robust term are enabled; not PROVED without them";
+  }
+  if (r.bounds.exists != Tribool::kTrue) {
+    details.reason = "criterion fails: c = " + std::to_string(r.bounds.c.upper()) +
+                     " is not below min lambda * min k_p = " + std::to_string(r.bounds.threshold.lower());
+  }
+  const auto d = lyapunov::CalcSemiGlobalBounds<double>(lyapunov::MakeBoundInputs<double>(gains, params),
+                                                        in.at("v_e0_upper").get<double>(),
+                                                        in.at("vhat0_frobenius").get<double>());
+  details.double_figures.c = d.c;
+  details.double_figures.threshold = d.threshold;
+  details.double_figures.v_bar0 = d.v_bar0;
+  if (d.exists == Tribool::kTrue) {
+    details.double_figures.v_bar = d.v_bar;
+    details.double_figures.alpha = d.alpha;
+    details.double_figures.r_inf = d.r_inf;
+    details.double_figures.e_inf = std::array<double, 3>{d.e_inf[0], d.e_inf[1], d.e_inf[2]};
+  }
+  return details.ToJson();
+}
+
 Expectation ExpectO4(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
   const O4Result r = Compute(ob.at("inputs"));
   Expectation e{r.verdict, r.margin, {}, {}, {}};
+  e.claims = r.claims;
+  e.details = DetailsOf(ob.at("inputs"), r);
   for (const auto& item : r.claims.items()) {
     if (!ob.at("claims").contains(item.key()) || ob.at("claims").at(item.key()) != item.value()) {
       e.problems.push_back("claim '" + item.key() + "' does not match its recomputation " +
@@ -213,29 +244,7 @@ Obligation RunO4(const VehicleGroup& group, bool saturation_free) {
   // The hypotheses (H_sat, A_rho, A_NN, A0, the lemmas) are filled in by RunAllObligations
   // once the obligations they rest on have run (verification/hypotheses.hpp).
   o.hypothesis = "see hypotheses";
-  O4Details details;
-  if (!group.gains.nn_enabled || !group.gains.robust_enabled) {
-    details.note = "§5 assumes the NN and the robust term are enabled; not PROVED without them";
-  }
-  if (r.bounds.exists != Tribool::kTrue) {
-    details.reason = "criterion fails: c = " + std::to_string(r.bounds.c.upper()) +
-                     " is not below min lambda * min k_p = " + std::to_string(r.bounds.threshold.lower());
-  }
-  VehicleControlConfig gains;
-  AuvParams<double> params;
-  GainsFrom(o.inputs, &gains, &params);
-  const auto d = lyapunov::CalcSemiGlobalBounds<double>(lyapunov::MakeBoundInputs<double>(gains, params),
-                                                        group.v_e0_max, group.vhat0_frobenius);
-  details.double_figures.c = d.c;
-  details.double_figures.threshold = d.threshold;
-  details.double_figures.v_bar0 = d.v_bar0;
-  if (d.exists == Tribool::kTrue) {
-    details.double_figures.v_bar = d.v_bar;
-    details.double_figures.alpha = d.alpha;
-    details.double_figures.r_inf = d.r_inf;
-    details.double_figures.e_inf = std::array<double, 3>{d.e_inf[0], d.e_inf[1], d.e_inf[2]};
-  }
-  o.details = details.ToJson();
+  o.details = DetailsOf(o.inputs, r);
   return o;
 }
 

@@ -186,6 +186,36 @@ bool DivergenceRefutes(const json& w, const O7Inputs& in, Expectation* e) {
   return true;
 }
 
+/// details.d_bar_source: where O7's d̄ comes from, for a group of "leader"s or with a "follower".
+std::string DBarSource(const std::string& source) {
+  return source == "follower"
+             ? "max over the group of the bound of the disturbance part of F_k; a "
+               "follower's F also carries -M_i M_j^-1 F_dist,j of its leader j (docs/theory.md "
+               "§3 names only F_dist, which is the whole part for the leader alone)"
+             : "docs/theory.md §3 bound of |F_dist,k| (the whole disturbance part of F for a "
+               "vehicle on the reference)";
+}
+
+/// O7's details from its inputs, claims and parts; d_bar_source is one of its two texts
+/// (which one, the scenario says: verification/checker.cpp), "bisection" is the record of
+/// verify's search (not re-derived).
+json DetailsOf(const O7Inputs& in, const O7Claims& claims, const json& stored,
+               const std::vector<ReplayedPart>& parts) {
+  const CoreLoop loop = LoopFrom(in);
+  const json source = stored.value("d_bar_source", json());
+  json d = {{"divergence_threshold_kp_plus_kd_tanh_lambda", (loop.kp + loop.kd * tanh(loop.lambda)).lower()},
+            {"d_bar_source", source == DBarSource("follower") ? source : json(DBarSource("leader"))}};
+  if (parts.empty() || !parts.front().proved) d["blocking"] = parts.empty() ? "" : parts.front().blocking;
+  for (const char* part : {"m2", "m1"}) {
+    if (!claims.Of(part).bisection_cut_short.empty()) {
+      d[std::string("level_not_minimised_") + part] =
+          "bisection cut short (" + claims.Of(part).bisection_cut_short +
+          "): the level is certified but a smaller one was not tried";
+    }
+  }
+  return d;
+}
+
 Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>& parts) {
   Expectation e;
   const O7Inputs in = O7Inputs::FromJson(ob.at("inputs"));
@@ -208,7 +238,14 @@ Expectation ExpectO7(const json& ob, const std::vector<PartSpec>&, const std::ve
   e.margin = parts.empty() ? 0.0 : parts.front().margin;
   e.verdict = !parts.empty() && parts.front().proved ? Verdict::kProved : Verdict::kInconclusive;
   const json& w = ob.at("witness");
-  if (!w.is_null() && DivergenceRefutes(w, in, &e)) e.verdict = Verdict::kRefuted;
+  if (!w.is_null() && DivergenceRefutes(w, in, &e)) {
+    e.verdict = Verdict::kRefuted;
+    e.witness = w;  // replayed as stored above, key for key
+    e.witness_derived = true;
+  }
+  e.claims = claims.ToJson();  // its keys as verify writes them; the values checked above
+  e.details = DetailsOf(in, claims, ob.at("details"), parts);
+  e.unvouched_details = {"bisection"};
   return e;
 }
 
@@ -311,6 +348,7 @@ Obligation DescribeAxis(const VehicleGroup& group, int axis, double e_box, doubl
   in.e_box = e_box;
   in.r_box = r_box;
   o.inputs = in.ToJson();
+  o.details = {{"d_bar_source", DBarSource(group.f_dist_bound_source)}};  // bound to the scenario
   return o;
 }
 
@@ -332,14 +370,7 @@ Obligation RunAxis(const VehicleGroup& group, int axis, double e_box, double r_b
   const bool proved = o.parts.front().result.verdict == Verdict::kProved;
   o.verdict = !o.witness.is_null() ? Verdict::kRefuted : proved ? Verdict::kProved : Verdict::kInconclusive;
   o.margin = o.parts.front().result.margin;
-  o.details = {{"divergence_threshold_kp_plus_kd_tanh_lambda", (loop.kp + loop.kd * tanh(loop.lambda)).lower()},
-               {"d_bar_source",
-                group.f_dist_bound_source == "follower"
-                    ? "max over the group of the bound of the disturbance part of F_k; a "
-                      "follower's F also carries -M_i M_j^-1 F_dist,j of its leader j (docs/theory.md "
-                      "§3 names only F_dist, which is the whole part for the leader alone)"
-                    : "docs/theory.md §3 bound of |F_dist,k| (the whole disturbance part of F for a "
-                      "vehicle on the reference)"}};
+  o.details["divergence_threshold_kp_plus_kd_tanh_lambda"] = (loop.kp + loop.kd * tanh(loop.lambda)).lower();
   o.details["bisection"] = bisection;  // the bisection's history: informational, not re-derivable
   if (!proved) {
     o.details["blocking"] = o.parts.front().result.blocking;

@@ -98,6 +98,14 @@ bool WitnessRefutes(const json& w, const std::vector<PartSpec>& specs, const std
   ++e->boost.witnesses;
   ++e->arb.witnesses;
   bool ok = true;
+  if (c.boost) {  // the witness verify writes there (TryWitness names a blank reason)
+    Witness again = *c.boost;
+    if (again.reason.empty() && w.value("reason", json()) == kUndecidedWitnessReason) {
+      again.reason = kUndecidedWitnessReason;
+    }
+    e->witness = WitnessJson(part, again);
+    e->witness_derived = true;
+  }
   if (!c.boost) {
     e->problems.push_back(where + " is not confirmed: the claim holds there (Boost.Interval)");
     ok = false;
@@ -136,6 +144,8 @@ Expectation ExpectAllParts(const json& obligation, const std::vector<PartSpec>& 
     e.margin = std::min(e.margin, p.margin);
   }
   e.verdict = all ? Verdict::kProved : Verdict::kInconclusive;
+  e.claims = json::object();  // verify writes none for these recipes
+  e.details = json::object();
   const json& w = obligation.at("witness");
   if (!w.is_null() && WitnessRefutes(w, specs, replayed, &e)) e.verdict = Verdict::kRefuted;
   return e;

@@ -35,6 +35,9 @@ struct ReplayedPart {
   std::vector<Leaf> leaves;  ///< kinds as stored; slack recomputed
   bool proved{false};        ///< every leaf T or H
   double margin{0.0};        ///< recomputed minimum slack
+  /// The stored part's blocking term, checked against the widest undecided leaf ("" when
+  /// it has none): what O7's details repeat.
+  std::string blocking;
 };
 
 /// What one arithmetic evaluated for an expectation besides the leaves.
@@ -52,6 +55,16 @@ struct Expectation {
   std::vector<std::string> problems;  ///< mismatches found by the recipe itself
   EvaluationCounts boost;  ///< evaluated in Boost.Interval
   EvaluationCounts arb;    ///< evaluated in Arb
+  /// The stored fields the recipe re-derives, each the whole value verify writes there: the
+  /// checker compares them with the stored "claims", "details" and "witness" key for key
+  /// (null: the recipe does not re-derive that field, and the checker says so).
+  nlohmann::json claims;
+  nlohmann::json details;  ///< see `claims` ("downgraded" is the checker's own)
+  nlohmann::json witness;  ///< see `claims`; re-derived only when the stored one is confirmed
+  bool witness_derived{false};  ///< `witness` holds the re-derived witness (null: none)
+  /// Keys of "details" that are a record of verify's search and not re-derivable (O7's
+  /// bisection history): compared for their presence only, and listed as not vouched for.
+  std::vector<std::string> unvouched_details;
 };
 
 /// How to rebuild and judge one kind of obligation (looked up by Obligation::recipe).

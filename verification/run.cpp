@@ -171,8 +171,7 @@ VerifyResult RunAllObligations(const VerificationInputs& in, const VerifyOptions
       o.verdict = VerdictGiven(derived, o.hypotheses);
       o.hypothesis = HypothesisSummary(o.hypotheses);
       if (o.verdict != derived) {
-        o.details["downgraded"] = std::string("the derivation gives ") + VerdictName(derived) +
-                                  " but a hypothesis it rests on is REFUTED";
+        o.details["downgraded"] = DowngradedNote(derived);
       }
     }
     earlier[o.id] = {o.verdict, o.inputs};

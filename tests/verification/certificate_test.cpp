@@ -162,6 +162,7 @@ TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gi
     o["verdict_text"] = "PROVED";
     o["witness"] = nullptr;
     o["margin"] = EncloseDecimalAndBinary(1500.0).mid() - o.at("claims").at("certified_sup").get<double>();
+    o["details"]["tau_limit"] = 1500.0;  // the details repeat the input (and are checked)
     // ... and O4's hypotheses, whose H_sat evidence names the O3 verdicts, re-derived too.
     EarlierObligations earlier;
     for (json& entry : cert.at("obligations")) {
