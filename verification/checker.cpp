@@ -244,7 +244,8 @@ void CheckDerivedFields(const json& ob, const Expectation& e, Verdict derived, V
     }
     compare("details", details, e.unvouched_details);
   }
-  compare("witness", e.witness_derived ? e.witness : json(), {});
+  // A stored witness the recipe did not confirm is reported by the recipe, with the reason.
+  if (e.witness_derived || e.problems.empty()) compare("witness", e.witness_derived ? e.witness : json(), {});
 }
 
 void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* report) {
@@ -285,7 +286,7 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
     if (!SameNumber(NumberFrom(ob.at("margin")), e.margin)) {
       problems.push_back("margin " + ob.at("margin").dump() + " but the re-check gives " + NumberJson(e.margin).dump());
     }
-    if (problems.empty()) CheckDerivedFields(ob, e, derived, e.verdict, &problems, report);
+    CheckDerivedFields(ob, e, derived, e.verdict, &problems, report);
   }
   (*earlier)[id] = {stored, ob.at("inputs")};
   for (const auto& p : problems) report->problems.push_back(id + ": " + p);

@@ -118,8 +118,15 @@ double ReplayUndecided(LeafReplay* r, std::size_t i, const Leaf& leaf, const jso
     const auto t = p.tangent(leaf.box);
     decided = t && t->value == Tribool::kTrue;
   }
-  if (decided) ++r->record.unevaluated;
-  CheckSlack(r, head, stored_slack, decided ? 0.0 : b.slack, true);
+  if (decided) {  // verify stores such a leaf T or H, unless its budget left it unevaluated
+    ++r->record.unevaluated;
+    if (b.value != Tribool::kFalse && stored_slack != nullptr && NumberFrom(*stored_slack) != 0.0) {
+      r->Fail(head + " is proved in Boost.Interval, so verify left it unevaluated, but its slack is " +
+              stored_slack->dump() + " (an unevaluated leaf has 0)");
+    }
+  } else {
+    CheckSlack(r, head, stored_slack, b.slack, true);
+  }
   PartRecord& rec = r->record;
   ++rec.undecided;
   // A tail (an unbounded box, evaluated once) has no undecided volume (EvaluateSingleBox).

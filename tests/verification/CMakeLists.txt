@@ -5,7 +5,7 @@ auvform_add_test(verification_tests
   SOURCES branch_and_bound_test.cpp interval_additions_test.cpp attitude_test.cpp
           obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp certificate_input_test.cpp results_test.cpp
           hypotheses_test.cpp arb_checker_test.cpp
-          verify_cli_test.cpp task_map_test.cpp refutation_test.cpp libm_fault.cpp
+          verify_cli_test.cpp task_map_test.cpp refutation_test.cpp checker_fields_test.cpp libm_fault.cpp
   LIBS auvform_verification auvform_run ${CMAKE_DL_LIBS})
 add_dependencies(verification_tests auvform)
 # libm_fault.cpp defines libm's tanh, cos and log1p for this program (test-only): kept out of
