@@ -147,6 +147,8 @@ TEST_CASE("semi_global: O3's attained attitude must be the maximum verify's sear
   o["verdict_text"] = "INCONCLUSIVE";
   o["witness"] = nullptr;
   o["margin"] = limit.mid() - claims.certified_sup;
+  o["details"]["attained"] = claims.attained;  // the details repeat it (and are checked)
+  o["details"]["tightness"] = claims.attained / claims.certified_sup;
   const CheckReport report = CheckCertificate(cert);
   INFO(json(report.problems).dump());
   CHECK_FALSE(report.Accepted());
