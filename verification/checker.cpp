@@ -92,6 +92,40 @@ void CheckDerivedInputsInArb(const VerificationInputs& scenario, CheckReport* re
   }
 }
 
+/// One stored obligation against verify's description of it for the scenario: its texts,
+/// its inputs and the details the scenario alone decides.
+void CompareWithDescription(const json& stored, const Obligation& want, const std::string& id, CheckReport* report) {
+  const std::pair<const char*, std::string> texts[] = {
+      {"recipe", want.recipe}, {"statement", want.statement}, {"spec_section", want.spec_section},
+      {"method", want.method}, {"arithmetic", want.arithmetic}, {"margin_unit", want.margin_unit}};
+  std::string field;
+  for (const auto& [key, value] : texts) {
+    if (field.empty() && StringOr(stored, key, "\x01") != value) field = key;
+  }
+  // O4's hypothesis text is its re-derived list (CheckHypotheses); the others' is fixed.
+  if (field.empty() && want.recipe != recipe::kO4UltimateBound &&
+      StringOr(stored, "hypothesis", "\x01") != want.hypothesis) {
+    field = "hypothesis";
+  }
+  if (!field.empty()) {
+    report->problems.push_back(id + ": its " + field + " is not the one verify gives it for this scenario");
+    return;
+  }
+  const std::string key = FirstDifference(stored.value("inputs", json()), want.inputs);
+  if (!key.empty()) {
+    report->problems.push_back(id + ": input '" + key + "' differs from the scenario's (stored " +
+                               stored.value("inputs", json()).value(key, json()).dump() + ", scenario " +
+                               want.inputs.value(key, json()).dump() + ")");
+  }
+  for (const auto& item : want.details.items()) {  // the details the scenario alone decides
+    const json have = stored.value("details", json::object()).value(item.key(), json());
+    if (have != item.value()) {
+      report->problems.push_back(id + ": details." + item.key() + " is " + have.dump() +
+                                 ", not the one verify gives it for this scenario " + item.value().dump());
+    }
+  }
+}
+
 /// Binding to the scenario: the obligation set, their descriptions and the summary.
 void CheckAgainstScenario(const json& certificate, const VerificationInputs& scenario,
                           const EarlierObligations& earlier, CheckReport* report) {
@@ -133,35 +167,7 @@ void CheckAgainstScenario(const json& certificate, const VerificationInputs& sce
                        : " ('" + want.id + "' is missing: removed, or another scenario's obligation in its place)"));
       return;
     }
-    const std::pair<const char*, std::string> texts[] = {
-        {"recipe", want.recipe}, {"statement", want.statement}, {"spec_section", want.spec_section},
-        {"method", want.method}, {"arithmetic", want.arithmetic}, {"margin_unit", want.margin_unit}};
-    std::string field;
-    for (const auto& [key, value] : texts) {
-      if (field.empty() && StringOr(stored[i], key, "\x01") != value) field = key;
-    }
-    // O4's hypothesis text is its re-derived list (CheckHypotheses); the others' is fixed.
-    if (field.empty() && want.recipe != recipe::kO4UltimateBound &&
-        StringOr(stored[i], "hypothesis", "\x01") != want.hypothesis) {
-      field = "hypothesis";
-    }
-    if (!field.empty()) {
-      report->problems.push_back(id + ": its " + field + " is not the one verify gives it for this scenario");
-      continue;
-    }
-    const std::string key = FirstDifference(stored[i].value("inputs", json()), want.inputs);
-    if (!key.empty()) {
-      report->problems.push_back(id + ": input '" + key + "' differs from the scenario's (stored " +
-                                 stored[i].value("inputs", json()).value(key, json()).dump() + ", scenario " +
-                                 want.inputs.value(key, json()).dump() + ")");
-    }
-    for (const auto& item : want.details.items()) {  // the details the scenario alone decides
-      const json have = stored[i].value("details", json::object()).value(item.key(), json());
-      if (have != item.value()) {
-        report->problems.push_back(id + ": details." + item.key() + " is " + have.dump() +
-                                   ", not the one verify gives it for this scenario " + item.value().dump());
-      }
-    }
+    CompareWithDescription(stored[i], want, id, report);
   }
   json counts = {{"PROVED", 0}, {"REFUTED", 0}, {"INCONCLUSIVE", 0}};
   for (const json& o : stored) {

@@ -32,12 +32,7 @@ namespace checker_fields_test_file {
 
 using nlohmann::json;
 
-json& Entry(json& cert, const std::string& id) {
-  for (auto& o : cert.at("obligations")) {
-    if (o.at("id") == id) return o;
-  }
-  throw std::runtime_error("no obligation " + id);
-}
+using fixtures::Entry;
 
 /// A certificate holding only O1.robust, as verify writes it (checked unbound; cheaper
 /// than the whole default certificate).

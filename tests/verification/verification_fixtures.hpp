@@ -5,6 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <stdexcept>
+#include <string>
+
 #include "scenario/scenario.hpp"
 #include "verification/certificate.hpp"
 #include "verification/obligations.hpp"
@@ -30,6 +33,14 @@ inline const nlohmann::json& DefaultCertificate() {
                            {sc.name, sc.hash, "test", UtcTimestamp(), ""});  // no text: bound by hash
   }();
   return cert;
+}
+
+/// The obligation entry `id` of a certificate (throws when it has none).
+inline nlohmann::json& Entry(nlohmann::json& cert, const std::string& id) {
+  for (auto& o : cert.at("obligations")) {
+    if (o.at("id") == id) return o;
+  }
+  throw std::runtime_error("no obligation " + id);
 }
 
 }  // namespace fixtures
