@@ -54,7 +54,7 @@ struct CheckReport {
   std::vector<std::string> problems;     ///< reasons for rejection, "id: reason"
   std::vector<std::string> accepted;     ///< ids re-checked without problems
   long boost_leaves{0};  ///< leaves re-evaluated in Boost.Interval
-  long arb_leaves{0};    ///< leaves re-evaluated in Arb too (those Boost accepted)
+  long arb_leaves{0};    ///< leaves re-evaluated in Arb too (those Boost accepted, and every U leaf)
   /// Witness points (O3: attained attitudes; O7: divergence conditions) re-evaluated in
   /// Boost.Interval.
   long boost_witnesses{0};
@@ -85,8 +85,12 @@ inline constexpr long kLeafProblemsListed = 20;
 /// domain by construction), compares any explicit box list with the leaves, re-evaluates
 /// each leaf (T: predicate true, H: tangent handler true, F: predicate false) twice, in
 /// Boost.Interval and in Arb (common/arb_interval.hpp), accepting it only when both
-/// decide it as stored, and
-/// re-derives each verdict, margin, certified number and hypothesis. A REFUTED is
+/// decide it as stored (a U leaf: certainly false in neither, and one Boost proves only as
+/// a leaf verify left unevaluated), and
+/// re-derives each verdict, margin, certified number and hypothesis, and every other stored
+/// field but the timings and provenance (claims, details and witness key for key, each
+/// part's record, the top-level constants; verification/checker_fields.hpp); what it does
+/// not vouch for is listed in `not_vouched`. A REFUTED is
 /// re-checked like a PROVED: its witness must lie in its part's domain and be confirmed in
 /// both arithmetics, and O3's attained attitude must attain what verify's (deterministic)
 /// attitude search finds, so no refutation is hidden (docs/theory.md §6.8).
