@@ -310,6 +310,8 @@ void CheckConstants(const json& certificate, CheckReport* report) {
   }
   report->not_vouched.insert("timings: total_seconds and every obligation's and part's seconds");
   report->not_vouched.insert("provenance: auvform_version, created and libraries (which build wrote the file)");
+  report->not_vouched.insert("search choices: each split tree, O3's certified_sup and O7's levels are checked as "
+                             "proofs, not as the ones verify's search picks (the checker runs no branch and bound)");
 }
 
 }  // namespace

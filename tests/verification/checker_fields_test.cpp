@@ -120,11 +120,13 @@ TEST_CASE("an extra or edited field anywhere in a real certificate is named", "[
     INFO("expected: " << edit.second);
     CHECK(Names(report, edit.second));
   }
-  // Not vouched for: only timings, provenance and O7's bisection history (the untouched
-  // certificate is accepted: certificate_test.cpp).
+  // Not vouched for: only timings, provenance, the search's choices and O7's bisection
+  // history (the untouched certificate is accepted: certificate_test.cpp).
   const std::set<std::string> not_vouched = {
       "O7.core: details.bisection (a record of verify's search)",
       "provenance: auvform_version, created and libraries (which build wrote the file)",
+      "search choices: each split tree, O3's certified_sup and O7's levels are checked as proofs, not as the ones "
+      "verify's search picks (the checker runs no branch and bound)",
       "timings: total_seconds and every obligation's and part's seconds"};
   CHECK(report.not_vouched == not_vouched);
   // The rounding mode (one difference per field is named: a copy of its own).
