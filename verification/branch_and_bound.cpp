@@ -142,7 +142,7 @@ void Search::TryWitness(int index) {
   }
   witness_ = ConfirmWitness(predicate_, mid);
   if (witness_ && node.kind != 'F' && witness_->reason.empty()) {
-    witness_->reason = "point of an undecided box";
+    witness_->reason = kUndecidedWitnessReason;
   }
 }
 
@@ -238,8 +238,8 @@ BnbResult Search::Collect() {
         if (Volume(node.box) > widest_undecided) {
           widest_undecided = Volume(node.box);
           r.blocking = !node.verdict.blocking.empty() ? node.verdict.blocking
-                       : InterruptRequested()       ? "not evaluated (interrupted)"
-                                                    : "not evaluated (budget)";
+                       : InterruptRequested()       ? kNotEvaluatedTerms[1]
+                                                    : kNotEvaluatedTerms[0];
           r.blocking_box = node.box;
         }
     }

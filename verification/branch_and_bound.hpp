@@ -34,6 +34,12 @@
 namespace auvform {
 namespace verification {
 
+/// The blocking term of an undecided leaf that verify never evaluated: its budget ran out,
+/// Ctrl-C stopped it, or (O8) an earlier face was already blocked. The checker accepts such
+/// a leaf, whatever its re-evaluation decides, only with the weaker verdict it leads to.
+inline constexpr const char* kNotEvaluatedTerms[] = {"not evaluated (budget)", "not evaluated (interrupted)",
+                                                     "not evaluated (an earlier face is blocked)"};
+
 /// A point of the search domain, one coordinate per box dimension.
 using Point = std::vector<double>;
 
@@ -152,6 +158,10 @@ BnbResult RunBranchAndBound(const Box& domain, const Predicate& predicate,
 /// Evaluates the predicate at a point as a point interval and, if it is certainly false
 /// there, returns the witness (used by the search and by obligations' own witnesses).
 std::optional<Witness> ConfirmWitness(const Predicate& predicate, const Point& point);
+
+/// The reason of a witness found at the midpoint of an undecided box whose point evaluation
+/// names no blocking term.
+inline constexpr char kUndecidedWitnessReason[] = "point of an undecided box";
 
 /// Product of the widths.
 double Volume(const Box& box);

@@ -218,7 +218,7 @@ json PartJson(const ProofPart& p, bool explicit_boxes) {
     }
     j["boxes"] = std::move(boxes);
   } else {
-    j["boxes_omitted"] = "rebuild them from 'tree' (split_tree.hpp)";
+    j["boxes_omitted"] = kBoxesOmittedText;
   }
   return j;
 }

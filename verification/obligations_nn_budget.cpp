@@ -106,6 +106,8 @@ Expectation ExpectNnBudget(const json& ob, const std::vector<PartSpec>&, const s
   if (ob.at("claims") != r.claims) {
     e.problems.push_back("claims " + ob.at("claims").dump() + " do not match their recomputation " + r.claims.dump());
   }
+  e.claims = r.claims;
+  e.details = {{"reason", r.reason}};
   return e;
 }
 
@@ -113,7 +115,8 @@ json NnBudgetInputsJson(const VehicleGroup& g) {
   json points = json::array();
   for (const StartForce& p : g.start_forces) {
     points.push_back({{"vehicle", p.vehicle}, {"norm_lower", NumberJson(p.norm_lower)},
-                      {"norm_lower_arb", NumberJson(p.norm_lower_arb)}});
+                      {"norm_lower_arb", NumberJson(p.norm_lower_arb)},
+                      {"F_free_double", {p.value[0], p.value[1], p.value[2]}}});
   }
   return {{"rho_max", g.gains.rho_max}, {"disturbance_part_bound", g.f_dist_bound},
           {"w_max", g.gains.w_max},     {"hidden", g.gains.hidden},
@@ -150,11 +153,7 @@ Obligation RunNnBudget(const VehicleGroup& group) {
   o.claims = r.claims;
   o.verdict = r.verdict;
   o.margin = r.margin;
-  json values = json::array();
-  for (const StartForce& p : group.start_forces) {
-    values.push_back({{"vehicle", p.vehicle}, {"F_free", {p.value[0], p.value[1], p.value[2]}}});
-  }
-  o.details = {{"reason", r.reason}, {"start_free_force_double", values}};
+  o.details = {{"reason", r.reason}};
   return o;
 }
 

@@ -429,18 +429,20 @@ BnbResult NotTried(const Box& domain) {
   r.leaves.push_back({domain, LeafKind::kUndecided, 0.0, 0});
   r.undecided = 1;
   r.undecided_volume = Volume(domain);
-  r.blocking = "not tried: an earlier face is blocked";
+  r.blocking = kNotEvaluatedTerms[2];
   r.blocking_box = domain;
   r.margin = kInf;
   return r;
 }
+
+json DerivedDetails(const O8Inputs& in, const O8Claims& c, Verdict verdict);  // below
 
 /// One face: a sampled outward point (its domain then one leaf), else branch and bound.
 BnbResult CheckFace(const Box& domain, const Predicate& p, const BnbOptions& options) {
   if (auto w = SampleOutward(domain, p)) {
     BnbResult r = EvaluateSingleBox(domain, p);
     r.witness = std::move(w);
-    r.verdict = Verdict::kRefuted;
+    r.verdict = Verdict::kInconclusive;  // an outward point rules out this box, not A0: the face stays undecided
     return r;
   }
   return RunBranchAndBound(domain, p, options);
@@ -470,6 +472,7 @@ void CheckO8Box(const Box4& box, const BnbOptions& options, Obligation* o) {
   o->claims = c.ToJson();
   o->verdict = O8Verdict(in, c);
   if (c.blocking) o->margin = BlockingSlack(*c.blocking);
+  o->details = DerivedDetails(in, c, o->verdict);
 }
 
 namespace {
@@ -663,6 +666,25 @@ std::string NotProvedText(const O8Inputs& in, const O8Claims& c) {
   return "";
 }
 
+/// O8's details apart from the search's history ("candidates"): the equilibrium, whether the
+/// linearization admits a box, and why the verdict is not PROVED — all re-derivable from the
+/// inputs and claims, so verify and the checker build them here alike.
+json DerivedDetails(const O8Inputs& in, const O8Claims& c, Verdict verdict) {
+  json details = json::object();
+  if (!c.not_checked.empty()) {
+    details["reason"] = c.not_checked;
+    return details;
+  }
+  const Linearization lin = Linearize(in);
+  details["equilibrium"] = lin.settled ? Numbers({lin.centre.begin(), lin.centre.end()}) : json("not settled");
+  details["first_order_box"] = lin.half_widths ? "found"
+                                                : "none: no box around the equilibrium is invariant for the "
+                                                  "linearization (its comparison matrix is not an M-matrix)";
+  const std::string why = NotProvedText(in, c);
+  if (verdict != Verdict::kProved && !why.empty()) details["reason"] = why;
+  return details;
+}
+
 }  // namespace
 
 std::string O8Reason(const json& inputs, const json& claims) {
@@ -699,7 +721,7 @@ void SearchO8(const BnbOptions& options, Obligation* out) {
     o.parts.clear();
     o.verdict = Verdict::kInconclusive;
     o.margin = 0.0;
-    o.details["reason"] = reason;
+    o.details = DerivedDetails(in, c, o.verdict);
     return;
   }
   // The box cap, not the clock, ends a face normally, so the verdict does not depend on load.
@@ -727,14 +749,7 @@ void SearchO8(const BnbOptions& options, Obligation* out) {
     if (proved == 8) break;
   }
   o = std::move(*best);
-  const Linearization lin = Linearize(in);
   o.details["candidates"] = tried;  // the search's history: informational, not re-derivable
-  o.details["equilibrium"] = lin.settled ? Numbers({lin.centre.begin(), lin.centre.end()}) : json("not settled");
-  o.details["first_order_box"] = lin.half_widths ? "found"
-                                                  : "none: no box around the equilibrium is invariant for the "
-                                                    "linearization (its comparison matrix is not an M-matrix)";
-  const std::string why = NotProvedText(in, O8Claims::FromJson(o.claims));
-  if (o.verdict != Verdict::kProved && !why.empty()) o.details["reason"] = why;
   o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -802,7 +817,11 @@ Expectation ExpectO8(const json& ob, const std::vector<PartSpec>& specs, const s
   const O8Claims c = O8Claims::FromJson(ob.at("claims"));
   const std::string reason = O8NotCheckedReason(in);
   if (c.not_checked != reason) e.problems.push_back("not_checked differs from \"" + reason + "\"");
-  if (!reason.empty()) return e;  // INCONCLUSIVE, margin 0
+  if (!reason.empty()) {  // INCONCLUSIVE, margin 0
+    e.claims = c.ToJson();
+    e.details = DerivedDetails(in, c, e.verdict);
+    return e;
+  }
   O8Claims again = c;
   again.initial_inside = InitialInside(in, c.box);
   again.theta_inside = ThetaInside(in, c.box);
@@ -819,6 +838,11 @@ Expectation ExpectO8(const json& ob, const std::vector<PartSpec>& specs, const s
   if (c.blocking) e.margin = BlockingSlack(*c.blocking);
   CheckDriveInArb(in, &e);
   e.verdict = O8Verdict(in, again);
+  // The box is the search's choice (checked as a proof, not as the one verify picks); the
+  // rest of the claims and every detail but the search's history are re-derived.
+  e.claims = again.ToJson();
+  e.details = DerivedDetails(in, again, e.verdict);
+  e.unvouched_details = {"candidates"};
   return e;
 }
 

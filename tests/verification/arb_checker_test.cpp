@@ -148,7 +148,7 @@ TEST_CASE("check-certificate evaluates every leaf in both arithmetics", "[verifi
   for (const json& ob : Certificate().at("obligations")) {
     for (const json& p : ob.at("parts")) {
       const std::string tree = p.at("tree");
-      for (char c : tree) leaves += c == 'T' || c == 'H' || c == 'F';
+      for (char c : tree) leaves += c == 'T' || c == 'H' || c == 'F' || c == 'U';  // U leaves too
     }
   }
   CHECK(leaves > 10000);

@@ -158,6 +158,7 @@ TEST_CASE("a box with an outward face is not PROVED and names that face", "[veri
   const std::array<std::array<double, 2>, 4> box = BlockedBox();
   Obligation o = O8Of(MildInputs());
   CheckO8Box(box, TestOptions(), &o);
+  o.details["candidates"] = json::array();  // the search's history, which verify adds
   CHECK(o.verdict != Verdict::kProved);
   const O8Claims c = O8Claims::FromJson(o.claims);
   REQUIRE(c.blocking);
