@@ -17,6 +17,10 @@ option(AUVFORM_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only)"
 option(AUVFORM_PCH "Precompile the third-party headers once and reuse them in every target" ON)
 option(AUVFORM_UNITY "Compile each library (and the CLI) as a few unity translation units" ON)
 set(AUVFORM_UNITY_BATCH 8 CACHE STRING "Source files per unity translation unit (AUVFORM_UNITY)")
+# The Python module auvform (python/, pybind11): on when Debian's pybind11-dev is found
+# (scripts/packages.txt). The extension links the static libraries into a shared object, so
+# every object is then compiled position-independent (the CLI too: one set of objects).
+option(AUVFORM_BUILD_PYTHON "Build the Python module auvform (python/, pybind11)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.71 REQUIRED)
@@ -40,6 +44,22 @@ target_include_directories(auvform_adolc SYSTEM INTERFACE ${ADOLC_INCLUDE_DIR})
 target_link_libraries(auvform_adolc INTERFACE ${ADOLC_LIBRARY})
 # MPI (Debian libopenmpi-dev) for campaigns on several ranks (campaign/); optional.
 find_package(MPI COMPONENTS CXX)
+if(AUVFORM_BUILD_PYTHON)
+  # Debian's interpreter, the one python3-numpy and python3-pytest are installed for (a
+  # python3 of pyenv or a virtualenv earlier on PATH would lack them); -DPYTHON_EXECUTABLE=
+  # picks another.
+  if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the Python module is built for")
+  endif()
+  find_package(pybind11 CONFIG)
+  if(pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "auvform: Python module with pybind11 ${pybind11_VERSION} for ${PYTHON_EXECUTABLE}")
+  else()
+    message(STATUS "auvform: no pybind11 (Debian pybind11-dev): the Python module is not built")
+    set(AUVFORM_BUILD_PYTHON OFF)
+  endif()
+endif()
 
 # docs/theory.md §9: interval code must be compiled with -frounding-math, otherwise g++ -O2 folds
 # 1/10 to a point. Every translation unit may instantiate the interval scalar through the
@@ -99,7 +119,8 @@ endif()
 # A compiled project target reuses the precompiled header whose libraries it links (directly
 # or through the public dependencies of what it links), so the header hides no missing
 # dependency: -DAUVFORM_PCH=OFF builds the same tree. Not reused by the targets that must see
-# their own macros before Eigen (the no-allocation test defines EIGEN_RUNTIME_NO_MALLOC) and
+# their own macros before Eigen (the no-allocation test defines EIGEN_RUNTIME_NO_MALLOC), the
+# Python module (Python.h comes first, and pybind11 compiles with flags of its own) and
 # the CLI, which has its own header with CLI11 on top (app/CMakeLists.txt).
 function(auvform_collect_targets dir out)
   get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
@@ -137,7 +158,7 @@ if(TARGET auvform_pch)
   auvform_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} all_targets)
   foreach(t ${all_targets})
     get_target_property(type ${t} TYPE)
-    if(t MATCHES "^auvform_pch" OR t STREQUAL controller_no_malloc_test OR t STREQUAL auvform)
+    if(t MATCHES "^auvform_pch" OR t STREQUAL controller_no_malloc_test OR t STREQUAL auvform OR t STREQUAL _auvform)
       continue()
     endif()
     if(NOT type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$")

@@ -8,8 +8,7 @@
 #include <map>
 
 #include "app/commands.hpp"
-#include "run/run_scenario.hpp"
-#include "common/atomic_file.hpp"
+#include "run/lyapunov_run.hpp"
 #include "common/verdict.hpp"
 #include "lyapunov/monitor_output.hpp"
 
@@ -22,21 +21,6 @@ struct LyapunovArgs {
   std::optional<std::uint64_t> seed;
   std::uint64_t seed_value{0};
 };
-
-nlohmann::ordered_json LyapunovJson(const Scenario& sc, const RunResult& run,
-                                    const lyapunov::MonitorResult& mr) {
-  const nlohmann::ordered_json summary = MakeSummary(sc, run);
-  nlohmann::ordered_json j;
-  for (const char* key : {"scenario", "scenario_file", "scenario_hash", "seed", "version",
-                          "status", "partial", "interrupted", "error", "integrator", "wall_time"}) {
-    j[key] = summary[key];
-  }
-  j["note"] = "docs/theory.md §§2-8 (transformation, controller, Lyapunov analysis) are a "
-              "reconstruction of Shojaei 2016, not the paper's own text";
-  const nlohmann::ordered_json body = lyapunov::MonitorJson(mr);
-  for (const auto& item : body.items()) j[item.key()] = item.value();
-  return j;
-}
 
 std::string Fmt(double x, const char* format = "%.3g") {
   if (!std::isfinite(x)) return "-";
@@ -85,14 +69,12 @@ int Lyapunov(const LyapunovArgs& args) {
                      " uses controller open_loop");
   }
   EnsureWritableDirectory(args.out);
-  lyapunov::TrajectoryMonitor monitor(sc.fleet, sc.formation, sc.integrator);
   RunOptions options;
   options.progress = true;
-  options.extra_observer = monitor.AsObserver();
-  const RunResult run = RunScenario(sc, options);
-  const lyapunov::MonitorResult mr = monitor.Finish(!run.failed);
-  WriteFileAtomic(args.out + "/lyapunov.csv", lyapunov::MonitorCsv(mr));
-  WriteFileAtomic(args.out + "/lyapunov.json", LyapunovJson(sc, run, mr).dump(2) + "\n");
+  const LyapunovRun result = RunLyapunov(sc, options);
+  const RunResult& run = result.run;
+  const lyapunov::MonitorResult& mr = result.monitor;
+  WriteLyapunovOutputs(args.out, sc, result);
   PrintTable(mr);
   std::printf("wrote %s/lyapunov.csv (%zu rows)\nwrote %s/lyapunov.json\n", args.out.c_str(),
               mr.row_times.size(), args.out.c_str());
