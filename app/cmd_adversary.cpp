@@ -11,11 +11,10 @@
 #include "app/commands.hpp"
 #include "scenario/scenario_adversary.hpp"
 #include "common/verdict.hpp"
-#include "common/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "adversary/report.hpp"
-#include "adversary/witness.hpp"
+#include "run/adversary_run.hpp"
 
 namespace auvform::cli {
 namespace {
@@ -31,38 +30,6 @@ struct AdversaryArgs {
   std::string objective;
   std::string optimizer{"all"};
   bool no_gradient_check{false};
-};
-
-/// "adversary: ipopt start 2/4, best J = 0.22 m^2, 31 s elapsed, ETA 90 s" on stderr:
-/// rewritten in place on a terminal, one line per phase or start otherwise.
-class ProgressPrinter {
- public:
-  explicit ProgressPrinter(bool tty) : tty_(tty) {}
-  ~ProgressPrinter() { Finish(); }
-  /// Clears the in-place line before other output.
-  void Finish() {
-    if (tty_ && shown_) std::fprintf(stderr, "\r\033[K");
-    shown_ = false;
-  }
-  void operator()(const Progress& p) {
-    const std::string key = p.phase + std::to_string(p.start);
-    if (!tty_ && key == last_) return;
-    last_ = key;
-    char where[64] = "";
-    if (p.starts > 0 && p.start > 0) std::snprintf(where, sizeof where, " start %d/%d", p.start, p.starts);
-    char best[48] = "-";
-    if (std::isfinite(p.best_J)) std::snprintf(best, sizeof best, "%.6g m^2", p.best_J);
-    std::fprintf(stderr, "%sadversary: %s%s, best J = %s, %.0f s elapsed, ETA %.0f s%s",
-                 tty_ ? "\r\033[K" : "", p.phase.c_str(), where, best, p.elapsed, p.eta,
-                 tty_ ? "" : "\n");
-    std::fflush(stderr);
-    shown_ = true;
-  }
-
- private:
-  bool tty_;
-  bool shown_{false};
-  std::string last_;
 };
 
 std::vector<Optimizer> ParseOptimizers(const std::string& text) {
@@ -151,36 +118,13 @@ void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6
   std::printf("O6 %s: %s\n", VerdictDisplay(o6.verdict, Evidence::kSampled).c_str(), o6.reason.c_str());
 }
 
-/// Ctrl-C stopped the search: the best point found so far becomes the witness (its J was
-/// evaluated, so `replay` reproduces it), without the witness run and O6; adversary.json
-/// is marked "partial": true, "interrupted": true.
+/// Ctrl-C stopped the search: the partial outputs (run/adversary_run.hpp) and the message.
 int WriteInterrupted(const AdversaryArgs& args, const Scenario& sc, const AdversaryProblem& problem,
-                     const SearchSettings& settings, const SearchReport& report,
-                     const ReportContext& context) {
-  const bool has_best = std::isfinite(report.best_J);
-  WitnessRun witness;
-  witness.J = has_best ? report.best_J : 0.0;
-  O6Result o6;
-  o6.reason = "not evaluated: the search was interrupted";
-  nlohmann::ordered_json j = AdversaryJson(problem, settings, report, witness, o6, context);
-  j["status"] = "interrupted";
-  j["partial"] = true;
-  j["interrupted"] = true;
-  if (has_best) {
-    WriteFileAtomic(args.out + "/worst_disturbance.csv", WitnessCsv(problem, report.best_p));
-    const WitnessInfo info{sc.name, sc.hash, OptimizerName(report.best_method), report.best_J};
-    WriteFileAtomic(args.out + "/worst_disturbance.json",
-                    WitnessSidecar(problem, report.best_p, info).dump(2) + "\n");
-  } else {
-    j["witness"] = nullptr;
-  }
-  WriteFileAtomic(args.out + "/adversary.json", j.dump(2) + "\n");
-  for (int k = 0; k < settings.starts; ++k) {  // an Ipopt log left open by the interruption
-    std::remove((settings.log_stem + "-" + std::to_string(k) + ".log").c_str());
-  }
+                     const SearchSettings& settings, const SearchReport& report) {
+  WriteInterruptedAdversary(args.out, sc, problem, settings, report);
   std::fprintf(stderr, "auvform: interrupted by %s after %.1f s: partial %s/adversary.json written "
                "(\"partial\": true)%s\n", InterruptSignalName(), report.wall_time, args.out.c_str(),
-               has_best ? ", with the best disturbance so far in worst_disturbance.csv" : "");
+               std::isfinite(report.best_J) ? ", with the best disturbance so far in worst_disturbance.csv" : "");
   return kExitInterrupted;
 }
 
@@ -194,22 +138,14 @@ int Adversary(const AdversaryArgs& args) {
   SearchSettings settings = MakeSettings(args, config);
   EnsureWritableDirectory(args.out);
   const AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
-  ProgressPrinter printer(::isatty(2));
+  AdversaryProgressPrinter printer(::isatty(2));
   settings.progress = [&printer](const Progress& p) { printer(p); };
   const SearchReport report = RunSearch(problem, settings);
   printer.Finish();
-  ReportContext context{sc.name, sc.display_path, sc.hash, std::string(AuvformVersion()),
-                        "worst_disturbance.csv", "worst_disturbance.json"};
-  if (report.interrupted) return WriteInterrupted(args, sc, problem, settings, report, context);
-  const WitnessRun witness = problem.RunWitness(report.best_p);
-  const O6Result o6 = EvaluateO6(problem, report.best_p, witness);
-  WriteFileAtomic(args.out + "/worst_disturbance.csv", WitnessCsv(problem, report.best_p));
-  const WitnessInfo info{sc.name, sc.hash, OptimizerName(report.best_method), witness.J};
-  WriteFileAtomic(args.out + "/worst_disturbance.json",
-                  WitnessSidecar(problem, report.best_p, info).dump(2) + "\n");
-  if (!report.ipopt_log.empty()) WriteFileAtomic(args.out + "/ipopt.log", report.ipopt_log);
-  WriteFileAtomic(args.out + "/adversary.json",
-                  AdversaryJson(problem, settings, report, witness, o6, context).dump(2) + "\n");
+  if (report.interrupted) return WriteInterrupted(args, sc, problem, settings, report);
+  const AdversaryOutcome outcome = FinishAdversary(args.out, sc, problem, settings, report);
+  const WitnessRun& witness = outcome.witness;
+  const O6Result& o6 = outcome.o6;
   PrintSummary(report, witness, o6);
   std::printf("wrote %s/adversary.json, %s/worst_disturbance.csv (+ .json sidecar)%s\n",
               args.out.c_str(), args.out.c_str(),

@@ -3,21 +3,14 @@
 // by its hash): docs/theory.md §6.8.
 // Exit 0: accepted (also a partial certificate, said so) · 1: rejected (reasons printed) ·
 // 2: not a readable certificate (one line; verification/certificate_input.hpp).
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <memory>
 #include <optional>
 
 #include "app/commands.hpp"
 #include "common/one_line.hpp"
-#include "scenario/scenario.hpp"
-#include "scenario/scenario_error.hpp"
-#include "common/sha256.hpp"
-#include "verification/certificate.hpp"
+#include "run/certificate_run.hpp"
 #include "verification/certificate_input.hpp"
-#include "verification/inputs.hpp"
 
 namespace auvform::cli {
 namespace {
@@ -28,63 +21,13 @@ namespace {
 constexpr std::size_t kMaxListedLines = 50;
 constexpr std::size_t kMaxOkLines = 1000;
 
-/// The scenario the certificate is bound to, or the reason there is none (one line).
-std::optional<Scenario> BoundScenario(const nlohmann::json& cert, const std::string& scenario_path,
-                                      std::string* why) {
-  const nlohmann::json none = nlohmann::json::object();
-  const nlohmann::json& s = cert.contains("scenario") && cert.at("scenario").is_object() ? cert.at("scenario") : none;
-  const std::string hash = s.contains("sha256") && s.at("sha256").is_string() ? s.at("sha256").get<std::string>() : "";
-  try {
-    if (!scenario_path.empty()) {
-      Scenario sc = LoadScenarioFile(scenario_path);
-      if (sc.hash != hash) {
-        *why = scenario_path + " has SHA-256 " + sc.hash + ", the certificate names " + (hash.empty() ? "none" : hash);
-        return std::nullopt;
-      }
-      return sc;
-    }
-    if (s.contains("text") && s.at("text").is_string()) {
-      const std::string text = s.at("text").get<std::string>();
-      const std::string actual = Sha256Hex(text);
-      if (actual != hash) {
-        *why = "the embedded scenario text has SHA-256 " + actual + ", not the recorded " + hash +
-               " (the text or the hash was edited)";
-        return std::nullopt;
-      }
-      return LoadScenarioText(text, "certificate scenario");
-    }
-    Scenario builtin = LoadBuiltinScenario();
-    if (builtin.hash == hash) return builtin;
-    *why = "the certificate embeds no scenario text and its SHA-256 " + (hash.empty() ? std::string("(none)") : hash) +
-           " is not the built-in default's; pass --scenario PATH";
-  } catch (const ScenarioError& e) {
-    *why = std::string("its scenario does not load: ") + e.what();
-  }
-  return std::nullopt;
-}
-
-/// Reads and parses the file strictly (verification/certificate_input.hpp); nullopt after
-/// printing the one line of why not.
+/// Reads and parses the file strictly (run/certificate_run.hpp); nullopt after printing the
+/// one line of why not.
 std::optional<nlohmann::json> ReadCertificate(const std::string& path) {
-  std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  const std::string oversized = ec ? "" : verification::OversizedCertificate(bytes);
-  if (!oversized.empty()) {  // refused before reading it
-    std::cerr << "auvform: error: " << path << ": " << oversized << "\n";
-    return std::nullopt;
-  }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    std::cerr << "auvform: error: cannot read certificate '" << path << "'\n";
-    return std::nullopt;
-  }
-  std::string text;
-  if (!ec) text.reserve(static_cast<std::size_t>(bytes));
-  text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
   try {
-    return verification::ParseCertificateText(text);
+    return ReadCertificateFile(path);
   } catch (const verification::CertificateInputError& e) {
-    std::cerr << "auvform: error: " << path << ": " << OneLine(e.what()) << "\n";
+    std::cerr << "auvform: error: " << e.what() << "\n";
     return std::nullopt;
   }
 }
@@ -125,16 +68,7 @@ int PrintReport(const verification::CheckReport& report) {
 int CheckCertificateFile(const std::string& path, const std::string& scenario_path) {
   const std::optional<nlohmann::json> read = ReadCertificate(path);
   if (!read) return kExitBadInput;
-  const nlohmann::json& cert = *read;
-  std::string why;
-  const std::optional<Scenario> sc = cert.is_object() ? BoundScenario(cert, scenario_path, &why) : std::nullopt;
-  std::optional<verification::VerificationInputs> inputs;
-  if (sc && sc->controller != ControllerKind::kFormation) {
-    why = "its scenario '" + sc->name + "' has no formation controller";
-  } else if (sc) {
-    inputs = verification::MakeVerificationInputs(sc->fleet, sc->formation, sc->integrator.theta_max);
-  }
-  verification::CheckReport report = verification::CheckCertificate(cert, inputs ? &*inputs : nullptr);
+  const verification::CheckReport report = CheckScenarioCertificate(*read, scenario_path);
   if (report.malformed) {  // one line when there is one reason (every strict-input refusal)
     if (report.problems.size() == 1) {
       std::cerr << "auvform: error: " << path << " is malformed: " << OneLine(report.problems.front()) << "\n";
@@ -144,7 +78,6 @@ int CheckCertificateFile(const std::string& path, const std::string& scenario_pa
     }
     return kExitBadInput;
   }
-  if (!inputs) report.problems.insert(report.problems.begin(), "scenario: " + why);
   return PrintReport(report);
 }
 

@@ -5,42 +5,27 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "scenario/scenario_adversary.hpp"
 #include "adversary/witness.hpp"
+#include "run/adversary_run.hpp"
 
 namespace auvform::cli {
 namespace {
 
 using namespace auvform::adversary;
 
-/// Relative tolerance of the replayed J.
-constexpr double kReplayTolerance = 1e-9;
-
 int Replay(const std::string& scenario_path, const std::string& csv_path) {
   const Scenario sc = LoadScenarioFile(scenario_path);
-  AdversaryConfig config = AdversaryConfigOf(sc);
-  Eigen::VectorXd p;
-  Sidecar sidecar;
   try {
-    sidecar = ReadSidecar(SidecarPath(csv_path), sc.hash);
-    config.objective = sidecar.objective;
-    config.peak_exponent = sidecar.peak_exponent;
-    const AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
-    p = ReadWitness(problem, csv_path, sidecar);
-    const WitnessRun run = problem.RunWitness(p);
-    const double recorded = sidecar.info.J;
-    const double rel = std::fabs(run.J - recorded) / std::max(std::fabs(recorded), 1e-300);
-    const bool ok = rel <= kReplayTolerance;
+    const ReplayOutcome r = ReplayWitness(sc, csv_path);
     std::printf("replay %s on %s: J = %.17g m^2 (%s), recorded %.17g m^2, relative difference "
                 "%.3g (tolerance %.0e): %s\n",
-                csv_path.c_str(), sc.name.c_str(), run.J, ObjectiveName(config.objective),
-                recorded, rel, kReplayTolerance, ok ? "reproduced" : "MISMATCH");
+                csv_path.c_str(), sc.name.c_str(), r.J, ObjectiveName(r.objective), r.recorded, r.relative,
+                kReplayTolerance, r.reproduced ? "reproduced" : "MISMATCH");
     std::printf("witness run: %s, max |tau_w|/d_bar = %.6g, max |theta| = %.4g rad\n",
-                run.saturated ? "saturated" : "unsaturated", run.max_bound_ratio,
-                run.max_abs_theta);
+                r.run.saturated ? "saturated" : "unsaturated", r.run.max_bound_ratio, r.run.max_abs_theta);
     std::fflush(stdout);
-    if (!ok) {
-      std::cerr << "auvform: replay: J differs from the recorded value by " << rel
+    if (!r.reproduced) {
+      std::cerr << "auvform: replay: J differs from the recorded value by " << r.relative
                 << " relative (more than " << kReplayTolerance << ")\n";
       return kExitError;
     }

@@ -41,11 +41,7 @@ tuning::TuneRequest RequestOf(const TuneArgs& args) {
   rq.adversary_budget = args.adversary_budget;
   rq.adversary_iterations = args.adversary_iterations;
   rq.w_star_floor = args.w_star_floor;
-  const std::string out = args.out;
-  rq.draw_pareto = [out](const tuning::TuneReport& r) {
-    report::RenderFigure(report::MakeParetoFigure(r), out);
-    return out + "/pareto.svg";
-  };
+  rq.draw_pareto = report::ParetoDrawer(args.out);
   return rq;
 }
 

@@ -5,11 +5,10 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "common/version.hpp"
 #include "common/atomic_file.hpp"
 #include "common/interrupt.hpp"
 #include "common/task_farm.hpp"
-#include "verification/certificate.hpp"
+#include "run/certificate_run.hpp"
 #include "verification/results.hpp"
 
 namespace auvform::cli {
@@ -84,12 +83,11 @@ int Verify(const VerifyArgs& args) {
   }
   options.map = session.FarmMap();
   const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
-  verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(), sc.text};
   const std::string path = args.out + "/certificate.json";
   // Ctrl-C ends every search like its budget: what was decided is kept, the rest is
   // INCONCLUSIVE ("not evaluated (interrupted)"), and MakeCertificate marks the file partial
   // (also when a group was not reached, which only an interruption leaves).
-  const nlohmann::json certificate = verification::MakeCertificate(result, meta);
+  const nlohmann::json certificate = ScenarioCertificate(sc, result);
   const bool interrupted = result.interrupted;
   WriteFileAtomic(path, certificate.dump(1) + "\n");
   PrintTable(result);

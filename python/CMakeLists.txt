@@ -10,6 +10,8 @@ pybind11_add_module(_auvform
   bind_scenario.cpp
   bind_simulate.cpp
   bind_verify.cpp
+  bind_adversary.cpp
+  bind_tune.cpp
   scenario_edit.cpp
 )
 target_include_directories(_auvform PRIVATE ${PROJECT_SOURCE_DIR})

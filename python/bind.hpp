@@ -33,7 +33,7 @@ std::shared_ptr<const Scenario> ScenarioArgument(const py::object& scenario);
 
 /// `value` when it is one of `names`; otherwise throws ValueError "WHAT 'value' is unknown;
 /// did you mean 'nearest'? (expected one of: ...)" (common/nearest_name.hpp).
-const std::string& CheckName(const std::string& what, const std::string& value,
+std::string CheckName(const std::string& what, const std::string& value,
                              const std::vector<std::string>& names);
 
 /// An existing, writable output directory (created if missing), as the CLI's --out.

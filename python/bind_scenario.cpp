@@ -59,9 +59,12 @@ py::object FromYaml(const YAML::Node& node) {
   return py::str(s);
 }
 
-Scenario Edited(const Scenario& sc, const std::string& key_path, const py::object& value) {
+/// `sc` with the items of `values` (key path -> value) set at once.
+Scenario Edited(const Scenario& sc, const py::dict& values) {
+  std::vector<ScenarioEdit> edits;
+  for (const auto& item : values) edits.emplace_back(py::str(item.first), ToYaml(item.second));
   try {
-    return EditScenario(sc, key_path, ToYaml(value));
+    return EditScenario(sc, edits);
   } catch (const std::out_of_range& e) {
     throw py::key_error(e.what());
   }
@@ -112,17 +115,20 @@ again by the scenario loader, so a bad value raises ScenarioError as a bad file 
       }, py::arg("key_path"),
       "The value at a key path of the YAML, e.g. get('defaults.control.kp') or "
       "get('vehicles[1].initial.psi'); KeyError names a missing key and the nearest present one.");
-  c.def("set", [](Scenario& s, const std::string& key_path, const py::object& value) { s = Edited(s, key_path, value); },
+  c.def("set", [](Scenario& s, const std::string& key_path, const py::object& value) {
+        py::dict d;
+        d[py::str(key_path)] = value;
+        s = Edited(s, d);
+      },
         py::arg("key_path"), py::arg("value"),
         "Sets the value at a key path (a bool, int, float, str, or list or dict of them) and loads the edited "
         "text again through the scenario loader: ScenarioError when it refuses the value (the message points "
         "into the edited text, path '... (edited)'), KeyError for a key path that names no key (with the "
         "nearest one). A missing last key of a mapping is added (the loader then checks it).");
-  c.def("with_values", [](const Scenario& s, const py::dict& values) {
-        Scenario out = s;
-        for (const auto& item : values) out = Edited(out, py::str(item.first), py::reinterpret_borrow<py::object>(item.second));
-        return out;
-      }, py::arg("values"), "A copy with set(key, value) applied for each item of the dict `values`.");
+  c.def("update", [](Scenario& s, const py::dict& values) { s = Edited(s, values); }, py::arg("values"),
+        "set(key_path, value) for every item of the dict `values`, loaded once: values that must agree "
+        "(integrator.t_final and adversary.horizon) change together.");
+  c.def("with_values", &Edited, py::arg("values"), "A copy with update(values) applied.");
   c.def("copy", [](const Scenario& s) { return s; }, "An independent copy.");
   c.def("__repr__", [](const Scenario& s) {
     return "<auvform.Scenario '" + s.name + "' from " + s.display_path + ", " + std::to_string(s.fleet.size()) +

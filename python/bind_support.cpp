@@ -36,7 +36,7 @@ std::shared_ptr<const Scenario> ScenarioArgument(const py::object& scenario) {
                        "default), got " + std::string(py::str(py::type::of(scenario).attr("__name__"))));
 }
 
-const std::string& CheckName(const std::string& what, const std::string& value,
+std::string CheckName(const std::string& what, const std::string& value,
                              const std::vector<std::string>& names) {
   for (const std::string& n : names) {
     if (n == value) return n;

@@ -86,10 +86,12 @@ YAML::Node FindScenarioNode(const Scenario& scenario, const std::string& key_pat
   return Navigate(YAML::Load(scenario.text), key_path, false);
 }
 
-Scenario EditScenario(const Scenario& scenario, const std::string& key_path, const YAML::Node& value) {
+Scenario EditScenario(const Scenario& scenario, const std::vector<ScenarioEdit>& edits) {
   YAML::Node root = YAML::Load(scenario.text);
-  YAML::Node target = Navigate(root, key_path, true);
-  target = value;
+  for (const auto& [key_path, value] : edits) {
+    YAML::Node target = Navigate(root, key_path, true);
+    target = value;
+  }
   YAML::Emitter out;
   out << root;
   const std::string suffix = " (edited)";

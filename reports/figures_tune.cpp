@@ -181,5 +181,12 @@ std::string TuneTableHtml(const tuning::TuneReport& t) {
   return h;
 }
 
+std::function<std::string(const tuning::TuneReport&)> ParetoDrawer(const std::string& dir) {
+  return [dir](const tuning::TuneReport& r) {
+    RenderFigure(MakeParetoFigure(r), dir);
+    return dir + "/pareto.svg";
+  };
+}
+
 }  // namespace report
 }  // namespace auvform

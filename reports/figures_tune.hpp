@@ -5,6 +5,7 @@
 /// table, both from the typed tune.json (tuning/tune_report.hpp). `auvform tune --sweep N`
 /// draws the same figure into its own directory.
 
+#include <functional>
 #include <string>
 
 #include "reports/figure.hpp"
@@ -19,6 +20,10 @@ namespace report {
 /// e_∞ sits at the right edge) and the goal box (tuning::kTuneGoal).
 /// Throws std::invalid_argument when `tune` has no sweep or no point that counts.
 Figure MakeParetoFigure(const tuning::TuneReport& tune);
+
+/// tuning::TuneRequest::draw_pareto for `tune` writing to `dir`: renders MakeParetoFigure
+/// into DIR/pareto.svg and returns that path.
+std::function<std::string(const tuning::TuneReport&)> ParetoDrawer(const std::string& dir);
 
 /// The HTML table of a tune.json: the tuned configuration's verdicts, certified e_∞, late
 /// error, J* and wall time against the goal, and the marked scenarios of the sweep.

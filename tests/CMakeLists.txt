@@ -27,7 +27,7 @@ endfunction()
 # Each folder mirrors a source folder and owns its own list; tests/reports and
 # tests/reliability test the CLI end to end.
 set(auvform_test_dirs common model controller lyapunov verification optim adversary scenario run tuning campaign app
-    reports reliability)
+    reports reliability python)
 foreach(dir ${auvform_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -22,7 +22,9 @@ import functools
 import inspect
 
 from . import _auvform
-from ._auvform import ScenarioError, Scenario, SimulationResult, LyapunovResult, nearest_name
+from ._auvform import (ScenarioError, CertificateError, WitnessError, Scenario, SimulationResult, LyapunovResult,
+                       Certificate, Obligation, Hypothesis, CheckReport, AdversaryResult, ReplayResult, TuneResult,
+                       CampaignResult, nearest_name)
 
 __version__ = _auvform.__version__
 
@@ -66,5 +68,39 @@ def lyapunov(scenario=None, out_dir=None, progress=False, callback=None):
     """Check the Lyapunov analysis along a run (`auvform lyapunov`); returns a LyapunovResult."""
 
 
-__all__ = ["Scenario", "ScenarioError", "SimulationResult", "LyapunovResult", "simulate", "lyapunov",
-           "nearest_name"]
+@_suggesting(_auvform.verify)
+def verify(scenario=None, out_dir=None, budget=60.0, threads=2):
+    """Check the proof obligations O1-O4, O7 rigorously (`auvform verify`); returns a Certificate."""
+
+
+@_suggesting(_auvform.check_certificate)
+def check_certificate(path, scenario=""):
+    """Re-check a certificate.json (`auvform check-certificate`); returns a CheckReport."""
+
+
+@_suggesting(_auvform.adversary)
+def adversary(scenario=None, out_dir=None, starts=None, budget=None, seed=None, objective=None, optimizers="all",
+              gradient_check=True, progress=False):
+    """Search the worst-case disturbance (`auvform adversary`); returns an AdversaryResult."""
+
+
+@_suggesting(_auvform.replay)
+def replay(scenario, disturbance):
+    """Re-simulate a witness of adversary (`auvform replay`); returns a ReplayResult."""
+
+
+@_suggesting(_auvform.tune)
+def tune(scenario=None, out_dir=None, objective="certified", sweep=0, evaluations=60, budget=60.0,
+         adversary_budget=20.0, adversary_iterations=10, seed=None, w_star_floor=False):
+    """Find gains the proof covers (`auvform tune`); returns a TuneResult."""
+
+
+@_suggesting(_auvform.campaign)
+def campaign(path, out_dir=None, shard="0/1", resume=False):
+    """Run a Monte Carlo campaign file (`auvform campaign`); returns a CampaignResult."""
+
+
+__all__ = ["Scenario", "ScenarioError", "CertificateError", "WitnessError", "SimulationResult", "LyapunovResult",
+           "Certificate", "Obligation", "Hypothesis", "CheckReport", "AdversaryResult", "ReplayResult", "TuneResult",
+           "CampaignResult", "simulate", "lyapunov", "verify", "check_certificate", "adversary", "replay", "tune",
+           "campaign", "nearest_name"]

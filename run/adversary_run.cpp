@@ -1,0 +1,95 @@
+#include "run/adversary_run.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "adversary/witness.hpp"
+#include "common/atomic_file.hpp"
+#include "common/version.hpp"
+#include "scenario/scenario_adversary.hpp"
+
+namespace auvform {
+
+using namespace auvform::adversary;
+
+ReportContext AdversaryContext(const Scenario& sc) {
+  return ReportContext{sc.name, sc.display_path, sc.hash, std::string(AuvformVersion()),
+                       "worst_disturbance.csv", "worst_disturbance.json"};
+}
+
+AdversaryOutcome FinishAdversary(const std::string& dir, const Scenario& sc, const AdversaryProblem& problem,
+                                 const SearchSettings& settings, const SearchReport& report) {
+  AdversaryOutcome out;
+  out.witness = problem.RunWitness(report.best_p);
+  out.o6 = EvaluateO6(problem, report.best_p, out.witness);
+  if (dir.empty()) return out;
+  WriteFileAtomic(dir + "/worst_disturbance.csv", WitnessCsv(problem, report.best_p));
+  const WitnessInfo info{sc.name, sc.hash, OptimizerName(report.best_method), out.witness.J};
+  WriteFileAtomic(dir + "/worst_disturbance.json", WitnessSidecar(problem, report.best_p, info).dump(2) + "\n");
+  if (!report.ipopt_log.empty()) WriteFileAtomic(dir + "/ipopt.log", report.ipopt_log);
+  WriteFileAtomic(dir + "/adversary.json",
+                  AdversaryJson(problem, settings, report, out.witness, out.o6, AdversaryContext(sc)).dump(2) + "\n");
+  return out;
+}
+
+void WriteInterruptedAdversary(const std::string& dir, const Scenario& sc, const AdversaryProblem& problem,
+                               const SearchSettings& settings, const SearchReport& report) {
+  const bool has_best = std::isfinite(report.best_J);
+  WitnessRun witness;
+  witness.J = has_best ? report.best_J : 0.0;
+  O6Result o6;
+  o6.reason = "not evaluated: the search was interrupted";
+  nlohmann::ordered_json j = AdversaryJson(problem, settings, report, witness, o6, AdversaryContext(sc));
+  j["status"] = "interrupted";
+  j["partial"] = true;
+  j["interrupted"] = true;
+  if (has_best) {
+    WriteFileAtomic(dir + "/worst_disturbance.csv", WitnessCsv(problem, report.best_p));
+    const WitnessInfo info{sc.name, sc.hash, OptimizerName(report.best_method), report.best_J};
+    WriteFileAtomic(dir + "/worst_disturbance.json", WitnessSidecar(problem, report.best_p, info).dump(2) + "\n");
+  } else {
+    j["witness"] = nullptr;
+  }
+  WriteFileAtomic(dir + "/adversary.json", j.dump(2) + "\n");
+  for (int k = 0; k < settings.starts; ++k) {  // an Ipopt log left open by the interruption
+    std::remove((settings.log_stem + "-" + std::to_string(k) + ".log").c_str());
+  }
+}
+
+void AdversaryProgressPrinter::Finish() {
+  if (tty_ && shown_) std::fprintf(stderr, "\r\033[K");
+  shown_ = false;
+}
+
+void AdversaryProgressPrinter::operator()(const Progress& p) {
+  const std::string key = p.phase + std::to_string(p.start);
+  if (!tty_ && key == last_) return;
+  last_ = key;
+  char where[64] = "";
+  if (p.starts > 0 && p.start > 0) std::snprintf(where, sizeof where, " start %d/%d", p.start, p.starts);
+  char best[48] = "-";
+  if (std::isfinite(p.best_J)) std::snprintf(best, sizeof best, "%.6g m^2", p.best_J);
+  std::fprintf(stderr, "%sadversary: %s%s, best J = %s, %.0f s elapsed, ETA %.0f s%s", tty_ ? "\r\033[K" : "",
+               p.phase.c_str(), where, best, p.elapsed, p.eta, tty_ ? "" : "\n");
+  std::fflush(stderr);
+  shown_ = true;
+}
+
+ReplayOutcome ReplayWitness(const Scenario& sc, const std::string& csv_path) {
+  AdversaryConfig config = AdversaryConfigOf(sc);
+  const Sidecar sidecar = ReadSidecar(SidecarPath(csv_path), sc.hash);
+  config.objective = sidecar.objective;
+  config.peak_exponent = sidecar.peak_exponent;
+  const AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
+  const Eigen::VectorXd p = ReadWitness(problem, csv_path, sidecar);
+  ReplayOutcome out;
+  out.objective = config.objective;
+  out.run = problem.RunWitness(p);
+  out.J = out.run.J;
+  out.recorded = sidecar.info.J;
+  out.relative = std::fabs(out.J - out.recorded) / std::max(std::fabs(out.recorded), 1e-300);
+  out.reproduced = out.relative <= kReplayTolerance;
+  return out;
+}
+
+}  // namespace auvform
