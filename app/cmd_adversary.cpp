@@ -56,18 +56,6 @@ std::vector<Optimizer> ParseOptimizers(const std::string& text) {
   return out;
 }
 
-SearchSettings MakeSettings(const AdversaryArgs& args, const AdversaryConfig& c) {
-  SearchSettings s;
-  s.optimizers = ParseOptimizers(args.optimizer);
-  s.starts = c.starts;
-  s.budget_seconds = c.budget;
-  s.seed = c.seed;
-  s.max_iter = c.max_iter;
-  s.gradient_check = c.gradient_check && !args.no_gradient_check;
-  s.log_stem = args.out + "/.ipopt-start";
-  return s;
-}
-
 void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6) {
   std::printf("%s", FormatComparisonTable(r).c_str());
   for (const MethodResult& m : r.methods) {  // a baseline its budget could not start
@@ -135,7 +123,8 @@ int Adversary(const AdversaryArgs& args) {
   if (args.budget) config.budget = *args.budget;
   if (args.seed) config.seed = *args.seed;
   if (!args.objective.empty()) config.objective = *ParseObjective(args.objective);
-  SearchSettings settings = MakeSettings(args, config);
+  SearchSettings settings =
+      AdversarySettings(config, ParseOptimizers(args.optimizer), !args.no_gradient_check, args.out);
   EnsureWritableDirectory(args.out);
   const AdversaryProblem problem(sc.fleet, sc.formation, sc.integrator, config);
   AdversaryProgressPrinter printer(::isatty(2));

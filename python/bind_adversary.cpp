@@ -67,18 +67,6 @@ struct AdversaryArgs {
   bool progress{false};
 };
 
-SearchSettings SettingsOf(const AdversaryConfig& config, const AdversaryArgs& a, const std::string& dir) {
-  SearchSettings s;
-  s.optimizers = Optimizers(a.optimizers);
-  s.starts = config.starts;
-  s.budget_seconds = config.budget;
-  s.seed = config.seed;
-  s.max_iter = config.max_iter;
-  s.gradient_check = config.gradient_check && a.gradient_check;
-  if (!dir.empty()) s.log_stem = dir + "/.ipopt-start";
-  return s;
-}
-
 AdversaryResult Adversary(const py::object& scenario, const py::object& out_dir, const AdversaryArgs& a) {
   const std::shared_ptr<const Scenario> sc = ScenarioArgument(scenario);
   AdversaryConfig config = AdversaryConfigOf(*sc);
@@ -87,7 +75,7 @@ AdversaryResult Adversary(const py::object& scenario, const py::object& out_dir,
   if (a.seed) config.seed = *a.seed;
   if (a.objective) config.objective = *ParseObjective(CheckName("objective", *a.objective, {"mean", "terminal", "peak", "late"}));
   const std::string dir = out_dir.is_none() ? "" : OutputDirectory(out_dir);
-  SearchSettings s = SettingsOf(config, a, dir);
+  SearchSettings s = AdversarySettings(config, Optimizers(a.optimizers), a.gradient_check, dir);
   AdversaryProgressPrinter printer(::isatty(2));
   if (a.progress) s.progress = [&printer](const Progress& p) { printer(p); };
   LongCall call;

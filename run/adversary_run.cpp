@@ -12,6 +12,19 @@ namespace auvform {
 
 using namespace auvform::adversary;
 
+SearchSettings AdversarySettings(const AdversaryConfig& c, std::vector<Optimizer> optimizers, bool gradient_check,
+                                 const std::string& dir) {
+  SearchSettings s;
+  s.optimizers = std::move(optimizers);
+  s.starts = c.starts;
+  s.budget_seconds = c.budget;
+  s.seed = c.seed;
+  s.max_iter = c.max_iter;
+  s.gradient_check = c.gradient_check && gradient_check;
+  if (!dir.empty()) s.log_stem = dir + "/.ipopt-start";
+  return s;
+}
+
 ReportContext AdversaryContext(const Scenario& sc) {
   return ReportContext{sc.name, sc.display_path, sc.hash, std::string(AuvformVersion()),
                        "worst_disturbance.csv", "worst_disturbance.json"};

@@ -5,6 +5,7 @@
 /// re-simulation of a witness. Shared by the CLI and the Python module.
 
 #include <string>
+#include <vector>
 
 #include "adversary/o6.hpp"
 #include "adversary/problem.hpp"
@@ -19,6 +20,13 @@ struct AdversaryOutcome {
   adversary::WitnessRun witness;  ///< the best point re-simulated
   adversary::O6Result o6;         ///< obligation O6 on it
 };
+
+/// The settings of a search with `config`'s starts, budget, seed, iterations and gradient
+/// check (off also when `gradient_check` is false), over `optimizers`; Ipopt's logs go to
+/// DIR/.ipopt-start-K.log (none when DIR is empty).
+adversary::SearchSettings AdversarySettings(const adversary::AdversaryConfig& config,
+                                            std::vector<adversary::Optimizer> optimizers, bool gradient_check,
+                                            const std::string& dir);
 
 /// adversary.json's origin fields for `scenario` (file names worst_disturbance.csv/.json).
 adversary::ReportContext AdversaryContext(const Scenario& scenario);
