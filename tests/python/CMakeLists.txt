@@ -3,7 +3,9 @@
 if(NOT AUVFORM_BUILD_PYTHON)
   return()
 endif()
-set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "AUVFORM_BINARY=$<TARGET_FILE:auvform>" "MPLBACKEND=Agg")
+# No __pycache__ in the source tree (tests/python, examples/).
+set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "AUVFORM_BINARY=$<TARGET_FILE:auvform>" "MPLBACKEND=Agg"
+    "PYTHONDONTWRITEBYTECODE=1")
 add_test(NAME python_tests
          COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider -s ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
