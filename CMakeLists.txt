@@ -19,7 +19,8 @@ option(AUVFORM_UNITY "Compile each library (and the CLI) as a few unity translat
 set(AUVFORM_UNITY_BATCH 8 CACHE STRING "Source files per unity translation unit (AUVFORM_UNITY)")
 # The Python module auvform (python/, pybind11): on when Debian's pybind11-dev is found
 # (scripts/packages.txt). The extension links the static libraries into a shared object, so
-# every object is then compiled position-independent (the CLI too: one set of objects).
+# every object is then compiled position-independent (the CLI too: one set of objects; no
+# measurable cost to a simulation).
 option(AUVFORM_BUILD_PYTHON "Build the Python module auvform (python/, pybind11)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -53,7 +54,10 @@ if(AUVFORM_BUILD_PYTHON)
   endif()
   find_package(pybind11 CONFIG)
   if(pybind11_FOUND)
-    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    # -fPIC on every target, the executables too: one flag for all, so the precompiled headers
+    # (an object library's) match every target that reuses them (CMake's own PIC switch would
+    # give executables -fPIE, and gcc then ignores the header).
+    add_compile_options(-fPIC)
     message(STATUS "auvform: Python module with pybind11 ${pybind11_VERSION} for ${PYTHON_EXECUTABLE}")
   else()
     message(STATUS "auvform: no pybind11 (Debian pybind11-dev): the Python module is not built")
