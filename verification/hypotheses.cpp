@@ -1,12 +1,14 @@
 // The hypotheses of a verdict (verification/hypotheses.hpp, docs/theory.md §6.9).
 #include "verification/hypotheses.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 
 #include "common/arb_interval.hpp"
 #include "common/interval.hpp"
+#include "verification/obligations_o8.hpp"
 #include "verification/results.hpp"
 
 namespace auvform {
@@ -25,7 +27,7 @@ std::string Fmt(double x) {
 /// The status a hypothesis gets from the obligation `lemma` that proves it.
 Hypothesis FromLemma(const std::string& name, const std::string& statement, const std::string& lemma,
                      const EarlierObligations& earlier) {
-  Hypothesis h{name, statement, HypothesisStatus::kAssumed, ""};
+  Hypothesis h{name, statement, HypothesisStatus::kInconclusive, ""};
   const auto it = earlier.find(lemma);
   if (it == earlier.end()) {
     h.evidence = lemma + " is not in the certificate";
@@ -51,7 +53,7 @@ Hypothesis FromLemma(const std::string& name, const std::string& statement, cons
 Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligations& earlier) {
   Hypothesis h{"H_sat",
                "no actuator saturation along the run (tau_s = tau_c), docs/theory.md §5.1",
-               HypothesisStatus::kAssumed, ""};
+               HypothesisStatus::kInconclusive, ""};
   std::string not_proved;
   for (const char* variant : {"O3.tau_", "O3.joint_"}) {
     std::string ids;
@@ -65,6 +67,7 @@ Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligati
         all = false;
         not_proved += (not_proved.empty() ? "" : ", ") + id + " " +
                       (it == earlier.end() ? std::string("missing") : VerdictName(v));
+        if (it != earlier.end() && std::isfinite(it->second.margin)) not_proved += " by " + Fmt(it->second.margin);
       }
     }
     if (all) {
@@ -74,7 +77,9 @@ Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligati
     }
   }
   h.evidence = "O3 does not prove it (" + not_proved +
-               "): the bounds hold only while the run stays unsaturated";
+               "): the certified sup of |tau_c| over the envelope exceeds the limit, so whether the loop "
+               "saturates is not decided (O3's point is a worst case of that bound, not a state of the loop); "
+               "the bounds hold only while the run stays unsaturated";
   return h;
 }
 
@@ -83,7 +88,7 @@ Hypothesis DisturbanceHypothesis(const json& inputs) {
   Hypothesis h{"A_rho",
                "rho_M >= d_F, the certified bound of sup_k |disturbance part of F_k| over the "
                "group (the checkable part of A_rho, docs/theory.md §10.6)",
-               HypothesisStatus::kAssumed, ""};
+               HypothesisStatus::kInconclusive, ""};
   if (!inputs.contains("disturbance_part_bound")) {
     h.evidence = "no disturbance bound among the inputs";
     return h;
@@ -106,23 +111,58 @@ Hypothesis DisturbanceHypothesis(const json& inputs) {
   return h;
 }
 
+/// A_NN with the budget A_rho leaves it, decided by O4.nn_budget of the group.
+Hypothesis NnHypothesis(const std::string& suffix, const EarlierObligations& earlier) {
+  Hypothesis h{"A_NN",
+               "ideal weights W, V with ||W||_F <= W_M, ||V||_F <= V_M approximate the "
+               "disturbance-free smooth part of F on Omega_x with eps_N + |omega| <= rho_M - d_F "
+               "(docs/theory.md §5.1)",
+               HypothesisStatus::kInconclusive, ""};
+  const std::string id = recipe::kO4NnBudget + suffix;
+  const auto it = earlier.find(id);
+  if (it == earlier.end()) {
+    h.evidence = id + " is not in the certificate";
+    return h;
+  }
+  double largest = 0.0;
+  for (const json& p : it->second.inputs.value("start_forces", json::array())) {
+    largest = std::max(largest, p.value("norm_lower", 0.0));
+  }
+  const std::string start = "||F_free|| >= " + Fmt(largest) + " N at a start state";
+  if (it->second.verdict == Verdict::kRefuted) {
+    h.status = HypothesisStatus::kRefuted;
+    h.evidence = id + " is REFUTED (" + start + " exceeds W_M sqrt(N_h+1) + rho_M - d_F): no admissible W";
+  } else {
+    h.evidence = id + " is " + VerdictName(it->second.verdict) + ": " +
+                 (largest > 0.0 ? start + " does not refute it; " : std::string()) +
+                 "the sup of ||F_free|| over Omega is not bounded (auvform lyapunov samples it on a run)";
+  }
+  return h;
+}
+
+/// A0 from O8 of the same group: its verdict, and when it is not proved O8's reason.
+Hypothesis AttitudeHypothesis(const std::string& suffix, const EarlierObligations& earlier) {
+  const std::string lemma = std::string(recipe::kO8InvariantBox) + suffix;
+  Hypothesis h = FromLemma("A0",
+                           "the closed loop stays in the attitude envelope |theta| <= theta_max with v, w "
+                           "bounded, so x-bar stays in the compact Omega_x (docs/theory.md §2, §5.1)",
+                           lemma, earlier);
+  const auto it = earlier.find(lemma);
+  if (h.status == HypothesisStatus::kInconclusive && it != earlier.end() && it->second.claims.is_object()) {
+    const std::string why = O8Reason(it->second.inputs, it->second.claims);
+    if (!why.empty()) h.evidence += ": " + why;
+  }
+  return h;
+}
+
 std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, const json& claims,
                                      const EarlierObligations& earlier) {
   const std::string suffix = id.substr(std::string(recipe::kO4UltimateBound).size());
   std::vector<Hypothesis> out;
   out.push_back(SaturationHypothesis(suffix, earlier));
   out.push_back(DisturbanceHypothesis(inputs));
-  out.push_back({"A_NN",
-                 "ideal weights W, V with ||W||_F <= W_M, ||V||_F <= V_M approximate the "
-                 "disturbance-free smooth part of F on Omega_x with eps_N + |omega| <= rho_M - d_F "
-                 "(docs/theory.md §5.1)",
-                 HypothesisStatus::kAssumed,
-                 "not checkable here (auvform lyapunov fits W on a run: sampled)"});
-  out.push_back({"A0",
-                 "the closed loop stays in the attitude envelope |theta| <= theta_max with v, w "
-                 "bounded, so x-bar stays in the compact Omega_x (docs/theory.md §2, §5.1)",
-                 HypothesisStatus::kAssumed,
-                 "not proved here (the simulator stops at theta_max; O5 measures it on a run)"});
+  out.push_back(NnHypothesis(suffix, earlier));
+  out.push_back(AttitudeHypothesis(suffix, earlier));
   out.push_back(FromLemma("O1.robust", "|x| - x tanh(x/eps) <= 0.2785 eps (the constant in c)",
                           recipe::kO1Robust, earlier));
   out.push_back(FromLemma("O1.frobenius", "the Frobenius-norm inequality of the leakage terms",
@@ -141,7 +181,7 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
     const auto it = earlier.find(lemma);
     if (h.status == HypothesisStatus::kProved && sectors[k].second &&
         it->second.inputs.value(keys[k], -1.0) != sectors[k].second->hi) {
-      h.status = HypothesisStatus::kAssumed;
+      h.status = HypothesisStatus::kInconclusive;
       h.evidence = lemma + " is proved on another box (" + keys[k] + " = " +
                    Fmt(it->second.inputs.value(keys[k], -1.0)) + ", the level set needs " +
                    Fmt(sectors[k].second->hi) + ")";
@@ -158,7 +198,7 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
 std::string CrossCheckHypothesesInArb(const json& inputs, const std::vector<Hypothesis>& hypotheses,
                                       long* evaluated) {
   for (const Hypothesis& h : hypotheses) {
-    if (h.name != "A_rho" || h.status == HypothesisStatus::kAssumed) continue;
+    if (h.name != "A_rho" || (h.status != HypothesisStatus::kProved && h.status != HypothesisStatus::kRefuted)) continue;
     ++*evaluated;
     const ArbInterval margin = ArbInterval::DecimalAndBinary(inputs.at("rho_max").get<double>()) -
                                ArbInterval(inputs.at("disturbance_part_bound").get<double>());

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "verification/obligations_o8.hpp"
+
 namespace auvform {
 namespace verification {
 
@@ -18,7 +20,9 @@ std::vector<std::pair<std::string, Recipe>> BuildTable() {
   AddO2Recipes(&table);
   AddO3Recipes(&table);
   AddO4Recipes(&table);
+  AddNnBudgetRecipes(&table);
   AddO7Recipes(&table);
+  AddO8Recipes(&table);
   return table;
 }
 
