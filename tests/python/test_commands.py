@@ -22,7 +22,8 @@ def test_verify_gives_a_typed_certificate(certificate):
     assert cert.to_json()["summary"] == written["summary"] == cert.summary
     o4 = cert["O4.ultimate_bound"]
     assert o4.verdict in ("PROVED", "REFUTED", "INCONCLUSIVE") and o4.verdict == cert.verdicts[o4.id]
-    assert any(h.status in ("PROVED", "REFUTED", "ASSUMED") for o in cert.obligations for h in o.hypotheses)
+    statuses = {h.status for o in cert.obligations for h in o.hypotheses}
+    assert "PROVED" in statuses and statuses <= {"PROVED", "REFUTED", "INCONCLUSIVE", "ASSUMED"}
     assert all(isinstance(o.margin, float) for o in cert.obligations)
     with pytest.raises(ValueError, match=r"obligation 'O4.ultimate_bond' is unknown; did you mean 'O4.ultimate_bound'\?"):
         cert["O4.ultimate_bond"]
