@@ -22,7 +22,7 @@ namespace report {
 inline constexpr const char* kNotRun = "NOT RUN";
 
 struct VerdictRow {
-  std::string group;       ///< "O1" … "O7"
+  std::string group;       ///< "O1" … "O8"
   std::string id;          ///< "O3.tau_u", "O5.envelope"
   std::string verdict;
   bool sampled{false};     ///< measured on this run, not proved for all runs

@@ -1,4 +1,4 @@
-// The verdict rows O1–O7 of the report (theory §6): O1–O4 and O7 from the certificate,
+// The verdict rows O1–O8 of the report (theory §6): O1–O4, O7 and O8 from the certificate,
 // O5 from the Lyapunov monitor of the full run, O6 from the adversarial search.
 #include <cmath>
 #include <limits>
@@ -221,7 +221,8 @@ std::string GroupTitle(const std::string& group) {
       {"O4", "ultimate bound of the Lyapunov analysis (§5)"},
       {"O5", "trajectory checks on this run (§3, §5)"},
       {"O6", "adversarial consistency of the worst case found (§7)"},
-      {"O7", "region certificate of the SIMPLIFIED core loop (§6)"}};
+      {"O7", "region certificate of the SIMPLIFIED core loop (§6)"},
+      {"O8", "invariant box of the internal dynamics: A0 (§6.10)"}};
   const auto it = titles.find(group);
   return it == titles.end() ? group : it->second;
 }
@@ -245,7 +246,7 @@ std::vector<VerdictRow> CollectVerdicts(const ReportData& data) {
       certified[row.group].push_back(std::move(row));
     }
   }
-  for (const std::string group : {"O1", "O2", "O3", "O4", "O5", "O6", "O7"}) {
+  for (const std::string group : {"O1", "O2", "O3", "O4", "O5", "O6", "O7", "O8"}) {
     if (group == "O5") {
       AddO5(data, &rows);
     } else if (group == "O6") {

@@ -37,9 +37,12 @@ inline const char* const kNames[4] = {"theta", "beta", "v", "w"};
 /// and the sway and heave disturbances τ_wv, τ_ww [N].
 template <class T>
 struct InternalDrive {
-  T along, across, down;  ///< R_z(χ_d)ᵀ ζ̇ [m/s]
-  T heading_rate;         ///< χ̇_d [rad/s]
-  T tau_wv, tau_ww;       ///< [N]
+  T along;         ///< R_z(χ_d)ᵀ ζ̇ along the target's heading [m/s]
+  T across;        ///< the same across it [m/s]
+  T down;          ///< the same down [m/s]
+  T heading_rate;  ///< χ̇_d [rad/s]
+  T tau_wv;        ///< sway disturbance τ_wv [N]
+  T tau_ww;        ///< heave disturbance τ_ww [N]
 };
 
 /// The plant state whose output point moves with `drive` at internal state x: θ, ψ = β

@@ -62,16 +62,23 @@ void FinishInternalInputs(VerificationInputs* in);
 /// Everything O8's predicates and its verdict depend on.
 struct O8Inputs {
   double L{0.0};                                 ///< output point distance [m]
-  double m11{0.0}, m22{0.0}, m33{0.0};           ///< masses [kg]
-  double d22{0.0}, d33{0.0}, d22q{0.0}, d33q{0.0};  ///< sway/heave damping [kg/s, kg/m]
-  double d_bar_v{0.0}, d_bar_w{0.0};             ///< disturbance bounds d̄_v, d̄_w [N]
+  double m11{0.0};      ///< surge mass [kg]
+  double m22{0.0};      ///< sway mass [kg]
+  double m33{0.0};      ///< heave mass [kg]
+  double d22{0.0};      ///< linear sway damping [kg/s]
+  double d33{0.0};      ///< linear heave damping [kg/s]
+  double d22q{0.0};     ///< quadratic sway damping [kg/m]
+  double d33q{0.0};     ///< quadratic heave damping [kg/m]
+  double d_bar_v{0.0};  ///< sway disturbance bound d̄_v [N]
+  double d_bar_w{0.0};  ///< heave disturbance bound d̄_w [N]
   double theta_max{0.0};                         ///< attitude envelope [rad]
   std::string reference;                         ///< "helix", "line" or "waypoints"
   /// helix: radius R, angular rate ω, climb v_z; line: velocity (x, y, z).
   std::array<double, 3> reference_numbers{};
   std::array<double, 3> lambda{};                ///< Λ of the group's gains [1/s]
-  /// ē, r̄ of the group's O4 level box (absent when O4 certifies none) [m, m/s].
-  std::optional<double> e_bar, r_bar;
+  /// ē of the group's O4 level box (absent when O4 certifies none) [m].
+  std::optional<double> e_bar;
+  std::optional<double> r_bar;  ///< r̄ of that box [m/s] (absent with ē)
   std::vector<std::array<double, 4>> initial;    ///< InternalGroupInputs::initial
   int followers{0};                              ///< InternalGroupInputs::followers
   int follower_depth{0};                         ///< InternalGroupInputs::follower_depth

@@ -120,7 +120,7 @@ TEST_CASE("the verdict table carries every obligation with its verdict, in colou
   const nlohmann::json lyap = ReadJson(kDir + "/lyapunov.json");
   CHECK(verdicts["O5.F_identity"] == lyap.at("vehicles").at(0).at("F_check").at("verdict").get<std::string>());
   CHECK(verdicts["O6"] == ReadJson(kDir + "/adversary.json").at("O6").at("verdict").get<std::string>());
-  for (const char* g : {"O1", "O2", "O3", "O4", "O5", "O6", "O7"}) {
+  for (const char* g : {"O1", "O2", "O3", "O4", "O5", "O6", "O7", "O8"}) {
     CHECK(html.find(std::string("<td><strong>") + g + "</strong></td>") != std::string::npos);
   }
   // A badge's colour class always matches its text: INCONCLUSIVE never looks like a pass
