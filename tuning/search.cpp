@@ -38,7 +38,10 @@ struct MinimiseContext {
 }  // namespace
 
 double CertifiedEInf(const Scenario& sc) {
-  const auto in = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  return CertifiedEInf(verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max));
+}
+
+double CertifiedEInf(const verification::VerificationInputs& in) {
   double e = std::numeric_limits<double>::quiet_NaN();
   for (const auto& group : in.groups) {
     const verification::Obligation o = verification::RunO4(group, false);
@@ -49,8 +52,7 @@ double CertifiedEInf(const Scenario& sc) {
   return e;
 }
 
-double NnBudgetExcess(const Scenario& sc) {
-  const auto in = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+double NnBudgetExcess(const verification::VerificationInputs& in) {
   double excess = 0.0;
   for (const auto& group : in.groups) {
     const verification::Obligation o = verification::RunNnBudget(group);
@@ -203,11 +205,13 @@ int OuterSearch::Evaluate(const std::vector<double>& z) {
   } else {
     Scenario run = at;
     run.formation.vehicles = c.solve.tuned;
-    c.certified_e_inf = CertifiedEInf(run);
+    // One set of verification inputs for O4's e_inf and O4.nn_budget's start states.
+    const auto in = verification::MakeVerificationInputs(run.fleet, run.formation, run.integrator.theta_max);
+    c.certified_e_inf = CertifiedEInf(in);
     if (!std::isfinite(c.certified_e_inf)) {  // O4 does not confirm the solve: it does not count
       c.certified = false;
       c.violation = 1e-6;
-    } else if (const double excess = NnBudgetExcess(run); excess > 0.0) {
+    } else if (const double excess = NnBudgetExcess(in); excess > 0.0) {
       // A start state refutes A_NN for these gains (O4.nn_budget): O4 cannot be PROVED.
       c.certified = false;
       c.nn_budget_excess = excess;

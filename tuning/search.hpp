@@ -24,6 +24,7 @@
 
 #include "scenario/scenario.hpp"
 #include "tuning/tune.hpp"
+#include "verification/inputs.hpp"
 
 namespace auvform {
 namespace tuning {
@@ -52,10 +53,13 @@ struct Candidate {
 /// The largest certified e_∞,k of O4 over the vehicle groups of `scenario`, in intervals
 /// (verification::RunO4, the upper ends); NaN when O4 certifies none.
 double CertifiedEInf(const Scenario& scenario);
+/// The same from the scenario's verification inputs, already made.
+double CertifiedEInf(const verification::VerificationInputs& inputs);
 
 /// The largest excess ‖F_free‖ − W_M√(N_h+1) − (ρ_M − d_F) by which O4.nn_budget refutes
-/// A_NN at a start state of `scenario` over its vehicle groups [N]; 0 when none refutes it.
-double NnBudgetExcess(const Scenario& scenario);
+/// A_NN at a start state over the vehicle groups of `inputs` (a scenario's verification
+/// inputs) [N]; 0 when none refutes it.
+double NnBudgetExcess(const verification::VerificationInputs& inputs);
 
 /// The objective of weight w of a candidate (the penalties of the file comment).
 double WeightedObjective(const Candidate& c, double weight);

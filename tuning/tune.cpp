@@ -224,7 +224,8 @@ void RecordSlacks(const Eigen::VectorXd& x, const TuneConstants& k, TuneResult* 
   EvalConstraints(x, k, &gx);
   const std::vector<std::string> names = ConstraintNames();
   r->feasible = true;
-  const int first_start = 3 + 9 + 1;  // the nn_budget rows (tuning/tune_problem.hpp)
+  // The nn_budget rows, found by name (their place is ConstraintNames' order).
+  const int first_start = static_cast<int>(std::find(names.begin(), names.end(), "nn_budget_start_0") - names.begin());
   for (int i = 0; i < kConstraintCount; ++i) {
     if (i >= first_start + k.start_points && i < first_start + TuneConstants::kStartPoints) continue;  // unused
     const double slack = i < 3 ? (1.0 - k.saturation_margin) - gx[i] : gx[i];
