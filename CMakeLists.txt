@@ -72,9 +72,17 @@ add_compile_options(-frounding-math -Wall -Wextra -Wno-unused-parameter)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O2)
 endif()
+# The sanitizer tree instruments the code under test: the libraries, the CLI and the Python
+# module's sources (added per target below, once every target is defined). The test code
+# itself (tests/) is compiled without instrumentation, which halves its build there; it links
+# the sanitizer runtimes, so every call it makes into the project is checked.
+set(AUVFORM_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
 if(AUVFORM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen frees heap blocks by a different scheme when it sees AddressSanitizer
+  # (__SANITIZE_ADDRESS__, Eigen/src/Core/util/Memory.h): the same scheme in every unit,
+  # instrumented or not, so a matrix made in one and freed in another stays valid.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=0)
 endif()
 if(AUVFORM_BUILD_FUZZERS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_flags.cmake)  # coverage + sanitizers on every project target
@@ -98,6 +106,14 @@ if(AUVFORM_PCH AND NOT AUVFORM_BUILD_FUZZERS)
   add_library(auvform_pch_json OBJECT common/pch.cpp)
   target_link_libraries(auvform_pch_json PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
   target_precompile_headers(auvform_pch_json PRIVATE ${AUVFORM_PCH_HEADERS})
+  if(AUVFORM_SANITIZE)  # the same two, uninstrumented, for the test code
+    add_library(auvform_pch_tests OBJECT common/pch.cpp)
+    target_link_libraries(auvform_pch_tests PRIVATE Eigen3::Eigen Boost::boost)
+    target_precompile_headers(auvform_pch_tests PRIVATE ${AUVFORM_PCH_NUMERIC_HEADERS})
+    add_library(auvform_pch_json_tests OBJECT common/pch.cpp)
+    target_link_libraries(auvform_pch_json_tests PRIVATE Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json)
+    target_precompile_headers(auvform_pch_json_tests PRIVATE ${AUVFORM_PCH_HEADERS})
+  endif()
 endif()
 
 # The layers, bottom up, in the order scripts/layers.txt writes them (scripts/check-layers
@@ -172,10 +188,29 @@ if(TARGET auvform_pch)
     if(NOT "Eigen3::Eigen" IN_LIST linked OR NOT "Boost::boost" IN_LIST linked)
       continue()
     endif()
+    get_target_property(dir ${t} SOURCE_DIR)
+    set(suffix "")
+    if(AUVFORM_SANITIZE AND dir MATCHES "/tests(/|$)")
+      set(suffix "_tests")
+    endif()
     if("nlohmann_json::nlohmann_json" IN_LIST linked)
-      target_precompile_headers(${t} REUSE_FROM auvform_pch_json)
+      target_precompile_headers(${t} REUSE_FROM auvform_pch_json${suffix})
     else()
-      target_precompile_headers(${t} REUSE_FROM auvform_pch)
+      target_precompile_headers(${t} REUSE_FROM auvform_pch${suffix})
+    endif()
+  endforeach()
+endif()
+
+# The sanitizer flags on every compiled target outside tests/ (and on the precompiled
+# headers those targets reuse).
+if(AUVFORM_SANITIZE)
+  auvform_collect_targets(${CMAKE_CURRENT_SOURCE_DIR} sanitized_targets)
+  foreach(t ${sanitized_targets})
+    get_target_property(type ${t} TYPE)
+    get_target_property(dir ${t} SOURCE_DIR)
+    if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|MODULE_LIBRARY|OBJECT_LIBRARY|EXECUTABLE)$"
+       AND NOT dir MATCHES "/tests(/|$)" AND NOT t MATCHES "^auvform_pch.*_tests$")
+      target_compile_options(${t} PRIVATE ${AUVFORM_SANITIZE_FLAGS})
     endif()
   endforeach()
 endif()

@@ -2,6 +2,12 @@ find_package(Catch2 2 REQUIRED)
 find_package(rapidcheck REQUIRED)
 include(Catch)
 
+# In the sanitizer tree the test code itself is not instrumented (top-level CMakeLists.txt),
+# so it cannot ask the compiler whether it is; the CLI it runs is, and is slower there.
+if(AUVFORM_SANITIZE)
+  add_compile_definitions(AUVFORM_SANITIZER_TREE)
+endif()
+
 # One Catch2 main shared by every test executable.
 add_library(auvform_test_main STATIC test_main.cpp)
 target_link_libraries(auvform_test_main PUBLIC Catch2::Catch2 rapidcheck rapidcheck_catch)

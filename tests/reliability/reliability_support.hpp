@@ -29,7 +29,7 @@ namespace auvform::test {
 /// The latency allowed between a signal and the process's exit [s]: a command stops within
 /// a second. Under AddressSanitizer every allocation and the partial writes are several
 /// times slower, so that build allows 5 s; the Release tree checks the second.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(AUVFORM_SANITIZER_TREE)
 inline constexpr double kStopLatency = 5.0;
 #else
 inline constexpr double kStopLatency = 1.0;

@@ -98,7 +98,7 @@ TEST_CASE("a second SIGINT ends the process at once", "[reliability][signal]") {
   // Long enough for a partial trajectory whose writing outlasts the second signal: under
   // AddressSanitizer the run covers a tenth of the simulated time in the same wall time
   // (after 3 s it had reached t = 3 s, and the write ended before the second signal came).
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(AUVFORM_SANITIZER_TREE)
   std::this_thread::sleep_for(std::chrono::milliseconds(15000));
 #else
   std::this_thread::sleep_for(std::chrono::milliseconds(3000));
