@@ -74,6 +74,7 @@ int RunOneSample(const campaign::CampaignConfig& c, const CampaignArgs& args) {
   for (std::size_t i = 0; i < names.size() && i < values.size(); ++i) std::printf("  %s = %.10g\n", names[i].c_str(), values[i]);
   std::printf("late error %.6g m, peak |tau_c| %.6g N, %.6g N*m, %.6g N*m, saturated %.6g s\n", r.late_error,
               r.peak_tau[0], r.peak_tau[1], r.peak_tau[2], r.saturated_time);
+  if (r.budget_refutation) std::printf("%s\n", campaign::SummarizeBudgetTest({r}).Line().c_str());
   std::printf("wrote %s/trajectory.csv, %s/summary.json, %s/sample.json\n", args.out.c_str(), args.out.c_str(),
               args.out.c_str());
   return r.ok ? kExitOk : kExitSimulationFailed;
@@ -120,6 +121,7 @@ int Campaign(const CampaignArgs& args) {
   std::printf("campaign %s: %zu samples (%d ok, %zu failed; %d from a previous run), %.1f s on %d rank%s, %.3g samples/s\n",
               c.name.c_str(), o.samples.size(), ok, o.samples.size() - ok, o.resumed, o.wall_seconds, size,
               size == 1 ? "" : "s", o.wall_seconds > 0 ? (o.samples.size() - o.resumed) / o.wall_seconds : 0.0);
+  if (c.Has(campaign::Analysis::kLyapunov)) std::printf("%s\n", campaign::SummarizeBudgetTest(o.samples).Line().c_str());
   std::printf("wrote %s/campaign.json, %s/samples.csv, %s/samples.jsonl, %s\n", args.out.c_str(), args.out.c_str(),
               args.out.c_str(), WritePage(args.out).c_str());
   if (o.interrupted) {

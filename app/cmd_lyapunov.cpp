@@ -58,9 +58,8 @@ void PrintTable(const lyapunov::MonitorResult& mr) {
   // The fleet's sampled checks, in the words a campaign counts them in (lyapunov.*).
   const lyapunov::FleetVerdicts f = lyapunov::SummarizeFleet(mr);
   if (!f.budget_vehicle.empty()) {
-    std::printf("A_NN with A_rho's budget REFUTED by the run for every W with ||W||_F <= W_M (sampled): at t = %.4g s "
-                "%s has ||F_free|| = %.4g N > W_M sqrt(N_h+1) + rho_M = %.4g N + %.4g N\n",
-                f.budget.t, f.budget_vehicle.c_str(), f.budget.free_force_norm, f.budget.nn_cover, f.budget.rho_max);
+    std::printf("A_NN with A_rho's budget REFUTED by the run for every W with ||W||_F <= W_M (sampled): %s\n",
+                f.budget.Text(f.budget_vehicle).c_str());
   }
   std::printf("fleet: envelope %s, A0 %s, A_NN %s, A_rho %s\n", VerdictDisplay(f.envelope, Evidence::kSampled).c_str(),
               VerdictDisplay(f.a0, Evidence::kSampled).c_str(), VerdictDisplay(f.a_nn, Evidence::kSampled).c_str(),

@@ -222,6 +222,20 @@ RunOutcome RunCampaign(const CampaignConfig& c, const RunSettings& s, const Exec
   return out;
 }
 
+BudgetRefutationSummary SummarizeBudgetTest(const std::vector<SampleResult>& samples) {
+  BudgetRefutationSummary b;
+  for (const SampleResult& r : samples) {
+    if (r.verdicts.count(check::LyapunovANN()) == 0 && !r.budget_refutation) continue;
+    ++b.monitored;
+    if (!r.budget_refutation) continue;
+    if (b.refuting++ == 0) {
+      b.first_k = r.k;
+      b.first = *r.budget_refutation;
+    }
+  }
+  return b;
+}
+
 CampaignSummary SummarizeCampaign(const CampaignConfig& c, const std::vector<SampleResult>& samples,
                                   const Shard& shard, bool partial, double wall, int ranks) {
   CampaignSummary out;
@@ -248,6 +262,7 @@ CampaignSummary SummarizeCampaign(const CampaignConfig& c, const std::vector<Sam
   out.peak_tau_q = Summary(tau[1], "N*m");
   out.peak_tau_r = Summary(tau[2], "N*m");
   out.saturated_time = Summary(sat, "s");
+  if (c.Has(Analysis::kLyapunov)) out.budget_test = SummarizeBudgetTest(samples);
   if (c.Has(Analysis::kAdversary)) {
     out.j_star = Summary(jstar, "m^2");
     out.adversary_search = AdversarySearchSummary{c.adversary_iterations, c.adversary_budget, capped};

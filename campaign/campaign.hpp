@@ -64,6 +64,10 @@ RunOutcome RunCampaign(const CampaignConfig& config, const RunSettings& settings
 /// failures; the timing is the only part that depends on the process layout.
 CampaignSummary SummarizeCampaign(const CampaignConfig& config, const std::vector<SampleResult>& samples,
                                   const Shard& shard, bool partial, double wall_seconds, int ranks);
+/// The budget test over `samples` (sorted by k): a sample counts as monitored when its
+/// monitor gave verdicts, or, for a run that stopped early, a refutation; the first refuting
+/// sample is kept with its numbers (campaign.json "budget_test").
+BudgetRefutationSummary SummarizeBudgetTest(const std::vector<SampleResult>& samples);
 /// campaign.json: SummarizeCampaign(...).ToJson().
 nlohmann::ordered_json CampaignJson(const CampaignConfig& config, const std::vector<SampleResult>& samples,
                                     const Shard& shard, bool partial, double wall_seconds, int ranks);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "common/json_fields.hpp"
+#include "lyapunov/assumptions.hpp"
 
 namespace auvform {
 namespace campaign {
@@ -98,7 +99,43 @@ ValueSummary SummaryFrom(const JsonFields& parent, const char* key) {
   return s;
 }
 
+/// A BudgetRefutation's keys (samples.jsonl and campaign.json's "budget_test.first").
+template <class J>
+J BudgetJson(const BudgetRefutation& b) {
+  return {{"vehicle", b.vehicle},       {"t_s", b.t},         {"free_force_norm_N", b.free_force_norm},
+          {"nn_cover_N", b.nn_cover},   {"rho_M_N", b.rho_max}, {"excess_N", b.excess}};
+}
+
+BudgetRefutation BudgetFrom(const JsonFields& f) {
+  return {f.Get<std::string>("vehicle"), f.Get<double>("t_s"),     f.Get<double>("free_force_norm_N"),
+          f.Get<double>("nn_cover_N"),   f.Get<double>("rho_M_N"), f.Get<double>("excess_N")};
+}
+
 }  // namespace
+
+bool BudgetRefutation::operator==(const BudgetRefutation& o) const {
+  return vehicle == o.vehicle && SameNumber(t, o.t) && SameNumber(free_force_norm, o.free_force_norm) &&
+         SameNumber(nn_cover, o.nn_cover) && SameNumber(rho_max, o.rho_max) && SameNumber(excess, o.excess);
+}
+
+std::string BudgetRefutationSummary::Line() const {
+  if (refuting == 0) {
+    return "A_NN with A_rho's budget NOT REFUTED (sampled) by the runs of " + std::to_string(monitored) +
+           " samples: ||F_free|| <= W_M sqrt(N_h+1) + rho_M at every output sample";
+  }
+  lyapunov::BudgetTest b;
+  b.t = first.t;
+  b.free_force_norm = first.free_force_norm;
+  b.nn_cover = first.nn_cover;
+  b.rho_max = first.rho_max;
+  return "A_NN with A_rho's budget REFUTED by the run on " + std::to_string(refuting) + " of " +
+         std::to_string(monitored) + " samples for every W with ||W||_F <= W_M (sampled): first sample " +
+         std::to_string(first_k) + " " + b.Text(first.vehicle);
+}
+
+bool BudgetRefutationSummary::operator==(const BudgetRefutationSummary& o) const {
+  return monitored == o.monitored && refuting == o.refuting && first_k == o.first_k && first == o.first;
+}
 
 // ---- CheckId ----
 
@@ -122,7 +159,7 @@ json SampleResult::ToJson() const {
   for (double x : values) v.push_back(NumberOrNullJson(x));
   json vj = json::object();
   for (const auto& [id, verdict] : verdicts) vj[id.Text()] = VerdictName(verdict);
-  return {{"k", k},
+  json j = {{"k", k},
           {"ok", ok},
           {"error", ok ? json(nullptr) : json(error)},
           {"values", v},
@@ -133,6 +170,9 @@ json SampleResult::ToJson() const {
           {"J_star_m2", NumberOrNullJson(j_star)},
           {"adversary_ipopt_status", adversary_status ? json(optim::StatusName(*adversary_status)) : json(nullptr)},
           {"seconds", seconds}};
+  // Only on a refuting sample: the lines of earlier builds read back and write out unchanged.
+  if (budget_refutation) j["budget_refutation"] = BudgetJson<json>(*budget_refutation);
+  return j;
 }
 
 SampleResult SampleResult::FromJson(const json& j) {
@@ -161,6 +201,7 @@ SampleResult SampleResult::FromJson(const json& j) {
     if (!r.adversary_status) f.Fail("adversary_ipopt_status", "an Ipopt status name", f.At("adversary_ipopt_status"));
   }
   r.seconds = f.Get<double>("seconds");
+  if (f.Has("budget_refutation")) r.budget_refutation = BudgetFrom(f.Object("budget_refutation"));
   return r;
 }
 
@@ -174,7 +215,8 @@ bool SampleResult::operator==(const SampleResult& o) const {
   }
   return k == o.k && ok == o.ok && error == o.error && SameNumber(late_error, o.late_error) &&
          SameNumber(saturated_time, o.saturated_time) && verdicts == o.verdicts && SameNumber(j_star, o.j_star) &&
-         adversary_status == o.adversary_status && SameNumber(seconds, o.seconds);
+         adversary_status == o.adversary_status && budget_refutation == o.budget_refutation &&
+         SameNumber(seconds, o.seconds);
 }
 
 // ---- CampaignManifest ----
@@ -299,6 +341,15 @@ ordered_json CampaignSummary::ToJson() const {
     j["torque_limits"] = {{"tau_u", torque_limits->tau_u}, {"tau_q", torque_limits->tau_q},
                           {"tau_r", torque_limits->tau_r}, {"unit", "N, N*m, N*m"}};
   }
+  if (budget_test) {
+    j["budget_test"] = {{"monitored_samples", budget_test->monitored},
+                        {"refuting_samples", budget_test->refuting},
+                        {"first_k", budget_test->first_k < 0 ? ordered_json(nullptr) : ordered_json(budget_test->first_k)},
+                        {"first", budget_test->first_k < 0 ? ordered_json(nullptr) : BudgetJson<ordered_json>(budget_test->first)},
+                        {"line", budget_test->Line()},
+                        {"definition", "a sample of a run with ||F_free||_2 > W_M sqrt(N_h+1) + rho_M refutes A_NN "
+                                       "with A_rho's budget for every W with ||W||_F <= W_M (rho_M - d_F <= rho_M)"}};
+  }
   ordered_json counts_json = ordered_json::object();
   for (const auto& [id, per] : verdict_counts) {
     std::map<std::string, int> by_name;  // the verdicts in the order of their names
@@ -351,6 +402,17 @@ CampaignSummary CampaignSummary::FromJson(const json& j) {
     s.torque_limits = TorqueLimits{t.NumberOrNull("tau_u", kNullReadsAs), t.NumberOrNull("tau_q", kNullReadsAs),
                                    t.NumberOrNull("tau_r", kNullReadsAs)};
   }
+  if (f.Has("budget_test")) {
+    const JsonFields b = f.Object("budget_test");
+    BudgetRefutationSummary t;
+    t.monitored = b.Get<int>("monitored_samples");
+    t.refuting = b.Get<int>("refuting_samples");
+    if (!b.At("first_k").is_null()) {
+      t.first_k = b.Get<int>("first_k");
+      t.first = BudgetFrom(b.Object("first"));
+    }
+    s.budget_test = t;
+  }
   const JsonFields vc = f.Object("verdict_counts");
   for (const auto& [key, per] : f.At("verdict_counts").items()) {
     const CheckId id = CheckIdFrom(key, vc, key);
@@ -378,6 +440,7 @@ bool CampaignSummary::operator==(const CampaignSummary& o) const {
          counts == o.counts && late_error == o.late_error && peak_tau_u == o.peak_tau_u &&
          peak_tau_q == o.peak_tau_q && peak_tau_r == o.peak_tau_r && saturated_time == o.saturated_time &&
          j_star == o.j_star && adversary_search == o.adversary_search && torque_limits == o.torque_limits &&
+         budget_test == o.budget_test &&
          verdict_counts == o.verdict_counts && worst_late_error == o.worst_late_error && failures == o.failures &&
          timing == o.timing;
 }

@@ -58,6 +58,19 @@ inline CheckId AdversaryO6() { return {CheckSource::kAdversary, "O6"}; }
 
 using SampleVerdicts = std::map<CheckId, Verdict>;
 
+/// The sample of a run that refutes A_NN with A_rho's budget for every W with ||W||_F <= W_M
+/// (docs/theory.md §5.1; lyapunov::FleetVerdicts::budget, the line `auvform lyapunov` prints):
+/// ||F_free||_2 > W_M sqrt(N_h+1) + rho_M at that sample, sampled evidence.
+struct BudgetRefutation {
+  std::string vehicle;          ///< the vehicle with the largest excess
+  double t{0.0};                ///< the sample's time [s]
+  double free_force_norm{0.0};  ///< ||F_free||_2 there [N]
+  double nn_cover{0.0};         ///< W_M sqrt(N_h+1) [N]
+  double rho_max{0.0};          ///< rho_M [N]
+  double excess{0.0};           ///< free_force_norm - nn_cover - rho_max, > 0 [N]
+  bool operator==(const BudgetRefutation& o) const;
+};
+
 struct SampleResult {
   int k{0};
   bool ok{false};                 ///< every analysis ran and the run reached t_final
@@ -68,6 +81,9 @@ struct SampleResult {
   double saturated_time{0.0};     ///< Σ over vehicles and channels of the time |τ_c,k| > τ̄_k [s]
   /// Lyapunov's sampled checks (as `auvform lyapunov` gives them), the certificate's verdicts, O6.
   SampleVerdicts verdicts;
+  /// The run's sample that refutes A_NN with A_rho's budget (also when the run stopped
+  /// early: its samples are states of the configuration); nullopt when none does.
+  std::optional<BudgetRefutation> budget_refutation;
   double j_star{0.0};             ///< budgeted adversary's J* [m²] (NaN when not run)
   /// Its Ipopt status (nullopt when not run); kWallTimeExceeded: the wall-time cap stopped
   /// it before its iteration budget, so that J* depends on the machine's load.
@@ -159,6 +175,20 @@ struct FailedSample {
   bool operator==(const FailedSample& o) const;
 };
 
+/// How many samples' runs refute A_NN with A_rho's budget (campaign.json "budget_test",
+/// with the lyapunov analysis), and the first of them with its numbers.
+struct BudgetRefutationSummary {
+  int monitored{0};  ///< samples whose run the Lyapunov monitor observed
+  int refuting{0};   ///< of those, the samples with a BudgetRefutation
+  int first_k{-1};   ///< the first refuting sample, -1 when none
+  BudgetRefutation first;
+  /// "A_NN with A_rho's budget REFUTED by the run on N of M samples (sampled): first sample
+  /// k at t = ... s VEHICLE has ||F_free|| = ... N > W_M sqrt(N_h+1) + rho_M = ... N + ... N",
+  /// or "... NOT REFUTED (sampled) by the runs of M samples" when no sample refutes it.
+  std::string Line() const;
+  bool operator==(const BudgetRefutationSummary& o) const;
+};
+
 /// The only part of campaign.json that depends on the process layout and the machine.
 struct CampaignTiming {
   double wall_seconds{0.0};
@@ -181,6 +211,7 @@ struct CampaignSummary {
   std::optional<ValueSummary> j_star;                    ///< with the adversary analysis
   std::optional<AdversarySearchSummary> adversary_search;  ///< with the adversary analysis
   std::optional<TorqueLimits> torque_limits;             ///< when the base has vehicles
+  std::optional<BudgetRefutationSummary> budget_test;    ///< with the lyapunov analysis
   std::map<CheckId, std::map<Verdict, int>> verdict_counts;
   std::vector<WorstSample> worst_late_error;
   std::vector<FailedSample> failures;

@@ -13,6 +13,7 @@
 #include "run/budgeted_adversary.hpp"
 #include "run/run_scenario.hpp"
 #include "verification/inputs.hpp"
+#include "verification/results.hpp"
 #include "verification/run.hpp"
 
 namespace auvform {
@@ -88,14 +89,32 @@ void RecordRun(const RunResult& run, int vehicles, SampleResult* r) {
   r->late_error = run.recorder->FleetLateErrorMax().value_or(kNaN);
 }
 
+/// The run's sample that refutes A_NN with A_rho's budget, the line `auvform lyapunov` prints.
+void RecordBudgetRefutation(const lyapunov::FleetVerdicts& f, SampleResult* r) {
+  if (f.budget_vehicle.empty()) return;
+  r->budget_refutation = BudgetRefutation{f.budget_vehicle, f.budget.t, f.budget.free_force_norm,
+                                          f.budget.nn_cover, f.budget.rho_max, f.budget.excess};
+}
+
 /// The Lyapunov monitor's sampled checks over the fleet, the verdicts `auvform lyapunov`
 /// prints for the same run (the envelope INCONCLUSIVE when no envelope exists).
 void RecordMonitor(const lyapunov::MonitorResult& m, SampleResult* r) {
   const lyapunov::FleetVerdicts f = lyapunov::SummarizeFleet(m);
+  RecordBudgetRefutation(f, r);
   r->verdicts[check::LyapunovEnvelope()] = f.envelope;
   r->verdicts[check::LyapunovA0()] = f.a0;
   r->verdicts[check::LyapunovANN()] = f.a_nn;
   r->verdicts[check::LyapunovARho()] = f.a_rho;
+}
+
+/// A PROVED that rests on A_NN (O4's bound) or states it (O4.nn_budget) is INCONCLUSIVE for
+/// a sample whose own run refutes A_NN with A_rho's budget: no bound of a configuration is
+/// counted as certified where its run refutes the hypothesis.
+Verdict RunAllowed(const verification::Obligation& o, const SampleResult& r) {
+  if (o.verdict != Verdict::kProved || !r.budget_refutation) return o.verdict;
+  bool rests = o.recipe == verification::recipe::kO4NnBudget;
+  for (const verification::Hypothesis& h : o.hypotheses) rests = rests || h.name == "A_NN";
+  return rests ? Verdict::kInconclusive : o.verdict;
 }
 
 /// Every obligation's verdict of the drawn scenario, within the campaign's budget.
@@ -105,7 +124,7 @@ void RecordVerify(const CampaignConfig& c, const Scenario& sc, SampleResult* r) 
   vo.budget_seconds = c.verify_budget;
   vo.threads = 1;  // one sample per process: the ranks are the parallelism
   const verification::VerifyResult vr = verification::RunAllObligations(in, vo);
-  for (const auto& o : vr.obligations) r->verdicts[check::Verify(o.id)] = o.verdict;
+  for (const auto& o : vr.obligations) r->verdicts[check::Verify(o.id)] = RunAllowed(o, *r);
 }
 
 /// The budgeted adversary's J* and O6; false (with r->error) when it could not run.
@@ -155,6 +174,8 @@ SampleResult RunSample(const CampaignConfig& c, int k) {
   if (run.interrupted) throw Interrupted(run.error);
   RecordRun(run, static_cast<int>(sc.fleet.size()), &r);
   if (run.failed) {
+    // What the monitor sampled before the stop are states of this configuration too.
+    if (monitor) RecordBudgetRefutation(lyapunov::SummarizeFleet(monitor->Finish(false)), &r);
     r.error = run.error.substr(0, run.error.find('\n'));
     return finish();
   }

@@ -3,6 +3,7 @@
 #include <Eigen/SVD>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -150,6 +151,13 @@ AssumptionCheck CheckAssumptions(const std::vector<FitSample>& samples,
   out.omega_fraction = static_cast<double>(inside) / static_cast<double>(samples.size());
   out.omega_held = inside == out.samples;
   return out;
+}
+
+std::string BudgetTest::Text(const std::string& vehicle) const {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "at t = %.4g s %s has ||F_free|| = %.4g N > W_M sqrt(N_h+1) + rho_M = %.4g N + %.4g N", t,
+                vehicle.c_str(), free_force_norm, nn_cover, rho_max);
+  return buf;
 }
 
 }  // namespace lyapunov

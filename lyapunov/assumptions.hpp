@@ -55,6 +55,9 @@ struct BudgetTest {
   double rho_max{0.0};          ///< ρ_M, 0 with the robust term off [N]
   double excess{0.0};           ///< ‖F_free‖₂ − W_M√(N_h+1) − ρ_M [N]
   bool refutes{false};          ///< excess > 0
+  /// "at t = 12.5 s leader has ||F_free|| = 40 N > W_M sqrt(N_h+1) + rho_M = 0.0001 N + 36 N"
+  /// (%.4g): the refutation in the words `auvform lyapunov`, campaign and report print it.
+  std::string Text(const std::string& vehicle) const;
 };
 
 struct AssumptionCheck {

@@ -84,7 +84,12 @@ UltimateBound FindUltimateBound(const ReportData& data) {
     b.reason = "the certificate has no O4 obligation";
     return b;
   }
+  const std::string refutation = RunBudgetRefutation(data);
   for (const auto& o : o4) {
+    if (o.verdict == Verdict::kProved && !refutation.empty() && RestsOnNn(o)) {  // not certified for this run
+      b.reason = o.id + " is PROVED given A_NN, which the full run refutes: " + refutation;
+      return b;
+    }
     const verification::O4Claims claims = o.o4_claims();
     if (o.verdict != Verdict::kProved || !claims.e_inf) {
       const verification::O4Details d = o.o4_details();
@@ -154,6 +159,11 @@ std::vector<AssumptionRow> CollectAssumptions(const ReportData& data) {
       rows.push_back({v.name, "‖V̂(t_end)‖_F ≤ V_M", Num(a.v_final_norm), "≤ V_M = " + Num(a.v_max),
                       status(a.v_final_norm <= a.v_max)});
     }
+    rows.push_back({v.name, "A_NN with A_ρ's budget: ‖F_free‖ ≤ W_M√(N_h+1) + ρ_M at every sample",
+                    "largest ‖F_free‖ − W_M√(N_h+1) − ρ_M = " + Num(a.budget.excess) + " N at t = " + Num(a.budget.t) +
+                        " s (‖F_free‖ = " + Num(a.budget.free_force_norm) + " N)",
+                    "≤ W_M√(N_h+1) + ρ_M = " + Num(a.budget.nn_cover) + " N + " + Num(a.budget.rho_max) + " N",
+                    status(!a.budget.refutes)});
     rows.push_back({v.name, "residual + disturbance ≤ ρ_M",
                     "needed ρ = " + Num(a.rho_needed) + " N at t = " + Num(a.rho_needed_time) + " s (" +
                         Num(a.rho_needed_late) + " N over the late half)" +

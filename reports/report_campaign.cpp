@@ -207,6 +207,9 @@ std::string CampaignTablesHtml(const CampaignSummary& c) {
          "was not contradicted on that run — not a proof; <code>verify.*</code> verdicts are rigorous for that sample's "
          "scenario (docs/theory.md §6).</p>\n";
   }
+  if (c.budget_test) {  // the runs' refutation of A_NN with A_rho's budget, with its numbers
+    h += "<p class=\"budget-test\"><strong>" + HtmlEscape(c.budget_test->Line()) + "</strong></p>\n";
+  }
   h += "<h3>Worst samples</h3>\n<table>\n<tr><th>k</th><th>late error</th><th>re-run it alone (trajectory, summary)</th></tr>\n";
   for (const auto& w : c.worst_late_error) {
     h += "<tr><td class=\"num\">" + std::to_string(w.k) + "</td><td class=\"num\">" + Num(w.late_error_m) +

@@ -41,7 +41,16 @@ struct GroupVerdict {
   int rows{0};
 };
 
-/// Every obligation row in the order O1 … O7.
+/// The full run's refutation of A_NN with A_rho's budget, in the words `auvform lyapunov`
+/// prints it ("A_NN with A_rho's budget REFUTED by the run ...: at t = ... s VEHICLE has
+/// ||F_free|| = ... N > ... N + ... N"); "" without the monitor or when no sample refutes it.
+std::string RunBudgetRefutation(const ReportData& data);
+/// Whether a certified obligation states A_NN (O4.nn_budget) or rests on it (O4's bound):
+/// a PROVED of it is not shown as holding where the run refutes A_NN.
+bool RestsOnNn(const verification::StoredObligation& o);
+
+/// Every obligation row in the order O1 … O7; O4 holds, after O4.nn_budget, the run's
+/// sampled budget test (O4.nn_budget.run).
 std::vector<VerdictRow> CollectVerdicts(const ReportData& data);
 /// One line per group O1 … O7 (REFUTED > INCONCLUSIVE > NOT RUN > NOT REFUTED > PROVED).
 std::vector<GroupVerdict> SummariseGroups(const std::vector<VerdictRow>& rows);

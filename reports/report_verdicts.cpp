@@ -1,6 +1,7 @@
 // The verdict rows O1–O8 of the report (theory §6): O1–O4, O7 and O8 from the certificate,
 // O5 from the Lyapunov monitor of the full run, O6 from the adversarial search.
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <map>
 
@@ -197,6 +198,45 @@ VerdictRow SaturationRow(const ReportData& data) {
   return row;
 }
 
+/// The full run's budget test next to O4.nn_budget: REFUTED (sampled) with the refuting
+/// sample's time and numbers, else NOT REFUTED with the largest excess.
+VerdictRow RunBudgetRow(const ReportData& data) {
+  VerdictRow row = O5Row("O4.nn_budget.run",
+                         "||F_free|| <= W_M sqrt(N_h+1) + rho_M at every output sample of this run (necessary for "
+                         "A_NN with A_rho's budget, docs/theory.md §5.1)",
+                         "||F_free||_2 (F with tau_w = 0) of every vehicle at every output sample against "
+                         "W_M sqrt(N_h+1) + rho_M");
+  row.group = "O4";
+  row.arithmetic = "floating point, sampled at the output samples of this run";
+  row.margin = kNaN;
+  for (const VehicleResult& v : data.monitor->vehicles) {
+    if (v.assumptions.samples == 0) continue;
+    const double slack = -v.assumptions.budget.excess;
+    if (std::isnan(row.margin) || slack < row.margin) row.margin = slack;
+  }
+  row.margin_unit = "N (W_M sqrt(N_h+1) + rho_M - max ||F_free||)";
+  const std::string line = RunBudgetRefutation(data);
+  if (!line.empty()) {
+    const lyapunov::FleetVerdicts f = lyapunov::SummarizeFleet(*data.monitor);
+    row.verdict = "REFUTED";
+    row.reason = line;
+    row.witness = {{"vehicle", f.budget_vehicle}, {"t", f.budget.t}, {"free_force_norm", f.budget.free_force_norm},
+                   {"nn_cover", f.budget.nn_cover}, {"rho_M", f.budget.rho_max}};
+    row.replay = Command(data, "lyapunov") + "   # lyapunov.json: assumptions.budget_test";
+  }
+  return row;
+}
+
+/// The certified O4 rows, the run's budget test after the last O4.nn_budget row.
+void AddO4(const ReportData& data, std::vector<VerdictRow>&& certified, std::vector<VerdictRow>* rows) {
+  std::size_t at = certified.size();
+  for (std::size_t i = 0; i < certified.size(); ++i) {
+    if (certified[i].id.rfind(verification::recipe::kO4NnBudget, 0) == 0) at = i + 1;
+  }
+  if (data.monitor) certified.insert(certified.begin() + static_cast<std::ptrdiff_t>(at), RunBudgetRow(data));
+  for (auto& row : certified) rows->push_back(std::move(row));
+}
+
 void AddO5(const ReportData& data, std::vector<VerdictRow>* rows) {
   if (!data.monitor) {
     rows->push_back(NotRun("O5", "O5", data.monitor_absence));
@@ -237,12 +277,34 @@ std::vector<verification::StoredObligation> CertificateObligations(const ReportD
   return out;
 }
 
+std::string RunBudgetRefutation(const ReportData& data) {
+  if (!data.monitor) return "";
+  const lyapunov::FleetVerdicts f = lyapunov::SummarizeFleet(*data.monitor);
+  if (f.budget_vehicle.empty()) return "";
+  return "A_NN with A_rho's budget REFUTED by the run for every W with ||W||_F <= W_M (sampled): " +
+         f.budget.Text(f.budget_vehicle);
+}
+
+bool RestsOnNn(const verification::StoredObligation& o) {
+  if (o.recipe == verification::recipe::kO4NnBudget) return true;
+  for (const json& h : o.entry.value("hypotheses", json::array())) {
+    if (h.is_object() && h.value("name", "") == "A_NN") return true;
+  }
+  return false;
+}
+
 std::vector<VerdictRow> CollectVerdicts(const ReportData& data) {
   std::vector<VerdictRow> rows;
   std::map<std::string, std::vector<VerdictRow>> certified;
+  const std::string refutation = RunBudgetRefutation(data);
   if (data.certificate) {
     for (const auto& o : verification::StoredObligationsOf(*data.certificate)) {
       VerdictRow row = FromCertificate(data, o);
+      if (!refutation.empty() && row.verdict == "PROVED" && RestsOnNn(o)) {  // never shown as holding
+        row.verdict = "INCONCLUSIVE";
+        row.given.clear();
+        row.reason = "certified PROVED, but it states or rests on A_NN, which the full run refutes: " + refutation;
+      }
       certified[row.group].push_back(std::move(row));
     }
   }
@@ -251,6 +313,9 @@ std::vector<VerdictRow> CollectVerdicts(const ReportData& data) {
       AddO5(data, &rows);
     } else if (group == "O6") {
       for (auto& row : CollectAdversaryVerdicts(data)) rows.push_back(std::move(row));
+    } else if (group == std::string("O4")) {  // the run's budget test also without a certificate
+      if (!data.certificate) certified[group].push_back(NotRun(group, group, data.certificate_absence));
+      AddO4(data, std::move(certified[group]), &rows);
     } else if (!data.certificate) {
       rows.push_back(NotRun(group, group, data.certificate_absence));
     } else {

@@ -152,6 +152,57 @@ TEST_CASE("a sample of the default gains gets the envelope verdict auvform lyapu
   CHECK(check::Verify("O1.lncosh").evidence() == Evidence::kRigorous);
 }
 
+TEST_CASE("a sample whose run refutes A_NN with A_rho's budget says when and by how much; the default's does not",
+          "[campaign]") {
+  // The default: W_M sqrt(N_h+1) = 663 N covers every sampled ||F_free|| (what its run gives).
+  const std::string base = test::ReplaceFirst(CampaignText(1), "t_final: 20", "t_final: 3");
+  const SampleResult def = RunSample(Load(base), 0);
+  INFO(def.error);
+  REQUIRE(def.ok);
+  CHECK_FALSE(def.budget_refutation.has_value());
+  CHECK_FALSE(def.ToJson().contains("budget_refutation"));
+  // W_M = 1e-4 and rho_M = 1 N: the leader's ||F_free|| of ~11 N at t = 0 exceeds 0.0003 N + 1 N.
+  const CampaignConfig tight = Load(base +
+                                    "    - field: gains.w_max\n"
+                                    "      distribution: {choice: [1e-4]}\n"
+                                    "    - field: gains.rho_max\n"
+                                    "      distribution: {choice: [1]}\n");
+  SampleResult r = RunSample(tight, 0);
+  INFO(r.error);
+  REQUIRE(r.budget_refutation.has_value());
+  const BudgetRefutation& b = *r.budget_refutation;
+  CHECK(b.rho_max == 1.0);
+  CHECK(b.nn_cover < 1e-3);
+  CHECK(b.free_force_norm > b.nn_cover + b.rho_max);
+  CHECK(b.excess == Approx(b.free_force_norm - b.nn_cover - b.rho_max));
+  CHECK(b.t >= 0.0);
+  CHECK(b.t <= 3.0);
+  if (r.ok) CHECK(r.verdicts.at(check::LyapunovANN()) == Verdict::kRefuted);
+  CHECK(SampleResult::FromJson(r.ToJson()) == r);
+  // The summary: 1 of 2 samples, the first with its time, vehicle and numbers, in units.
+  r.k = 1;
+  SampleResult d0 = def;
+  const CampaignSummary s = SummarizeCampaign(tight, {d0, r}, Shard{}, false, 1.0, 1);
+  REQUIRE(s.budget_test.has_value());
+  CHECK(s.budget_test->monitored == 2);
+  CHECK(s.budget_test->refuting == 1);
+  CHECK(s.budget_test->first_k == 1);
+  const std::string line = s.budget_test->Line();
+  CHECK_THAT(line, Catch::Matchers::StartsWith("A_NN with A_rho's budget REFUTED by the run on 1 of 2 samples") &&
+                       Catch::Matchers::Contains("first sample 1 at t = ") &&
+                       Catch::Matchers::Contains(" s " + b.vehicle + " has ||F_free|| = ") &&
+                       Catch::Matchers::Contains(" N > W_M sqrt(N_h+1) + rho_M = ") &&
+                       Catch::Matchers::EndsWith(" N + 1 N"));
+  const nlohmann::ordered_json j = s.ToJson();
+  CHECK(j.at("budget_test").at("first").at("rho_M_N") == 1.0);
+  CHECK(j.at("budget_test").at("line") == line);
+  CHECK(CampaignSummary::FromJson(nlohmann::json::parse(j.dump())) == s);
+  // Without a refuting sample the line says NOT REFUTED, and no refutation appears.
+  const std::string none = SummarizeCampaign(tight, {d0}, Shard{}, false, 1.0, 1).budget_test->Line();
+  CHECK(none.find("REFUTED by the run") == std::string::npos);
+  CHECK_THAT(none, Catch::Matchers::StartsWith("A_NN with A_rho's budget NOT REFUTED (sampled) by the runs of 1 samples"));
+}
+
 TEST_CASE("sample k draws from (seed, k) alone, inside its distributions", "[campaign]") {
   const CampaignConfig c = Load(CampaignText(5));
   REQUIRE(c.ValueNames().size() == 4 + 1 + 1);
@@ -297,6 +348,7 @@ TEST_CASE("auvform campaign --shard, campaign-merge and --sample from the comman
                                                    dir);
     INFO(r.out << r.err);
     REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Matchers::Contains("A_NN with A_rho's budget NOT REFUTED (sampled) by the runs of 2 samples"));
   }
   const test::CommandResult m = test::RunAuvform("campaign-merge '" + (dir / "small.yaml") + "' '" + (dir / "s0") + "' '" +
                                                  (dir / "s1") + "' --out '" + (dir / "m") + "'", dir);
@@ -304,6 +356,7 @@ TEST_CASE("auvform campaign --shard, campaign-merge and --sample from the comman
   REQUIRE(m.exit_code == 0);
   const nlohmann::json j = nlohmann::json::parse(test::ReadText(dir / "m/campaign.json"));
   CHECK(j.at("counts").at("samples").get<int>() == 4);
+  CHECK(j.at("budget_test").at("refuting_samples") == 0);  // the default's W_M sqrt(11) = 663 N covers its runs
   const test::CommandResult missing = test::RunAuvform(
       "campaign-merge '" + (dir / "small.yaml") + "' '" + (dir / "s0") + "' --out '" + (dir / "m2") + "'", dir);
   CHECK(missing.exit_code == 2);
