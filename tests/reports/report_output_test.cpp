@@ -120,6 +120,11 @@ TEST_CASE("the verdict table carries every obligation with its verdict, in colou
   const nlohmann::json lyap = ReadJson(kDir + "/lyapunov.json");
   CHECK(verdicts["O5.F_identity"] == lyap.at("vehicles").at(0).at("F_check").at("verdict").get<std::string>());
   CHECK(verdicts["O6"] == ReadJson(kDir + "/adversary.json").at("O6").at("verdict").get<std::string>());
+  // The full run's budget test next to O4.nn_budget: what the run's lyapunov.json gives.
+  bool refuted = false;
+  for (const auto& v : lyap.at("vehicles")) refuted = refuted || v.at("assumptions").at("budget_test").at("verdict") == "REFUTED";
+  CHECK(verdicts["O4.nn_budget.run"] == (refuted ? "REFUTED" : "NOT REFUTED"));
+  CHECK(html.find("<tr id=\"row-O4.nn_budget.run\">") != std::string::npos);
   for (const char* g : {"O1", "O2", "O3", "O4", "O5", "O6", "O7", "O8"}) {
     CHECK(html.find(std::string("<td><strong>") + g + "</strong></td>") != std::string::npos);
   }
