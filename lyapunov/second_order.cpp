@@ -22,19 +22,43 @@ Vec3<T> CalcAccelerationBias(const Mat3<T>& T1, const PlantState<T>& x, const T&
 }
 
 /// Rotation of a yaw-frame offset: R_z(ψ)Δᵇ.
-Eigen::Vector3d RotateYaw(double psi, const Eigen::Vector3d& d) {
-  const double c = std::cos(psi), s = std::sin(psi);
-  return {c * d[0] - s * d[1], s * d[0] + c * d[1], d[2]};
+template <class T>
+Vec3<T> RotateYaw(const T& psi, const Eigen::Vector3d& d) {
+  const T c = math::cos(psi), s = math::sin(psi);
+  return Vec3<T>(c * T(d[0]) - s * T(d[1]), s * T(d[0]) + c * T(d[1]), T(d[2]));
+}
+
+/// ζ̈ = T₁ B_L ν̇ + J̇ν + δ̇ of an output point (theory §2), over the scalar T.
+template <class T>
+Vec3<T> OutputAcceleration(const PlantState<T>& x, const PlantState<T>& x_dot, double L) {
+  const Mat3<T> T1 = CalcRotationT1(x[plant::kTheta], x[plant::kPsi]);
+  // B_L ν̇ = [u̇, L ṙ, −L q̇]ᵀ (theory §2).
+  const Vec3<T> bl_nu_dot(x_dot[plant::kU], T(L) * x_dot[plant::kR], -T(L) * x_dot[plant::kQ]);
+  return T1 * bl_nu_dot + CalcAccelerationBias(T1, x, x_dot[plant::kV], x_dot[plant::kW], L);
+}
+
+/// ζ̈_d of a follower from its leader's state and derivative: the leader's ζ̈_j, plus
+/// with a rotating offset Δ(t) = R_z(ψ_j)Δᵇ its Δ̈ = ψ̈_j S R_zΔᵇ + ψ̇_j² S² R_zΔᵇ, with
+/// ψ̇ = r/cθ and ψ̈ = ṙ/cθ + r q sθ/cθ² (theory §1, §3).
+template <class T>
+Vec3<T> FollowerTargetAcceleration(const VehicleControlConfig& cfg, const PlantState<T>& xj,
+                                   const PlantState<T>& xj_dot, double leader_L) {
+  Vec3<T> acc = OutputAcceleration(xj, xj_dot, leader_L);
+  if (!cfg.rotating_offset) return acc;
+  const T ct = math::cos(xj[plant::kTheta]), st = math::sin(xj[plant::kTheta]);
+  const T yaw_rate = xj[plant::kR] / ct;
+  const T yaw_acc = xj_dot[plant::kR] / ct + xj[plant::kR] * xj_dot[plant::kTheta] * st / (ct * ct);
+  const Vec3<T> rot = RotateYaw(xj[plant::kPsi], cfg.offset);
+  const Vec3<T> s_rot(-rot[1], rot[0], T(0.0));
+  const Vec3<T> s2_rot(-rot[0], -rot[1], T(0.0));
+  return acc + (yaw_acc * s_rot + yaw_rate * yaw_rate * s2_rot);  // the sum as before, to the bit
 }
 
 }  // namespace
 
 Eigen::Vector3d CalcOutputAcceleration(const PlantState<double>& x,
                                        const PlantState<double>& x_dot, double L) {
-  const Eigen::Matrix3d T1 = CalcRotationT1(x[plant::kTheta], x[plant::kPsi]);
-  // B_L ν̇ = [u̇, L ṙ, −L q̇]ᵀ (theory §2).
-  const Eigen::Vector3d bl_nu_dot(x_dot[plant::kU], L * x_dot[plant::kR], -L * x_dot[plant::kQ]);
-  return T1 * bl_nu_dot + CalcAccelerationBias(T1, x, x_dot[plant::kV], x_dot[plant::kW], L);
+  return OutputAcceleration(x, x_dot, L);
 }
 
 Eigen::Vector3d CalcTargetAcceleration(const FormationController& ctl, int i,
@@ -45,18 +69,7 @@ Eigen::Vector3d CalcTargetAcceleration(const FormationController& ctl, int i,
   const int j = cfg.leader;
   const PlantState<double> xj = y.segment<kPlantSize>(layout.PlantOffset(j));
   const PlantState<double> xj_dot = y_dot.segment<kPlantSize>(layout.PlantOffset(j));
-  Eigen::Vector3d acc = CalcOutputAcceleration(xj, xj_dot, ctl.vehicle(j).L);
-  if (!cfg.rotating_offset) return acc;
-  // Δ(t) = R_z(ψ_j)Δᵇ: Δ̈ = ψ̈_j S R_zΔᵇ + ψ̇_j² S² R_zΔᵇ, with ψ̇ = r/cθ and
-  // ψ̈ = ṙ/cθ + r q sθ/cθ² (theory §1, §3).
-  const double ct = std::cos(xj[plant::kTheta]), st = std::sin(xj[plant::kTheta]);
-  const double yaw_rate = xj[plant::kR] / ct;
-  const double yaw_acc = xj_dot[plant::kR] / ct + xj[plant::kR] * xj_dot[plant::kTheta] * st / (ct * ct);
-  const Eigen::Vector3d rot = RotateYaw(xj[plant::kPsi], cfg.offset);
-  const Eigen::Vector3d s_rot(-rot[1], rot[0], 0.0);
-  const Eigen::Vector3d s2_rot(-rot[0], -rot[1], 0.0);
-  acc += yaw_acc * s_rot + yaw_rate * yaw_rate * s2_rot;
-  return acc;
+  return FollowerTargetAcceleration(cfg, xj, xj_dot, ctl.vehicle(j).L);
 }
 
 template <class T>
@@ -125,13 +138,39 @@ Vec3<T> CalcFreeForceOnReference(const FormationController& controller, int i,
   return CalcSecondOrderTerms<T>(params, cfg, s, x, x_dot[plant::kV], x_dot[plant::kW], none, acc).F;
 }
 
+template <class T>
+Vec3<T> CalcFollowerFreeForceWithoutLeaderTorque(const FormationController& controller, int i,
+                                                 const ReferenceSample& ref, const VecX<T>& y,
+                                                 const FleetLayout& layout, const AuvParams<double>& params,
+                                                 const AuvParams<double>& leader_params) {
+  const VehicleControlConfig& cfg = controller.vehicle(i);
+  if (cfg.leader < 0) {
+    throw std::invalid_argument("F_free without the leader's torque: vehicle " + std::to_string(i) +
+                                " tracks the reference (use CalcFreeForceOnReference)");
+  }
+  const int j = cfg.leader;
+  const DisturbanceVec<T> none = DisturbanceVec<T>::Constant(T(0.0));
+  const Torque<T> no_torque = Torque<T>::Constant(T(0.0));
+  const PlantState<T> x = y.template segment<kPlantSize>(layout.PlantOffset(i));
+  const PlantState<T> xj = y.template segment<kPlantSize>(layout.PlantOffset(j));
+  // The follower's v̇, ẇ do not depend on its torque; the leader's ν̇ is taken at τ_j = 0.
+  const PlantState<T> x_dot = CalcPlantDerivative(params, x, no_torque, none);
+  const PlantState<T> xj_dot = CalcPlantDerivative(leader_params, xj, no_torque, none);
+  const Vec3<T> acc = FollowerTargetAcceleration(cfg, xj, xj_dot, controller.vehicle(j).L);
+  const VehicleSignals<T> s = controller.CalcSignals<T>(i, ref, y, layout);
+  return CalcSecondOrderTerms<T>(params, cfg, s, x, x_dot[plant::kV], x_dot[plant::kW], none, acc).F;
+}
+
 #define AUVFORM_INSTANTIATE_FREE_FORCE(T)                                                        \
   template SecondOrderTerms<T> CalcSecondOrderTerms<T>(                                         \
       const AuvParams<double>&, const VehicleControlConfig&, const VehicleSignals<T>&,          \
       const PlantState<T>&, const T&, const T&, const DisturbanceVec<T>&, const Vec3<T>&);      \
   template Vec3<T> CalcFreeForceOnReference<T>(const FormationController&, int,                 \
                                                const ReferenceSample&, const VecX<T>&,          \
-                                               const FleetLayout&, const AuvParams<double>&);
+                                               const FleetLayout&, const AuvParams<double>&);  \
+  template Vec3<T> CalcFollowerFreeForceWithoutLeaderTorque<T>(                                  \
+      const FormationController&, int, const ReferenceSample&, const VecX<T>&, const FleetLayout&, \
+      const AuvParams<double>&, const AuvParams<double>&);
 AUVFORM_INSTANTIATE_FREE_FORCE(double)
 AUVFORM_INSTANTIATE_FREE_FORCE(Interval)
 AUVFORM_INSTANTIATE_FREE_FORCE(ArbInterval)

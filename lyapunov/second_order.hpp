@@ -63,6 +63,17 @@ Vec3<T> CalcFreeForceOnReference(const FormationController& controller, int i,
                                  const ReferenceSample& ref, const VecX<T>& y,
                                  const FleetLayout& layout, const AuvParams<double>& params);
 
+/// F_free of a follower i of leader j with j's applied torque set to 0 (the cascade of
+/// docs/theory.md §6.4): ζ̈_d = ζ̈_j = Jν̇ + J̇ν + δ̇ and ν̇_j carries M_j⁻¹τ_ζ,j, so
+/// F_free,i = [this] + M_i M_j⁻¹τ_ζ,j (+ with a rotating offset M_i τ_r,j/(m66,j cθ_j) S R_zΔᵇ),
+/// the last term linear in τ_j; from the stacked state `y` alone, over T = double, Interval,
+/// ArbInterval. Throws std::invalid_argument for a vehicle on the reference.
+template <class T>
+Vec3<T> CalcFollowerFreeForceWithoutLeaderTorque(const FormationController& controller, int i,
+                                                 const ReferenceSample& ref, const VecX<T>& y,
+                                                 const FleetLayout& layout, const AuvParams<double>& params,
+                                                 const AuvParams<double>& leader_params);
+
 /// h and F of theory §3 for one vehicle.
 /// @param x, x_dot  the vehicle's plant state and derivative (x_dot with the same τ_w)
 /// @param tau_w     the disturbance [τ_wu, τ_wv, τ_ww, τ_wq, τ_wr] used in x_dot

@@ -8,6 +8,7 @@ add_library(auvform_verification
   checker.cpp
   checker_fields.cpp
   inputs.cpp
+  leader_force.cpp
   obligation.cpp
   obligations_o1.cpp
   obligations_o2.cpp

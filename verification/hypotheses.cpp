@@ -8,6 +8,7 @@
 
 #include "common/arb_interval.hpp"
 #include "common/interval.hpp"
+#include "verification/leader_force.hpp"
 #include "verification/obligations_o8.hpp"
 #include "verification/results.hpp"
 
@@ -127,6 +128,10 @@ Hypothesis NnHypothesis(const std::string& suffix, const EarlierObligations& ear
   double largest = 0.0;
   for (const json& p : it->second.inputs.value("start_forces", json::array())) {
     largest = std::max(largest, p.value("norm_lower", 0.0));
+  }
+  for (const json& p : it->second.inputs.value("follower_start_forces", json::array())) {  // by the cascade
+    const Interval lower = Interval(p.value("norm_lower", 0.0)) - CalcLeaderForceBound<Interval>(p);
+    largest = std::max(largest, lower.lower());
   }
   const std::string start = "||F_free|| >= " + Fmt(largest) + " N at a start state";
   if (it->second.verdict == Verdict::kRefuted) {

@@ -117,6 +117,40 @@ StartForce CalcStartForce(const FormationController& controller, int v, const Ve
   return out;
 }
 
+/// A follower's start point (verification/leader_force.hpp): F⁰_i = F_free(x̄(0)) with its
+/// leader's applied torque set to 0 in both arithmetics, and the numbers that bound that
+/// torque's force (the leader's masses, L, attitude at t = 0 and limits; the follower's own).
+FollowerStartForce CalcFollowerStartForce(const FormationController& controller, int v, const VecX<double>& y,
+                                          const FleetLayout& layout, const Fleet& fleet) {
+  const ReferenceSample ref = EvalReference(controller.config().reference, 0.0);
+  const VehicleControlConfig& g = controller.vehicle(v);
+  const auto i = static_cast<std::size_t>(v), j = static_cast<std::size_t>(g.leader);
+  const AuvParams<double>& p = fleet[i].params;
+  const AuvParams<double>& pj = fleet[j].params;
+  FollowerStartForce out;
+  out.vehicle = fleet[i].name;
+  out.leader = fleet[j].name;
+  out.value = lyapunov::CalcFollowerFreeForceWithoutLeaderTorque<double>(controller, v, ref, y, layout, p, pj);
+  const Vec3<Interval> boost = lyapunov::CalcFollowerFreeForceWithoutLeaderTorque<Interval>(
+      controller, v, ref, y.cast<Interval>(), layout, p, pj);
+  const VecX<ArbInterval> y_arb = y.unaryExpr([](double x) { return ArbInterval(x); });
+  const Vec3<ArbInterval> arb =
+      lyapunov::CalcFollowerFreeForceWithoutLeaderTorque<ArbInterval>(controller, v, ref, y_arb, layout, p, pj);
+  out.norm_lower = Norm(boost[0], boost[1], boost[2]).lower();
+  out.norm_lower_arb = Norm(arb[0], arb[1], arb[2]).lower();
+  const PlantState<double>& x = fleet[i].initial;
+  const PlantState<double>& xj = fleet[j].initial;
+  out.m11 = p.m11, out.m55 = p.m55, out.m66 = p.m66, out.L = g.L;
+  out.theta = x[plant::kTheta], out.psi = x[plant::kPsi];
+  out.leader_m11 = pj.m11, out.leader_m55 = pj.m55, out.leader_m66 = pj.m66;
+  out.leader_L = controller.vehicle(static_cast<int>(j)).L;
+  out.leader_theta = xj[plant::kTheta], out.leader_psi = xj[plant::kPsi];
+  out.leader_limits = fleet[j].limits.AsVector();
+  out.rotating_offset = g.rotating_offset;
+  if (g.rotating_offset) out.offset = g.offset;
+  return out;
+}
+
 }  // namespace
 
 std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
@@ -146,7 +180,11 @@ std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
       const Eigen::Map<const Eigen::VectorXd> vhat(state.data() + l.v_offset(), l.v_size());
       c.vhat_frobenius = vhat.norm();
     }
-    if (formation.vehicles[i].leader < 0) c.start_force = CalcStartForce(controller, v, y, layout, fleet[i]);
+    if (formation.vehicles[i].leader < 0) {
+      c.start_force = CalcStartForce(controller, v, y, layout, fleet[i]);
+    } else {
+      c.follower_force = CalcFollowerStartForce(controller, v, y, layout, fleet);
+    }
     states.push_back(c);
   }
   return states;
@@ -194,6 +232,7 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
       group->start_forces.push_back(*initial[i].start_force);
     } else {
       ++group->followers;
+      group->follower_forces.push_back(*initial[i].follower_force);
     }
     const bool follower = formation.vehicles[i].leader >= 0;
     if (group->f_dist_bound_source.empty() || follower) {

@@ -13,6 +13,7 @@
 #include "common/arb_interval.hpp"
 #include "controller/formation_config.hpp"
 #include "model/fleet.hpp"
+#include "verification/leader_force.hpp"
 #include "verification/obligations_o8.hpp"
 
 namespace auvform {
@@ -56,6 +57,9 @@ struct VehicleGroup {
   /// their leader's applied force): the witnesses of O4.nn_budget.
   std::vector<StartForce> start_forces;
   int followers{0};  ///< members that follow a leader (no start force evaluated)
+  /// Their start points by the cascade of docs/theory.md §6.4 (F_free without the leader's
+  /// applied force, and what bounds that force): O4.nn_budget's follower witnesses.
+  std::vector<FollowerStartForce> follower_forces;
   /// The leader's reference (O8 bounds its speed, climb and heading rate).
   ReferenceConfig reference;
   /// The members' initial internal states and roles, for O8 (verification/obligations_o8.hpp).
@@ -86,6 +90,8 @@ struct InitialCoreState {
   double vhat_frobenius{0.0};  ///< ‖V̂(0)‖_F (0 when the NN is off)
   /// F_free(x̄(0)) when the vehicle tracks the reference (StartForce::vehicle unset then).
   std::optional<StartForce> start_force;
+  /// For a follower: F_free(x̄(0)) without its leader's applied force, and the cascade's inputs.
+  std::optional<FollowerStartForce> follower_force;
 };
 
 /// Evaluates e(0), r(0), V_e(0) of every vehicle from the fleet's initial states, the
