@@ -53,11 +53,6 @@ bool AllSidesBelow(const Box& box, double width) {
   return true;
 }
 
-Point Midpoint(const Box& box) {
-  Point p;
-  for (const Interval& side : box) p.push_back(SplitPoint(side.lower(), side.upper()));
-  return p;
-}
 
 /// Evaluates one node: the predicate, then the tangent handler on unknown boxes.
 void EvaluateNode(const Predicate& predicate, double tightness, Node* node) {
@@ -199,7 +194,7 @@ BnbResult Search::Run() {
     }
   }
   if (domain_.size() > static_cast<std::size_t>(kMaxTreeDimensions)) {
-    throw std::invalid_argument("branch and bound supports at most 10 dimensions");
+    throw std::invalid_argument("branch and bound supports at most " + std::to_string(kMaxTreeDimensions) + " dimensions");
   }
   std::vector<int> level{0};
   while (!level.empty()) {
@@ -221,7 +216,7 @@ BnbResult Search::Collect() {
     stack.pop_back();
     r.max_depth = std::max(r.max_depth, node.depth);
     if (node.first_child >= 0) {
-      r.tree.push_back(static_cast<char>('0' + node.split_dim));
+      r.tree.push_back(SplitChar(node.split_dim));
       stack.push_back(node.first_child + 1);
       stack.push_back(node.first_child);
       continue;
@@ -260,6 +255,12 @@ BnbResult Search::Collect() {
 }
 
 }  // namespace
+
+Point Midpoint(const Box& box) {
+  Point p;
+  for (const Interval& side : box) p.push_back(SplitPoint(side.lower(), side.upper()));
+  return p;
+}
 
 double Volume(const Box& box) {
   double v = 1.0;

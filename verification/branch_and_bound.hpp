@@ -163,6 +163,9 @@ std::optional<Witness> ConfirmWitness(const Predicate& predicate, const Point& p
 /// names no blocking term.
 inline constexpr char kUndecidedWitnessReason[] = "point of an undecided box";
 
+/// The box's centre, each side's SplitPoint (the point its bisection would cut at).
+Point Midpoint(const Box& box);
+
 /// Product of the widths.
 double Volume(const Box& box);
 

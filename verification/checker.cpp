@@ -139,8 +139,13 @@ void CheckAgainstScenario(const json& certificate, const VerificationInputs& sce
     const auto it = earlier.find(id);
     return it == earlier.end() ? Verdict::kInconclusive : it->second.verdict;
   };
+  // The stored claims of an earlier obligation (O8's box, checked as a proof by its recipe).
+  auto claims_of = [&](const std::string& id) {
+    const auto it = earlier.find(id);
+    return it == earlier.end() ? json() : it->second.claims;
+  };
   CheckDerivedInputsInArb(scenario, report);
-  const std::vector<Obligation> expected = DescribeAllObligations(scenario, verdict_of, skipped);
+  const std::vector<Obligation> expected = DescribeAllObligations(scenario, verdict_of, skipped, claims_of);
   const json& stored = certificate.at("obligations");
   const std::size_t n = std::max(expected.size(), stored.size());
   for (std::size_t i = 0; i < n; ++i) {

@@ -129,13 +129,27 @@ Hypothesis NnHypothesis(const std::string& suffix, const EarlierObligations& ear
     largest = std::max(largest, p.value("norm_lower", 0.0));
   }
   const std::string start = "||F_free|| >= " + Fmt(largest) + " N at a start state";
-  if (it->second.verdict == Verdict::kRefuted) {
+  // Omega's numbers, when O4.nn_budget states Omega (W = 0 declared).
+  const json& claims = it->second.claims;
+  const json sup = claims.is_object() ? claims.value("sup_bound", json()) : json();
+  const json omega = claims.is_object() ? claims.value("omega", json()) : json();
+  const std::string on_omega =
+      sup.is_object() ? "W = 0 declared, sup over Omega of ||F_free|| <= " + Fmt(NumberFrom(sup.at("norm_upper"))) +
+                            " N"
+                      : "Omega not available (" + (omega.is_object() ? omega.value("reason", std::string("?"))
+                                                                      : std::string("not stated")) + ")";
+  if (it->second.verdict == Verdict::kProved) {
+    h.status = HypothesisStatus::kProved;
+    h.evidence = id + " is PROVED: " + on_omega + " < rho_M - d_F";
+  } else if (it->second.verdict == Verdict::kRefuted) {
     h.status = HypothesisStatus::kRefuted;
-    h.evidence = id + " is REFUTED (" + start + " exceeds W_M sqrt(N_h+1) + rho_M - d_F): no admissible W";
+    h.evidence = id + " is REFUTED (" + (sup.is_object() && claims.at("best_point").value("refutes", false)
+                                             ? std::string("a point of Omega")
+                                             : start) +
+                 " exceeds W_M sqrt(N_h+1) + rho_M - d_F): no admissible W";
   } else {
     h.evidence = id + " is " + VerdictName(it->second.verdict) + ": " +
-                 (largest > 0.0 ? start + " does not refute it; " : std::string()) +
-                 "the sup of ||F_free|| over Omega is not bounded (auvform lyapunov samples it on a run)";
+                 (largest > 0.0 ? start + " does not refute it; " : std::string()) + on_omega;
   }
   return h;
 }

@@ -58,10 +58,18 @@ std::vector<std::string> CrossCheckO4InArb(const nlohmann::json& inputs, const n
 
 /// O4.nn_budget (§5.1, §6.4): A_NN with the budget A_rho leaves it, refuted at a start
 /// state on the reference where ||F_free|| - W_M sqrt(N_h+1) > rho_M - d_F in both
-/// arithmetics, else INCONCLUSIVE with the numbers. Formula-only.
+/// arithmetics. When Omega is stated (O4's level box and a PROVED `o8`, the group's O8 with its
+/// verdict and claims; verification/nn_budget_omega.hpp), W = 0 is declared and a branch and
+/// bound bounds sup over Omega of ||F_free||: PROVED below rho_M - d_F in both arithmetics,
+/// REFUTED at a point of Omega above rho_M - d_F + W_M sqrt(N_h+1), else INCONCLUSIVE with the
+/// bound and the best point.
+Obligation RunNnBudget(const VehicleGroup& group, const Obligation& o8, const BnbOptions& options);
+/// The start states' test alone (no O8 run, so no Omega): what `tune` asks.
 Obligation RunNnBudget(const VehicleGroup& group);
 /// RunNnBudget without its evaluation.
-Obligation DescribeNnBudget(const VehicleGroup& group);
+Obligation DescribeNnBudget(const VehicleGroup& group, const Obligation& o8);
+/// The evaluation of RunNnBudget for an obligation whose id, recipe and inputs are set.
+void SearchNnBudget(const BnbOptions& options, Obligation* o);
 
 /// O7 (§6): region certificate of the saturated core loop (simplified loop, per axis).
 std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options);

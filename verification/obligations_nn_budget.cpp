@@ -7,14 +7,24 @@
 // refutes the hypothesis for every admissible W. Every trajectory of the scenario starts at
 // x(0), so the start state of each vehicle on the reference is such a point: its F_free is
 // enclosed in Boost.Interval and in Arb (verification/inputs.cpp) and the obligation is
-// REFUTED when both enclosures exceed the budget. No search; the checker recomputes every
-// number from the stored inputs, which it compares with the scenario's.
+// REFUTED when both enclosures exceed the budget.
+// When Omega is stated (verification/nn_budget_omega.hpp: O4's level box, O8's PROVED box and
+// the reference's ranges), W = V = 0 is declared: then eps = F_free and omega = 0, and the pair
+// holds when sup over Omega of ||F_free|| <= rho_M - d_F. A branch and bound over Omega (a leaf
+// budget, natural inclusion of the templated F_free) bounds the sup in Boost.Interval; every
+// leaf is enclosed again in both arithmetics for the bound, and the leaf midpoint with the
+// largest ||F_free|| is the best point (a witness against every admissible W when it exceeds
+// the budget and the cover). The checker replays the tree and recomputes every number.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "common/arb_interval.hpp"
+#include "verification/nn_budget_omega.hpp"
 #include "verification/obligations.hpp"
+#include "verification/predicate_util.hpp"
 #include "verification/recipes.hpp"
 #include "verification/results.hpp"
 
@@ -27,6 +37,13 @@ using nlohmann::json;
 std::string Fmt4(double x) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.4g", x);
+  return buf;
+}
+
+/// Six significant digits: the bound over Omega is compared with the budget in the text.
+std::string Fmt6(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", x);
   return buf;
 }
 
@@ -50,7 +67,112 @@ NnBudget<I> CalcBudget(const json& in) {
   return b;
 }
 
-/// The claims, verdict and margin from the inputs, in both arithmetics.
+// ---- Omega: the PROVED branch (W = 0 declared) ----
+
+/// The leaf budget of the search over Omega (boxes evaluated): the verdict then does not
+/// depend on the machine's load, and verify stays within a second or so on it.
+constexpr long kOmegaBoxBudget = 3000;
+
+/// What W = 0 makes of A_NN with A_rho (docs/theory.md §6.4).
+constexpr char kDeclaredW[] =
+    "W = 0 declared (and V = 0): W^T sigma_bar = 0, so eps = F_free and the Taylor residual omega = 0; "
+    "A_NN with A_rho then asks sup over Omega of ||F_free|| <= rho_M - d_F";
+
+/// The claim on a box of Omega: rho_M - d_F - ||F_free|| > 0; split where ||F_free|| varies most.
+Predicate OmegaPredicate(const json& in, const Box& domain) {
+  const OmegaModel model = OmegaModel::FromJson(in.at("omega_inputs"));
+  Predicate p;
+  SetEvaluate(&p, [in, model](auto tag) {
+    using I = typename decltype(tag)::type;
+    const I budget = CalcBudget<I>(in).budget;
+    return [budget, model](const std::vector<I>& b) {
+      return Positive(budget - FreeForceNormOnOmega(model, b), "rho_M - d_F - ||F_free||");
+    };
+  });
+  const double budget = CalcBudget<Interval>(in).budget.lower();
+  p.point_slack = [budget, model](const Point& x) { return budget - FreeForceNormOnOmega(model, x); };
+  p.split_dimension = [model, domain](const Box& b) {
+    // The dimension along which ||F_free|| changes most between the centres of the two
+    // faces (double); the widest relative to Omega when it is flat along every one.
+    const Point mid = Midpoint(b);
+    int best = -1;
+    double most = -1.0;
+    for (int d = 0; d < static_cast<int>(b.size()); ++d) {
+      if (!CanSplit(b, d)) continue;
+      Point lo = mid, hi = mid;
+      lo[static_cast<std::size_t>(d)] = b[static_cast<std::size_t>(d)].lower();
+      hi[static_cast<std::size_t>(d)] = b[static_cast<std::size_t>(d)].upper();
+      const double change = std::fabs(FreeForceNormOnOmega(model, hi) - FreeForceNormOnOmega(model, lo));
+      const double relative = b[static_cast<std::size_t>(d)].width() /
+                              std::max(domain[static_cast<std::size_t>(d)].width(), 1e-300);
+      const double score = std::isfinite(change) && change > 0.0 ? change : 1e-300 * relative;
+      if (score > most) {
+        most = score;
+        best = d;
+      }
+    }
+    return best;
+  };
+  return p;
+}
+
+std::vector<PartSpec> NnBudgetParts(const json& in, const json&) {
+  const OmegaBox omega = MakeOmega(in.at("omega_inputs"));
+  if (!omega.unavailable.empty()) return {};
+  const Box domain = omega.AsBox();
+  return {{"omega", domain, OmegaPredicate(in, domain)}};
+}
+
+/// The numbers of the search over Omega, re-derivable from its leaves: the interval upper
+/// bound of ||F_free|| over every leaf (both arithmetics) and the best point, the leaf
+/// midpoint with the largest ||F_free|| in double, enclosed in both.
+struct OmegaNumbers {
+  double sup_upper{0.0};
+  double sup_upper_arb{0.0};
+  Point best;
+  double best_double{0.0};
+  double best_lower{0.0};
+  double best_lower_arb{0.0};
+  long leaves{0};
+  long undecided{0};
+};
+
+OmegaNumbers EvaluateOmega(const json& in, const std::vector<Leaf>& leaves) {
+  const OmegaModel model = OmegaModel::FromJson(in.at("omega_inputs"));
+  OmegaNumbers n;
+  n.sup_upper = n.sup_upper_arb = -kInf;
+  n.best_double = -kInf;
+  for (const Leaf& leaf : leaves) {
+    n.sup_upper = std::max(n.sup_upper, FreeForceNormOnOmega(model, leaf.box).upper());
+    n.sup_upper_arb = std::max(n.sup_upper_arb, FreeForceNormOnOmega(model, ToArb(leaf.box)).upper());
+    const Point mid = Midpoint(leaf.box);
+    const double at = FreeForceNormOnOmega(model, mid);
+    if (at > n.best_double) {
+      n.best_double = at;
+      n.best = mid;
+    }
+    ++n.leaves;
+    n.undecided += leaf.kind == LeafKind::kUndecided;
+  }
+  Box point;
+  for (double x : n.best) point.emplace_back(x);
+  n.best_lower = FreeForceNormOnOmega(model, point).lower();
+  n.best_lower_arb = FreeForceNormOnOmega(model, ToArb(point)).lower();
+  return n;
+}
+
+json OmegaNumbersJson(const OmegaNumbers& n, bool refutes) {
+  json point = json::array();
+  for (double x : n.best) point.push_back(NumberJson(x));
+  return {{"sup_bound", {{"norm_upper", NumberJson(n.sup_upper)}, {"norm_upper_arb", NumberJson(n.sup_upper_arb)},
+                         {"leaves", n.leaves}, {"undecided_leaves", n.undecided}}},
+          {"best_point", {{"point", point}, {"norm_double", NumberJson(n.best_double)},
+                          {"norm_lower", NumberJson(n.best_lower)}, {"norm_lower_arb", NumberJson(n.best_lower_arb)},
+                          {"refutes", refutes}}}};
+}
+
+/// The claims, verdict and margin from the inputs (and, when Omega is stated, the leaves of
+/// its search), in both arithmetics.
 struct NnBudgetResult {
   json claims;
   Verdict verdict{Verdict::kInconclusive};
@@ -58,9 +180,8 @@ struct NnBudgetResult {
   std::string reason;
 };
 
-NnBudgetResult ComputeNnBudget(const json& in) {
-  const NnBudget<Interval> boost = CalcBudget<Interval>(in);
-  const NnBudget<ArbInterval> arb = CalcBudget<ArbInterval>(in);
+/// The start states' part (docs/theory.md §6.4): the budget test at x(0).
+NnBudgetResult StartStates(const json& in, const NnBudget<Interval>& boost, const NnBudget<ArbInterval>& arb) {
   NnBudgetResult r;
   json best = nullptr;
   double slack_upper = kInf;  // min over the start points of the upper end of budget + cover - ||F_free||
@@ -88,21 +209,79 @@ NnBudgetResult ComputeNnBudget(const json& in) {
                " together: no weights within W_M leave an eps_N the budget covers";
   } else if (best.is_null()) {
     r.reason = "no vehicle on the reference in this group (a follower's F carries its leader's applied "
-               "force); the sup of ||F_free|| over Omega is not bounded here, " + numbers;
+               "force), " + numbers;
   } else {
     r.reason = "the start points give ||F_free|| >= " + Fmt4(best.at("free_force_norm_lower").get<double>()) +
-               " N, within " + numbers + "; the sup over Omega is not bounded here (no certified box of the "
-               "internal states theta, v, w holds the trajectory)";
+               " N, within " + numbers;
   }
   return r;
 }
 
-Expectation ExpectNnBudget(const json& ob, const std::vector<PartSpec>&, const std::vector<ReplayedPart>&) {
-  const NnBudgetResult r = ComputeNnBudget(ob.at("inputs"));
+/// The verdict over Omega with W = 0 declared: PROVED when the interval bound of the sup is
+/// below the budget in both arithmetics and every leaf is proved; REFUTED when the best point
+/// exceeds budget + cover in both (no admissible W on this Omega); else INCONCLUSIVE.
+void DecideOnOmega(const NnBudget<Interval>& boost, const NnBudget<ArbInterval>& arb, const OmegaNumbers& n,
+                   bool part_proved, NnBudgetResult* r) {
+  const bool refutes = n.best_lower > (boost.budget + boost.cover).upper() &&
+                       n.best_lower_arb > (arb.budget + arb.cover).upper();
+  const bool proved = part_proved && n.undecided == 0 && n.sup_upper < boost.budget.lower() &&
+                      n.sup_upper_arb < arb.budget.lower();
+  r->claims.update(OmegaNumbersJson(n, refutes));
+  r->margin = boost.budget.lower() - n.sup_upper;
+  const std::string sup = "sup over Omega of ||F_free|| <= " + Fmt6(n.sup_upper) + " N (Arb " +
+                          Fmt6(n.sup_upper_arb) + " N, " + std::to_string(n.leaves) + " boxes)";
+  const std::string best = "the best point found has ||F_free|| = " + Fmt6(n.best_double) + " N";
+  const std::string budget = "rho_M - d_F = " + Fmt6(boost.budget.lower()) + " N";
+  if (refutes) {
+    r->verdict = Verdict::kRefuted;
+    r->margin = (boost.budget + boost.cover).upper() - n.best_lower;
+    r->reason = best + " (>= " + Fmt4(n.best_lower) + " N certified), more than " + budget +
+                " and W_M sqrt(N_h+1) = " + Fmt4(boost.cover.upper()) + " N together: no weights within W_M "
+                "approximate F_free on this Omega";
+  } else if (proved) {
+    r->verdict = Verdict::kProved;
+    r->reason = "W = 0 declared: " + sup + " < " + budget;
+  } else {
+    r->reason = "W = 0 declared: " + sup + "; " + best + ", against " + budget +
+                (n.undecided > 0 ? " (" + std::to_string(n.undecided) + " boxes undecided)" : "") +
+                "; not decided";
+  }
+}
+
+NnBudgetResult ComputeNnBudget(const json& in, const std::vector<Leaf>* leaves, bool part_proved) {
+  const NnBudget<Interval> boost = CalcBudget<Interval>(in);
+  const NnBudget<ArbInterval> arb = CalcBudget<ArbInterval>(in);
+  NnBudgetResult r = StartStates(in, boost, arb);
+  const OmegaBox omega = MakeOmega(in.at("omega_inputs"));
+  r.claims["omega"] = omega.ToJson();
+  r.claims["declared_w"] = omega.unavailable.empty() ? json(kDeclaredW) : json();
+  if (!omega.unavailable.empty()) {
+    if (r.verdict != Verdict::kRefuted) r.reason += "; Omega not available: " + omega.unavailable;
+    return r;
+  }
+  if (leaves == nullptr || leaves->empty()) throw std::invalid_argument("O4.nn_budget: Omega has no search");
+  const OmegaNumbers n = EvaluateOmega(in, *leaves);
+  if (r.verdict == Verdict::kRefuted) {  // the start states already refute it
+    r.claims.update(OmegaNumbersJson(n, false));
+    return r;
+  }
+  const std::string start = r.reason;
+  DecideOnOmega(boost, arb, n, part_proved, &r);
+  r.reason += "; " + start;
+  return r;
+}
+
+Expectation ExpectNnBudget(const json& ob, const std::vector<PartSpec>& specs,
+                           const std::vector<ReplayedPart>& replayed) {
+  const json& in = ob.at("inputs");
+  const bool searched = !specs.empty() && !replayed.empty();
+  const NnBudgetResult r =
+      ComputeNnBudget(in, searched ? &replayed[0].leaves : nullptr, searched && replayed[0].proved);
   Expectation e{r.verdict, r.margin, {}, {}, {}};
-  const long points = static_cast<long>(ob.at("inputs").at("start_forces").size());
-  e.boost = {points, 2};  // the start points, the budget and the cover
-  e.arb = {points, 2};
+  const long points = static_cast<long>(in.at("start_forces").size());
+  const long omega = searched ? static_cast<long>(replayed[0].leaves.size()) + 1 : 0;
+  e.boost = {points + (searched ? 1 : 0), 2 + omega};  // the start points and the best point; budget, cover, leaves' sup
+  e.arb = e.boost;
   if (ob.at("claims") != r.claims) {
     e.problems.push_back("claims " + ob.at("claims").dump() + " do not match their recomputation " + r.claims.dump());
   }
@@ -111,7 +290,7 @@ Expectation ExpectNnBudget(const json& ob, const std::vector<PartSpec>&, const s
   return e;
 }
 
-json NnBudgetInputsJson(const VehicleGroup& g) {
+json NnBudgetInputsJson(const VehicleGroup& g, const Obligation& o8) {
   json points = json::array();
   for (const StartForce& p : g.start_forces) {
     points.push_back({{"vehicle", p.vehicle}, {"norm_lower", NumberJson(p.norm_lower)},
@@ -121,40 +300,72 @@ json NnBudgetInputsJson(const VehicleGroup& g) {
   return {{"rho_max", g.gains.rho_max}, {"disturbance_part_bound", g.f_dist_bound},
           {"w_max", g.gains.w_max},     {"hidden", g.gains.hidden},
           {"nn_enabled", g.gains.nn_enabled}, {"robust_enabled", g.gains.robust_enabled},
-          {"start_forces", points},     {"followers", g.followers}};
+          {"start_forces", points},     {"followers", g.followers},
+          {"omega_inputs", OmegaInputsJson(g, o8)}};
 }
 
 }  // namespace
 
 void AddNnBudgetRecipes(std::vector<std::pair<std::string, Recipe>>* table) {
-  table->push_back({recipe::kO4NnBudget,
-                    {[](const json&, const json&) { return std::vector<PartSpec>{}; }, ExpectNnBudget}});
+  table->push_back({recipe::kO4NnBudget, {NnBudgetParts, ExpectNnBudget}});
 }
 
-Obligation DescribeNnBudget(const VehicleGroup& group) {
+Obligation DescribeNnBudget(const VehicleGroup& group, const Obligation& o8) {
   Obligation o;
   o.id = recipe::kO4NnBudget + GroupSuffix(group);
   o.recipe = recipe::kO4NnBudget;
   o.spec_section = "docs/theory.md §5.1, §6.4 (O4.nn_budget)";
   o.statement = "some W with ||W||_F <= W_M approximates F_free on Omega with eps_N <= rho_M - d_F "
-                "(A_NN with the part of A_rho it leaves)";
+                "(A_NN with the part of A_rho it leaves); Omega = O4's level box x O8's box x the "
+                "reference's ranges (claims.omega)";
   o.method = "F_free at each start state on the reference enclosed in Boost.Interval and Arb; refuted "
-             "where ||F_free|| - W_M sqrt(N_h+1) > rho_M - d_F in both";
+             "where ||F_free|| - W_M sqrt(N_h+1) > rho_M - d_F in both. With Omega stated and W = 0 "
+             "declared: interval branch and bound of sup over Omega of ||F_free|| (natural inclusion, "
+             "split where ||F_free|| varies most, at most 3000 boxes) against rho_M - d_F";
   o.arithmetic = "rigorous interval";
-  o.hypothesis = "none (a statement about the scenario's start states)";
-  o.margin_unit = "N (upper end of rho_M - d_F + W_M sqrt(N_h+1) - ||F_free(x(0))||)";
-  o.inputs = NnBudgetInputsJson(group);
+  o.hypothesis = "none (a statement about the scenario's start states and the stated Omega)";
+  o.margin_unit = "N (with Omega: lower end of rho_M - d_F - sup over Omega of ||F_free||; without: upper end "
+                  "of rho_M - d_F + W_M sqrt(N_h+1) - ||F_free(x(0))||)";
+  o.inputs = NnBudgetInputsJson(group, o8);
+  return o;
+}
+
+void SearchNnBudget(const BnbOptions& options, Obligation* o) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<PartSpec> specs = NnBudgetParts(o->inputs, json());
+  o->parts.clear();
+  o->witness = nullptr;
+  const std::vector<Leaf>* leaves = nullptr;
+  bool proved = false;
+  if (!specs.empty()) {
+    BnbOptions opt = options;
+    opt.max_boxes = std::min(options.max_boxes, kOmegaBoxBudget);
+    opt.stop_on_refutation = false;  // the bound covers the whole of Omega
+    opt.label = o->id + "/omega";
+    o->parts.push_back({specs[0].name, RunBranchAndBound(specs[0].domain, specs[0].predicate, opt)});
+    leaves = &o->parts[0].result.leaves;
+    proved = o->parts[0].result.verdict == Verdict::kProved;
+  }
+  const NnBudgetResult r = ComputeNnBudget(o->inputs, leaves, proved);
+  o->claims = r.claims;
+  o->verdict = r.verdict;
+  o->margin = r.margin;
+  o->details = {{"reason", r.reason}};
+  o->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Obligation RunNnBudget(const VehicleGroup& group, const Obligation& o8, const BnbOptions& options) {
+  Obligation o = DescribeNnBudget(group, o8);
+  SearchNnBudget(options, &o);
   return o;
 }
 
 Obligation RunNnBudget(const VehicleGroup& group) {
-  Obligation o = DescribeNnBudget(group);
-  const NnBudgetResult r = ComputeNnBudget(o.inputs);
-  o.claims = r.claims;
-  o.verdict = r.verdict;
-  o.margin = r.margin;
-  o.details = {{"reason", r.reason}};
-  return o;
+  Obligation o8;  // not run: Omega is not available, the start states decide alone
+  o8.id = "O8.invariant_box" + GroupSuffix(group);
+  o8.inputs = {{"e_bar", nullptr}, {"r_bar", nullptr}};
+  o8.claims = nullptr;
+  return RunNnBudget(group, o8, BnbOptions{});
 }
 
 }  // namespace verification

@@ -49,7 +49,8 @@ std::string GroupName(const VehicleGroup& group) {
 
 std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
                                                const std::function<Verdict(const std::string&)>& verdict_of,
-                                               const std::set<std::string>& skipped) {
+                                               const std::set<std::string>& skipped,
+                                               const std::function<nlohmann::json(const std::string&)>& claims_of) {
   std::vector<Obligation> out = DescribeO1General();
   auto add = [&](std::vector<Obligation> list) {
     for (auto& o : list) out.push_back(std::move(o));
@@ -66,8 +67,12 @@ std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
     // O4 is formula-only: its derived verdict picks the sector box, as in RunAllObligations.
     Obligation o4 = RunO4(group, box_free || joint_free);
     add(DescribeO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group)));
-    out.push_back(DescribeNnBudget(group));
-    out.push_back(DescribeO8(in, group, o4));  // before O4: its A0 is O8's verdict
+    // O8 before nn_budget (its box is part of Omega), both before O4 (its A0 and A_NN).
+    Obligation o8 = DescribeO8(in, group, o4);
+    o8.verdict = verdict_of(o8.id);
+    if (claims_of) o8.claims = claims_of(o8.id);
+    out.push_back(o8);
+    out.push_back(DescribeNnBudget(group, o8));
     out.push_back(std::move(o4));
     add(DescribeO7(group));
   }
@@ -99,9 +104,12 @@ std::vector<Obligation> RunGroup(const VerificationInputs& in, const VehicleGrou
   // O4's lemmas run first: the sector bounds on the box of its level set, then O4 itself
   // with the verdicts of O1, O2, O3 as its hypotheses.
   for (auto& o : RunO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group), bnb)) out.push_back(std::move(o));
-  out.push_back(RunNnBudget(group));
-  // O8 on O4's level box, before O4: O4's hypothesis A0 is O8's verdict.
-  out.push_back(RunO8(in, group, o4, bnb));
+  // O8 on O4's level box, then O4.nn_budget on Omega (O4's level box x O8's box x the
+  // reference's ranges), both before O4: its hypotheses A0 and A_NN are their verdicts.
+  Obligation o8 = RunO8(in, group, o4, bnb);
+  Obligation nn_budget = RunNnBudget(group, o8, bnb);
+  out.push_back(std::move(o8));
+  out.push_back(std::move(nn_budget));
   out.push_back(std::move(o4));
   for (auto& o : RunO7(group, bnb)) out.push_back(std::move(o));
   return out;
@@ -124,8 +132,8 @@ std::vector<Obligation> RunTask(const VerificationInputs& in, const BnbOptions& 
   // Progress when there are several groups (30 take the whole budget), and a line a caller
   // can wait for: after it, this group's searches are running.
   if (in.groups.size() > 1) {
-    std::fprintf(stderr, "auvform verify: vehicle group %d/%zu (%s): O2, O3, O1 sectors, O8, O4, O7\n", k,
-                 in.groups.size(), GroupName(group).c_str());
+    std::fprintf(stderr, "auvform verify: vehicle group %d/%zu (%s): O2, O3, O1 sectors, O8, O4.nn_budget, O4, O7\n",
+                 k, in.groups.size(), GroupName(group).c_str());
   }
   return RunGroup(in, group, bnb);
 }

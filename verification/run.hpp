@@ -56,11 +56,13 @@ std::string GroupName(const VehicleGroup& group);
 /// without their searches (verification/obligations.hpp Describe*): what check-certificate
 /// compares a certificate with (docs/theory.md §6.8). `verdict_of(id)` gives the verdict of
 /// an earlier obligation where the order or the inputs depend on it (O3's verdicts enter
-/// O4's inputs, O4's the O1 sector box); groups named in `skipped` are left out (a
+/// O4's inputs, O4's the O1 sector box), and `claims_of(id)` its claims (O8's box enters
+/// O4.nn_budget's Omega; unset: null claims); groups named in `skipped` are left out (a
 /// certificate cut short by Ctrl-C).
-std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
-                                               const std::function<Verdict(const std::string&)>& verdict_of,
-                                               const std::set<std::string>& skipped = {});
+std::vector<Obligation> DescribeAllObligations(
+    const VerificationInputs& in, const std::function<Verdict(const std::string&)>& verdict_of,
+    const std::set<std::string>& skipped = {},
+    const std::function<nlohmann::json(const std::string&)>& claims_of = {});
 
 }  // namespace verification
 }  // namespace auvform

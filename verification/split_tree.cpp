@@ -40,8 +40,8 @@ std::vector<Leaf> ReplayTree(const Box& domain, const std::string& tree) {
     const char c = tree[pos];
     Frame frame = std::move(stack.back());
     stack.pop_back();
-    if (c >= '0' && c <= '9') {
-      const int dim = c - '0';
+    if (SplitDimOf(c) >= 0) {
+      const int dim = SplitDimOf(c);
       if (dim >= static_cast<int>(frame.box.size()) || !CanSplit(frame.box, dim)) {
         throw std::invalid_argument("split tree: invalid split '" + std::string(1, c) +
                                     "' at character " + std::to_string(pos));

@@ -2,8 +2,9 @@
 /// @file
 /// The split tree of a branch-and-bound run as a compact, re-checkable string.
 ///
-/// Preorder over the nodes: a split node is the digit of the bisected dimension
-/// ('0'..'9'), followed by its lower and then its upper child; a leaf is one letter:
+/// Preorder over the nodes: a split node is the character of the bisected dimension
+/// ('0'..'9' for dimensions 0-9, 'a'..'z' for 10-35; SplitChar), followed by its lower and
+/// then its upper child; a leaf is one upper-case letter:
 ///   T  proved by the interval evaluation       H  proved by the tangent handler
 ///   F  refuted on the whole box                U  undecided (budget, width or depth)
 /// Children are [lo, mid] and [mid, hi] with mid = SplitPoint(lo, hi), so rebuilding the
@@ -35,8 +36,18 @@ struct Leaf {
   int depth{0};
 };
 
-/// Most dimensions a split tree can have (a split is one digit '0'..'9').
-inline constexpr int kMaxTreeDimensions = 10;
+/// Most dimensions a split tree can have (a split is one character '0'..'9', 'a'..'z').
+inline constexpr int kMaxTreeDimensions = 36;
+
+/// The split tree's character for a split of dimension `dim` (0..35).
+inline char SplitChar(int dim) { return static_cast<char>(dim < 10 ? '0' + dim : 'a' + (dim - 10)); }
+
+/// The dimension a split character names, or -1 when `c` is no split character.
+inline int SplitDimOf(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'z') return 10 + (c - 'a');
+  return -1;
+}
 
 /// The bisection point 0.5·lo + 0.5·hi in round-to-nearest (no overflow), identical in
 /// the search and in the checker.

@@ -1,0 +1,221 @@
+// Omega of O4.nn_budget in numbers and its PROVED branch (docs/theory.md §6.4): F_free on
+// Omega's coordinates is the F_free the start states use; on a case built to hold (O8's mild
+// case: a slow straight line, strong sway/heave damping, a tight level box, rho_M = 197 N, which
+// the natural inclusion on the whole of Omega (197.8 N) does not reach but a few splits do)
+// the branch and bound bounds sup ||F_free|| below the budget, lower budgets give INCONCLUSIVE
+// and REFUTED from the same numbers; the bound encloses F_free at Omega's corners, which the
+// best leaf midpoint does not reach (a midpoint evaluation in place of the inclusion fails);
+// the checker re-derives Omega, the bound and the best point and rejects forged ones.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+
+#include "scenario/scenario.hpp"
+#include "tests/verification/verification_fixtures.hpp"
+#include "verification/certificate.hpp"
+#include "verification/nn_budget_omega.hpp"
+#include "verification/obligations.hpp"
+#include "verification/obligations_o8.hpp"
+#include "verification/results.hpp"
+
+namespace auvform {
+namespace verification {
+namespace omega_test_file {
+
+using nlohmann::json;
+using Catch::Matchers::Contains;
+
+/// O8's mild case (tests/verification/o8_test.cpp): a line at 1 m/s, sway and heave damping
+/// 1000 kg/s, O4's level box e_bar = r_bar = 0.02.
+O8Inputs MildO8Inputs() {
+  O8Inputs in;
+  in.L = 1.0;
+  in.m11 = 215;
+  in.m22 = 265;
+  in.m33 = 265;
+  in.d22 = 1000;
+  in.d33 = 1000;
+  in.d_bar_v = 1.0;
+  in.d_bar_w = 1.0;
+  in.theta_max = 1.4;
+  in.reference = "line";
+  in.reference_numbers = {1.0, 0.0, 0.0};
+  in.lambda = {0.4, 0.4, 0.4};
+  in.e_bar = 0.02;
+  in.r_bar = 0.02;
+  in.initial = {{0.0, 0.0, 0.0, 0.0}};
+  return in;
+}
+
+const Obligation& MildO8() {
+  static const Obligation o = [] {
+    Obligation out;
+    out.id = out.recipe = recipe::kO8InvariantBox;
+    out.inputs = MildO8Inputs().ToJson();
+    BnbOptions opt;
+    opt.max_boxes = 20'000;
+    opt.threads = 1;
+    SearchO8(opt, &out);
+    return out;
+  }();
+  return o;
+}
+
+/// The group of the mild case: the default plant with O8's damping, rho_M = `rho` N, the NN
+/// as `nn` says, d_F = 1 N, no followers.
+VehicleGroup MildGroup(double rho, bool nn) {
+  VehicleGroup g;
+  g.vehicles = {0};
+  g.params.d22 = g.params.d33 = 1000;
+  g.gains.rho_max = rho;
+  g.gains.robust_enabled = true;
+  g.gains.nn_enabled = nn;
+  g.f_dist_bound = 1.0;
+  return g;
+}
+
+Obligation NnBudgetOf(const VehicleGroup& g) {
+  Obligation o = DescribeNnBudget(g, MildO8());
+  BnbOptions opt;
+  opt.threads = 1;
+  SearchNnBudget(opt, &o);
+  return o;
+}
+
+const Obligation& MildProved() {
+  static const Obligation o = NnBudgetOf(MildGroup(197.0, true));
+  return o;
+}
+
+TEST_CASE("F_free on Omega's coordinates is the start states' F_free", "[verification][nn_budget][omega]") {
+  const Scenario sc = LoadBuiltinScenario();
+  const VehicleGroup& g = fixtures::DefaultInputs().groups.at(0);
+  REQUIRE(g.start_forces.size() == 1);
+  const std::vector<InitialCoreState> core = CalcInitialCoreStates(sc.fleet, sc.formation);
+  const int leader = g.vehicles.at(0);
+  REQUIRE(sc.formation.vehicles.at(static_cast<std::size_t>(leader)).leader < 0);
+  const PlantState<double>& x = sc.fleet.at(static_cast<std::size_t>(leader)).initial;
+  const ReferenceSample ref = EvalReference(sc.formation.reference, 0.0);
+  const double chi = std::atan2(ref.velocity[1], ref.velocity[0]);
+  const double rate = sc.formation.reference.kind == ReferenceConfig::Kind::kHelix
+                          ? sc.formation.reference.angular_rate : 0.0;
+  const InitialCoreState& c = core.at(static_cast<std::size_t>(leader));
+  const std::vector<double> point{c.e[0], c.e[1], c.e[2], c.r[0], c.r[1], c.r[2],
+                                  x[plant::kTheta], x[plant::kPsi] - chi, x[plant::kV], x[plant::kW],
+                                  chi, std::hypot(ref.velocity[0], ref.velocity[1]), ref.velocity[2], rate};
+  Obligation none;
+  none.inputs = {{"e_bar", nullptr}, {"r_bar", nullptr}};
+  const OmegaModel model = OmegaModel::FromJson(OmegaInputsJson(g, none));
+  const std::array<double, 3> F = FreeForceOnOmega(model, point);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(F[static_cast<std::size_t>(k)] == Approx(g.start_forces[0].value[k]).epsilon(1e-9).margin(1e-9));
+  }
+  CHECK(std::hypot(F[0], F[1], F[2]) > 1.0);  // a non-trivial point
+}
+
+TEST_CASE("O4.nn_budget is PROVED over Omega on a case built to hold", "[verification][nn_budget][omega]") {
+  REQUIRE(MildO8().verdict == Verdict::kProved);
+  const Obligation& o = MildProved();
+  INFO(o.details.dump());
+  REQUIRE(o.verdict == Verdict::kProved);
+  const json& omega = o.claims.at("omega");
+  REQUIRE(omega.at("available") == true);
+  REQUIRE(omega.at("coordinates").size() == 14);
+  const auto box = O8Claims::FromJson(MildO8().claims).box;
+  CHECK(omega.at("coordinates")[6].at("name") == "theta");
+  CHECK(NumberFrom(omega.at("coordinates")[6].at("lo")) == box[0][0]);
+  CHECK(NumberFrom(omega.at("coordinates")[9].at("hi")) == box[3][1]);
+  CHECK(NumberFrom(omega.at("coordinates")[0].at("hi")) == 0.02);
+  const double sup = NumberFrom(o.claims.at("sup_bound").at("norm_upper"));
+  const double best = NumberFrom(o.claims.at("best_point").at("norm_double"));
+  CHECK(best <= sup);
+  CHECK(sup < 196.0);
+  // The natural inclusion on the whole of Omega does not prove it (197.8 N): the search must split.
+  CHECK(FreeForceNormOnOmega(OmegaModel::FromJson(o.inputs.at("omega_inputs")),
+                             MakeOmega(o.inputs.at("omega_inputs")).AsBox()).upper() > 196.0);
+  CHECK(o.parts.at(0).result.leaves.size() > 1);
+  CHECK(o.margin == Approx(196.0 - sup).margin(1e-6));
+  CHECK_THAT(o.details.at("reason").get<std::string>(), Contains("W = 0 declared"));
+  SECTION("a budget below the best point is not PROVED, and far below it REFUTED") {
+    const Obligation low = NnBudgetOf(MildGroup(1.0 + 0.9 * best, true));
+    CHECK(low.verdict == Verdict::kInconclusive);
+    CHECK(low.claims.at("sup_bound").is_object());
+    CHECK(low.claims.at("best_point").at("refutes") == false);
+    CHECK_THAT(low.details.at("reason").get<std::string>(), Contains("best point found"));
+    const Obligation none = NnBudgetOf(MildGroup(1.0 + 0.5 * best, false));  // no NN: no cover
+    CHECK(none.verdict == Verdict::kRefuted);
+    CHECK(none.claims.at("best_point").at("refutes") == true);
+    CHECK(none.margin < 0.0);
+  }
+}
+
+TEST_CASE("the bound over Omega encloses F_free at Omega's corners; the best midpoint does not reach them",
+          "[verification][nn_budget][omega]") {
+  const Obligation& o = MildProved();
+  const double sup = NumberFrom(o.claims.at("sup_bound").at("norm_upper"));
+  const double best = NumberFrom(o.claims.at("best_point").at("norm_double"));
+  const OmegaModel model = OmegaModel::FromJson(o.inputs.at("omega_inputs"));
+  const Box omega = MakeOmega(o.inputs.at("omega_inputs")).AsBox();
+  // Every corner of the ten coordinates of non-zero width (e, r, theta, beta, v, w).
+  double corners = 0.0;
+  for (int mask = 0; mask < 1024; ++mask) {
+    Point x = Midpoint(omega);
+    for (int d = 0; d < 10; ++d) {
+      x[static_cast<std::size_t>(d)] = (mask >> d) & 1 ? omega[static_cast<std::size_t>(d)].upper()
+                                                       : omega[static_cast<std::size_t>(d)].lower();
+    }
+    corners = std::max(corners, FreeForceNormOnOmega(model, x));
+  }
+  CHECK(corners <= sup);
+  // The largest value at the leaves' midpoints falls short of the corners: a bound taken from
+  // point evaluations instead of the enclosure would not be one.
+  CHECK(best < corners);
+}
+
+TEST_CASE("the checker re-derives Omega, the sup bound and the best point", "[verification][nn_budget][omega]") {
+  VerifyResult result;
+  result.obligations = {MildO8(), MildProved()};
+  json cert = MakeCertificate(result, {"mild", "0", "test", UtcTimestamp(), ""});
+  {
+    const CheckReport report = CheckCertificate(cert);
+    INFO(json(report.problems).dump());
+    CHECK(report.Accepted());
+  }
+  json& ob = cert.at("obligations")[1];
+  REQUIRE(ob.at("id") == "O4.nn_budget");
+  SECTION("a forged Omega") {
+    ob["claims"]["omega"]["coordinates"][8]["hi"] = 0.001;
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+  SECTION("a forged Omega in the inputs is another domain: its tree no longer fits or its claims differ") {
+    ob["inputs"]["omega_inputs"]["e_bar"] = 0.5;
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+  SECTION("a forged sup bound") {
+    ob["claims"]["sup_bound"]["norm_upper"] = 1.0;
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+  SECTION("a forged best point (a witness)") {
+    ob["claims"]["best_point"]["norm_double"] = 1e4;
+    ob["claims"]["best_point"]["refutes"] = true;
+    ob["verdict"] = "REFUTED";
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
+}
+
+TEST_CASE("O4.nn_budget on the default: Omega not available, INCONCLUSIVE with the start numbers",
+          "[verification][nn_budget][omega]") {
+  json cert = fixtures::DefaultCertificate();
+  const json& ob = fixtures::Entry(cert, "O4.nn_budget");
+  CHECK(ob.at("verdict") == "INCONCLUSIVE");
+  CHECK(ob.at("claims").at("omega").at("available") == false);
+  CHECK_THAT(ob.at("claims").at("omega").at("reason").get<std::string>(), Contains("level box"));
+  CHECK(ob.at("parts").empty());
+  const std::string reason = ob.at("details").at("reason").get<std::string>();
+  CHECK_THAT(reason, Contains("the start points give ||F_free|| >= ") && Contains("Omega not available"));
+}
+
+}  // namespace omega_test_file
+}  // namespace verification
+}  // namespace auvform
