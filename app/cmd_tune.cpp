@@ -19,6 +19,7 @@ struct TuneArgs {
   std::string objective{"certified"};
   int sweep{0};
   int evaluations{60};
+  int inner_starts{0};  ///< 0: the scenario's tune: starts (default 3)
   std::vector<std::string> marks;
   std::optional<std::uint64_t> seed;
   std::uint64_t seed_value{0};
@@ -36,6 +37,7 @@ tuning::TuneRequest RequestOf(const TuneArgs& args) {
   rq.objective = args.objective;
   rq.sweep = args.sweep;
   rq.evaluations = args.evaluations;
+  if (args.inner_starts > 0) rq.scenario.tune.starts = args.inner_starts;
   rq.marks = args.marks;
   rq.verify_budget = args.budget;
   rq.adversary_budget = args.adversary_budget;
@@ -53,8 +55,9 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
     std::printf("%-12s %6s %14.6g %14.6g%s\n", p.name.c_str(), p.axis >= 0 ? std::string(1, "xyz"[p.axis]).c_str() : "",
                 p.old_value, p.new_value, p.frozen ? "  (frozen)" : "");
   }
-  std::printf("objective %s: certified solve %s (e_inf %.6g m at the solve's point); %s\n", args.objective.c_str(),
-              report.solve.ipopt_status.c_str(), report.solve.design_e_inf_m,
+  std::printf("objective %s: certified solve %s (e_inf %.6g m at the solve's point, best of %d starts per branch: %s); %s\n",
+              args.objective.c_str(), report.solve.ipopt_status.c_str(), report.solve.design_e_inf_m,
+              report.solve.inner_starts, report.solve.inner_winning_start.c_str(),
               report.searched->solve_point.counts()
                   ? "its run keeps the attitude envelope"
                   : "its run leaves the attitude envelope (A0), so the outer search chose another point");
@@ -148,6 +151,11 @@ void RegisterTune(CLI::App& app) {
                   "half of it per weighting of --sweep)")
       ->capture_default_str()
       ->check(CLI::Range(4, 100000));
+  cmd->add_option("--inner-starts", args->inner_starts,
+                  "Starting points of each certified solve (Ipopt): the scenario's values, the previous solve's "
+                  "point, then a fixed spread over the ranges; the best feasible end wins (default: the "
+                  "scenario's tune: starts, 3)")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
   cmd->add_option("--budget", args->budget, "Wall-time budget of the verification of the tuned gains [s]")
       ->capture_default_str()

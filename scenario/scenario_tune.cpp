@@ -38,9 +38,9 @@ std::array<double, 2> TuneConfig::RangeOf(const std::string& name) const {
 namespace scenario_detail {
 
 TuneConfig ReadTune(const NodeReader& n) {
-  if (!n.IsMap()) n.Fail("a mapping with freeze, ranges, margins, max_iter");
+  if (!n.IsMap()) n.Fail("a mapping with freeze, ranges, margins, max_iter, starts");
   n.CheckKeys({"freeze", "ranges", "saturation_margin", "criterion_margin", "rho_margin",
-               "w_star_margin", "max_iter"});
+               "w_star_margin", "max_iter", "starts"});
   TuneConfig c;
   const std::vector<std::string>& names = TuneParameterNames();
   if (const auto f = n.Find("freeze")) {
@@ -73,6 +73,7 @@ TuneConfig ReadTune(const NodeReader& n) {
   if (const auto m = n.Find("max_iter")) {
     c.max_iter = static_cast<int>(m->Integer(1, 100000, "an integer in 1..100000"));
   }
+  if (const auto s = n.Find("starts")) c.starts = static_cast<int>(s->Integer(1, 64, "an integer in 1..64"));
   return c;
 }
 

@@ -40,6 +40,10 @@ struct TuneConfig {
   double w_star_margin{0.1};
   /// Ipopt's iteration limit (the solve is deterministic; no wall-time budget).
   int max_iter{500};
+  /// Starting points of each inner solve (docs/theory.md §8.8): the scenario's values, the
+  /// previous solve's point when there is one, then a fixed spread over the ranges; the best
+  /// feasible end wins.
+  int starts{3};
   /// Whether `name` is frozen.
   bool IsFrozen(const std::string& name) const;
   /// The range of `name` (its entry in `ranges`, else the default).

@@ -61,6 +61,22 @@ double NnBudgetExcess(const verification::VerificationInputs& in) {
   return excess;
 }
 
+SaturationRefutation RefutedSaturation(const verification::VerificationInputs& in) {
+  SaturationRefutation worst;
+  verification::BnbOptions bnb;
+  bnb.threads = 1;
+  bnb.time_budget = 1.0;  // the verdict rests on the attained point; the search only proves
+  for (const auto& group : in.groups) {
+    for (const verification::Obligation& o : verification::RunO3(in, group, bnb)) {
+      // The joint bound is at most the box bound, channel by channel, so a REFUTED joint
+      // channel refutes that channel in both variants: neither can prove H_sat.
+      if (o.recipe != verification::recipe::kO3Joint || o.verdict != Verdict::kRefuted) continue;
+      if (-o.margin > worst.excess) worst = {-o.margin, o.id, o.margin_unit};
+    }
+  }
+  return worst;
+}
+
 double WeightedObjective(const Candidate& c, double weight) {
   if (!c.certified) return kNotCertified + std::min(c.violation, 1e3);
   if (!c.counts()) return kFailedRun + 1.0 / (1.0 + c.fail_time);  // a later failure is better
@@ -189,6 +205,56 @@ TuneResult OuterSearch::ResultOf(const Candidate& c) const {
   return r;
 }
 
+namespace {
+
+/// The formula-only checks of a feasible solve's gains, on one set of verification inputs:
+/// O4 must certify e_∞ and O4.nn_budget (A_NN at a start state) must not be REFUTED.
+void CheckSolve(const verification::VerificationInputs& in, Candidate* c) {
+  c->certified_e_inf = CertifiedEInf(in);
+  if (!std::isfinite(c->certified_e_inf)) {  // O4 does not confirm the solve: it does not count
+    c->certified = false;
+    c->violation = 1e-6;
+  } else if (const double excess = NnBudgetExcess(in); excess > 0.0) {
+    // A start state refutes A_NN for these gains (O4.nn_budget): O4 cannot be PROVED.
+    c->certified = false;
+    c->nn_budget_excess = excess;
+    c->violation = std::max(1e-6, excess / (1.0 + excess));
+  }
+}
+
+/// O3 on a candidate that would count (its branch and bound costs about a second, so it
+/// runs only on these): a REFUTED H_sat un-certifies it, as O4 cannot be PROVED then.
+void CheckSaturation(const verification::VerificationInputs& in, Candidate* c) {
+  const SaturationRefutation sat = RefutedSaturation(in);
+  if (sat.excess <= 0.0) return;
+  c->certified = false;
+  c->saturation = sat;
+  c->violation = std::max(1e-6, sat.excess / (1.0 + sat.excess));
+}
+
+/// The one simulation of a certified candidate: the late error, or when and why it failed.
+void RunCandidate(const Scenario& at, Candidate* c) {
+  Scenario run = at;
+  run.formation.vehicles = c->solve.tuned;
+  const RunResult rr = RunScenario(run);
+  if (rr.interrupted) throw Interrupted(rr.error);
+  c->ran = true;
+  c->run_failed = rr.failed;
+  c->run_error = rr.error;
+  c->fail_time = rr.failed ? rr.recorder->last_time() : 0.0;
+  if (!rr.failed) {
+    const std::optional<double> late = rr.recorder->FleetLateErrorMax();
+    if (late) {
+      c->late_error = *late;
+    } else {
+      c->run_failed = true;
+      c->run_error = "no late window";
+    }
+  }
+}
+
+}  // namespace
+
 int OuterSearch::Evaluate(const std::vector<double>& z) {
   for (std::size_t i = 0; i < evaluated_.size(); ++i) {
     if (evaluated_[i].z == z) return static_cast<int>(i);
@@ -197,49 +263,29 @@ int OuterSearch::Evaluate(const std::vector<double>& z) {
   Candidate c;
   c.z = z;
   const Scenario at = ScenarioAt(z);
-  c.solve = SolveAtL(at, w_star_);
+  // One start per candidate: the last feasible candidate's solve (warm), else the scenario's
+  // values; the outer search itself spreads the points (its own starts and Sbplx).
+  Scenario one = at;
+  one.tune.starts = 1;
+  c.solve = SolveAtL(one, w_star_, warm_ >= 0 ? &evaluated_[static_cast<std::size_t>(warm_)].solve : nullptr);
   c.certified = c.solve.solved && c.solve.feasible;
+  const bool feasible_solve = c.certified;
   if (!c.certified) {
     for (const auto& s : c.solve.slacks) c.violation += std::max(0.0, -s.slack) / (1.0 + std::fabs(s.slack));
     c.violation = std::max(c.violation, 1e-6);
   } else {
-    Scenario run = at;
-    run.formation.vehicles = c.solve.tuned;
-    // One set of verification inputs for O4's e_inf and O4.nn_budget's start states.
-    const auto in = verification::MakeVerificationInputs(run.fleet, run.formation, run.integrator.theta_max);
-    c.certified_e_inf = CertifiedEInf(in);
-    if (!std::isfinite(c.certified_e_inf)) {  // O4 does not confirm the solve: it does not count
-      c.certified = false;
-      c.violation = 1e-6;
-    } else if (const double excess = NnBudgetExcess(in); excess > 0.0) {
-      // A start state refutes A_NN for these gains (O4.nn_budget): O4 cannot be PROVED.
-      c.certified = false;
-      c.nn_budget_excess = excess;
-      c.violation = std::max(1e-6, excess / (1.0 + excess));
-    }
-  }
-  if (c.certified) {
-    Scenario run = at;
-    run.formation.vehicles = c.solve.tuned;
-    const RunResult rr = RunScenario(run);
-    if (rr.interrupted) throw Interrupted(rr.error);
-    c.ran = true;
-    c.run_failed = rr.failed;
-    c.run_error = rr.error;
-    c.fail_time = rr.failed ? rr.recorder->last_time() : 0.0;
-    if (!rr.failed) {
-      const std::optional<double> late = rr.recorder->FleetLateErrorMax();
-      if (late) {
-        c.late_error = *late;
-      } else {
-        c.run_failed = true;
-        c.run_error = "no late window";
-      }
-    }
+    Scenario tuned = at;
+    tuned.formation.vehicles = c.solve.tuned;
+    // One set of verification inputs for O4's e_inf, O4.nn_budget's start states and O3.
+    const auto in = verification::MakeVerificationInputs(tuned.fleet, tuned.formation, tuned.integrator.theta_max);
+    CheckSolve(in, &c);
+    if (c.certified) RunCandidate(at, &c);
+    if (c.counts()) CheckSaturation(in, &c);
   }
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   evaluated_.push_back(std::move(c));
   const int index = static_cast<int>(evaluated_.size()) - 1;
+  if (feasible_solve) warm_ = index;
   if (progress) progress(evaluated_.back(), index + 1);
   return index;
 }

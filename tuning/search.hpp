@@ -11,8 +11,9 @@
 ///   - at each z, the certified solve over the remaining parameters (adaptation gains,
 ///     W_M, V_M, ρ_M) gives the smallest certified e_∞ or "no configuration", and one
 ///     simulation of the tuned gains gives the late error, or the time the run failed.
-/// A point counts only when the certified solve is feasible and the run ends without
-/// failure (A0: the pitch guard did not stop it). The objective of weight w ∈ [0, 1] is
+/// A point counts only when the certified solve is feasible, O4 certifies its e_∞, neither
+/// O4.nn_budget nor O3 (H_sat) is REFUTED for it and the run ends without failure (A0: the
+/// pitch guard did not stop it). The objective of weight w ∈ [0, 1] is
 /// w·ln(e_∞ / 1 m) + (1 − w)·ln(late / 1 m): w = 1 is `certified`, w = 0 `tracking`.
 /// Points that do not count get a penalty above every counted point, graded so that the
 /// search is led back (a later failure, a smaller violation is better).
@@ -29,6 +30,13 @@
 namespace auvform {
 namespace tuning {
 
+/// O3 refuting H_sat for a configuration: its worst REFUTED O3.joint channel.
+struct SaturationRefutation {
+  double excess{0.0};   ///< certified sup|tau_c,k| − τ̄_k there (> 0: refuted) [N or N·m]
+  std::string id;       ///< e.g. "O3.joint_q"
+  std::string unit;     ///< O3's margin unit
+};
+
 /// One evaluated outer point.
 struct Candidate {
   std::vector<double> z;           ///< outer values (not logs), in OuterSearch::names() order
@@ -36,7 +44,10 @@ struct Candidate {
   double violation{0.0};           ///< else: the sum of its negative slacks (normalised)
   /// > 0: O4.nn_budget refutes A_NN at a start state by this much [N] (not certified)
   double nn_budget_excess{0.0};
-  bool ran{false};                 ///< the run was simulated (only when certified)
+  /// excess > 0: O3 refutes H_sat for these gains (a REFUTED O3.joint channel; not certified).
+  /// Checked only on a point that would count otherwise (after its run).
+  SaturationRefutation saturation;
+  bool ran{false};                 ///< the run was simulated (only when the solve and O4's formulas hold)
   bool run_failed{false};          ///< the run stopped with an error (A0 or the integrator)
   double fail_time{0.0};           ///< when [s]
   std::string run_error;           ///< its message
@@ -60,6 +71,12 @@ double CertifiedEInf(const verification::VerificationInputs& inputs);
 /// A_NN at a start state over the vehicle groups of `inputs` (a scenario's verification
 /// inputs) [N]; 0 when none refutes it.
 double NnBudgetExcess(const verification::VerificationInputs& inputs);
+
+/// The worst channel by which O3 refutes H_sat over the vehicle groups of `inputs`: a
+/// REFUTED O3.joint_k (the joint bound is at most the box bound, so the box variant's
+/// channel k is REFUTED too and neither variant can prove every channel); excess 0 when
+/// none is. Runs RunO3, as `auvform verify` does, with a 1 s budget per search.
+SaturationRefutation RefutedSaturation(const verification::VerificationInputs& inputs);
 
 /// The objective of weight w of a candidate (the penalties of the file comment).
 double WeightedObjective(const Candidate& c, double weight);
@@ -121,6 +138,8 @@ class OuterSearch {
   std::vector<std::string> names_;
   std::vector<std::array<double, 2>> ranges_;
   std::vector<Candidate> evaluated_;
+  /// The last evaluation whose solve was feasible: the next solve's warm start (−1: none).
+  int warm_{-1};
 };
 
 }  // namespace tuning

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -244,10 +245,70 @@ std::vector<VehicleControlConfig> TunedConfigs(const Scenario& sc, const std::ve
   return tuned;
 }
 
-/// The solve at the scenario's L with the epigraph of one e_∞ bound (tune_problem.hpp).
-TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
+/// One Ipopt end of a multi-start.
+struct StartEnd {
+  Eigen::VectorXd x;
+  optim::Result res;
+  bool ok{false};          ///< solved and feasible
+  double violation{0.0};   ///< the sum of the normalised negative slacks (0 when ok)
+};
+
+/// The sum of the normalised negative slacks of `r` (the outer search's measure).
+double Violation(const TuneResult& r) {
+  double v = 0.0;
+  for (const auto& s : r.slacks) v += std::max(0.0, -s.slack) / (1.0 + std::fabs(s.slack));
+  return v;
+}
+
+/// Which starts a solve makes: `count` of them, the warm start first when there is one,
+/// the scenario's own values unless `scenario` is false (a scan already solved from them).
+struct StartPlan {
+  int count{1};
+  bool scenario{true};
+  const TuneResult* warm{nullptr};
+};
+
+/// The starting points of the design variables: `plan.warm`'s tuned values clamped into the
+/// bounds, the scenario's (problem.x0 as set), then a Kronecker sequence over the box (a
+/// fixed irrational step per variable, geometric where the range is positive): deterministic.
+std::vector<std::pair<std::string, Eigen::VectorXd>> InnerStarts(const optim::Problem& p, const StartPlan& plan) {
+  std::vector<std::pair<std::string, Eigen::VectorXd>> out;
+  if (plan.warm != nullptr) {
+    Eigen::VectorXd x = p.x0;
+    for (const auto& q : plan.warm->parameters) {
+      if (q.variable >= 0) x[q.variable] = std::clamp(q.new_value, p.lower[q.variable], p.upper[q.variable]);
+    }
+    if (x != p.x0 || !plan.scenario) out.push_back({"warm", x});  // else it is the scenario's start
+  }
+  if (plan.scenario && static_cast<int>(out.size()) < plan.count) out.push_back({"scenario", p.x0});
+  static const double kPrimes[var::kDesign] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67};
+  for (int s = 1; static_cast<int>(out.size()) < plan.count; ++s) {
+    Eigen::VectorXd x = p.x0;
+    for (int i = 0; i < var::kDesign; ++i) {
+      if (!(p.lower[i] < p.upper[i])) continue;  // frozen
+      const double f = std::fmod(0.5 + s * std::sqrt(kPrimes[i]), 1.0);
+      x[i] = p.lower[i] > 0.0 ? p.lower[i] * std::pow(p.upper[i] / p.lower[i], f)
+                              : p.lower[i] + f * (p.upper[i] - p.lower[i]);
+    }
+    out.push_back({"spread_" + std::to_string(s), x});
+  }
+  return out;
+}
+
+/// Whether end `a` beats end `b`: feasible before infeasible, then the smaller t by more than
+/// a relative 1e-9 (a tie keeps the earlier start), or the smaller violation when neither is.
+bool BetterEnd(const StartEnd& a, const StartEnd& b) {
+  if (a.ok != b.ok) return a.ok;
+  if (a.ok) return a.x[var::kBound] < b.x[var::kBound] * (1.0 - 1e-9);
+  return a.violation < b.violation;
+}
+
+/// The solve at the scenario's L with the epigraph of one e_∞ bound (tune_problem.hpp),
+/// from each start of InnerStarts: the best feasible end (smallest t; the earlier start on a
+/// tie), else the least violating one.
+TuneResult SolveBranch(const Scenario& sc, const TuneConstants& constants, int branch, const StartPlan& plan) {
   TuneResult r;
-  r.constants = ConstantsOf(sc, w_star_fitted);
+  r.constants = constants;
   r.constants.branch = branch;
   const TuneConstants k = r.constants;
   const TuneConfig& cfg = sc.tune;
@@ -263,11 +324,33 @@ TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
   options.max_iter = cfg.max_iter;
   options.tol = 1e-10;
   options.constraint_tolerance = 1e-9;
-  const optim::Result res = optim::Solve(problem, options);
-  r.ipopt_status = res.status_name;
-  r.iterations = res.iterations;
-  r.solved = optim::IsSuccess(res.status);
-  const Eigen::VectorXd x = res.x.size() == var::kCount ? res.x : problem.x0;
+  const auto starts = InnerStarts(problem, plan);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::optional<StartEnd> best;
+  int best_start = -1;
+  r.starts = static_cast<int>(starts.size());
+  for (std::size_t s = 0; s < starts.size(); ++s) {
+    problem.x0 = starts[s].second;
+    SetAuxiliaryStart(branch, &problem);
+    StartEnd end;
+    end.res = optim::Solve(problem, options);
+    end.x = end.res.x.size() == var::kCount ? end.res.x : problem.x0;
+    TuneResult probe;
+    RecordSlacks(end.x, k, &probe);
+    end.ok = optim::IsSuccess(end.res.status) && probe.feasible;
+    end.violation = Violation(probe);
+    r.feasible_starts += end.ok ? 1 : 0;
+    if (!best || BetterEnd(end, *best)) {
+      best = std::move(end);
+      best_start = static_cast<int>(s);
+    }
+  }
+  const Eigen::VectorXd& x = best->x;
+  r.ipopt_status = best->res.status_name;
+  r.iterations = best->res.iterations;
+  r.solved = optim::IsSuccess(best->res.status);
+  r.winning_start = best->ok ? starts[static_cast<std::size_t>(best_start)].first : "none";
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   RecordSlacks(x, k, &r);
   for (auto& p : r.parameters) p.new_value = p.frozen ? p.old_value : x[p.variable];
@@ -280,8 +363,9 @@ TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
     r.infeasibility = SaturationArgument(lower, k);
     if (r.infeasibility.empty()) {
       r.infeasibility = "Ipopt ended with " + r.ipopt_status +
-                        " without a feasible point; the saturation argument does not rule one out "
-                        "(widen the ranges or the limits, or raise max_iter)";
+                        " without a feasible point from any of its " + std::to_string(r.starts) +
+                        " starts; the saturation argument does not rule one out "
+                        "(widen the ranges or the limits, or raise max_iter or starts)";
     }
   }
   r.tuned = TunedConfigs(sc, r.parameters);
@@ -290,13 +374,29 @@ TuneResult SolveBranch(const Scenario& sc, double w_star_fitted, int branch) {
 
 }  // namespace
 
-TuneResult SolveAtL(const Scenario& sc, double w_star_fitted) {
-  // e_∞ is the smaller of the two bounds: each branch is solved, the better feasible one wins.
-  TuneResult level = SolveBranch(sc, w_star_fitted, 0);
-  TuneResult filtered = SolveBranch(sc, w_star_fitted, 1);
+namespace {
+
+/// Both e_∞ branches from the starts of `plan`; the better feasible one wins (tune_problem.hpp).
+TuneResult SolveBothBranches(const Scenario& sc, const TuneConstants& constants, const StartPlan& plan) {
+  TuneResult level = SolveBranch(sc, constants, 0, plan);
+  TuneResult filtered = SolveBranch(sc, constants, 1, plan);
   const bool a = level.solved && level.feasible, b = filtered.solved && filtered.feasible;
-  if (b && (!a || filtered.design_e_inf < level.design_e_inf)) return filtered;
-  return level;
+  const int feasible = level.feasible_starts + filtered.feasible_starts;
+  const double seconds = level.seconds + filtered.seconds;
+  TuneResult& won = (b && (!a || filtered.design_e_inf < level.design_e_inf)) ? filtered : level;
+  won.feasible_starts = feasible;
+  won.seconds = seconds;
+  return std::move(won);
+}
+
+}  // namespace
+
+TuneResult SolveAtL(const Scenario& sc, const TuneConstants& constants, const TuneResult* warm) {
+  return SolveBothBranches(sc, constants, {std::max(1, sc.tune.starts), true, warm});
+}
+
+TuneResult SolveAtL(const Scenario& sc, double w_star_fitted, const TuneResult* warm) {
+  return SolveAtL(sc, ConstantsOf(sc, w_star_fitted), warm);
 }
 
 std::string SaturationArgumentAt(const Scenario& sc, const TuneConstants& k) {
@@ -313,6 +413,29 @@ std::string SaturationArgumentAt(const Scenario& sc, const TuneConstants& k) {
   return SaturationArgument(lower, k);
 }
 
+namespace {
+
+/// The multi-start at the scan's best L: `starts` − 1 more starts (the scan's end as the warm
+/// start, then the spread; the scenario's values were the scan's start), the better end kept.
+TuneResult PolishAtBestL(const Scenario& sc, double w_star_fitted, TuneResult scanned) {
+  const int starts = std::max(1, sc.tune.starts);
+  if (starts == 1) return scanned;
+  Scenario at = sc;
+  for (auto& v : at.formation.vehicles) v.L = scanned.constants.L;
+  TuneResult more = SolveBothBranches(at, ConstantsOf(at, w_star_fitted), {starts - 1, false, &scanned});
+  const bool scanned_ok = scanned.solved && scanned.feasible, more_ok = more.solved && more.feasible;
+  const int feasible = scanned.feasible_starts + more.feasible_starts;
+  const double seconds = scanned.seconds + more.seconds;
+  TuneResult& won =
+      more_ok && (!scanned_ok || more.design_e_inf < scanned.design_e_inf * (1.0 - 1e-9)) ? more : scanned;
+  won.starts = starts;
+  won.feasible_starts = feasible;
+  won.seconds = seconds;
+  return std::move(won);
+}
+
+}  // namespace
+
 TuneResult RunTune(const Scenario& sc, double w_star_fitted) {
   const auto start = std::chrono::steady_clock::now();
   const double l0 = sc.formation.vehicles.at(0).L;
@@ -322,7 +445,8 @@ TuneResult RunTune(const Scenario& sc, double w_star_fitted) {
   } else {
     // d_F(L) and Λ_M(L) come from the verification inputs, which have no derivative in L
     // here: L is scanned on a geometric grid over its range (and the scenario's own L), the
-    // rest solved by Ipopt at each point; the best feasible point wins.
+    // rest solved by Ipopt at each point from the scenario's values; the best feasible point
+    // wins and gets the other starts of the multi-start.
     const auto range = sc.tune.RangeOf("L");
     std::vector<double> grid = {l0};
     const int n = 16;
@@ -331,7 +455,7 @@ TuneResult RunTune(const Scenario& sc, double w_star_fitted) {
     for (double L : grid) {
       Scenario at = sc;
       for (auto& v : at.formation.vehicles) v.L = L;
-      TuneResult r = SolveAtL(at, w_star_fitted);
+      TuneResult r = SolveBothBranches(at, ConstantsOf(at, w_star_fitted), {1, true, nullptr});
       const bool ok = r.solved && r.feasible;
       const bool best_ok = have && best.solved && best.feasible;
       if (!have || (ok && (!best_ok || r.design_e_inf < best.design_e_inf))) {
@@ -339,6 +463,7 @@ TuneResult RunTune(const Scenario& sc, double w_star_fitted) {
         have = true;
       }
     }
+    best = PolishAtBestL(sc, w_star_fitted, std::move(best));
   }
   best.parameters.insert(best.parameters.begin(),
                          {"L", -1, l0, best.constants.L, sc.tune.IsFrozen("L"), sc.tune.RangeOf("L")[0],

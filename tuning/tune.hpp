@@ -43,6 +43,12 @@ struct TuneResult {
   double seconds{0.0};            ///< wall time of the solve [s]
   std::vector<TunedParameter> parameters;  ///< the design parameters, old and new
   std::vector<ConstraintSlack> slacks;     ///< every constraint at the tuned point
+  /// The multi-start (docs/theory.md §8.8): starting points per branch, how many of the
+  /// 2 × starts solves ended feasible, and the start whose end won ("scenario", "warm",
+  /// "spread_1", ...; "none" when no end is feasible: then the least violating end is kept).
+  int starts{1};
+  int feasible_starts{0};
+  std::string winning_start{"none"};
   double design_e_inf{0.0};       ///< t: the e_∞ bound the solve reached [m] (re-certified by O4)
   double level{0.0};              ///< v, the level V̄* of the solve [J]
   double rate{0.0};               ///< a, the rate α* of the solve [1/s]
@@ -64,10 +70,17 @@ TuneConstants ConstantsOf(const Scenario& scenario, double w_star_fitted);
 double ParameterValue(const VehicleControlConfig& config, const std::string& name, int axis);
 
 /// The solve at the scenario's L (every other design parameter free unless frozen in
-/// `scenario.tune`): one Ipopt run, no L scan.
-TuneResult SolveAtL(const Scenario& scenario, double w_star_fitted);
+/// `scenario.tune`), no L scan: per e_∞ branch, Ipopt from `scenario.tune.starts` starting
+/// points (`warm`'s tuned values when given, clamped into the ranges; the scenario's values;
+/// then a fixed, deterministic spread over the ranges), the best feasible end kept (a tie,
+/// within a relative 1e-9, keeps the earlier start).
+TuneResult SolveAtL(const Scenario& scenario, double w_star_fitted, const TuneResult* warm = nullptr);
+/// The same with the constants given (ConstantsOf(scenario, ·) with its branch ignored):
+/// what a test uses to see that a mis-modelled constant shows in the re-verification.
+TuneResult SolveAtL(const Scenario& scenario, const TuneConstants& constants, const TuneResult* warm = nullptr);
 
-/// Runs the solve (L scanned on a grid unless frozen). `w_star_fitted`: ‖W*‖_F fitted on a run of the scenario (the Lyapunov
+/// Runs the solve (L scanned on a grid unless frozen, one start from the scenario's values
+/// at each L; the best L then gets the other `tune.starts` − 1 starts, the scan's end first). `w_star_fitted`: ‖W*‖_F fitted on a run of the scenario (the Lyapunov
 /// monitor's assumption check), the lower end W_M must keep.
 TuneResult RunTune(const Scenario& scenario, double w_star_fitted);
 

@@ -71,8 +71,9 @@ std::function<void(const Candidate&, int)> SearchProgress(const char* phase) {
                     phase, count, c.certified_e_inf, c.late_error);
     } else {
       std::snprintf(line, sizeof line, "auvform tune: %s evaluation %d: %s", phase, count,
-                    c.nn_budget_excess > 0.0 ? "A_NN refuted at a start state (O4.nn_budget)"
-                    : !c.certified          ? "no certified configuration"
+                    c.nn_budget_excess > 0.0   ? "A_NN refuted at a start state (O4.nn_budget)"
+                    : c.saturation.excess > 0.0 ? "H_sat refuted (O3)"
+                    : !c.certified              ? "no certified configuration"
                                             : "run left the envelope (A0)");
     }
     std::cerr << (tty ? "\r\033[K" : "") << line << (tty ? "" : "\n") << std::flush;
@@ -413,15 +414,20 @@ const TuneReport& WriteTuneJson(const TuneRequest& rq, const TuneReport& report)
 
 /// Why no evaluated configuration counts, in numbers: how many failed for each reason, the
 /// constraints the closest uncertified solve violates (and by how much), the smallest start-
-/// state excess of O4.nn_budget and the latest time a run left the envelope.
+/// state excess of O4.nn_budget, the smallest O3 refutation of H_sat and the latest time a
+/// run left the envelope.
 std::string InfeasibilityArgument(const OuterSearch& search) {
-  int no_solve = 0, budget = 0, envelope = 0;
+  int no_solve = 0, budget = 0, saturation = 0, envelope = 0;
   const Candidate* closest = nullptr;
+  const Candidate* least_sat = nullptr;
   double least_excess = NAN, latest_exit = NAN;
   for (const Candidate& c : search.evaluated()) {
     if (c.nn_budget_excess > 0.0) {
       ++budget;
       least_excess = std::isnan(least_excess) ? c.nn_budget_excess : std::min(least_excess, c.nn_budget_excess);
+    } else if (c.saturation.excess > 0.0) {
+      ++saturation;
+      if (least_sat == nullptr || c.saturation.excess < least_sat->saturation.excess) least_sat = &c;
     } else if (!c.certified) {
       ++no_solve;
       if (closest == nullptr || c.violation < closest->violation) closest = &c;
@@ -430,7 +436,7 @@ std::string InfeasibilityArgument(const OuterSearch& search) {
       latest_exit = std::isnan(latest_exit) ? c.fail_time : std::max(latest_exit, c.fail_time);
     }
   }
-  char buf[160];
+  char buf[200];
   std::string out = "of the " + std::to_string(search.evaluated().size()) + " configurations evaluated, " +
                     std::to_string(no_solve) + " have no certified solve";
   if (closest != nullptr) {
@@ -446,6 +452,13 @@ std::string InfeasibilityArgument(const OuterSearch& search) {
   out += buf;
   if (!std::isnan(least_excess)) {
     std::snprintf(buf, sizeof buf, " (||F_free|| beyond W_M sqrt(N_h+1) + rho_M - d_F by %.4g N at least)", least_excess);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf, ", %d have H_sat refuted by O3", saturation);
+  out += buf;
+  if (least_sat != nullptr) {
+    std::snprintf(buf, sizeof buf, " (%s REFUTED, sup|tau_c| beyond tau_bar by %.4g %s at least)",
+                  least_sat->saturation.id.c_str(), least_sat->saturation.excess, least_sat->saturation.unit.c_str());
     out += buf;
   }
   std::snprintf(buf, sizeof buf, ", %d leave the attitude envelope on the run (A0)", envelope);

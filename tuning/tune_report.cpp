@@ -230,6 +230,9 @@ SolveReport SolveReport::Of(const TuneResult& r) {
   s.parameters = r.parameters;
   s.constraint_slacks = r.slacks;
   s.infeasibility = r.infeasibility;
+  s.inner_starts = r.starts;
+  s.inner_feasible_ends = r.feasible_starts;
+  s.inner_winning_start = r.winning_start;
   return s;
 }
 
@@ -247,6 +250,9 @@ ordered_json SolveReport::ToJson() const {
                     {"design_level_J", design_level_J},
                     {"design_rate_per_s", design_rate_per_s},
                     {"c_W", c_W},
+                    {"inner_starts", inner_starts},
+                    {"inner_feasible_ends", inner_feasible_ends},
+                    {"inner_winning_start", inner_winning_start},
                     {"constants", ConstantsJson(constants)},
                     {"parameters", params},
                     {"constraint_slacks", slacks},
@@ -266,6 +272,9 @@ SolveReport SolveReport::FromJson(const ordered_json& j, const std::string& w) {
   s.design_level_J = Number(j, w, "design_level_J");
   s.design_rate_per_s = Number(j, w, "design_rate_per_s");
   s.c_W = Number(j, w, "c_W");
+  s.inner_starts = Integer<int>(j, w, "inner_starts");
+  s.inner_feasible_ends = Integer<int>(j, w, "inner_feasible_ends");
+  s.inner_winning_start = String(j, w, "inner_winning_start");
   s.constants = ConstantsFrom(Object(j, w, "constants"), Key(w, "constants"));
   const ordered_json& params = Array(j, w, "parameters");
   for (std::size_t i = 0; i < params.size(); ++i) s.parameters.push_back(ParameterFrom(params[i], Item(w, "parameters", i)));

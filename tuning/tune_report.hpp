@@ -54,6 +54,11 @@ struct SolveReport {
   double design_level_J{0.0};
   double design_rate_per_s{0.0};
   double c_W{0.0};
+  /// The multi-start of the inner solve (TuneResult::starts, feasible_starts, winning_start):
+  /// starting points per e_∞ branch, how many of the 2 × starts ends were feasible, the winner.
+  int inner_starts{1};
+  int inner_feasible_ends{0};
+  std::string inner_winning_start{"none"};
   TuneConstants constants;
   std::vector<TunedParameter> parameters;
   std::vector<ConstraintSlack> constraint_slacks;

@@ -34,6 +34,9 @@ inline tuning::SolveReport SampleSolve() {
   s.design_level_J = 12.5;
   s.design_rate_per_s = 0.02;
   s.c_W = 0.25;
+  s.inner_starts = 3;
+  s.inner_feasible_ends = 4;
+  s.inner_winning_start = "warm";
   s.constants.d_f = 35.87;
   s.parameters = {{"L", -1, 1.0, 0.7, true, 0.5, 2.0, -1}, {"kp", 1, 40.0, 36.5, false, 1.0, 200.0, 1}};
   s.constraint_slacks = {{"sat_u", 0.01}, {"rho", 0.5}};

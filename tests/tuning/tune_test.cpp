@@ -139,6 +139,9 @@ TEST_CASE("a bad tune section is rejected with its place and what was expected",
   CHECK_THAT(error_of("\ntune:\n  freeze: [kq]\n"), Catch::Matchers::Contains("tune.freeze"));
   CHECK_THAT(error_of("\ntune:\n  ranges: {hidden: [1, 5]}\n"), Catch::Matchers::Contains("hidden"));
   CHECK_THAT(error_of("\ntune:\n  saturation_margin: 0.9\n"), Catch::Matchers::Contains("saturation_margin"));
+  CHECK_THAT(error_of("\ntune:\n  starts: 0\n"),
+             Catch::Matchers::Contains("tune.starts") && Catch::Matchers::Contains("1..64"));
+  CHECK(LoadScenarioText(base + "\ntune:\n  starts: 5\n", "five.yaml").tune.starts == 5);
 }
 
 TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configuration exists", "[tuning][cli]") {
