@@ -22,16 +22,25 @@ namespace verification {
 
 /// One follower's start point: F⁰_i enclosed in both arithmetics, and the inputs of B_ij.
 struct FollowerStartForce {
-  std::string vehicle, leader;      ///< the follower's and its leader's names
+  std::string vehicle;              ///< the follower's name
+  std::string leader;               ///< its leader's name
   double norm_lower{0.0};           ///< lower end of ‖F⁰_i(x(0))‖₂ in Boost.Interval [N]
   double norm_lower_arb{0.0};       ///< the same lower end in Arb [N]
   Eigen::Vector3d value{0, 0, 0};   ///< F⁰_i in double, for the reader [N]
-  /// The follower's m11, m55, m66 [kg, kg·m², kg·m²], L [m], θ, ψ at t = 0 [rad].
-  double m11{0}, m55{0}, m66{0}, L{0}, theta{0}, psi{0};
-  /// The leader's, and its torque limits τ̄_u [N], τ̄_q, τ̄_r [N·m].
-  double leader_m11{0}, leader_m55{0}, leader_m66{0}, leader_L{0}, leader_theta{0}, leader_psi{0};
-  Eigen::Vector3d leader_limits{0, 0, 0};
-  bool rotating_offset{false};
+  double m11{0};           ///< the follower's surge mass m11 [kg]
+  double m55{0};           ///< its pitch inertia m55 [kg·m²]
+  double m66{0};           ///< its yaw inertia m66 [kg·m²]
+  double L{0};             ///< its output point distance L [m]
+  double theta{0};         ///< its pitch θ at t = 0 [rad]
+  double psi{0};           ///< its yaw ψ at t = 0 [rad]
+  double leader_m11{0};    ///< the leader's m11 [kg]
+  double leader_m55{0};    ///< the leader's m55 [kg·m²]
+  double leader_m66{0};    ///< the leader's m66 [kg·m²]
+  double leader_L{0};      ///< the leader's L [m]
+  double leader_theta{0};  ///< the leader's θ at t = 0 [rad]
+  double leader_psi{0};    ///< the leader's ψ at t = 0 [rad]
+  Eigen::Vector3d leader_limits{0, 0, 0};  ///< the leader's torque limits τ̄_u [N], τ̄_q, τ̄_r [N·m]
+  bool rotating_offset{false};             ///< the follower's offset rotates with the leader's yaw
   Eigen::Vector3d offset{0, 0, 0};  ///< Δᵇ [m] (with a rotating offset)
 };
 
@@ -47,12 +56,13 @@ I CalcLeaderForceBound(const nlohmann::json& entry);
 /// (allowance = ρ_M − d̄_F + W_M√(N_h+1)) in both arithmetics, refuting where both upper
 /// ends are < 0, and the claim B_ij the checker re-derives.
 struct FollowerSlack {
-  Interval slack{0.0};
-  ArbInterval slack_arb{0.0};
+  Interval slack{0.0};             ///< allowance + B_ij − ‖F⁰_i‖ in Boost.Interval [N]
+  ArbInterval slack_arb{0.0};      ///< the same in Arb [N]
   Interval bound{0.0};             ///< B_ij in Boost.Interval [N]
   double free_force_lower{0.0};    ///< lower end of ‖F⁰_i‖ − B_ij (Boost) [N]
   nlohmann::json claim;            ///< {vehicle, leader, leader_force_bound, leader_force_bound_arb_upper}
 };
+/// The slack of the stored follower entry `entry` against `allowance` (both arithmetics).
 FollowerSlack CalcFollowerSlack(const nlohmann::json& entry, const Interval& allowance,
                                 const ArbInterval& allowance_arb);
 

@@ -62,7 +62,7 @@ OmegaBox MakeOmega(const nlohmann::json& omega_inputs);
 
 /// What F_free needs besides the point: the plant's parameters, L and Lambda.
 struct OmegaModel {
-  AuvParams<double> params;
+  AuvParams<double> params;    ///< the vehicle's masses and damping
   VehicleControlConfig gains;  ///< only L and lambda are read
   static OmegaModel FromJson(const nlohmann::json& omega_inputs);  ///< throws on a bad field
 };

@@ -152,7 +152,7 @@ TEST_CASE("a sample of the default gains gets the envelope verdict auvform lyapu
   CHECK(check::Verify("O1.lncosh").evidence() == Evidence::kRigorous);
 }
 
-TEST_CASE("a sample whose run refutes A_NN with A_rho's budget says when and by how much; the default's does not",
+TEST_CASE("a sample whose run refutes A_NN with A_rho's budget says when and by how much, and the default's does not",
           "[campaign]") {
   // The default: W_M sqrt(N_h+1) = 663 N covers every sampled ||F_free|| (what its run gives).
   const std::string base = test::ReplaceFirst(CampaignText(1), "t_final: 20", "t_final: 3");

@@ -150,7 +150,7 @@ TEST_CASE("O4.nn_budget is PROVED over Omega on a case built to hold", "[verific
   }
 }
 
-TEST_CASE("the bound over Omega encloses F_free at Omega's corners; the best midpoint does not reach them",
+TEST_CASE("the bound over Omega encloses F_free at Omega's corners, and the best midpoint does not reach them",
           "[verification][nn_budget][omega]") {
   const Obligation& o = MildProved();
   const double sup = NumberFrom(o.claims.at("sup_bound").at("norm_upper"));
