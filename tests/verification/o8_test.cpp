@@ -64,30 +64,6 @@ TEST_CASE("the internal field is the plant's derivative when u, q, r follow from
   }
 }
 
-/// A mild case: a straight line at 1 m/s, strong sway and heave damping (1000 kg/s), a tight
-/// O4 level box (ē = r̄ = 0.02, so |ė_k| ≤ 0.028 m/s) and small disturbances (1 N). The
-/// output point then moves forward at 0.96..1.04 m/s, and the first-order condition for a
-/// box, d > 2 m11 U / L (docs/theory.md §6.10), holds with room: 1000 > 2 · 215 · 1.04 = 447.
-O8Inputs MildInputs() {
-  O8Inputs in;
-  in.L = 1.0;
-  in.m11 = 215;
-  in.m22 = 265;
-  in.m33 = 265;
-  in.d22 = 1000;
-  in.d33 = 1000;
-  in.d_bar_v = 1.0;
-  in.d_bar_w = 1.0;
-  in.theta_max = 1.4;
-  in.reference = "line";
-  in.reference_numbers = {1.0, 0.0, 0.0};
-  in.lambda = {0.4, 0.4, 0.4};
-  in.e_bar = 0.02;
-  in.r_bar = 0.02;
-  in.initial = {{0.0, 0.0, 0.0, 0.0}};
-  return in;
-}
-
 Obligation O8Of(const O8Inputs& in) {
   Obligation o;
   o.id = recipe::kO8InvariantBox;
@@ -106,7 +82,7 @@ BnbOptions TestOptions() {
 /// O8 of the mild case, searched once.
 const Obligation& MildO8() {
   static const Obligation o = [] {
-    Obligation out = O8Of(MildInputs());
+    Obligation out = O8Of(fixtures::MildO8Inputs());
     SearchO8(TestOptions(), &out);
     return out;
   }();
@@ -156,7 +132,7 @@ std::array<std::array<double, 2>, 4> BlockedBox() {
 TEST_CASE("a box with an outward face is not PROVED and names that face", "[verification][o8]") {
   REQUIRE(MildO8().verdict == Verdict::kProved);
   const std::array<std::array<double, 2>, 4> box = BlockedBox();
-  Obligation o = O8Of(MildInputs());
+  Obligation o = O8Of(fixtures::MildO8Inputs());
   CheckO8Box(box, TestOptions(), &o);
   o.details["candidates"] = json::array();  // the search's history, which verify adds
   CHECK(o.verdict != Verdict::kProved);
@@ -192,7 +168,7 @@ TEST_CASE("followers linked to the reference inside their group are covered, wit
   // follower3 starts at psi = -0.5 rad, the reference heads along +y at t = 0.
   CHECK(g.internal.initial[3][1] == Approx(-0.5 - M_PI / 2));
   // With e_dot bounded, one link doubles its range in the drive.
-  O8Inputs one = MildInputs(), two = MildInputs();
+  O8Inputs one = fixtures::MildO8Inputs(), two = fixtures::MildO8Inputs();
   two.follower_depth = 1;
   const Box d1 = O8FaceDomain(one, O8Claims::FromJson(MildO8().claims).box, 0);
   const Box d2 = O8FaceDomain(two, O8Claims::FromJson(MildO8().claims).box, 0);
@@ -254,7 +230,7 @@ TEST_CASE("O4's A0 is PROVED by a PROVED O8 of its group and carries an INCONCLU
   CHECK(a0(earlier).evidence == "by O8.invariant_box");
   earlier[recipe::kO8InvariantBox] = {Verdict::kRefuted, mild.inputs, mild.claims};
   CHECK(a0(earlier).status == HypothesisStatus::kRefuted);
-  Obligation blocked = O8Of(MildInputs());
+  Obligation blocked = O8Of(fixtures::MildO8Inputs());
   CheckO8Box(BlockedBox(), TestOptions(), &blocked);
   earlier[recipe::kO8InvariantBox] = {blocked.verdict, blocked.inputs, blocked.claims};
   CHECK(a0(earlier).status == HypothesisStatus::kInconclusive);

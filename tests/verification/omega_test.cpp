@@ -26,33 +26,11 @@ namespace omega_test_file {
 using nlohmann::json;
 using Catch::Matchers::Contains;
 
-/// O8's mild case (tests/verification/o8_test.cpp): a line at 1 m/s, sway and heave damping
-/// 1000 kg/s, O4's level box e_bar = r_bar = 0.02.
-O8Inputs MildO8Inputs() {
-  O8Inputs in;
-  in.L = 1.0;
-  in.m11 = 215;
-  in.m22 = 265;
-  in.m33 = 265;
-  in.d22 = 1000;
-  in.d33 = 1000;
-  in.d_bar_v = 1.0;
-  in.d_bar_w = 1.0;
-  in.theta_max = 1.4;
-  in.reference = "line";
-  in.reference_numbers = {1.0, 0.0, 0.0};
-  in.lambda = {0.4, 0.4, 0.4};
-  in.e_bar = 0.02;
-  in.r_bar = 0.02;
-  in.initial = {{0.0, 0.0, 0.0, 0.0}};
-  return in;
-}
-
 const Obligation& MildO8() {
   static const Obligation o = [] {
     Obligation out;
     out.id = out.recipe = recipe::kO8InvariantBox;
-    out.inputs = MildO8Inputs().ToJson();
+    out.inputs = fixtures::MildO8Inputs().ToJson();
     BnbOptions opt;
     opt.max_boxes = 20'000;
     opt.threads = 1;

@@ -11,6 +11,7 @@
 #include "scenario/scenario.hpp"
 #include "verification/certificate.hpp"
 #include "verification/obligations.hpp"
+#include "verification/obligations_o8.hpp"
 
 namespace auvform {
 namespace verification {
@@ -41,6 +42,30 @@ inline nlohmann::json& Entry(nlohmann::json& cert, const std::string& id) {
     if (o.at("id") == id) return o;
   }
   throw std::runtime_error("no obligation " + id);
+}
+
+/// O8's mild case: a straight line at 1 m/s, strong sway and heave damping (1000 kg/s), a
+/// tight O4 level box (ē = r̄ = 0.02, so |ė_k| ≤ 0.028 m/s) and small disturbances (1 N). The
+/// output point then moves forward at 0.96..1.04 m/s, and the first-order condition for a
+/// box, d > 2 m11 U / L (docs/theory.md §6.10), holds with room: 1000 > 2 · 215 · 1.04 = 447.
+inline O8Inputs MildO8Inputs() {
+  O8Inputs in;
+  in.L = 1.0;
+  in.m11 = 215;
+  in.m22 = 265;
+  in.m33 = 265;
+  in.d22 = 1000;
+  in.d33 = 1000;
+  in.d_bar_v = 1.0;
+  in.d_bar_w = 1.0;
+  in.theta_max = 1.4;
+  in.reference = "line";
+  in.reference_numbers = {1.0, 0.0, 0.0};
+  in.lambda = {0.4, 0.4, 0.4};
+  in.e_bar = 0.02;
+  in.r_bar = 0.02;
+  in.initial = {{0.0, 0.0, 0.0, 0.0}};
+  return in;
 }
 
 }  // namespace fixtures
