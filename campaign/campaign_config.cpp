@@ -240,6 +240,14 @@ CampaignConfig LoadCampaignText(const std::string& text, const std::string& disp
         c.base.controller != ControllerKind::kFormation) {
       n.Get("analyses", "").Fail("simulate only: the base scenario is open_loop");
     }
+    if (c.Has(Analysis::kVerify)) {
+      for (std::size_t i = 0; i < c.base.formation.vehicles.size(); ++i) {
+        if (!c.base.formation.vehicles[i].compensation) continue;
+        n.Get("analyses", "").Fail("no verify: vehicle " + c.base.fleet[i].name +
+                                   " of the base scenario uses 'compensation: nominal', which the "
+                                   "certificate does not cover yet");
+      }
+    }
     if (const auto b = n.Find("verify_budget")) c.verify_budget = b->Number(Positive("s"));
     if (const auto b = n.Find("adversary_budget")) c.adversary_budget = b->Number(Positive("s"));
     if (const auto b = n.Find("adversary_iterations")) {

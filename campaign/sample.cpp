@@ -61,7 +61,11 @@ Scenario SampleScenario(const CampaignConfig& c, int k, std::vector<double>* val
       VehicleConfig& vc = sc.fleet[static_cast<std::size_t>(i)];
       switch (v.kind) {
         case FieldKind::kInitialOffset: vc.initial[v.index] += x; break;
-        case FieldKind::kParameterScale: vc.params.*kParamFields[v.index] *= x; break;
+        case FieldKind::kParameterScale:
+          // The plant changes; the controller's nominal model stays the scenario's.
+          if (!vc.nominal) vc.nominal = vc.params;
+          vc.params.*kParamFields[v.index] *= x;
+          break;
         case FieldKind::kAmplitudeScale:
         case FieldKind::kPhaseOffset:
           ChangeChannel(&vc.disturbance, v.index, v.kind, x, sc.integrator.t_final);

@@ -65,6 +65,11 @@ struct VehicleControlConfig {
   bool nn_enabled{true};
   /// Whether the robust term −ρ̂ tanh(r/ϵ) (and its state ρ̂) is used.
   bool robust_enabled{true};
+  /// Whether τ_ζ,c also carries F̂, the nominal-model compensation of docs/theory.md §4.10:
+  /// the F of theory §3 that the controller's nominal model (the scenario's vehicle
+  /// parameters) predicts on the measured state with τ_w = 0; a follower's uses its
+  /// leader's measured state and applied torque. Off by default (the paper's law).
+  bool compensation{false};
 };
 
 /// The whole formation-controller configuration (docs/theory.md §3, §4, §8).

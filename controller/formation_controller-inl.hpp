@@ -158,6 +158,29 @@ AdaptiveTerms<T> FormationController::CalcAdaptiveTerms(int i, const ReferenceSa
 }
 
 template <class T>
+Vec3<T> FormationController::CalcCompensation(int i, const ReferenceSample& ref, const VecX<T>& y,
+                                              const FleetLayout& layout,
+                                              const VehicleSignals<T>& s,
+                                              const Torque<T>& leader_tau) const {
+  const VehicleControlConfig& cfg = vehicle(i);
+  const PlantState<T> x = y.template segment<kPlantSize>(layout.PlantOffset(i));
+  Vec3<T> acc;
+  if (cfg.leader < 0) {
+    acc = ref.acceleration.template cast<T>();
+  } else {
+    // ζ̈_d = ζ̈_j from the leader's measured state and applied torque, with no disturbance:
+    // what the leader sends along (docs/theory.md §4.10).
+    const int j = cfg.leader;
+    const PlantState<T> xj = y.template segment<kPlantSize>(layout.PlantOffset(j));
+    DisturbanceVec<T> none;
+    for (int k = 0; k < 5; ++k) none[k] = T(0.0);
+    const PlantState<T> xj_dot = CalcPlantDerivative(nominal_params(j), xj, leader_tau, none);
+    acc = CalcFollowerTargetAcceleration(cfg, xj, xj_dot, leader_L_[static_cast<std::size_t>(i)]);
+  }
+  return CalcNominalForce(nominal_params(i), cfg, s, x, acc);
+}
+
+template <class T>
 VehicleForward<T> FormationController::ForwardVehicle(int i, const ReferenceSample& ref,
                                                       const VecX<T>& y,
                                                       const FleetLayout& layout,
@@ -165,6 +188,7 @@ VehicleForward<T> FormationController::ForwardVehicle(int i, const ReferenceSamp
   const VehicleControlConfig& cfg = vehicle(i);
   const EstimateLayout l = Layout(i);
   VehicleForward<T> f(CalcSignals(i, ref, y, layout));
+  f.ref = ref;
   ForwardAdaptive(i, ref, y, layout, &f, dstate);
   VehicleSignals<T>& s = f.s;
   if (l.nn) {
@@ -174,6 +198,15 @@ VehicleForward<T> FormationController::ForwardVehicle(int i, const ReferenceSamp
   if (l.robust) {
     s.rho_hat = f.adaptive.rho_hat;
     for (int k = 0; k < 3; ++k) s.tau_zeta_c[k] -= s.rho_hat * f.adaptive.tanh_r_eps[k];
+  }
+  if (cfg.compensation) {
+    if (cfg.leader >= 0) {
+      auto leader = std::make_shared<VehicleForward<T>>(ForwardVehicle(cfg.leader, ref, y, layout));
+      f.leader_tau_applied = Saturate(leader->s.tau_c, limits(cfg.leader));
+      f.leader = std::move(leader);
+    }
+    s.compensation = CalcCompensation(i, ref, y, layout, s, f.leader_tau_applied);
+    s.tau_zeta_c += s.compensation;
   }
   s.tau_c = CalcBodyTorque(s.T1, s.tau_zeta_c, cfg.L);
   return f;

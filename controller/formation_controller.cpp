@@ -73,6 +73,10 @@ FormationController::FormationController(FormationConfig config, const Fleet& fl
   for (const auto& v : config_.vehicles) {
     leader_L_.push_back(v.leader >= 0 ? config_.vehicles[static_cast<std::size_t>(v.leader)].L : 0.0);
   }
+  for (const VehicleConfig& v : fleet) {
+    nominal_.push_back(v.nominal ? *v.nominal : v.params);
+    limits_.push_back(v.limits);
+  }
 }
 
 void FormationController::InitState(int i, double* out) const {
@@ -115,6 +119,9 @@ std::string FormationController::StateName(int i, int k) const {
       int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
   template VehicleSignals<T> FormationController::CalcSignals<T>(                         \
       int, const ReferenceSample&, const VecX<T>&, const FleetLayout&) const;             \
+  template Vec3<T> FormationController::CalcCompensation<T>(                               \
+      int, const ReferenceSample&, const VecX<T>&, const FleetLayout&,                    \
+      const VehicleSignals<T>&, const Torque<T>&) const;                                  \
   template VehicleForward<T> FormationController::ForwardVehicle<T>(                      \
       int, const ReferenceSample&, const VecX<T>&, const FleetLayout&, T*) const;         \
   template Torque<T> FormationController::CalcVehicle<T>(                                 \

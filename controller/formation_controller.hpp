@@ -8,6 +8,7 @@
 /// Controller-state layout of one vehicle: [Ŵ ((N_h+1)×3, column-major) | V̂ (n_x×N_h,
 /// column-major) | ρ̂]; Ŵ and V̂ are absent when the NN is off, ρ̂ when the robust term is.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "controller/nn_term.hpp"
 #include "controller/reference.hpp"
 #include "controller/robust_term.hpp"
+#include "controller/second_order_terms.hpp"
 #include "controller/transformation.hpp"
 #include "model/fleet.hpp"
 #include "model/fleet_layout.hpp"
@@ -87,6 +89,8 @@ struct VehicleSignals {
   Torque<T> tau_c;                 ///< τ_c = Jᵀ τ_ζ,c [N, N·m, N·m]
   Vec3<T> nn_output{Vec3<T>::Zero()};  ///< Ŵᵀσ̄ [N]
   T rho_hat{0.0};                  ///< ρ̂ as used (clamped) [N]
+  /// F̂, the nominal-model compensation in τ_ζ,c (docs/theory.md §4.10) [N]; 0 when off.
+  Vec3<T> compensation{Vec3<T>::Zero()};
 };
 
 /// The NN input x̄ = [1; s(e); ė; ζ̇_d; a_ff; sθ; cθ; sψ; cψ; u; v; w; q; r] of theory §4
@@ -110,11 +114,33 @@ struct VehicleForward {
   explicit VehicleForward(const VehicleSignals<T>& signals) : s(signals) {}
 
   VehicleSignals<T> s;                               ///< signals, τ_ζ,c and τ_c
+  ReferenceSample ref;                               ///< the reference sample it ran at
   AdaptiveTerms<T> adaptive;                         ///< x̄, NN output, ρ̂, tanh(r/ϵ)
   std::optional<NnTermForward<T, 10>> nn10;          ///< the NN term when N_h = 10
   std::optional<NnTermForward<T, Eigen::Dynamic>> nnd;  ///< the NN term for other N_h
   RobustTermForward<T> robust;                       ///< the robust term (when on)
+  /// A follower's compensation: its leader's law at the same (ref, y) (null otherwise).
+  std::shared_ptr<const VehicleForward<T>> leader;
+  /// A follower's compensation: the leader's applied torque sat(τ_c,j) it reads.
+  Torque<T> leader_tau_applied{Torque<T>::Zero()};
 };
+
+/// F̂ of the nominal-model compensation (docs/theory.md §4.10): the F of theory §3 with the
+/// parameters p, τ_w = 0 and the given ζ̈_d, on the measured state x with the law's
+/// signals s (the sway and heave accelerations from p with no torque, which they do not
+/// depend on) [N].
+template <class T>
+Vec3<T> CalcNominalForce(const AuvParams<double>& p, const VehicleControlConfig& cfg,
+                         const VehicleSignals<T>& s, const PlantState<T>& x,
+                         const Vec3<T>& target_acceleration) {
+  DisturbanceVec<T> none;
+  for (int k = 0; k < 5; ++k) none[k] = T(0.0);
+  Torque<T> no_torque;
+  for (int k = 0; k < 3; ++k) no_torque[k] = T(0.0);
+  const PlantState<T> x_dot = CalcPlantDerivative(p, x, no_torque, none);
+  return CalcSecondOrderTerms<T>(p, cfg, s, x, x_dot[plant::kV], x_dot[plant::kW], none,
+                                 target_acceleration).F;
+}
 
 /// Adjoints of the outputs of FormationController::CalcSignals that the rest of the law
 /// reads, for AddSignalsVjp (all zero to start with).
@@ -145,7 +171,9 @@ struct ProjectionRecord {
 class FormationController {
  public:
   /// Throws std::invalid_argument for an inconsistent configuration (vehicle count,
-  /// leader indices, cycles, non-positive gains, N_h out of range).
+  /// leader indices, cycles, non-positive gains, N_h out of range). The fleet's nominal
+  /// parameters (VehicleConfig::nominal, else its params) and limits are the controller's
+  /// model (docs/theory.md §4.10).
   FormationController(FormationConfig config, const Fleet& fleet);
 
   // ---- controller concept of controller/closed_loop.hpp ----
@@ -223,6 +251,12 @@ class FormationController {
   void AddTargetVjp(int i, const VecX<double>& y, const FleetLayout& layout,
                     const Eigen::Vector3d& position_bar, const Eigen::Vector3d& velocity_bar,
                     double* ybar) const;
+  /// ȳ += (∂F̂/∂y)ᵀ F̂_bar for vehicle i's nominal-model compensation at the forward record
+  /// f (docs/theory.md §4.10): onto its own plant state through x_bar, onto its leader's
+  /// plant state and, through the leader's applied torque, the leader's whole law.
+  void AddCompensationVjp(int i, const VehicleForward<double>& f, const VecX<double>& y,
+                          const FleetLayout& layout, const Eigen::Vector3d& compensation_bar,
+                          double* x_bar, double* ybar) const;
   /// What ProjectEstimates is about to do to vehicle i's controller state `state`.
   ProjectionRecord RecordProjection(int i, const double* state) const;
   /// λ ← (∂P/∂state)ᵀ λ in place for vehicle i's after-step projection P, given its
@@ -249,6 +283,20 @@ class FormationController {
   int RhoOffset(int i) const { return Layout(i).rho_offset(); }
   /// Number of NN states (entries of Ŵ and V̂) of vehicle i; 0 without the NN.
   int NnSize(int i) const { return Layout(i).w_size() + Layout(i).v_size(); }
+  /// The controller's nominal model of vehicle i (its compensation's parameters).
+  const AuvParams<double>& nominal_params(int i) const {
+    return nominal_[static_cast<std::size_t>(i)];
+  }
+  /// The actuator limits of vehicle i the controller knows (a leader's applied torque).
+  const ActuatorLimits& limits(int i) const { return limits_[static_cast<std::size_t>(i)]; }
+
+  /// F̂ of vehicle i at (ref, y) with its signals s (docs/theory.md §4.10); a follower's
+  /// ζ̈_d from its leader's state and the applied torque *leader_tau (which the caller
+  /// computed from the leader's law). Computed whatever the switch says.
+  template <class T>
+  Vec3<T> CalcCompensation(int i, const ReferenceSample& ref, const VecX<T>& y,
+                           const FleetLayout& layout, const VehicleSignals<T>& s,
+                           const Torque<T>& leader_tau) const;
 
  private:
   template <class T>
@@ -257,6 +305,8 @@ class FormationController {
 
   FormationConfig config_;
   std::vector<double> leader_L_;  ///< L of each vehicle's leader (for its ζ)
+  std::vector<AuvParams<double>> nominal_;  ///< the nominal model of each vehicle
+  std::vector<ActuatorLimits> limits_;      ///< each vehicle's actuator limits
 };
 
 /// a ← a · min(1, max/‖a‖) over the n entries of a (theory §4 rescale after a step).

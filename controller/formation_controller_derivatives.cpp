@@ -6,8 +6,11 @@
 // branches are those the forward took, read from its record. Checked against forward
 // AutoDiff of each forward (tests/controller/law_derivatives_test.cpp) and, composed, by
 // the worst-case search's adjoint against ADOL-C's tape (tests/adversary/adjoint_test.cpp).
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
+#include "common/scalar.hpp"
 #include "controller/formation_controller.hpp"
 #include "controller/nn_term_derivatives.hpp"
 #include "controller/robust_term_derivatives.hpp"
@@ -58,6 +61,7 @@ void FormationController::AddVehicleVjp(int i, const VehicleForward<double>& f,
     if (f.nnd) nn(*f.nnd);
     AddNnInputVjp(xbar_bar, &bar, x_bar);
   }
+  if (cfg.compensation) AddCompensationVjp(i, f, y, layout, tz_bar, x_bar, ybar);
   bar.tau_zeta_pd = tz_bar;
   for (int k = 0; k < kPlantSize; ++k) ybar[po + k] += x_bar[k];
   AddSignalsVjp(i, y, layout, s, bar, ybar);
@@ -138,6 +142,63 @@ void FormationController::AddTargetVjp(int i, const VecX<double>& y, const Fleet
     T1j_bar(0, 1) -= sp_bar;
   }
   AddOutputVjp(xj, T1j, Lj, position_bar, velocity_bar, T1j_bar, ybar + pj);
+}
+
+void FormationController::AddCompensationVjp(int i, const VehicleForward<double>& f,
+                                             const VecX<double>& y, const FleetLayout& layout,
+                                             const Eigen::Vector3d& compensation_bar,
+                                             double* x_bar, double* ybar) const {
+  const VehicleControlConfig& cfg = vehicle(i);
+  const int po = layout.PlantOffset(i);
+  const bool follower = cfg.leader >= 0;
+  const int pj = follower ? layout.PlantOffset(cfg.leader) : -1;
+  // F̂ reads vehicle i's plant state, and a follower's also its leader's plant state and
+  // applied torque: 10 or 23 inputs, differentiated forward in chunks of kAutoDiffChunk
+  // directions (F̂ is a few hundred operations; its Jacobian is 3 × 23 at most).
+  const int inputs = follower ? 2 * kPlantSize + 3 : kPlantSize;
+  double grad[2 * kPlantSize + 3] = {};
+  VecX<AutoDiff> y_ad = y.cast<AutoDiff>();
+  for (int start = 0; start < inputs; start += kAutoDiffChunk) {
+    for (int k = 0; k < kPlantSize; ++k) {
+      y_ad[po + k].derivatives().setZero();
+      if (follower) y_ad[pj + k].derivatives().setZero();
+    }
+    Torque<AutoDiff> tau_ad;
+    for (int k = 0; k < 3; ++k) {
+      tau_ad[k] = AutoDiff(f.leader_tau_applied[k]);
+      tau_ad[k].derivatives().setZero();
+    }
+    for (int d = 0; d < kAutoDiffChunk && start + d < inputs; ++d) {
+      const int n = start + d;
+      if (n < kPlantSize) {
+        y_ad[po + n].derivatives()[d] = 1.0;
+      } else if (n < 2 * kPlantSize) {
+        y_ad[pj + n - kPlantSize].derivatives()[d] = 1.0;
+      } else {
+        tau_ad[n - 2 * kPlantSize].derivatives()[d] = 1.0;
+      }
+    }
+    const VehicleSignals<AutoDiff> s = CalcSignals<AutoDiff>(i, f.ref, y_ad, layout);
+    const Vec3<AutoDiff> F = CalcCompensation<AutoDiff>(i, f.ref, y_ad, layout, s, tau_ad);
+    for (int d = 0; d < kAutoDiffChunk && start + d < inputs; ++d) {
+      for (int k = 0; k < 3; ++k) grad[start + d] += compensation_bar[k] * F[k].derivatives()[d];
+    }
+  }
+  for (int k = 0; k < kPlantSize; ++k) x_bar[k] += grad[k];
+  if (!follower) return;
+  for (int k = 0; k < kPlantSize; ++k) ybar[pj + k] += grad[kPlantSize + k];
+  // τ_s,j = sat(τ_c,j): the branch the forward took (math::Clamp passes τ_c at the limits).
+  const int j = cfg.leader;
+  const Eigen::Vector3d lim = limits(j).AsVector();
+  Torque<double> tau_c_bar = Torque<double>::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const double tc = f.leader->s.tau_c[k];
+    if (tc <= lim[k] && tc >= -lim[k]) tau_c_bar[k] = grad[2 * kPlantSize + k];
+  }
+  // The leader's law at the same (ref, y), its estimates' rates unread here.
+  std::vector<double> no_rates(static_cast<std::size_t>(std::max(1, StateSize(j))), 0.0);
+  double leader_x_bar[kPlantSize] = {};
+  AddVehicleVjp(j, *f.leader, y, layout, tau_c_bar, no_rates.data(), leader_x_bar, ybar);
 }
 
 ProjectionRecord FormationController::RecordProjection(int i, const double* state) const {

@@ -22,8 +22,11 @@ namespace lyapunov {
 struct FitSample {
   double t{0.0};
   NnInput xbar{NnInput::Zero()};
-  Eigen::Vector3d f_model{Eigen::Vector3d::Zero()};  ///< F with the run's disturbances [N]
-  Eigen::Vector3d f_free{Eigen::Vector3d::Zero()};   ///< F with τ_w ≡ 0 [N]
+  /// F − F̂ with the run's disturbances: what the NN and robust term face (F̂, the
+  /// nominal-model compensation, is 0 without it; docs/theory.md §4.10) [N].
+  Eigen::Vector3d f_model{Eigen::Vector3d::Zero()};
+  /// F_free − F̂, the same with τ_w ≡ 0 [N].
+  Eigen::Vector3d f_free{Eigen::Vector3d::Zero()};
   Eigen::Vector3d e{Eigen::Vector3d::Zero()};        ///< [m]
   Eigen::Vector3d r{Eigen::Vector3d::Zero()};        ///< [m/s]
 };

@@ -124,7 +124,7 @@ Json AssumptionsJson(const AssumptionCheck& a) {
   }
   return {{"label", "sampled"},
           {"samples", a.samples},
-          {"method", "least squares of F with tau_w = 0 on sigma_bar(V_hat^T x_bar), V_hat frozen "
+          {"method", "least squares of F - F_hat with tau_w = 0 (F_hat: the nominal-model compensation, 0 without it) on sigma_bar(V_hat^T x_bar), V_hat frozen "
                      "at its final value, over the output samples (SVD): W_star the minimum-norm "
                      "fit, W_bounded the best fit with ||W||_F <= W_M"},
           {"fits", fits},
@@ -137,16 +137,16 @@ Json AssumptionsJson(const AssumptionCheck& a) {
                    {"needed_t", a.rho_needed_time},
                    {"needed_late_window", a.rho_needed_late},
                    {"rho_M", a.rho_max},
-                   {"definition", "max over samples of ||F - W^T sigma_bar||_inf with W = W_bounded "
+                   {"definition", "max over samples of ||F - F_hat - W^T sigma_bar||_inf with W = W_bounded "
                                   "(residual plus disturbance part, including the leader's "
-                                  "through zeta_dd_d); NN off: max ||F||_inf"}}},
+                                  "through zeta_dd_d); NN off: max ||F - F_hat||_inf"}}},
           {"budget_test", {{"verdict", a.budget.refutes ? "REFUTED" : "NOT REFUTED"},
                            {"t", a.budget.t},
                            {"free_force_norm", a.budget.free_force_norm},
                            {"nn_cover", a.budget.nn_cover},
                            {"rho_M", a.budget.rho_max},
                            {"excess", a.budget.excess},
-                           {"definition", "the sample with the largest ||F_free||_2 - W_M sqrt(N_h+1) - rho_M; "
+                           {"definition", "the sample with the largest ||F_free - F_hat||_2 - W_M sqrt(N_h+1) - rho_M; "
                                           "above 0 it refutes A_NN with A_rho's budget for every W with "
                                           "||W||_F <= W_M (rho_M - d_F <= rho_M)"}}},
           {"Omega_bar", {{"verdict", Held(a.omega_held)},

@@ -22,7 +22,7 @@ double Derivative(const AutoDiff& a) { return a.derivatives()[0]; }
 
 double IdentityTerms::AbsSum() const {
   return std::fabs(error_decay) + std::fabs(damping) + std::fabs(nn) + std::fabs(model) +
-         std::fabs(robust) + std::fabs(saturation);
+         std::fabs(robust) + std::fabs(saturation) + std::fabs(compensation);
 }
 
 PointEvaluator::PointEvaluator(const Fleet& fleet, const FormationConfig& config,
@@ -120,6 +120,7 @@ IdentityTerms PointEvaluator::CalcIdentity(int i, const InstantInputs& in,
   terms.model = -s.r.dot(pc.f_model);
   const Torque<double> excess = p.tau_s - p.tau_c;
   terms.saturation = s.r.dot(CalcOutputForce(s.T1, excess, cfg.L));
+  terms.compensation = s.r.dot(pc.compensation);
   return terms;
 }
 
@@ -143,6 +144,15 @@ PointCheck PointEvaluator::Evaluate(int i, const InstantInputs& in) const {
   pc.M = model.M;
   pc.f_model = model.F;
   pc.f_free = model_free.F;
+  if (cfg.compensation) {
+    // F̂ as the law computed it: a follower's reads its leader's applied torque, which the
+    // probe holds (the same sat(τ_c,j) the law recomputes).
+    const Torque<double> leader_tau =
+        cfg.leader >= 0 ? (*in.probe)[static_cast<std::size_t>(cfg.leader)].tau_s
+                        : Torque<double>::Zero().eval();
+    pc.compensation = controller().CalcCompensation<double>(i, in.ref, y, layout(), pc.signals,
+                                                            leader_tau);
+  }
   EvaluateAutoDiff(i, in, &pc);
   pc.f_residual = (pc.f_model - pc.f_sim).norm() /
                   std::max({pc.f_model.norm(), pc.f_sim.norm(), kForceFloor});

@@ -39,8 +39,9 @@ struct InstantInputs {
   VecX<AutoDiff> y_ad;         ///< y, derivative direction 0 seeded with y_dot
 };
 
-/// The six terms of the §5 identity
-/// dV_e/dt = −s(e)ᵀK_pΛs(e) − rᵀK_d s(r) + rᵀ(Ŵᵀσ̄̂ − F) − ρ̂ rᵀtanh(r/ϵ) + rᵀJ⁻ᵀ(τ_s − τ_c) [W].
+/// The terms of the §5 identity
+/// dV_e/dt = −s(e)ᵀK_pΛs(e) − rᵀK_d s(r) + rᵀ(Ŵᵀσ̄̂ − F) − ρ̂ rᵀtanh(r/ϵ) + rᵀJ⁻ᵀ(τ_s − τ_c)
+/// (+ rᵀF̂ with the nominal-model compensation, docs/theory.md §4.10) [W].
 struct IdentityTerms {
   double error_decay{0.0};  ///< −s(e)ᵀK_pΛs(e)
   double damping{0.0};      ///< −rᵀK_d s(r)
@@ -48,7 +49,10 @@ struct IdentityTerms {
   double model{0.0};        ///< −rᵀF
   double robust{0.0};       ///< −ρ̂ rᵀtanh(r/ϵ)
   double saturation{0.0};   ///< rᵀJ⁻ᵀ(τ_s − τ_c)
-  double Sum() const { return error_decay + damping + nn + model + robust + saturation; }
+  double compensation{0.0}; ///< rᵀF̂ (0 without the compensation)
+  double Sum() const {
+    return error_decay + damping + nn + model + robust + saturation + compensation;
+  }
   double AbsSum() const;
 };
 
@@ -60,6 +64,8 @@ struct PointCheck {
   double v_e{0.0};                 ///< V_e [J]
   Eigen::Vector3d f_model, f_sim;  ///< F two ways [N]
   Eigen::Vector3d f_free;          ///< F_model with τ_w ≡ 0 on every vehicle [N]
+  /// F̂, the law's nominal-model compensation (0 when off; docs/theory.md §4.10) [N].
+  Eigen::Vector3d compensation{Eigen::Vector3d::Zero()};
   /// ‖F_model − F_sim‖₂ / max(‖F_model‖₂, ‖F_sim‖₂, kForceFloor).
   double f_residual{0.0};
   double dvdt_ad{0.0};             ///< dV_e/dt by AutoDiff [W]

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "controller/formation_controller.hpp"
+#include "controller/second_order_terms.hpp"
 
 namespace auvform {
 namespace lyapunov {
@@ -28,30 +29,14 @@ Eigen::Vector3d CalcTargetAcceleration(const FormationController& controller, in
                                        const ReferenceSample& ref, const Eigen::VectorXd& y,
                                        const Eigen::VectorXd& y_dot, const FleetLayout& layout);
 
-/// The terms of the second-order model of one vehicle at one instant, over the scalar T.
-template <class T>
-struct SecondOrderTerms {
-  Mat3<T> M;       ///< M = T₁Λ_M T₁ᵀ [kg]
-  Mat3<T> M_dot;   ///< Ṁ = T₁([Ω]×Λ_M − Λ_M[Ω]×)T₁ᵀ [kg/s]
-  Vec3<T> h;       ///< h [N]
-  Vec3<T> F;       ///< F [N]
-};
+/// The terms of the second-order model (their one home: controller/second_order_terms.hpp).
+using ::auvform::SecondOrderTerms;
+/// h and F of theory §3 over the scalar T (controller/second_order_terms.hpp):
+/// CalcSecondOrderModel is its double instance.
+using ::auvform::CalcSecondOrderTerms;
 
 /// The terms in double precision.
 using SecondOrderModel = SecondOrderTerms<double>;
-
-/// h and F of theory §3 for one vehicle over the scalar T (double, Interval, ArbInterval):
-/// the one home of the formulas, CalcSecondOrderModel is its double instance.
-/// @param v_dot, w_dot  the vehicle's sway and heave accelerations (with the same τ_w)
-/// @param tau_w         the disturbance [τ_wu, τ_wv, τ_ww, τ_wq, τ_wr]
-/// @param target_acceleration ζ̈_d [m/s²]
-template <class T>
-SecondOrderTerms<T> CalcSecondOrderTerms(const AuvParams<double>& params,
-                                         const VehicleControlConfig& gains,
-                                         const VehicleSignals<T>& signals, const PlantState<T>& x,
-                                         const T& v_dot, const T& w_dot,
-                                         const DisturbanceVec<T>& tau_w,
-                                         const Vec3<T>& target_acceleration);
 
 /// F with τ_w ≡ 0 (F_free, the part the NN is meant to approximate, theory §5.1) of a
 /// vehicle whose target is the reference (no leader), from the stacked state `y` at the

@@ -159,8 +159,8 @@ void TrajectoryMonitor::ObserveVehicle(int i, double t, const PointCheck& pc,
   FitSample sample;
   sample.t = t;
   sample.xbar = pc.adaptive.xbar;
-  sample.f_model = pc.f_model;
-  sample.f_free = pc.f_free;
+  sample.f_model = pc.f_model - pc.compensation;
+  sample.f_free = pc.f_free - pc.compensation;
   sample.e = pc.signals.e;
   sample.r = pc.signals.r;
   samples_[static_cast<std::size_t>(i)].push_back(sample);

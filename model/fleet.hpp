@@ -3,6 +3,7 @@
 /// The description of a group of AUVs: per vehicle its name, parameters, actuator limits,
 /// initial state and disturbance (theory §1).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,12 @@ namespace auvform {
 struct VehicleConfig {
   /// Name used in messages and outputs (e.g. "auv1").
   std::string name;
-  /// Masses, damping and restoring coefficient (SI units).
+  /// Masses, damping and restoring coefficient (SI units) of the plant that is simulated.
   AuvParams<double> params;
+  /// The controller's nominal model of the vehicle (its nominal-model compensation,
+  /// docs/theory.md §4.10) when it differs from the plant; empty: the plant's `params`. A
+  /// campaign's parameter samples change the plant and keep the scenario's values here.
+  std::optional<AuvParams<double>> nominal;
   /// Saturation limits τ̄ of the commanded torques.
   ActuatorLimits limits;
   /// Plant state x(0) (m, rad, m/s, rad/s; layout plant::Index).

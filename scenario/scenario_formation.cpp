@@ -65,7 +65,7 @@ std::vector<std::string> ControlKeys() {
     if (g.PerAxis()) hidden_at = keys.size();
   }
   keys.insert(keys.begin() + static_cast<long>(hidden_at), "hidden");
-  for (const char* k : {"seed", "nn", "robust"}) keys.push_back(k);
+  for (const char* k : {"seed", "nn", "robust", "compensation"}) keys.push_back(k);
   return keys;
 }
 
@@ -93,6 +93,7 @@ VehicleControlConfig ReadControl(const Layered& s, int index, int vehicle_count,
   if (const auto n = s.Find("seed")) c.seed = n->Unsigned();
   if (const auto n = s.Find("nn")) c.nn_enabled = n->Bool();
   if (const auto n = s.Find("robust")) c.robust_enabled = n->Bool();
+  if (const auto n = s.Find("compensation")) c.compensation = n->Choice({"none", "nominal"}) == "nominal";
   if (const auto n = s.Find("hidden")) {
     c.hidden = static_cast<int>(n->Integer(c.nn_enabled ? 1 : 0, 64,
                                            c.nn_enabled ? "an integer in 1..64 (0 only with nn: false)"

@@ -197,6 +197,16 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
                                 "entry per vehicle (fleet has " + std::to_string(fleet.size()) +
                                 ", formation " + std::to_string(formation.vehicles.size()) + ")");
   }
+  for (std::size_t i = 0; i < fleet.size(); ++i) {
+    if (!formation.vehicles[i].compensation) continue;
+    // Refused rather than certified wrongly: every obligation that reads the law (O3's
+    // torque, O4's F_free and budget, O8's field) would have to carry F̂ over its box.
+    throw std::invalid_argument(
+        "vehicle " + fleet[i].name + " uses 'compensation: nominal', which the certificate does "
+        "not cover yet (O3's torque bound, O4.nn_budget's F_free and O8's field would have to "
+        "carry the compensation F_hat over their boxes); simulate, lyapunov, adversary and "
+        "campaign without verify run it (docs/theory.md section 4.10)");
+  }
   const std::vector<InitialCoreState> initial = CalcInitialCoreStates(fleet, formation);
   VerificationInputs in;
   in.theta_max = theta_max;

@@ -3,7 +3,7 @@
 // offsets, random short problems with the branches on (saturation, the ρ̂ clamp, knots tied
 // at ±d̄, rate limits), each stage's adjoint against differences with the balls and their
 // projection on and rotating offsets, and the stored stages in one stretch or recomputed
-// block by block.
+// block by block, and the nominal-model compensation's product through a chain of leaders.
 #include <catch2/catch.hpp>
 #include "tests/common/rc_support.hpp"
 
@@ -43,6 +43,24 @@ TEST_CASE("adjoint gradient equals the reverse tape and forward AutoDiff for eve
     CHECK(RelativeError(adjoint, reverse) <= 1e-12);
     CHECK(RelativeError(adjoint, forward) <= 1e-10);
   }
+}
+
+TEST_CASE("adjoint gradient covers the nominal-model compensation, through a chain of leaders") {
+  test::FormationScenario sc = test::DefaultScenario(3.0);
+  for (auto& v : sc.formation.vehicles) v.compensation = true;
+  sc.formation.vehicles[3].leader = 1;  // 0 → 1 → 3: F_hat of 3 reads 1's law, which reads 0's
+  const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kPeak, 0.5));
+  const Eigen::VectorXd p = StartPoint(problem, 5, 1);
+  Eigen::VectorXd forward, reverse, adjoint;
+  ForwardGradient(problem, p, &forward);
+  problem.ReverseGradient(p, &reverse, 0);
+  AdjointStats stats;
+  const double Ja = problem.AdjointGradient(p, &adjoint, 0, &stats);
+  INFO("vs reverse " << RelativeError(adjoint, reverse) << ", vs forward " << RelativeError(adjoint, forward));
+  CHECK(Ja == problem.Evaluate<double>(p));
+  CHECK(forward.lpNorm<Eigen::Infinity>() > 0.0);
+  CHECK(RelativeError(adjoint, reverse) <= 1e-12);
+  CHECK(RelativeError(adjoint, forward) <= 1e-10);
 }
 
 TEST_CASE("adjoint gradient with stages recomputed block by block equals the one-stretch sweep") {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "campaign/campaign.hpp"
+#include "controller/formation_controller.hpp"
 #include "common/interrupt.hpp"
 #include "scenario/scenario_error.hpp"
 #include "tests/common/cli_support.hpp"
@@ -92,6 +93,21 @@ TEST_CASE("a malformed campaign file is one line with its place and what was exp
   // A scale factor must not be able to go negative: no normal for params.
   CHECK_THAT(ErrorOf(test::ReplaceFirst(t, "{uniform: [0.95, 1.05]}", "{normal: [1, 0.05]}")),
              Catch::Matchers::Contains("campaign.vary[1].distribution") && Catch::Matchers::Contains("scale factors"));
+}
+
+TEST_CASE("a campaign that verifies a base scenario with the compensation is refused at its analyses", "[campaign]") {
+  test::TempDir dir;
+  std::string base = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
+  const std::string key = "control: {";
+  const std::size_t at = base.find(key);
+  REQUIRE(at != std::string::npos);
+  base.insert(at + key.size(), "compensation: nominal, ");
+  test::WriteText(dir / "comp.yaml", base);
+  std::string t = test::ReplaceFirst(CampaignText(2), "scenario: builtin", "scenario: " + (dir / "comp.yaml"));
+  CHECK(ErrorOf(t) == "accepted");  // simulate and lyapunov run it
+  const std::string refused = ErrorOf(test::ReplaceFirst(t, "[simulate, lyapunov]", "[simulate, verify]"));
+  CHECK_THAT(refused, Catch::Matchers::Contains("small.yaml:") && Catch::Matchers::Contains("campaign.analyses") &&
+                          Catch::Matchers::Contains("compensation: nominal"));
 }
 
 TEST_CASE("the shipped example campaign loads", "[campaign]") {
@@ -221,6 +237,13 @@ TEST_CASE("sample k draws from (seed, k) alone, inside its distributions", "[cam
   CHECK(s3.fleet[0].initial[0] == c.base.fleet[0].initial[0] + a[0]);
   CHECK(s3.fleet[0].params.m11 == c.base.fleet[0].params.m11 * a[4]);
   CHECK(s3.fleet[1].params.m11 == c.base.fleet[1].params.m11);
+  // The plant changes, the controller's nominal model (its compensation's) stays the scenario's.
+  REQUIRE(s3.fleet[0].nominal.has_value());
+  CHECK(s3.fleet[0].nominal->m11 == c.base.fleet[0].params.m11);
+  CHECK_FALSE(s3.fleet[1].nominal.has_value());
+  const FormationController ctl(s3.formation, s3.fleet);
+  CHECK(ctl.nominal_params(0).m11 == c.base.fleet[0].params.m11);
+  CHECK(ctl.nominal_params(1).m11 == s3.fleet[1].params.m11);
   // A different campaign seed draws other values.
   const CampaignConfig c2 = Load(test::ReplaceFirst(CampaignText(5), "seed: 11", "seed: 12"));
   std::vector<double> d;

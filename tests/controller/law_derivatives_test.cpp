@@ -242,6 +242,50 @@ TEST_CASE("each vehicle's law has its vector-Jacobian product in the whole stack
   CHECK(worst <= kTol);
 }
 
+TEST_CASE("the nominal-model compensation has its vector-Jacobian product, through the leader's law") {
+  // Every vehicle compensates; vehicle 2 follows vehicle 1, which follows the leader, so a
+  // follower's F_hat reads a leader whose own law carries a compensation.
+  test::FormationScenario sc = TurningScenario();
+  for (auto& v : sc.formation.vehicles) v.compensation = true;
+  sc.formation.vehicles[2].leader = 1;
+  const test::FormationSystem sys = test::MakeSystem(sc);
+  const FormationController& ctl = sys.controller();
+  const FleetLayout& layout = sys.layout();
+  int saturated = 0, free_channels = 0;
+  for (int mode = 0; mode < 8; ++mode) {
+    std::mt19937_64 rng(static_cast<std::uint64_t>(300 + mode));
+    const Eigen::VectorXd y = RandomState(sys, mode, &rng);
+    const double t = 0.9 * mode;
+    const ReferenceSample ref = EvalReference(ctl.config().reference, t);
+    for (int i = 0; i < sys.vehicle_count(); ++i) {
+      const int co = layout.ControllerOffset(i), nc = ctl.StateSize(i);
+      const VehicleForward<double> f = ctl.ForwardVehicle(i, ref, y, layout);
+      REQUIRE(f.s.compensation.norm() > 1.0);  // the term is there and not negligible
+      if (f.leader) {
+        const Eigen::Vector3d lim = ctl.limits(ctl.vehicle(i).leader).AsVector();
+        for (int k = 0; k < 3; ++k) (std::fabs(f.leader->s.tau_c[k]) > lim[k] ? saturated : free_channels)++;
+      }
+      const Eigen::VectorXd ybar = test::NormalVector(3 + nc, &rng);
+      Eigen::VectorXd vjp = Eigen::VectorXd::Zero(y.size());
+      double x_bar[kPlantSize] = {0};
+      ctl.AddVehicleVjp(i, f, y, layout, ybar.head<3>(), ybar.data() + 3, x_bar, vjp.data());
+      auto fwd = [&](const ADVec& ya) {
+        ADVec dy = ADVec::Zero(ya.size());
+        const Torque<AutoDiff> tau = ctl.CalcVehicle(i, t, ya, layout, &dy, nullptr);
+        ADVec out(3 + nc);
+        out.head<3>() = tau;
+        out.tail(nc) = dy.segment(co, nc);
+        return out;
+      };
+      INFO("mode " << mode << ", vehicle " << i);
+      CHECK(test::WorstVjpMismatch(y, ybar, vjp, fwd, &rng) <= kTol);
+    }
+  }
+  // Both branches of the leader's saturation were differentiated.
+  CHECK(saturated >= 3);
+  CHECK(free_channels >= 3);
+}
+
 TEST_CASE("the closed loop's and the after-step projection's vector-Jacobian products") {
   const test::FormationScenario sc = TurningScenario();
   const test::FormationSystem sys = test::MakeSystem(sc);

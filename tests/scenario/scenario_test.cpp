@@ -124,7 +124,19 @@ TEST_CASE("an unknown control key lists the keys in their order", "[scenario]") 
   const std::string text = Replace(kBase, "      kp: 40\n", "      kp: 40\n      kq: 1\n");
   CHECK(ErrorOf(text).find("expected one of: leader, offset, rotating_offset, L, kp, kd, lambda, hidden, gamma_w, "
                            "kappa_w, w_max, gamma_v, kappa_v, v_max, gamma_rho, kappa_rho, rho_max, epsilon, seed, "
-                           "nn, robust") != std::string::npos);
+                           "nn, robust, compensation") != std::string::npos);
+}
+
+TEST_CASE("the nominal-model compensation is a word of the control block, off by default", "[scenario]") {
+  const Scenario plain = LoadScenarioText(kBase, "t.yaml");
+  for (const auto& v : plain.formation.vehicles) CHECK_FALSE(v.compensation);
+  const std::string on = Replace(kBase, "      kp: 40\n", "      kp: 40\n      compensation: nominal\n");
+  CHECK(LoadScenarioText(on, "t.yaml").formation.vehicles[0].compensation);
+  const std::string none = Replace(kBase, "      kp: 40\n", "      kp: 40\n      compensation: none\n");
+  CHECK_FALSE(LoadScenarioText(none, "t.yaml").formation.vehicles[0].compensation);
+  const std::string bad = Replace(kBase, "      kp: 40\n", "      kp: 40\n      compensation: exact\n");
+  CheckError(bad, LineOf(bad, "compensation: exact"), "vehicles[0].control.compensation",
+             "expected one of: none, nominal");
 }
 
 TEST_CASE("unknown keys are rejected with the allowed ones", "[scenario]") {

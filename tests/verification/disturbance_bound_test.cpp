@@ -46,6 +46,20 @@ std::vector<double> SampledMax(const Scenario& sc, int samples, std::uint32_t se
   return worst;
 }
 
+TEST_CASE("verification refuses a scenario with the compensation, naming the vehicle and why", "[verification][inputs]") {
+  Scenario sc = LoadBuiltinScenario();
+  CHECK_NOTHROW(MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max));
+  sc.formation.vehicles[2].compensation = true;
+  try {
+    MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+    FAIL("accepted a scenario the certificate does not cover");
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    CHECK(what.find("vehicle " + sc.fleet[2].name + " uses 'compensation: nominal'") != std::string::npos);
+    CHECK(what.find("O3's torque bound") != std::string::npos);
+  }
+}
+
 TEST_CASE("default scenario: 15.80 N for the leader, 35.87 N for a follower, by hand", "[verification][inputs]") {
   const Scenario sc = LoadBuiltinScenario();
   // §3: b̄ = [15, 2/1 + 80·5/265, 2/1 + 80·5/265], ‖b̄‖ = 15.80 N.
