@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -17,8 +18,34 @@ namespace {
 
 const std::vector<std::string> kStates = {"x", "y", "z", "theta", "psi", "u", "v", "w", "q", "r"};
 const char* const kStateUnits[10] = {"m", "m", "m", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s"};
-const std::vector<std::string> kParams = {"m11", "m22", "m33", "m55", "m66", "d11", "d22", "d33", "d55", "d66"};
+/// The masses and linear dampings of kAuvParams (its first ten entries), by key.
+const std::vector<std::string> kParams = [] {
+  std::vector<std::string> keys;
+  for (int k = 0; k < 10; ++k) keys.push_back(kAuvParams[k].key);
+  return keys;
+}();
 const std::vector<std::string> kChannels = {"u", "v", "w", "q", "r"};
+
+/// A scale of a plant parameter must keep every sample inside a vehicle's declared
+/// model-uncertainty class: base plant × the support's ends within nominal·[1 + lo, 1 + hi].
+void CheckInsideClass(const Variation& v, const Scenario& base, const NodeReader& n) {
+  const Distribution& d = v.distribution;
+  const double a = d.kind == Distribution::Kind::kUniform ? d.a : *std::min_element(d.choices.begin(), d.choices.end());
+  const double b = d.kind == Distribution::Kind::kUniform ? d.b : *std::max_element(d.choices.begin(), d.choices.end());
+  const auto k = static_cast<std::size_t>(v.index);
+  for (int i : v.vehicles) {
+    const VehicleConfig& veh = base.fleet[static_cast<std::size_t>(i)];
+    if (!veh.uncertainty.Declared()) continue;
+    const double plant = veh.params.*kAuvParams[k].field;
+    const double nominal = (veh.nominal ? *veh.nominal : veh.params).*kAuvParams[k].field;
+    const double lo = nominal * (1.0 + veh.uncertainty.lo[k]), hi = nominal * (1.0 + veh.uncertainty.hi[k]);
+    if (plant * a >= lo && plant * b <= hi) continue;
+    n.Get("distribution", "").Fail(
+        "scale factors that keep " + veh.name + "'s " + kAuvParams[k].key + " inside its uncertainty class [" +
+        PlainDecimal(lo) + ", " + PlainDecimal(hi) + "] " + kAuvParams[k].unit + " (plant " +
+        PlainDecimal(plant) + "): factors in [" + PlainDecimal(lo / plant) + ", " + PlainDecimal(hi / plant) + "]");
+  }
+}
 /// The gains a campaign samples (controller/gains.hpp), by key.
 const std::vector<std::string> kSampledGains = [] {
   std::vector<std::string> keys;
@@ -133,6 +160,7 @@ Variation ReadVariation(const NodeReader& n, const Scenario& base) {
     for (int i = 0; i < count; ++i) v.vehicles.push_back(i);
   }
   if (const auto s = n.Find("shared")) v.shared = s->Bool();
+  if (v.kind == FieldKind::kParameterScale) CheckInsideClass(v, base, n);
   return v;
 }
 

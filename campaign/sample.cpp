@@ -22,11 +22,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double AuvParams<double>::*const kParamFields[10] = {
-    &AuvParams<double>::m11, &AuvParams<double>::m22, &AuvParams<double>::m33, &AuvParams<double>::m55,
-    &AuvParams<double>::m66, &AuvParams<double>::d11, &AuvParams<double>::d22, &AuvParams<double>::d33,
-    &AuvParams<double>::d55, &AuvParams<double>::d66};
-
 /// The channel's sinusoid with every amplitude scaled (kAmplitudeScale) or every phase
 /// shifted (kPhaseOffset); other signal classes have neither and are left as they are.
 void ChangeChannel(VehicleDisturbance* d, int channel, FieldKind kind, double value, double horizon) {
@@ -64,7 +59,7 @@ Scenario SampleScenario(const CampaignConfig& c, int k, std::vector<double>* val
         case FieldKind::kParameterScale:
           // The plant changes; the controller's nominal model stays the scenario's.
           if (!vc.nominal) vc.nominal = vc.params;
-          vc.params.*kParamFields[v.index] *= x;
+          vc.params.*kAuvParams[v.index].field *= x;
           break;
         case FieldKind::kAmplitudeScale:
         case FieldKind::kPhaseOffset:

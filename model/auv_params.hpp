@@ -40,6 +40,31 @@ struct AuvParams {
   }
 };
 
+/// One parameter of AuvParams<double>: its scenario key, unit, sign and field. The one list
+/// the scenario reader, the model-uncertainty class and its messages read.
+struct AuvParamSpec {
+  const char* key;                    ///< key in a scenario's `params:` (and `plant:`, `uncertainty:`)
+  const char* unit;                   ///< its unit as messages print it
+  bool positive;                      ///< > 0 (masses, inertias); else ≥ 0
+  double AuvParams<double>::*field;   ///< the field
+};
+
+/// The parameters of AuvParams in the scenario's order (theory §1).
+inline constexpr AuvParamSpec kAuvParams[] = {
+    {"m11", "kg", true, &AuvParams<double>::m11},          {"m22", "kg", true, &AuvParams<double>::m22},
+    {"m33", "kg", true, &AuvParams<double>::m33},          {"m55", "kg·m²", true, &AuvParams<double>::m55},
+    {"m66", "kg·m²", true, &AuvParams<double>::m66},       {"d11", "kg/s", false, &AuvParams<double>::d11},
+    {"d22", "kg/s", false, &AuvParams<double>::d22},       {"d33", "kg/s", false, &AuvParams<double>::d33},
+    {"d55", "kg·m²/s", false, &AuvParams<double>::d55},    {"d66", "kg·m²/s", false, &AuvParams<double>::d66},
+    {"d11q", "kg/m", false, &AuvParams<double>::d11q},     {"d22q", "kg/m", false, &AuvParams<double>::d22q},
+    {"d33q", "kg/m", false, &AuvParams<double>::d33q},     {"d55q", "kg·m²", false, &AuvParams<double>::d55q},
+    {"d66q", "kg·m²", false, &AuvParams<double>::d66q},
+    {"rho_g_nabla_gml", "N·m", false, &AuvParams<double>::rho_g_nabla_gml},
+};
+
+/// Number of entries of kAuvParams.
+inline constexpr int kAuvParamCount = static_cast<int>(sizeof(kAuvParams) / sizeof(kAuvParams[0]));
+
 /// Actuator limits τ̄ (theory §1): |τ_u| ≤ tau_u [N], |τ_q| ≤ tau_q, |τ_r| ≤ tau_r [N·m].
 struct ActuatorLimits {
   /// Surge force limit τ̄_u [N].

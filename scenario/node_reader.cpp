@@ -1,10 +1,12 @@
 #include "scenario/node_reader.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <set>
 #include <sstream>
 
@@ -63,6 +65,23 @@ std::string NumberRule::Expected() const {
            (hi_open ? ")" : "]");
   }
   return text + Unit(unit);
+}
+
+std::string PlainDecimal(double x) {
+  char b[64];
+  for (int p = 1; p <= 17; ++p) {
+    std::snprintf(b, sizeof b, "%.*g", p, x);
+    if (std::strtod(b, nullptr) != x) continue;
+    const double a = std::fabs(x);
+    if (std::strchr(b, 'e') != nullptr && a >= 1e-4 && a < 1e16) {
+      // The same p significant digits, positionally.
+      const int decimals = std::max(0, p - 1 - static_cast<int>(std::floor(std::log10(a))));
+      std::snprintf(b, sizeof b, "%.*f", decimals, x);
+    }
+    return b;
+  }
+  std::snprintf(b, sizeof b, "%.17g", x);
+  return b;
 }
 
 NumberRule AnyNumber(const std::string& unit) {

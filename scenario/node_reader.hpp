@@ -33,6 +33,10 @@ struct NumberRule {
   /// "a positive number (N)", "a number >= 0 (s)", "a number in (0, 1.5708) (rad)".
   std::string Expected() const;
 };
+/// The shortest decimal that parses back to exactly x, written without an exponent for
+/// magnitudes in [1e-4, 1e16) ("100", "204.25", "0.95"; "1e-07" below), for messages.
+std::string PlainDecimal(double x);
+
 NumberRule AnyNumber(const std::string& unit);
 NumberRule Positive(const std::string& unit);
 NumberRule NonNegative(const std::string& unit);

@@ -158,11 +158,16 @@ void ReadVehicle(const NodeReader& v, int index, int count,
   if (const auto o = v.Find("open_loop"); o && formation) {
     o->FailKey("open_loop needs controller: open_loop (this scenario is formation)");
   }
-  v.CheckKeys({"name", "params", "limits", "initial", "disturbance",
+  v.CheckKeys({"name", "params", "uncertainty", "plant", "limits", "initial", "disturbance",
                formation ? "control" : "open_loop"});
   VehicleConfig veh;
   veh.name = ReadVehicleName(v, index, sc->fleet);
-  veh.params = scenario_detail::ReadParams(Layered::Of(v, defaults, "params"));
+  // params: the controller's nominal model; plant: the simulated one, inside the class.
+  const AuvParams<double> nominal = scenario_detail::ReadParams(Layered::Of(v, defaults, "params"));
+  veh.uncertainty = scenario_detail::ReadUncertainty(Layered::Of(v, defaults, "uncertainty"));
+  const Layered plant = Layered::Of(v, defaults, "plant");
+  veh.params = scenario_detail::ReadPlant(plant, nominal, veh.uncertainty);
+  if (veh.uncertainty.Declared() || !plant.Empty()) veh.nominal = nominal;
   veh.limits = scenario_detail::ReadLimits(Layered::Of(v, defaults, "limits"));
   parse->slot_offsets.push_back(
       ReadInitial(v, formation, sc->integrator.theta_max, &veh.initial));
@@ -189,7 +194,8 @@ std::optional<NodeReader> ReadDefaults(const NodeReader& root, bool formation) {
   if (const auto o = defaults->Find("open_loop"); o && formation) {
     o->FailKey("open_loop needs controller: open_loop (this scenario is formation)");
   }
-  defaults->CheckKeys({"params", "limits", "disturbance", formation ? "control" : "open_loop"});
+  defaults->CheckKeys({"params", "uncertainty", "plant", "limits", "disturbance",
+                       formation ? "control" : "open_loop"});
   return defaults;
 }
 

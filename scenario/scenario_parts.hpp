@@ -40,6 +40,13 @@ double NumberOr(const NodeReader& s, const std::string& key, const NumberRule& r
                 double fallback);
 
 AuvParams<double> ReadParams(const Layered& section);
+/// The model-uncertainty class of `uncertainty:` (relative [lo, hi] per parameter, or one
+/// half-width δ for [−δ, δ]); empty: every width 0.
+UncertaintyClass ReadUncertainty(const Layered& section);
+/// The simulated plant of `plant:`: `nominal` with the listed parameters replaced, each
+/// required to lie in nominal·[1 + lo, 1 + hi] of the class (else a ScenarioError there).
+AuvParams<double> ReadPlant(const Layered& section, const AuvParams<double>& nominal,
+                            const UncertaintyClass& uncertainty);
 ActuatorLimits ReadLimits(const Layered& section);
 /// Channels u, v, w, q, r with their bound d̄; Gauss–Markov seeds default to
 /// DeriveSeed(seed, vehicle, channel). `horizon` = t_final [s].

@@ -1,6 +1,8 @@
 // Vehicle sections of a scenario: params, limits, disturbance, open_loop (theory §1).
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_parts.hpp"
@@ -37,29 +39,76 @@ double NumberOr(const NodeReader& s, const std::string& key, const NumberRule& r
   return v ? v->Number(rule) : fallback;
 }
 
+namespace {
+
+std::vector<std::string> ParamKeys() {
+  std::vector<std::string> keys;
+  for (const AuvParamSpec& e : kAuvParams) keys.push_back(e.key);
+  return keys;
+}
+
+NumberRule ParamRule(const AuvParamSpec& e) { return e.positive ? Positive(e.unit) : NonNegative(e.unit); }
+
+}  // namespace
+
 AuvParams<double> ReadParams(const Layered& s) {
   AuvParams<double> p;
   if (s.Empty()) return p;
-  struct Entry {
-    const char* key;
-    double* value;
-    NumberRule rule;
-  };
-  const Entry entries[] = {
-      {"m11", &p.m11, Positive("kg")},          {"m22", &p.m22, Positive("kg")},
-      {"m33", &p.m33, Positive("kg")},          {"m55", &p.m55, Positive("kg·m²")},
-      {"m66", &p.m66, Positive("kg·m²")},       {"d11", &p.d11, NonNegative("kg/s")},
-      {"d22", &p.d22, NonNegative("kg/s")},     {"d33", &p.d33, NonNegative("kg/s")},
-      {"d55", &p.d55, NonNegative("kg·m²/s")},  {"d66", &p.d66, NonNegative("kg·m²/s")},
-      {"d11q", &p.d11q, NonNegative("kg/m")},   {"d22q", &p.d22q, NonNegative("kg/m")},
-      {"d33q", &p.d33q, NonNegative("kg/m")},   {"d55q", &p.d55q, NonNegative("kg·m²")},
-      {"d66q", &p.d66q, NonNegative("kg·m²")},
-      {"rho_g_nabla_gml", &p.rho_g_nabla_gml, NonNegative("N·m")},
-  };
-  std::vector<std::string> keys;
-  for (const auto& e : entries) keys.push_back(e.key);
-  s.CheckKeys(keys);
-  for (const auto& e : entries) *e.value = NumberOr(s, e.key, e.rule, *e.value);
+  s.CheckKeys(ParamKeys());
+  for (const AuvParamSpec& e : kAuvParams) p.*e.field = NumberOr(s, e.key, ParamRule(e), p.*e.field);
+  return p;
+}
+
+UncertaintyClass ReadUncertainty(const Layered& s) {
+  UncertaintyClass c;
+  if (s.Empty()) return c;
+  s.CheckKeys(ParamKeys());
+  const std::string expected =
+      "a relative half-width in [0, 1) or [lo, hi] with -1 < lo <= 0 <= hi (-)";
+  for (int k = 0; k < kAuvParamCount; ++k) {
+    const auto n = s.Find(kAuvParams[k].key);
+    if (!n) continue;
+    double lo = 0.0, hi = 0.0;
+    if (n->IsSequence()) {
+      if (n->node().size() != 2) n->Fail(expected);
+      const std::vector<double> pair = n->Numbers(AnyNumber("-"), 2);
+      lo = pair[0];
+      hi = pair[1];
+    } else {
+      NumberRule half = NonNegative("-");
+      half.hi = 1.0;
+      half.hi_open = true;
+      if (!half.Accepts(n->Number(AnyNumber("-")))) n->Fail(expected);
+      hi = n->Number(half);
+      lo = -hi;
+    }
+    if (!(lo > -1.0 && lo <= 0.0 && hi >= 0.0 && std::isfinite(hi))) n->Fail(expected);
+    c.lo[static_cast<std::size_t>(k)] = lo;
+    c.hi[static_cast<std::size_t>(k)] = hi;
+  }
+  return c;
+}
+
+AuvParams<double> ReadPlant(const Layered& s, const AuvParams<double>& nominal,
+                            const UncertaintyClass& c) {
+  AuvParams<double> p = nominal;
+  if (s.Empty()) return p;
+  s.CheckKeys(ParamKeys());
+  for (int k = 0; k < kAuvParamCount; ++k) {
+    const AuvParamSpec& e = kAuvParams[k];
+    const auto n = s.Find(e.key);
+    if (!n) continue;
+    const double value = n->Number(ParamRule(e));
+    const double base = nominal.*e.field;
+    const double lo = c.lo[static_cast<std::size_t>(k)], hi = c.hi[static_cast<std::size_t>(k)];
+    // The class in the products' own rounding: p̂(1 + lo) ≤ p ≤ p̂(1 + hi).
+    if (!(value >= base * (1.0 + lo) && value <= base * (1.0 + hi))) {
+      n->Fail("a value in [" + PlainDecimal(base * (1.0 + lo)) + ", " + PlainDecimal(base * (1.0 + hi)) + "] " +
+              e.unit + ": params." + e.key + " = " + PlainDecimal(base) + " " + e.unit + " with uncertainty." +
+              e.key + " = [" + PlainDecimal(lo) + ", " + PlainDecimal(hi) + "]");
+    }
+    p.*e.field = value;
+  }
   return p;
 }
 

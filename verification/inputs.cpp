@@ -198,6 +198,12 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
                                 ", formation " + std::to_string(formation.vehicles.size()) + ")");
   }
   for (std::size_t i = 0; i < fleet.size(); ++i) {
+    if (fleet[i].uncertainty.Declared()) {
+      throw std::invalid_argument(
+          "vehicle " + fleet[i].name + " declares a model-uncertainty class ('uncertainty:'), which "
+          "the certificate does not cover yet: its bounds would have to hold over the whole parameter "
+          "box, not at the stated plant alone (docs/theory.md section 4.10)");
+    }
     if (!formation.vehicles[i].compensation) continue;
     // Refused rather than certified wrongly: every obligation that reads the law (O3's
     // torque, O4's F_free and budget, O8's field) would have to carry F̂ over its box.

@@ -110,6 +110,24 @@ TEST_CASE("a campaign that verifies a base scenario with the compensation is ref
                           Catch::Matchers::Contains("compensation: nominal"));
 }
 
+TEST_CASE("a campaign's parameter scales stay inside the base scenario's uncertainty class", "[campaign]") {
+  test::TempDir dir;
+  std::string base = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
+  const std::string key = "defaults:\n";
+  const std::size_t at = base.find(key);
+  REQUIRE(at != std::string::npos);
+  base.insert(at + key.size(), "  uncertainty: {m11: 0.05}\n");
+  test::WriteText(dir / "class.yaml", base);
+  const std::string t = test::ReplaceFirst(CampaignText(2), "scenario: builtin", "scenario: " + (dir / "class.yaml"));
+  CHECK(ErrorOf(t) == "accepted");  // uniform [0.95, 1.05] of the leader's m11: inside
+  const std::string wide = ErrorOf(test::ReplaceFirst(t, "{uniform: [0.95, 1.05]}", "{uniform: [0.9, 1.05]}"));
+  CHECK_THAT(wide, Catch::Matchers::Contains("campaign.vary[1].distribution") &&
+                       Catch::Matchers::Contains("inside its uncertainty class [204.25, 225.75] kg") &&
+                       Catch::Matchers::Contains("factors in [0.95, 1.05]"));
+  const std::string choice = ErrorOf(test::ReplaceFirst(t, "{uniform: [0.95, 1.05]}", "{choice: [1, 1.06]}"));
+  CHECK_THAT(choice, Catch::Matchers::Contains("inside its uncertainty class"));
+}
+
 TEST_CASE("the shipped example campaign loads", "[campaign]") {
   const CampaignConfig c = LoadCampaignFile(test::SourcePath("scenarios/campaign_default.yaml"));
   CHECK(c.name == "campaign_default");

@@ -2,6 +2,7 @@
 // value and what was expected; good input maps to the right structs.
 #include "scenario/scenario.hpp"
 
+#include "controller/formation_controller.hpp"
 #include "controller/gains.hpp"
 #include "tests/common/cli_support.hpp"
 
@@ -137,6 +138,41 @@ TEST_CASE("the nominal-model compensation is a word of the control block, off by
   const std::string bad = Replace(kBase, "      kp: 40\n", "      kp: 40\n      compensation: exact\n");
   CheckError(bad, LineOf(bad, "compensation: exact"), "vehicles[0].control.compensation",
              "expected one of: none, nominal");
+}
+
+TEST_CASE("params are the controller's nominal model, plant the simulated one inside the uncertainty class", "[scenario]") {
+  const std::string with_class = Replace(kBase, "    initial:\n      position: [0, 0, 0]\n",
+                                         "    uncertainty:\n      m11: 0.05\n      d11: [-0.2, 0.1]\n"
+                                         "    plant:\n      m11: 220\n      d11: 60\n"
+                                         "    initial:\n      position: [0, 0, 0]\n");
+  const Scenario sc = LoadScenarioText(with_class, "t.yaml");
+  const AuvParams<double> defaults;
+  CHECK(sc.fleet[0].params.m11 == 220.0);  // the plant is simulated
+  CHECK(sc.fleet[0].params.d11 == 60.0);
+  CHECK(sc.fleet[0].params.m22 == defaults.m22);  // unlisted: the nominal value
+  REQUIRE(sc.fleet[0].nominal.has_value());
+  CHECK(sc.fleet[0].nominal->m11 == defaults.m11);
+  CHECK(sc.fleet[0].uncertainty.lo[0] == -0.05);
+  CHECK(sc.fleet[0].uncertainty.hi[0] == 0.05);
+  CHECK(sc.fleet[0].uncertainty.lo[5] == -0.2);
+  CHECK(sc.fleet[0].uncertainty.hi[5] == 0.1);
+  CHECK(sc.fleet[0].uncertainty.Declared());
+  CHECK_FALSE(sc.fleet[1].uncertainty.Declared());
+  CHECK_FALSE(sc.fleet[1].nominal.has_value());
+  // The controller compensates with the nominal model, the plant runs the stated one.
+  CHECK(FormationController(sc.formation, sc.fleet).nominal_params(0).m11 == defaults.m11);
+  // A plant value outside its class, or a changed parameter the class does not widen.
+  const std::string outside = Replace(with_class, "      m11: 220\n", "      m11: 230\n");
+  CheckError(outside, LineOf(outside, "m11: 230"), "vehicles[0].plant.m11",
+             "expected a value in [204.25, 225.75] kg: params.m11 = 215 kg with uncertainty.m11 = [-0.05, 0.05]");
+  const std::string unwidened = Replace(with_class, "      d11: 60\n", "      d11: 60\n      d22: 101\n");
+  CheckError(unwidened, LineOf(unwidened, "d22: 101"), "vehicles[0].plant.d22", "expected a value in [100, 100] kg/s");
+  // Widths: a half-width in [0, 1) or [lo, hi] around 0.
+  for (const char* bad : {"m11: 1.5", "m11: -0.1", "m11: [0.1, 0.2]", "m11: [-1, 0.1]", "m11: [-0.1, 0.1, 0.2]"}) {
+    const std::string text = Replace(with_class, "      m11: 0.05\n", std::string("      ") + bad + "\n");
+    INFO(bad);
+    CheckError(text, LineOf(text, bad), "vehicles[0].uncertainty.m11", "a relative half-width in [0, 1)");
+  }
 }
 
 TEST_CASE("unknown keys are rejected with the allowed ones", "[scenario]") {

@@ -60,6 +60,21 @@ TEST_CASE("verification refuses a scenario with the compensation, naming the veh
   }
 }
 
+TEST_CASE("verification refuses a declared model-uncertainty class instead of certifying one point of it", "[verification][inputs]") {
+  Scenario sc = LoadBuiltinScenario();
+  sc.fleet[1].nominal = sc.fleet[1].params;
+  sc.fleet[1].params.m11 *= 1.02;  // a plant that differs, no class: the stated plant is certified
+  CHECK_NOTHROW(MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max));
+  sc.fleet[1].uncertainty.hi[0] = 0.05;
+  try {
+    MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+    FAIL("accepted a class the certificate does not cover");
+  } catch (const std::invalid_argument& e) {
+    CHECK(std::string(e.what()).find("vehicle " + sc.fleet[1].name + " declares a model-uncertainty class") !=
+          std::string::npos);
+  }
+}
+
 TEST_CASE("default scenario: 15.80 N for the leader, 35.87 N for a follower, by hand", "[verification][inputs]") {
   const Scenario sc = LoadBuiltinScenario();
   // §3: b̄ = [15, 2/1 + 80·5/265, 2/1 + 80·5/265], ‖b̄‖ = 15.80 N.
