@@ -9,6 +9,7 @@
 #include "reports/figure.hpp"
 #include "reports/figures_tune.hpp"
 #include "tuning/tune_pipeline.hpp"
+#include "verification/inputs.hpp"
 
 namespace auvform::cli {
 namespace {
@@ -32,6 +33,9 @@ struct TuneArgs {
 tuning::TuneRequest RequestOf(const TuneArgs& args) {
   tuning::TuneRequest rq;
   rq.scenario = LoadScenarioArgument(args.scenario, args.seed);
+  if (const std::string why = verification::UncoveredBy(rq.scenario.fleet, rq.scenario.formation); !why.empty()) {
+    throw UsageError("tune: " + why);  // before any stage: every candidate is certified
+  }
   rq.seed = args.seed;
   rq.out_dir = args.out;
   rq.objective = args.objective;

@@ -9,6 +9,7 @@
 #include "common/interrupt.hpp"
 #include "common/task_farm.hpp"
 #include "run/certificate_run.hpp"
+#include "verification/inputs.hpp"
 #include "verification/results.hpp"
 
 namespace auvform::cli {
@@ -71,6 +72,9 @@ int Verify(const VerifyArgs& args) {
   const Scenario sc = LoadScenarioArgument(args.scenario, std::nullopt);
   if (sc.controller != ControllerKind::kFormation) {
     throw UsageError("verify needs a formation scenario; " + sc.display_path + " uses controller open_loop");
+  }
+  if (const std::string why = verification::UncoveredBy(sc.fleet, sc.formation); !why.empty()) {
+    throw UsageError("verify: " + why);
   }
   if (!session.worker()) EnsureWritableDirectory(args.out);
   const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);

@@ -190,6 +190,25 @@ std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
   return states;
 }
 
+std::string UncoveredBy(const Fleet& fleet, const FormationConfig& formation) {
+  for (std::size_t i = 0; i < fleet.size() && i < formation.vehicles.size(); ++i) {
+    if (fleet[i].uncertainty.Declared()) {
+      return "vehicle " + fleet[i].name + " declares a model-uncertainty class ('uncertainty:'), which "
+             "the certificate does not cover yet: its bounds would have to hold over the whole parameter "
+             "box, not at the stated plant alone (docs/theory.md section 4.10)";
+    }
+    // Refused rather than certified wrongly: every obligation that reads the law (O3's
+    // torque, O4's F_free and budget, O8's field) would have to carry F̂ over its box.
+    if (formation.vehicles[i].compensation) {
+      return "vehicle " + fleet[i].name + " uses 'compensation: nominal', which the certificate does "
+             "not cover yet (O3's torque bound, O4.nn_budget's F_free and O8's field would have to "
+             "carry the compensation F_hat over their boxes); simulate, lyapunov, adversary and "
+             "campaign without verify run it (docs/theory.md section 4.10)";
+    }
+  }
+  return "";
+}
+
 VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationConfig& formation,
                                           double theta_max) {
   if (fleet.empty() || fleet.size() != formation.vehicles.size()) {
@@ -197,21 +216,8 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
                                 "entry per vehicle (fleet has " + std::to_string(fleet.size()) +
                                 ", formation " + std::to_string(formation.vehicles.size()) + ")");
   }
-  for (std::size_t i = 0; i < fleet.size(); ++i) {
-    if (fleet[i].uncertainty.Declared()) {
-      throw std::invalid_argument(
-          "vehicle " + fleet[i].name + " declares a model-uncertainty class ('uncertainty:'), which "
-          "the certificate does not cover yet: its bounds would have to hold over the whole parameter "
-          "box, not at the stated plant alone (docs/theory.md section 4.10)");
-    }
-    if (!formation.vehicles[i].compensation) continue;
-    // Refused rather than certified wrongly: every obligation that reads the law (O3's
-    // torque, O4's F_free and budget, O8's field) would have to carry F̂ over its box.
-    throw std::invalid_argument(
-        "vehicle " + fleet[i].name + " uses 'compensation: nominal', which the certificate does "
-        "not cover yet (O3's torque bound, O4.nn_budget's F_free and O8's field would have to "
-        "carry the compensation F_hat over their boxes); simulate, lyapunov, adversary and "
-        "campaign without verify run it (docs/theory.md section 4.10)");
+  if (const std::string why = UncoveredBy(fleet, formation); !why.empty()) {
+    throw std::invalid_argument(why);
   }
   const std::vector<InitialCoreState> initial = CalcInitialCoreStates(fleet, formation);
   VerificationInputs in;

@@ -99,8 +99,13 @@ struct InitialCoreState {
 std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
                                                     const FormationConfig& formation);
 
+/// Why the certificate cannot cover this scenario yet (a vehicle with the nominal-model
+/// compensation, or with a declared model-uncertainty class), or empty when it can.
+std::string UncoveredBy(const Fleet& fleet, const FormationConfig& formation);
+
 /// Groups the vehicles and fills every group's inputs. Throws std::invalid_argument if
-/// the fleet and the formation differ in size or the fleet is empty.
+/// the fleet and the formation differ in size or the fleet is empty, or with UncoveredBy's
+/// reason.
 VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationConfig& formation,
                                           double theta_max);
 
