@@ -24,7 +24,29 @@ TEST_CASE("every shipped scenario runs to its t_final", "[run][scenario]") {
     CHECK(r.recorder->data()[(r.recorder->row_count() - 1) * n] == Approx(sc.integrator.t_final));
     ++scenarios;
   }
-  CHECK(scenarios >= 5);  // paper_default, open_loop_step, semi_global, o3_proved, fleet_32
+  CHECK(scenarios >= 6);  // paper_default, open_loop_step, semi_global, o3_proved, fleet_32, compensated
+}
+
+TEST_CASE("compensated.yaml: the compensation on a mismatched plant beats the paper's law on the same plant", "[run][scenario]") {
+  const Scenario comp = LoadScenarioFile(test::SourcePath("scenarios/compensated.yaml"));
+  Scenario paper = comp;
+  for (std::size_t i = 0; i < comp.fleet.size(); ++i) {
+    REQUIRE(comp.formation.vehicles[i].compensation);
+    REQUIRE(comp.fleet[i].nominal.has_value());
+    CHECK(comp.fleet[i].params.m11 != comp.fleet[i].nominal->m11);  // the plant is not the model
+    paper.formation.vehicles[i].compensation = false;
+  }
+  const RunResult a = RunScenario(comp), b = RunScenario(paper);
+  REQUIRE_FALSE(a.failed);
+  REQUIRE_FALSE(b.failed);
+  for (std::size_t i = 0; i < comp.fleet.size(); ++i) {
+    const auto ea = a.recorder->stats(static_cast<int>(i)).late_error_max;
+    const auto eb = b.recorder->stats(static_cast<int>(i)).late_error_max;
+    REQUIRE(ea.has_value());
+    REQUIRE(eb.has_value());
+    INFO(comp.fleet[i].name << ": compensated " << *ea << " m, paper's law " << *eb << " m");
+    CHECK(*ea < 0.5 * *eb);
+  }
 }
 
 }  // namespace shipped_scenarios_test_file
