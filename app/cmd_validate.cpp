@@ -11,10 +11,17 @@ void RegisterValidate(CLI::App& app) {
   cmd->add_option("SCENARIO", *path, "Scenario file (YAML)")->required();
   cmd->callback([path] {
     const Scenario sc = LoadScenarioFile(*path);
+    std::size_t compensated = 0, classes = 0;
+    for (const auto& v : sc.formation.vehicles) compensated += v.compensation ? 1 : 0;
+    for (const auto& v : sc.fleet) classes += v.uncertainty.Declared() ? 1 : 0;
     std::cout << "OK: " << sc.display_path << ": " << sc.fleet.size()
               << (sc.fleet.size() == 1 ? " vehicle" : " vehicles") << ", controller "
-              << ControllerKindName(sc.controller) << ", t_final " << sc.integrator.t_final
-              << " s\n";
+              << ControllerKindName(sc.controller) << ", t_final " << sc.integrator.t_final << " s";
+    // What beyond the paper the file uses (docs/theory.md §4.10), and that verify refuses it.
+    if (compensated > 0) std::cout << ", compensation on " << compensated;
+    if (classes > 0) std::cout << ", uncertainty class on " << classes;
+    if (compensated + classes > 0) std::cout << " (verify refuses it for now)";
+    std::cout << "\n";
   });
 }
 

@@ -17,7 +17,7 @@ nlohmann::json ReadJson(const std::string& path) {
   return nlohmann::json::parse(test::ReadText(path));
 }
 
-TEST_CASE("validate accepts both shipped scenarios", "[cli]") {
+TEST_CASE("validate accepts the shipped scenarios and says what beyond the paper they use", "[cli]") {
   TempDir dir;
   const auto ol = RunAuvform("validate '" + kOpenLoop + "'", dir);
   CHECK(ol.exit_code == 0);
@@ -25,6 +25,11 @@ TEST_CASE("validate accepts both shipped scenarios", "[cli]") {
   const auto pd = RunAuvform("validate '" + kPaperDefault + "'", dir);
   CHECK(pd.exit_code == 0);
   CHECK(pd.out == "OK: " + kPaperDefault + ": 4 vehicles, controller formation, t_final 400 s\n");
+  const std::string comp = test::SourcePath("scenarios/compensated.yaml");
+  const auto c = RunAuvform("validate '" + comp + "'", dir);
+  CHECK(c.exit_code == 0);
+  CHECK(c.out == "OK: " + comp + ": 4 vehicles, controller formation, t_final 400 s, compensation on 4, "
+                 "uncertainty class on 4 (verify refuses it for now)\n");
 }
 
 TEST_CASE("a bad scenario: exit 2, one stderr line, no output written", "[cli]") {
