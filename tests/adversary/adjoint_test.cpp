@@ -24,24 +24,29 @@ using test_fixtures::MakeProblem;
 using test_fixtures::RelativeError;
 using test_fixtures::ShortConfig;
 
+// The adjoint gradient at p against the reverse tape (1e-12) and forward AutoDiff (1e-10), its
+// J the plain run's bit for bit; returns the adjoint's statistics.
+AdjointStats CheckAdjointAgrees(const AdversaryProblem& problem, const Eigen::VectorXd& p) {
+  Eigen::VectorXd forward, reverse, adjoint;
+  ForwardGradient(problem, p, &forward);
+  problem.ReverseGradient(p, &reverse, 0);
+  AdjointStats stats;
+  const double Ja = problem.AdjointGradient(p, &adjoint, 0, &stats);
+  INFO("vs reverse " << RelativeError(adjoint, reverse) << ", vs forward " << RelativeError(adjoint, forward));
+  CHECK(Ja == problem.Evaluate<double>(p));  // the same run, bit for bit
+  CHECK(forward.lpNorm<Eigen::Infinity>() > 0.0);
+  CHECK(RelativeError(adjoint, reverse) <= 1e-12);
+  CHECK(RelativeError(adjoint, forward) <= 1e-10);
+  return stats;
+}
+
 TEST_CASE("adjoint gradient equals the reverse tape and forward AutoDiff for every objective") {
   const test::FormationScenario sc = test::DefaultScenario(3.0);
   for (ObjectiveKind kind :
        {ObjectiveKind::kMean, ObjectiveKind::kTerminal, ObjectiveKind::kPeak, ObjectiveKind::kLate}) {
     const AdversaryProblem problem = MakeProblem(sc, ShortConfig(kind, 0.5));
-    const Eigen::VectorXd p = StartPoint(problem, 5, 1);
-    Eigen::VectorXd forward, reverse, adjoint;
-    ForwardGradient(problem, p, &forward);
-    problem.ReverseGradient(p, &reverse, 0);
-    AdjointStats stats;
-    const double Ja = problem.AdjointGradient(p, &adjoint, 0, &stats);
-    INFO("objective " << ObjectiveName(kind) << ": vs reverse " << RelativeError(adjoint, reverse)
-                      << ", vs forward " << RelativeError(adjoint, forward));
-    CHECK(Ja == problem.Evaluate<double>(p));  // the same run, bit for bit
-    CHECK(stats.blocks == 1);
-    CHECK(forward.lpNorm<Eigen::Infinity>() > 0.0);
-    CHECK(RelativeError(adjoint, reverse) <= 1e-12);
-    CHECK(RelativeError(adjoint, forward) <= 1e-10);
+    INFO("objective " << ObjectiveName(kind));
+    CHECK(CheckAdjointAgrees(problem, StartPoint(problem, 5, 1)).blocks == 1);
   }
 }
 
@@ -50,17 +55,7 @@ TEST_CASE("adjoint gradient covers the nominal-model compensation, through a cha
   for (auto& v : sc.formation.vehicles) v.compensation = true;
   sc.formation.vehicles[3].leader = 1;  // 0 → 1 → 3: F_hat of 3 reads 1's law, which reads 0's
   const AdversaryProblem problem = MakeProblem(sc, ShortConfig(ObjectiveKind::kPeak, 0.5));
-  const Eigen::VectorXd p = StartPoint(problem, 5, 1);
-  Eigen::VectorXd forward, reverse, adjoint;
-  ForwardGradient(problem, p, &forward);
-  problem.ReverseGradient(p, &reverse, 0);
-  AdjointStats stats;
-  const double Ja = problem.AdjointGradient(p, &adjoint, 0, &stats);
-  INFO("vs reverse " << RelativeError(adjoint, reverse) << ", vs forward " << RelativeError(adjoint, forward));
-  CHECK(Ja == problem.Evaluate<double>(p));
-  CHECK(forward.lpNorm<Eigen::Infinity>() > 0.0);
-  CHECK(RelativeError(adjoint, reverse) <= 1e-12);
-  CHECK(RelativeError(adjoint, forward) <= 1e-10);
+  CheckAdjointAgrees(problem, StartPoint(problem, 5, 1));
 }
 
 TEST_CASE("adjoint gradient with stages recomputed block by block equals the one-stretch sweep") {

@@ -43,6 +43,17 @@ std::string CampaignText(int samples, const std::string& extra_vary = "") {
 
 CampaignConfig Load(const std::string& text) { return LoadCampaignText(text, "small.yaml", "."); }
 
+/// CampaignText(2) over scenarios/paper_default.yaml with `insert` written after the first
+/// `anchor`, as DIR/base.yaml.
+std::string CampaignOf(const test::TempDir& dir, const std::string& anchor, const std::string& insert) {
+  std::string base = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
+  const std::size_t at = base.find(anchor);
+  REQUIRE(at != std::string::npos);
+  base.insert(at + anchor.size(), insert);
+  test::WriteText(dir / "base.yaml", base);
+  return test::ReplaceFirst(CampaignText(2), "scenario: builtin", "scenario: " + (dir / "base.yaml"));
+}
+
 std::string ErrorOf(const std::string& text) {
   try {
     Load(text);
@@ -97,13 +108,7 @@ TEST_CASE("a malformed campaign file is one line with its place and what was exp
 
 TEST_CASE("a campaign that verifies a base scenario with the compensation is refused at its analyses", "[campaign]") {
   test::TempDir dir;
-  std::string base = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
-  const std::string key = "control: {";
-  const std::size_t at = base.find(key);
-  REQUIRE(at != std::string::npos);
-  base.insert(at + key.size(), "compensation: nominal, ");
-  test::WriteText(dir / "comp.yaml", base);
-  std::string t = test::ReplaceFirst(CampaignText(2), "scenario: builtin", "scenario: " + (dir / "comp.yaml"));
+  const std::string t = CampaignOf(dir, "control: {", "compensation: nominal, ");
   CHECK(ErrorOf(t) == "accepted");  // simulate and lyapunov run it
   const std::string refused = ErrorOf(test::ReplaceFirst(t, "[simulate, lyapunov]", "[simulate, verify]"));
   CHECK_THAT(refused, Catch::Matchers::Contains("small.yaml:") && Catch::Matchers::Contains("campaign.analyses") &&
@@ -112,13 +117,7 @@ TEST_CASE("a campaign that verifies a base scenario with the compensation is ref
 
 TEST_CASE("a campaign's parameter scales stay inside the base scenario's uncertainty class", "[campaign]") {
   test::TempDir dir;
-  std::string base = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
-  const std::string key = "defaults:\n";
-  const std::size_t at = base.find(key);
-  REQUIRE(at != std::string::npos);
-  base.insert(at + key.size(), "  uncertainty: {m11: 0.05}\n");
-  test::WriteText(dir / "class.yaml", base);
-  const std::string t = test::ReplaceFirst(CampaignText(2), "scenario: builtin", "scenario: " + (dir / "class.yaml"));
+  const std::string t = CampaignOf(dir, "defaults:\n", "  uncertainty: {m11: 0.05}\n");
   CHECK(ErrorOf(t) == "accepted");  // uniform [0.95, 1.05] of the leader's m11: inside
   const std::string wide = ErrorOf(test::ReplaceFirst(t, "{uniform: [0.95, 1.05]}", "{uniform: [0.9, 1.05]}"));
   CHECK_THAT(wide, Catch::Matchers::Contains("campaign.vary[1].distribution") &&

@@ -200,6 +200,26 @@ test::FormationScenario TurningScenario() {
   return sc;
 }
 
+// The largest relative mismatch of vehicle i's law VJP (τ_c and its estimates' rates, at the
+// forward record f of y) against forward AutoDiff of CalcVehicle, for a random adjoint.
+double VehicleLawMismatch(const FormationController& ctl, const FleetLayout& layout, int i, double t,
+                          const VehicleForward<double>& f, const Eigen::VectorXd& y, std::mt19937_64* rng) {
+  const int co = layout.ControllerOffset(i), nc = ctl.StateSize(i);
+  const Eigen::VectorXd ybar = test::NormalVector(3 + nc, rng);  // τ̄_c, k̄ of i's estimates
+  Eigen::VectorXd vjp = Eigen::VectorXd::Zero(y.size());
+  double x_bar[kPlantSize] = {0};
+  ctl.AddVehicleVjp(i, f, y, layout, ybar.head<3>(), ybar.data() + 3, x_bar, vjp.data());
+  auto fwd = [&](const ADVec& ya) {
+    ADVec dy = ADVec::Zero(ya.size());
+    const Torque<AutoDiff> tau = ctl.CalcVehicle(i, t, ya, layout, &dy, nullptr);
+    ADVec out(3 + nc);
+    out.head<3>() = tau;
+    out.tail(nc) = dy.segment(co, nc);
+    return out;
+  };
+  return test::WorstVjpMismatch(y, ybar, vjp, fwd, rng);
+}
+
 TEST_CASE("each vehicle's law has its vector-Jacobian product in the whole stacked state") {
   const test::FormationScenario sc = TurningScenario();
   const test::FormationSystem sys = test::MakeSystem(sc);
@@ -212,22 +232,9 @@ TEST_CASE("each vehicle's law has its vector-Jacobian product in the whole stack
     const double t = 0.7 * mode;
     const ReferenceSample ref = EvalReference(ctl.config().reference, t);
     for (int i = 0; i < sys.vehicle_count(); ++i) {
-      const int co = layout.ControllerOffset(i), nc = ctl.StateSize(i);
-      const Eigen::VectorXd ybar = test::NormalVector(3 + nc, &rng);  // τ̄_c, k̄ of i's estimates
       const VehicleForward<double> f = ctl.ForwardVehicle(i, ref, y, layout);
-      Eigen::VectorXd vjp = Eigen::VectorXd::Zero(y.size());
-      double x_bar[kPlantSize] = {0};
-      ctl.AddVehicleVjp(i, f, y, layout, ybar.head<3>(), ybar.data() + 3, x_bar, vjp.data());
-      auto fwd = [&](const ADVec& ya) {
-        ADVec dy = ADVec::Zero(ya.size());
-        const Torque<AutoDiff> tau = ctl.CalcVehicle(i, t, ya, layout, &dy, nullptr);
-        ADVec out(3 + nc);
-        out.head<3>() = tau;
-        out.tail(nc) = dy.segment(co, nc);
-        return out;
-      };
       INFO("mode " << mode << ", vehicle " << i);
-      const double m = test::WorstVjpMismatch(y, ybar, vjp, fwd, &rng);
+      const double m = VehicleLawMismatch(ctl, layout, i, t, f, y, &rng);
       CHECK(m <= kTol);
       worst = std::max(worst, m);
       // The formation error alone (the worst-case objective's term).
@@ -258,27 +265,14 @@ TEST_CASE("the nominal-model compensation has its vector-Jacobian product, throu
     const double t = 0.9 * mode;
     const ReferenceSample ref = EvalReference(ctl.config().reference, t);
     for (int i = 0; i < sys.vehicle_count(); ++i) {
-      const int co = layout.ControllerOffset(i), nc = ctl.StateSize(i);
       const VehicleForward<double> f = ctl.ForwardVehicle(i, ref, y, layout);
       REQUIRE(f.s.compensation.norm() > 1.0);  // the term is there and not negligible
       if (f.leader) {
         const Eigen::Vector3d lim = ctl.limits(ctl.vehicle(i).leader).AsVector();
         for (int k = 0; k < 3; ++k) (std::fabs(f.leader->s.tau_c[k]) > lim[k] ? saturated : free_channels)++;
       }
-      const Eigen::VectorXd ybar = test::NormalVector(3 + nc, &rng);
-      Eigen::VectorXd vjp = Eigen::VectorXd::Zero(y.size());
-      double x_bar[kPlantSize] = {0};
-      ctl.AddVehicleVjp(i, f, y, layout, ybar.head<3>(), ybar.data() + 3, x_bar, vjp.data());
-      auto fwd = [&](const ADVec& ya) {
-        ADVec dy = ADVec::Zero(ya.size());
-        const Torque<AutoDiff> tau = ctl.CalcVehicle(i, t, ya, layout, &dy, nullptr);
-        ADVec out(3 + nc);
-        out.head<3>() = tau;
-        out.tail(nc) = dy.segment(co, nc);
-        return out;
-      };
       INFO("mode " << mode << ", vehicle " << i);
-      CHECK(test::WorstVjpMismatch(y, ybar, vjp, fwd, &rng) <= kTol);
+      CHECK(VehicleLawMismatch(ctl, layout, i, t, f, y, &rng) <= kTol);
     }
   }
   // Both branches of the leader's saturation were differentiated.
