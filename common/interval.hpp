@@ -2,9 +2,10 @@
 /// @file
 /// Outward-rounded interval scalar for rigorous enclosures (theory §9).
 ///
-/// Arithmetic (+ − × ÷, sqrt) comes from Boost.Interval with its default policy for
-/// double, `save_state<rounded_arith_opp<double>>`, which theory §9 found correct under
-/// g++ -O2 with -frounding-math. Boost's transcendental functions are NOT rigorous, so this
+/// Arithmetic (+ − × ÷, sqrt) comes from Boost.Interval with the results of its default
+/// policy for double, `save_state<rounded_arith_opp<double>>`, which theory §9 found correct
+/// under g++ -O2 with -frounding-math; common/interval_rounding.hpp computes them bit for bit
+/// without a rounding-mode switch per operation. Boost's transcendental functions are NOT rigorous, so this
 /// file evaluates them with libm in round-to-nearest and then widens each endpoint outward
 /// by kTranscUlps units in the last place (nextafter). glibc documents a maximal error of
 /// at most 2 ulp for exp, log, sin, cos, tanh, atanh, acosh on x86_64 (manual "Errors in
@@ -29,6 +30,7 @@
 #include <string>
 #include <type_traits>
 
+#include "common/interval_rounding.hpp"
 #include "common/tribool.hpp"
 
 namespace auvform {
@@ -38,7 +40,10 @@ inline constexpr int kTranscUlps = 4;
 
 class Interval {
  public:
-  using Base = boost::numeric::interval<double>;
+  /// Boost's interval with its default checking and NearestRounding (interval_rounding.hpp).
+  using Base = boost::numeric::interval<
+      double, boost::numeric::interval_lib::policies<interval_detail::NearestRounding,
+                                                     boost::numeric::interval_lib::checking_strict<double>>>;
 
   Interval() : iv_(0.0) {}
   /// A point interval holding exactly the given binary value. Use FromDecimal for a
