@@ -201,13 +201,25 @@ ArbInterval& ArbInterval::operator-=(const ArbInterval& o) {
   return *this;
 }
 
+// Each endpoint product is formed once, exactly (two doubles' product fits 106 bits), and
+// rounded down and up to double: the same two doubles as Mul(x, y, true) and Mul(x, y,
+// false), which round to 53 bits first (rounding to 53 bits and then to a double in the
+// same direction is rounding to that double once), at half the conversions and products.
 ArbInterval& ArbInterval::operator*=(const ArbInterval& o) {
   const double a[2] = {lo_, hi_}, b[2] = {o.lo_, o.hi_};
+  const Arf x[2] = {Arf(a[0]), Arf(a[1])}, y[2] = {Arf(b[0]), Arf(b[1])};
   double lo = kInfD, hi = -kInfD;
-  for (double x : a) {
-    for (double y : b) {
-      lo = std::min(lo, Mul(x, y, true));
-      hi = std::max(hi, Mul(x, y, false));
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      if (a[i] == 0.0 || b[j] == 0.0) {  // 0 · ∞ is 0, as in Mul
+        lo = std::min(lo, 0.0);
+        hi = std::max(hi, 0.0);
+        continue;
+      }
+      Arf r;
+      arf_mul(r.v, x[i].v, y[j].v, ARF_PREC_EXACT, ARF_RND_DOWN);
+      lo = std::min(lo, ToDouble(r.v, true));
+      hi = std::max(hi, ToDouble(r.v, false));
     }
   }
   lo_ = lo;

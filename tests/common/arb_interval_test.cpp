@@ -60,6 +60,24 @@ TEST_CASE("Arb and Boost.Interval arithmetic agree to the bit", "[common][arb]")
   }, 500);
 }
 
+TEST_CASE("Arb and Boost.Interval products agree to the bit near underflow and overflow", "[common][arb]") {
+  // Endpoints whose products are subnormal, round to zero or overflow: there the product
+  // rounded to 53 bits and the double rounded once could part if Arb's were not the same.
+  const double ends[] = {0.0, 1.0, 0.75, 3.0, 0x1p-537, 1.5 * 0x1p-540, 0x1p-1000, 0x1.8p-1070,
+                         0x1p511, 0x1.fffffffffffffp1023, 0x1p600};
+  for (double a : ends) {
+    for (double b : ends) {
+      for (double c : ends) {
+        const Interval x(-a, b), y(c / 2, c);
+        const ArbInterval ax(-a, b), ay(c / 2, c);
+        INFO("[" << -a << ", " << b << "] * [" << c / 2 << ", " << c << "]");
+        CHECK(SameEnds(x * y, ax * ay));
+        CHECK(SameEnds(y * y, ay * ay));
+      }
+    }
+  }
+}
+
 TEST_CASE("Arb elementary functions lie inside Boost's and hold the true value", "[common][arb]") {
   struct Fn {
     const char* name;
