@@ -8,7 +8,9 @@ set(python_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "AUVFORM_BINARY=$<TARGE
     "PYTHONDONTWRITEBYTECODE=1")
 add_test(NAME python_tests
          COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider -s ${CMAKE_CURRENT_SOURCE_DIR})
-set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300)
+# COST: ctest -j starts it first on a clean clone (no timings of an earlier run there), not
+# last, where its ~35 s ran alone on one of the two cores at the end of the suite.
+set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 300 COST 35)
 foreach(example gain_sweep ablation monte_carlo)
   add_test(NAME example_${example}
            COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_example.py
