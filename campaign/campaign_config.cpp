@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "controller/gains.hpp"
+#include "verification/inputs.hpp"
 #include "scenario/node_reader.hpp"
 #include "common/sha256.hpp"
 
@@ -269,11 +270,8 @@ CampaignConfig LoadCampaignText(const std::string& text, const std::string& disp
       n.Get("analyses", "").Fail("simulate only: the base scenario is open_loop");
     }
     if (c.Has(Analysis::kVerify)) {
-      for (std::size_t i = 0; i < c.base.formation.vehicles.size(); ++i) {
-        if (!c.base.formation.vehicles[i].compensation) continue;
-        n.Get("analyses", "").Fail("no verify: vehicle " + c.base.fleet[i].name +
-                                   " of the base scenario uses 'compensation: nominal', which the "
-                                   "certificate does not cover yet");
+      if (const std::string why = verification::UncoveredBy(c.base.fleet, c.base.formation); !why.empty()) {
+        n.Get("analyses", "").Fail("no verify: in the base scenario, " + why);
       }
     }
     if (const auto b = n.Find("verify_budget")) c.verify_budget = b->Number(Positive("s"));

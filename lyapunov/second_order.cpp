@@ -49,12 +49,10 @@ Vec3<T> CalcFreeForceOnReference(const FormationController& controller, int i,
   }
   const PlantState<T> x = y.template segment<kPlantSize>(layout.PlantOffset(i));
   const VehicleSignals<T> s = controller.CalcSignals<T>(i, ref, y, layout);
-  // v̇ and ẇ do not depend on the torque (theory §1.3): any τ gives the same two rows.
-  const DisturbanceVec<T> none = DisturbanceVec<T>::Constant(T(0.0));
-  const Torque<T> no_torque = Torque<T>::Constant(T(0.0));
-  const PlantState<T> x_dot = CalcPlantDerivative(params, x, no_torque, none);
   const Vec3<T> acc(T(ref.acceleration[0]), T(ref.acceleration[1]), T(ref.acceleration[2]));
-  return CalcSecondOrderTerms<T>(params, cfg, s, x, x_dot[plant::kV], x_dot[plant::kW], none, acc).F;
+  // The compensation's formula with the plant's parameters: F with τ_w = 0, v̇ and ẇ at no
+  // torque (they do not depend on it, theory §1.3).
+  return CalcNominalForce(params, cfg, s, x, acc);
 }
 
 template <class T>
@@ -72,12 +70,11 @@ Vec3<T> CalcFollowerFreeForceWithoutLeaderTorque(const FormationController& cont
   const Torque<T> no_torque = Torque<T>::Constant(T(0.0));
   const PlantState<T> x = y.template segment<kPlantSize>(layout.PlantOffset(i));
   const PlantState<T> xj = y.template segment<kPlantSize>(layout.PlantOffset(j));
-  // The follower's v̇, ẇ do not depend on its torque; the leader's ν̇ is taken at τ_j = 0.
-  const PlantState<T> x_dot = CalcPlantDerivative(params, x, no_torque, none);
+  // The leader's ν̇ is taken at τ_j = 0; the follower's v̇, ẇ do not depend on its torque.
   const PlantState<T> xj_dot = CalcPlantDerivative(leader_params, xj, no_torque, none);
   const Vec3<T> acc = CalcFollowerTargetAcceleration(cfg, xj, xj_dot, controller.vehicle(j).L);
   const VehicleSignals<T> s = controller.CalcSignals<T>(i, ref, y, layout);
-  return CalcSecondOrderTerms<T>(params, cfg, s, x, x_dot[plant::kV], x_dot[plant::kW], none, acc).F;
+  return CalcNominalForce(params, cfg, s, x, acc);
 }
 
 #define AUVFORM_INSTANTIATE_FREE_FORCE(T)                                                        \

@@ -183,14 +183,10 @@ std::array<T, 3> FreeForceOnOmega(const OmegaModel& model, const std::vector<T>&
   const T zero(0.0);
   const InternalDrive<T> drive{s.zeta_dot[0], s.zeta_dot[1], s.zeta_dot[2], zero, zero, zero};
   const PlantState<T> state = PlantStateOfInternal(internal_state, drive, T(model.gains.L));
-  const DisturbanceVec<T> none = DisturbanceVec<T>::Constant(zero);
-  const Torque<T> no_torque = Torque<T>::Constant(zero);  // v_dot, w_dot do not depend on it
-  const PlantState<T> state_dot = CalcPlantDerivative(model.params, state, no_torque, none);
   const T centripetal = speed * rate;
   const Vec3<T> acc(-centripetal * s_chi, centripetal * c_chi, zero);
-  const Vec3<T> F = lyapunov::CalcSecondOrderTerms<T>(model.params, model.gains, s, state, state_dot[plant::kV],
-                                                       state_dot[plant::kW], none, acc)
-                        .F;
+  // F with tau_w = 0 and v_dot, w_dot at no torque (they do not depend on it): the one formula.
+  const Vec3<T> F = CalcNominalForce(model.params, model.gains, s, state, acc);
   return {F[0], F[1], F[2]};
 }
 
