@@ -33,7 +33,7 @@ struct TuneArgs {
 tuning::TuneRequest RequestOf(const TuneArgs& args) {
   tuning::TuneRequest rq;
   rq.scenario = LoadScenarioArgument(args.scenario, args.seed);
-  if (const std::string why = verification::UncoveredBy(rq.scenario.fleet, rq.scenario.formation); !why.empty()) {
+  if (const std::string why = tuning::TuneUncoveredBy(rq.scenario); !why.empty()) {
     throw UsageError("tune: " + why);  // before any stage: every candidate is certified
   }
   rq.seed = args.seed;

@@ -17,10 +17,9 @@ void RegisterValidate(CLI::App& app) {
     std::cout << "OK: " << sc.display_path << ": " << sc.fleet.size()
               << (sc.fleet.size() == 1 ? " vehicle" : " vehicles") << ", controller "
               << ControllerKindName(sc.controller) << ", t_final " << sc.integrator.t_final << " s";
-    // What beyond the paper the file uses (docs/theory.md §4.10), and that verify refuses it.
+    // What beyond the paper the file uses (docs/theory.md §4.10), and that verify refuses a class.
     if (compensated > 0) std::cout << ", compensation on " << compensated;
-    if (classes > 0) std::cout << ", uncertainty class on " << classes;
-    if (compensated + classes > 0) std::cout << " (verify refuses it for now)";
+    if (classes > 0) std::cout << ", uncertainty class on " << classes << " (verify refuses it for now)";
     std::cout << "\n";
   });
 }

@@ -472,12 +472,24 @@ std::string InfeasibilityArgument(const OuterSearch& search) {
 
 }  // namespace
 
+std::string TuneUncoveredBy(const Scenario& sc) {
+  if (std::string why = verification::UncoveredBy(sc.fleet, sc.formation); !why.empty()) return why;
+  for (std::size_t i = 0; i < sc.formation.vehicles.size() && i < sc.fleet.size(); ++i) {
+    if (sc.formation.vehicles[i].compensation) {
+      return "vehicle " + sc.fleet[i].name + " uses 'compensation: nominal'; tune searches the gains of the "
+             "paper's law only (verify certifies the compensated law, docs/theory.md section 4.10)";
+    }
+  }
+  return "";
+}
+
 TuneReport RunTunePipeline(const TuneRequest& rq) {
   const auto t_start = Clock::now();
   const Scenario& sc = rq.scenario;
   if (sc.controller != ControllerKind::kFormation) {
     throw TuneInputError("tune needs a formation scenario; " + sc.display_path + " uses controller open_loop");
   }
+  if (const std::string why = TuneUncoveredBy(sc); !why.empty()) throw TuneInputError("tune: " + why);
   EnsureWritableDirectory(rq.out_dir);
   // By default the solve gets no floor from the fitted W* (ReportHead says why) and the
   // check is reported on the tuned run instead.

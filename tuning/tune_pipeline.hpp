@@ -51,5 +51,10 @@ struct TuneInputError : std::invalid_argument {
 /// for a request it cannot run; other errors (a failed write, Ctrl-C) propagate.
 TuneReport RunTunePipeline(const TuneRequest& request);
 
+/// Why tune cannot search this scenario (a declared model-uncertainty class, which the
+/// certificate does not cover, or the nominal-model compensation, whose obligations its
+/// search does not read), or empty. RunTunePipeline throws TuneInputError with it.
+std::string TuneUncoveredBy(const Scenario& scenario);
+
 }  // namespace tuning
 }  // namespace auvform

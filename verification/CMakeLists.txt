@@ -16,6 +16,7 @@ add_library(auvform_verification
   obligations_o4.cpp
   obligations_o7.cpp
   obligations_nn_budget.cpp
+  obligations_o3_comp.cpp
   nn_budget_omega.cpp
   obligations_o8.cpp
   hypotheses.cpp

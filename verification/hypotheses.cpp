@@ -56,7 +56,11 @@ Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligati
                "no actuator saturation along the run (tau_s = tau_c), docs/theory.md §5.1",
                HypothesisStatus::kInconclusive, ""};
   std::string not_proved;
-  for (const char* variant : {"O3.tau_", "O3.joint_"}) {
+  // With the compensation the group has O3.comp_k, which adds J^T F_hat to O3's bound: only
+  // they decide H_sat then.
+  const bool compensated = earlier.count("O3.comp_u" + suffix) > 0;
+  for (const char* variant : {"O3.tau_", "O3.joint_", "O3.comp_"}) {
+    if ((std::string(variant) == "O3.comp_") != compensated) continue;
     std::string ids;
     bool all = true;
     for (const char* ch : {"u", "q", "r"}) {
@@ -76,6 +80,13 @@ Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligati
       h.evidence = "by " + ids;
       return h;
     }
+  }
+  if (compensated) {
+    h.evidence = "O3.comp does not prove it (" + not_proved +
+                 "): the paper's terms' bound plus sup over Omega of |J^T F_hat| is not certified below the "
+                 "limit, so whether the loop saturates is not decided; the bounds hold only while the run stays "
+                 "unsaturated";
+    return h;
   }
   h.evidence = "O3 does not prove it (" + not_proved +
                "): the certified sup of |tau_c| over the envelope exceeds the limit, so whether the loop "
@@ -143,6 +154,19 @@ Hypothesis NnHypothesis(const std::string& suffix, const EarlierObligations& ear
                             " N"
                       : "Omega not available (" + (omega.is_object() ? omega.value("reason", std::string("?"))
                                                                       : std::string("not stated")) + ")";
+  const bool compensated = it->second.inputs.value("compensation", false);
+  if (compensated) {  // decided by identity (F_free - F_hat = 0), no Omega needed
+    h.status = it->second.verdict == Verdict::kProved    ? HypothesisStatus::kProved
+               : it->second.verdict == Verdict::kRefuted ? HypothesisStatus::kRefuted
+                                                         : HypothesisStatus::kInconclusive;
+    const bool exact = claims.is_object() && claims.value("residual", json()).is_string();
+    const double budget = claims.is_object() ? NumberFrom(claims.at("budget").at(0)) : 0.0;
+    h.evidence = id + " is " + VerdictName(it->second.verdict) + ": " +
+                 (exact ? "F_free - F_hat = 0 identically (the compensation with the plant as nominal model), "
+                          "W = 0 declared, against rho_M - d_F = " + Fmt(budget) + " N"
+                        : std::string("the nominal model differs from the plant's, F_free - F_hat is not bounded"));
+    return h;
+  }
   if (it->second.verdict == Verdict::kProved) {
     h.status = HypothesisStatus::kProved;
     h.evidence = id + " is PROVED: " + on_omega + " < rho_M - d_F";

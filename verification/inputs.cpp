@@ -16,18 +16,39 @@ namespace auvform {
 namespace verification {
 namespace {
 
-/// Same verification inputs: gains (not the formation graph or seed), masses, limits, d̄.
+/// Every parameter of a and b equal (masses, damping, restoring: O8's field and F_free read
+/// them all).
+bool SameParams(const AuvParams<double>& a, const AuvParams<double>& b) {
+  for (const AuvParamSpec& p : kAuvParams) {
+    if (a.*(p.field) != b.*(p.field)) return false;
+  }
+  return true;
+}
+
+/// The controller's nominal model of a vehicle: its stated one, else the plant's.
+const AuvParams<double>& NominalOf(const VehicleConfig& v) { return v.nominal ? *v.nominal : v.params; }
+
+/// Same verification inputs: gains (not the formation graph or seed), the plant's and the
+/// nominal parameters, the compensation, limits, d̄.
 bool SameInputs(const VehicleConfig& a, const VehicleControlConfig& ga, const VehicleConfig& b,
                 const VehicleControlConfig& gb) {
-  const auto& p = a.params;
-  const auto& q = b.params;
-  const bool params = p.m11 == q.m11 && p.m22 == q.m22 && p.m33 == q.m33 && p.m55 == q.m55 &&
-                      p.m66 == q.m66;
+  const bool params = SameParams(a.params, b.params) && SameParams(NominalOf(a), NominalOf(b));
   const bool limits = a.limits.tau_u == b.limits.tau_u && a.limits.tau_q == b.limits.tau_q &&
                       a.limits.tau_r == b.limits.tau_r;
   const bool gains = SameGainValues(ga, gb) && ga.hidden == gb.hidden &&
-                     ga.nn_enabled == gb.nn_enabled && ga.robust_enabled == gb.robust_enabled;
+                     ga.nn_enabled == gb.nn_enabled && ga.robust_enabled == gb.robust_enabled &&
+                     ga.compensation == gb.compensation;
   return params && limits && gains && a.disturbance.bound == b.disturbance.bound;
+}
+
+/// Vehicle i and every leader up its chain have nominal parameters equal to the plant's.
+bool ChainModelExact(const Fleet& fleet, const FormationConfig& formation, int i) {
+  for (int v = i, steps = 0; v >= 0 && steps <= static_cast<int>(fleet.size());
+       v = formation.vehicles[static_cast<std::size_t>(v)].leader, ++steps) {
+    const VehicleConfig& c = fleet[static_cast<std::size_t>(v)];
+    if (!SameParams(NominalOf(c), c.params)) return false;
+  }
+  return true;
 }
 
 /// Upper end of the interval enclosure of V_e = ½rᵀMr + Σ k_pk ln cosh e_k (theory §5),
@@ -197,14 +218,6 @@ std::string UncoveredBy(const Fleet& fleet, const FormationConfig& formation) {
              "the certificate does not cover yet: its bounds would have to hold over the whole parameter "
              "box, not at the stated plant alone (docs/theory.md section 4.10)";
     }
-    // Refused rather than certified wrongly: every obligation that reads the law (O3's
-    // torque, O4's F_free and budget, O8's field) would have to carry F̂ over its box.
-    if (formation.vehicles[i].compensation) {
-      return "vehicle " + fleet[i].name + " uses 'compensation: nominal', which the certificate does "
-             "not cover yet (O3's torque bound, O4.nn_budget's F_free and O8's field would have to "
-             "carry the compensation F_hat over their boxes); simulate, lyapunov, adversary and "
-             "campaign without verify run it (docs/theory.md section 4.10)";
-    }
   }
   return "";
 }
@@ -238,8 +251,11 @@ VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationCon
       group->limits = fleet[i].limits;
       group->disturbance_bound = fleet[i].disturbance.bound;
       group->reference = formation.reference;
+      group->compensation = formation.vehicles[i].compensation;
+      group->nominal = NominalOf(fleet[i]);
     }
     group->vehicles.push_back(static_cast<int>(i));
+    group->model_exact = group->model_exact && ChainModelExact(fleet, formation, static_cast<int>(i));
     AddInternalInputs(fleet, formation, static_cast<int>(i), group->params, &group->internal);
     group->e0_max = group->e0_max.cwiseMax(initial[i].e.cwiseAbs());
     group->r0_max = group->r0_max.cwiseMax(initial[i].r.cwiseAbs());

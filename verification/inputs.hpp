@@ -64,6 +64,14 @@ struct VehicleGroup {
   ReferenceConfig reference;
   /// The members' initial internal states and roles, for O8 (verification/obligations_o8.hpp).
   InternalGroupInputs internal;
+  /// The members' law carries the nominal-model compensation F̂ (docs/theory.md §4.10).
+  bool compensation{false};
+  /// The controller's nominal model F̂ is computed with (all members equal; `params`
+  /// when the scenario states none).
+  AuvParams<double> nominal;
+  /// Every vehicle whose parameters F̂ of a member reads (the member and its chain of
+  /// leaders) has nominal parameters equal to the plant's: F_free − F̂ ≡ 0 then (§4.10).
+  bool model_exact{true};
 };
 
 /// Everything the obligations O1–O4, O7 read from a scenario (docs/theory.md §6).
@@ -99,8 +107,9 @@ struct InitialCoreState {
 std::vector<InitialCoreState> CalcInitialCoreStates(const Fleet& fleet,
                                                     const FormationConfig& formation);
 
-/// Why the certificate cannot cover this scenario yet (a vehicle with the nominal-model
-/// compensation, or with a declared model-uncertainty class), or empty when it can.
+/// Why the certificate cannot cover this scenario yet (a vehicle with a declared
+/// model-uncertainty class), or empty when it can. The nominal-model compensation with the
+/// plant as its model is covered (O3.comp, O4.nn_budget, docs/theory.md §4.10).
 std::string UncoveredBy(const Fleet& fleet, const FormationConfig& formation);
 
 /// Groups the vehicles and fills every group's inputs. Throws std::invalid_argument if

@@ -1,6 +1,7 @@
 // Omega of O4.nn_budget in numbers and F_free on it (verification/nn_budget_omega.hpp).
 #include "verification/nn_budget_omega.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -13,6 +14,7 @@
 #include "verification/inputs.hpp"
 #include "verification/internal_dynamics.hpp"
 #include "verification/obligation.hpp"
+#include "verification/recipes.hpp"
 
 namespace auvform {
 namespace verification {
@@ -95,6 +97,48 @@ json OmegaInputsJson(const VehicleGroup& group, const Obligation& o8) {
           {"o8_box", box},
           {"reference", in8.value("reference", std::string("waypoints"))},
           {"reference_numbers", in8.value("reference_numbers", json::array({0.0, 0.0, 0.0}))}};
+}
+
+int SplitWhereChangesMost(const Box& b, const Box& domain, const std::function<double(const Point&)>& f) {
+  const Point mid = Midpoint(b);
+  int best = -1;
+  double most = -1.0;
+  for (int d = 0; d < static_cast<int>(b.size()); ++d) {
+    if (!CanSplit(b, d)) continue;
+    const auto du = static_cast<std::size_t>(d);
+    Point lo = mid, hi = mid;
+    lo[du] = b[du].lower();
+    hi[du] = b[du].upper();
+    const double change = std::fabs(f(hi) - f(lo));
+    const double relative = b[du].width() / std::max(domain[du].width(), 1e-300);
+    const double score = std::isfinite(change) && change > 0.0 ? change : 1e-300 * relative;
+    if (score > most) {
+      most = score;
+      best = d;
+    }
+  }
+  return best;
+}
+
+const std::vector<Leaf>* RunOmegaSearch(const std::vector<PartSpec>& specs, const BnbOptions& options,
+                                        long max_boxes, Obligation* o, bool* proved) {
+  o->parts.clear();
+  *proved = false;
+  if (specs.empty()) return nullptr;
+  BnbOptions opt = options;
+  opt.max_boxes = std::min(options.max_boxes, max_boxes);
+  opt.stop_on_refutation = false;  // the bound covers the whole of Omega
+  opt.label = o->id + "/omega";
+  o->parts.push_back({specs[0].name, RunBranchAndBound(specs[0].domain, specs[0].predicate, opt)});
+  *proved = o->parts[0].result.verdict == Verdict::kProved;
+  return &o->parts[0].result.leaves;
+}
+
+json WithParams(json omega_inputs, const AuvParams<double>& params) {
+  json p = json::object();
+  for (const ParamField& f : kParamFields) p[f.name] = params.*(f.field);
+  omega_inputs["params"] = p;
+  return omega_inputs;
 }
 
 namespace {

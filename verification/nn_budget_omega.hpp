@@ -14,13 +14,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "common/arb_interval.hpp"
 #include "common/interval.hpp"
 #include "controller/formation_config.hpp"
 #include "model/auv_params.hpp"
+#include "verification/branch_and_bound.hpp"
 #include "verification/split_tree.hpp"
 
 namespace auvform {
@@ -28,6 +33,7 @@ namespace verification {
 
 struct VehicleGroup;
 struct Obligation;
+struct PartSpec;
 
 /// Number of coordinates of Omega.
 inline constexpr int kOmegaDims = 14;
@@ -74,6 +80,61 @@ std::array<T, 3> FreeForceOnOmega(const OmegaModel& model, const std::vector<T>&
 /// ||F_free||_2 at a point (or box) of Omega [N].
 template <class T>
 T FreeForceNormOnOmega(const OmegaModel& model, const std::vector<T>& x);
+
+/// The dimension of b along which f changes most between the centres of its two faces
+/// (double); the widest relative to `domain` when f is flat along every one; -1 when no
+/// dimension can be split. The split rule of the searches over Omega.
+int SplitWhereChangesMost(const Box& b, const Box& domain, const std::function<double(const Point&)>& f);
+
+/// Runs the search over Omega of `specs` (its one part; none: no search) into o->parts, with
+/// at most `max_boxes` boxes and over the whole of Omega (no stop at a refutation). Returns
+/// its leaves (nullptr without a search) and sets *proved to the part's verdict.
+const std::vector<Leaf>* RunOmegaSearch(const std::vector<PartSpec>& specs, const BnbOptions& options,
+                                        long max_boxes, Obligation* o, bool* proved);
+
+/// Omega's inputs as OmegaInputsJson gives them, with `params` in place of the group's plant
+/// parameters (O3.comp evaluates F_hat with the controller's nominal model).
+nlohmann::json WithParams(nlohmann::json omega_inputs, const AuvParams<double>& params);
+
+/// What a search over Omega leaves, re-derivable from its leaves: the upper end of a
+/// non-negative quantity g over every leaf in both arithmetics, and the best point (the leaf
+/// midpoint with the largest g in double) with its lower ends in both.
+struct OmegaLeafNumbers {
+  double sup_upper{0.0};       ///< max over the leaves of the upper end of g (Boost.Interval)
+  double sup_upper_arb{0.0};   ///< the same in Arb
+  std::vector<double> best;    ///< the best point
+  double best_double{0.0};     ///< g there in double
+  double best_lower{0.0};      ///< lower end of g there (Boost.Interval)
+  double best_lower_arb{0.0};  ///< the same in Arb
+  long leaves{0};              ///< leaves evaluated
+  long undecided{0};           ///< leaves the search left undecided
+};
+
+/// OmegaLeafNumbers of g, a callable templated on the arithmetic (double, Interval, ArbInterval)
+/// taking a point or box of Omega.
+template <class G>
+OmegaLeafNumbers EvaluateOnLeaves(const std::vector<Leaf>& leaves, const G& g) {
+  OmegaLeafNumbers n;
+  const double inf = std::numeric_limits<double>::infinity();
+  n.sup_upper = n.sup_upper_arb = n.best_double = -inf;
+  for (const Leaf& leaf : leaves) {
+    n.sup_upper = std::max(n.sup_upper, g(leaf.box).upper());
+    n.sup_upper_arb = std::max(n.sup_upper_arb, g(ToArb(leaf.box)).upper());
+    const Point mid = Midpoint(leaf.box);
+    const double at = g(mid);
+    if (at > n.best_double) {
+      n.best_double = at;
+      n.best = mid;
+    }
+    ++n.leaves;
+    n.undecided += leaf.kind == LeafKind::kUndecided;
+  }
+  Box point;
+  for (double x : n.best) point.emplace_back(x);
+  n.best_lower = g(point).lower();
+  n.best_lower_arb = g(ToArb(point)).lower();
+  return n;
+}
 
 }  // namespace verification
 }  // namespace auvform

@@ -5,6 +5,8 @@
 
 #include <limits>
 #include <string>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "verification/branch_and_bound.hpp"
@@ -70,6 +72,25 @@ Obligation RunNnBudget(const VehicleGroup& group);
 Obligation DescribeNnBudget(const VehicleGroup& group, const Obligation& o8);
 /// The evaluation of RunNnBudget for an obligation whose id, recipe and inputs are set.
 void SearchNnBudget(const BnbOptions& options, Obligation* o);
+
+/// The bound S_k of the paper's terms of |tau_c,k| that O3.comp_k adds the compensation to:
+/// the smaller certified sup of O3.tau_k and O3.joint_k among the PROVED ones.
+struct CompensationBase {
+  std::optional<double> sup;  ///< S_k [N or N*m]; empty when neither is PROVED
+  std::string from;           ///< the id it comes from ("" when empty)
+};
+/// CompensationBase of channel k (0 = u, 1 = q, 2 = r) of the group with `suffix`, from the
+/// verdicts and claims of its O3 channels.
+CompensationBase FindCompensationBase(const std::string& suffix, int k,
+                                      const std::function<Verdict(const std::string&)>& verdict_of,
+                                      const std::function<nlohmann::json(const std::string&)>& claims_of);
+/// O3.comp_k (docs/theory.md §4.10, §6.3): with the nominal-model compensation, S_k + sup over
+/// Omega of |J(:,k)^T F_hat| <= tau_bar_k by branch and bound over Omega (`o8`: the group's O8
+/// with its verdict and claims); INCONCLUSIVE without a base or without Omega; never REFUTED.
+/// Without its search.
+Obligation DescribeO3Comp(const VehicleGroup& group, const Obligation& o8, int k, const CompensationBase& base);
+/// The search and verdict of an O3.comp obligation whose id, recipe and inputs are set.
+void SearchO3Comp(const BnbOptions& options, Obligation* o);
 
 /// O7 (§6): region certificate of the saturated core loop (simplified loop, per axis).
 std::vector<Obligation> RunO7(const VehicleGroup& group, const BnbOptions& options);

@@ -79,6 +79,12 @@ constexpr char kDeclaredW[] =
     "W = 0 declared (and V = 0): W^T sigma_bar = 0, so eps = F_free and the Taylor residual omega = 0; "
     "A_NN with A_rho then asks sup over Omega of ||F_free|| <= rho_M - d_F";
 
+/// What W = 0 makes of A_NN with A_rho under the compensation with an exact nominal model.
+constexpr char kDeclaredCompensatedW[] =
+    "compensation with the plant as nominal model: F_free - F_hat = 0 identically (the same formula, the "
+    "same parameters, the same measured state); W = 0 declared (and V = 0), so eps = 0 and omega = 0, and "
+    "A_NN with A_rho asks 0 <= rho_M - d_F";
+
 /// The claim on a box of Omega: rho_M - d_F - ||F_free|| > 0; split where ||F_free|| varies most.
 Predicate OmegaPredicate(const json& in, const Box& domain) {
   const OmegaModel model = OmegaModel::FromJson(in.at("omega_inputs"));
@@ -93,73 +99,27 @@ Predicate OmegaPredicate(const json& in, const Box& domain) {
   const double budget = CalcBudget<Interval>(in).budget.lower();
   p.point_slack = [budget, model](const Point& x) { return budget - FreeForceNormOnOmega(model, x); };
   p.split_dimension = [model, domain](const Box& b) {
-    // The dimension along which ||F_free|| changes most between the centres of the two
-    // faces (double); the widest relative to Omega when it is flat along every one.
-    const Point mid = Midpoint(b);
-    int best = -1;
-    double most = -1.0;
-    for (int d = 0; d < static_cast<int>(b.size()); ++d) {
-      if (!CanSplit(b, d)) continue;
-      Point lo = mid, hi = mid;
-      lo[static_cast<std::size_t>(d)] = b[static_cast<std::size_t>(d)].lower();
-      hi[static_cast<std::size_t>(d)] = b[static_cast<std::size_t>(d)].upper();
-      const double change = std::fabs(FreeForceNormOnOmega(model, hi) - FreeForceNormOnOmega(model, lo));
-      const double relative = b[static_cast<std::size_t>(d)].width() /
-                              std::max(domain[static_cast<std::size_t>(d)].width(), 1e-300);
-      const double score = std::isfinite(change) && change > 0.0 ? change : 1e-300 * relative;
-      if (score > most) {
-        most = score;
-        best = d;
-      }
-    }
-    return best;
+    return SplitWhereChangesMost(b, domain, [&model](const Point& x) { return FreeForceNormOnOmega(model, x); });
   };
   return p;
 }
 
+/// The law carries the nominal-model compensation (docs/theory.md §4.10).
+bool Compensated(const json& in) { return in.value("compensation", false); }
+
 std::vector<PartSpec> NnBudgetParts(const json& in, const json&) {
+  if (Compensated(in)) return {};  // decided by identity, no search (CompensatedBudget)
   const OmegaBox omega = MakeOmega(in.at("omega_inputs"));
   if (!omega.unavailable.empty()) return {};
   const Box domain = omega.AsBox();
   return {{"omega", domain, OmegaPredicate(in, domain)}};
 }
 
-/// The numbers of the search over Omega, re-derivable from its leaves: the interval upper
-/// bound of ||F_free|| over every leaf (both arithmetics) and the best point, the leaf
-/// midpoint with the largest ||F_free|| in double, enclosed in both.
-struct OmegaNumbers {
-  double sup_upper{0.0};
-  double sup_upper_arb{0.0};
-  Point best;
-  double best_double{0.0};
-  double best_lower{0.0};
-  double best_lower_arb{0.0};
-  long leaves{0};
-  long undecided{0};
-};
+using OmegaNumbers = OmegaLeafNumbers;
 
 OmegaNumbers EvaluateOmega(const json& in, const std::vector<Leaf>& leaves) {
   const OmegaModel model = OmegaModel::FromJson(in.at("omega_inputs"));
-  OmegaNumbers n;
-  n.sup_upper = n.sup_upper_arb = -kInf;
-  n.best_double = -kInf;
-  for (const Leaf& leaf : leaves) {
-    n.sup_upper = std::max(n.sup_upper, FreeForceNormOnOmega(model, leaf.box).upper());
-    n.sup_upper_arb = std::max(n.sup_upper_arb, FreeForceNormOnOmega(model, ToArb(leaf.box)).upper());
-    const Point mid = Midpoint(leaf.box);
-    const double at = FreeForceNormOnOmega(model, mid);
-    if (at > n.best_double) {
-      n.best_double = at;
-      n.best = mid;
-    }
-    ++n.leaves;
-    n.undecided += leaf.kind == LeafKind::kUndecided;
-  }
-  Box point;
-  for (double x : n.best) point.emplace_back(x);
-  n.best_lower = FreeForceNormOnOmega(model, point).lower();
-  n.best_lower_arb = FreeForceNormOnOmega(model, ToArb(point)).lower();
-  return n;
+  return EvaluateOnLeaves(leaves, [&model](const auto& x) { return FreeForceNormOnOmega(model, x); });
 }
 
 json OmegaNumbersJson(const OmegaNumbers& n, bool refutes) {
@@ -263,9 +223,42 @@ void DecideOnOmega(const NnBudget<Interval>& boost, const NnBudget<ArbInterval>&
   }
 }
 
+/// With the compensation and the plant as the nominal model, F_free - F_hat is identically 0:
+/// F_hat is the one formula of F_free (controller/second_order_terms.hpp) evaluated with the
+/// same parameters on the same measured state (a follower's with its leader's measured state
+/// and applied torque, which its own F carries). W = 0 declared, eps = 0 and omega = 0, so the
+/// pair asks 0 <= rho_M - d_F: PROVED when the budget's lower end is >= 0 in both
+/// arithmetics, REFUTED when budget + cover < 0 in both (eps_N >= 0 for every W), else
+/// INCONCLUSIVE. With a nominal model other than the plant's the residual is not bounded here.
+NnBudgetResult CompensatedBudget(const json& in, const NnBudget<Interval>& boost, const NnBudget<ArbInterval>& arb) {
+  NnBudgetResult r;
+  const bool exact = in.at("model_exact").get<bool>();
+  r.claims = {{"budget", IntervalClaim{boost.budget.lower(), boost.budget.upper()}.ToJson()},
+              {"nn_cover", IntervalClaim{boost.cover.lower(), boost.cover.upper()}.ToJson()},
+              {"residual", exact ? json("identically 0") : json()},
+              {"declared_w", exact ? json(kDeclaredCompensatedW) : json()}};
+  const std::string budget = "rho_M - d_F = " + Fmt6(boost.budget.lower()) + " N";
+  r.margin = boost.budget.lower();
+  if (!exact) {
+    r.reason = "the nominal model differs from the plant's parameters: F_free - F_hat is not bounded here, " + budget;
+  } else if (boost.budget.lower() >= 0.0 && arb.budget.lower() >= 0.0) {
+    r.verdict = Verdict::kProved;
+    r.reason = std::string(kDeclaredCompensatedW) + "; " + budget + " >= 0";
+  } else if ((boost.budget + boost.cover).upper() < 0.0 && (arb.budget + arb.cover).upper() < 0.0) {
+    r.verdict = Verdict::kRefuted;
+    r.margin = (boost.budget + boost.cover).upper();
+    r.reason = budget + " and W_M sqrt(N_h+1) = " + Fmt4(boost.cover.upper()) +
+               " N together are below 0: rho_M does not cover the disturbance part, whatever W";
+  } else {
+    r.reason = std::string(kDeclaredCompensatedW) + "; " + budget + ": not decided";
+  }
+  return r;
+}
+
 NnBudgetResult ComputeNnBudget(const json& in, const std::vector<Leaf>* leaves, bool part_proved) {
   const NnBudget<Interval> boost = CalcBudget<Interval>(in);
   const NnBudget<ArbInterval> arb = CalcBudget<ArbInterval>(in);
+  if (Compensated(in)) return CompensatedBudget(in, boost, arb);
   NnBudgetResult r = StartStates(in, boost, arb);
   const OmegaBox omega = MakeOmega(in.at("omega_inputs"));
   r.claims["omega"] = omega.ToJson();
@@ -320,7 +313,8 @@ json NnBudgetInputsJson(const VehicleGroup& g, const Obligation& o8) {
           {"w_max", g.gains.w_max},     {"hidden", g.gains.hidden},
           {"nn_enabled", g.gains.nn_enabled}, {"robust_enabled", g.gains.robust_enabled},
           {"start_forces", points},     {"followers", g.followers},
-          {"follower_start_forces", followers}, {"omega_inputs", OmegaInputsJson(g, o8)}};
+          {"follower_start_forces", followers}, {"omega_inputs", OmegaInputsJson(g, o8)},
+          {"compensation", g.compensation}, {"model_exact", g.model_exact}};
 }
 
 }  // namespace
@@ -354,19 +348,9 @@ Obligation DescribeNnBudget(const VehicleGroup& group, const Obligation& o8) {
 void SearchNnBudget(const BnbOptions& options, Obligation* o) {
   const auto start = std::chrono::steady_clock::now();
   const std::vector<PartSpec> specs = NnBudgetParts(o->inputs, json());
-  o->parts.clear();
   o->witness = nullptr;
-  const std::vector<Leaf>* leaves = nullptr;
   bool proved = false;
-  if (!specs.empty()) {
-    BnbOptions opt = options;
-    opt.max_boxes = std::min(options.max_boxes, kOmegaBoxBudget);
-    opt.stop_on_refutation = false;  // the bound covers the whole of Omega
-    opt.label = o->id + "/omega";
-    o->parts.push_back({specs[0].name, RunBranchAndBound(specs[0].domain, specs[0].predicate, opt)});
-    leaves = &o->parts[0].result.leaves;
-    proved = o->parts[0].result.verdict == Verdict::kProved;
-  }
+  const std::vector<Leaf>* leaves = RunOmegaSearch(specs, options, kOmegaBoxBudget, o, &proved);
   const NnBudgetResult r = ComputeNnBudget(o->inputs, leaves, proved);
   o->claims = r.claims;
   o->verdict = r.verdict;

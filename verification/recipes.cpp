@@ -20,6 +20,7 @@ std::vector<std::pair<std::string, Recipe>> BuildTable() {
   AddO2Recipes(&table);
   AddO3Recipes(&table);
   AddO4Recipes(&table);
+  AddO3CompRecipes(&table);
   AddNnBudgetRecipes(&table);
   AddO7Recipes(&table);
   AddO8Recipes(&table);

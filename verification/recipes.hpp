@@ -135,6 +135,8 @@ void AddO1Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO2Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO3Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO4Recipes(std::vector<std::pair<std::string, Recipe>>* table);
+/// O3.comp's recipe (verification/obligations_o3_comp.cpp).
+void AddO3CompRecipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddNnBudgetRecipes(std::vector<std::pair<std::string, Recipe>>* table);
 void AddO7Recipes(std::vector<std::pair<std::string, Recipe>>* table);
 ///@}

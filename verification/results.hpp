@@ -32,6 +32,7 @@ inline constexpr const char kO1Frobenius[] = "O1.frobenius";  ///< the Frobenius
 inline constexpr const char kO2Orthonormal[] = "O2.orthonormal";  ///< O2's attitude facts
 inline constexpr const char kO3Box[] = "O3.box";              ///< O3 over the τ_ζ box
 inline constexpr const char kO3Joint[] = "O3.joint";          ///< O3 over box + NN ball
+inline constexpr const char kO3Comp[] = "O3.comp";            ///< O3 with the compensation over Omega
 inline constexpr const char kO4UltimateBound[] = "O4.ultimate_bound";  ///< O4
 inline constexpr const char kO4NnBudget[] = "O4.nn_budget";  ///< A_NN with A_rho's budget
 inline constexpr const char kO7Core[] = "O7.core";            ///< O7's simplified core loop

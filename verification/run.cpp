@@ -1,6 +1,7 @@
 #include "verification/run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -65,7 +66,7 @@ std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
     }
     add(std::move(o3));
     // O4 is formula-only: its derived verdict picks the sector box, as in RunAllObligations.
-    Obligation o4 = RunO4(group, box_free || joint_free);
+    Obligation o4 = RunO4(group, (box_free || joint_free) && !group.compensation);
     add(DescribeO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group)));
     // O8 before nn_budget (its box is part of Omega), both before O4 (its A0 and A_NN).
     Obligation o8 = DescribeO8(in, group, o4);
@@ -73,6 +74,12 @@ std::vector<Obligation> DescribeAllObligations(const VerificationInputs& in,
     if (claims_of) o8.claims = claims_of(o8.id);
     out.push_back(o8);
     out.push_back(DescribeNnBudget(group, o8));
+    if (group.compensation) {
+      for (int k = 0; k < 3; ++k) {
+        out.push_back(DescribeO3Comp(group, o8, k, FindCompensationBase(GroupSuffix(group), k, verdict_of,
+                                                                        claims_of)));
+      }
+    }
     out.push_back(std::move(o4));
     add(DescribeO7(group));
   }
@@ -99,8 +106,21 @@ std::vector<Obligation> RunGroup(const VerificationInputs& in, const VehicleGrou
     const bool proved = o.verdict == Verdict::kProved;
     (o.recipe == recipe::kO3Box ? box_free : joint_free) &= proved;
   }
+  // With the compensation, O3's channels bound only the paper's terms (O3.comp adds J^T F_hat).
+  std::array<CompensationBase, 3> bases;
+  if (group.compensation) {
+    auto find = [&o3](const std::string& id) -> const Obligation* {
+      for (const Obligation& o : o3) {
+        if (o.id == id) return &o;
+      }
+      return nullptr;
+    };
+    auto verdict_of = [&find](const std::string& id) { return find(id) ? find(id)->verdict : Verdict::kInconclusive; };
+    auto claims_of = [&find](const std::string& id) { return find(id) ? find(id)->claims : nlohmann::json(); };
+    for (int k = 0; k < 3; ++k) bases[static_cast<std::size_t>(k)] = FindCompensationBase(GroupSuffix(group), k, verdict_of, claims_of);
+  }
   for (auto& o : o3) out.push_back(std::move(o));
-  Obligation o4 = RunO4(group, box_free || joint_free);
+  Obligation o4 = RunO4(group, (box_free || joint_free) && !group.compensation);
   // O4's lemmas run first: the sector bounds on the box of its level set, then O4 itself
   // with the verdicts of O1, O2, O3 as its hypotheses.
   for (auto& o : RunO1Sectors(ChooseSectorBox(group, o4), GroupSuffix(group), bnb)) out.push_back(std::move(o));
@@ -108,8 +128,14 @@ std::vector<Obligation> RunGroup(const VerificationInputs& in, const VehicleGrou
   // reference's ranges), both before O4: its hypotheses A0 and A_NN are their verdicts.
   Obligation o8 = RunO8(in, group, o4, bnb);
   Obligation nn_budget = RunNnBudget(group, o8, bnb);
+  std::vector<Obligation> o3_comp;  // on Omega, which needs O4's level box and O8's box
+  for (int k = 0; k < 3 && group.compensation; ++k) {
+    o3_comp.push_back(DescribeO3Comp(group, o8, k, bases[static_cast<std::size_t>(k)]));
+    SearchO3Comp(bnb, &o3_comp.back());
+  }
   out.push_back(std::move(o8));
   out.push_back(std::move(nn_budget));
+  for (auto& o : o3_comp) out.push_back(std::move(o));
   out.push_back(std::move(o4));
   for (auto& o : RunO7(group, bnb)) out.push_back(std::move(o));
   return out;

@@ -106,13 +106,16 @@ TEST_CASE("a malformed campaign file is one line with its place and what was exp
              Catch::Matchers::Contains("campaign.vary[1].distribution") && Catch::Matchers::Contains("scale factors"));
 }
 
-TEST_CASE("a campaign that verifies a base scenario with the compensation is refused at its analyses", "[campaign]") {
+TEST_CASE("a campaign verifies a compensated base scenario, and refuses to verify a declared class", "[campaign]") {
   test::TempDir dir;
   const std::string t = CampaignOf(dir, "control: {", "compensation: nominal, ");
-  CHECK(ErrorOf(t) == "accepted");  // simulate and lyapunov run it
-  const std::string refused = ErrorOf(test::ReplaceFirst(t, "[simulate, lyapunov]", "[simulate, verify]"));
+  CHECK(ErrorOf(t) == "accepted");
+  CHECK(ErrorOf(test::ReplaceFirst(t, "[simulate, lyapunov]", "[simulate, verify]")) == "accepted");
+  const std::string cls = CampaignOf(dir, "defaults:\n", "  uncertainty: {m11: 0.05}\n");
+  CHECK(ErrorOf(cls) == "accepted");  // simulate and lyapunov run it
+  const std::string refused = ErrorOf(test::ReplaceFirst(cls, "[simulate, lyapunov]", "[simulate, verify]"));
   CHECK_THAT(refused, Catch::Matchers::Contains("small.yaml:") && Catch::Matchers::Contains("campaign.analyses") &&
-                          Catch::Matchers::Contains("compensation: nominal"));
+                          Catch::Matchers::Contains("declares a model-uncertainty class"));
 }
 
 TEST_CASE("a campaign's parameter scales stay inside the base scenario's uncertainty class", "[campaign]") {

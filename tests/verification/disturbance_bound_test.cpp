@@ -46,17 +46,27 @@ std::vector<double> SampledMax(const Scenario& sc, int samples, std::uint32_t se
   return worst;
 }
 
-TEST_CASE("verification refuses a scenario with the compensation, naming the vehicle and why", "[verification][inputs]") {
+TEST_CASE("verification groups the compensated vehicles apart and knows when their model is the plant",
+          "[verification][inputs]") {
   Scenario sc = LoadBuiltinScenario();
-  CHECK_NOTHROW(MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max));
+  const std::size_t plain = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max).groups.size();
   sc.formation.vehicles[2].compensation = true;
-  try {
-    MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
-    FAIL("accepted a scenario the certificate does not cover");
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    CHECK(what.find("vehicle " + sc.fleet[2].name + " uses 'compensation: nominal'") != std::string::npos);
-    CHECK(what.find("O3's torque bound") != std::string::npos);
+  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  int compensated = 0;
+  for (const VehicleGroup& g : in.groups) {
+    for (int v : g.vehicles) CHECK(g.compensation == (v == 2));  // never grouped with the paper's law
+    compensated += g.compensation ? 1 : 0;
+    CHECK(g.model_exact);
+  }
+  CHECK(compensated == 1);
+  CHECK(in.groups.size() >= plain);
+  sc.fleet[2].nominal = sc.fleet[2].params;
+  sc.fleet[2].nominal->d11 *= 1.1;  // a nominal model that is not the plant: no identity
+  for (const VehicleGroup& g : MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max).groups) {
+    if (g.compensation) {
+      CHECK_FALSE(g.model_exact);
+      CHECK(g.nominal.d11 == sc.fleet[2].nominal->d11);
+    }
   }
 }
 

@@ -9,8 +9,11 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <array>
+#include <cstdint>
 #include <string>
 
+#include "controller/transformation.hpp"
 #include "scenario/scenario.hpp"
 #include "tests/verification/verification_fixtures.hpp"
 #include "verification/certificate.hpp"
@@ -192,6 +195,82 @@ TEST_CASE("O4.nn_budget on the default: Omega not available, INCONCLUSIVE with t
   CHECK(ob.at("parts").empty());
   const std::string reason = ob.at("details").at("reason").get<std::string>();
   CHECK_THAT(reason, Contains("the start points give ||F_free|| >= ") && Contains("Omega not available"));
+}
+
+
+// ---- O3.comp: the compensated law's torque over Omega (docs/theory.md §4.10, §6.3) ----
+
+/// The mild case's group with the compensation and the plant as its nominal model.
+VehicleGroup MildCompensatedGroup() {
+  VehicleGroup g = MildGroup(197.0, true);
+  g.compensation = true;
+  g.nominal = g.params;
+  return g;
+}
+
+Obligation O3CompOf(int k, double base) {
+  Obligation o = DescribeO3Comp(MildCompensatedGroup(), MildO8(), k, CompensationBase{base, "O3.tau_u"});
+  BnbOptions opt;
+  opt.threads = 1;
+  SearchO3Comp(opt, &o);
+  return o;
+}
+
+TEST_CASE("O3.comp bounds |J^T F_hat| over Omega: PROVED with room, INCONCLUSIVE without, never REFUTED",
+          "[verification][o3][omega]") {
+  const Obligation o = O3CompOf(0, 50.0);  // tau_bar_u = 300 N: 250 N of room
+  INFO(o.details.dump());
+  REQUIRE(o.verdict == Verdict::kProved);
+  const double sup = NumberFrom(o.claims.at("sup_bound").at("abs_upper"));
+  CHECK(sup <= 250.0);
+  CHECK(o.margin == Approx(250.0 - sup).margin(1e-6));
+  // The bound holds at random points of Omega (F_hat by the one formula, J's first column).
+  const OmegaModel model = OmegaModel::FromJson(o.inputs.at("omega_inputs"));
+  const Box omega = MakeOmega(o.inputs.at("omega_inputs")).AsBox();
+  std::uint64_t state = 12345;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  double most = 0.0;
+  for (int n = 0; n < 500; ++n) {
+    Point x;
+    for (const Interval& c : omega) x.push_back(c.lower() + uniform() * (c.upper() - c.lower()));
+    const std::array<double, 3> F = FreeForceOnOmega(model, x);
+    const Mat3<double> t1 = CalcRotationT1(x[6], x[7] + x[10]);
+    most = std::max(most, std::fabs(t1(0, 0) * F[0] + t1(1, 0) * F[1] + t1(2, 0) * F[2]));
+  }
+  CHECK(most > 1.0);  // a non-trivial torque
+  CHECK(most <= sup);
+  SECTION("no room: INCONCLUSIVE with the bound and the best point, not REFUTED") {
+    const Obligation tight = O3CompOf(0, 299.0);
+    CHECK(tight.verdict == Verdict::kInconclusive);
+    CHECK(NumberFrom(tight.claims.at("best_point").at("abs_double")) > 1.0);
+    CHECK_THAT(tight.details.at("reason").get<std::string>(), Contains("no refutation from their sum"));
+  }
+  SECTION("without a PROVED O3 channel there is nothing to add to") {
+    Obligation none = DescribeO3Comp(MildCompensatedGroup(), MildO8(), 1, CompensationBase{});
+    SearchO3Comp(BnbOptions{}, &none);
+    CHECK(none.verdict == Verdict::kInconclusive);
+    CHECK(none.parts.empty());
+    CHECK_THAT(none.details.at("reason").get<std::string>(), Contains("neither O3.tau_q nor O3.joint_q"));
+  }
+  SECTION("the checker re-derives it and rejects a forged bound or verdict") {
+    VerifyResult result;
+    result.obligations = {MildO8(), o};
+    json cert = MakeCertificate(result, {"mild", "0", "test", UtcTimestamp(), ""});
+    {
+      const CheckReport report = CheckCertificate(cert);
+      INFO(json(report.problems).dump());
+      CHECK(report.Accepted());
+    }
+    json& ob = cert.at("obligations")[1];
+    json forged = cert;
+    forged.at("obligations")[1]["claims"]["sup_bound"]["abs_upper"] = 1.0;
+    CHECK_FALSE(CheckCertificate(forged).Accepted());
+    ob["inputs"]["base_sup"] = 299.0;  // less room than the tree proves: its leaves fail
+    CHECK_FALSE(CheckCertificate(cert).Accepted());
+  }
 }
 
 }  // namespace omega_test_file

@@ -126,7 +126,7 @@ TEST_CASE("verify refuses an open-loop scenario", "[verification][cli]") {
   CHECK(r.err.find("formation scenario") != std::string::npos);
 }
 
-TEST_CASE("verify and tune refuse the compensation and an uncertainty class up front, with exit 2", "[verification][cli]") {
+TEST_CASE("verify certifies the compensation, tune refuses it, both refuse a class up front", "[verification][cli]") {
   TempDir dir;
   const std::string base = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
   std::string comp = base, cls = base;
@@ -134,13 +134,17 @@ TEST_CASE("verify and tune refuse the compensation and an uncertainty class up f
   cls.replace(cls.find("defaults:\n"), 10, "defaults:\n  uncertainty: {d11: 0.1}\n");
   test::WriteText(dir / "comp.yaml", comp);
   test::WriteText(dir / "class.yaml", cls);
+  const auto v = RunAuvform("verify '" + dir / "comp.yaml" + "' --out '" + dir / "v" + "'", dir);
+  INFO(v.err);
+  CHECK(v.exit_code == 0);
+  CHECK(v.out.find("O3.comp_u") != std::string::npos);
+  const auto t = RunAuvform("tune '" + dir / "comp.yaml" + "' --out '" + dir / "o1" + "'", dir);
+  CHECK(t.exit_code == 2);
+  CHECK(t.err.find("tune: vehicle leader uses 'compensation: nominal'") != std::string::npos);
+  CHECK((t.out + t.err).find("[1/") == std::string::npos);  // refused before any stage ran
   for (const std::string cmd : {"verify", "tune"}) {
-    const auto c = RunAuvform(cmd + " '" + dir / "comp.yaml" + "' --out '" + dir / "o1" + "'", dir);
-    INFO(cmd << ": " << c.err);
-    CHECK(c.exit_code == 2);
-    CHECK(c.err.find(cmd + ": vehicle leader uses 'compensation: nominal'") != std::string::npos);
-    CHECK((c.out + c.err).find("[1/") == std::string::npos);  // refused before any stage ran
     const auto k = RunAuvform(cmd + " '" + dir / "class.yaml" + "' --out '" + dir / "o2" + "'", dir);
+    INFO(cmd << ": " << k.err);
     CHECK(k.exit_code == 2);
     CHECK(k.err.find("declares a model-uncertainty class") != std::string::npos);
   }
