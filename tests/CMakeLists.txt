@@ -62,6 +62,13 @@ endif()
 # the tree with one planted violation.
 add_test(NAME scripts_tree_rules
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/tree_rules_test.sh ${PROJECT_SOURCE_DIR})
+# The README's run-derived figures (scripts/readme-figures): its cheap figures agree with a
+# fresh run of this build's auvform, a planted stale figure fails naming it, and every link
+# into docs/theory.md names a heading there. The expensive ones (adversary, tune, campaign,
+# report, timings) are checked by hand: scripts/readme-figures --check.
+add_test(NAME scripts_readme_figures
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/readme_figures_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:auvform>)
 # These read the sources alone, no binary of this tree: label "source", which the
 # sanitizer run leaves out (the same sources pass or fail in the Release tree; the layer
 # check takes ~27 s).
