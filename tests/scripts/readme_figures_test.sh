@@ -10,6 +10,16 @@ root="$1"
 binary="$2"
 script="${root}/scripts/readme-figures"
 fail() { echo "FAILED: $*" >&2; exit 1; }
+# check_copy CODE WHAT: runs the check on the copy with the kept runs; sets ${out}; the exit
+# code must be CODE.
+check_copy() {
+  local code="$1" what="$2" rc
+  set +e
+  out="$("${script}" --check --only cheap --readme "${copy}" --runs "${scratch}/runs" --reuse 2>&1)"
+  rc=$?
+  set -e
+  [[ ${rc} -eq ${code} ]] || fail "${what}: exit ${rc}, expected ${code}; output: ${out}"
+}
 
 scratch="$(mktemp -d)"
 trap 'rm -rf "${scratch}"' EXIT
@@ -26,11 +36,7 @@ copy="${scratch}/README.md"
 tag='<!-- fig simulate.late_error -->'
 grep -qF "${tag}0.20<!-- /fig -->" "${root}/README.md" || fail "the README has no ${tag}0.20 to plant into"
 sed "0,/${tag}0.20/s//${tag}0.31/" "${root}/README.md" >"${copy}"
-set +e
-out="$("${script}" --check --only cheap --readme "${copy}" --runs "${scratch}/runs" --reuse 2>&1)"
-rc=$?
-set -e
-[[ ${rc} -eq 1 ]] || fail "planted stale figure: exit ${rc}, expected 1; output: ${out}"
+check_copy 1 "planted stale figure"
 expected='STALE  simulate.late_error: README says 0.31, a fresh run gives 0.20'
 grep -qF "${expected}" <<<"${out}" || fail "planted stale figure: no line '${expected}' in: ${out}"
 [[ "$(grep -c '^STALE' <<<"${out}")" -eq 1 ]] || fail "planted stale figure: other figures reported stale: ${out}"
@@ -43,11 +49,7 @@ cmp -s "${copy}" "${root}/README.md" || fail "--fill did not restore the README:
 
 # An unknown figure id is a malformed README (exit 2), named.
 sed "0,/${tag}/s//<!-- fig simulate.no_such_figure -->/" "${root}/README.md" >"${copy}"
-set +e
-out="$("${script}" --check --only cheap --readme "${copy}" --runs "${scratch}/runs" --reuse 2>&1)"
-rc=$?
-set -e
-[[ ${rc} -eq 2 ]] || fail "unknown figure id: exit ${rc}, expected 2; output: ${out}"
+check_copy 2 "unknown figure id"
 grep -qF "unknown figure ids ['simulate.no_such_figure']" <<<"${out}" || fail "unknown figure id: ${out}"
 
 # Every link into docs/theory.md names a heading there (GitHub's anchors).
