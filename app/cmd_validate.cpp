@@ -19,7 +19,7 @@ void RegisterValidate(CLI::App& app) {
               << ControllerKindName(sc.controller) << ", t_final " << sc.integrator.t_final << " s";
     // What beyond the paper the file uses (docs/theory.md §4.10), and that verify refuses a class.
     if (compensated > 0) std::cout << ", compensation on " << compensated;
-    if (classes > 0) std::cout << ", uncertainty class on " << classes << " (verify refuses it for now)";
+    if (classes > 0) std::cout << ", uncertainty class on " << classes << " (verify refuses a class)";
     std::cout << "\n";
   });
 }

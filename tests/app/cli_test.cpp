@@ -29,7 +29,7 @@ TEST_CASE("validate accepts the shipped scenarios and says what beyond the paper
   const auto c = RunAuvform("validate '" + comp + "'", dir);
   CHECK(c.exit_code == 0);
   CHECK(c.out == "OK: " + comp + ": 4 vehicles, controller formation, t_final 400 s, compensation on 4, "
-                 "uncertainty class on 4 (verify refuses it for now)\n");
+                 "uncertainty class on 4 (verify refuses a class)\n");
 }
 
 TEST_CASE("a bad scenario: exit 2, one stderr line, no output written", "[cli]") {
