@@ -2,6 +2,7 @@
 #include "verification/nn_budget_omega.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -132,6 +133,31 @@ const std::vector<Leaf>* RunOmegaSearch(const std::vector<PartSpec>& specs, cons
   o->parts.push_back({specs[0].name, RunBranchAndBound(specs[0].domain, specs[0].predicate, opt)});
   *proved = o->parts[0].result.verdict == Verdict::kProved;
   return &o->parts[0].result.leaves;
+}
+
+void SearchAndDecideOnOmega(
+    const BnbOptions& options, long max_boxes, const std::function<std::vector<PartSpec>(const json&)>& parts,
+    const std::function<OmegaDecision(const json&, const std::vector<Leaf>*, bool)>& decide, Obligation* o) {
+  const auto start = std::chrono::steady_clock::now();
+  o->witness = nullptr;
+  bool proved = false;
+  const std::vector<Leaf>* leaves = RunOmegaSearch(parts(o->inputs), options, max_boxes, o, &proved);
+  const OmegaDecision r = decide(o->inputs, leaves, proved);
+  o->claims = r.claims;
+  o->verdict = r.verdict;
+  o->margin = r.margin;
+  o->details = {{"reason", r.reason}};
+  o->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void ExpectDecision(const json& ob, const OmegaDecision& r, Expectation* e) {
+  e->verdict = r.verdict;
+  e->margin = r.margin;
+  if (ob.at("claims") != r.claims) {
+    e->problems.push_back("claims " + ob.at("claims").dump() + " do not match their recomputation " + r.claims.dump());
+  }
+  e->claims = r.claims;
+  e->details = {{"reason", r.reason}};
 }
 
 json WithParams(json omega_inputs, const AuvParams<double>& params) {

@@ -23,6 +23,7 @@
 
 #include "common/arb_interval.hpp"
 #include "common/interval.hpp"
+#include "common/verdict.hpp"
 #include "controller/formation_config.hpp"
 #include "model/auv_params.hpp"
 #include "verification/branch_and_bound.hpp"
@@ -34,6 +35,7 @@ namespace verification {
 struct VehicleGroup;
 struct Obligation;
 struct PartSpec;
+struct Expectation;
 
 /// Number of coordinates of Omega.
 inline constexpr int kOmegaDims = 14;
@@ -91,6 +93,28 @@ int SplitWhereChangesMost(const Box& b, const Box& domain, const std::function<d
 /// its leaves (nullptr without a search) and sets *proved to the part's verdict.
 const std::vector<Leaf>* RunOmegaSearch(const std::vector<PartSpec>& specs, const BnbOptions& options,
                                         long max_boxes, Obligation* o, bool* proved);
+
+/// An obligation's outcome decided over Omega: claims, verdict, margin and the reason.
+struct OmegaDecision {
+  nlohmann::json claims;                      ///< the claims as verify writes them
+  Verdict verdict{Verdict::kInconclusive};    ///< the verdict
+  double margin{0.0};                         ///< the margin in the obligation's unit
+  std::string reason;                         ///< details.reason
+};
+
+/// The search and verdict of an obligation over Omega: RunOmegaSearch of `parts(inputs)`, then
+/// `decide(inputs, leaves or nullptr, proved)` into o's claims, verdict, margin, details.reason
+/// and seconds.
+void SearchAndDecideOnOmega(
+    const BnbOptions& options, long max_boxes,
+    const std::function<std::vector<PartSpec>(const nlohmann::json&)>& parts,
+    const std::function<OmegaDecision(const nlohmann::json&, const std::vector<Leaf>*, bool)>& decide,
+    Obligation* o);
+
+/// The checker's expectation from a decision re-derived over Omega: its verdict, margin, claims
+/// and details.reason, with a problem when the stored claims of `ob` differ from its claims.
+/// The arithmetic tallies are the caller's.
+void ExpectDecision(const nlohmann::json& ob, const OmegaDecision& r, Expectation* e);
 
 /// Omega's inputs as OmegaInputsJson gives them, with `params` in place of the group's plant
 /// parameters (O3.comp evaluates F_hat with the controller's nominal model).

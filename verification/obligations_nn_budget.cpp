@@ -134,12 +134,7 @@ json OmegaNumbersJson(const OmegaNumbers& n, bool refutes) {
 
 /// The claims, verdict and margin from the inputs (and, when Omega is stated, the leaves of
 /// its search), in both arithmetics.
-struct NnBudgetResult {
-  json claims;
-  Verdict verdict{Verdict::kInconclusive};
-  double margin{0.0};
-  std::string reason;
-};
+using NnBudgetResult = OmegaDecision;
 
 /// The start states' part (docs/theory.md §6.4): the budget test at x(0).
 NnBudgetResult StartStates(const json& in, const NnBudget<Interval>& boost, const NnBudget<ArbInterval>& arb) {
@@ -293,11 +288,7 @@ Expectation ExpectNnBudget(const json& ob, const std::vector<PartSpec>& specs,
   const long omega = searched ? static_cast<long>(replayed[0].leaves.size()) + 1 : 0;
   e.boost = {points + (searched ? 1 : 0), 2 + omega};
   e.arb = e.boost;
-  if (ob.at("claims") != r.claims) {
-    e.problems.push_back("claims " + ob.at("claims").dump() + " do not match their recomputation " + r.claims.dump());
-  }
-  e.claims = r.claims;
-  e.details = {{"reason", r.reason}};
+  ExpectDecision(ob, r, &e);
   return e;
 }
 
@@ -346,17 +337,7 @@ Obligation DescribeNnBudget(const VehicleGroup& group, const Obligation& o8) {
 }
 
 void SearchNnBudget(const BnbOptions& options, Obligation* o) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<PartSpec> specs = NnBudgetParts(o->inputs, json());
-  o->witness = nullptr;
-  bool proved = false;
-  const std::vector<Leaf>* leaves = RunOmegaSearch(specs, options, kOmegaBoxBudget, o, &proved);
-  const NnBudgetResult r = ComputeNnBudget(o->inputs, leaves, proved);
-  o->claims = r.claims;
-  o->verdict = r.verdict;
-  o->margin = r.margin;
-  o->details = {{"reason", r.reason}};
-  o->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  SearchAndDecideOnOmega(options, kOmegaBoxBudget, [](const json& in) { return NnBudgetParts(in, json()); }, ComputeNnBudget, o);
 }
 
 Obligation RunNnBudget(const VehicleGroup& group, const Obligation& o8, const BnbOptions& options) {

@@ -90,12 +90,7 @@ std::vector<PartSpec> CompParts(const json& in, const json&) {
   return {{"omega", domain, p}};
 }
 
-struct CompResult {
-  json claims;
-  Verdict verdict{Verdict::kInconclusive};
-  double margin{0.0};
-  std::string reason;
-};
+using CompResult = OmegaDecision;
 
 /// The claims, verdict, margin and reason from the inputs and, with Omega stated, the leaves.
 CompResult ComputeComp(const json& in, const std::vector<Leaf>* leaves, bool part_proved) {
@@ -155,11 +150,7 @@ Expectation ExpectComp(const json& ob, const std::vector<PartSpec>& specs, const
   const long omega = searched ? static_cast<long>(replayed[0].leaves.size()) + 1 : 0;
   e.boost = {0, omega};
   e.arb = e.boost;
-  if (ob.at("claims") != r.claims) {
-    e.problems.push_back("claims " + ob.at("claims").dump() + " do not match their recomputation " + r.claims.dump());
-  }
-  e.claims = r.claims;
-  e.details = {{"reason", r.reason}};
+  ExpectDecision(ob, r, &e);
   return e;
 }
 
@@ -212,17 +203,7 @@ Obligation DescribeO3Comp(const VehicleGroup& group, const Obligation& o8, int k
 }
 
 void SearchO3Comp(const BnbOptions& options, Obligation* o) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<PartSpec> specs = CompParts(o->inputs, json());
-  o->witness = nullptr;
-  bool proved = false;
-  const std::vector<Leaf>* leaves = RunOmegaSearch(specs, options, kCompBoxBudget, o, &proved);
-  const CompResult r = ComputeComp(o->inputs, leaves, proved);
-  o->claims = r.claims;
-  o->verdict = r.verdict;
-  o->margin = r.margin;
-  o->details = {{"reason", r.reason}};
-  o->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  SearchAndDecideOnOmega(options, kCompBoxBudget, [](const json& in) { return CompParts(in, json()); }, ComputeComp, o);
 }
 
 }  // namespace verification
