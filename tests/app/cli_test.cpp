@@ -52,6 +52,61 @@ TEST_CASE("a bad scenario: exit 2, one stderr line, no output written", "[cli]")
   CHECK(test::ListDir(dir.path()) == std::vector<std::string>{"bad.yaml"});
 }
 
+TEST_CASE("validate checks a campaign file and what it loads without running it", "[cli]") {
+  TempDir dir;
+  const std::string good = test::SourcePath("scenarios/campaign_default.yaml");
+  const auto ok = RunAuvform("validate '" + good + "'", dir);
+  CHECK(ok.exit_code == 0);
+  CHECK(ok.out == "OK: " + good + ": campaign campaign_default, 240 samples (seed 2026) of the built-in scenario "
+                  "(4 vehicles, controller formation, t_final 200 s), 7 varied fields (22 draws per sample), "
+                  "analyses simulate lyapunov\n");
+  CHECK(test::ListDir(dir.path()).empty());  // nothing run, nothing written
+  // A bad value: the loader's file:line:col line, the same one `campaign` stops with.
+  const std::string text = test::ReadText(good);
+  const std::string bad = test::ReplaceFirst(text, "samples: 240", "samples: 0");
+  test::WriteText(dir / "bad.yaml", bad);
+  const auto v = RunAuvform("validate '" + (dir / "bad.yaml") + "'", dir);
+  CHECK(v.exit_code == 2);
+  CHECK(v.out.empty());
+  CHECK(v.err == dir / "bad.yaml" + ":" + std::to_string(test::LineOf(bad, "samples: 0")) +
+                     ":12: key 'campaign.samples': value '0' — expected an integer in [1, 1000000]\n");
+  CHECK(RunAuvform("campaign '" + (dir / "bad.yaml") + "' --out '" + (dir / "c") + "'", dir).err == v.err);
+  // A bad key, and a base scenario that does not load: both found before anything runs.
+  test::WriteText(dir / "key.yaml", test::ReplaceFirst(text, "  seed: 2026", "  sed: 2026"));
+  const auto k = RunAuvform("validate '" + (dir / "key.yaml") + "'", dir);
+  CHECK(k.exit_code == 2);
+  CHECK_THAT(k.err, Catch::Contains("key.yaml:" + std::to_string(test::LineOf(text, "  seed: 2026")) +
+                                    ":3: unknown key 'campaign.sed' — expected one of: name, scenario, samples, seed,"));
+  test::WriteText(dir / "ref.yaml", test::ReplaceFirst(text, "scenario: builtin", "scenario: missing.yaml"));
+  const auto ref = RunAuvform("validate '" + (dir / "ref.yaml") + "'", dir);
+  CHECK(ref.exit_code == 2);
+  CHECK_THAT(ref.err, Catch::Contains("key 'campaign.scenario': value 'missing.yaml'"));
+  CHECK(test::ListDir(dir.path()) == std::vector<std::string>{"bad.yaml", "key.yaml", "ref.yaml"});
+}
+
+TEST_CASE("validate checks a scenario's tune: section as tune would", "[cli]") {
+  TempDir dir;
+  const std::string text = test::ReadText(kPaperDefault);
+  test::WriteText(dir / "tune.yaml", text + "\ntune:\n  freeze: [L, epsilon]\n  starts: 2\n");
+  const auto ok = RunAuvform("validate '" + (dir / "tune.yaml") + "'", dir);
+  CHECK(ok.exit_code == 0);
+  CHECK(ok.out == "OK: " + dir / "tune.yaml" + ": 4 vehicles, controller formation, t_final 400 s; tune: 2 frozen, "
+                  "outer search over kp kd lambda, 2 starts, max_iter 500\n");
+  const std::string bad = text + "\ntune:\n  starts: 0\n";
+  test::WriteText(dir / "bad.yaml", bad);
+  const auto b = RunAuvform("validate '" + (dir / "bad.yaml") + "'", dir);
+  CHECK(b.exit_code == 2);
+  CHECK(b.err == dir / "bad.yaml" + ":" + std::to_string(test::LineOf(bad, "starts: 0")) +
+                     ":11: key 'tune.starts': value '0' — expected an integer in 1..64\n");
+  // What only tune's own checks see: a range that leaves the outer search no interval.
+  test::WriteText(dir / "range.yaml", text + "\ntune:\n  ranges: {kp: [0, 60]}\n");
+  const auto r = RunAuvform("validate '" + (dir / "range.yaml") + "'", dir);
+  CHECK(r.exit_code == 2);
+  CHECK(r.out.empty());
+  CHECK(r.err == "auvform: error: " + dir / "range.yaml" +
+                     ": tune: the range of kp leaves no positive interval for the outer search\n");
+}
+
 TEST_CASE("bad command-line use exits 2", "[cli]") {
   TempDir dir;
   CHECK(RunAuvform("simulate --no-such-option", dir).exit_code == 2);
