@@ -8,11 +8,33 @@
 #include "app/commands.hpp"
 #include "common/interrupt.hpp"
 #include "common/nearest_name.hpp"
+#include "common/task_farm.hpp"
 #include "common/version.hpp"
 
 namespace auvform::cli {
 
 void Exit(int code) { throw CLI::RuntimeError(code); }
+
+void RefuseSeveralRanks(const std::string& command) {
+  const mpi::Session session;  // MPI only when mpirun started the process, finalised on return
+  if (session.size() <= 1) return;
+  if (session.rank() == 0) {
+    std::cerr << "auvform: error: " << command << " does not distribute its work over MPI ranks: under mpirun -np "
+              << session.size() << " every rank would run it in full and write the same files; run it without "
+              << "mpirun (or with mpirun -np 1)\n";
+  }
+  Exit(kExitBadInput);
+}
+
+bool OnRankZeroOnly(const std::string& command) {
+  const mpi::Session session;
+  if (session.size() <= 1) return true;
+  if (session.rank() > 0) return false;
+  std::cerr << "auvform " << command << ": runs on rank 0 alone (it does not distribute its work over MPI ranks); "
+            << (session.size() == 2 ? std::string("rank 1 does") : "ranks 1.." + std::to_string(session.size() - 1) + " do")
+            << " nothing\n";
+  return true;
+}
 
 Scenario LoadScenarioArgument(const std::string& path, std::optional<std::uint64_t> seed) {
   return path.empty() ? LoadBuiltinScenario(seed) : LoadScenarioFile(path, seed);

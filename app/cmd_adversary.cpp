@@ -175,6 +175,7 @@ void RegisterAdversary(CLI::App& app) {
                 "Skip the gradient check against central differences (2n simulations, or 32 above 64 "
                 "variables) and, in adjoint or reverse mode, against forward AutoDiff");
   cmd->callback([args] {
+    RefuseSeveralRanks("adversary");
     const int code = Adversary(*args);
     if (code != kExitOk) Exit(code);
   });

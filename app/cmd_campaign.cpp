@@ -180,6 +180,7 @@ void RegisterCampaign(CLI::App& app) {
   merge->add_option("DIRS", margs->dirs, "The shard directories")->required();
   merge->add_option("--out", margs->out, "Output directory (created if missing)")->capture_default_str();
   merge->callback([margs] {
+    RefuseSeveralRanks("campaign-merge");
     const int code = Merge(*margs);
     if (code != kExitOk) Exit(code);
   });

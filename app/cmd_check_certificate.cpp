@@ -96,6 +96,7 @@ void RegisterCheckCertificate(CLI::App& app) {
                   "embeds, or the built-in default when its hash matches); every obligation is "
                   "re-derived from it (docs/theory.md §6.8)");
   cmd->callback([path, scenario] {
+    if (!OnRankZeroOnly("check-certificate")) return;
     const int code = CheckCertificateFile(*path, *scenario);
     if (code != kExitOk) Exit(code);
   });

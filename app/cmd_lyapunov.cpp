@@ -110,6 +110,7 @@ void RegisterLyapunov(CLI::App& app) {
   CLI::Option* seed = cmd->add_option("--seed", args->seed_value,
                                       "Override the scenario's top-level seed (integer >= 0)");
   cmd->callback([args, seed] {
+    RefuseSeveralRanks("lyapunov");
     if (seed->count() > 0) args->seed = args->seed_value;
     const int code = Lyapunov(*args);
     if (code != kExitOk) Exit(code);

@@ -49,6 +49,7 @@ void RegisterReplay(CLI::App& app) {
                   "worst_disturbance.csv (its sidecar worst_disturbance.json must sit next to it)")
       ->required();
   cmd->callback([scenario, csv] {
+    if (!OnRankZeroOnly("replay")) return;
     const int code = Replay(*scenario, *csv);
     if (code != kExitOk) Exit(code);
   });

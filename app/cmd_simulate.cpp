@@ -118,6 +118,7 @@ void RegisterSimulate(CLI::App& app) {
   cmd->add_flag("--ablation", args->ablation,
                 "Run full / NN off / NN and robust off; writes DIR/ablation.json");
   cmd->callback([args, seed] {
+    RefuseSeveralRanks("simulate");
     if (seed->count() > 0) args->seed = ParseSeed(args->seed_text);
     const int code = args->ablation ? Ablation(*args) : Simulate(*args);
     if (code != kExitOk) Exit(code);

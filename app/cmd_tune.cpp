@@ -179,6 +179,7 @@ void RegisterTune(CLI::App& app) {
   CLI::Option* seed = cmd->add_option("--seed", args->seed_value,
                                       "Override the scenario's top-level seed (integer >= 0)");
   cmd->callback([args, seed] {
+    RefuseSeveralRanks("tune");
     if (seed->count() > 0) args->seed = args->seed_value;
     const int code = Tune(*args);
     if (code != kExitOk) Exit(code);

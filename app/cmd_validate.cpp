@@ -89,6 +89,7 @@ void RegisterValidate(CLI::App& app) {
   auto path = std::make_shared<std::string>();
   cmd->add_option("FILE", *path, "Scenario or campaign file (YAML)")->required();
   cmd->callback([path] {
+    if (!OnRankZeroOnly("validate")) return;
     if (IsCampaignFile(*path)) {
       ValidateCampaign(*path);
     } else {

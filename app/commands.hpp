@@ -33,6 +33,14 @@ class UsageError : public std::runtime_error {
 /// Ends a command with `code` after it printed its own messages.
 [[noreturn]] void Exit(int code);
 
+/// Under `mpirun -np N` (N > 1), a command that does not distribute its work and writes files
+/// (every rank would run it in full and write the same files): rank 0 says so and every rank
+/// ends with exit 2. Returns at once without mpirun or with one rank.
+void RefuseSeveralRanks(const std::string& command);
+/// The same for a command that writes nothing: it runs on rank 0 alone, which says so; false
+/// on the other ranks, which end with exit 0 and print nothing.
+bool OnRankZeroOnly(const std::string& command);
+
 /// The scenario named on the command line, or the built-in default when `path` is empty.
 Scenario LoadScenarioArgument(const std::string& path, std::optional<std::uint64_t> seed);
 

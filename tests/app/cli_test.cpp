@@ -1,6 +1,9 @@
 // The auvform binary end to end: exit codes, one-line errors, nothing written on a bad
 // scenario, output files and their headers, partial outputs of a failed run.
 #include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <cstdlib>
 
 #include "tests/common/cli_support.hpp"
 
@@ -106,6 +109,40 @@ TEST_CASE("validate checks a scenario's tune: section as tune would", "[cli]") {
   CHECK(r.err == "auvform: error: " + dir / "range.yaml" +
                      ": tune: the range of kp leaves no positive interval for the outer search\n");
 }
+
+#ifdef AUVFORM_TEST_MPIRUN
+/// `mpirun -np 2 auvform ARGS`: its exit status and what both ranks printed.
+std::pair<int, std::string> RunOnTwoRanks(const std::string& args, const TempDir& dir) {
+  const std::string root = ::geteuid() == 0 ? " --allow-run-as-root" : "";
+  const std::string cmd = std::string(AUVFORM_TEST_MPIRUN) + root + " --oversubscribe -np 2 '" AUVFORM_BINARY "' " +
+                          args + " > '" + (dir / "mpi.log") + "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  return {status, test::ReadText(dir / "mpi.log")};
+}
+
+std::size_t Count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+TEST_CASE("under mpirun -np 2 a command that does not distribute refuses or runs on rank 0 alone", "[cli][mpi]") {
+  TempDir dir;
+  const auto [status, log] = RunOnTwoRanks("simulate '" + kOpenLoop + "' --out '" + (dir / "s") + "'", dir);
+  INFO(log);
+  CHECK(status != 0);
+  CHECK(Count(log, "auvform: error: simulate does not distribute its work over MPI ranks: under mpirun -np 2 every "
+                   "rank would run it in full and write the same files; run it without mpirun (or with mpirun "
+                   "-np 1)\n") == 1);
+  CHECK_FALSE(std::filesystem::exists(dir / "s"));
+  const auto [vstatus, vlog] = RunOnTwoRanks("validate '" + kOpenLoop + "'", dir);
+  INFO(vlog);
+  CHECK(vstatus == 0);
+  CHECK(Count(vlog, "auvform validate: runs on rank 0 alone (it does not distribute its work over MPI ranks); "
+                    "rank 1 does nothing\n") == 1);
+  CHECK(Count(vlog, "OK: " + kOpenLoop + ": 1 vehicle") == 1);
+}
+#endif
 
 TEST_CASE("bad command-line use exits 2", "[cli]") {
   TempDir dir;
