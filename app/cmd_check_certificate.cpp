@@ -1,6 +1,7 @@
 // auvform check-certificate FILE [--scenario PATH]: re-checks certificate.json without
 // searching, bound to its scenario (the text it embeds, PATH, or the built-in default known
 // by its hash): docs/theory.md §6.8.
+// --threads N re-checks that many obligations at once.
 // Exit 0: accepted (also a partial certificate, said so) · 1: rejected (reasons printed) ·
 // 2: not a readable certificate (one line; verification/certificate_input.hpp).
 #include <iostream>
@@ -67,10 +68,10 @@ int PrintReport(const verification::CheckReport& report) {
   return kExitOk;
 }
 
-int CheckCertificateFile(const std::string& path, const std::string& scenario_path) {
+int CheckCertificateFile(const std::string& path, const std::string& scenario_path, int threads) {
   const std::optional<nlohmann::json> read = ReadCertificate(path);
   if (!read) return kExitBadInput;
-  const verification::CheckReport report = CheckScenarioCertificate(*read, scenario_path);
+  const verification::CheckReport report = CheckScenarioCertificate(*read, scenario_path, threads);
   if (report.malformed) {  // one line when there is one reason (every strict-input refusal)
     if (report.problems.size() == 1) {
       std::cerr << "auvform: error: " << path << " is malformed: " << OneLine(report.problems.front()) << "\n";
@@ -90,14 +91,20 @@ void RegisterCheckCertificate(CLI::App& app) {
       "check-certificate", "Re-check a certificate.json box by box (exit 0 accepted, 1 rejected, 2 malformed)");
   auto path = std::make_shared<std::string>();
   auto scenario = std::make_shared<std::string>();
+  auto threads = std::make_shared<int>(2);
   cmd->add_option("FILE", *path, "certificate.json written by 'auvform verify'")->required();
   cmd->add_option("--scenario", *scenario,
                   "the scenario file the certificate was made from (default: the text the certificate "
                   "embeds, or the built-in default when its hash matches); every obligation is "
                   "re-derived from it (docs/theory.md §6.8)");
-  cmd->callback([path, scenario] {
+  cmd->add_option("--threads", *threads,
+                  "Threads that re-check obligations at once (as verify's --threads; the report does not "
+                  "depend on it)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  cmd->callback([path, scenario, threads] {
     if (!OnRankZeroOnly("check-certificate")) return;
-    const int code = CheckCertificateFile(*path, *scenario);
+    const int code = CheckCertificateFile(*path, *scenario, *threads);
     if (code != kExitOk) Exit(code);
   });
 }

@@ -69,7 +69,8 @@ std::optional<Scenario> CertificateScenario(const nlohmann::json& cert, const st
   return std::nullopt;
 }
 
-verification::CheckReport CheckScenarioCertificate(const nlohmann::json& cert, const std::string& scenario_path) {
+verification::CheckReport CheckScenarioCertificate(const nlohmann::json& cert, const std::string& scenario_path,
+                                                    int threads) {
   std::string why;
   const std::optional<Scenario> sc = cert.is_object() ? CertificateScenario(cert, scenario_path, &why) : std::nullopt;
   std::optional<verification::VerificationInputs> inputs;
@@ -78,7 +79,7 @@ verification::CheckReport CheckScenarioCertificate(const nlohmann::json& cert, c
   } else if (sc) {
     inputs = verification::MakeVerificationInputs(sc->fleet, sc->formation, sc->integrator.theta_max);
   }
-  verification::CheckReport report = verification::CheckCertificate(cert, inputs ? &*inputs : nullptr);
+  verification::CheckReport report = verification::CheckCertificate(cert, inputs ? &*inputs : nullptr, threads);
   if (!report.malformed && !inputs) report.problems.insert(report.problems.begin(), "scenario: " + why);
   const bool named = cert.is_object() && cert.contains("scenario") && cert.at("scenario").is_object();
   const nlohmann::json name = sc && named ? cert.at("scenario").value("name", nlohmann::json()) : nlohmann::json();

@@ -32,8 +32,8 @@ std::optional<Scenario> CertificateScenario(const nlohmann::json& certificate, c
 
 /// CheckCertificate against the bound scenario's obligations (CertificateScenario); a
 /// certificate that is not malformed but has no usable scenario is rejected with the first
-/// problem "scenario: <why>".
+/// problem "scenario: <why>". `threads`: as CheckCertificate's (the report does not depend on it).
 verification::CheckReport CheckScenarioCertificate(const nlohmann::json& certificate,
-                                                    const std::string& scenario_path);
+                                                    const std::string& scenario_path, int threads = 1);
 
 }  // namespace auvform

@@ -103,8 +103,12 @@ inline constexpr long kLeafProblemsListed = 20;
 /// makes the file malformed, and a file without some groups' obligations must say it is
 /// partial (verification/certificate_input.hpp). At most kLeafProblemsListed failing leaves
 /// of one part are listed, the rest counted in one line.
+///
+/// `threads`: the obligations' trees are replayed and re-evaluated on up to that many threads
+/// (each independent of the others); the hypotheses, which rest on the obligations before,
+/// are then checked in order, so the report is the same for every thread count.
 CheckReport CheckCertificate(const nlohmann::json& certificate,
-                             const VerificationInputs* scenario = nullptr);
+                             const VerificationInputs* scenario = nullptr, int threads = 1);
 
 }  // namespace verification
 }  // namespace auvform

@@ -2,9 +2,11 @@
 // bound, only the stored split trees replayed and every leaf re-evaluated with the interval
 // layer, and each witness and derived number re-checked in both arithmetics (the recipes).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #include "verification/certificate.hpp"
 #include "verification/certificate_input.hpp"
@@ -260,30 +262,73 @@ void CheckDerivedFields(const json& ob, const Expectation& e, Verdict derived, V
   if (e.witness_derived || e.problems.empty()) compare("witness", e.witness_derived ? e.witness : json(), {});
 }
 
-void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* report) {
-  const std::string id = ob.at("id").get<std::string>();
+/// The part of an obligation's re-check that needs no earlier obligation (its split trees
+/// replayed, its recipe's verdict, margin and fields): independent of the other obligations,
+/// so CheckCertificate runs it for several at once, then finishes each in order.
+struct ReplayedObligation {
+  std::string refusal;      ///< a problem that ends its re-check (unknown recipe, unusable inputs)
+  std::string error;        ///< an exception's message: the entry is malformed
+  bool threw{false};
   std::vector<std::string> problems;
-  const Recipe* recipe = FindRecipe(ob.at("recipe").get<std::string>());
-  if (recipe == nullptr) {
-    report->problems.push_back(id + ": unknown recipe '" + ob.at("recipe").get<std::string>() + "'");
-    return;
-  }
-  std::vector<PartSpec> specs;
+  CheckReport tally;        ///< its leaf, witness and derived counts
+  Verdict stored{Verdict::kInconclusive};
+  std::optional<Expectation> expectation;  ///< the recipe's, when its trees replayed cleanly
+};
+
+ReplayedObligation ReplayObligation(const json& ob) {
+  ReplayedObligation r;
   try {
-    specs = recipe->parts(ob.at("inputs"), ob.at("claims"));
+    const std::string id = ob.at("id").get<std::string>();
+    const Recipe* recipe = FindRecipe(ob.at("recipe").get<std::string>());
+    if (recipe == nullptr) {
+      r.refusal = id + ": unknown recipe '" + ob.at("recipe").get<std::string>() + "'";
+      return r;
+    }
+    std::vector<PartSpec> specs;
+    try {
+      specs = recipe->parts(ob.at("inputs"), ob.at("claims"));
+    } catch (const std::exception& e) {
+      r.refusal = id + ": inputs or claims unusable: " + e.what();
+      return r;
+    }
+    const std::vector<ReplayedPart> replayed = ReplayParts(ob, specs, &r.problems, &r.tally);
+    r.stored = ParseVerdict(ob.at("verdict").get<std::string>());
+    if (r.problems.empty()) {
+      r.expectation = recipe->expect(ob, specs, replayed);
+      const Expectation& e = *r.expectation;
+      r.problems.insert(r.problems.end(), e.problems.begin(), e.problems.end());
+      r.tally.boost_witnesses += e.boost.witnesses;
+      r.tally.arb_witnesses += e.arb.witnesses;
+      r.tally.boost_derived += e.boost.derived;
+      r.tally.arb_derived += e.arb.derived;
+    }
   } catch (const std::exception& e) {
-    report->problems.push_back(id + ": inputs or claims unusable: " + e.what());
+    r.threw = true;
+    r.error = e.what();
+  }
+  return r;
+}
+
+/// The rest, in certificate order: the hypotheses (from the obligations before it), the
+/// verdict, margin and fields against the stored ones. Throws for a malformed entry.
+void FinishObligation(const json& ob, ReplayedObligation& r, EarlierObligations* earlier, CheckReport* report) {
+  report->boost_leaves += r.tally.boost_leaves;
+  report->arb_leaves += r.tally.arb_leaves;
+  report->undecided_leaves += r.tally.undecided_leaves;
+  report->boost_witnesses += r.tally.boost_witnesses;
+  report->arb_witnesses += r.tally.arb_witnesses;
+  report->boost_derived += r.tally.boost_derived;
+  report->arb_derived += r.tally.arb_derived;
+  if (r.threw) throw std::runtime_error(r.error);
+  if (!r.refusal.empty()) {
+    report->problems.push_back(r.refusal);
     return;
   }
-  const std::vector<ReplayedPart> replayed = ReplayParts(ob, specs, &problems, report);
-  const Verdict stored = ParseVerdict(ob.at("verdict").get<std::string>());
-  if (problems.empty()) {
-    Expectation e = recipe->expect(ob, specs, replayed);
-    problems.insert(problems.end(), e.problems.begin(), e.problems.end());
-    report->boost_witnesses += e.boost.witnesses;
-    report->arb_witnesses += e.arb.witnesses;
-    report->boost_derived += e.boost.derived;
-    report->arb_derived += e.arb.derived;
+  const std::string id = ob.at("id").get<std::string>();
+  std::vector<std::string>& problems = r.problems;
+  const Verdict stored = r.stored;
+  if (r.expectation) {
+    Expectation& e = *r.expectation;
     // A PROVED derivation whose hypothesis is REFUTED may not say PROVED.
     const std::vector<Hypothesis> hypotheses = CheckHypotheses(ob, *earlier, &problems, report);
     const Verdict derived = e.verdict;
@@ -305,6 +350,22 @@ void CheckObligation(const json& ob, EarlierObligations* earlier, CheckReport* r
   if (problems.empty()) report->accepted.push_back(id);
 }
 
+/// ReplayObligation of every obligation, on up to `threads` threads (each result in its slot,
+/// so the order and the results are the serial ones).
+std::vector<ReplayedObligation> ReplayAll(const json& obligations, int threads) {
+  std::vector<ReplayedObligation> out(obligations.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < out.size(); i = next++) out[i] = ReplayObligation(obligations[i]);
+  };
+  const std::size_t helpers = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), out.size());
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < helpers; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return out;
+}
+
 /// The top-level fields every certificate of this build holds as they are
 /// (CertificateConstants); the timings and provenance are listed as not vouched for.
 void CheckConstants(const json& certificate, CheckReport* report) {
@@ -322,7 +383,7 @@ void CheckConstants(const json& certificate, CheckReport* report) {
 
 }  // namespace
 
-CheckReport CheckCertificate(const json& certificate, const VerificationInputs* scenario) {
+CheckReport CheckCertificate(const json& certificate, const VerificationInputs* scenario, int threads) {
   CheckReport report;
   if (StringOr(certificate, "format", "") != "auvform-certificate" ||
       !certificate.contains("obligations") || !certificate.at("obligations").is_array()) {
@@ -339,9 +400,12 @@ CheckReport CheckCertificate(const json& certificate, const VerificationInputs* 
   }
   CheckConstants(certificate, &report);
   EarlierObligations earlier;
-  for (const json& ob : certificate.at("obligations")) {
+  const json& obligations = certificate.at("obligations");
+  std::vector<ReplayedObligation> replayed = ReplayAll(obligations, threads);
+  for (std::size_t i = 0; i < obligations.size(); ++i) {
+    const json& ob = obligations[i];
     try {
-      CheckObligation(ob, &earlier, &report);
+      FinishObligation(ob, replayed[i], &earlier, &report);
     } catch (const std::exception& e) {
       report.malformed = true;
       report.problems.push_back(StringOr(ob, "id", "?") + ": malformed entry: " + e.what());

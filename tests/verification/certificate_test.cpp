@@ -138,6 +138,32 @@ TEST_CASE("every kind of tampering is rejected", "[verification][certificate]") 
   }
 }
 
+/// Every field of a report, so two reports compare whole.
+json ReportJson(const CheckReport& r) {
+  return {{"malformed", r.malformed}, {"problems", r.problems}, {"accepted", r.accepted},
+          {"leaves", {r.boost_leaves, r.arb_leaves, r.undecided_leaves}},
+          {"witnesses", {r.boost_witnesses, r.arb_witnesses}}, {"derived", {r.boost_derived, r.arb_derived}},
+          {"not_vouched", r.not_vouched}, {"partial", r.partial}, {"groups", r.groups_not_rechecked}};
+}
+
+TEST_CASE("the re-check on several threads gives the one-thread report", "[verification][certificate]") {
+  // Problems in a tree (replayed in parallel), in a verdict O4's hypotheses rest on (checked
+  // in order afterwards), and a malformed entry in between.
+  json cert = DefaultCertificate();
+  Entry(cert, "O2.detJ").at("parts")[0].at("boxes").erase(5);
+  Entry(cert, "O1.robust")["verdict"] = "REFUTED";
+  Entry(cert, "O3.tau_r")["claims"]["certified_sup"] = 1000.0;
+  const CheckReport tampered = CheckCertificate(cert, &DefaultInputs(), 1);
+  INFO(json(tampered.problems).dump());
+  REQUIRE(tampered.problems.size() >= 4);
+  REQUIRE(tampered.accepted.size() + 4 <= cert.at("obligations").size());
+  CHECK(ReportJson(CheckCertificate(cert, &DefaultInputs(), 3)) == ReportJson(tampered));
+  Entry(cert, "O1.xtanhx").erase("parts");
+  const CheckReport malformed = CheckCertificate(cert, nullptr, 1);
+  REQUIRE(malformed.malformed);
+  CHECK(ReportJson(CheckCertificate(cert, nullptr, 4)) == ReportJson(malformed));
+}
+
 TEST_CASE("bound to its scenario, a certificate must hold exactly what verify gives it", "[verification][certificate]") {
   SECTION("the untouched certificate is accepted") {
     const CheckReport report = CheckCertificate(DefaultCertificate(), &DefaultInputs());

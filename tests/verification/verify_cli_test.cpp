@@ -44,6 +44,12 @@ TEST_CASE("verify writes a certificate that check-certificate accepts", "[verifi
   const auto tampered = RunAuvform("check-certificate '" + dir / "tampered.json" + "'", dir);
   CHECK(tampered.exit_code == 1);
   CHECK(tampered.out.find("REJECTED  O1.robust: margin") != std::string::npos);
+  // --threads re-checks obligations at once: the same report.
+  for (const char* threads : {"1", "3"}) {
+    const auto t = RunAuvform("check-certificate --threads " + std::string(threads) + " '" + dir / "tampered.json" + "'", dir);
+    CHECK(t.exit_code == 1);
+    CHECK(t.out == tampered.out);
+  }
 
   // An id holding a newline is printed escaped: one line per obligation.
   for (auto& o : cert.at("obligations")) {
