@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -269,6 +270,7 @@ struct ReplayedObligation {
   std::string refusal;      ///< a problem that ends its re-check (unknown recipe, unusable inputs)
   std::string error;        ///< an exception's message: the entry is malformed
   bool threw{false};
+  std::exception_ptr other;  ///< anything else thrown, rethrown on the calling thread
   std::vector<std::string> problems;
   CheckReport tally;        ///< its leaf, witness and derived counts
   Verdict stored{Verdict::kInconclusive};
@@ -305,6 +307,8 @@ ReplayedObligation ReplayObligation(const json& ob) {
   } catch (const std::exception& e) {
     r.threw = true;
     r.error = e.what();
+  } catch (...) {
+    r.other = std::current_exception();
   }
   return r;
 }
@@ -319,6 +323,7 @@ void FinishObligation(const json& ob, ReplayedObligation& r, EarlierObligations*
   report->arb_witnesses += r.tally.arb_witnesses;
   report->boost_derived += r.tally.boost_derived;
   report->arb_derived += r.tally.arb_derived;
+  if (r.other) std::rethrow_exception(r.other);
   if (r.threw) throw std::runtime_error(r.error);
   if (!r.refusal.empty()) {
     report->problems.push_back(r.refusal);
