@@ -32,10 +32,9 @@ std::string ScenarioSummary(const Scenario& sc) {
   std::ostringstream s;
   s << sc.fleet.size() << (sc.fleet.size() == 1 ? " vehicle" : " vehicles") << ", controller "
     << ControllerKindName(sc.controller) << ", t_final " << sc.integrator.t_final << " s";
-  // What beyond the paper the file uses (docs/theory.md §4.10), and that verify refuses it.
+  // What beyond the paper the file uses (docs/theory.md §4.10), and that verify refuses a class.
   if (compensated > 0) s << ", compensation on " << compensated;
-  if (classes > 0) s << ", uncertainty class on " << classes;
-  if (compensated + classes > 0) s << " (verify refuses it for now)";
+  if (classes > 0) s << ", uncertainty class on " << classes << " (verify refuses a class)";
   return s.str();
 }
 
