@@ -8,7 +8,7 @@
 #include "app/commands.hpp"
 #include "campaign/campaign_config.hpp"
 #include "tuning/search.hpp"
-#include "verification/inputs.hpp"
+#include "tuning/tune_pipeline.hpp"
 
 namespace auvform::cli {
 namespace {
@@ -38,10 +38,11 @@ std::string ScenarioSummary(const Scenario& sc) {
   return s.str();
 }
 
-/// A `tune:` section gets the checks `auvform tune` makes before its first stage (the
-/// fleet verify covers, one control configuration, the outer search's ranges); its summary.
+/// A `tune:` section gets the checks `auvform tune` makes before its first stage (no
+/// uncertainty class or compensation, one control configuration, the outer search's ranges);
+/// its summary.
 std::string TuneSummary(const Scenario& sc) {
-  if (const std::string why = verification::UncoveredBy(sc.fleet, sc.formation); !why.empty()) {
+  if (const std::string why = tuning::TuneUncoveredBy(sc); !why.empty()) {
     throw UsageError(sc.display_path + ": tune: " + why);
   }
   try {

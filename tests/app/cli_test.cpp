@@ -108,6 +108,16 @@ TEST_CASE("validate checks a scenario's tune: section as tune would", "[cli]") {
   CHECK(r.out.empty());
   CHECK(r.err == "auvform: error: " + dir / "range.yaml" +
                      ": tune: the range of kp leaves no positive interval for the outer search\n");
+  // A scenario tune refuses before its first stage: validate refuses it with tune's reason.
+  test::WriteText(dir / "class.yaml", test::ReadText(test::SourcePath("scenarios/compensated.yaml")) +
+                                          "\ntune:\n  starts: 2\n");
+  const auto c = RunAuvform("validate '" + (dir / "class.yaml") + "'", dir);
+  CHECK(c.exit_code == 2);
+  CHECK(c.out.empty());
+  const auto t = RunAuvform("tune '" + (dir / "class.yaml") + "' --out '" + (dir / "t") + "'", dir);
+  REQUIRE(t.exit_code == 2);
+  REQUIRE_THAT(t.err, Catch::StartsWith("auvform: error: tune: "));
+  CHECK(c.err == "auvform: error: " + dir / "class.yaml" + ": " + t.err.substr(std::string("auvform: error: ").size()));
 }
 
 #ifdef AUVFORM_TEST_MPIRUN
