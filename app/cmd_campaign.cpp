@@ -49,6 +49,22 @@ std::string WritePage(const std::string& dir) {
   }
 }
 
+/// One line per check: its verdicts in the words every command prints, with their counts,
+/// and for an INCONCLUSIVE the reason of its first such sample.
+void PrintVerdictCounts(const campaign::CampaignSummary& s) {
+  for (const auto& [id, per] : s.verdict_counts) {
+    std::string line;
+    for (const auto& [verdict, n] : per) {
+      line += (line.empty() ? "" : ", ") + VerdictDisplay(verdict, id.evidence()) + " " + std::to_string(n);
+    }
+    const auto why = s.inconclusive_reasons.find(id);
+    if (why != s.inconclusive_reasons.end()) {
+      line += " (INCONCLUSIVE on sample " + std::to_string(why->second.k) + ": " + why->second.reason + ")";
+    }
+    std::printf("  %s: %s\n", id.Text().c_str(), line.c_str());
+  }
+}
+
 /// --sample K: that sample alone, with its trajectory (DIR/trajectory.csv, summary.json).
 int RunOneSample(const campaign::CampaignConfig& c, const CampaignArgs& args) {
   if (args.sample >= c.samples) {
@@ -75,6 +91,7 @@ int RunOneSample(const campaign::CampaignConfig& c, const CampaignArgs& args) {
   std::printf("late error %.6g m, peak |tau_c| %.6g N, %.6g N*m, %.6g N*m, saturated %.6g s\n", r.late_error,
               r.peak_tau[0], r.peak_tau[1], r.peak_tau[2], r.saturated_time);
   if (r.budget_refutation) std::printf("%s\n", campaign::SummarizeBudgetTest({r}).Line().c_str());
+  PrintVerdictCounts(campaign::SummarizeCampaign(c, {r}, campaign::Shard{}, false, 0.0, 1));
   std::printf("wrote %s/trajectory.csv, %s/summary.json, %s/sample.json\n", args.out.c_str(), args.out.c_str(),
               args.out.c_str());
   return r.ok ? kExitOk : kExitSimulationFailed;
@@ -122,6 +139,7 @@ int Campaign(const CampaignArgs& args) {
               c.name.c_str(), o.samples.size(), ok, o.samples.size() - ok, o.resumed, o.wall_seconds, size,
               size == 1 ? "" : "s", o.wall_seconds > 0 ? (o.samples.size() - o.resumed) / o.wall_seconds : 0.0);
   if (c.Has(campaign::Analysis::kLyapunov)) std::printf("%s\n", campaign::SummarizeBudgetTest(o.samples).Line().c_str());
+  PrintVerdictCounts(campaign::SummarizeCampaign(c, o.samples, shard, o.interrupted, o.wall_seconds, size));
   std::printf("wrote %s/campaign.json, %s/samples.csv, %s/samples.jsonl, %s\n", args.out.c_str(), args.out.c_str(),
               args.out.c_str(), WritePage(args.out).c_str());
   if (o.interrupted) {

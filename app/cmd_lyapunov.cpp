@@ -61,9 +61,11 @@ void PrintTable(const lyapunov::MonitorResult& mr) {
     std::printf("A_NN with A_rho's budget REFUTED by the run for every W with ||W||_F <= W_M (sampled): %s\n",
                 f.budget.Text(f.budget_vehicle).c_str());
   }
-  std::printf("fleet: envelope %s, A0 %s, A_NN %s, A_rho %s\n", VerdictDisplay(f.envelope, Evidence::kSampled).c_str(),
-              VerdictDisplay(f.a0, Evidence::kSampled).c_str(), VerdictDisplay(f.a_nn, Evidence::kSampled).c_str(),
-              VerdictDisplay(f.a_rho, Evidence::kSampled).c_str());
+  std::printf("fleet: envelope %s, A0 %s, A_NN %s, A_rho %s, H_sat %s%s\n",
+              VerdictDisplay(f.envelope, Evidence::kSampled).c_str(), VerdictDisplay(f.a0, Evidence::kSampled).c_str(),
+              VerdictDisplay(f.a_nn, Evidence::kSampled).c_str(), VerdictDisplay(f.a_rho, Evidence::kSampled).c_str(),
+              VerdictDisplay(f.h_sat, Evidence::kSampled).c_str(),
+              f.envelope_reason.empty() ? "" : ("; envelope INCONCLUSIVE: " + f.envelope_reason).c_str());
 }
 
 int Lyapunov(const LyapunovArgs& args) {

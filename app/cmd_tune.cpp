@@ -51,6 +51,21 @@ tuning::TuneRequest RequestOf(const TuneArgs& args) {
   return rq;
 }
 
+/// "every obligation PROVED", or which are not, each with its verdict word and, for an
+/// INCONCLUSIVE, its reason (the one `auvform verify` prints).
+std::string VerifyWords(const tuning::VerifyReport& v) {
+  if (v.all_proved) return "every obligation PROVED";
+  std::string out = "not every obligation PROVED (";
+  bool first = true;
+  for (const tuning::VerdictReport& o : v.obligations) {
+    if (o.verdict == VerdictName(Verdict::kProved)) continue;
+    out += (first ? "" : "; ") + o.id + " " + o.verdict +
+           (o.verdict == VerdictName(Verdict::kInconclusive) && !o.reason.empty() ? ": " + o.reason : "");
+    first = false;
+  }
+  return out + ")";
+}
+
 /// The tuned parameters, the solve, the verdicts, the run, the adversary and the goal.
 void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
   const tuning::TunedStage& t = *report.tuned;
@@ -67,8 +82,7 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
                   : "its run leaves the attitude envelope (A0), so the outer search chose another point");
   const double e_inf = t.verify.certified_e_inf_m;
   const double conditional = t.verify.conditional_e_inf_m;
-  std::printf("verify: %s, certified e_inf %s m%s\n",
-              t.verify.all_proved ? "every obligation PROVED" : "not every obligation PROVED",
+  std::printf("verify: %s, certified e_inf %s m%s\n", VerifyWords(t.verify).c_str(),
               std::isnan(e_inf) ? "none" : std::to_string(e_inf).c_str(),
               std::isnan(conditional)
                   ? ""
@@ -95,8 +109,10 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
   }
   const tuning::AdversaryReport& a = t.adversary;
   if (a.run) {
+    const std::string o6 = VerdictDisplay(ParseVerdict(a.O6), Evidence::kSampled) +
+                           (a.O6 == VerdictName(Verdict::kInconclusive) ? " (" + a.O6_reason + ")" : "");
     std::printf("adversary (budgeted): J* = %.6g m^2 (nominal %.6g m^2), O6 %s; Ipopt %s after %d of %d iterations%s\n",
-                a.J_star_m2, a.nominal_J_m2, VerdictDisplay(ParseVerdict(a.O6), Evidence::kSampled).c_str(),
+                a.J_star_m2, a.nominal_J_m2, o6.c_str(),
                 a.ipopt_status.c_str(), a.iterations, a.max_iter,
                 a.stopped_by_wall_time_cap
                     ? " (stopped by the wall-time cap: J* depends on the machine's load; raise --adversary-budget)"

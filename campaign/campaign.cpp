@@ -254,6 +254,7 @@ CampaignSummary SummarizeCampaign(const CampaignConfig& c, const std::vector<Sam
     jstar.push_back(r.j_star);
     capped += StoppedByWallTimeCap(r.adversary_status) ? 1 : 0;
     for (const auto& [id, verdict] : r.verdicts) out.verdict_counts[id][verdict]++;
+    for (const auto& [id, reason] : r.reasons) out.inconclusive_reasons.emplace(id, InconclusiveReason{r.k, reason});
     if (!r.ok) out.failures.push_back({r.k, r.error, RerunCommand(c, r.k)});
   }
   out.counts = {samples.size(), ok, static_cast<int>(samples.size()) - ok};

@@ -172,6 +172,11 @@ json SampleResult::ToJson() const {
           {"seconds", seconds}};
   // Only on a refuting sample: the lines of earlier builds read back and write out unchanged.
   if (budget_refutation) j["budget_refutation"] = BudgetJson<json>(*budget_refutation);
+  if (!reasons.empty()) {  // only with an INCONCLUSIVE verdict, for the same reason
+    json rj = json::object();
+    for (const auto& [id, reason] : reasons) rj[id.Text()] = reason;
+    j["reasons"] = rj;
+  }
   return j;
 }
 
@@ -202,6 +207,12 @@ SampleResult SampleResult::FromJson(const json& j) {
   }
   r.seconds = f.Get<double>("seconds");
   if (f.Has("budget_refutation")) r.budget_refutation = BudgetFrom(f.Object("budget_refutation"));
+  if (f.Has("reasons")) {
+    const JsonFields reasons = f.Object("reasons");
+    for (const auto& [key, reason] : f.At("reasons").items()) {
+      r.reasons[CheckIdFrom(key, reasons, key)] = reasons.Get<std::string>(key.c_str());
+    }
+  }
   return r;
 }
 
@@ -216,7 +227,7 @@ bool SampleResult::operator==(const SampleResult& o) const {
   return k == o.k && ok == o.ok && error == o.error && SameNumber(late_error, o.late_error) &&
          SameNumber(saturated_time, o.saturated_time) && verdicts == o.verdicts && SameNumber(j_star, o.j_star) &&
          adversary_status == o.adversary_status && budget_refutation == o.budget_refutation &&
-         SameNumber(seconds, o.seconds);
+         reasons == o.reasons && SameNumber(seconds, o.seconds);
 }
 
 // ---- CampaignManifest ----
@@ -357,6 +368,11 @@ ordered_json CampaignSummary::ToJson() const {
     counts_json[id.Text()] = by_name;
   }
   j["verdict_counts"] = counts_json;
+  if (!inconclusive_reasons.empty()) {  // absent in campaign.json of earlier builds, which read back unchanged
+    ordered_json reasons_json = ordered_json::object();
+    for (const auto& [id, why] : inconclusive_reasons) reasons_json[id.Text()] = {{"k", why.k}, {"reason", why.reason}};
+    j["inconclusive_reasons"] = reasons_json;
+  }
   ordered_json worst = ordered_json::array();
   for (const auto& w : worst_late_error) {
     worst.push_back({{"k", w.k}, {"late_error_m", w.late_error_m}, {"rerun", w.rerun}});
@@ -423,6 +439,13 @@ CampaignSummary CampaignSummary::FromJson(const json& j) {
       out[v] = p.Get<int>(verdict.c_str());
     }
   }
+  if (f.Has("inconclusive_reasons")) {  // absent in campaign.json of earlier versions
+    const JsonFields ir = f.Object("inconclusive_reasons");
+    for (const auto& [key, why] : f.At("inconclusive_reasons").items()) {
+      const JsonFields w = ir.Object(key.c_str());
+      s.inconclusive_reasons[CheckIdFrom(key, ir, key)] = {w.Get<int>("k"), w.Get<std::string>("reason")};
+    }
+  }
   for (std::size_t i = 0; i < f.Array("worst_late_error").size(); ++i) {
     const JsonFields w = f.Element("worst_late_error", i);
     s.worst_late_error.push_back({w.Get<int>("k"), w.NumberOrNull("late_error_m", kNullReadsAs), w.Get<std::string>("rerun")});
@@ -441,7 +464,8 @@ bool CampaignSummary::operator==(const CampaignSummary& o) const {
          peak_tau_q == o.peak_tau_q && peak_tau_r == o.peak_tau_r && saturated_time == o.saturated_time &&
          j_star == o.j_star && adversary_search == o.adversary_search && torque_limits == o.torque_limits &&
          budget_test == o.budget_test &&
-         verdict_counts == o.verdict_counts && worst_late_error == o.worst_late_error && failures == o.failures &&
+         verdict_counts == o.verdict_counts && inconclusive_reasons == o.inconclusive_reasons &&
+         worst_late_error == o.worst_late_error && failures == o.failures &&
          timing == o.timing;
 }
 

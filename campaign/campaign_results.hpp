@@ -81,6 +81,8 @@ struct SampleResult {
   double saturated_time{0.0};     ///< Σ over vehicles and channels of the time |τ_c,k| > τ̄_k [s]
   /// Lyapunov's sampled checks (as `auvform lyapunov` gives them), the certificate's verdicts, O6.
   SampleVerdicts verdicts;
+  /// Why, for each INCONCLUSIVE verdict (the reason the command that makes it prints).
+  std::map<CheckId, std::string> reasons;
   /// The run's sample that refutes A_NN with A_rho's budget (also when the run stopped
   /// early: its samples are states of the configuration); nullopt when none does.
   std::optional<BudgetRefutation> budget_refutation;
@@ -189,6 +191,14 @@ struct BudgetRefutationSummary {
   bool operator==(const BudgetRefutationSummary& o) const;
 };
 
+/// Why a check is INCONCLUSIVE on a campaign's first sample that has it so (campaign.json
+/// "inconclusive_reasons").
+struct InconclusiveReason {
+  int k{0};
+  std::string reason;
+  bool operator==(const InconclusiveReason& o) const { return k == o.k && reason == o.reason; }
+};
+
 /// The only part of campaign.json that depends on the process layout and the machine.
 struct CampaignTiming {
   double wall_seconds{0.0};
@@ -213,6 +223,8 @@ struct CampaignSummary {
   std::optional<TorqueLimits> torque_limits;             ///< when the base has vehicles
   std::optional<BudgetRefutationSummary> budget_test;    ///< with the lyapunov analysis
   std::map<CheckId, std::map<Verdict, int>> verdict_counts;
+  /// For each check with an INCONCLUSIVE sample: the first such sample and its reason.
+  std::map<CheckId, InconclusiveReason> inconclusive_reasons;
   std::vector<WorstSample> worst_late_error;
   std::vector<FailedSample> failures;
   CampaignTiming timing;

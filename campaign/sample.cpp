@@ -101,6 +101,7 @@ void RecordMonitor(const lyapunov::MonitorResult& m, SampleResult* r) {
   const lyapunov::FleetVerdicts f = lyapunov::SummarizeFleet(m);
   RecordBudgetRefutation(f, r);
   r->verdicts[check::LyapunovEnvelope()] = f.envelope;
+  if (f.envelope == Verdict::kInconclusive) r->reasons[check::LyapunovEnvelope()] = f.envelope_reason;
   r->verdicts[check::LyapunovA0()] = f.a0;
   r->verdicts[check::LyapunovANN()] = f.a_nn;
   r->verdicts[check::LyapunovARho()] = f.a_rho;
@@ -123,7 +124,15 @@ void RecordVerify(const CampaignConfig& c, const Scenario& sc, SampleResult* r) 
   vo.budget_seconds = c.verify_budget;
   vo.threads = 1;  // one sample per process: the ranks are the parallelism
   const verification::VerifyResult vr = verification::RunAllObligations(in, vo);
-  for (const auto& o : vr.obligations) r->verdicts[check::Verify(o.id)] = RunAllowed(o, *r);
+  for (const auto& o : vr.obligations) {
+    const CheckId id = check::Verify(o.id);
+    r->verdicts[id] = RunAllowed(o, *r);
+    if (r->verdicts[id] != Verdict::kInconclusive) continue;
+    r->reasons[id] = o.verdict == Verdict::kInconclusive
+                         ? verification::VerdictReason(o)
+                         : "certified PROVED, but it states or rests on A_NN, which this sample's run refutes with "
+                           "A_rho's budget";
+  }
 }
 
 /// The budgeted adversary's J* and O6; false (with r->error) when it could not run.
@@ -136,6 +145,7 @@ bool RecordAdversary(const CampaignConfig& c, const Scenario& sc, SampleResult* 
   r->j_star = a.j_star;
   r->adversary_status = a.ipopt_status;
   r->verdicts[check::AdversaryO6()] = a.o6;
+  if (a.o6 == Verdict::kInconclusive) r->reasons[check::AdversaryO6()] = a.o6_reason;
   return true;
 }
 

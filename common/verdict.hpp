@@ -41,13 +41,22 @@ inline std::string VerdictDisplay(Verdict v, Evidence e) {
   return std::string(VerdictName(v)) + (e == Evidence::kSampled ? " (sampled)" : " (floating point)");
 }
 
-/// What each verdict word promises, in one line (README "Reading the results", theory §6.9).
+/// What each verdict word promises, in one line: the "what it promises" column of the table
+/// in README "Verdict words" and docs/theory.md §6.9 (tests/common/verdict_test.cpp holds
+/// the three to the same text).
 inline const char* VerdictMeaning(Verdict v) {
   switch (v) {
-    case Verdict::kProved: return "holds on the whole stated domain, in rigorous interval arithmetic or exact algebra";
-    case Verdict::kRefuted: return "a confirmed counterexample (for a sampled check: the first violating step or witness)";
-    case Verdict::kInconclusive: return "not decided: a budget ran out or the theorem does not apply; the reason is printed";
-    case Verdict::kNotRefuted: return "checked in floating point on samples and not contradicted; never a proof";
+    case Verdict::kProved:
+      return "proved in intervals: holds on the whole stated domain, in outward-rounded interval arithmetic or "
+             "exact algebra";
+    case Verdict::kRefuted:
+      return "refuted by a confirmed witness: a point or box false in both arithmetics, a certified bound beyond "
+             "its limit, a replayed divergence; for a sampled check its first violating step or worst case found";
+    case Verdict::kInconclusive:
+      return "undecided, and the reason is printed with it: the theorem does not apply, a hypothesis is REFUTED "
+             "or undecided, or a budget ran out";
+    case Verdict::kNotRefuted:
+      return "sampled and not contradicted: checked in floating point along a run or over a search; never a proof";
   }
   return "";
 }

@@ -99,9 +99,11 @@ Json SaturationJson(const SaturationResult& s) {
           {"total_time", s.time.sum()},
           {"peak_tau_c", Channels(s.peak)},
           {"limit", Channels(s.limit)},
-          {"H_sat", s.any() ? "violated: every conclusion of docs/theory.md §5 is void on this run "
-                              "from the first saturation event on"
-                            : "held on this run (no commanded torque beyond its limit)"}};
+          {"verdict", Held(!s.any())},
+          {"label", "sampled"},
+          {"H_sat", s.any() ? "REFUTED (sampled): a commanded torque beyond its limit; every conclusion of "
+                              "docs/theory.md §5 is void on this run from the first saturation event on"
+                            : "NOT REFUTED (sampled): no commanded torque beyond its limit on this run"}};
 }
 
 Json FitJson(const WeightFit& f) {
@@ -226,7 +228,8 @@ nlohmann::ordered_json MonitorJson(const MonitorResult& r) {
       {"steps_observed", r.steps},
       {"t_end", r.t_end},
       {"completed", r.completed},
-      {"H_sat", {{"held", !saturated},
+      {"H_sat", {{"verdict", Held(!saturated)},
+                 {"label", "sampled"},
                  {"note", saturated ? "at least one vehicle commanded torque beyond its limit: "
                                       "docs/theory.md §5 assumes tau_s = tau_c, so its conclusions "
                                       "are void on this run after the first event"

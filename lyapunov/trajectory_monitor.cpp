@@ -46,7 +46,7 @@ void JudgeSemiGlobal(const VehicleControlConfig& cfg, SemiGlobalResult* sg) {
 void JudgeEnvelope(const SemiGlobalResult& sg, EnvelopeResult* env) {
   if (!sg.Holds()) {
     env->verdict = Verdict::kInconclusive;
-    env->reason = "the semi-global condition does not hold, so there is no envelope: " + sg.reason;
+    env->reason = "no envelope, since semi_global is INCONCLUSIVE: " + sg.reason;
   } else if (env->violated) {
     env->verdict = Verdict::kRefuted;
     env->reason = "V_e(t) > V_env(t) first at t = " + Number(env->t_violation) + " s";
@@ -228,7 +228,10 @@ FleetVerdicts SummarizeFleet(const MonitorResult& result) {
     if (v.envelope.verdict == Verdict::kRefuted) f.envelope = Verdict::kRefuted;
     if (v.envelope.verdict == Verdict::kInconclusive && f.envelope != Verdict::kRefuted) {
       f.envelope = Verdict::kInconclusive;
+      if (f.envelope_reason.empty()) f.envelope_reason = v.name + ": " + v.envelope.reason;
     }
+    if (f.envelope != Verdict::kInconclusive) f.envelope_reason.clear();
+    refute_if(!v.saturation.any(), &f.h_sat);
     refute_if(v.a0.held, &f.a0);
     refute_if(v.assumptions.w_held, &f.a_nn);
     refute_if(!v.assumptions.budget.refutes, &f.a_nn);

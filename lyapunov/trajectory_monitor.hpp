@@ -112,8 +112,9 @@ struct MonitorResult {
 
 /// The fleet's sampled checks, the verdicts `auvform lyapunov` prints under its table and a
 /// campaign counts per sample: the envelope REFUTED if one vehicle's is, else INCONCLUSIVE
-/// if one vehicle's is (no envelope), else NOT REFUTED; A0, A_NN (‖W*‖_F ≤ W_M) and A_ρ
-/// (ρ needed ≤ ρ_M) NOT REFUTED on every vehicle, else REFUTED; A_NN is REFUTED too where
+/// if one vehicle's is (no envelope), else NOT REFUTED; A0, A_NN (‖W*‖_F ≤ W_M), A_ρ
+/// (ρ needed ≤ ρ_M) and H_sat (no commanded torque beyond its limit) NOT REFUTED on every
+/// vehicle, else REFUTED; A_NN is REFUTED too where
 /// the weight-independent budget test refutes it (AssumptionCheck::budget), and `budget`
 /// is then the sample that does, of the vehicle `budget_vehicle` with the largest excess.
 struct FleetVerdicts {
@@ -121,6 +122,9 @@ struct FleetVerdicts {
   Verdict a0{Verdict::kNotRefuted};
   Verdict a_nn{Verdict::kNotRefuted};
   Verdict a_rho{Verdict::kNotRefuted};
+  Verdict h_sat{Verdict::kNotRefuted};  ///< REFUTED when a vehicle commanded beyond a limit
+  /// Why the envelope is INCONCLUSIVE ("VEHICLE: reason" of the first such vehicle); "" else.
+  std::string envelope_reason;
   BudgetTest budget;           ///< the refuting sample (budget_vehicle non-empty) [s, N]
   std::string budget_vehicle;  ///< "" when no sample refutes the budget
 };

@@ -194,14 +194,18 @@ std::string CampaignTablesHtml(const CampaignSummary& c) {
     const Verdict kinds[] = {Verdict::kProved, Verdict::kRefuted, Verdict::kNotRefuted, Verdict::kInconclusive};
     h += "<table>\n<tr><th>obligation / check</th>";
     for (Verdict k : kinds) h += "<th>" + HtmlEscape(VerdictName(k)) + "</th>";
-    h += "</tr>\n";
+    h += "<th>why INCONCLUSIVE (its first such sample)</th></tr>\n";
     for (const auto& [id, per] : c.verdict_counts) {
       h += "<tr><td>" + CodeTag(id.Text()) + (id.evidence() == Evidence::kSampled ? " (sampled)" : "") + "</td>";
       for (Verdict k : kinds) {
         const auto n = per.find(k);
         h += "<td class=\"num\">" + std::to_string(n == per.end() ? 0 : n->second) + "</td>";
       }
-      h += "</tr>\n";
+      const auto why = c.inconclusive_reasons.find(id);
+      h += "<td>" + (why == c.inconclusive_reasons.end()
+                         ? std::string()
+                         : "sample " + std::to_string(why->second.k) + ": " + HtmlEscape(why->second.reason)) +
+           "</td></tr>\n";
     }
     h += "</table>\n<p class=\"note\">Counts of samples. A sampled check (<code>lyapunov.*</code>) that is NOT REFUTED "
          "was not contradicted on that run — not a proof; <code>verify.*</code> verdicts are rigorous for that sample's "

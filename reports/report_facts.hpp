@@ -36,6 +36,14 @@ struct VerdictRow {
   std::string replay;      ///< REFUTED: the command that replays the witness
 };
 
+/// The row's verdict in the one display form of every command (common/verdict.hpp
+/// VerdictDisplay: "NOT REFUTED (sampled)", bare INCONCLUSIVE), then what a PROVED assumes
+/// ("PROVED given A_NN"); "NOT RUN" for a missing stage.
+std::string VerdictWords(const VerdictRow& row);
+/// Whether the row's reason is shown next to its verdict: every INCONCLUSIVE and NOT RUN
+/// (its reason is never empty), and a REFUTED's witness summary.
+bool ShowsReason(const VerdictRow& row);
+
 struct GroupVerdict {
   std::string group, title, verdict;  ///< verdict: worst over the group's rows
   int rows{0};

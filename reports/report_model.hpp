@@ -88,6 +88,9 @@ struct ReportData {
   std::optional<lyapunov::MonitorResult> monitor;
   Absence monitor_absence;
   std::optional<nlohmann::json> certificate;  ///< certificate.json (O1–O4, O7)
+  /// Why each certificate obligation is not PROVED, in the words `auvform verify` prints
+  /// (verification::VerdictReason), in the certificate's order; empty: read from the JSON.
+  std::vector<std::string> verify_reasons;
   Absence certificate_absence;
   std::optional<AdversarySection> adversary;
   Absence adversary_absence;

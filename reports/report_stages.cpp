@@ -81,6 +81,7 @@ void RunVerificationStage(ReportData* data) {
     const verification::VerifyResult result = verification::RunAllObligations(inputs, options);
     const verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(), sc.text};
     data->certificate = verification::MakeCertificate(result, meta);
+    for (const auto& o : result.obligations) data->verify_reasons.push_back(verification::VerdictReason(o));
     (*data->certificate)["partial"] = (*data->certificate)["interrupted"] = InterruptRequested();
     Finish(data, name, start, "ok");
   } catch (const std::exception& e) {

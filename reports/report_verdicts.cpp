@@ -39,7 +39,8 @@ std::string WitnessSummary(const verification::StoredObligation& o) {
   return "see the witness";
 }
 
-VerdictRow FromCertificate(const ReportData& data, const verification::StoredObligation& o) {
+/// Row `index` of the certificate; its reason is the one `auvform verify` prints for it.
+VerdictRow FromCertificate(const ReportData& data, const verification::StoredObligation& o, std::size_t index) {
   VerdictRow row;
   row.id = o.id;
   row.group = row.id.substr(0, row.id.find('.'));
@@ -57,7 +58,7 @@ VerdictRow FromCertificate(const ReportData& data, const verification::StoredObl
   if (row.verdict == "REFUTED" && row.witness.is_object()) {
     row.reason = WitnessSummary(o);
   } else if (row.verdict != "PROVED") {
-    row.reason = o.NotProvedReason();
+    row.reason = index < data.verify_reasons.size() ? data.verify_reasons[index] : o.NotProvedReason();
   }
   if (row.verdict == "REFUTED") {
     row.replay = "./auvform check-certificate " + ShellWord(OutputPath(data, "certificate.json")) +
@@ -178,6 +179,7 @@ VerdictRow SaturationRow(const ReportData& data) {
   row.margin = std::numeric_limits<double>::infinity();
   int events = 0;
   double time = 0.0;
+  json worst;
   for (const VehicleResult& v : data.monitor->vehicles) {
     events += v.saturation.events.sum();
     time += v.saturation.time.sum();
@@ -186,14 +188,18 @@ VerdictRow SaturationRow(const ReportData& data) {
       if (slack < row.margin) {
         row.margin = slack;
         row.margin_unit = std::string(kUnits[k]) + " (tau_bar - peak |tau_c," + "uqr"[k] + "| of " + v.name + ")";
+        worst = {{"vehicle", v.name}, {"channel", std::string(1, "uqr"[k])}, {"peak_abs_tau_c", v.saturation.peak[k]},
+                 {"tau_bar", v.saturation.limit[k]}};
       }
     }
   }
-  if (events > 0) {
-    row.verdict = "INCONCLUSIVE";
+  if (events > 0) {  // the same word as lyapunov.json's H_sat and the lyapunov fleet line
+    row.verdict = "REFUTED";
     row.reason = std::to_string(events) + " saturation events, " + Num(time) +
-                 " s saturated in total (summed over vehicles and channels): H_sat does not hold on "
-                 "this run, so §5's conclusions are void after the first event";
+                 " s saturated in total (summed over vehicles and channels): H_sat is REFUTED on this run, so "
+                 "§5's conclusions are void after the first event";
+    row.witness = worst;
+    row.replay = Command(data, "lyapunov") + "   # lyapunov.json: vehicles[].saturation";
   }
   return row;
 }
@@ -253,6 +259,17 @@ void AddO5(const ReportData& data, std::vector<VerdictRow>* rows) {
 
 std::vector<VerdictRow> CollectAdversaryVerdicts(const ReportData& data);  // report_adversary.cpp
 
+std::string VerdictWords(const VerdictRow& row) {
+  if (row.verdict == kNotRun) return kNotRun;
+  const std::string word =
+      VerdictDisplay(ParseVerdict(row.verdict), row.sampled ? Evidence::kSampled : Evidence::kRigorous);
+  return row.given.empty() ? word : word + " " + row.given;
+}
+
+bool ShowsReason(const VerdictRow& row) {
+  return row.verdict == "INCONCLUSIVE" || row.verdict == kNotRun || row.verdict == "REFUTED";
+}
+
 std::string GroupTitle(const std::string& group) {
   static const std::map<std::string, std::string> titles = {
       {"O1", "scalar lemmas of the bound chain (§5)"},
@@ -298,8 +315,10 @@ std::vector<VerdictRow> CollectVerdicts(const ReportData& data) {
   std::map<std::string, std::vector<VerdictRow>> certified;
   const std::string refutation = RunBudgetRefutation(data);
   if (data.certificate) {
-    for (const auto& o : verification::StoredObligationsOf(*data.certificate)) {
-      VerdictRow row = FromCertificate(data, o);
+    const auto stored = verification::StoredObligationsOf(*data.certificate);
+    for (std::size_t i = 0; i < stored.size(); ++i) {
+      const verification::StoredObligation& o = stored[i];
+      VerdictRow row = FromCertificate(data, o, i);
       if (!refutation.empty() && row.verdict == "PROVED" && RestsOnNn(o)) {  // never shown as holding
         row.verdict = "INCONCLUSIVE";
         row.given.clear();

@@ -148,12 +148,13 @@ std::string RenderSummaryMarkdown(const ReportContent& c) {
        (d.options.quick ? ", **--quick** (horizon " + Num(d.scenario.integrator.t_final) + " s)" : std::string()) + ".\n\n";
   m += "## Verdicts\n\n| obligation | statement | verdict |\n|---|---|---|\n";
   for (const GroupVerdict& g : c.groups) m += "| " + g.group + " | " + Cell(g.title) + " | **" + g.verdict + "** |\n";
-  m += "\n| id | verdict | margin | method | time |\n|---|---|---|---|---|\n";
+  m += "\n| id | verdict | margin | method | time | why (INCONCLUSIVE, NOT RUN, REFUTED) |\n"
+       "|---|---|---|---|---|---|\n";
   for (const VerdictRow& r : c.verdicts) {
-    m += "| `" + r.id + "` | **" + r.verdict + "**" + (r.sampled ? " (sampled)" : "") +
-         (r.given.empty() ? "" : " " + Cell(r.given)) + " | " +
+    m += "| `" + r.id + "` | **" + Cell(VerdictWords(r)) + "** | " +
          Cell(std::isnan(r.margin) ? std::string("—") : Num(r.margin) + " " + r.margin_unit) + " | " + Cell(r.method) + " | " +
-         (r.verdict == kNotRun ? std::string("—") : Duration(r.seconds)) + " |\n";
+         (r.verdict == kNotRun ? std::string("—") : Duration(r.seconds)) + " | " +
+         (ShowsReason(r) ? Cell(r.reason) : std::string()) + " |\n";
   }
   for (const VerdictRow& r : c.verdicts) {
     if (r.verdict != "REFUTED") continue;
@@ -169,8 +170,10 @@ std::string RenderSummaryMarkdown(const ReportContent& c) {
 std::string RenderTerminalSummary(const ReportContent& c, const std::string& index_path) {
   std::string t = Pad("obligation", 26) + Pad("verdict", 24) + "margin\n";
   for (const VerdictRow& r : c.verdicts) {
-    t += Pad(r.id, 26) + Pad(r.verdict + (r.sampled ? " (sampled)" : "") + (r.given.empty() ? "" : " " + r.given), 24) +
+    t += Pad(r.id, 26) + Pad(VerdictWords(r), 24) +
          (std::isnan(r.margin) ? std::string("-") : Num(r.margin) + " " + r.margin_unit) + "\n";
+    // Every INCONCLUSIVE and NOT RUN says why, on the line under it (a REFUTED's witness is in summary.md).
+    if (r.verdict == "INCONCLUSIVE" || r.verdict == kNotRun) t += Pad("", 26) + "why: " + r.reason + "\n";
   }
   t += "\n";
   for (const auto& [label, value] : KeyFigures(c)) t += label + ": " + value + "\n";

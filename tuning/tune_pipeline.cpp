@@ -279,7 +279,8 @@ VerifyReport VerifyReportOf(const verification::VerifyResult& result) {
   v.certified_e_inf_m = NAN;
   bool o4_proved = true;
   for (const auto& o : result.obligations) {
-    VerdictReport verdict{o.id, VerdictName(o.verdict), verification::VerdictText(o.verdict, o.hypotheses), {}};
+    VerdictReport verdict{o.id, VerdictName(o.verdict), verification::VerdictText(o.verdict, o.hypotheses), {},
+                          o.verdict == Verdict::kProved ? "" : verification::VerdictReason(o)};
     for (const auto& h : o.hypotheses) {
       verdict.hypotheses.emplace_back(h.name, verification::HypothesisStatusName(h.status));
       v.any_refuted_hypothesis = v.any_refuted_hypothesis || h.status == verification::HypothesisStatus::kRefuted;

@@ -175,7 +175,8 @@ ParetoMark MarkFrom(const ordered_json& j, const std::string& w) {
 }
 
 VerdictReport VerdictFrom(const ordered_json& j, const std::string& w) {
-  VerdictReport v{String(j, w, "id"), String(j, w, "verdict"), String(j, w, "verdict_text"), {}};
+  VerdictReport v{String(j, w, "id"), String(j, w, "verdict"), String(j, w, "verdict_text"), {},
+                  j.contains("reason") ? String(j, w, "reason") : ""};  // absent in earlier tune.json
   const ordered_json& hyps = Array(j, w, "hypotheses");
   for (std::size_t i = 0; i < hyps.size(); ++i) {
     const std::string h = Item(w, "hypotheses", i);
@@ -389,6 +390,7 @@ ordered_json VerifyReport::ToJson() const {
     ordered_json hyps = ordered_json::array();
     for (const auto& [name, status] : o.hypotheses) hyps.push_back({{"name", name}, {"status", status}});
     verdicts.push_back({{"id", o.id}, {"verdict", o.verdict}, {"verdict_text", o.verdict_text}, {"hypotheses", hyps}});
+    if (!o.reason.empty()) verdicts.back()["reason"] = o.reason;
   }
   return {{"obligations", verdicts}, {"all_proved", all_proved}, {"any_refuted_hypothesis", any_refuted_hypothesis},
           {"certified_e_inf_m", certified_e_inf_m}, {"conditional_e_inf_m", conditional_e_inf_m}};

@@ -150,6 +150,7 @@ struct VerdictReport {
   std::string verdict;
   std::string verdict_text;
   std::vector<std::pair<std::string, std::string>> hypotheses;  ///< name, status
+  std::string reason;  ///< why not PROVED, as `auvform verify` prints it ("" for PROVED)
 };
 
 /// "verify".

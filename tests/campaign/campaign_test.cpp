@@ -185,6 +185,57 @@ TEST_CASE("a sample of the default gains gets the envelope verdict auvform lyapu
   CHECK(check::Verify("O1.lncosh").evidence() == Evidence::kRigorous);
 }
 
+TEST_CASE("a sample's lyapunov.* words and reasons are the ones auvform lyapunov prints for the same run", "[campaign]") {
+  // A sample that changes nothing (x + 0) is the base scenario over 3 s: the campaign counts
+  // each check in the word the lyapunov command's fleet line gives it, with the same reason.
+  const CampaignConfig c = Load(
+      "campaign:\n  name: same\n  scenario: builtin\n  samples: 1\n  seed: 1\n  t_final: 3\n"
+      "  analyses: [simulate, lyapunov, verify]\n  verify_budget: 2\n"
+      "  vary:\n    - field: initial.x\n      distribution: {choice: [0]}\n");
+  const SampleResult r = RunSample(c, 0);
+  INFO(r.error);
+  REQUIRE(r.ok);
+  const test::TempDir dir;
+  std::string base = test::ReadText(test::SourcePath("scenarios/paper_default.yaml"));
+  base = test::ReplaceFirst(base, "t_final: 400", "t_final: 3");
+  base = base.substr(0, base.find("\nadversary:"));  // its horizon of 80 s does not fit in 3 s
+  test::WriteText(dir / "base.yaml", base + "\n");
+  const test::CommandResult run = test::RunAuvform("lyapunov '" + (dir / "base.yaml") + "' --out '" + (dir / "o") + "'", dir);
+  INFO(run.out << run.err);
+  REQUIRE(run.exit_code == 0);
+  const std::size_t at = run.out.find("fleet: ");
+  REQUIRE(at != std::string::npos);
+  const std::string fleet = run.out.substr(at, run.out.find('\n', at) - at);
+  for (const auto& [name, id] : std::map<std::string, CheckId>{{"envelope", check::LyapunovEnvelope()},
+                                                               {"A0", check::LyapunovA0()},
+                                                               {"A_NN", check::LyapunovANN()},
+                                                               {"A_rho", check::LyapunovARho()}}) {
+    INFO(name << " in: " << fleet);
+    const std::string word = VerdictDisplay(r.verdicts.at(id), id.evidence());
+    const std::string printed = name + " " + word;
+    CHECK(fleet.find(printed + ",") != std::string::npos);
+  }
+  // No envelope at the default gains: INCONCLUSIVE, with the reason the fleet line gives.
+  REQUIRE(r.verdicts.at(check::LyapunovEnvelope()) == Verdict::kInconclusive);
+  REQUIRE(r.reasons.count(check::LyapunovEnvelope()) == 1);
+  CHECK(fleet.find("; envelope INCONCLUSIVE: " + r.reasons.at(check::LyapunovEnvelope())) != std::string::npos);
+  // Every INCONCLUSIVE of the sample, verify's too, carries its reason, and only those do.
+  int inconclusive = 0;
+  for (const auto& [id, verdict] : r.verdicts) {
+    INFO(id.Text());
+    const bool undecided = verdict == Verdict::kInconclusive;
+    inconclusive += undecided ? 1 : 0;
+    CHECK(r.reasons.count(id) == (undecided ? 1u : 0u));
+    if (undecided) CHECK_FALSE(r.reasons.at(id).empty());
+  }
+  CHECK(inconclusive >= 2);  // the envelope and O4.ultimate_bound (c >= min lambda min k_p)
+  CHECK(SampleResult::FromJson(r.ToJson()) == r);
+  const CampaignSummary s = SummarizeCampaign(c, {r}, Shard{}, false, 1.0, 1);
+  CHECK(s.inconclusive_reasons.size() == static_cast<std::size_t>(inconclusive));
+  CHECK(s.inconclusive_reasons.at(check::LyapunovEnvelope()).reason == r.reasons.at(check::LyapunovEnvelope()));
+  CHECK(CampaignSummary::FromJson(nlohmann::json::parse(s.ToJson().dump())) == s);
+}
+
 TEST_CASE("a sample whose run refutes A_NN with A_rho's budget says when and by how much, and the default's does not",
           "[campaign]") {
   // The default: W_M sqrt(N_h+1) = 663 N covers every sampled ||F_free|| (what its run gives).

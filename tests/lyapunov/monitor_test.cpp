@@ -124,7 +124,8 @@ TEST_CASE("semi-global gains: the JSON numbers satisfy the docs/theory.md §5 fo
     CHECK(v["envelope"]["verdict"] == "NOT REFUTED");
     CHECK(v["envelope"]["max_ratio_V_e_over_V_env"].get<double>() < 1.0);
   }
-  CHECK(j["H_sat"]["held"].get<bool>());
+  CHECK(j["H_sat"]["verdict"] == "NOT REFUTED");  // sampled on this run: the vocabulary's word
+  CHECK(lyapunov::SummarizeFleet(run.result).h_sat == Verdict::kNotRefuted);
 }
 
 TEST_CASE("a surge disturbance beyond rho_M refutes the envelope and names the hypothesis") {
@@ -159,14 +160,16 @@ TEST_CASE("saturation events are counted and void H_sat in the JSON") {
   for (auto& veh : sc.fleet) veh.limits.tau_r = 40.0;  // N·m, far below the start's demand
   const test::MonitoredRun run = test::RunMonitored(sc, 5.0);
   const Json j = lyapunov::MonitorJson(run.result);
-  CHECK_FALSE(j["H_sat"]["held"].get<bool>());
+  CHECK(j["H_sat"]["verdict"] == "REFUTED");
+  CHECK(lyapunov::SummarizeFleet(run.result).h_sat == Verdict::kRefuted);
   for (std::size_t i = 0; i < 4; ++i) {
     const lyapunov::SaturationResult& s = run.result.vehicles[i].saturation;
     CHECK(s.events[2] >= 1);
     CHECK(s.time[2] > 0.0);
     CHECK(s.peak[2] > 40.0);
     CHECK(j["vehicles"][i]["saturation"]["total_events"].get<int>() == s.events.sum());
-    CHECK(j["vehicles"][i]["saturation"]["H_sat"].get<std::string>().rfind("violated", 0) == 0);
+    CHECK(j["vehicles"][i]["saturation"]["verdict"] == "REFUTED");
+    CHECK(j["vehicles"][i]["saturation"]["H_sat"].get<std::string>().rfind("REFUTED (sampled): ", 0) == 0);
     // The identities hold with saturation too: the §5 RHS carries rᵀJ⁻ᵀ(τ_s − τ_c).
     CHECK(run.result.vehicles[i].dvdt_check.verdict == Verdict::kNotRefuted);
   }

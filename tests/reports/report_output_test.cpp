@@ -145,6 +145,24 @@ TEST_CASE("the verdict table carries every obligation with its verdict, in colou
   CHECK(badges > static_cast<int>(cert.at("obligations").size()));
 }
 
+TEST_CASE("every INCONCLUSIVE and NOT RUN row says why, in report.json and summary.md") {
+  const std::string md = ReadText(kDir + "/summary.md");
+  int undecided = 0;
+  for (const auto& o : ReadJson(kDir + "/report.json").at("obligations")) {
+    const std::string verdict = o.at("verdict"), id = o.at("id"), reason = o.at("reason");
+    if (verdict != "INCONCLUSIVE" && verdict != "NOT RUN") continue;
+    INFO(id << " " << verdict);
+    ++undecided;
+    CHECK(reason.size() > 10);
+    std::string cell;  // the reason as the Markdown cell writes it
+    for (const char c : reason) cell += c == '|' ? std::string("\\|") : std::string(1, c);
+    const std::size_t row = md.find("| `" + id + "` | **" + verdict);
+    REQUIRE(row != std::string::npos);
+    CHECK(md.substr(row, md.find('\n', row) - row).find("| " + cell + " |") != std::string::npos);
+  }
+  CHECK(undecided >= 1);
+}
+
 TEST_CASE("summary.md carries the verdict table and the key figures") {
   const std::string md = ReadText(kDir + "/summary.md");
   for (const char* g : {"| O1 |", "| O2 |", "| O3 |", "| O4 |", "| O5 |", "| O6 |", "| O7 |"}) CHECK(md.find(g) != std::string::npos);

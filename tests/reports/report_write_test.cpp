@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+
 #include "run/ablation.hpp"
 #include "report_test_support.hpp"
 #include "reports/gnuplot.hpp"
@@ -62,6 +64,21 @@ TEST_CASE("a report without verification, monitor or adversary says which comman
   CHECK(html.find("NOT RUN") != std::string::npos);
   CHECK(written.index_path == root / "report/index.html");
   CHECK(written.terminal_summary.find("O5") != std::string::npos);
+  // Every NOT RUN (and INCONCLUSIVE) row of the terminal table says why on the line under it.
+  std::vector<std::string> lines;
+  for (std::size_t at = 0, end; at < written.terminal_summary.size(); at = end + 1) {
+    end = std::min(written.terminal_summary.find('\n', at), written.terminal_summary.size());
+    lines.push_back(written.terminal_summary.substr(at, end - at));
+  }
+  int not_run = 0;
+  for (std::size_t i = 1; i + 1 < lines.size(); ++i) {
+    const std::string verdict = lines[i].size() > 26 ? lines[i].substr(26, 12) : "";
+    if (verdict.rfind("NOT RUN", 0) != 0 && verdict.rfind("INCONCLUSIVE", 0) != 0) continue;
+    INFO(lines[i]);
+    ++not_run;
+    CHECK(lines[i + 1].rfind(std::string(26, ' ') + "why: not in this report: ", 0) == 0);
+  }
+  CHECK(not_run >= 7);  // O1-O4 and O6-O8 have no stage here, nor O5
   CHECK(written.terminal_summary.find("report: " + root / "report/index.html") != std::string::npos);
   // The figures that need only the run are drawn (the O3 map is computed from the gains).
   for (const char* id : {"trajectories", "formation_error", "ablation", "torques-0", "adaptation", "o3_heatmap"}) {

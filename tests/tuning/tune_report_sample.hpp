@@ -75,8 +75,8 @@ inline tuning::TuneReport SampleTuneReport() {
   t.chosen_solve = SampleSolve();
   t.chosen_solve.rho_margin_left_for_eps_N_N = 0.75;
   t.tuned_yaml = "out/tune/tuned.yaml";
-  t.verify.obligations = {{"O3.joint_q", "PROVED", "PROVED", {}},
-                          {"O4.ultimate_bound", "PROVED", "PROVED given A_NN, A0", {{"A_NN", "ASSUMED"}, {"A0", "ASSUMED"}}}};
+  t.verify.obligations = {{"O3.joint_q", "PROVED", "PROVED", {}, ""},
+                          {"O4.ultimate_bound", "PROVED", "PROVED given A_NN, A0", {{"A_NN", "ASSUMED"}, {"A0", "ASSUMED"}}, ""}};
   t.verify.certified_e_inf_m = 0.1;
   t.simulate.late_error_max_m = 0.5;
   t.simulate.saturation_events = 3;
