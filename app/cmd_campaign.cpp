@@ -54,12 +54,12 @@ std::string WritePage(const std::string& dir) {
 void PrintVerdictCounts(const campaign::CampaignSummary& s) {
   for (const auto& [id, per] : s.verdict_counts) {
     std::string line;
+    const auto why = s.inconclusive_reasons.find(id);
     for (const auto& [verdict, n] : per) {
       line += (line.empty() ? "" : ", ") + VerdictDisplay(verdict, id.evidence()) + " " + std::to_string(n);
-    }
-    const auto why = s.inconclusive_reasons.find(id);
-    if (why != s.inconclusive_reasons.end()) {
-      line += " (INCONCLUSIVE on sample " + std::to_string(why->second.k) + ": " + why->second.reason + ")";
+      if (verdict == Verdict::kInconclusive && why != s.inconclusive_reasons.end()) {
+        line += " (sample " + std::to_string(why->second.k) + ": " + why->second.reason + ")";
+      }
     }
     std::printf("  %s: %s\n", id.Text().c_str(), line.c_str());
   }

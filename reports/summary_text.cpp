@@ -26,12 +26,14 @@ std::string SemiGlobal(const ReportData& d) {
   for (const auto& o : CertificateObligations(d, verification::recipe::kO4UltimateBound)) {
     const verification::O4Claims c = o.o4_claims();
     return "c ≤ " + Num(c.c.hi) + " W vs min λ·min k_p ≥ " + Num(c.threshold.lo) + " W: " +
-           (c.criterion == Tribool::kTrue ? "holds" : "FAILS (the theorem does not apply to these gains)");
+           (c.criterion == Tribool::kTrue    ? "holds (certified)"
+            : c.criterion == Tribool::kFalse ? "FAILS (certified: the theorem does not apply to these gains)"
+                                             : "undecided in interval arithmetic (the enclosures overlap)");
   }
-  if (d.monitor && !d.monitor->vehicles.empty()) {
-    const auto& b = d.monitor->vehicles.front().semi_global.bounds;
-    return "c = " + Num(b.c) + " W vs min λ·min k_p = " + Num(b.threshold) + " W: " +
-           (b.exists == Tribool::kTrue ? "holds" : "FAILS") + " (floating point)";
+  if (d.monitor && !d.monitor->vehicles.empty()) {  // lyapunov's word for its floating-point check
+    const auto& sg = d.monitor->vehicles.front().semi_global;
+    return "c = " + Num(sg.bounds.c) + " W vs min λ·min k_p = " + Num(sg.bounds.threshold) + " W: semi_global " +
+           VerdictDisplay(sg.verdict, Evidence::kFloatingPoint);
   }
   return "not computed (auvform verify / auvform lyapunov)";
 }

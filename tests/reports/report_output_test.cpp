@@ -147,8 +147,9 @@ TEST_CASE("the verdict table carries every obligation with its verdict, in colou
 
 TEST_CASE("every INCONCLUSIVE and NOT RUN row says why, in report.json and summary.md") {
   const std::string md = ReadText(kDir + "/summary.md");
+  const nlohmann::json report = ReadJson(kDir + "/report.json");
   int undecided = 0;
-  for (const auto& o : ReadJson(kDir + "/report.json").at("obligations")) {
+  for (const auto& o : report.at("obligations")) {
     const std::string verdict = o.at("verdict"), id = o.at("id"), reason = o.at("reason");
     if (verdict != "INCONCLUSIVE" && verdict != "NOT RUN") continue;
     INFO(id << " " << verdict);
