@@ -51,19 +51,21 @@ tuning::TuneRequest RequestOf(const TuneArgs& args) {
   return rq;
 }
 
-/// "every obligation PROVED", or which are not, each with its verdict word and, for an
-/// INCONCLUSIVE, its reason (the one `auvform verify` prints).
+/// "every obligation PROVED", or which are not, each with its verdict word.
 std::string VerifyWords(const tuning::VerifyReport& v) {
   if (v.all_proved) return "every obligation PROVED";
-  std::string out = "not every obligation PROVED (";
-  bool first = true;
+  std::string out;
   for (const tuning::VerdictReport& o : v.obligations) {
-    if (o.verdict == VerdictName(Verdict::kProved)) continue;
-    out += (first ? "" : "; ") + o.id + " " + o.verdict +
-           (o.verdict == VerdictName(Verdict::kInconclusive) && !o.reason.empty() ? ": " + o.reason : "");
-    first = false;
+    if (o.verdict != VerdictName(Verdict::kProved)) out += (out.empty() ? "" : ", ") + o.id + " " + o.verdict;
   }
-  return out + ")";
+  return "not every obligation PROVED (" + out + ")";
+}
+
+/// One indented line per INCONCLUSIVE obligation: its reason, as `auvform verify` prints it.
+void PrintInconclusiveReasons(const tuning::VerifyReport& v) {
+  for (const tuning::VerdictReport& o : v.obligations) {
+    if (o.verdict == VerdictName(Verdict::kInconclusive)) std::printf("  %s INCONCLUSIVE: %s\n", o.id.c_str(), o.reason.c_str());
+  }
 }
 
 /// The tuned parameters, the solve, the verdicts, the run, the adversary and the goal.
@@ -87,8 +89,9 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
               std::isnan(conditional)
                   ? ""
                   : (" (O4 is INCONCLUSIVE: its derivation gives e_inf " + std::to_string(conditional) +
-                     " m only if hypotheses it rests on hold, and one is REFUTED or undecided: see certificate.json)")
+                     " m only if the hypotheses it rests on are true, and one is REFUTED or undecided: see below)")
                         .c_str());
+  PrintInconclusiveReasons(t.verify);
   const tuning::SimulateReport& s = t.simulate;
   if (s.failed) {
     std::printf("simulate: FAILED: %s\n", s.error.value_or("").c_str());

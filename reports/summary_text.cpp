@@ -160,7 +160,7 @@ std::string RenderSummaryMarkdown(const ReportContent& c) {
   }
   for (const VerdictRow& r : c.verdicts) {
     if (r.verdict != "REFUTED") continue;
-    m += "\n**" + r.id + " REFUTED** — " + r.reason + "  \nWitness: `" + (r.witness.is_null() ? "-" : r.witness.dump()) +
+    m += "\n**" + r.id + " " + VerdictWords(r) + "** — " + r.reason + "  \nWitness: `" + (r.witness.is_null() ? "-" : r.witness.dump()) +
          "`  \nReplay: `" + r.replay + "`\n";
   }
   m += "\n## Key figures\n\n| quantity | value |\n|---|---|\n";

@@ -159,6 +159,19 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   CHECK(j.at("verify").at("conditional_e_inf_m").is_number());
   CHECK(j.at("verify").at("certified_e_inf_m").is_null());
   CHECK_THAT(ok.out, Catch::Matchers::Contains("certified e_inf none m (O4 is INCONCLUSIVE: its derivation gives e_inf"));
+  // Every INCONCLUSIVE obligation is named on the verify line and says why on a line of its
+  // own, in the words tune.json keeps (verify's reason).
+  int inconclusive = 0;
+  for (const auto& o : j.at("verify").at("obligations")) {
+    if (o.at("verdict") != "INCONCLUSIVE") continue;
+    const std::string id = o.at("id"), reason = o.at("reason");
+    INFO(id);
+    ++inconclusive;
+    CHECK(reason.size() > 10);
+    CHECK_THAT(ok.out, Catch::Matchers::Contains(id + " INCONCLUSIVE") &&
+                           Catch::Matchers::Contains("\n  " + id + " INCONCLUSIVE: " + reason + "\n"));
+  }
+  CHECK(inconclusive >= 1);  // O4.ultimate_bound at least
   CHECK(std::ifstream(dir / "ok/tuned.yaml").good());
   CHECK(std::ifstream(dir / "ok/certificate.json").good());
   test::WriteText(dir / "tiny.yaml", ReplaceFirst(KpOnlyText(), "tau_q: 1500", "tau_q: 20"));
