@@ -26,12 +26,14 @@ std::string SemiGlobal(const ReportData& d) {
   for (const auto& o : CertificateObligations(d, verification::recipe::kO4UltimateBound)) {
     const verification::O4Claims c = o.o4_claims();
     return "c ≤ " + Num(c.c.hi) + " W vs min λ·min k_p ≥ " + Num(c.threshold.lo) + " W: " +
-           (c.criterion == Tribool::kTrue ? "holds" : "FAILS (the theorem does not apply to these gains)");
+           (c.criterion == Tribool::kTrue    ? "holds (certified)"
+            : c.criterion == Tribool::kFalse ? "FAILS (certified: the theorem does not apply to these gains)"
+                                             : "undecided in interval arithmetic (the enclosures overlap)");
   }
-  if (d.monitor && !d.monitor->vehicles.empty()) {
-    const auto& b = d.monitor->vehicles.front().semi_global.bounds;
-    return "c = " + Num(b.c) + " W vs min λ·min k_p = " + Num(b.threshold) + " W: " +
-           (b.exists == Tribool::kTrue ? "holds" : "FAILS") + " (floating point)";
+  if (d.monitor && !d.monitor->vehicles.empty()) {  // lyapunov's word for its floating-point check
+    const auto& sg = d.monitor->vehicles.front().semi_global;
+    return "c = " + Num(sg.bounds.c) + " W vs min λ·min k_p = " + Num(sg.bounds.threshold) + " W: semi_global " +
+           VerdictDisplay(sg.verdict, Evidence::kFloatingPoint);
   }
   return "not computed (auvform verify / auvform lyapunov)";
 }
@@ -148,16 +150,17 @@ std::string RenderSummaryMarkdown(const ReportContent& c) {
        (d.options.quick ? ", **--quick** (horizon " + Num(d.scenario.integrator.t_final) + " s)" : std::string()) + ".\n\n";
   m += "## Verdicts\n\n| obligation | statement | verdict |\n|---|---|---|\n";
   for (const GroupVerdict& g : c.groups) m += "| " + g.group + " | " + Cell(g.title) + " | **" + g.verdict + "** |\n";
-  m += "\n| id | verdict | margin | method | time |\n|---|---|---|---|---|\n";
+  m += "\n| id | verdict | margin | method | time | why (INCONCLUSIVE, NOT RUN, REFUTED) |\n"
+       "|---|---|---|---|---|---|\n";
   for (const VerdictRow& r : c.verdicts) {
-    m += "| `" + r.id + "` | **" + r.verdict + "**" + (r.sampled ? " (sampled)" : "") +
-         (r.given.empty() ? "" : " " + Cell(r.given)) + " | " +
+    m += "| `" + r.id + "` | **" + Cell(VerdictWords(r)) + "** | " +
          Cell(std::isnan(r.margin) ? std::string("—") : Num(r.margin) + " " + r.margin_unit) + " | " + Cell(r.method) + " | " +
-         (r.verdict == kNotRun ? std::string("—") : Duration(r.seconds)) + " |\n";
+         (r.verdict == kNotRun ? std::string("—") : Duration(r.seconds)) + " | " +
+         (ShowsReason(r) ? Cell(r.reason) : std::string()) + " |\n";
   }
   for (const VerdictRow& r : c.verdicts) {
     if (r.verdict != "REFUTED") continue;
-    m += "\n**" + r.id + " REFUTED** — " + r.reason + "  \nWitness: `" + (r.witness.is_null() ? "-" : r.witness.dump()) +
+    m += "\n**" + r.id + " " + VerdictWords(r) + "** — " + r.reason + "  \nWitness: `" + (r.witness.is_null() ? "-" : r.witness.dump()) +
          "`  \nReplay: `" + r.replay + "`\n";
   }
   m += "\n## Key figures\n\n| quantity | value |\n|---|---|\n";
@@ -169,8 +172,10 @@ std::string RenderSummaryMarkdown(const ReportContent& c) {
 std::string RenderTerminalSummary(const ReportContent& c, const std::string& index_path) {
   std::string t = Pad("obligation", 26) + Pad("verdict", 24) + "margin\n";
   for (const VerdictRow& r : c.verdicts) {
-    t += Pad(r.id, 26) + Pad(r.verdict + (r.sampled ? " (sampled)" : "") + (r.given.empty() ? "" : " " + r.given), 24) +
+    t += Pad(r.id, 26) + Pad(VerdictWords(r), 24) +
          (std::isnan(r.margin) ? std::string("-") : Num(r.margin) + " " + r.margin_unit) + "\n";
+    // Every INCONCLUSIVE and NOT RUN says why, on the line under it (a REFUTED's witness is in summary.md).
+    if (r.verdict == "INCONCLUSIVE" || r.verdict == kNotRun) t += Pad("", 26) + "why: " + r.reason + "\n";
   }
   t += "\n";
   for (const auto& [label, value] : KeyFigures(c)) t += label + ": " + value + "\n";
