@@ -15,12 +15,21 @@ namespace adversary {
 namespace detail {
 namespace {
 
-/// A progress line every 5 % of the budget.
+/// A progress line every 5 % of the budget, its ETA at the rate measured in this stage.
 void ReportEvery(Tally* tally, const char* phase, long done, long budget) {
   const long step = std::max<long>(1, budget / 20);
   if (done % step != 0) return;
   tally->Report(phase, 0, 0,
-                static_cast<double>(budget - done + tally->later_simulations()) * tally->SimulationTime());
+                RemainingTime(static_cast<double>(done), static_cast<double>(budget), tally->stage_elapsed(),
+                              static_cast<double>(tally->later_simulations())));
+}
+
+/// The method's start: one counted simulation of x0 (a failed run is counted and scores nothing).
+void EvaluateStart(Tally* tally, const Eigen::VectorXd& x0, MethodResult* out) {
+  try {
+    tally->Evaluate(x0, out);
+  } catch (const SimulationError&) {
+  }
 }
 
 /// What NLopt's callback needs; a failed simulation scores −1e300 (worse than any J).
@@ -80,11 +89,28 @@ void SetBounds(nlopt::opt* opt, const AdversaryProblem& problem) {
   opt->set_upper_bounds(ToStd(problem.Upper()));
 }
 
+/// A population method: its start x0 (one simulation), then `opt` from x0 with the rest of
+/// the budget; `initial_sample` counts the start and the initial population.
+void RunFromStart(nlopt::opt* opt, Tally* tally, MethodResult* out, const char* phase, long budget,
+                  const Eigen::VectorXd& x0, long initial_sample) {
+  out->initial_sample = initial_sample;
+  out->iterations = 1;
+  if (budget < 1) {
+    out->status = "NOT_RUN: a budget of " + std::to_string(budget) + " simulations";
+    return;
+  }
+  EvaluateStart(tally, x0, out);
+  NloptContext c{tally, out, phase, budget, budget - 1, nullptr};
+  out->status = c.remaining > 0 ? RunNlopt(opt, &c, x0) : "MAXEVAL_REACHED";
+}
+
 }  // namespace
 
-void RunRandomSearch(Tally* tally, long budget, MethodResult* out) {
+void RunRandomSearch(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out) {
   std::mt19937_64 rng = Generator(tally->settings().seed, 1);
-  for (long s = 0; s < budget; ++s) {
+  out->initial_sample = 1;
+  if (budget > 0) EvaluateStart(tally, x0, out);
+  for (long s = 1; s < budget; ++s) {
     const Eigen::VectorXd p = tally->RandomPoint(&rng);
     try {
       tally->Evaluate(p, out);
@@ -101,11 +127,14 @@ void RunNelderMead(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodR
   std::mt19937_64 rng = Generator(tally->settings().seed, 2);
   NloptContext c{tally, out, "neldermead", budget, budget, nullptr};
   Eigen::VectorXd start = x0;
-  if (c.remaining < n + 2) {  // its first simplex alone takes n + 1 simulations
-    out->status = "NOT_RUN: the first simplex needs n + 1 = " + std::to_string(n + 1) +
+  if (c.remaining < n + 3) {  // its start, then a first simplex of n + 1 simulations
+    out->status = "NOT_RUN: its start and first simplex need 1 + (n + 1) = " + std::to_string(n + 2) +
                   " simulations, more than the budget of " + std::to_string(budget);
     return;
   }
+  out->initial_sample = 1 + (n + 1);
+  EvaluateStart(tally, x0, out);
+  c.remaining--;
   // Restart from a new seeded point whenever the simplex converges with budget left.
   while (c.remaining >= n + 2) {
     nlopt::opt opt(nlopt::LN_NELDERMEAD, static_cast<unsigned>(n));
@@ -122,21 +151,25 @@ void RunNelderMead(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodR
 void RunCrs2(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out) {
   const AdversaryProblem& problem = tally->problem();
   nlopt::srand(static_cast<unsigned long>(tally->settings().seed));
-  nlopt::opt opt(nlopt::GN_CRS2_LM, static_cast<unsigned>(problem.size()));
+  const unsigned n = static_cast<unsigned>(problem.size());
+  nlopt::opt opt(nlopt::GN_CRS2_LM, n);
   SetBounds(&opt, problem);
-  NloptContext c{tally, out, "crs2", budget, budget, nullptr};
-  out->status = RunNlopt(&opt, &c, x0);
-  out->iterations = 1;
+  opt.set_population(10 * (n + 1));  // NLopt's default, set so that the start is known
+  RunFromStart(&opt, tally, out, "crs2", budget, x0, 1 + 10 * (static_cast<long>(n) + 1));
 }
 
 void RunGlobalEvolution(Tally* tally, Optimizer o, long budget, const Eigen::VectorXd& x0, MethodResult* out) {
   const AdversaryProblem& problem = tally->problem();
   nlopt::srand(static_cast<unsigned long>(tally->settings().seed));
-  nlopt::opt opt(o == Optimizer::kEsch ? nlopt::GN_ESCH : nlopt::GN_ISRES, static_cast<unsigned>(problem.size()));
+  const unsigned n = static_cast<unsigned>(problem.size());
+  nlopt::opt opt(o == Optimizer::kEsch ? nlopt::GN_ESCH : nlopt::GN_ISRES, n);
   SetBounds(&opt, problem);
-  NloptContext c{tally, out, OptimizerName(o), budget, budget, nullptr};
-  out->status = RunNlopt(&opt, &c, x0);
-  out->iterations = 1;
+  long initial = 1;  // ESCH: its start (its own initial population is not documented)
+  if (o == Optimizer::kIsres) {
+    opt.set_population(20 * (n + 1));  // NLopt's default, set so that the start is known
+    initial += 20 * (static_cast<long>(n) + 1);
+  }
+  RunFromStart(&opt, tally, out, OptimizerName(o), budget, x0, initial);
 }
 
 }  // namespace detail

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Settings of the worst-case disturbance search of theory §7 (the `adversary:` section of
-/// a scenario). Defaults are the documented default search of scenarios/paper_default.yaml:
+/// a scenario). The defaults, which a scenario without the section gets (and is told so,
+/// AdversaryDefaultsNote), are a small search — scenarios/paper_default.yaml sets its own:
 /// the formation is left to converge under the scenario's own disturbance until `start`,
 /// then the adversary's piecewise-linear surge disturbance acts on every vehicle until the
 /// horizon T_h, and J averages Σ_i ‖e_i‖² over the last `window` seconds.

@@ -337,6 +337,39 @@ double AdversaryProblem::EvaluateNominal() const {
   return Run<double>(Eigen::VectorXd::Zero(size()), true, nullptr);
 }
 
+Eigen::VectorXd AdversaryProblem::NominalPoint() const {
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(size());
+  for (const SelectedChannel& c : channels_) {
+    const DisturbanceChannel& d = fleet_[static_cast<std::size_t>(c.vehicle)].disturbance.channel[c.channel];
+    for (int j = 0; j < config_.KnotCount(); ++j) {
+      p[c.offset + j] = d.Eval(config_.start + static_cast<double>(j) * config_.knot_dt);
+    }
+  }
+  return Project(p);  // a no-op but for rounding: the channel was checked against d̄
+}
+
+AdversaryProblem::NominalFit AdversaryProblem::FitNominal() const {
+  NominalFit fit;
+  const Eigen::VectorXd p = NominalPoint();
+  fit.repaired = HasRateLimit() && !WithinLimits(p);
+  const long first = 2 * start_step_, last = 2 * horizon_step_;
+  for (int c = 0; c < static_cast<int>(channels_.size()); ++c) {
+    const SelectedChannel& ch = channels_[static_cast<std::size_t>(c)];
+    const DisturbanceChannel& d = fleet_[static_cast<std::size_t>(ch.vehicle)].disturbance.channel[ch.channel];
+    double worst = 0.0;
+    for (long m = first; m <= last; ++m) {
+      const double t = 0.5 * integrator_.dt * static_cast<double>(m);
+      worst = std::max(worst, std::fabs(d.Eval(t) - ChannelValue(p, c, t)));
+    }
+    if (worst / ch.bound > fit.max_deviation || fit.channel < 0) {
+      fit.max_deviation = worst / ch.bound;
+      fit.channel = c;
+      fit.deviation = worst;
+    }
+  }
+  return fit;
+}
+
 WitnessRun AdversaryProblem::RunWitness(const Eigen::VectorXd& p) const {
   WitnessRun w;
   w.J = Run<double>(p, false, &w);

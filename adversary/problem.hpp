@@ -154,6 +154,23 @@ class AdversaryProblem {
   AdversarialSystem<double> MakeSystem(const Eigen::VectorXd& p) const;
   /// J with the scenario's own disturbance on every channel (p ignored) [m²].
   double EvaluateNominal() const;
+  /// The scenario's own disturbance as a point of the search: each selected channel's
+  /// knots at that disturbance's value at start + j·knot_dt (within ±d̄: a scenario's
+  /// disturbance respects its bound), no offsets, no parameter perturbations. Every method
+  /// of the search starts from it (its Repair when there is a rate limit). Its J is
+  /// EvaluateNominal's when that disturbance is piecewise linear on the knots (NominalFit).
+  Eigen::VectorXd NominalPoint() const;
+  /// How well NominalPoint represents the scenario's own disturbance (measured at the half
+  /// steps of [start, T_h], where RK4 evaluates it).
+  struct NominalFit {
+    double max_deviation{0.0};  ///< max |τ_w(t) − interpolant(t)| / d̄ over the channels [-]
+    int channel{-1};            ///< index into channels() of that maximum (−1: no channel)
+    double deviation{0.0};      ///< that channel's max |τ_w(t) − interpolant(t)| [N or N·m]
+    bool repaired{false};       ///< the knots break the rate limit: the start is their Repair
+    /// Whether the search's class contains the scenario's disturbance (to 1e-12 d̄, not repaired).
+    bool InClass() const { return max_deviation <= 1e-12 && !repaired; }
+  };
+  NominalFit FitNominal() const;
   /// J(p) again from t = 0 with the diagnostics of O6 (same arithmetic as Evaluate).
   WitnessRun RunWitness(const Eigen::VectorXd& p) const;
 

@@ -53,6 +53,28 @@ Json ConfigJson(const AdversaryProblem& problem, const SearchSettings& settings)
           {"rate_limit_unit", "N/s, N/s, N/s, N*m/s, N*m/s (u, v, w, q, r)"}};
 }
 
+/// "leader.u": the vehicle and channel of channels()[c].
+std::string ChannelLabel(const AdversaryProblem& problem, int c) {
+  const SelectedChannel& ch = problem.channels()[static_cast<std::size_t>(c)];
+  return problem.fleet()[static_cast<std::size_t>(ch.vehicle)].name + "." + kDisturbanceNames[ch.channel];
+}
+
+/// adversary.json's "nominal": the scenario's own disturbance and the start it gives every method.
+Json NominalJson(const AdversaryProblem& problem, const SearchReport& r) {
+  const AdversaryProblem::NominalFit& f = r.nominal_fit;
+  return {{"J", r.nominal_J},
+          {"J_at_knots", std::isfinite(r.nominal_point_J) ? Json(r.nominal_point_J) : Json(nullptr)},
+          {"in_search_class", f.InClass()},
+          {"max_deviation", f.deviation},
+          {"max_deviation_over_d_bar", f.max_deviation},
+          {"channel", f.channel >= 0 ? Json(ChannelLabel(problem, f.channel)) : Json(nullptr)},
+          {"repaired_into_rate_limit", f.repaired},
+          {"note", "every method starts from the scenario's own disturbance at the knots (its first "
+                   "simulation), so each best_J >= J_at_knots; J_at_knots = J when the disturbance is "
+                   "piecewise linear on the knots (in_search_class); the deviation is measured at the "
+                   "half steps of [start, horizon]"}};
+}
+
 Json MethodJson(const MethodResult& m, double random_best) {
   return {{"optimizer", OptimizerName(m.optimizer)},
           {"best_J", m.best_J},
@@ -63,7 +85,11 @@ Json MethodJson(const MethodResult& m, double random_best) {
           {"iterations", m.iterations},
           {"failures", m.failures},
           {"wall_time", m.wall_time},
-          {"status", m.status}};
+          {"status", m.status},
+          {"start_J", std::isfinite(m.start_best_J) ? Json(m.start_best_J) : Json(nullptr)},
+          {"initial_sample", m.initial_sample},
+          {"best_at_simulation", m.best_evaluation},
+          {"improved_on_start", m.ImprovedOnStart()}};
 }
 
 Json StartsJson(const SearchReport& r) {
@@ -195,6 +221,7 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
             {"esch_best_J", OrNull(r.Find(Optimizer::kEsch))},
             {"isres_best_J", OrNull(r.Find(Optimizer::kIsres))},
             {"nominal_J", r.nominal_J},
+            {"nominal", NominalJson(problem, r)},
             {"budget_simulations", r.budget_simulations},
             {"n_variables", problem.size()},
             {"gradient_method", GradientMethodName(r.gradient_method)},
@@ -246,6 +273,57 @@ std::string FormatComparisonTable(const SearchReport& r) {
   std::snprintf(line, sizeof line, "%-11s %14.6g %10s %12d %8d %8d %9s\n", "nominal", r.nominal_J,
                 ratio(r.nominal_J).c_str(), 1, 1, 0, "-");
   out += line;
+  return out;
+}
+
+namespace {
+
+/// "isres: did not improve on its start ..." for a method whose best is its start's.
+std::string NotImprovedLine(const MethodResult& m) {
+  char line[400];
+  const char* name = OptimizerName(m.optimizer);
+  if (m.optimizer == Optimizer::kIpopt) {
+    std::snprintf(line, sizeof line, "%s: did not improve on its start points (best J = %.6g m^2 at a start)\n",
+                  name, m.best_J);
+  } else if (m.optimizer == Optimizer::kRandom) {
+    std::snprintf(line, sizeof line, "%s: no random point beat its start, the scenario's own disturbance "
+                  "(J = %.6g m^2)\n", name, m.best_J);
+  } else if (m.evaluations <= m.initial_sample) {
+    std::snprintf(line, sizeof line, "%s: did not improve on its start: its %ld simulations end inside its "
+                  "initial sample of %ld (the scenario's disturbance and its first population or simplex), so "
+                  "its best J = %.6g m^2 is a sample's, not a search result\n",
+                  name, m.evaluations, m.initial_sample, m.best_J);
+  } else {
+    std::snprintf(line, sizeof line, "%s: did not improve on its start: its best J = %.6g m^2 is that of its "
+                  "initial sample (simulation %ld of %ld)\n", name, m.best_J, m.best_evaluation, m.initial_sample);
+  }
+  return line;
+}
+
+}  // namespace
+
+std::string FormatStartNotes(const AdversaryProblem& problem, const SearchReport& r, double witness_J) {
+  std::string out;
+  for (const MethodResult& m : r.methods) {
+    if (m.ran && std::isfinite(m.best_J) && !m.ImprovedOnStart()) out += NotImprovedLine(m);
+  }
+  const AdversaryProblem::NominalFit& f = r.nominal_fit;
+  char line[400];
+  if (!f.InClass() && f.channel >= 0) {
+    std::snprintf(line, sizeof line, "the scenario's own disturbance is not in the search's class (piecewise "
+                  "linear, knots every %g s): every method starts from its values at the knots%s, J = %.6g m^2 "
+                  "against its own J = %.6g m^2 (largest deviation %.3g %s on %s, %.3g %% of d_bar)\n",
+                  problem.config().knot_dt, f.repaired ? " repaired into the rate limit" : "", r.nominal_point_J,
+                  r.nominal_J, f.deviation, kDisturbanceUnits[problem.channels()[static_cast<std::size_t>(f.channel)].channel],
+                  ChannelLabel(problem, f.channel).c_str(), 100.0 * f.max_deviation);
+    out += line;
+  }
+  if (witness_J < r.nominal_J) {
+    std::snprintf(line, sizeof line, "the worst case found, J* = %.6g m^2, is below the scenario's own J = %.6g "
+                  "m^2: that disturbance lies outside the search's class, and no method found more inside it\n",
+                  witness_J, r.nominal_J);
+    out += line;
+  }
   return out;
 }
 

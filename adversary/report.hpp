@@ -30,5 +30,11 @@ nlohmann::ordered_json AdversaryJson(const AdversaryProblem& problem, const Sear
 /// The comparison table: method, best J, J / random, simulations, evaluations, wall time.
 std::string FormatComparisonTable(const SearchReport& report);
 
+/// What the table does not show about the start every method shares (the scenario's own
+/// disturbance), one line each: a method that did not improve on its start (and whether its
+/// budget ended inside its initial sample), the scenario's disturbance outside the search's
+/// class, and a worst case `witness_J` below the scenario's own J. Empty when none applies.
+std::string FormatStartNotes(const AdversaryProblem& problem, const SearchReport& report, double witness_J);
+
 }  // namespace adversary
 }  // namespace auvform

@@ -50,6 +50,25 @@ Eigen::VectorXd StartPoint(const AdversaryProblem& problem, std::uint64_t seed, 
   return p;
 }
 
+Eigen::VectorXd IpoptStartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k) {
+  return k == 0 ? problem.NominalPoint() : StartPoint(problem, seed, k);
+}
+
+double RemainingTime(double done, double total, double elapsed, double later) {
+  if (!(done > 0)) return std::numeric_limits<double>::quiet_NaN();
+  return elapsed / done * (std::max(0.0, total - done) + later);
+}
+
+double SearchRemainingTime(double done, double total, double elapsed, double time_cap, double simulations,
+                           int baselines, double simulation_time) {
+  if (!(done > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double ipopt = std::min(RemainingTime(done, total, elapsed), std::max(0.0, time_cap - elapsed));
+  // Ipopt's simulations at its end, at the rate so far (or the cap's share of them).
+  const double share = std::min(total, done * (elapsed + ipopt) / std::max(elapsed, 1e-300));
+  const double projected = simulations / done * share;
+  return ipopt + static_cast<double>(baselines) * projected * simulation_time;
+}
+
 namespace {
 
 /// The components a gradient check compares: all up to kFullCheckSize, else the 8 largest
@@ -215,22 +234,22 @@ optim::Options IpoptOptions(const SearchSettings& s, double wall_limit, int k) {
 
 /// One Ipopt start maximising J.
 IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& scaling,
-                         const std::function<double()>& eta, MethodResult* method,
+                         const std::function<double()>& eta, int* iterations, MethodResult* method,
                          std::string* log) {
   const AdversaryProblem& problem = tally->problem();
   const SearchSettings& s = tally->settings();
   IpoptStart start;
   start.index = k;
-  start.x0 = problem.Repair(StartPoint(problem, s.seed, k));
-  if (problem.HasRateLimit()) {
-    // Ipopt first pushes x0 off the bounds (bound_push), which may break the rate limit, and
-    // its iterates meet the limit only to its tolerance: the start point itself, within the
-    // limit, is evaluated first so that every start has a result.
-    try {
-      tally->Evaluate(start.x0, method);
-    } catch (const SimulationError&) {
-    }
+  start.x0 = problem.Repair(IpoptStartPoint(problem, s.seed, k));
+  // Ipopt first pushes x0 off the bounds (bound_push), which may also break a rate limit, and
+  // its iterates meet the limit only to its tolerance: the start point itself is evaluated
+  // first, so that every start has a result and start 0 at least the scenario's own J.
+  double J0 = -std::numeric_limits<double>::infinity();
+  try {
+    J0 = tally->Evaluate(start.x0, method);
+  } catch (const SimulationError&) {
   }
+  method->start_best_J = std::max(method->start_best_J, J0);
   optim::Problem nlp;
   nlp.lower = Eigen::VectorXd::Constant(problem.size(), -1.0);
   nlp.upper = Eigen::VectorXd::Constant(problem.size(), 1.0);
@@ -253,7 +272,10 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
     }
   };
   optim::Options options = IpoptOptions(s, wall_limit, k);
-  options.on_iteration = [&](int, double) { tally->Report("ipopt", k + 1, s.starts, eta()); };
+  options.on_iteration = [&](int iteration, double) {
+    *iterations = iteration;
+    tally->Report("ipopt", k + 1, s.starts, eta());
+  };
   start.result = optim::Solve(nlp, options);
   start.best_J = start.result.has_best ? -start.result.best_objective * scaling.scale : 0.0;
   if (problem.HasRateLimit()) {
@@ -268,6 +290,7 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
       }
     }
   }
+  start.best_J = std::max(start.best_J, J0);
   if (!options.output_file.empty()) *log += TakeLog(options.output_file, k + 1);
   return start;
 }
@@ -278,7 +301,7 @@ void RunIpopt(Tally* tally, SearchReport* report, MethodResult* method) {
   Scaling scaling;
   scaling.mid = 0.5 * (problem.Upper() + problem.Lower());
   scaling.half = 0.5 * (problem.Upper() - problem.Lower());
-  Eigen::VectorXd reference = report->check.autodiff;  // ∇J at start 0's point
+  Eigen::VectorXd reference = report->check.autodiff;  // ∇J at the check's seeded point
   if (!report->check.ran) tally->Gradient(StartPoint(problem, s.seed, 0), &reference, method);
   // The wall-time budget is the starts' (the reference gradient above counts as simulations).
   const auto t0 = Clock::now();
@@ -286,16 +309,24 @@ void RunIpopt(Tally* tally, SearchReport* report, MethodResult* method) {
   scaling.scale = largest > 0 && std::isfinite(largest) ? largest : 1.0;
   // Each baseline gets Ipopt's simulations, so it takes about as long again.
   const double baselines = static_cast<double>(s.optimizers.size()) - 1.0;
+  // The ETA at the measured rate of Ipopt's iterations (those of the starts done and of this one).
+  int current_iterations = 0;
   const std::function<double()> eta = [&] {
-    return std::max(0.0, s.budget_seconds - Seconds(t0)) + baselines * s.budget_seconds;
+    const double simulations = static_cast<double>(method->evaluations) +
+                               static_cast<double>(method->gradients) * tally->GradientCost();
+    return SearchRemainingTime(method->iterations + current_iterations, static_cast<double>(s.starts) * s.max_iter,
+                               Seconds(t0), s.budget_seconds, simulations, static_cast<int>(baselines),
+                               tally->SimulationTime());
   };
   double best = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < s.starts; ++k) {
     const double remaining = s.budget_seconds - Seconds(t0);
     if (remaining <= 0) break;
     tally->Report("ipopt", k + 1, s.starts, eta());
-    IpoptStart start = RunIpoptStart(tally, k, remaining / (s.starts - k), scaling, eta,
+    current_iterations = 0;
+    IpoptStart start = RunIpoptStart(tally, k, remaining / (s.starts - k), scaling, eta, &current_iterations,
                                      method, &report->ipopt_log);
+    current_iterations = 0;
     method->iterations += start.result.iterations;
     if (start.result.has_best && start.best_J > best) {
       best = start.best_J;
@@ -337,10 +368,17 @@ void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, 
                SearchReport& report) {
   const int n = problem.size();
   report.autodiff_passes = (n + kAutoDiffChunk - 1) / kAutoDiffChunk;
-  tally.Report("nominal", 0, settings.starts, 0.0);
+  tally.Report("nominal", 0, settings.starts, std::numeric_limits<double>::quiet_NaN());
   report.nominal_J = tally.EvaluateNominal();
+  // Every method's start: the scenario's own disturbance at the knots (repaired into a rate limit).
+  const Eigen::VectorXd x0 = problem.Repair(problem.NominalPoint());
+  report.nominal_fit = problem.FitNominal();
+  try {
+    report.nominal_point_J = tally.Evaluate(x0, nullptr);
+  } catch (const SimulationError&) {
+  }
   if (settings.gradient_check) {
-    tally.Report("gradient check", 0, settings.starts, 0.0);
+    tally.Report("gradient check", 0, settings.starts, std::numeric_limits<double>::quiet_NaN());
     report.check = Check(&tally, StartPoint(problem, settings.seed, 0), 1e-3);
   }
   MethodResult ipopt = NewMethod(Optimizer::kIpopt);
@@ -359,7 +397,6 @@ void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, 
                                     : 0.0;
   }
   const long budget = static_cast<long>(std::floor(report.budget_simulations));
-  const Eigen::VectorXd x0 = problem.Repair(StartPoint(problem, settings.seed, 0));
   long baselines_left = 0;
   for (Optimizer o : settings.optimizers) baselines_left += o == Optimizer::kIpopt ? 0 : 1;
   for (Optimizer o : settings.optimizers) {
@@ -367,10 +404,10 @@ void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, 
       report.methods.push_back(ipopt);
       continue;
     }
-    tally.set_later_simulations(--baselines_left * budget);  // the ETA covers them too
+    tally.BeginStage(--baselines_left * budget);  // the ETA covers them too
     MethodResult m = NewMethod(o);
     const auto t0 = Clock::now();
-    if (o == Optimizer::kRandom) detail::RunRandomSearch(&tally, budget, &m);
+    if (o == Optimizer::kRandom) detail::RunRandomSearch(&tally, budget, x0, &m);
     if (o == Optimizer::kNelderMead) detail::RunNelderMead(&tally, budget, x0, &m);
     if (o == Optimizer::kCrs2) detail::RunCrs2(&tally, budget, x0, &m);
     if (o == Optimizer::kEsch || o == Optimizer::kIsres) detail::RunGlobalEvolution(&tally, o, budget, x0, &m);
@@ -390,7 +427,7 @@ SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& se
   } catch (const Interrupted&) {  // Ctrl-C: keep the best point seen so far
     report.interrupted = true;
   }
-  const Eigen::VectorXd x0 = problem.Repair(StartPoint(problem, settings.seed, 0));
+  const Eigen::VectorXd x0 = problem.Repair(problem.NominalPoint());
   report.best_method = tally.best_method();
   report.best_J = tally.best_J();
   report.best_p = tally.best_p().size() ? problem.Project(tally.best_p()) : x0;

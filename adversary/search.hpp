@@ -67,6 +67,16 @@ struct MethodResult {
   int iterations{0};              ///< Ipopt iterations over all starts; NM restarts
   double wall_time{0.0};          ///< [s]
   std::string status;             ///< Ipopt: status of the best start; NLopt: result code
+  /// Every method starts from the scenario's own disturbance (AdversaryProblem::NominalPoint,
+  /// its first simulation), so best_J ≥ its J. `initial_sample`: the simulations that make up
+  /// its start — that point, and a population method's initial population (CRS2 10(n+1),
+  /// ISRES 20(n+1)) or Nelder–Mead's first simplex (n + 1); 1 for random search and ESCH,
+  /// 0 for Ipopt, whose start points are its starts' x0. `start_best_J`: the best J of them.
+  long initial_sample{0};
+  double start_best_J{-std::numeric_limits<double>::infinity()};
+  long best_evaluation{0};        ///< which of its simulations gave best_J (1-based)
+  /// Whether it found a better J than its start (false: its best is a sample's, not a search's).
+  bool ImprovedOnStart() const { return best_J > start_best_J; }
 };
 
 /// One Ipopt start.
@@ -117,7 +127,11 @@ inline constexpr const char* kIpoptHessianUpdate = "sr1";
 inline constexpr const char* kIpoptMuStrategy = "monotone";
 
 struct SearchReport {
-  double nominal_J{0.0};              ///< [m²]
+  double nominal_J{0.0};              ///< J of the scenario's own disturbance [m²]
+  /// J at AdversaryProblem::NominalPoint, every method's start (equal to nominal_J when the
+  /// search's class contains the scenario's disturbance, `nominal_fit`) [m²]; NaN: the run failed.
+  double nominal_point_J{std::numeric_limits<double>::quiet_NaN()};
+  AdversaryProblem::NominalFit nominal_fit;
   double simulation_time{0.0};        ///< mean wall time of one simulation [s]
   double gradient_time{0.0};          ///< mean wall time of one gradient [s]
   double gradient_cost{0.0};          ///< CPU-time ratio gradient / simulation [simulations]
@@ -144,6 +158,19 @@ struct SearchReport {
   const MethodResult* Find(Optimizer o) const;
 };
 
+/// The remaining wall time of a stage from its measured rate [s]: `done` of `total` work
+/// units took `elapsed` s, and `later` more units of the same cost follow the stage; NaN
+/// before the first unit is done (no rate measured yet).
+double RemainingTime(double done, double total, double elapsed, double later = 0.0);
+
+/// The remaining wall time of the search while Ipopt runs [s]: `done` of `total` Ipopt
+/// iterations (starts × max_iter) took `elapsed` s and `simulations` simulations (gradients
+/// at their measured cost). Ipopt's rest is at that rate, at most `time_cap` − `elapsed`;
+/// then each of `baselines` methods spends Ipopt's projected simulations at
+/// `simulation_time` s each. NaN before the first iteration.
+double SearchRemainingTime(double done, double total, double elapsed, double time_cap, double simulations,
+                           int baselines, double simulation_time);
+
 /// Runs the search. Exceptions other than SimulationError (counted as failures)
 /// propagate, except Interrupted: the search then returns what it has, interrupted = true.
 SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& settings);
@@ -152,8 +179,11 @@ SearchReport RunSearch(const AdversaryProblem& problem, const SearchSettings& se
 GradientCheck CheckGradient(const AdversaryProblem& problem, const Eigen::VectorXd& point,
                             double relative_step);
 
-/// The seeded starting point of Ipopt start k (uniform in the box).
+/// A seeded uniform point of the box (k: which one; also used by the tests).
 Eigen::VectorXd StartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k);
+/// Where Ipopt start k begins (before Repair): the scenario's own disturbance
+/// (AdversaryProblem::NominalPoint) for k = 0, StartPoint(problem, seed, k) for k ≥ 1.
+Eigen::VectorXd IpoptStartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k);
 
 }  // namespace adversary
 }  // namespace auvform

@@ -33,7 +33,7 @@ inline double ThreadCpuSeconds() {
 class Tally {
  public:
   Tally(const AdversaryProblem& problem, const SearchSettings& settings)
-      : problem_(problem), settings_(settings), start_(Clock::now()) {}
+      : problem_(problem), settings_(settings), start_(Clock::now()), stage_start_(start_) {}
 
   /// J(p) in double, counted for `method`; a SimulationError is counted and rethrown.
   double Evaluate(const Eigen::VectorXd& p, MethodResult* method) {
@@ -53,9 +53,13 @@ class Tally {
     timed_evaluations_++;
     // With a rate limit, Ipopt's iterates may step outside it: such a point is no result.
     if (problem_.HasRateLimit() && !problem_.WithinLimits(p)) return J;
+    if (method && method->evaluations <= method->initial_sample && J > method->start_best_J) {
+      method->start_best_J = J;  // a point of the method's start (MethodResult::initial_sample)
+    }
     if (method && J > method->best_J) {  // methods start at best_J = −∞
       method->best_J = J;
       method->best_p = p;
+      method->best_evaluation = method->evaluations;
     }
     if (method && J > best_J_) {  // gradient-check points are not a method's result
       best_J_ = J;
@@ -162,9 +166,14 @@ class Tally {
 
   const AdversaryProblem& problem() const { return problem_; }
   const SearchSettings& settings() const { return settings_; }
-  /// Simulations of the baselines still to run after the current one (for the ETA).
-  void set_later_simulations(long n) { later_simulations_ = n; }
+  /// A baseline begins: `later` simulations of the baselines still to run after it (for
+  /// the ETA, with the rate measured in this stage).
+  void BeginStage(long later) {
+    later_simulations_ = later;
+    stage_start_ = Clock::now();
+  }
   long later_simulations() const { return later_simulations_; }
+  double stage_elapsed() const { return Seconds(stage_start_); }
   double elapsed() const { return Seconds(start_); }
   long evaluations() const { return evaluations_; }
   long gradients() const { return gradients_; }
@@ -175,7 +184,7 @@ class Tally {
  private:
   const AdversaryProblem& problem_;
   const SearchSettings& settings_;
-  Clock::time_point start_;
+  Clock::time_point start_, stage_start_;
   ReverseStats reverse_stats_;
   AdjointStats adjoint_stats_;
   long evaluations_{0}, timed_evaluations_{0}, gradients_{0};
@@ -195,8 +204,9 @@ inline std::mt19937_64 Generator(std::uint64_t seed, std::uint64_t salt) {
   return std::mt19937_64(z ^ (z >> 31));
 }
 
-/// The baselines (adversary/baselines.cpp), each spending at most `budget` simulations.
-void RunRandomSearch(Tally* tally, long budget, MethodResult* out);
+/// The baselines (adversary/baselines.cpp), each spending at most `budget` simulations,
+/// the first of them on x0 (the scenario's own disturbance, repaired), their start.
+void RunRandomSearch(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out);
 void RunNelderMead(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out);
 void RunCrs2(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodResult* out);
 /// NLopt's GN_ESCH or GN_ISRES (`o`), seeded, from x0, within `budget` simulations.

@@ -1,4 +1,4 @@
-// auvform adversary [SCENARIO] [--out DIR] [--starts N] [--budget SECONDS]
+// auvform adversary [SCENARIO] [--out DIR] [--starts N] [--max-iter N] [--time-limit SECONDS]
 //                   [--objective mean|terminal|peak|late] [--optimizer ipopt|random|neldermead|crs2|esch|isres|LIST|all]
 // The worst-case disturbance search of theory §7 and obligation O6.
 #include <unistd.h>
@@ -25,7 +25,8 @@ struct AdversaryArgs {
   std::string scenario;
   std::string out{"out/adversary"};
   std::optional<int> starts;
-  std::optional<double> budget;
+  std::optional<int> max_iter;
+  std::optional<double> time_limit;
   std::optional<std::uint64_t> seed;
   std::string objective;
   std::string optimizer{"all"};
@@ -56,8 +57,9 @@ std::vector<Optimizer> ParseOptimizers(const std::string& text) {
   return out;
 }
 
-void PrintSummary(const SearchReport& r, const WitnessRun& w, const O6Result& o6) {
+void PrintSummary(const AdversaryProblem& problem, const SearchReport& r, const WitnessRun& w, const O6Result& o6) {
   std::printf("%s", FormatComparisonTable(r).c_str());
+  std::printf("%s", FormatStartNotes(problem, r, w.J).c_str());
   for (const MethodResult& m : r.methods) {  // a baseline its budget could not start
     if (m.ran && m.status.rfind("NOT_RUN", 0) == 0) {
       std::printf("%s: %s\n", OptimizerName(m.optimizer), m.status.c_str());
@@ -119,8 +121,12 @@ int WriteInterrupted(const AdversaryArgs& args, const Scenario& sc, const Advers
 int Adversary(const AdversaryArgs& args) {
   const Scenario sc = LoadScenarioArgument(args.scenario, std::nullopt);
   AdversaryConfig config = AdversaryConfigOf(sc);
+  if (const std::string note = AdversaryDefaultsNote(sc); !note.empty()) {
+    std::fprintf(stderr, "auvform adversary: %s\n", note.c_str());
+  }
   if (args.starts) config.starts = *args.starts;
-  if (args.budget) config.budget = *args.budget;
+  if (args.max_iter) config.max_iter = *args.max_iter;
+  if (args.time_limit) config.budget = *args.time_limit;
   if (args.seed) config.seed = *args.seed;
   if (!args.objective.empty()) config.objective = *ParseObjective(args.objective);
   SearchSettings settings =
@@ -135,7 +141,7 @@ int Adversary(const AdversaryArgs& args) {
   const AdversaryOutcome outcome = FinishAdversary(args.out, sc, problem, settings, report);
   const WitnessRun& witness = outcome.witness;
   const O6Result& o6 = outcome.o6;
-  PrintSummary(report, witness, o6);
+  PrintSummary(problem, report, witness, o6);
   std::printf("wrote %s/adversary.json, %s/worst_disturbance.csv (+ .json sidecar)%s\n",
               args.out.c_str(), args.out.c_str(),
               report.ipopt_log.empty() ? "" : (", " + args.out + "/ipopt.log").c_str());
@@ -160,9 +166,13 @@ void RegisterAdversary(CLI::App& app) {
   cmd->add_option("--out", args->out, "Output directory (created if missing)")->capture_default_str();
   cmd->add_option("--starts", args->starts, "Ipopt multi-start count (overrides adversary.starts)")
       ->check(CLI::Range(1, 1000));
-  cmd->add_option("--budget", args->budget,
-                  "Wall time of all Ipopt starts in s; each baseline gets the same number of "
-                  "simulations (overrides adversary.budget)")
+  cmd->add_option("--max-iter", args->max_iter,
+                  "Ipopt iterations per start, the search's budget (overrides adversary.max_iter); each "
+                  "baseline then gets Ipopt's simulations")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--time-limit", args->time_limit,
+                  "Wall-time safety cap of all Ipopt starts in s (overrides adversary.budget); a start it "
+                  "stops ends Wall_Time_Exceeded")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", args->seed, "Search seed (overrides adversary.seed)");
   cmd->add_option("--objective", args->objective, "J of docs/theory.md §7 (overrides adversary.objective)")

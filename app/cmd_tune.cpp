@@ -99,7 +99,7 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
                 a.J_star_m2, a.nominal_J_m2, VerdictDisplay(ParseVerdict(a.O6), Evidence::kSampled).c_str(),
                 a.ipopt_status.c_str(), a.iterations, a.max_iter,
                 a.stopped_by_wall_time_cap
-                    ? " (stopped by the wall-time cap: J* depends on the machine's load; raise --adversary-budget)"
+                    ? " (stopped by the wall-time cap: J* depends on the machine's load; raise --adversary-time-limit)"
                     : "");
   }
   const tuning::TuneGoal& goal = tuning::kTuneGoal;
@@ -164,7 +164,7 @@ void RegisterTune(CLI::App& app) {
   cmd->add_option("--budget", args->budget, "Wall-time budget of the verification of the tuned gains [s]")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--adversary-budget", args->adversary_budget,
+  cmd->add_option("--adversary-time-limit", args->adversary_budget,
                   "Wall-time safety cap of the budgeted worst-case search on the tuned gains [s]; 0: skip it")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);

@@ -59,7 +59,8 @@ void ParseCsv(const std::string& csv, AdversaryResult* r) {
 
 struct AdversaryArgs {
   std::optional<int> starts;
-  std::optional<double> budget;
+  std::optional<int> max_iter;
+  std::optional<double> time_limit;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> objective;
   std::vector<std::string> optimizers;
@@ -71,7 +72,16 @@ AdversaryResult Adversary(const py::object& scenario, const py::object& out_dir,
   const std::shared_ptr<const Scenario> sc = ScenarioArgument(scenario);
   AdversaryConfig config = AdversaryConfigOf(*sc);
   if (a.starts) config.starts = *a.starts;
-  if (a.budget) config.budget = *a.budget;
+  if (a.max_iter) {
+    if (*a.max_iter < 1) throw py::value_error("max_iter: " + std::to_string(*a.max_iter) + " — expected an integer >= 1");
+    config.max_iter = *a.max_iter;
+  }
+  if (a.time_limit) {
+    if (!(*a.time_limit > 0)) {
+      throw py::value_error("time_limit: " + std::to_string(*a.time_limit) + " — expected a positive number [s]");
+    }
+    config.budget = *a.time_limit;
+  }
   if (a.seed) config.seed = *a.seed;
   if (a.objective) config.objective = *ParseObjective(CheckName("objective", *a.objective, {"mean", "terminal", "peak", "late"}));
   const std::string dir = out_dir.is_none() ? "" : OutputDirectory(out_dir);
@@ -144,18 +154,19 @@ void BindAdversary(py::module_& m) {
   BindAdversaryResult(m);
   BindReplay(m);
   m.def("adversary", [](const py::object& scenario, const py::object& out_dir, std::optional<int> starts,
-                        std::optional<double> budget, std::optional<std::uint64_t> seed,
+                        std::optional<int> max_iter, std::optional<double> time_limit, std::optional<std::uint64_t> seed,
                         std::optional<std::string> objective, const py::object& optimizers, bool gradient_check,
                         bool progress) {
-    AdversaryArgs a{starts, budget, seed, objective, {}, gradient_check, progress};
+    AdversaryArgs a{starts, max_iter, time_limit, seed, objective, {}, gradient_check, progress};
     a.optimizers = py::isinstance<py::str>(optimizers) ? std::vector<std::string>{optimizers.cast<std::string>()}
                                                        : optimizers.cast<std::vector<std::string>>();
     return Adversary(scenario, out_dir, a);
   }, py::arg("scenario") = py::none(), py::arg("out_dir") = py::none(), py::arg("starts") = py::none(),
-  py::arg("budget") = py::none(), py::arg("seed") = py::none(), py::arg("objective") = py::none(),
+  py::arg("max_iter") = py::none(), py::arg("time_limit") = py::none(), py::arg("seed") = py::none(),
+  py::arg("objective") = py::none(),
   py::arg("optimizers") = "all", py::arg("gradient_check") = true, py::arg("progress") = false,
-  "The worst-case disturbance search (docs/theory.md §7, O6), as `auvform adversary`: starts, budget [s], seed "
-  "and objective ('mean', 'terminal', 'peak', 'late') override the scenario's adversary section; optimizers: "
+  "The worst-case disturbance search (docs/theory.md §7, O6), as `auvform adversary`: starts, max_iter (Ipopt "
+  "iterations per start, the search's budget), time_limit (its wall-time cap [s]), seed and objective ('mean', 'terminal', 'peak', 'late') override the scenario's adversary section; optimizers: "
   "'all' or a list of 'ipopt', 'random', 'neldermead', 'crs2', 'esch', 'isres'. With out_dir writes "
   "adversary.json and worst_disturbance.csv (+ .json sidecar). Returns an AdversaryResult.");
 }

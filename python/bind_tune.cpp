@@ -94,20 +94,20 @@ void BindTune(py::module_& m) {
       }, "The tuned run's late error [m].")
       .def("to_json", [](const TuneResult& r) { return JsonToPython(r.report.ToJson().dump()); }, "tune.json as a dict.");
   m.def("tune", [](const py::object& scenario, const py::object& out_dir, const std::string& objective, int sweep,
-                   int evaluations, double budget, double adversary_budget, int adversary_iterations,
+                   int evaluations, double budget, double adversary_time_limit, int adversary_iterations,
                    std::optional<std::uint64_t> seed, bool w_star_floor) {
     tuning::TuneRequest rq;
     rq.objective = objective;
     rq.sweep = sweep;
     rq.evaluations = evaluations;
     rq.verify_budget = budget;
-    rq.adversary_budget = adversary_budget;
+    rq.adversary_budget = adversary_time_limit;
     rq.adversary_iterations = adversary_iterations;
     rq.seed = seed;
     rq.w_star_floor = w_star_floor;
     return Tune(scenario, out_dir, std::move(rq));
   }, py::arg("scenario") = py::none(), py::arg("out_dir") = py::none(), py::arg("objective") = "certified",
-  py::arg("sweep") = 0, py::arg("evaluations") = 60, py::arg("budget") = 60.0, py::arg("adversary_budget") = 20.0,
+  py::arg("sweep") = 0, py::arg("evaluations") = 60, py::arg("budget") = 60.0, py::arg("adversary_time_limit") = 20.0,
   py::arg("adversary_iterations") = 10, py::arg("seed") = py::none(), py::arg("w_star_floor") = false,
   "Finds gains the proof covers (docs/theory.md §8.8-8.9), as `auvform tune`: objective 'certified' (smallest "
   "certified e_inf) or 'tracking' (smallest late error under the same constraints); writes tuned.yaml, "

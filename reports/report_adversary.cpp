@@ -96,6 +96,9 @@ void FillSeries(const ReportData& data, const adv::AdversaryProblem& problem, co
 void Search(const ReportOptions& options, ReportData* data) {
   const Scenario& sc = data->scenario;
   adv::AdversaryConfig config = AdversaryConfigOf(sc);  // the scenario's adversary: section
+  if (const std::string note = AdversaryDefaultsNote(sc); !note.empty()) {
+    std::fprintf(stderr, "auvform report:       %s\n", note.c_str());
+  }
   config.starts = std::min(config.starts, options.adversary_starts);
   config.budget = std::min(config.budget, options.adversary_budget);
   if (options.adversary_max_iter > 0) config.max_iter = std::min(config.max_iter, options.adversary_max_iter);
@@ -119,8 +122,10 @@ void Search(const ReportOptions& options, ReportData* data) {
     *last = {p.phase, p.elapsed};
     char best[40] = "none yet";
     if (std::isfinite(p.best_J)) std::snprintf(best, sizeof best, "%.4g m^2", p.best_J);
-    std::fprintf(stderr, "auvform report:       search: %s, best J %s so far, %.0f s (about %.0f s left)\n",
-                 p.phase.c_str(), best, p.elapsed, p.eta);
+    char left[48] = "";  // no rate measured yet in this stage
+    if (std::isfinite(p.eta)) std::snprintf(left, sizeof left, " (about %.0f s left)", p.eta);
+    std::fprintf(stderr, "auvform report:       search: %s, best J %s so far, %.0f s%s\n",
+                 p.phase.c_str(), best, p.elapsed, left);
   };
   const adv::SearchReport search = adv::RunSearch(problem, settings);
   if (search.interrupted) throw std::runtime_error("the search was interrupted");

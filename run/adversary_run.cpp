@@ -82,8 +82,10 @@ void AdversaryProgressPrinter::operator()(const Progress& p) {
   if (p.starts > 0 && p.start > 0) std::snprintf(where, sizeof where, " start %d/%d", p.start, p.starts);
   char best[48] = "-";
   if (std::isfinite(p.best_J)) std::snprintf(best, sizeof best, "%.6g m^2", p.best_J);
-  std::fprintf(stderr, "%sadversary: %s%s, best J = %s, %.0f s elapsed, ETA %.0f s%s", tty_ ? "\r\033[K" : "",
-               p.phase.c_str(), where, best, p.elapsed, p.eta, tty_ ? "" : "\n");
+  char eta[48] = "ETA not yet measured";  // before the stage's first unit of work
+  if (std::isfinite(p.eta)) std::snprintf(eta, sizeof eta, "ETA %.0f s", p.eta);
+  std::fprintf(stderr, "%sadversary: %s%s, best J = %s, %.0f s elapsed, %s%s", tty_ ? "\r\033[K" : "",
+               p.phase.c_str(), where, best, p.elapsed, eta, tty_ ? "" : "\n");
   std::fflush(stderr);
   shown_ = true;
 }

@@ -2,6 +2,7 @@
 #include "scenario/scenario_adversary.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "scenario/scenario.hpp"
@@ -122,6 +123,21 @@ adversary::AdversaryConfig AdversaryConfigOf(const Scenario& sc) {
                         problem->message + " — add an adversary section (README.md)");
   }
   return c;
+}
+
+std::string AdversaryDefaultsNote(const Scenario& sc) {
+  if (sc.has_adversary_section) return "";
+  const adversary::AdversaryConfig c = AdversaryConfigOf(sc);
+  std::string channels;
+  for (int k : c.channels) channels += std::string(channels.empty() ? "" : ",") + kDisturbanceNames[k];
+  char line[400];
+  std::snprintf(line, sizeof line, "%s has no 'adversary:' section: the search uses the defaults (channels %s of "
+                "every vehicle on [%g, %g] s, knots every %g s, J = %s over the last %g s, %d starts of max_iter %d "
+                "Ipopt iterations, time limit %g s, seed %llu; README.md, 'adversary' keys)",
+                sc.display_path.c_str(), channels.c_str(), c.start, c.horizon, c.knot_dt,
+                adversary::ObjectiveName(c.objective), c.window, c.starts, c.max_iter, c.budget,
+                static_cast<unsigned long long>(c.seed));
+  return line;
 }
 
 }  // namespace auvform

@@ -4,6 +4,8 @@
 /// in README.md and scenarios/paper_default.yaml), read with the checked NodeReader so
 /// every problem is one line "FILE:LINE:COL: key 'adversary.horizon': ...".
 
+#include <string>
+
 #include "scenario/node_reader.hpp"
 #include "adversary/config.hpp"
 
@@ -23,5 +25,10 @@ adversary::AdversaryConfig ReadAdversary(const NodeReader& node, const Scenario&
 /// Throws ScenarioError naming the file when the defaults do not fit the scenario, or the
 /// scenario is not a formation scenario.
 adversary::AdversaryConfig AdversaryConfigOf(const Scenario& scenario);
+
+/// For a scenario without an `adversary:` section, one line naming the defaults the search
+/// then uses ("FILE has no 'adversary:' section: the search uses the defaults ..."); empty
+/// when the scenario has the section.
+std::string AdversaryDefaultsNote(const Scenario& scenario);
 
 }  // namespace auvform

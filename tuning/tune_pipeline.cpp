@@ -17,6 +17,7 @@
 #include "lyapunov/trajectory_monitor.hpp"
 #include "run/budgeted_adversary.hpp"
 #include "run/run_scenario.hpp"
+#include "scenario/scenario_adversary.hpp"
 #include "common/version.hpp"
 #include "tuning/search.hpp"
 #include "verification/certificate.hpp"
@@ -350,6 +351,7 @@ SimulateReport SimulateTuned(const Scenario& tuned, const std::string& yaml_path
 /// [6/6] A budgeted Ipopt-only search for the worst-case disturbance (theory §7).
 AdversaryReport AttackTuned(const Scenario& tuned, const std::string& yaml_path, double budget, int max_iter) {
   std::cerr << "auvform tune: [6/6] budgeted adversary on " << yaml_path << "\n";
+  if (const std::string note = AdversaryDefaultsNote(tuned); !note.empty()) std::cerr << "auvform tune: " << note << "\n";
   const BudgetedAdversary a = RunBudgetedAdversary(tuned, budget, max_iter);
   AdversaryReport r;
   r.run = a.ran;

@@ -79,8 +79,8 @@ def check_certificate(path, scenario=""):
 
 
 @_suggesting(_auvform.adversary)
-def adversary(scenario=None, out_dir=None, starts=None, budget=None, seed=None, objective=None, optimizers="all",
-              gradient_check=True, progress=False):
+def adversary(scenario=None, out_dir=None, starts=None, max_iter=None, time_limit=None, seed=None, objective=None,
+              optimizers="all", gradient_check=True, progress=False):
     """Search the worst-case disturbance (`auvform adversary`); returns an AdversaryResult."""
 
 
@@ -91,7 +91,7 @@ def replay(scenario, disturbance):
 
 @_suggesting(_auvform.tune)
 def tune(scenario=None, out_dir=None, objective="certified", sweep=0, evaluations=60, budget=60.0,
-         adversary_budget=20.0, adversary_iterations=10, seed=None, w_star_floor=False):
+         adversary_time_limit=20.0, adversary_iterations=10, seed=None, w_star_floor=False):
     """Find gains the proof covers (`auvform tune`); returns a TuneResult."""
 
 

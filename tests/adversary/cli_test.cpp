@@ -106,7 +106,7 @@ TEST_CASE("the --optimizer option runs one method at the wall-time budget") {
   TempDir dir;
   const std::string scenario = dir / "small.yaml";
   test::WriteText(scenario, Scenario(kSearch));
-  const auto run = RunAuvform("adversary '" + scenario + "' --optimizer random --budget 0.5 "
+  const auto run = RunAuvform("adversary '" + scenario + "' --optimizer random --time-limit 0.5 "
                               "--objective peak --no-gradient-check --out '" + dir.path() + "/o'", dir);
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
@@ -118,7 +118,7 @@ TEST_CASE("the --optimizer option runs one method at the wall-time budget") {
   CHECK(replay.exit_code == 0);
   CHECK_THAT(replay.out, Contains("(peak)"));
   // A list of methods, the late-error objective; an unknown name is a usage error.
-  const auto listed = RunAuvform("adversary '" + scenario + "' --optimizer random,esch --budget 0.3 "
+  const auto listed = RunAuvform("adversary '" + scenario + "' --optimizer random,esch --time-limit 0.3 "
                                  "--objective late --no-gradient-check --out '" + dir.path() + "/l'", dir);
   INFO(listed.err);
   REQUIRE(listed.exit_code == 0);
@@ -136,7 +136,7 @@ TEST_CASE("with adversary.rate_limit the witness respects it, and one that does 
   TempDir dir;
   const std::string scenario = dir / "rate.yaml";
   test::WriteText(scenario, Scenario(kSearch + "  rate_limit: [4, 5, 5, 2, 0.5]\n"));
-  const auto run = RunAuvform("adversary '" + scenario + "' --optimizer ipopt,random --budget 0.5 --no-gradient-check "
+  const auto run = RunAuvform("adversary '" + scenario + "' --optimizer ipopt,random --time-limit 0.5 --no-gradient-check "
                               "--out '" + dir.path() + "/o'", dir);
   INFO(run.err);
   REQUIRE(run.exit_code == 0);

@@ -136,12 +136,96 @@ TEST_CASE("Nelder-Mead with fewer simulations than its first simplex says so and
   REQUIRE(nm);
   CHECK(nm->evaluations == 0);
   CHECK_FALSE(std::isfinite(nm->best_J));
-  CHECK_THAT(nm->status, Catch::StartsWith("NOT_RUN: the first simplex needs n + 1 = 7 simulations"));
+  CHECK_THAT(nm->status, Catch::StartsWith("NOT_RUN: its start and first simplex need 1 + (n + 1) = 8 simulations"));
   const std::string table = FormatComparisonTable(r);
   CHECK(table.find("inf") == std::string::npos);
   const std::size_t at = table.find("\nneldermead");
   REQUIRE(at != std::string::npos);
   CHECK_THAT(table.substr(at, table.find('\n', at + 1) - at), Catch::Contains(" - "));
+}
+
+TEST_CASE("every method starts from the scenario's own disturbance and none reports less than it") {
+  const AdversaryProblem problem = SmallProblem();
+  SearchSettings s;
+  s.starts = 2;
+  s.budget_seconds = 3.0;
+  s.max_iter = 4;
+  s.seed = 2;
+  s.gradient_check = false;
+  s.optimizers.push_back(Optimizer::kIsres);
+  const SearchReport r = RunSearch(problem, s);
+  // The default scenario's sinusoids are not piecewise linear: measured, not assumed.
+  const AdversaryProblem::NominalFit& fit = r.nominal_fit;
+  CHECK_FALSE(fit.InClass());
+  CHECK(fit.max_deviation > 0.0);
+  CHECK(fit.max_deviation < 1e-3);  // 10 + 5 sin 0.2t between knots 0.5 s apart: ~ 5·0.04·0.25/8 N
+  CHECK_FALSE(fit.repaired);
+  REQUIRE(std::isfinite(r.nominal_point_J));
+  CHECK(r.nominal_point_J == problem.Evaluate<double>(problem.NominalPoint()));
+  CHECK(r.nominal_point_J == Approx(r.nominal_J).epsilon(1e-3));
+  REQUIRE(r.methods.size() == 6);
+  for (const MethodResult& m : r.methods) {
+    INFO(OptimizerName(m.optimizer));
+    REQUIRE(m.ran);
+    REQUIRE(std::isfinite(m.best_J));
+    CHECK(m.start_best_J >= r.nominal_point_J);
+    CHECK(m.best_J >= r.nominal_point_J);  // by construction: its start
+    CHECK(m.best_evaluation >= 1);
+    CHECK(m.best_evaluation <= m.evaluations);
+  }
+  CHECK(r.best_J >= r.nominal_J);  // and the search found more than the scenario's own J
+  REQUIRE(r.starts.size() == 2);
+  CHECK(r.starts[0].x0 == problem.NominalPoint());  // start 1 is the nominal, start 2 a seeded point
+  CHECK(r.starts[1].x0 == StartPoint(problem, s.seed, 1));
+  // ISRES's initial population, 20(n + 1), is larger than this budget: it cannot leave its
+  // initial sample, and says so rather than passing a sample off as a search result.
+  const MethodResult* isres = r.Find(Optimizer::kIsres);
+  CHECK(isres->initial_sample == 1 + 20 * (problem.size() + 1));
+  REQUIRE(isres->evaluations <= isres->initial_sample);
+  CHECK_FALSE(isres->ImprovedOnStart());
+  const std::string notes = FormatStartNotes(problem, r, r.best_J);
+  CHECK_THAT(notes, Catch::Contains("isres: did not improve on its start: its " + std::to_string(isres->evaluations) +
+                                    " simulations end inside its initial sample of " +
+                                    std::to_string(isres->initial_sample)));
+  CHECK_THAT(notes, Catch::Contains("the scenario's own disturbance is not in the search's class (piecewise linear, "
+                                    "knots every 0.5 s)"));
+  CHECK(notes.find("is below the scenario's own J") == std::string::npos);
+  CHECK_THAT(FormatStartNotes(problem, r, 0.5 * r.nominal_J), Catch::Contains("is below the scenario's own J"));
+}
+
+TEST_CASE("a scenario disturbance that is piecewise linear on the knots is in the search's class") {
+  test::FormationScenario sc = test::DefaultScenario(3.0);
+  PiecewiseLinearSignal<double> surge;  // knots every 0.5 s from 0, so also at 2.0, 2.5, 3.0
+  surge.knot_dt = 0.5;
+  surge.points = {10, 12, 9, 14, -3, 6, 11};
+  for (VehicleConfig& v : sc.fleet) v.disturbance.channel[0] = DisturbanceChannel(surge, v.disturbance.bound[0], 3.0);
+  AdversaryConfig c;
+  c.start = 2.0;
+  c.horizon = 3.0;
+  c.knot_dt = 0.5;
+  c.window = 0.5;
+  c.vehicles = {0, 1};
+  c.channels = {0};
+  const AdversaryProblem problem(sc.fleet, sc.formation, test::DefaultIntegrator(3.0), c);
+  const AdversaryProblem::NominalFit fit = problem.FitNominal();
+  CHECK(fit.InClass());
+  CHECK(fit.max_deviation <= 1e-12);
+  CHECK(problem.NominalPoint().head(3) == Eigen::Vector3d(-3, 6, 11));
+  CHECK(problem.Evaluate<double>(problem.NominalPoint()) == Approx(problem.EvaluateNominal()).epsilon(1e-12));
+}
+
+TEST_CASE("the ETA follows the measured rate and not a configured budget") {
+  // 10 of 40 units in 5 s: 30 more at 0.5 s each, and 20 later ones.
+  CHECK(RemainingTime(10, 40, 5.0) == Approx(15.0));
+  CHECK(RemainingTime(10, 40, 5.0, 20) == Approx(25.0));
+  CHECK(std::isnan(RemainingTime(0, 40, 5.0)));
+  CHECK(RemainingTime(50, 40, 5.0) == Approx(0.0));
+  // Ipopt: 20 of 80 iterations in 4 s with 100 simulations; a 60 s cap does not bind: 12 s more
+  // of Ipopt, which ends at 400 simulations, then 4 baselines of 400 simulations at 0.01 s.
+  CHECK(SearchRemainingTime(20, 80, 4.0, 60.0, 100, 4, 0.01) == Approx(12.0 + 4 * 4.0));
+  // A 6 s cap binds: 2 s more of Ipopt, which then ends at 150 simulations.
+  CHECK(SearchRemainingTime(20, 80, 4.0, 6.0, 100, 4, 0.01) == Approx(2.0 + 4 * 1.5));
+  CHECK(std::isnan(SearchRemainingTime(0, 80, 1.0, 60.0, 3, 4, 0.01)));
 }
 
 TEST_CASE("the comparison table divides by the random search's J, or shows '-' without it") {

@@ -53,7 +53,7 @@ def small_adversary_scenario():
 
 def test_adversary_then_replay_reproduces_its_j(tmp_path):
     sc = small_adversary_scenario()
-    r = auvform.adversary(sc, out_dir=str(tmp_path), optimizers=["random"], budget=1.0, gradient_check=False)
+    r = auvform.adversary(sc, out_dir=str(tmp_path), optimizers=["random"], time_limit=1.0, gradient_check=False)
     assert r.best_method == "random" and r.J > 0 and r.o6_verdict in ("NOT REFUTED", "REFUTED", "INCONCLUSIVE")
     assert r.witness.shape[1] == len(r.witness_columns) and r.witness.shape[0] > 0
     assert np.isfinite(r.parameters).all()
@@ -71,7 +71,7 @@ def test_adversary_names_the_nearest_objective_and_optimizer():
 
 
 def test_tune_on_tiny_settings(tmp_path):
-    r = auvform.tune(out_dir=str(tmp_path), evaluations=4, budget=2, adversary_budget=0)
+    r = auvform.tune(out_dir=str(tmp_path), evaluations=4, budget=2, adversary_time_limit=0)
     assert (tmp_path / "tune.json").exists()
     assert r.to_json() == json.loads((tmp_path / "tune.json").read_text())
     if r.found:

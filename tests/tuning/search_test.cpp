@@ -161,7 +161,7 @@ TEST_CASE("auvform tune --objective tracking --sweep writes the front, the figur
   const test::TempDir dir;
   test::WriteText(dir / "short.yaml", ShortKeepingText());
   const test::CommandResult r = test::RunAuvform(
-      "tune '" + (dir / "short.yaml") + "' --objective tracking --sweep 3 --evaluations 6 --adversary-budget 1 "
+      "tune '" + (dir / "short.yaml") + "' --objective tracking --sweep 3 --evaluations 6 --adversary-time-limit 1 "
       "--adversary-iterations 3 --budget 10 --mark '" + std::string(AUVFORM_SOURCE_DIR) + "/scenarios/o3_proved.yaml' --out '" + (dir / "t") + "'",
       dir);
   INFO(r.out << r.err);

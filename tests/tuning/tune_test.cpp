@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "run/budgeted_adversary.hpp"
 #include "scenario/scenario.hpp"
 #include "scenario/scenario_error.hpp"
 #include "tests/common/cli_support.hpp"
@@ -86,6 +87,23 @@ TEST_CASE("tune reaches a closed-form optimum and keeps frozen parameters", "[tu
   }
 }
 
+TEST_CASE("tune's budgeted worst-case search starts from the scenario's own disturbance", "[tuning]") {
+  Scenario sc = LoadScenarioFile(test::SourcePath("scenarios/paper_default.yaml"));
+  sc.adversary.start = 2.0;  // a short search: surge of every vehicle on [2, 3] s
+  sc.adversary.horizon = 3.0;
+  sc.adversary.knot_dt = 0.5;
+  sc.adversary.window = 0.5;
+  sc.adversary.channels = {0};
+  for (const int max_iter : {1, 3}) {
+    INFO("max_iter " << max_iter);
+    const BudgetedAdversary a = RunBudgetedAdversary(sc, 30.0, max_iter);
+    REQUIRE(a.ran);
+    CHECK(a.nominal_j > 0.0);
+    CHECK(a.j_star >= a.nominal_j);  // a worst case never below the scenario's own
+    CHECK(a.max_iter == max_iter);
+  }
+}
+
 TEST_CASE("the tuned scenario re-verifies as the solve claims", "[tuning]") {
   const Scenario sc = LoadScenarioText(KpOnlyText(), "kp_only.yaml");
   const TuneResult r = RunTune(sc, 0.0);
@@ -148,7 +166,7 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   const test::TempDir dir;
   test::WriteText(dir / "kp_only.yaml", KpOnlyText());
   const test::CommandResult ok =
-      test::RunAuvform("tune '" + (dir / "kp_only.yaml") + "' --out '" + (dir / "ok") + "' --budget 20 --adversary-budget 1 --evaluations 8", dir);
+      test::RunAuvform("tune '" + (dir / "kp_only.yaml") + "' --out '" + (dir / "ok") + "' --budget 20 --adversary-time-limit 1 --evaluations 8", dir);
   INFO(ok.out << ok.err);
   REQUIRE(ok.exit_code == 0);
   const nlohmann::json j = nlohmann::json::parse(test::ReadText(dir / "ok/tune.json"));
