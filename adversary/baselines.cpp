@@ -127,7 +127,7 @@ void RunNelderMead(Tally* tally, long budget, const Eigen::VectorXd& x0, MethodR
   std::mt19937_64 rng = Generator(tally->settings().seed, 2);
   NloptContext c{tally, out, "neldermead", budget, budget, nullptr};
   Eigen::VectorXd start = x0;
-  if (c.remaining < n + 3) {  // its start, then a first simplex of n + 1 simulations
+  if (c.remaining < NelderMeadMinimum(n)) {  // its start, then a first simplex of n + 1 simulations
     out->status = "NOT_RUN: its start and first simplex need 1 + (n + 1) = " + std::to_string(n + 2) +
                   " simulations, more than the budget of " + std::to_string(budget);
     return;

@@ -50,8 +50,8 @@ Eigen::VectorXd StartPoint(const AdversaryProblem& problem, std::uint64_t seed, 
   return p;
 }
 
-Eigen::VectorXd IpoptStartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k) {
-  return k == 0 ? problem.NominalPoint() : StartPoint(problem, seed, k);
+Eigen::VectorXd IpoptStartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k, int starts) {
+  return k == starts - 1 ? problem.NominalPoint() : StartPoint(problem, seed, k);
 }
 
 double RemainingTime(double done, double total, double elapsed, double later) {
@@ -59,14 +59,28 @@ double RemainingTime(double done, double total, double elapsed, double later) {
   return elapsed / done * (std::max(0.0, total - done) + later);
 }
 
+namespace {
+
+/// Ipopt's remaining wall time at its measured rate, at most until the cap [s].
+double IpoptRemaining(double done, double total, double elapsed, double time_cap) {
+  return std::min(RemainingTime(done, total, elapsed), std::max(0.0, time_cap - elapsed));
+}
+
+}  // namespace
+
+double ProjectedIpoptSimulations(double done, double total, double elapsed, double time_cap, double simulations) {
+  if (!(done > 0)) return std::numeric_limits<double>::quiet_NaN();
+  const double ipopt = IpoptRemaining(done, total, elapsed, time_cap);
+  // The iterations it reaches at the rate so far (all of them, or the cap's share).
+  const double iterations = std::min(total, done * (elapsed + ipopt) / std::max(elapsed, 1e-300));
+  return simulations / done * iterations;
+}
+
 double SearchRemainingTime(double done, double total, double elapsed, double time_cap, double simulations,
                            int baselines, double simulation_time) {
   if (!(done > 0)) return std::numeric_limits<double>::quiet_NaN();
-  const double ipopt = std::min(RemainingTime(done, total, elapsed), std::max(0.0, time_cap - elapsed));
-  // Ipopt's simulations at its end, at the rate so far (or the cap's share of them).
-  const double share = std::min(total, done * (elapsed + ipopt) / std::max(elapsed, 1e-300));
-  const double projected = simulations / done * share;
-  return ipopt + static_cast<double>(baselines) * projected * simulation_time;
+  const double projected = ProjectedIpoptSimulations(done, total, elapsed, time_cap, simulations);
+  return IpoptRemaining(done, total, elapsed, time_cap) + static_cast<double>(baselines) * projected * simulation_time;
 }
 
 namespace {
@@ -240,7 +254,7 @@ IpoptStart RunIpoptStart(Tally* tally, int k, double wall_limit, const Scaling& 
   const SearchSettings& s = tally->settings();
   IpoptStart start;
   start.index = k;
-  start.x0 = problem.Repair(IpoptStartPoint(problem, s.seed, k));
+  start.x0 = problem.Repair(IpoptStartPoint(problem, s.seed, k, s.starts));
   // Ipopt first pushes x0 off the bounds (bound_push), which may also break a rate limit, and
   // its iterates meet the limit only to its tolerance: the start point itself is evaluated
   // first, so that every start has a result and start 0 at least the scenario's own J.
@@ -307,17 +321,23 @@ void RunIpopt(Tally* tally, SearchReport* report, MethodResult* method) {
   const auto t0 = Clock::now();
   const double largest = reference.cwiseProduct(scaling.half).lpNorm<Eigen::Infinity>();
   scaling.scale = largest > 0 && std::isfinite(largest) ? largest : 1.0;
-  // Each baseline gets Ipopt's simulations, so it takes about as long again.
-  const double baselines = static_cast<double>(s.optimizers.size()) - 1.0;
-  // The ETA at the measured rate of Ipopt's iterations (those of the starts done and of this one).
+  // The ETA at the measured rate of Ipopt's iterations (those of the starts done and of this
+  // one); each baseline that will run gets Ipopt's projected simulations.
   int current_iterations = 0;
   const std::function<double()> eta = [&] {
+    const double done = method->iterations + current_iterations, total = static_cast<double>(s.starts) * s.max_iter;
     const double simulations = static_cast<double>(method->evaluations) +
                                static_cast<double>(method->gradients) * tally->GradientCost();
-    return SearchRemainingTime(method->iterations + current_iterations, static_cast<double>(s.starts) * s.max_iter,
-                               Seconds(t0), s.budget_seconds, simulations, static_cast<int>(baselines),
+    const double projected = ProjectedIpoptSimulations(done, total, Seconds(t0), s.budget_seconds, simulations);
+    return SearchRemainingTime(done, total, Seconds(t0), s.budget_seconds, simulations,
+                               detail::RunningBaselines(s.optimizers, projected, problem.size()),
                                tally->SimulationTime());
   };
+  // The scenario's own disturbance first, whatever stops the starts (its J is Ipopt's floor).
+  try {
+    method->start_best_J = tally->Evaluate(problem.Repair(problem.NominalPoint()), method);
+  } catch (const SimulationError&) {
+  }
   double best = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < s.starts; ++k) {
     const double remaining = s.budget_seconds - Seconds(t0);
@@ -397,14 +417,14 @@ void RunPhases(const AdversaryProblem& problem, const SearchSettings& settings, 
                                     : 0.0;
   }
   const long budget = static_cast<long>(std::floor(report.budget_simulations));
-  long baselines_left = 0;
-  for (Optimizer o : settings.optimizers) baselines_left += o == Optimizer::kIpopt ? 0 : 1;
+  long baselines_left = detail::RunningBaselines(settings.optimizers, static_cast<double>(budget), n);
   for (Optimizer o : settings.optimizers) {
     if (o == Optimizer::kIpopt) {
       report.methods.push_back(ipopt);
       continue;
     }
-    tally.BeginStage(--baselines_left * budget);  // the ETA covers them too
+    if (detail::RunningBaselines({o}, static_cast<double>(budget), n) > 0) --baselines_left;
+    tally.BeginStage(baselines_left * budget);  // the ETA covers the ones after it too
     MethodResult m = NewMethod(o);
     const auto t0 = Clock::now();
     if (o == Optimizer::kRandom) detail::RunRandomSearch(&tally, budget, x0, &m);

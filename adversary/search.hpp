@@ -163,11 +163,16 @@ struct SearchReport {
 /// before the first unit is done (no rate measured yet).
 double RemainingTime(double done, double total, double elapsed, double later = 0.0);
 
-/// The remaining wall time of the search while Ipopt runs [s]: `done` of `total` Ipopt
+/// Ipopt's simulations at its end, projected from its measured rate: `done` of `total`
 /// iterations (starts × max_iter) took `elapsed` s and `simulations` simulations (gradients
-/// at their measured cost). Ipopt's rest is at that rate, at most `time_cap` − `elapsed`;
-/// then each of `baselines` methods spends Ipopt's projected simulations at
-/// `simulation_time` s each. NaN before the first iteration.
+/// at their measured cost); the rest runs at that rate, at most until `time_cap` s. NaN
+/// before the first iteration.
+double ProjectedIpoptSimulations(double done, double total, double elapsed, double time_cap, double simulations);
+
+/// The remaining wall time of the search while Ipopt runs [s]: Ipopt's rest at its measured
+/// rate (at most `time_cap` − `elapsed`), then each of `baselines` methods spends Ipopt's
+/// projected simulations (ProjectedIpoptSimulations) at `simulation_time` s each. NaN before
+/// the first iteration.
 double SearchRemainingTime(double done, double total, double elapsed, double time_cap, double simulations,
                            int baselines, double simulation_time);
 
@@ -181,9 +186,10 @@ GradientCheck CheckGradient(const AdversaryProblem& problem, const Eigen::Vector
 
 /// A seeded uniform point of the box (k: which one; also used by the tests).
 Eigen::VectorXd StartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k);
-/// Where Ipopt start k begins (before Repair): the scenario's own disturbance
-/// (AdversaryProblem::NominalPoint) for k = 0, StartPoint(problem, seed, k) for k ≥ 1.
-Eigen::VectorXd IpoptStartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k);
+/// Where Ipopt start k of `starts` begins (before Repair): the last start at the scenario's
+/// own disturbance (AdversaryProblem::NominalPoint), the others at StartPoint(problem, seed, k)
+/// (so one start is the nominal alone, and more starts keep the seeded ones before it).
+Eigen::VectorXd IpoptStartPoint(const AdversaryProblem& problem, std::uint64_t seed, int k, int starts);
 
 }  // namespace adversary
 }  // namespace auvform

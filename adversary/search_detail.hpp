@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "adversary/search.hpp"
 
@@ -202,6 +203,21 @@ inline std::mt19937_64 Generator(std::uint64_t seed, std::uint64_t salt) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return std::mt19937_64(z ^ (z >> 31));
+}
+
+/// The fewest simulations Nelder–Mead runs with: its start, then a first simplex of n + 1.
+inline long NelderMeadMinimum(int n) { return static_cast<long>(n) + 3; }
+
+/// The baselines among `optimizers` that run at a budget of `budget` simulations for n
+/// variables (all but Ipopt, and Nelder–Mead only from NelderMeadMinimum(n) on).
+inline int RunningBaselines(const std::vector<Optimizer>& optimizers, double budget, int n) {
+  int count = 0;
+  for (Optimizer o : optimizers) {
+    if (o == Optimizer::kIpopt) continue;
+    if (o == Optimizer::kNelderMead && budget < static_cast<double>(NelderMeadMinimum(n))) continue;
+    ++count;
+  }
+  return count;
 }
 
 /// The baselines (adversary/baselines.cpp), each spending at most `budget` simulations,

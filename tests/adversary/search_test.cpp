@@ -175,8 +175,8 @@ TEST_CASE("every method starts from the scenario's own disturbance and none repo
   }
   CHECK(r.best_J >= r.nominal_J);  // and the search found more than the scenario's own J
   REQUIRE(r.starts.size() == 2);
-  CHECK(r.starts[0].x0 == problem.NominalPoint());  // start 1 is the nominal, start 2 a seeded point
-  CHECK(r.starts[1].x0 == StartPoint(problem, s.seed, 1));
+  CHECK(r.starts[0].x0 == StartPoint(problem, s.seed, 0));  // a seeded point, then the nominal
+  CHECK(r.starts[1].x0 == problem.NominalPoint());
   // ISRES's initial population, 20(n + 1), is larger than this budget: it cannot leave its
   // initial sample, and says so rather than passing a sample off as a search result.
   const MethodResult* isres = r.Find(Optimizer::kIsres);
