@@ -5,14 +5,15 @@
 /// falsification tools use — uniform random search, NLopt's Nelder–Mead (LN_NELDERMEAD,
 /// restarted from a new seeded point while budget is left) and CRS2 (GN_CRS2_LM) — plus
 /// NLopt's evolution strategy for many variables ESCH (GN_ESCH; on request ISRES, GN_ISRES,
-/// which found less at 52 variables: 0.179 m² against ESCH's 0.214 m² and random's
-/// 0.183 m²), and the scenario's own nominal disturbance.
+/// whose initial population of 20(n+1) exceeds the default search's budget: it then only
+/// samples, and says so), and the scenario's own nominal disturbance — every method's start.
 ///
 /// Budget accounting: one "simulation" is one double evaluation of J(p). A gradient costs
 /// (mean CPU time of a gradient) / (mean CPU time of a simulation) simulations, measured
-/// in this run on the calling thread (so other processes on the machine do not skew it). Ipopt runs for `budget_seconds` of wall time over all starts; each baseline
-/// then gets floor(what Ipopt used) evaluations. Without Ipopt the budget is
-/// budget_seconds / (time of one simulation).
+/// in this run on the calling thread (so other processes on the machine do not skew it).
+/// Ipopt runs `max_iter` iterations per start, within `budget_seconds` of wall time over all
+/// starts (a safety cap); each baseline then gets floor(what Ipopt used) evaluations.
+/// Without Ipopt the budget is budget_seconds / (time of one simulation).
 
 #include <Eigen/Core>
 
