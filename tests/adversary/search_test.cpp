@@ -14,8 +14,8 @@ namespace auvform {
 namespace adversary {
 namespace search_test_file {
 
-AdversaryProblem SmallProblem() {
-  const test::FormationScenario sc = test::DefaultScenario(3.0);
+/// Surge of the leader and follower1 on [2, 3] s, knots every 0.5 s, J over the last 0.5 s.
+AdversaryConfig SmallConfig() {
   AdversaryConfig c;
   c.start = 2.0;
   c.horizon = 3.0;
@@ -23,7 +23,12 @@ AdversaryProblem SmallProblem() {
   c.window = 0.5;
   c.vehicles = {0, 1};
   c.channels = {0};
-  return AdversaryProblem(sc.fleet, sc.formation, test::DefaultIntegrator(3.0), c);
+  return c;
+}
+
+AdversaryProblem SmallProblem() {
+  const test::FormationScenario sc = test::DefaultScenario(3.0);
+  return AdversaryProblem(sc.fleet, sc.formation, test::DefaultIntegrator(3.0), SmallConfig());
 }
 
 /// Every channel of p within d̄ at every step time and half step of [0, T_h].
@@ -199,14 +204,7 @@ TEST_CASE("a scenario disturbance that is piecewise linear on the knots is in th
   surge.knot_dt = 0.5;
   surge.points = {10, 12, 9, 14, -3, 6, 11};
   for (VehicleConfig& v : sc.fleet) v.disturbance.channel[0] = DisturbanceChannel(surge, v.disturbance.bound[0], 3.0);
-  AdversaryConfig c;
-  c.start = 2.0;
-  c.horizon = 3.0;
-  c.knot_dt = 0.5;
-  c.window = 0.5;
-  c.vehicles = {0, 1};
-  c.channels = {0};
-  const AdversaryProblem problem(sc.fleet, sc.formation, test::DefaultIntegrator(3.0), c);
+  const AdversaryProblem problem(sc.fleet, sc.formation, test::DefaultIntegrator(3.0), SmallConfig());
   const AdversaryProblem::NominalFit fit = problem.FitNominal();
   CHECK(fit.InClass());
   CHECK(fit.max_deviation <= 1e-12);
