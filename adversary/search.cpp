@@ -317,7 +317,13 @@ void RunIpopt(Tally* tally, SearchReport* report, MethodResult* method) {
   scaling.half = 0.5 * (problem.Upper() - problem.Lower());
   Eigen::VectorXd reference = report->check.autodiff;  // ∇J at the check's seeded point
   if (!report->check.ran) tally->Gradient(StartPoint(problem, s.seed, 0), &reference, method);
-  // The wall-time budget is the starts' (the reference gradient above counts as simulations).
+  // The scenario's own disturbance first, whatever stops the starts (its J is Ipopt's floor).
+  try {
+    method->start_best_J = tally->Evaluate(problem.Repair(problem.NominalPoint()), method);
+  } catch (const SimulationError&) {
+  }
+  // The wall-time budget is the starts' (the reference gradient and the nominal point above
+  // count as simulations).
   const auto t0 = Clock::now();
   const double largest = reference.cwiseProduct(scaling.half).lpNorm<Eigen::Infinity>();
   scaling.scale = largest > 0 && std::isfinite(largest) ? largest : 1.0;
@@ -333,11 +339,7 @@ void RunIpopt(Tally* tally, SearchReport* report, MethodResult* method) {
                                detail::RunningBaselines(s.optimizers, projected, problem.size()),
                                tally->SimulationTime());
   };
-  // The scenario's own disturbance first, whatever stops the starts (its J is Ipopt's floor).
-  try {
-    method->start_best_J = tally->Evaluate(problem.Repair(problem.NominalPoint()), method);
-  } catch (const SimulationError&) {
-  }
+
   double best = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < s.starts; ++k) {
     const double remaining = s.budget_seconds - Seconds(t0);
