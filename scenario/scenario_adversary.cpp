@@ -132,11 +132,10 @@ std::string AdversaryDefaultsNote(const Scenario& sc) {
   for (int k : c.channels) channels += std::string(channels.empty() ? "" : ",") + kDisturbanceNames[k];
   char line[400];
   std::snprintf(line, sizeof line, "%s has no 'adversary:' section: the search uses the defaults (channels %s of "
-                "every vehicle on [%g, %g] s, knots every %g s, J = %s over the last %g s, %d starts of max_iter %d "
-                "Ipopt iterations, time limit %g s, seed %llu; README.md, 'adversary' keys)",
+                "every vehicle on [%g, %g] s, knots every %g s, J = %s over the last %g s, seed %llu; README.md, "
+                "'adversary' keys)",
                 sc.display_path.c_str(), channels.c_str(), c.start, c.horizon, c.knot_dt,
-                adversary::ObjectiveName(c.objective), c.window, c.starts, c.max_iter, c.budget,
-                static_cast<unsigned long long>(c.seed));
+                adversary::ObjectiveName(c.objective), c.window, static_cast<unsigned long long>(c.seed));
   return line;
 }
 

@@ -27,8 +27,9 @@ adversary::AdversaryConfig ReadAdversary(const NodeReader& node, const Scenario&
 adversary::AdversaryConfig AdversaryConfigOf(const Scenario& scenario);
 
 /// For a scenario without an `adversary:` section, one line naming the defaults the search
-/// then uses ("FILE has no 'adversary:' section: the search uses the defaults ..."); empty
-/// when the scenario has the section.
+/// then uses for what it searches ("FILE has no 'adversary:' section: the search uses the
+/// defaults (channels u of every vehicle on [68, 80] s, ...)"; its budget each command
+/// reports itself); empty when the scenario has the section.
 std::string AdversaryDefaultsNote(const Scenario& scenario);
 
 }  // namespace auvform

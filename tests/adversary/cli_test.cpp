@@ -132,6 +132,25 @@ TEST_CASE("the --optimizer option runs one method at the wall-time budget") {
   CHECK_THAT(bad.err, Contains("'simplex'"));
 }
 
+TEST_CASE("a scenario without an adversary section is told which defaults the search uses") {
+  TempDir dir;
+  std::string text = Scenario("");
+  const std::string short_run = "t_final: 3}";
+  text.replace(text.find(short_run), short_run.size(), "t_final: 80}");  // the defaults end at 80 s
+  test::WriteText(dir / "none.yaml", text);
+  const auto run = RunAuvform("adversary '" + (dir / "none.yaml") + "' --optimizer random --time-limit 0.2 "
+                              "--no-gradient-check --out '" + dir.path() + "/o'", dir);
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.err, Contains("none.yaml has no 'adversary:' section: the search uses the defaults (channels u "
+                               "of every vehicle on [68, 80] s, knots every 4 s, J = mean over the last 6 s, seed 1;"));
+  test::WriteText(dir / "with.yaml", Scenario(kSearch));
+  const auto with = RunAuvform("adversary '" + (dir / "with.yaml") + "' --optimizer random --time-limit 0.1 "
+                               "--no-gradient-check --out '" + dir.path() + "/w'", dir);
+  REQUIRE(with.exit_code == 0);
+  CHECK(with.err.find("has no 'adversary:' section") == std::string::npos);
+}
+
 TEST_CASE("with adversary.rate_limit the witness respects it, and one that does not is rejected") {
   TempDir dir;
   const std::string scenario = dir / "rate.yaml";
