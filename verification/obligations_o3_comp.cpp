@@ -14,9 +14,9 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-#include <type_traits>
 
 #include "common/arb_interval.hpp"
+#include "common/math.hpp"
 #include "verification/attitude.hpp"
 #include "verification/nn_budget_omega.hpp"
 #include "verification/obligations.hpp"
@@ -49,15 +49,10 @@ T CompensationTorque(const OmegaModel& model, int k, const std::vector<T>& x) {
   return col[0] * F[0] + col[1] * F[1] + col[2] * F[2];
 }
 
-/// |J(:,k)ᵀ F̂| (an interval's absolute value; |x| for a double).
+/// |J(:,k)ᵀ F̂| at a point or box of Omega.
 template <class T>
 T AbsCompensationTorque(const OmegaModel& model, int k, const std::vector<T>& x) {
-  using std::fabs;
-  if constexpr (std::is_same_v<T, double>) {
-    return fabs(CompensationTorque(model, k, x));
-  } else {
-    return abs(CompensationTorque(model, k, x));
-  }
+  return math::abs(CompensationTorque(model, k, x));
 }
 
 /// τ̄_k − S_k in arithmetic I (τ̄ from its decimal text, S_k a stored binary number).

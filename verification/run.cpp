@@ -115,8 +115,14 @@ std::vector<Obligation> RunGroup(const VerificationInputs& in, const VehicleGrou
       }
       return nullptr;
     };
-    auto verdict_of = [&find](const std::string& id) { return find(id) ? find(id)->verdict : Verdict::kInconclusive; };
-    auto claims_of = [&find](const std::string& id) { return find(id) ? find(id)->claims : nlohmann::json(); };
+    auto verdict_of = [&find](const std::string& id) {
+      const Obligation* o = find(id);
+      return o ? o->verdict : Verdict::kInconclusive;
+    };
+    auto claims_of = [&find](const std::string& id) {
+      const Obligation* o = find(id);
+      return o ? o->claims : nlohmann::json();
+    };
     for (int k = 0; k < 3; ++k) bases[static_cast<std::size_t>(k)] = FindCompensationBase(GroupSuffix(group), k, verdict_of, claims_of);
   }
   for (auto& o : o3) out.push_back(std::move(o));
