@@ -1,6 +1,6 @@
 // auvform report [SCENARIO] [--out DIR] [--quick]: the stability report — runs
 // the simulation, the ablation, the Lyapunov checks (O5), the interval verification
-// (O1-O4, O7) and a budgeted adversarial search (O6) in-process, then writes DIR/index.html,
+// (O1-O4, O7, O8) and a budgeted adversarial search (O6) in-process, then writes DIR/index.html,
 // summary.md, certificate.json, the CSV traces and one SVG per figure (reports/).
 #include <cstdio>
 #include <fstream>

@@ -118,7 +118,7 @@ int Verify(const VerifyArgs& args) {
 
 void RegisterVerify(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
-      "verify", "Check the proof obligations O1-O4, O7 (docs/theory.md §6) rigorously; writes DIR/certificate.json");
+      "verify", "Check the proof obligations O1-O4, O7, O8 (docs/theory.md §6) rigorously; writes DIR/certificate.json");
   auto args = std::make_shared<VerifyArgs>();
   cmd->add_option("SCENARIO", args->scenario,
                   "Scenario file (YAML); default: the built-in scenarios/paper_default.yaml");

@@ -157,7 +157,7 @@ void BindVerify(py::module_& m) {
   BindCheck(m);
   m.def("verify", &Verify, py::arg("scenario") = py::none(), py::arg("out_dir") = py::none(), py::arg("budget") = 60.0,
         py::arg("threads") = 2,
-        "Checks the proof obligations O1-O4, O7 (docs/theory.md §6) in rigorous interval arithmetic, as `auvform "
+        "Checks the proof obligations O1-O4, O7, O8 (docs/theory.md §6) in rigorous interval arithmetic, as `auvform "
         "verify`; with out_dir writes certificate.json. budget: wall-time budget of the searches [s]; threads: of "
         "each branch-and-bound search. Returns a Certificate. Ctrl-C: the partial certificate is written and "
         "KeyboardInterrupt raised.");

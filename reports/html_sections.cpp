@@ -179,7 +179,7 @@ std::string HtmlReproduceSection(const ReportContent& c) {
        HtmlEscape(Command(d, "simulate", "--out out/simulate") + "            # trajectory.csv, summary.json\n" +
                   Command(d, "simulate", "--ablation --out out/ablation") + "   # ablation.json\n" +
                   Command(d, "lyapunov", "--out out/lyapunov") + "            # O5: lyapunov.csv, lyapunov.json\n" +
-                  Command(d, "verify", "--out out/verify") + "                # O1-O4, O7: certificate.json\n" +
+                  Command(d, "verify", "--out out/verify") + "                # O1-O4, O7, O8: certificate.json\n" +
                   "./auvform check-certificate " + ShellWord(OutputPath(d, "certificate.json")) +
                   "   # independent re-check of this report's certificate\n" +
                   Command(d, "adversary", "--out out/adversary") + "          # O6: adversary.json, worst_disturbance.csv" +

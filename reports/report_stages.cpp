@@ -71,7 +71,7 @@ void RunSimulationStages(ReportData* data) {
 void RunVerificationStage(ReportData* data) {
   const Scenario& sc = data->scenario;
   const auto start = Clock::now();
-  const std::string name = "interval verification O1-O4, O7";
+  const std::string name = "interval verification O1-O4, O7, O8";
   Announce(3, name + " (budget " + Num(data->options.verify_budget) + " s)");
   try {
     const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);

@@ -70,7 +70,7 @@ def lyapunov(scenario=None, out_dir=None, progress=False, callback=None):
 
 @_suggesting(_auvform.verify)
 def verify(scenario=None, out_dir=None, budget=60.0, threads=2):
-    """Check the proof obligations O1-O4, O7 rigorously (`auvform verify`); returns a Certificate."""
+    """Check the proof obligations O1-O4, O7, O8 rigorously (`auvform verify`); returns a Certificate."""
 
 
 @_suggesting(_auvform.check_certificate)
