@@ -14,3 +14,5 @@ auvform_add_bench(open_loop_bench SOURCES open_loop_bench.cpp LIBS auvform_contr
 auvform_add_bench(formation_bench SOURCES formation_bench.cpp LIBS auvform_run)
 # Worst-case disturbance search: simulation vs AutoDiff gradient cost.
 auvform_add_bench(adversary_bench SOURCES adversary_bench.cpp LIBS auvform_adversary auvform_run)
+# The checker's two interval arithmetics, per operation.
+auvform_add_bench(interval_bench SOURCES interval_bench.cpp LIBS auvform_common)

@@ -44,24 +44,29 @@ double ToDouble(const arf_t x, bool down) {
   return arf_get_d(x, Rounding(down));
 }
 
+/// Whether the exact sum or difference of a and b fits two limbs (exponents within 64 of
+/// each other, or one of them zero): then it is formed exactly and rounded once, to the
+/// double; otherwise rounded to 53 bits first (then the conversion is exact).
+bool ShortSum(double a, double b) {
+  if (a == 0.0 || b == 0.0 || !std::isfinite(a) || !std::isfinite(b)) return true;
+  return std::abs(std::ilogb(a) - std::ilogb(b)) < 64;
+}
 double Add(double a, double b, bool down) {
   Arf x(a), y(b), r;
-  const arf_rnd_t rnd = Rounding(down);
-  arf_add(r.v, x.v, y.v, kEndPrec, rnd);
+  arf_add(r.v, x.v, y.v, ShortSum(a, b) ? ARF_PREC_EXACT : kEndPrec, Rounding(down));
   return ToDouble(r.v, down);
 }
 double Sub(double a, double b, bool down) {
   Arf x(a), y(b), r;
-  const arf_rnd_t rnd = Rounding(down);
-  arf_sub(r.v, x.v, y.v, kEndPrec, rnd);
+  arf_sub(r.v, x.v, y.v, ShortSum(a, b) ? ARF_PREC_EXACT : kEndPrec, Rounding(down));
   return ToDouble(r.v, down);
 }
-/// Endpoint product; 0 · ∞ is 0 (the hull of the products of the real points).
+/// Endpoint product; 0 · ∞ is 0 (the hull of the products of the real points). The product
+/// of two doubles fits 106 bits: formed exactly, it is rounded once, to the double.
 double Mul(double a, double b, bool down) {
   if (a == 0.0 || b == 0.0) return 0.0;
   Arf x(a), y(b), r;
-  const arf_rnd_t rnd = Rounding(down);
-  arf_mul(r.v, x.v, y.v, kEndPrec, rnd);
+  arf_mul(r.v, x.v, y.v, ARF_PREC_EXACT, ARF_RND_DOWN);
   return ToDouble(r.v, down);
 }
 double Div(double a, double b, bool down) {
@@ -107,41 +112,81 @@ void Atanh(arb_t r, const arb_t x, slong p) { arb_atanh(r, x, p); }
 void Acosh(arb_t r, const arb_t x, slong p) { arb_acosh(r, x, p); }
 void Sinh(arb_t r, const arb_t x, slong p) { arb_sinh(r, x, p); }
 void Cosh(arb_t r, const arb_t x, slong p) { arb_cosh(r, x, p); }
-void Sin(arb_t r, const arb_t x, slong p) { arb_sin(r, x, p); }
-void Cos(arb_t r, const arb_t x, slong p) { arb_cos(r, x, p); }
 
-/// Whether some integer k may satisfy lo ≤ offset + 2πk ≤ hi (offset = c·π): with
-/// A ⊇ (lo − cπ)/2π and B ⊇ (hi − cπ)/2π, no such k exists when ⌊B.upper⌋ < ⌈A.lower⌉.
-bool MayHoldLattice(double lo, double hi, double c) {
-  Arb pi, off, two_pi, a, b;
-  arb_const_pi(pi.v, kFnPrec);
-  arb_mul_2exp_si(two_pi.v, pi.v, 1);
-  arb_set_d(off.v, c);
-  arb_mul(off.v, off.v, pi.v, kFnPrec);
-  arb_set_d(a.v, lo);
-  arb_sub(a.v, a.v, off.v, kFnPrec);
-  arb_div(a.v, a.v, two_pi.v, kFnPrec);
-  arb_set_d(b.v, hi);
-  arb_sub(b.v, b.v, off.v, kFnPrec);
-  arb_div(b.v, b.v, two_pi.v, kFnPrec);
-  const double a_lo = FromBall(a.v).lower();
-  const double b_hi = FromBall(b.v).upper();
-  return std::floor(b_hi) >= std::ceil(a_lo);
+/// The integers m that may satisfy lo ≤ m·π/2 ≤ hi, as [first, last] (empty when last <
+/// first): first = ⌈L⌉ and last = ⌊U⌋ for a lower bound L of lo/(π/2) and an upper bound U
+/// of hi/(π/2), formed in this file's directed endpoint arithmetic from Arb's enclosure of
+/// π (π/2 scales it exactly). Every extremum of sin and cos lies on this lattice.
+struct Multiples {
+  double first, last;
+};
+Multiples HalfPiMultiples(double lo, double hi) {
+  static const ArbInterval half_pi = ArbInterval(0.5) * ArbInterval::Pi();
+  return {std::ceil((ArbInterval(lo) / half_pi).lower()), std::floor((ArbInterval(hi) / half_pi).upper())};
 }
 
-/// sin or cos over an interval: the hull of the endpoint enclosures, ±1 where an
-/// extremum (max at max_c·π + 2πk, min at min_c·π + 2πk) may lie inside.
-ArbInterval Periodic(const ArbInterval& a, BallFn f, double max_c, double min_c) {
+/// Whether some m in `range` has m ≡ residue (mod 4): sin is 1 at m ≡ 1, −1 at m ≡ 3; cos
+/// is 1 at m ≡ 0, −1 at m ≡ 2. A range of four or more holds every residue.
+bool HoldsResidue(const Multiples& range, int residue) {
+  if (!(range.first <= range.last)) return false;
+  if (range.last - range.first >= 3.0) return true;
+  for (double m = range.first; m <= range.last; m += 1.0) {
+    const double r = m - 4.0 * std::floor(m / 4.0);  // exact: |m| < 2^53 here (|x| < 2^52)
+    if (r == residue) return true;
+  }
+  return false;
+}
+
+/// Enclosures of sin and cos over one interval.
+struct SinCos {
+  ArbInterval sin, cos;
+};
+
+/// sin and cos over a finite interval narrower than 2π below 2^52 in magnitude: the hull of
+/// the endpoint enclosures (one arb_sin_cos per endpoint), ±1 where an extremum may lie
+/// inside. The last few intervals are remembered per thread: the rotations take sin and cos
+/// of the same angle one after the other.
+SinCos SinCosOver(const ArbInterval& a) {
+  constexpr int kSlots = 4;
+  struct Cache {
+    double lo[kSlots], hi[kSlots];
+    SinCos value[kSlots];
+    int used = 0, next = 0;
+  };
+  thread_local Cache cache;
+  for (int i = 0; i < cache.used; ++i) {
+    if (cache.lo[i] == a.lower() && cache.hi[i] == a.upper()) return cache.value[i];
+  }
+  Arb in, s[2], c[2];
+  for (int e = 0; e < 2; ++e) {
+    arb_set_d(in.v, e == 0 ? a.lower() : a.upper());
+    arb_sin_cos(s[e].v, c[e].v, in.v, kFnPrec);
+  }
+  const Multiples m = HalfPiMultiples(a.lower(), a.upper());
+  auto hull = [&](Arb (&f)[2], int max_residue) {
+    const ArbInterval fa = FromBall(f[0].v), fb = FromBall(f[1].v);
+    const double lo = HoldsResidue(m, (max_residue + 2) % 4) ? -1.0 : std::min(fa.lower(), fb.lower());
+    const double hi = HoldsResidue(m, max_residue) ? 1.0 : std::max(fa.upper(), fb.upper());
+    return ArbInterval::Raw(std::max(-1.0, lo), std::min(1.0, hi));
+  };
+  const SinCos r{hull(s, 1), hull(c, 0)};
+  cache.lo[cache.next] = a.lower();
+  cache.hi[cache.next] = a.upper();
+  cache.value[cache.next] = r;
+  cache.next = (cache.next + 1) % kSlots;
+  cache.used = std::min(cache.used + 1, kSlots);
+  return r;
+}
+
+/// sin (sine) or cos over an interval: [−1, 1] for one not finite, 2π wide or beyond 2^52.
+ArbInterval Periodic(const ArbInterval& a, bool sine) {
   static const double two_pi_lower = 2.0 * ArbInterval::Pi().lower();  // exact doubling
-  if (!std::isfinite(a.lower()) || !std::isfinite(a.upper()) || !(a.width() < two_pi_lower)) {
+  if (!std::isfinite(a.lower()) || !std::isfinite(a.upper()) || !(a.width() < two_pi_lower) ||
+      !(std::fabs(a.lower()) < 0x1p52 && std::fabs(a.upper()) < 0x1p52)) {
     return ArbInterval::Raw(-1.0, 1.0);
   }
-  const ArbInterval fa = AtPoint(f, a.lower()), fb = AtPoint(f, a.upper());
-  double lo = std::min(fa.lower(), fb.lower());
-  double hi = std::max(fa.upper(), fb.upper());
-  if (MayHoldLattice(a.lower(), a.upper(), max_c)) hi = 1.0;
-  if (MayHoldLattice(a.lower(), a.upper(), min_c)) lo = -1.0;
-  return ArbInterval::Raw(std::max(-1.0, lo), std::min(1.0, hi));
+  const SinCos r = SinCosOver(a);
+  return sine ? r.sin : r.cos;
 }
 
 ArbInterval FromArbText(const std::string& text) {
@@ -201,26 +246,46 @@ ArbInterval& ArbInterval::operator-=(const ArbInterval& o) {
   return *this;
 }
 
-// Each endpoint product is formed once, exactly (two doubles' product fits 106 bits), and
-// rounded down and up to double: the same two doubles as Mul(x, y, true) and Mul(x, y,
-// false), which round to 53 bits first (rounding to 53 bits and then to a double in the
-// same direction is rounding to that double once), at half the conversions and products.
+// The endpoints that bound a product or quotient follow from the operands' signs (the
+// classic case table): two directed endpoint operations, four only when both factors of a
+// product straddle zero, instead of every endpoint combination in both directions.
+namespace {
+/// -1 when x ≤ 0 throughout (and not the point 0), +1 when x ≥ 0 throughout, 0 when it
+/// straddles zero.
+int SignOf(double lo, double hi) {
+  if (lo >= 0.0) return 1;
+  if (hi <= 0.0) return -1;
+  return 0;
+}
+}  // namespace
+
 ArbInterval& ArbInterval::operator*=(const ArbInterval& o) {
-  const double a[2] = {lo_, hi_}, b[2] = {o.lo_, o.hi_};
-  const Arf x[2] = {Arf(a[0]), Arf(a[1])}, y[2] = {Arf(b[0]), Arf(b[1])};
-  double lo = kInfD, hi = -kInfD;
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
-      if (a[i] == 0.0 || b[j] == 0.0) {  // 0 · ∞ is 0, as in Mul
-        lo = std::min(lo, 0.0);
-        hi = std::max(hi, 0.0);
-        continue;
-      }
-      Arf r;
-      arf_mul(r.v, x[i].v, y[j].v, ARF_PREC_EXACT, ARF_RND_DOWN);
-      lo = std::min(lo, ToDouble(r.v, true));
-      hi = std::max(hi, ToDouble(r.v, false));
+  const double a = lo_, b = hi_, c = o.lo_, d = o.hi_;
+  const int sa = SignOf(a, b), sb = SignOf(c, d);
+  double lo, hi;
+  if (sa == 0 && sb == 0) {
+    lo = std::min(Mul(a, d, true), Mul(b, c, true));
+    hi = std::max(Mul(a, c, false), Mul(b, d, false));
+  } else if (sa >= 0 && sb >= 0) {  // [a, b] ≥ 0 or [c, d] ≥ 0, the other not negative
+    if (sa == 1 && sb == 1) {
+      lo = Mul(a, c, true), hi = Mul(b, d, false);
+    } else if (sa == 1) {  // [c, d] straddles
+      lo = Mul(b, c, true), hi = Mul(b, d, false);
+    } else {  // [a, b] straddles
+      lo = Mul(a, d, true), hi = Mul(b, d, false);
     }
+  } else if (sa <= 0 && sb <= 0) {  // both ≤ 0, or one ≤ 0 and the other straddling
+    if (sa == -1 && sb == -1) {
+      lo = Mul(b, d, true), hi = Mul(a, c, false);
+    } else if (sa == -1) {  // [c, d] straddles
+      lo = Mul(a, d, true), hi = Mul(a, c, false);
+    } else {  // [a, b] straddles
+      lo = Mul(b, c, true), hi = Mul(a, c, false);
+    }
+  } else if (sa == 1) {  // [a, b] ≥ 0, [c, d] ≤ 0
+    lo = Mul(b, c, true), hi = Mul(a, d, false);
+  } else {  // [a, b] ≤ 0, [c, d] ≥ 0
+    lo = Mul(a, d, true), hi = Mul(b, c, false);
   }
   lo_ = lo;
   hi_ = hi;
@@ -229,13 +294,38 @@ ArbInterval& ArbInterval::operator*=(const ArbInterval& o) {
 
 ArbInterval& ArbInterval::operator/=(const ArbInterval& o) {
   if (o.lo_ <= 0.0 && 0.0 <= o.hi_) return *this = Whole();
-  const double a[2] = {lo_, hi_}, b[2] = {o.lo_, o.hi_};
-  double lo = kInfD, hi = -kInfD;
-  for (double x : a) {
-    for (double y : b) {
-      if (std::isinf(x) && std::isinf(y)) return *this = Whole();
-      lo = std::min(lo, Div(x, y, true));
-      hi = std::max(hi, Div(x, y, false));
+  const double a = lo_, b = hi_, c = o.lo_, d = o.hi_;
+  if (std::isinf(a) || std::isinf(b) || std::isinf(c) || std::isinf(d)) {
+    // ∞/∞ makes the quotient the whole line: every endpoint pair, as the real points give.
+    double lo = kInfD, hi = -kInfD;
+    for (double x : {a, b}) {
+      for (double y : {c, d}) {
+        if (std::isinf(x) && std::isinf(y)) return *this = Whole();
+        lo = std::min(lo, Div(x, y, true));
+        hi = std::max(hi, Div(x, y, false));
+      }
+    }
+    lo_ = lo;
+    hi_ = hi;
+    return *this;
+  }
+  const int sa = SignOf(a, b);
+  double lo, hi;
+  if (c > 0.0) {  // positive divisor
+    if (sa == 1) {
+      lo = Div(a, d, true), hi = Div(b, c, false);
+    } else if (sa == -1) {
+      lo = Div(a, c, true), hi = Div(b, d, false);
+    } else {
+      lo = Div(a, c, true), hi = Div(b, c, false);
+    }
+  } else {  // negative divisor
+    if (sa == 1) {
+      lo = Div(b, d, true), hi = Div(a, c, false);
+    } else if (sa == -1) {
+      lo = Div(b, c, true), hi = Div(a, d, false);
+    } else {
+      lo = Div(b, d, true), hi = Div(a, d, false);
     }
   }
   lo_ = lo;
@@ -318,8 +408,8 @@ ArbInterval cosh(const ArbInterval& a) {
   return ArbInterval::Raw(std::max(1.0, r.lower()), r.upper());
 }
 
-ArbInterval sin(const ArbInterval& a) { return Periodic(a, Sin, 0.5, -0.5); }
-ArbInterval cos(const ArbInterval& a) { return Periodic(a, Cos, 0.0, 1.0); }
+ArbInterval sin(const ArbInterval& a) { return Periodic(a, true); }
+ArbInterval cos(const ArbInterval& a) { return Periodic(a, false); }
 
 ArbInterval Sigmoid(const ArbInterval& a) {
   const ArbInterval one(1.0);

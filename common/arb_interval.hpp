@@ -5,11 +5,14 @@
 /// by libm.
 ///
 /// - Endpoints are doubles; + − × ÷ and √ are computed by Arb's arf functions with
-///   directed rounding (down for the lower end, up for the upper one).
+///   directed rounding (down for the lower end, up for the upper one); a product or
+///   quotient takes only the endpoint pairs its operands' signs select (two, four when
+///   both factors of a product straddle zero).
 /// - Elementary functions are Arb ball functions (arb_tanh, arb_exp, arb_sin, ...), whose
 ///   error bounds are proven, evaluated at exact endpoints. The result is rounded outward
-///   to doubles. Monotone functions are taken at the endpoints; sin and cos add ±1 where
-///   the interval may hold an extremum (decided with Arb's enclosure of π).
+///   to doubles. Monotone functions are taken at the endpoints; sin and cos (one
+///   arb_sin_cos per endpoint, the last few kept per thread) add ±1 where the interval may
+///   hold an extremum (decided with Arb's enclosure of π, in the directed arithmetic above).
 /// - Decimal constants are parsed by arb_set_str.
 ///
 /// So the results are at least as tight as `Interval`'s (same operations, same outward

@@ -20,6 +20,12 @@ nlohmann::json ScenarioCertificate(const Scenario& sc, const verification::Verif
 
 nlohmann::json ReadCertificateFile(const std::string& path) {
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {  // e.g. verify's --out folder
+    const std::string inside = (std::filesystem::path(path) / "certificate.json").string();
+    throw verification::CertificateInputError(
+        path + ": is a directory, not a certificate file" +
+        (std::filesystem::is_regular_file(inside, ec) ? " (verify --out wrote " + inside + ": pass that)" : ""));
+  }
   const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
   const std::string oversized = ec ? "" : verification::OversizedCertificate(bytes);
   if (!oversized.empty()) throw verification::CertificateInputError(path + ": " + oversized);  // before reading it

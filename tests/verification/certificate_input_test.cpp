@@ -233,6 +233,17 @@ TEST_CASE("check-certificate: one line for strict-input refusals, partial said s
                     "than the limit of 128.0 MiB (134217728 bytes) (verify writes far less for every shipped "
                     "scenario)\n");
 
+  // verify's --out folder instead of the file in it: one line that names the file.
+  std::filesystem::create_directory(dir / "out");
+  const auto empty_dir = test::RunAuvform("check-certificate '" + dir / "out" + "'", dir);
+  CHECK(empty_dir.exit_code == 2);
+  CHECK(empty_dir.err == "auvform: error: " + dir / "out" + ": is a directory, not a certificate file\n");
+  test::WriteText(dir / "out/certificate.json", text);
+  const auto out_dir = test::RunAuvform("check-certificate '" + dir / "out" + "'", dir);
+  CHECK(out_dir.exit_code == 2);
+  CHECK(out_dir.err == "auvform: error: " + dir / "out" + ": is a directory, not a certificate file (verify --out "
+                       "wrote " + dir / "out/certificate.json" + ": pass that)\n");
+
   json wrong = WithoutGroups(true);
   FlipProvedLeaves(&wrong);
   const auto capped = check("wrong.json", wrong.dump());
