@@ -37,6 +37,9 @@ set(auvform_test_dirs common model controller lyapunov verification optim advers
 foreach(dir ${auvform_test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
+    # After the folder's discovered tests are defined (its include files come first):
+    # their COST, so ctest -j starts the long ones first (test_costs.cmake).
+    set_property(DIRECTORY ${dir} APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)
   endif()
 endforeach()
 
