@@ -77,9 +77,6 @@ endif()
 # itself (tests/) is compiled without instrumentation, which halves its build there; it links
 # the sanitizer runtimes, so every call it makes into the project is checked.
 set(AUVFORM_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-if(AUVFORM_BUILD_FUZZERS)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_flags.cmake)  # a sanitizer tree whose libraries also carry coverage
-endif()
 if(AUVFORM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
   # Eigen frees heap blocks by a different scheme when it sees AddressSanitizer
@@ -87,12 +84,16 @@ if(AUVFORM_SANITIZE)
   # instrumented or not, so a matrix made in one and freed in another stays valid.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=0)
 endif()
+if(AUVFORM_BUILD_FUZZERS)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_flags.cmake)  # coverage + sanitizers on every project target
+endif()
 
-# Precompiled headers: the standard, Eigen and Boost.Interval headers that nearly every translation unit
+# Precompiled headers (off for the fuzz tree, whose per-target clang flags make a shared PCH
+# brittle): the standard, Eigen and Boost.Interval headers that nearly every translation unit
 # includes, and a second one with nlohmann-json on top. Only third-party headers: a change to
 # a project header never rebuilds them. They add no dependency: each is reused only by the
 # targets that already link its libraries (below, after every target is defined).
-if(AUVFORM_PCH)
+if(AUVFORM_PCH AND NOT AUVFORM_BUILD_FUZZERS)
   set(AUVFORM_PCH_STD_HEADERS
     <algorithm> <array> <chrono> <cmath> <cstdint> <cstdio> <functional> <limits> <memory>
     <optional> <sstream> <stdexcept> <string> <utility> <vector>)

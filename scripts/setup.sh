@@ -131,23 +131,3 @@ auvform_build() {
     return 1
   fi
 }
-
-# Points AUVFORM_BUILD_DIR and AUVFORM_CMAKE_OPTIONS at the instrumented tree that
-# scripts/test-sanitizers and scripts/test-fuzz share (build-asan/, or $AUVFORM_ASAN_BUILD_DIR):
-# clang++, ASan + UBSan on the libraries and the CLI, which also carry libFuzzer's coverage
-# for the fuzz_* targets built there; -O1 -g1 with assertions on; the tests, no benchmarks,
-# no Python module. A tree configured with another compiler (g++) is started afresh.
-auvform_use_sanitizer_tree() {
-  local cxx
-  cxx="$(command -v clang++)" || { echo "auvform: clang++ not found (Debian clang)" >&2; return 1; }
-  AUVFORM_BUILD_DIR="${AUVFORM_ASAN_BUILD_DIR:-${AUVFORM_ROOT}/build-asan}"
-  AUVFORM_CONFIGURE_WHAT="clang, ASan + UBSan, -O1, libFuzzer targets"
-  AUVFORM_CMAKE_OPTIONS=(-DCMAKE_BUILD_TYPE=Sanitize "-DCMAKE_CXX_FLAGS=-O1 -g1"
-    "-DCMAKE_CXX_COMPILER=${cxx}" -DAUVFORM_SANITIZE=ON -DAUVFORM_BUILD_FUZZERS=ON
-    -DAUVFORM_BUILD_TESTS=ON -DAUVFORM_BUILD_BENCH=OFF -DAUVFORM_BUILD_PYTHON=OFF)
-  local cache="${AUVFORM_BUILD_DIR}/CMakeCache.txt"
-  if [[ -f "${cache}" ]] && ! grep -q -x "CMAKE_CXX_COMPILER:[A-Z]*=${cxx}" "${cache}"; then
-    echo "auvform: ${AUVFORM_BUILD_DIR} was configured with another compiler; configuring it afresh" >&2
-    rm -rf "${AUVFORM_BUILD_DIR:?}/CMakeCache.txt" "${AUVFORM_BUILD_DIR:?}/CMakeFiles"
-  fi
-}
