@@ -1,25 +1,32 @@
-# COST of the long tests (seconds in the sanitizer tree; scripts/test-costs writes this file
-# from a run's ctest log), included by ctest after each test folder's discovered tests
-# (tests/CMakeLists.txt): ctest -j starts the tests of highest COST first, so the two slots
-# of -j2 end together instead of one long test running alone at the end. ctest's own timings
-# of an earlier run (Testing/Temporary/CTestCostData.txt) do not exist on a clean clone, and
-# it splits their names at spaces. Only the order changes: a stale or missing entry costs
-# some wall time, never a test. Names of other folders are ignored where included.
+# COST of the long tests: their seconds in the sanitizer tree, or in the Release tree for
+# those the sanitizer run leaves out (scripts/test-costs writes this file from the two runs'
+# ctest logs). ctest includes it after each test folder's discovered tests
+# (tests/CMakeLists.txt) and starts the tests of highest COST first, so the two slots of -j2
+# end together instead of one long test running alone at the end. ctest's own timings of an
+# earlier run (Testing/Temporary/CTestCostData.txt) do not exist on a clean clone, and it
+# splits their names at spaces. Only the order changes: a stale or missing entry costs some
+# wall time, never a test. Names of other folders are ignored where included.
 set_tests_properties([=[verification_tests:every kind of tampering is rejected]=] PROPERTIES COST 68)
 set_tests_properties([=[tuning_tests:A0 is a constraint: a certified point whose run leaves the envelope loses to one that stays]=] PROPERTIES COST 53)
 set_tests_properties([=[campaign_tests:the adversary analysis stops at its iteration budget, and says when the wall-time cap stopped it]=] PROPERTIES COST 49)
+set_tests_properties([=[verification_tests:check-certificate is bound to the scenario the certificate embeds or names]=] PROPERTIES COST 38)
+set_tests_properties([=[verification_tests:any changed number a verdict depends on is rejected (random mutations)]=] PROPERTIES COST 35)
 set_tests_properties([=[reliability_tests:SIGINT during report: the partial report is complete and marked, exit 130]=] PROPERTIES COST 31)
 set_tests_properties([=[reliability_tests:same scenario and seed: bit-identical trajectory.csv across runs]=] PROPERTIES COST 29)
 set_tests_properties([=[tuning_tests:the inner multi-start keeps the best feasible end and is deterministic]=] PROPERTIES COST 28)
+set_tests_properties([=[tuning_tests:auvform tune writes tune.json, and tuned.yaml only when a configuration exists]=] PROPERTIES COST 27)
+set_tests_properties([=[verification_tests:bound to its scenario, a certificate must hold exactly what verify gives it]=] PROPERTIES COST 26)
 set_tests_properties([=[adversary_tests:adjoint gradient equals the reverse tape and forward AutoDiff for every objective]=] PROPERTIES COST 24)
 set_tests_properties([=[adversary_tests:reverse-mode gradient equals forward AutoDiff for every objective]=] PROPERTIES COST 24)
 set_tests_properties([=[tuning_tests:the tuned scenario re-verifies as the solve claims]=] PROPERTIES COST 24)
 set_tests_properties([=[run_tests:compensated.yaml: the compensation on a mismatched plant beats the paper's law on the same plant]=] PROPERTIES COST 23)
+set_tests_properties([=[tuning_tests:auvform tune --objective tracking --sweep writes the front, the figure and the goal]=] PROPERTIES COST 22)
 set_tests_properties([=[verification_tests:the checker re-derives O4.nn_budget and rejects a forged one]=] PROPERTIES COST 22)
 set_tests_properties([=[adversary_tests:AutoDiff gradient of J matches central differences on a short horizon]=] PROPERTIES COST 21)
 set_tests_properties([=[tuning_tests:tune reaches a closed-form optimum and keeps frozen parameters]=] PROPERTIES COST 21)
 set_tests_properties([=[verification_tests:verify writes a certificate that check-certificate accepts]=] PROPERTIES COST 19)
 set_tests_properties([=[reliability_tests:SIGINT during verify: a partial certificate that still re-checks, exit 130]=] PROPERTIES COST 17)
+set_tests_properties([=[verification_tests:mpirun -np 2 verifies a heterogeneous fleet as one process does]=] PROPERTIES COST 17)
 set_tests_properties([=[verification_tests:the checker accepts the compensated certificate only for the compensated scenario]=] PROPERTIES COST 16)
 set_tests_properties([=[reliability_tests:a second SIGINT ends the process at once]=] PROPERTIES COST 15)
 set_tests_properties([=[adversary_tests:adjoint gradient covers the nominal-model compensation, through a chain of leaders]=] PROPERTIES COST 15)
@@ -27,14 +34,17 @@ set_tests_properties([=[adversary_tests:adversary writes its outputs and replay 
 set_tests_properties([=[tuning_tests:tune's constraint model agrees with O3, O4 and O4.nn_budget at its optimum, re-verified from scratch]=] PROPERTIES COST 14)
 set_tests_properties([=[campaign_tests:an interrupted campaign keeps what finished, and --resume gives the uninterrupted result]=] PROPERTIES COST 13)
 set_tests_properties([=[verification_tests:the re-check on several threads gives the one-thread report]=] PROPERTIES COST 13)
+set_tests_properties([=[verification_tests:a task map that runs the groups in reverse gives the single-process certificate]=] PROPERTIES COST 12)
 set_tests_properties([=[adversary_tests:the gradient check sets apart a component whose +-h crosses a switch]=] PROPERTIES COST 12)
 set_tests_properties([=[adversary_tests:every method spends the same measured budget and returns points within d_bar]=] PROPERTIES COST 12)
 set_tests_properties([=[tuning_tests:impossible torque limits give the infeasibility argument and no tuned scenario]=] PROPERTIES COST 11)
 set_tests_properties([=[adversary_tests:with a rate limit every method returns a disturbance within d_bar and the limit at every time]=] PROPERTIES COST 11)
 set_tests_properties([=[verification_tests:a fresh certificate is accepted, also after a text round trip]=] PROPERTIES COST 11)
+set_tests_properties([=[adversary_tests:reverse equals forward on random short problems with the branches on]=] PROPERTIES COST 10)
 set_tests_properties([=[verification_tests:a REFUTED O7 with its divergence replay is accepted, a forged replay is not]=] PROPERTIES COST 10)
 set_tests_properties([=[controller_tests:flipping the sign of the W tuning law is caught]=] PROPERTIES COST 10)
 set_tests_properties([=[app_cli_test:simulate without a scenario runs the built-in default from any directory]=] PROPERTIES COST 10)
+set_tests_properties([=[adversary_tests:adjoint equals the reverse tape on random short problems with the branches on]=] PROPERTIES COST 9)
 set_tests_properties([=[campaign_tests:shards merged equal the whole, and a missing, duplicated or incomplete shard is refused]=] PROPERTIES COST 9)
 set_tests_properties([=[report_refuted_tests:the printed replay command re-checks the witness and accepts it]=] PROPERTIES COST 9)
 set_tests_properties([=[campaign_tests:auvform campaign --shard, campaign-merge and --sample from the command line]=] PROPERTIES COST 9)
