@@ -84,8 +84,8 @@ void PrintTuned(const TuneArgs& args, const tuning::TuneReport& report) {
                   : "its run leaves the attitude envelope (A0), so the outer search chose another point");
   const double e_inf = t.verify.certified_e_inf_m;
   const double conditional = t.verify.conditional_e_inf_m;
-  std::printf("verify: %s, certified e_inf %s m%s\n", VerifyWords(t.verify).c_str(),
-              std::isnan(e_inf) ? "none" : std::to_string(e_inf).c_str(),
+  std::printf("verify: %s, certified e_inf %s%s\n", VerifyWords(t.verify).c_str(),
+              std::isnan(e_inf) ? "none" : (std::to_string(e_inf) + " m").c_str(),
               std::isnan(conditional)
                   ? ""
                   : (" (O4 is INCONCLUSIVE: its derivation gives e_inf " + std::to_string(conditional) +

@@ -58,12 +58,14 @@ std::string HtmlVerdictBadge(const std::string& verdict, bool sampled, const std
 /// the report folder carries; empty for any other group name.
 std::string TheoryLink(const std::string& group) {
   if (group.size() != 2 || group[0] != 'O' || group[1] < '1' || group[1] > '9') return "";
-  return "<br><small>statement, method and verdict meaning: <a href=\"theory.md\">theory.md</a> §6." +
-         group.substr(1) + "</small>";
+  // O1–O7 are §6.1–§6.7; O8 came after the certificate (§6.8) and the verdicts (§6.9).
+  const std::string section = group == "O8" ? "10" : group.substr(1);
+  return "<br><small>statement, method and verdict meaning: <a href=\"theory.md\">theory.md</a> §6." + section +
+         "</small>";
 }
 
 std::string HtmlVerdictSection(const ReportContent& c) {
-  std::string h = "<h2 id=\"verdicts\">Verdicts O1–O7</h2>\n<table><tr><th>obligation</th><th>what it states</th>"
+  std::string h = "<h2 id=\"verdicts\">Verdicts O1–O8</h2>\n<table><tr><th>obligation</th><th>what it states</th>"
                   "<th>verdict</th><th>checks</th></tr>\n";
   for (const GroupVerdict& g : c.groups) {
     h += "<tr><td><strong>" + g.group + "</strong></td><td>" + HtmlEscape(g.title) + TheoryLink(g.group) + "</td><td>" +

@@ -18,6 +18,13 @@ namespace {
 
 using nlohmann::json;
 
+/// Six significant digits, as every other reason line writes its numbers.
+std::string O4Fmt6(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", x);
+  return buf;
+}
+
 IntervalClaim Pair(const Interval& x) { return {x.lower(), x.upper()}; }
 
 /// O4's inputs: every gain of kGains under its key (a per-axis one as [x, y, z]), N_h,
@@ -108,8 +115,8 @@ json DetailsOf(const json& in, const O4Result& r) {
     details.note = "§5 assumes the NN and the robust term are enabled; not PROVED without them";
   }
   if (r.bounds.exists != Tribool::kTrue) {
-    details.reason = "criterion fails: c = " + std::to_string(r.bounds.c.upper()) +
-                     " is not below min lambda * min k_p = " + std::to_string(r.bounds.threshold.lower());
+    details.reason = "criterion fails: c = " + O4Fmt6(r.bounds.c.upper()) +
+                     " is not below min lambda * min k_p = " + O4Fmt6(r.bounds.threshold.lower());
   }
   const auto d = lyapunov::CalcSemiGlobalBounds<double>(lyapunov::MakeBoundInputs<double>(gains, params),
                                                         in.at("v_e0_upper").get<double>(),

@@ -275,11 +275,20 @@ TEST_CASE("the report carries docs/theory.md and links each obligation group to 
   const std::string html = ReadText(kDir + "/index.html");
   CHECK(html.find("<a href=\"theory.md\">theory.md</a> (a copy of the project's docs/theory.md") !=
         std::string::npos);
-  for (int k = 1; k <= 7; ++k) {
-    INFO("O" << k);
-    CHECK(html.find("<a href=\"theory.md\">theory.md</a> §6." + std::to_string(k)) != std::string::npos);
-    // ...and the section exists in the document.
-    CHECK(theory.find("\n### 6." + std::to_string(k) + " O" + std::to_string(k) + " ") != std::string::npos);
+  CHECK(html.find("Verdicts O1–O8</h2>") != std::string::npos);
+  for (int k = 1; k <= 8; ++k) {
+    const std::string group = "O" + std::to_string(k);
+    INFO(group);
+    // The group's row links a section of theory.md, and that section is the group's own.
+    const std::size_t row = html.find("<tr><td><strong>" + group + "</strong></td>");
+    REQUIRE(row != std::string::npos);
+    const std::string link = "<a href=\"theory.md\">theory.md</a> §";
+    const std::size_t at = html.find(link, row);
+    REQUIRE(at != std::string::npos);
+    const std::size_t from = at + link.size();
+    const std::string section = html.substr(from, html.find("</small>", from) - from);
+    INFO("links §" << section);
+    CHECK(theory.find("\n### " + section + " " + group + " ") != std::string::npos);
   }
 }
 

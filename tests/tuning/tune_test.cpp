@@ -176,7 +176,7 @@ TEST_CASE("auvform tune writes tune.json, and tuned.yaml only when a configurati
   // never reported as certified.
   CHECK(j.at("verify").at("conditional_e_inf_m").is_number());
   CHECK(j.at("verify").at("certified_e_inf_m").is_null());
-  CHECK_THAT(ok.out, Catch::Matchers::Contains("certified e_inf none m (O4 is INCONCLUSIVE: its derivation gives e_inf"));
+  CHECK_THAT(ok.out, Catch::Matchers::Contains("certified e_inf none (O4 is INCONCLUSIVE: its derivation gives e_inf"));
   // Every INCONCLUSIVE obligation is named on the verify line and says why on a line of its
   // own, in the words tune.json keeps (verify's reason).
   int inconclusive = 0;

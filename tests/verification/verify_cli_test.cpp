@@ -29,7 +29,7 @@ TEST_CASE("verify writes a certificate that check-certificate accepts", "[verifi
   REQUIRE(o4 != std::string::npos);
   const std::string o4_row = verify.out.substr(o4 + 1, verify.out.find('\n', o4 + 1) - o4 - 1);
   CHECK(o4_row.find("INCONCLUSIVE") != std::string::npos);
-  CHECK(o4_row.find("criterion fails: c = 304.526") != std::string::npos);
+  CHECK(o4_row.find("criterion fails: c = 304.526 is not below min lambda * min k_p = 16") != std::string::npos);
   const std::string cert_path = dir / "v/certificate.json";
   const auto check = RunAuvform("check-certificate '" + cert_path + "'", dir);
   INFO(check.out);
