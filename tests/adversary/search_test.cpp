@@ -284,7 +284,10 @@ TEST_CASE("with a rate limit every method returns a disturbance within d_bar and
   SearchSettings s;
   s.optimizers.push_back(Optimizer::kIsres);
   s.starts = 1;
-  s.budget_seconds = 2.0;
+  // The iteration count binds, not the wall time (only a cap here: on a slow machine, or
+  // under the sanitizers, 2 s ended Ipopt before its 12 iterations and left the baselines
+  // fewer simulations than the check below needs).
+  s.budget_seconds = 30.0;
   // Enough iterations that the baselines' budget (Ipopt's simulations, at the adjoint's few
   // simulations per gradient) covers Nelder–Mead's first simplex of n + 1 = 37 points.
   s.max_iter = 12;
