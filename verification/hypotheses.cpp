@@ -10,6 +10,7 @@
 #include "common/interval.hpp"
 #include "verification/leader_force.hpp"
 #include "verification/obligations_o8.hpp"
+#include "verification/predicate_util.hpp"
 #include "verification/results.hpp"
 
 namespace auvform {
@@ -18,12 +19,6 @@ namespace verification {
 using nlohmann::json;
 
 namespace {
-
-std::string Fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4g", x);
-  return buf;
-}
 
 /// The status a hypothesis gets from the obligation `lemma` that proves it.
 Hypothesis FromLemma(const std::string& name, const std::string& statement, const std::string& lemma,
@@ -72,7 +67,9 @@ Hypothesis SaturationHypothesis(const std::string& suffix, const EarlierObligati
         all = false;
         not_proved += (not_proved.empty() ? "" : ", ") + id + " " +
                       (it == earlier.end() ? std::string("missing") : VerdictName(v));
-        if (it != earlier.end() && std::isfinite(it->second.margin)) not_proved += " by " + Fmt(it->second.margin);
+        if (it != earlier.end() && std::isfinite(it->second.margin)) {
+          not_proved += " by " + Significant(it->second.margin, 4);
+        }
       }
     }
     if (all) {
@@ -109,8 +106,8 @@ Hypothesis DisturbanceHypothesis(const json& inputs) {
   const double bound = inputs.at("disturbance_part_bound").get<double>();
   const Interval rho_iv = EncloseDecimalAndBinary(rho);
   const Interval margin = rho_iv - Interval(bound);
-  const std::string numbers = "rho_M = " + Fmt(rho) + " N, d_F = " + Fmt(bound) +
-                              " N, margin rho_M - d_F = " + Fmt(margin.lower()) + " N";
+  const std::string numbers = "rho_M = " + Significant(rho, 4) + " N, d_F = " + Significant(bound, 4) +
+                              " N, margin rho_M - d_F = " + Significant(margin.lower(), 4) + " N";
   if (margin.lower() >= 0.0) {
     h.status = HypothesisStatus::kProved;
     h.evidence = numbers + " (what is left for eps_N + |omega|, which A_NN assumes)";
@@ -144,13 +141,13 @@ Hypothesis NnHypothesis(const std::string& suffix, const EarlierObligations& ear
     const Interval lower = Interval(p.value("norm_lower", 0.0)) - CalcLeaderForceBound<Interval>(p);
     largest = std::max(largest, lower.lower());
   }
-  const std::string start = "||F_free|| >= " + Fmt(largest) + " N at a start state";
+  const std::string start = "||F_free|| >= " + Significant(largest, 4) + " N at a start state";
   // Omega's numbers, when O4.nn_budget states Omega (W = 0 declared).
   const json& claims = it->second.claims;
   const json sup = claims.is_object() ? claims.value("sup_bound", json()) : json();
   const json omega = claims.is_object() ? claims.value("omega", json()) : json();
   const std::string on_omega =
-      sup.is_object() ? "W = 0 declared, sup over Omega of ||F_free|| <= " + Fmt(NumberFrom(sup.at("norm_upper"))) +
+      sup.is_object() ? "W = 0 declared, sup over Omega of ||F_free|| <= " + Significant(NumberFrom(sup.at("norm_upper")), 4) +
                             " N"
                       : "Omega not available (" + (omega.is_object() ? omega.value("reason", std::string("?"))
                                                                       : std::string("not stated")) + ")";
@@ -163,7 +160,7 @@ Hypothesis NnHypothesis(const std::string& suffix, const EarlierObligations& ear
     const double budget = claims.is_object() ? NumberFrom(claims.at("budget").at(0)) : 0.0;
     h.evidence = id + " is " + VerdictName(it->second.verdict) + ": " +
                  (exact ? "F_free - F_hat = 0 identically (the compensation with the plant as nominal model), "
-                          "W = 0 declared, against rho_M - d_F = " + Fmt(budget) + " N"
+                          "W = 0 declared, against rho_M - d_F = " + Significant(budget, 4) + " N"
                         : std::string("the nominal model differs from the plant's, F_free - F_hat is not bounded"));
     return h;
   }
@@ -226,8 +223,8 @@ std::vector<Hypothesis> O4Hypotheses(const std::string& id, const json& inputs, 
         it->second.inputs.value(keys[k], -1.0) != sectors[k].second->hi) {
       h.status = HypothesisStatus::kInconclusive;
       h.evidence = lemma + " is proved on another box (" + keys[k] + " = " +
-                   Fmt(it->second.inputs.value(keys[k], -1.0)) + ", the level set needs " +
-                   Fmt(sectors[k].second->hi) + ")";
+                   Significant(it->second.inputs.value(keys[k], -1.0), 4) + ", the level set needs " +
+                   Significant(sectors[k].second->hi, 4) + ")";
     }
     out.push_back(std::move(h));
   }
@@ -248,7 +245,7 @@ std::string CrossCheckHypothesesInArb(const json& inputs, const std::vector<Hypo
     const bool agrees = h.status == HypothesisStatus::kProved ? margin.lower() >= 0.0 : margin.upper() < 0.0;
     if (!agrees) {
       return std::string("A_rho is ") + HypothesisStatusName(h.status) + " in Boost.Interval, but Arb's margin "
-             "rho_M - d_F is [" + Fmt(margin.lower()) + ", " + Fmt(margin.upper()) + "] N";
+             "rho_M - d_F is [" + Significant(margin.lower(), 4) + ", " + Significant(margin.upper(), 4) + "] N";
     }
   }
   return "";

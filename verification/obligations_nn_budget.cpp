@@ -35,19 +35,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string Fmt4(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4g", x);
-  return buf;
-}
-
-/// Six significant digits: the bound over Omega is compared with the budget in the text.
-std::string Fmt6(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", x);
-  return buf;
-}
-
 /// The budget rho_M - d_F and the NN's cover W_M sqrt(N_h + 1) in arithmetic I (a switched-off
 /// term contributes 0: without the robust term nothing is left for eps_N, without the NN
 /// all of F_free must fit the budget).
@@ -166,22 +153,22 @@ NnBudgetResult StartStates(const json& in, const NnBudget<Interval>& boost, cons
               {"leader_force_bounds", leader_force_bounds},
               {"best_start_point", best}};
   r.margin = slack_upper;
-  const std::string numbers = "rho_M - d_F = " + Fmt4(boost.budget.lower()) + " N, W_M sqrt(N_h+1) = " +
-                              Fmt4(boost.cover.upper()) + " N";
+  const std::string numbers = "rho_M - d_F = " + Significant(boost.budget.lower(), 4) + " N, W_M sqrt(N_h+1) = " +
+                              Significant(boost.cover.upper(), 4) + " N";
   const std::string cascade = best.contains("leader_force_bound")
                                   ? " (||F_free without its leader's applied force|| less the bound " +
-                                        Fmt4(best.at("leader_force_bound").at(1).get<double>()) +
+                                        Significant(best.at("leader_force_bound").at(1).get<double>(), 4) +
                                         " N on that force from the leader's saturation)"
                                   : "";
   if (refuted) {
     r.verdict = Verdict::kRefuted;
     r.reason = "at t = 0 s " + best.at("vehicle").get<std::string>() + " has ||F_free|| >= " +
-               Fmt4(best.at("free_force_norm_lower").get<double>()) + " N" + cascade + ", more than " + numbers +
+               Significant(best.at("free_force_norm_lower").get<double>(), 4) + " N" + cascade + ", more than " + numbers +
                " together: no weights within W_M leave an eps_N the budget covers";
   } else if (best.is_null()) {
     r.reason = "no start point in this group, " + numbers;
   } else {
-    r.reason = "the start points give ||F_free|| >= " + Fmt4(best.at("free_force_norm_lower").get<double>()) +
+    r.reason = "the start points give ||F_free|| >= " + Significant(best.at("free_force_norm_lower").get<double>(), 4) +
                " N" + cascade + ", within " + numbers;
   }
   return r;
@@ -198,15 +185,15 @@ void DecideOnOmega(const NnBudget<Interval>& boost, const NnBudget<ArbInterval>&
                       n.sup_upper_arb < arb.budget.lower();
   r->claims.update(OmegaNumbersJson(n, refutes));
   r->margin = boost.budget.lower() - n.sup_upper;
-  const std::string sup = "sup over Omega of ||F_free|| <= " + Fmt6(n.sup_upper) + " N (Arb " +
-                          Fmt6(n.sup_upper_arb) + " N, " + std::to_string(n.leaves) + " boxes)";
-  const std::string best = "the best point found has ||F_free|| = " + Fmt6(n.best_double) + " N";
-  const std::string budget = "rho_M - d_F = " + Fmt6(boost.budget.lower()) + " N";
+  const std::string sup = "sup over Omega of ||F_free|| <= " + Significant(n.sup_upper, 6) + " N (Arb " +
+                          Significant(n.sup_upper_arb, 6) + " N, " + std::to_string(n.leaves) + " boxes)";
+  const std::string best = "the best point found has ||F_free|| = " + Significant(n.best_double, 6) + " N";
+  const std::string budget = "rho_M - d_F = " + Significant(boost.budget.lower(), 6) + " N";
   if (refutes) {
     r->verdict = Verdict::kRefuted;
     r->margin = (boost.budget + boost.cover).upper() - n.best_lower;
-    r->reason = best + " (>= " + Fmt4(n.best_lower) + " N certified), more than " + budget +
-                " and W_M sqrt(N_h+1) = " + Fmt4(boost.cover.upper()) + " N together: no weights within W_M "
+    r->reason = best + " (>= " + Significant(n.best_lower, 4) + " N certified), more than " + budget +
+                " and W_M sqrt(N_h+1) = " + Significant(boost.cover.upper(), 4) + " N together: no weights within W_M "
                 "approximate F_free on this Omega";
   } else if (proved) {
     r->verdict = Verdict::kProved;
@@ -232,7 +219,7 @@ NnBudgetResult CompensatedBudget(const json& in, const NnBudget<Interval>& boost
               {"nn_cover", IntervalClaim{boost.cover.lower(), boost.cover.upper()}.ToJson()},
               {"residual", exact ? json("identically 0") : json()},
               {"declared_w", exact ? json(kDeclaredCompensatedW) : json()}};
-  const std::string budget = "rho_M - d_F = " + Fmt6(boost.budget.lower()) + " N";
+  const std::string budget = "rho_M - d_F = " + Significant(boost.budget.lower(), 6) + " N";
   r.margin = boost.budget.lower();
   if (!exact) {
     r.reason = "the nominal model differs from the plant's parameters: F_free - F_hat is not bounded here, " + budget;
@@ -242,7 +229,7 @@ NnBudgetResult CompensatedBudget(const json& in, const NnBudget<Interval>& boost
   } else if ((boost.budget + boost.cover).upper() < 0.0 && (arb.budget + arb.cover).upper() < 0.0) {
     r.verdict = Verdict::kRefuted;
     r.margin = (boost.budget + boost.cover).upper();
-    r.reason = budget + " and W_M sqrt(N_h+1) = " + Fmt4(boost.cover.upper()) +
+    r.reason = budget + " and W_M sqrt(N_h+1) = " + Significant(boost.cover.upper(), 4) +
                " N together are below 0: rho_M does not cover the disturbance part, whatever W";
   } else {
     r.reason = std::string(kDeclaredCompensatedW) + "; " + budget + ": not decided";

@@ -34,12 +34,6 @@ const char* const kCompChannel[3] = {"u", "q", "r"};
 /// The leaf budget over Omega, as O4.nn_budget's: the verdict does not depend on the load.
 constexpr long kCompBoxBudget = 3000;
 
-std::string CompFmt6(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", x);
-  return buf;
-}
-
 /// J(:,k)ᵀ F̂ at a point or box of Omega [N or N·m].
 template <class T>
 T CompensationTorque(const OmegaModel& model, int k, const std::vector<T>& x) {
@@ -110,8 +104,8 @@ CompResult ComputeComp(const json& in, const std::vector<Leaf>* leaves, bool par
   }
   const Interval room = Room<Interval>(in);
   const ArbInterval room_arb = Room<ArbInterval>(in);
-  const std::string budget = "tau_bar_" + ch + " - S = " + CompFmt6(room.lower()) + " (S = " +
-                             CompFmt6(NumberFrom(in.at("base_sup"))) + " from " + in.at("base_from").get<std::string>() + ")";
+  const std::string budget = "tau_bar_" + ch + " - S = " + Significant(room.lower(), 6) + " (S = " +
+                             Significant(NumberFrom(in.at("base_sup")), 6) + " from " + in.at("base_from").get<std::string>() + ")";
   if (leaves == nullptr || leaves->empty()) throw std::invalid_argument("O3.comp: Omega has no search");
   const OmegaModel model = OmegaModel::FromJson(in.at("omega_inputs"));
   const int k = in.at("channel").get<int>();
@@ -124,13 +118,13 @@ CompResult ComputeComp(const json& in, const std::vector<Leaf>* leaves, bool par
   r.claims["best_point"] = {{"point", point}, {"abs_double", NumberJson(n.best_double)},
                             {"abs_lower", NumberJson(n.best_lower)}, {"abs_lower_arb", NumberJson(n.best_lower_arb)}};
   r.margin = room.lower() - n.sup_upper;
-  const std::string sup = "sup over Omega of |J^T F_hat|_" + ch + " <= " + CompFmt6(n.sup_upper) + " (Arb " +
-                          CompFmt6(n.sup_upper_arb) + ", " + std::to_string(n.leaves) + " boxes)";
+  const std::string sup = "sup over Omega of |J^T F_hat|_" + ch + " <= " + Significant(n.sup_upper, 6) + " (Arb " +
+                          Significant(n.sup_upper_arb, 6) + ", " + std::to_string(n.leaves) + " boxes)";
   if (part_proved && n.undecided == 0 && n.sup_upper <= room.lower() && n.sup_upper_arb <= room_arb.lower()) {
     r.verdict = Verdict::kProved;
     r.reason = sup + " <= " + budget;
   } else {
-    r.reason = sup + ", the best point found has " + CompFmt6(n.best_double) + ", against " + budget +
+    r.reason = sup + ", the best point found has " + Significant(n.best_double, 6) + ", against " + budget +
                (n.undecided > 0 ? " (" + std::to_string(n.undecided) + " boxes undecided)" : "") +
                "; not decided (the two worst cases need not meet: no refutation from their sum)";
   }

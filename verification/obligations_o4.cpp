@@ -8,6 +8,7 @@
 
 #include "controller/gains.hpp"
 #include "lyapunov/bounds.hpp"
+#include "verification/predicate_util.hpp"
 #include "verification/obligations.hpp"
 #include "verification/recipes.hpp"
 #include "verification/results.hpp"
@@ -17,13 +18,6 @@ namespace verification {
 namespace {
 
 using nlohmann::json;
-
-/// Six significant digits, as every other reason line writes its numbers.
-std::string O4Fmt6(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", x);
-  return buf;
-}
 
 IntervalClaim Pair(const Interval& x) { return {x.lower(), x.upper()}; }
 
@@ -115,8 +109,8 @@ json DetailsOf(const json& in, const O4Result& r) {
     details.note = "§5 assumes the NN and the robust term are enabled; not PROVED without them";
   }
   if (r.bounds.exists != Tribool::kTrue) {
-    details.reason = "criterion fails: c = " + O4Fmt6(r.bounds.c.upper()) +
-                     " is not below min lambda * min k_p = " + O4Fmt6(r.bounds.threshold.lower());
+    details.reason = "criterion fails: c = " + Significant(r.bounds.c.upper(), 6) +
+                     " is not below min lambda * min k_p = " + Significant(r.bounds.threshold.lower(), 6);
   }
   const auto d = lyapunov::CalcSemiGlobalBounds<double>(lyapunov::MakeBoundInputs<double>(gains, params),
                                                         in.at("v_e0_upper").get<double>(),

@@ -30,12 +30,6 @@ namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-std::string Fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.4g", x);
-  return buf;
-}
-
 json Numbers(const std::vector<double>& xs) {
   json out = json::array();
   for (double x : xs) out.push_back(NumberJson(x));
@@ -642,7 +636,7 @@ std::string PointText(const std::vector<double>& x) {
   static const char* const names[10] = {"theta", "beta", "v", "w", "along", "across", "down",
                                         "chi_dot", "tau_wv", "tau_ww"};
   std::string s;
-  for (std::size_t k = 0; k < x.size() && k < 10; ++k) s += std::string(k ? ", " : "") + names[k] + " = " + Fmt(x[k]);
+  for (std::size_t k = 0; k < x.size() && k < 10; ++k) s += std::string(k ? ", " : "") + names[k] + " = " + Significant(x[k], 4);
   return s;
 }
 
@@ -652,7 +646,7 @@ std::string NotProvedText(const O8Inputs& in, const O8Claims& c) {
                                                          "with e_dot = 0 (perfect tracking): ";
   if (c.blocking) {
     const O8Blocking& b = *c.blocking;
-    return ideal + "blocking face " + b.face + ": field component " + Fmt(b.field) +
+    return ideal + "blocking face " + b.face + ": field component " + Significant(b.field, 4) +
            (b.confirmed ? " points outward (certified)" : " (undecided there)") + " at " + PointText(b.point);
   }
   if (!ideal.empty()) return ideal + "the box is invariant, but that is not A0";

@@ -14,6 +14,13 @@
 namespace auvform {
 namespace verification {
 
+/// x with `digits` significant digits (printf's %g), as the verdict reasons write numbers.
+inline std::string Significant(double x, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.*g", digits, x);
+  return buf;
+}
+
 /// The scalar type of a tag passed to the generic predicate makers below.
 template <class I>
 struct As {
