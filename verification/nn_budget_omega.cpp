@@ -121,6 +121,38 @@ int SplitWhereChangesMost(const Box& b, const Box& domain, const std::function<d
   return best;
 }
 
+int SplitBySmear(const Box& b, const Box& domain,
+                 const std::function<std::vector<OmegaJet<Interval>>(const std::vector<OmegaJet<Interval>>&)>& f,
+                 const std::function<double(const Point&)>& fallback) {
+  if (b.size() != static_cast<std::size_t>(kOmegaDims)) throw std::invalid_argument("Omega: expected 14 coordinates");
+  std::vector<OmegaJet<Interval>> jets;
+  for (int k = 0; k < kOmegaDims; ++k) jets.push_back(OmegaJet<Interval>::Variable(b[static_cast<std::size_t>(k)], k));
+  std::vector<OmegaJet<Interval>> out;
+  try {
+    out = f(jets);
+  } catch (const UndecidedJet&) {
+    return SplitWhereChangesMost(b, domain, fallback);
+  }
+  int best = -1;
+  double most = -1.0;
+  for (int d = 0; d < kOmegaDims; ++d) {
+    if (!CanSplit(b, d)) continue;
+    const auto du = static_cast<std::size_t>(d);
+    double smear = 0.0;
+    for (const OmegaJet<Interval>& y : out) {
+      const Interval& g = y.gradient()[du];
+      smear += std::max(std::fabs(g.lower()), std::fabs(g.upper())) * b[du].width();
+    }
+    const double relative = b[du].width() / std::max(domain[du].width(), 1e-300);
+    const double score = std::isfinite(smear) && smear > 0.0 ? smear : 1e-300 * relative;
+    if (score > most) {
+      most = score;
+      best = d;
+    }
+  }
+  return best;
+}
+
 const std::vector<Leaf>* RunOmegaSearch(const std::vector<PartSpec>& specs, const BnbOptions& options,
                                         long max_boxes, Obligation* o, bool* proved) {
   o->parts.clear();
@@ -262,13 +294,22 @@ std::array<T, 3> FreeForceOnOmega(const OmegaModel& model, const std::vector<T>&
 
 template <class T>
 T FreeForceNormOnOmega(const OmegaModel& model, const std::vector<T>& x) {
-  const std::array<T, 3> F = FreeForceOnOmega(model, x);
+  std::array<T, 3> F;
+  if constexpr (math::IsInterval<T>::value) {
+    F = MeanValue<kOmegaDims>(x, [&model](const auto& y) { return FreeForceOnOmega(model, y); });
+  } else {
+    F = FreeForceOnOmega(model, x);
+  }
   return math::sqrt(math::Square(F[0]) + math::Square(F[1]) + math::Square(F[2]));
 }
 
 template std::array<double, 3> FreeForceOnOmega<double>(const OmegaModel&, const std::vector<double>&);
 template std::array<Interval, 3> FreeForceOnOmega<Interval>(const OmegaModel&, const std::vector<Interval>&);
 template std::array<ArbInterval, 3> FreeForceOnOmega<ArbInterval>(const OmegaModel&, const std::vector<ArbInterval>&);
+template std::array<OmegaJet<Interval>, 3> FreeForceOnOmega<OmegaJet<Interval>>(
+    const OmegaModel&, const std::vector<OmegaJet<Interval>>&);
+template std::array<OmegaJet<ArbInterval>, 3> FreeForceOnOmega<OmegaJet<ArbInterval>>(
+    const OmegaModel&, const std::vector<OmegaJet<ArbInterval>>&);
 template double FreeForceNormOnOmega<double>(const OmegaModel&, const std::vector<double>&);
 template Interval FreeForceNormOnOmega<Interval>(const OmegaModel&, const std::vector<Interval>&);
 template ArbInterval FreeForceNormOnOmega<ArbInterval>(const OmegaModel&, const std::vector<ArbInterval>&);

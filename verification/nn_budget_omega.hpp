@@ -27,6 +27,7 @@
 #include "controller/formation_config.hpp"
 #include "model/auv_params.hpp"
 #include "verification/branch_and_bound.hpp"
+#include "verification/interval_jet.hpp"
 #include "verification/split_tree.hpp"
 
 namespace auvform {
@@ -75,11 +76,17 @@ struct OmegaModel {
   static OmegaModel FromJson(const nlohmann::json& omega_inputs);  ///< throws on a bad field
 };
 
-/// F_free at a point (or box) of Omega, over T = double, Interval, ArbInterval [N].
+/// The jet over Omega's coordinates in interval arithmetic I (verification/interval_jet.hpp).
+template <class I>
+using OmegaJet = IntervalJet<I, kOmegaDims>;
+
+/// F_free at a point (or box) of Omega, over T = double, Interval, ArbInterval, and the jets
+/// OmegaJet<Interval>, OmegaJet<ArbInterval> (its natural inclusion, with derivatives) [N].
 template <class T>
 std::array<T, 3> FreeForceOnOmega(const OmegaModel& model, const std::vector<T>& x);
 
-/// ||F_free||_2 at a point (or box) of Omega [N].
+/// ||F_free||_2 at a point (or box) of Omega [N]; over a box, of the components' mean-value
+/// enclosures (each intersected with its natural inclusion: docs/theory.md §6.4).
 template <class T>
 T FreeForceNormOnOmega(const OmegaModel& model, const std::vector<T>& x);
 
@@ -87,6 +94,14 @@ T FreeForceNormOnOmega(const OmegaModel& model, const std::vector<T>& x);
 /// (double); the widest relative to `domain` when f is flat along every one; -1 when no
 /// dimension can be split. The split rule of the searches over Omega.
 int SplitWhereChangesMost(const Box& b, const Box& domain, const std::function<double(const Point&)>& f);
+
+/// The dimension of b with the largest smear, the sum over f's outputs of the magnitude of
+/// their derivative enclosure over b times b's width there (the part of the mean-value form's
+/// width that coordinate contributes); as SplitWhereChangesMost of `fallback` where the jet
+/// cannot run; -1 when no dimension can be split.
+int SplitBySmear(const Box& b, const Box& domain,
+                 const std::function<std::vector<OmegaJet<Interval>>(const std::vector<OmegaJet<Interval>>&)>& f,
+                 const std::function<double(const Point&)>& fallback);
 
 /// Runs the search over Omega of `specs` (its one part; none: no search) into o->parts, with
 /// at most `max_boxes` boxes and over the whole of Omega (no stop at a refutation). Returns

@@ -86,7 +86,13 @@ Predicate OmegaPredicate(const json& in, const Box& domain) {
   const double budget = CalcBudget<Interval>(in).budget.lower();
   p.point_slack = [budget, model](const Point& x) { return budget - FreeForceNormOnOmega(model, x); };
   p.split_dimension = [model, domain](const Box& b) {
-    return SplitWhereChangesMost(b, domain, [&model](const Point& x) { return FreeForceNormOnOmega(model, x); });
+    return SplitBySmear(
+        b, domain,
+        [&model](const std::vector<OmegaJet<Interval>>& x) {
+          const auto F = FreeForceOnOmega(model, x);
+          return std::vector<OmegaJet<Interval>>(F.begin(), F.end());
+        },
+        [&model](const Point& x) { return FreeForceNormOnOmega(model, x); });
   };
   return p;
 }

@@ -43,10 +43,18 @@ T CompensationTorque(const OmegaModel& model, int k, const std::vector<T>& x) {
   return col[0] * F[0] + col[1] * F[1] + col[2] * F[2];
 }
 
-/// |J(:,k)ᵀ F̂| at a point or box of Omega.
+/// |J(:,k)ᵀ F̂| at a point or box of Omega; over a box, of the mean-value enclosure of
+/// J(:,k)ᵀ F̂ intersected with its natural inclusion (docs/theory.md §6.4).
 template <class T>
 T AbsCompensationTorque(const OmegaModel& model, int k, const std::vector<T>& x) {
-  return math::abs(CompensationTorque(model, k, x));
+  if constexpr (math::IsInterval<T>::value) {
+    const auto torque = MeanValue<kOmegaDims>(x, [&model, k](const auto& y) {
+      return std::array<typename std::decay_t<decltype(y)>::value_type, 1>{CompensationTorque(model, k, y)};
+    });
+    return math::abs(torque[0]);
+  } else {
+    return math::abs(CompensationTorque(model, k, x));
+  }
 }
 
 /// τ̄_k − S_k in arithmetic I (τ̄ from its decimal text, S_k a stored binary number).
@@ -74,7 +82,12 @@ std::vector<PartSpec> CompParts(const json& in, const json&) {
   p.point_slack = [room, model, k](const Point& x) { return room - AbsCompensationTorque(model, k, x); };
   const Box domain = omega.AsBox();
   p.split_dimension = [model, k, domain](const Box& b) {
-    return SplitWhereChangesMost(b, domain, [&model, k](const Point& x) { return CompensationTorque(model, k, x); });
+    return SplitBySmear(
+        b, domain,
+        [&model, k](const std::vector<OmegaJet<Interval>>& x) {
+          return std::vector<OmegaJet<Interval>>{CompensationTorque(model, k, x)};
+        },
+        [&model, k](const Point& x) { return CompensationTorque(model, k, x); });
   };
   return {{"omega", domain, p}};
 }

@@ -5,7 +5,8 @@ auvform_add_test(verification_tests
   SOURCES branch_and_bound_test.cpp interval_additions_test.cpp attitude_test.cpp
           obligations_test.cpp disturbance_bound_test.cpp certificate_test.cpp certificate_input_test.cpp results_test.cpp
           hypotheses_test.cpp arb_checker_test.cpp o8_test.cpp
-          verify_cli_test.cpp task_map_test.cpp refutation_test.cpp nn_budget_test.cpp omega_test.cpp checker_fields_test.cpp
+          verify_cli_test.cpp task_map_test.cpp refutation_test.cpp nn_budget_test.cpp omega_test.cpp interval_jet_test.cpp
+          checker_fields_test.cpp
           compensation_certificate_test.cpp
           libm_fault.cpp
   LIBS auvform_verification auvform_run ${CMAKE_DL_LIBS})

@@ -56,17 +56,29 @@ VehicleGroup MildGroup(double rho, bool nn) {
   return g;
 }
 
-Obligation NnBudgetOf(const VehicleGroup& g) {
+/// O4.nn_budget of g over the mild Omega, with at most `max_boxes` boxes (the obligation's own
+/// budget, 3000, by default).
+Obligation NnBudgetOf(const VehicleGroup& g, long max_boxes = 1'000'000) {
   Obligation o = DescribeNnBudget(g, MildO8());
   BnbOptions opt;
   opt.threads = 1;
+  opt.max_boxes = max_boxes;
   SearchNnBudget(opt, &o);
   return o;
 }
 
+/// rho_M = 106 N, d_F = 1 N: a budget of 105 N, below the mean-value bound on the whole of
+/// Omega (149.4 N), so the search must split, and above the largest F_free found (79.7 N at a
+/// corner).
 const Obligation& MildProved() {
-  static const Obligation o = NnBudgetOf(MildGroup(197.0, true));
+  static const Obligation o = NnBudgetOf(MildGroup(106.0, true));
   return o;
+}
+
+/// ||F_free|| over a box from the natural inclusion of its components alone.
+Interval NaturalNorm(const OmegaModel& model, const Box& b) {
+  const std::array<Interval, 3> F = FreeForceOnOmega(model, b);
+  return sqrt(square(F[0]) + square(F[1]) + square(F[2]));
 }
 
 TEST_CASE("F_free on Omega's coordinates is the start states' F_free", "[verification][nn_budget][omega]") {
@@ -111,20 +123,26 @@ TEST_CASE("O4.nn_budget is PROVED over Omega on a case built to hold", "[verific
   const double sup = NumberFrom(o.claims.at("sup_bound").at("norm_upper"));
   const double best = NumberFrom(o.claims.at("best_point").at("norm_double"));
   CHECK(best <= sup);
-  CHECK(sup < 196.0);
-  // The natural inclusion on the whole of Omega does not prove it (197.8 N): the search must split.
-  CHECK(FreeForceNormOnOmega(OmegaModel::FromJson(o.inputs.at("omega_inputs")),
-                             MakeOmega(o.inputs.at("omega_inputs")).AsBox()).upper() > 196.0);
+  CHECK(sup < 105.0);
+  // Neither inclusion on the whole of Omega proves it: the natural one gives 197.8 N, the
+  // mean-value one 149.4 N; the search must split.
+  const OmegaModel model = OmegaModel::FromJson(o.inputs.at("omega_inputs"));
+  const Box whole = MakeOmega(o.inputs.at("omega_inputs")).AsBox();
+  const double natural = NaturalNorm(model, whole).upper();
+  const double mean_value = FreeForceNormOnOmega(model, whole).upper();
+  CHECK(natural > 196.0);
+  CHECK(mean_value < 0.8 * natural);
+  CHECK(mean_value > 105.0);
   CHECK(o.parts.at(0).result.leaves.size() > 1);
-  CHECK(o.margin == Approx(196.0 - sup).margin(1e-6));
+  CHECK(o.margin == Approx(105.0 - sup).margin(1e-6));
   CHECK_THAT(o.details.at("reason").get<std::string>(), Contains("W = 0 declared"));
   SECTION("a budget below the best point is not PROVED, and far below it REFUTED") {
-    const Obligation low = NnBudgetOf(MildGroup(1.0 + 0.9 * best, true));
+    const Obligation low = NnBudgetOf(MildGroup(1.0 + 0.9 * best, true), 300);
     CHECK(low.verdict == Verdict::kInconclusive);
     CHECK(low.claims.at("sup_bound").is_object());
     CHECK(low.claims.at("best_point").at("refutes") == false);
     CHECK_THAT(low.details.at("reason").get<std::string>(), Contains("best point found"));
-    const Obligation none = NnBudgetOf(MildGroup(1.0 + 0.5 * best, false));  // no NN: no cover
+    const Obligation none = NnBudgetOf(MildGroup(1.0 + 0.5 * best, false), 300);  // no NN: no cover
     CHECK(none.verdict == Verdict::kRefuted);
     CHECK(none.claims.at("best_point").at("refutes") == true);
     CHECK(none.margin < 0.0);
@@ -208,10 +226,11 @@ VehicleGroup MildCompensatedGroup() {
   return g;
 }
 
-Obligation O3CompOf(int k, double base) {
+Obligation O3CompOf(int k, double base, long max_boxes = 1'000'000) {
   Obligation o = DescribeO3Comp(MildCompensatedGroup(), MildO8(), k, CompensationBase{base, "O3.tau_u"});
   BnbOptions opt;
   opt.threads = 1;
+  opt.max_boxes = max_boxes;
   SearchO3Comp(opt, &o);
   return o;
 }
@@ -243,7 +262,7 @@ TEST_CASE("O3.comp bounds |J^T F_hat| over Omega: PROVED with room, INCONCLUSIVE
   CHECK(most > 1.0);  // a non-trivial torque
   CHECK(most <= sup);
   SECTION("no room: INCONCLUSIVE with the bound and the best point, not REFUTED") {
-    const Obligation tight = O3CompOf(0, 299.0);
+    const Obligation tight = O3CompOf(0, 299.0, 300);
     CHECK(tight.verdict == Verdict::kInconclusive);
     CHECK(NumberFrom(tight.claims.at("best_point").at("abs_double")) > 1.0);
     CHECK_THAT(tight.details.at("reason").get<std::string>(), Contains("no refutation from their sum"));
