@@ -69,6 +69,7 @@ BoundInputs<double> ToDouble(const BoundInputs<I>& in) {
   d.gamma_rho = mid(in.gamma_rho); d.kappa_rho = mid(in.kappa_rho);
   d.rho_max = mid(in.rho_max); d.epsilon = mid(in.epsilon);
   d.m1 = mid(in.m1); d.m2 = mid(in.m2);
+  d.nn = in.nn;
   return d;
 }
 
@@ -98,6 +99,7 @@ BoundInputs<T> MakeBoundInputs(const VehicleControlConfig& g, const AuvParams<do
   in.gamma_rho = Lift<T>(g.gamma_rho); in.kappa_rho = Lift<T>(g.kappa_rho);
   in.rho_max = Lift<T>(g.rho_max);
   in.epsilon = Lift<T>(g.epsilon);
+  in.nn = g.nn_enabled;
   const T l2 = Lift<T>(g.L) * Lift<T>(g.L);
   const T a = Lift<T>(p.m11), b = Lift<T>(p.m66) / l2, d = Lift<T>(p.m55) / l2;  // Λ_M (§2)
   in.m1 = Min(Min(a, b), d);
@@ -107,6 +109,7 @@ BoundInputs<T> MakeBoundInputs(const VehicleControlConfig& g, const AuvParams<do
 
 template <class T>
 T CalcConstantC(const BoundInputs<T>& in) {
+  if (!in.nn) return ConstantC(in.kappa_w, T(0.0), in.kappa_v, T(0.0), in.kappa_rho, in.rho_max, in.epsilon);
   return ConstantC(in.kappa_w, in.w_max, in.kappa_v, in.v_max, in.kappa_rho, in.rho_max, in.epsilon);
 }
 
@@ -114,8 +117,9 @@ template <class T>
 T CalcDecayRate(const BoundInputs<T>& in, const T& e_bar, const T& r_bar) {
   const T error_rate = Beta(e_bar) * MinEntry(in.lambda);
   const T filtered_rate = FilteredErrorRate(MinEntry(in.kd), r_bar, in.m2);
-  const T adaptation = Min(Min(in.kappa_w * in.gamma_w, in.kappa_v * in.gamma_v),
-                           in.kappa_rho * in.gamma_rho);
+  const T robust_rate = in.kappa_rho * in.gamma_rho;
+  const T adaptation =
+      in.nn ? Min(Min(in.kappa_w * in.gamma_w, in.kappa_v * in.gamma_v), robust_rate) : robust_rate;
   return Min(Min(error_rate, filtered_rate), adaptation);
 }
 
@@ -139,6 +143,7 @@ T CalcRateAtLevel(const BoundInputs<T>& in, double v_bar) {
 template <class T>
 T CalcInitialLevel(const BoundInputs<T>& in, const T& v_e0, const T& vhat0_frobenius) {
   const T half(0.5);
+  if (!in.nn) return v_e0 + half * math::Square(in.rho_max) / in.gamma_rho;
   return v_e0 + half * math::Square(in.w_max) / in.gamma_w +
          half * math::Square(in.v_max + vhat0_frobenius) / in.gamma_v +
          half * math::Square(in.rho_max) / in.gamma_rho;

@@ -32,6 +32,9 @@ struct BoundInputs {
   T gamma_rho, kappa_rho, rho_max;///< γ, κ_ρ, ρ_M
   T epsilon;                      ///< ϵ [m/s]
   T m1, m2;                       ///< min/max of Λ_M = diag(m11, m66/L², m55/L²) [kg] (§2)
+  /// The NN term is on. Off, Ŵ = V̂ = 0 and the ideal W = V = 0 are declared (ε = F_free),
+  /// so V has no weight terms and c, α and V̄₀ drop theirs (docs/theory.md §5.4, "With the NN off").
+  bool nn{true};
 };
 
 /// Lifts the §4 gains and the §2 masses m₁, m₂ of one vehicle.
@@ -39,11 +42,12 @@ template <class T>
 BoundInputs<T> MakeBoundInputs(const VehicleControlConfig& gains, const AuvParams<double>& params);
 
 /// c = ½κ_W W_M² + ½κ_V V_M² + ½κ_ρ ρ_M² + 3·0.2785 ρ_M ϵ (theory §5; 3·0.2785 = 0.8355,
-/// one 0.2785ϵ per ζ channel from lemma O1.robust).
+/// one 0.2785ϵ per ζ channel from lemma O1.robust); with the NN off, without the W and V terms.
 template <class T>
 T CalcConstantC(const BoundInputs<T>& in);
 
-/// α(ē, r̄) = min{β(ē) min λ, 2 min k_d tanh(r̄)/(r̄ m₂), κ_Wγ_W, κ_Vγ_V, κ_ργ} [1/s] (§5).
+/// α(ē, r̄) = min{β(ē) min λ, 2 min k_d tanh(r̄)/(r̄ m₂), κ_Wγ_W, κ_Vγ_V, κ_ργ} [1/s] (§5);
+/// with the NN off, without κ_Wγ_W and κ_Vγ_V.
 template <class T>
 T CalcDecayRate(const BoundInputs<T>& in, const T& e_bar, const T& r_bar);
 
@@ -65,7 +69,8 @@ template <class T>
 T CalcRateAtLevel(const BoundInputs<T>& in, double v_bar);
 
 /// V̄₀ = V_e(0) + ½W_M²/γ_W + ½(V_M + ‖V̂(0)‖_F)²/γ_V + ½ρ_M²/γ, an upper bound of V(0)
-/// with Ŵ(0) = 0, ρ̂(0) = 0 (§5). v_e0: the computable part V_e(0) [J].
+/// with Ŵ(0) = 0, ρ̂(0) = 0 (§5); with the NN off V_e(0) + ½ρ_M²/γ. v_e0: the computable
+/// part V_e(0) [J].
 template <class T>
 T CalcInitialLevel(const BoundInputs<T>& in, const T& v_e0, const T& vhat0_frobenius);
 

@@ -20,10 +20,10 @@ std::string Number(double x) {
 /// The semi-global verdict of §5 from the floating-point bounds.
 void JudgeSemiGlobal(const VehicleControlConfig& cfg, SemiGlobalResult* sg) {
   const SemiGlobalBounds<double>& b = sg->bounds;
-  if (!cfg.nn_enabled || !cfg.robust_enabled) {
+  if (!cfg.robust_enabled) {
     sg->verdict = Verdict::kInconclusive;
-    sg->reason = "the theorem of docs/theory.md §5 is stated for the full controller (NN and robust "
-                 "term on); this vehicle has one of them switched off";
+    sg->reason = "the theorem of docs/theory.md §5 needs the robust term (it covers the disturbance part "
+                 "of F); this vehicle has it switched off";
   } else if (b.exists != Tribool::kTrue) {
     sg->verdict = Verdict::kInconclusive;
     sg->reason = "c = " + Number(b.c) + " >= min lambda * min k_p = " + Number(b.threshold) +

@@ -76,7 +76,8 @@ O4Result Compute(const json& in) {
   claims.v_bar0 = Pair(b.v_bar0);
   claims.m1 = Pair(bi.m1);
   claims.m2 = Pair(bi.m2);
-  const bool enabled = gains.nn_enabled && gains.robust_enabled;
+  // The robust term carries A_rho; the NN may be off (W = V = 0 declared, §5.4).
+  const bool enabled = gains.robust_enabled;
   if (b.exists == Tribool::kTrue) {
     claims.v_bar_star = b.v_bar_star;
     claims.v_bar = b.v_bar;
@@ -105,8 +106,10 @@ json DetailsOf(const json& in, const O4Result& r) {
   AuvParams<double> params;
   GainsFrom(in, &gains, &params);
   O4Details details;
-  if (!gains.nn_enabled || !gains.robust_enabled) {
-    details.note = "§5 assumes the NN and the robust term are enabled; not PROVED without them";
+  if (!gains.robust_enabled) {
+    details.note = "§5 needs the robust term (it covers the disturbance part and eps of A_rho); not PROVED without it";
+  } else if (!gains.nn_enabled) {
+    details.note = "NN off: W = V = 0 declared, so V, c, alpha and V_bar0 have no weight terms (docs/theory.md §5.4)";
   }
   if (r.bounds.exists != Tribool::kTrue) {
     details.reason = "criterion fails: c = " + Significant(r.bounds.c.upper(), 6) +

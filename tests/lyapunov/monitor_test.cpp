@@ -175,20 +175,44 @@ TEST_CASE("saturation events are counted and void H_sat in the JSON") {
   }
 }
 
-TEST_CASE("a vehicle without the NN: the theorem does not apply, all of F is left to rho") {
+TEST_CASE("a vehicle without the NN: W = V = 0 declared, c, alpha and V_bar0 without weight terms, all of F "
+          "left to rho") {
   test::FormationScenario sc = test::SemiGlobalScenario(5.0);
   sc.formation.vehicles[1].nn_enabled = false;
   const test::MonitoredRun run = test::RunMonitored(sc, 5.0);
   const lyapunov::VehicleResult& v = run.result.vehicles[1];
-  CHECK(v.semi_global.verdict == Verdict::kInconclusive);
-  CHECK(v.semi_global.reason.find("NN and robust term on") != std::string::npos);
-  CHECK(v.envelope.verdict == Verdict::kInconclusive);
+  const lyapunov::VehicleResult& full = run.result.vehicles[0];
+  REQUIRE(full.semi_global.verdict == Verdict::kNotRefuted);
+  // The same gains as vehicle 0: c loses exactly 1/2 kappa_W W_M^2 + 1/2 kappa_V V_M^2.
+  const VehicleControlConfig& g = sc.formation.vehicles[1];
+  const double weights = 0.5 * g.kappa_w * g.w_max * g.w_max + 0.5 * g.kappa_v * g.v_max * g.v_max;
+  REQUIRE(weights > 0.0);
+  CHECK(v.semi_global.bounds.c == Approx(full.semi_global.bounds.c - weights).epsilon(1e-12));
+  CHECK(v.semi_global.bounds.c == Approx(0.5 * g.kappa_rho * g.rho_max * g.rho_max +
+                                         3 * 0.2785 * g.rho_max * g.epsilon).epsilon(1e-12));
+  // V_bar0 loses at least 1/2 W_M^2 / gamma_W against the same vehicle with its NN on (same V_e(0)).
+  const test::MonitoredRun on = test::RunMonitored(test::SemiGlobalScenario(5.0), 5.0);
+  const lyapunov::VehicleResult& v_on = on.result.vehicles[1];
+  CHECK(v.semi_global.bounds.v_bar0 <= v_on.semi_global.bounds.v_bar0 - 0.5 * g.w_max * g.w_max / g.gamma_w);
+  CHECK(v.semi_global.bounds.c == Approx(v_on.semi_global.bounds.c - weights).epsilon(1e-12));
+  CHECK(v.semi_global.verdict == Verdict::kNotRefuted);
+  CHECK(v.envelope.verdict != Verdict::kInconclusive);  // the envelope is checked on the run
   CHECK_FALSE(v.assumptions.nn_fitted);
   CHECK(v.dvdt_check.verdict == Verdict::kNotRefuted);
-  CHECK(run.result.vehicles[0].semi_global.verdict == Verdict::kNotRefuted);
   const Json j = lyapunov::MonitorJson(run.result);
   CHECK(j["vehicles"][1]["assumptions"]["W"].is_null());
   CHECK(j["vehicles"][1]["assumptions"]["rho"]["needed"].get<double>() > 0.0);
+}
+
+TEST_CASE("a vehicle without the robust term: the theorem does not apply") {
+  test::FormationScenario sc = test::SemiGlobalScenario(5.0);
+  sc.formation.vehicles[1].robust_enabled = false;
+  const test::MonitoredRun run = test::RunMonitored(sc, 5.0);
+  const lyapunov::VehicleResult& v = run.result.vehicles[1];
+  CHECK(v.semi_global.verdict == Verdict::kInconclusive);
+  CHECK(v.semi_global.reason.find("needs the robust term") != std::string::npos);
+  CHECK(v.envelope.verdict == Verdict::kInconclusive);
+  CHECK(run.result.vehicles[0].semi_global.verdict == Verdict::kNotRefuted);
 }
 
 TEST_CASE("A0 maxima and saturation time agree with an independent pass over the run") {

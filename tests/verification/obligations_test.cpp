@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 
 #include "scenario/scenario.hpp"
 #include "verification/obligations.hpp"
@@ -179,6 +180,42 @@ TEST_CASE("O4 at the defaults: c = 304.526 >= 16, INCONCLUSIVE", "[verification]
   CHECK(o.claims.at("criterion_c_below_threshold") == "false");
   CHECK(o.margin == Approx(16.0 - c).epsilon(1e-9));
   CHECK(o.inputs.at("disturbance_part_bound").get<double>() > 35.0);  // for A_rho (hypotheses_test)
+}
+
+TEST_CASE("O4 with the NN off: W = V = 0 declared, c, alpha and V_bar0 without weight terms",
+          "[verification][o4]") {
+  const Scenario sc = LoadScenarioFile(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/semi_global.yaml");
+  const VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  const VehicleGroup& on = in.groups.at(0);
+  VehicleGroup off = on;
+  off.gains.nn_enabled = false;
+  const Obligation o_on = RunO4(on, false), o_off = RunO4(off, false);
+  const VehicleControlConfig& g = on.gains;
+  const double c = 0.5 * g.kappa_rho * g.rho_max * g.rho_max + 0.8355 * g.rho_max * g.epsilon;
+  CHECK(o_off.claims.at("c")[0].get<double>() <= c);
+  CHECK(o_off.claims.at("c")[1].get<double>() >= c);
+  CHECK(o_off.claims.at("c")[1].get<double>() < o_on.claims.at("c")[0].get<double>());
+  CHECK(o_off.claims.at("v_bar0")[1].get<double>() <
+        o_on.claims.at("v_bar0")[0].get<double>() - 0.5 * g.w_max * g.w_max / g.gamma_w);
+  // The robust term carries A_rho; the NN may be off: PROVED before the hypotheses are applied.
+  REQUIRE(o_on.verdict == Verdict::kProved);
+  CHECK(o_off.verdict == Verdict::kProved);
+  CHECK(o_off.details.at("note").get<std::string>().find("W = V = 0 declared") != std::string::npos);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(o_off.claims.at("e_inf")[k][1].get<double>() < o_on.claims.at("e_inf")[k][0].get<double>());
+  }
+  CHECK(CrossCheckO4InArb(o_off.inputs, o_off.claims).empty());
+  // The claims are those of the NN-off law: stored with the NN on, the checker rejects them.
+  json forged = o_off.inputs;
+  forged["nn_enabled"] = true;
+  CHECK_FALSE(CrossCheckO4InArb(forged, o_off.claims).empty());
+  SECTION("without the robust term it is not PROVED") {
+    VehicleGroup bare = on;
+    bare.gains.robust_enabled = false;
+    const Obligation o = RunO4(bare, false);
+    CHECK(o.verdict == Verdict::kInconclusive);
+    CHECK(o.details.at("note").get<std::string>().find("needs the robust term") != std::string::npos);
+  }
 }
 
 TEST_CASE("O7 level agrees with a dense sampling of the dV/dt >= 0 set", "[verification][o7]") {
