@@ -190,8 +190,9 @@ template <class I>
 I Lift(double x) { return I::DecimalAndBinary(x); }
 
 /// The ranges of the 6 drive inputs (docs/theory.md §6.10): ζ̇_path = (V_h, 0, v_z) + R_z(χ_d)ᵀė
-/// with |ė_k| ≤ r̄ + λ_k tanh ē, so the horizontal part of R_z(χ_d)ᵀė has each component within
-/// ρ = ‖(ė_x, ė_y)‖ bound; χ̇_d; |τ_wv| ≤ d̄_v, |τ_ww| ≤ d̄_w.
+/// with |ė_k| ≤ r̄ + λ_k tanh ē and ‖ė‖ ≤ √(r̄² + 2λ_max² ln cosh ē) (the smaller of the two), so
+/// the horizontal part of R_z(χ_d)ᵀė has each component within ρ, the smaller of
+/// ‖(ė_x, ė_y)‖'s per-axis bound and the joint one; χ̇_d; |τ_wv| ≤ d̄_v, |τ_ww| ≤ d̄_w.
 template <class I>
 std::array<I, 6> DriveRanges(const O8Inputs& in) {
   const auto& n = in.reference_numbers;
@@ -214,6 +215,15 @@ std::array<I, 6> DriveRanges(const O8Inputs& in) {
     const I e_bar(*in.e_bar), r_bar(*in.r_bar), links(static_cast<double>(1 + in.follower_depth));
     for (int k = 0; k < 3; ++k) e_dot[k] = links * (r_bar + Lift<I>(in.lambda[k]) * tanh(e_bar));
     rho = sqrt(square(e_dot[0]) + square(e_dot[1]));
+    // On {V <= V_bar}: 1/2 m1 |r|^2 + k_p sum ln cosh e_k <= V_bar and tanh^2 <= 2 ln cosh, so
+    // |e_dot| <= |r| + lambda_max |tanh e| <= sqrt(r_bar^2 + 2 lambda_max^2 ln cosh e_bar) by
+    // Cauchy-Schwarz (docs/theory.md §6.10): one bound for the whole vector, kept where smaller.
+    I lambda_max = Lift<I>(in.lambda[0]);
+    for (int k = 1; k < 3; ++k) lambda_max = max(lambda_max, Lift<I>(in.lambda[k]));
+    const I joint = links * sqrt(square(r_bar) + I(2.0) * square(lambda_max) * math::LogCosh(e_bar));
+    auto tighter = [](const I& a, const I& b) { return b.upper() < a.upper() ? b : a; };
+    for (int k = 0; k < 3; ++k) e_dot[k] = tighter(e_dot[k], joint);
+    rho = tighter(rho, joint);
   }
   // c ± radius (c itself for a zero radius: outward rounding would widen 0 · [−1, 1]).
   auto spread = [&sym](const I& c, const I& radius) { return radius.upper() == 0.0 ? c : c + sym * radius; };

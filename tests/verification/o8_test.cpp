@@ -186,6 +186,46 @@ TEST_CASE("followers linked to the reference inside their group are covered, wit
   CHECK(split.groups[0].internal.initial.empty());
 }
 
+TEST_CASE("the drive's e_dot range is the joint bound of the level set where smaller, and holds on it",
+          "[verification][o8]") {
+  // The mild case: e_bar = r_bar = 0.02, lambda = 0.4. Per axis |e_dot_k| <= r_bar + lambda
+  // tanh e_bar (0.028 m/s), so (e_dot_x, e_dot_y) within sqrt(2) of that (0.0396 m/s); jointly
+  // |e_dot| <= sqrt(r_bar^2 + 2 lambda^2 ln cosh e_bar) (0.0215 m/s), which bounds every part.
+  const O8Inputs in = fixtures::MildO8Inputs();
+  const double eb = *in.e_bar, rb = *in.r_bar, lam = in.lambda[0];
+  const double per_axis = rb + lam * std::tanh(eb);
+  const double joint = std::sqrt(rb * rb + 2.0 * lam * lam * std::log(std::cosh(eb)));
+  REQUIRE(joint < per_axis);
+  const Box d = O8FaceDomain(in, O8Claims::FromJson(MildO8().claims).box, 0);
+  CHECK(d[4].lower() == Approx(1.0 - joint).epsilon(1e-12));  // along: V_h - rho
+  CHECK(d[5].upper() == Approx(joint).epsilon(1e-12));        // across
+  CHECK(d[6].upper() == Approx(joint).epsilon(1e-12));        // down: climb 0 + e_dot_z
+  CHECK(d[5].upper() >= joint);
+  // Points of the level set {V_e <= V_bar}, written with 2 V_bar / m1 = r_bar^2 and
+  // V_bar / k_p = ln cosh e_bar: |r|^2 / r_bar^2 + sum ln cosh e_k / ln cosh e_bar <= 1. Their
+  // e_dot = r - lambda tanh e stays in the ranges, and comes within 2 % of the joint bound
+  // (so a bound 10 % smaller would be caught).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double largest = 0.0;
+  for (int n = 0; n < 200000; ++n) {
+    double r[3], e[3], used = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      r[k] = rb * unit(rng);
+      e[k] = eb * unit(rng);
+      used += r[k] * r[k] / (rb * rb) + std::log(std::cosh(e[k])) / std::log(std::cosh(eb));
+    }
+    if (used > 1.0) continue;
+    double ed[3];
+    for (int k = 0; k < 3; ++k) ed[k] = r[k] - lam * std::tanh(e[k]);
+    CHECK(std::hypot(ed[0], ed[1]) <= d[5].upper());
+    CHECK(std::fabs(ed[2]) <= d[6].upper());
+    largest = std::max(largest, std::sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]));
+  }
+  CHECK(largest <= joint);
+  CHECK(largest >= 0.98 * joint);
+}
+
 TEST_CASE("O8 on the default scenario is not PROVED, and O4's A0 says why", "[verification][o8]") {
   const json& cert = fixtures::DefaultCertificate();
   const json* o8 = nullptr;

@@ -1,11 +1,12 @@
 // Omega of O4.nn_budget in numbers and its PROVED branch (docs/theory.md §6.4): F_free on
 // Omega's coordinates is the F_free the start states use; on a case built to hold (O8's mild
-// case: a slow straight line, strong sway/heave damping, a tight level box, rho_M = 197 N, which
-// the natural inclusion on the whole of Omega (197.8 N) does not reach but a few splits do)
-// the branch and bound bounds sup ||F_free|| below the budget, lower budgets give INCONCLUSIVE
-// and REFUTED from the same numbers; the bound encloses F_free at Omega's corners, which the
-// best leaf midpoint does not reach (a midpoint evaluation in place of the inclusion fails);
-// the checker re-derives Omega, the bound and the best point and rejects forged ones.
+// case: a slow straight line, strong sway/heave damping, a tight level box, rho_M = 106 N, which
+// neither the natural inclusion on the whole of Omega (143.1 N) nor the mean-value one (109.0 N)
+// reaches but a few splits do) the branch and bound bounds sup ||F_free|| below the budget,
+// lower budgets give INCONCLUSIVE and REFUTED from the same numbers; the bound encloses F_free at
+// Omega's corners, which the best leaf midpoint does not reach (a midpoint evaluation in place of
+// the inclusion fails); the checker re-derives Omega, the bound and the best point and rejects
+// forged ones.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -68,7 +69,7 @@ Obligation NnBudgetOf(const VehicleGroup& g, long max_boxes = 1'000'000) {
 }
 
 /// rho_M = 106 N, d_F = 1 N: a budget of 105 N, below the mean-value bound on the whole of
-/// Omega (149.4 N), so the search must split, and above the largest F_free found (79.7 N at a
+/// Omega (109.0 N), so the search must split, and above the largest F_free found (75.3 N at a
 /// corner).
 const Obligation& MildProved() {
   static const Obligation o = NnBudgetOf(MildGroup(106.0, true));
@@ -124,14 +125,14 @@ TEST_CASE("O4.nn_budget is PROVED over Omega on a case built to hold", "[verific
   const double best = NumberFrom(o.claims.at("best_point").at("norm_double"));
   CHECK(best <= sup);
   CHECK(sup < 105.0);
-  // Neither inclusion on the whole of Omega proves it: the natural one gives 197.8 N, the
-  // mean-value one 149.4 N; the search must split.
+  // Neither inclusion on the whole of Omega proves it: the natural one gives 143.1 N, the
+  // mean-value one 109.0 N; the search must split.
   const OmegaModel model = OmegaModel::FromJson(o.inputs.at("omega_inputs"));
   const Box whole = MakeOmega(o.inputs.at("omega_inputs")).AsBox();
   const double natural = NaturalNorm(model, whole).upper();
   const double mean_value = FreeForceNormOnOmega(model, whole).upper();
-  CHECK(natural > 196.0);
-  CHECK(mean_value < 0.8 * natural);
+  CHECK(natural > 140.0);
+  CHECK(mean_value < natural - 30.0);
   CHECK(mean_value > 105.0);
   CHECK(o.parts.at(0).result.leaves.size() > 1);
   CHECK(o.margin == Approx(105.0 - sup).margin(1e-6));
