@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "app/commands.hpp"
+#include "run/certificate_run.hpp"
 #include "common/interrupt.hpp"
 #include "common/task_farm.hpp"
 #include "reports/report_stages.hpp"
@@ -56,7 +57,7 @@ int Report(const ReportArgs& args) {
     throw UsageError("report needs a formation scenario; " + sc.display_path + " uses controller open_loop");
   }
   if (session.worker()) {
-    const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+    const auto inputs = ScenarioVerificationInputs(sc);
     verification::VerifyOptions verify;
     verify.budget_seconds = report::MakeReportOptions(args.scenario, args.out, args.quick).verify_budget;
     session.ServeTasks(verification::VerifyTask(inputs, verify));

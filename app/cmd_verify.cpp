@@ -53,6 +53,13 @@ void PrintFigures(const verification::VerifyResult& result) {
                     c.alpha_star ? c.alpha_star->lo : NAN, c.r_inf->hi, (*c.e_inf)[0].hi,
                     c.e_inf_at_v_bar ? (*c.e_inf_at_v_bar)[0].hi : NAN);
       }
+      if (c.e_bound_window) {
+        std::printf("; adversary window from t = %.6g s: max_i |e_i| <= %.6g m (e_bound_window)",
+                    obligation.inputs.contains("window_start") && obligation.inputs.at("window_start").is_number()
+                        ? obligation.inputs.at("window_start").get<double>()
+                        : NAN,
+                    c.e_bound_window->hi);
+      }
       std::printf("\n");
     } else if (o.recipe == recipe::kO7Core) {
       const verification::O7Claims claims = o.o7_claims();
@@ -77,7 +84,7 @@ int Verify(const VerifyArgs& args) {
     throw UsageError("verify: " + why);
   }
   if (!session.worker()) EnsureWritableDirectory(args.out);
-  const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  const auto inputs = ScenarioVerificationInputs(sc);
   verification::VerifyOptions options;
   options.budget_seconds = args.budget;
   options.threads = args.threads;

@@ -1,5 +1,6 @@
 // One campaign sample (campaign/sample.hpp).
 #include "campaign/sample.hpp"
+#include "run/certificate_run.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -119,7 +120,7 @@ Verdict RunAllowed(const verification::Obligation& o, const SampleResult& r) {
 
 /// Every obligation's verdict of the drawn scenario, within the campaign's budget.
 void RecordVerify(const CampaignConfig& c, const Scenario& sc, SampleResult* r) {
-  const auto in = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  const auto in = ScenarioVerificationInputs(sc);
   verification::VerifyOptions vo;
   vo.budget_seconds = c.verify_budget;
   vo.threads = 1;  // one sample per process: the ranks are the parallelism

@@ -63,7 +63,7 @@ Certificate Verify(const py::object& scenario, const py::object& out_dir, double
   options.threads = threads;
   LongCall call;
   Certificate c = call.Run([&] {
-    const auto inputs = verification::MakeVerificationInputs(sc->fleet, sc->formation, sc->integrator.theta_max);
+    const auto inputs = ScenarioVerificationInputs(*sc);
     nlohmann::json json = ScenarioCertificate(*sc, verification::RunAllObligations(inputs, options));
     if (!dir.empty()) WriteFileAtomic(dir + "/certificate.json", json.dump(1) + "\n");
     return Typed(std::move(json));

@@ -104,7 +104,8 @@ std::string HtmlTightnessSection(const ReportContent& c) {
                   "loose, a ratio &gt; 1 contradicts it (unless a hypothesis of the bound failed on that run).</p>\n"
                   "<table><tr><th>quantity</th><th>bound</th><th>found</th><th>ratio</th><th>source</th></tr>\n";
   for (const TightnessRow& r : c.tightness) {
-    h += "<tr><td>" + HtmlEscape(r.quantity) + "</td><td>" + HtmlEscape(r.bound) + "</td><td>" + HtmlEscape(r.found) +
+    h += std::string("<tr><td>") + (r.bug ? "<span class=\"badge v-refuted\">BUG</span> " : "") + HtmlEscape(r.quantity) +
+         "</td><td>" + HtmlEscape(r.bound) + "</td><td>" + HtmlEscape(r.found) +
          "</td><td class=\"num\">" + (std::isnan(r.ratio) ? std::string("— (no bound)") : Num(r.ratio, 3)) + "</td><td>" +
          HtmlEscape(r.source) + "</td></tr>\n";
   }

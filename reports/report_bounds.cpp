@@ -114,6 +114,67 @@ UltimateBound FindUltimateBound(const ReportData& data) {
 
 std::vector<TightnessRow> CollectAdversaryTightness(const ReportData& data);  // report_adversary.cpp
 
+WindowMeeting MeetWindowBound(const std::vector<verification::StoredObligation>& o4s, double found) {
+  WindowMeeting m;
+  m.found = found;
+  if (o4s.empty()) {
+    m.text = "none: the certificate has no O4 obligation";
+    return m;
+  }
+  bool proved = true;
+  std::string not_proved;
+  for (const auto& o : o4s) {
+    const verification::O4Claims c = o.o4_claims();
+    if (!c.e_bound_window) {
+      m.kind = MeetingKind::kNoBound;
+      m.text = "none: " + o.id + " states no e_bound_window (" +
+               (c.level_certified.value_or(false) ? std::string("no adversary window in its inputs")
+                                                  : std::string("no certified level {V <= V_bar}")) + ")";
+      return m;
+    }
+    m.bound = std::max(m.bound, c.e_bound_window->hi);
+    if (o.verdict != Verdict::kProved) {
+      proved = false;
+      if (not_proved.empty()) not_proved = o.id + " is " + VerdictName(o.verdict);
+    }
+  }
+  const bool beyond = found > m.bound;
+  m.kind = proved ? (beyond ? MeetingKind::kBug : MeetingKind::kCertified)
+                  : (beyond ? MeetingKind::kContradicted : MeetingKind::kConditional);
+  m.text = Num(m.bound) + " m" + (proved ? " (certified: every O4 PROVED)" : " (not certified: " + not_proved + ")");
+  return m;
+}
+
+TightnessRow CollectWindowTightness(const ReportData& data) {
+  TightnessRow row{"max_i ‖e_i‖ over the adversary window against O4's e_bound_window (the envelope at the "
+                   "window's start)", "", "", kNaN, "certificate.json (O4 e_bound_window) and the adversary's worst case"};
+  if (!data.adversary) {
+    row.bound = data.certificate ? "—" : "none: verification did not run";
+    row.found = "not computed (" + data.adversary_absence.command + ")";
+    return row;
+  }
+  const AdversarySection& a = *data.adversary;
+  const double found = a.worst_window_max_error;
+  const WindowMeeting m = data.certificate
+                              ? MeetWindowBound(CertificateObligations(data, verification::recipe::kO4UltimateBound), found)
+                              : WindowMeeting{MeetingKind::kNoBound, 0.0, found, "none: verification did not run"};
+  row.bound = m.text;
+  row.found = Num(found) + " m in [" + Num(a.window_start) + ", " + Num(a.horizon) + "] s (worst case found; nominal " +
+              Num(a.nominal_window_max_error) + " m)";
+  if (m.kind != MeetingKind::kNoBound && found > 0.0) {
+    row.ratio = found / m.bound;
+    row.found += ", bound / found = " + Num(m.bound / found);
+  }
+  if (m.kind == MeetingKind::kBug) {
+    row.bug = true;
+    row.quantity = "BUG — a run beyond a certified bound whose hypotheses are all PROVED: " + row.quantity;
+  } else if (m.kind == MeetingKind::kContradicted) {
+    row.found += " — beyond the bound: a hypothesis of O4 fails on this run";
+  }
+  return row;
+}
+
+
 std::vector<TightnessRow> CollectTightness(const ReportData& data) {
   std::vector<TightnessRow> rows;
   std::string late_what;
@@ -133,6 +194,7 @@ std::vector<TightnessRow> CollectTightness(const ReportData& data) {
   AddO7Rows(data, late, late_what, &rows);
   AddO3Rows(data, &rows);
   for (auto& row : CollectAdversaryTightness(data)) rows.push_back(std::move(row));
+  rows.push_back(CollectWindowTightness(data));
   return rows;
 }
 

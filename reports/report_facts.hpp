@@ -81,7 +81,31 @@ struct TightnessRow {
   std::string found;     ///< the measured / searched value with unit
   double ratio{0.0};     ///< found / bound; NaN without a bound
   std::string source;    ///< where the two numbers come from
+  /// A run beyond a bound whose hypotheses are all PROVED: a bug of the tool (shown in red).
+  bool bug{false};
 };
+
+/// How a window bound and the largest error found in the same window meet.
+enum class MeetingKind {
+  kNoBound,       ///< some O4 states no e_bound_window (no level, or no window)
+  kCertified,     ///< every O4 PROVED, found ≤ bound
+  kConditional,   ///< a bound exists but O4 is not PROVED, found ≤ bound
+  kContradicted,  ///< found > bound, O4 not PROVED: a hypothesis fails on this run
+  kBug            ///< found > bound with every O4 PROVED: the tool is wrong somewhere
+};
+
+/// O4's e_bound_window (the largest over the groups) against the largest max_i ‖e_i‖ found.
+struct WindowMeeting {
+  MeetingKind kind{MeetingKind::kNoBound};
+  double bound{0.0};       ///< [m], when a bound exists
+  double found{0.0};       ///< [m]
+  std::string text;        ///< the bound column: value and status, or why there is none
+};
+/// Classifies `found` [m] against the e_bound_window claims of the O4 obligations `o4s`.
+WindowMeeting MeetWindowBound(const std::vector<verification::StoredObligation>& o4s, double found);
+/// The "Bounds vs findings" row of max_i ‖e_i‖ over the adversary window (the worst case found)
+/// against O4's e_bound_window; `bug` when every O4 is PROVED and the worst case exceeds it.
+TightnessRow CollectWindowTightness(const ReportData& data);
 std::vector<TightnessRow> CollectTightness(const ReportData& data);
 
 /// One assumption measured on the run (theory §2 A0, §5 H_sat and the NN assumptions).

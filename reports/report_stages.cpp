@@ -10,6 +10,7 @@
 #include "common/interrupt.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/report_text.hpp"
+#include "run/certificate_run.hpp"
 #include "verification/certificate.hpp"
 #include "verification/run.hpp"
 
@@ -74,7 +75,7 @@ void RunVerificationStage(ReportData* data) {
   const std::string name = "interval verification O1-O4, O7, O8";
   Announce(3, name + " (budget " + Num(data->options.verify_budget) + " s)");
   try {
-    const auto inputs = verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+    const auto inputs = ScenarioVerificationInputs(sc);
     verification::VerifyOptions options;
     options.budget_seconds = data->options.verify_budget;
     options.map = data->options.verify_map;

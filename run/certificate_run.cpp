@@ -12,6 +12,13 @@
 
 namespace auvform {
 
+verification::VerificationInputs ScenarioVerificationInputs(const Scenario& scenario) {
+  verification::VerificationInputs in =
+      verification::MakeVerificationInputs(scenario.fleet, scenario.formation, scenario.integrator.theta_max);
+  verification::SetWindowStart(&in, scenario.adversary.horizon - scenario.adversary.window);
+  return in;
+}
+
 nlohmann::json ScenarioCertificate(const Scenario& sc, const verification::VerifyResult& result) {
   const verification::CertificateMeta meta{sc.name, sc.hash, AuvformVersion(), verification::UtcTimestamp(),
                                            sc.text};
@@ -83,7 +90,7 @@ verification::CheckReport CheckScenarioCertificate(const nlohmann::json& cert, c
   if (sc && sc->controller != ControllerKind::kFormation) {
     why = "its scenario '" + sc->name + "' has no formation controller";
   } else if (sc) {
-    inputs = verification::MakeVerificationInputs(sc->fleet, sc->formation, sc->integrator.theta_max);
+    inputs = ScenarioVerificationInputs(*sc);
   }
   verification::CheckReport report = verification::CheckCertificate(cert, inputs ? &*inputs : nullptr, threads);
   if (!report.malformed && !inputs) report.problems.insert(report.problems.begin(), "scenario: " + why);

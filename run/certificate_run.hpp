@@ -15,6 +15,12 @@
 
 namespace auvform {
 
+/// The verification inputs of a formation scenario: MakeVerificationInputs of its fleet,
+/// formation and θ_max, with the adversary window's start T_h − T_w of its `adversary:`
+/// settings (the defaults without the section) for O4's e_bound_window. verify, the checker
+/// bound to a scenario, report, campaign, tune and Python all take their inputs from here.
+verification::VerificationInputs ScenarioVerificationInputs(const Scenario& scenario);
+
 /// certificate.json of a verify run on `scenario` (MakeCertificate with its name, hash, text,
 /// this build's version and the time now).
 nlohmann::json ScenarioCertificate(const Scenario& scenario, const verification::VerifyResult& result);

@@ -1,5 +1,6 @@
 // The outer search of auvform tune (tuning/search.hpp, docs/theory.md §8.9).
 #include "tuning/search.hpp"
+#include "run/certificate_run.hpp"
 
 #include <nlopt.hpp>
 
@@ -38,7 +39,7 @@ struct MinimiseContext {
 }  // namespace
 
 double CertifiedEInf(const Scenario& sc) {
-  return CertifiedEInf(verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max));
+  return CertifiedEInf(ScenarioVerificationInputs(sc));
 }
 
 double CertifiedEInf(const verification::VerificationInputs& in) {
@@ -277,7 +278,7 @@ int OuterSearch::Evaluate(const std::vector<double>& z) {
     Scenario tuned = at;
     tuned.formation.vehicles = c.solve.tuned;
     // One set of verification inputs for O4's e_inf, O4.nn_budget's start states and O3.
-    const auto in = verification::MakeVerificationInputs(tuned.fleet, tuned.formation, tuned.integrator.theta_max);
+    const auto in = ScenarioVerificationInputs(tuned);
     CheckSolve(in, &c);
     if (c.certified) RunCandidate(at, &c);
     if (c.counts()) CheckSaturation(in, &c);

@@ -1,6 +1,7 @@
 // auvform tune (tuning/tune.hpp): the certified-objective solve, its infeasibility
 // argument and the tuned scenario text.
 #include "tuning/tune.hpp"
+#include "run/certificate_run.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -157,7 +158,7 @@ TuneConstants ConstantsOf(const Scenario& sc, double w_star_fitted) {
   k.m1 = std::min({p.m11, p.m66 / l2, p.m55 / l2});
   k.m2 = std::max({p.m11, p.m66 / l2, p.m55 / l2});
   const verification::VerificationInputs in =
-      verification::MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+      ScenarioVerificationInputs(sc);
   for (const auto& group : in.groups) k.d_f = std::max(k.d_f, group.f_dist_bound);
   k.w_star = w_star_fitted;
   SetStartForces(sc, &k);

@@ -1,6 +1,7 @@
 // `auvform tune` as a pipeline (tuning/tune_pipeline.hpp): each stage a function that fills
 // its part of the typed tune.json.
 #include "tuning/tune_pipeline.hpp"
+#include "run/certificate_run.hpp"
 
 #include "controller/gains.hpp"
 
@@ -305,7 +306,7 @@ VerifyReport VerifyReportOf(const verification::VerifyResult& result) {
 /// [4/6] `verify` on tuned.yaml: DIR/certificate.json and its verdicts.
 VerifyReport VerifyTuned(const TuneRequest& rq, const Scenario& tuned, const std::string& yaml_path) {
   std::cerr << "auvform tune: [4/6] verify on " << yaml_path << "\n";
-  const auto inputs = verification::MakeVerificationInputs(tuned.fleet, tuned.formation, tuned.integrator.theta_max);
+  const auto inputs = ScenarioVerificationInputs(tuned);
   verification::VerifyOptions options;
   options.budget_seconds = rq.verify_budget;
   const verification::VerifyResult result = verification::RunAllObligations(inputs, options);

@@ -222,6 +222,10 @@ std::string UncoveredBy(const Fleet& fleet, const FormationConfig& formation) {
   return "";
 }
 
+void SetWindowStart(VerificationInputs* in, double start) {
+  for (VehicleGroup& g : in->groups) g.window_start = start;
+}
+
 VerificationInputs MakeVerificationInputs(const Fleet& fleet, const FormationConfig& formation,
                                           double theta_max) {
   if (fleet.empty() || fleet.size() != formation.vehicles.size()) {

@@ -72,6 +72,9 @@ struct VehicleGroup {
   /// Every vehicle whose parameters F̂ of a member reads (the member and its chain of
   /// leaders) has nominal parameters equal to the plant's: F_free − F̂ ≡ 0 then (§4.10).
   bool model_exact{true};
+  /// The start T_h − T_w of the scenario's adversary window [s] (O4's e_bound_window); unset
+  /// when the inputs come without a scenario's adversary settings.
+  std::optional<double> window_start;
 };
 
 /// Everything the obligations O1–O4, O7 read from a scenario (docs/theory.md §6).
@@ -80,6 +83,9 @@ struct VerificationInputs {
   /// The vehicle groups; O2, O3, O4 and O7 run once per group.
   std::vector<VehicleGroup> groups;
 };
+
+/// Sets every group's window_start to `start` [s] (the adversary window's T_h − T_w).
+void SetWindowStart(VerificationInputs* in, double start);
 
 /// The initial core state of one vehicle (theory §3): e = ζ − ζ_d, ė = ζ̇ − ζ̇_d,
 /// r = ė + Λ tanh e, and V_e(0) (§5).

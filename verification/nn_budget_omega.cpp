@@ -100,25 +100,37 @@ json OmegaInputsJson(const VehicleGroup& group, const Obligation& o8) {
           {"reference_numbers", in8.value("reference_numbers", json::array({0.0, 0.0, 0.0}))}};
 }
 
-int SplitWhereChangesMost(const Box& b, const Box& domain, const std::function<double(const Point&)>& f) {
-  const Point mid = Midpoint(b);
+namespace {
+
+/// The splittable dimension of b with the largest positive, finite `change(d)`; where none
+/// has one, the widest relative to `domain`; -1 when none can be split.
+int ArgmaxSplit(const Box& b, const Box& domain, const std::function<double(std::size_t)>& change) {
   int best = -1;
   double most = -1.0;
   for (int d = 0; d < static_cast<int>(b.size()); ++d) {
     if (!CanSplit(b, d)) continue;
     const auto du = static_cast<std::size_t>(d);
-    Point lo = mid, hi = mid;
-    lo[du] = b[du].lower();
-    hi[du] = b[du].upper();
-    const double change = std::fabs(f(hi) - f(lo));
+    const double c = change(du);
     const double relative = b[du].width() / std::max(domain[du].width(), 1e-300);
-    const double score = std::isfinite(change) && change > 0.0 ? change : 1e-300 * relative;
+    const double score = std::isfinite(c) && c > 0.0 ? c : 1e-300 * relative;
     if (score > most) {
       most = score;
       best = d;
     }
   }
   return best;
+}
+
+}  // namespace
+
+int SplitWhereChangesMost(const Box& b, const Box& domain, const std::function<double(const Point&)>& f) {
+  const Point mid = Midpoint(b);
+  return ArgmaxSplit(b, domain, [&](std::size_t d) {
+    Point lo = mid, hi = mid;
+    lo[d] = b[d].lower();
+    hi[d] = b[d].upper();
+    return std::fabs(f(hi) - f(lo));
+  });
 }
 
 int SplitBySmear(const Box& b, const Box& domain,
@@ -133,24 +145,14 @@ int SplitBySmear(const Box& b, const Box& domain,
   } catch (const UndecidedJet&) {
     return SplitWhereChangesMost(b, domain, fallback);
   }
-  int best = -1;
-  double most = -1.0;
-  for (int d = 0; d < kOmegaDims; ++d) {
-    if (!CanSplit(b, d)) continue;
-    const auto du = static_cast<std::size_t>(d);
+  return ArgmaxSplit(b, domain, [&](std::size_t d) {
     double smear = 0.0;
     for (const OmegaJet<Interval>& y : out) {
-      const Interval& g = y.gradient()[du];
-      smear += std::max(std::fabs(g.lower()), std::fabs(g.upper())) * b[du].width();
+      const Interval& g = y.gradient()[d];
+      smear += std::max(std::fabs(g.lower()), std::fabs(g.upper())) * b[d].width();
     }
-    const double relative = b[du].width() / std::max(domain[du].width(), 1e-300);
-    const double score = std::isfinite(smear) && smear > 0.0 ? smear : 1e-300 * relative;
-    if (score > most) {
-      most = score;
-      best = d;
-    }
-  }
-  return best;
+    return smear;
+  });
 }
 
 const std::vector<Leaf>* RunOmegaSearch(const std::vector<PartSpec>& specs, const BnbOptions& options,

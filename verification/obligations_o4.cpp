@@ -30,7 +30,8 @@ json GainsJson(const VehicleGroup& g, bool saturation_free) {
               {"v_e0_upper", g.v_e0_max}, {"vhat0_frobenius", g.vhat0_frobenius},
               {"saturation_free", saturation_free},
               {"disturbance_part_bound", g.f_dist_bound},
-              {"disturbance_part_source", g.f_dist_bound_source}};
+              {"disturbance_part_source", g.f_dist_bound_source},
+              {"window_start", g.window_start ? json(*g.window_start) : json(nullptr)}};
   for (const GainSpec& gain : kGains) {
     out[gain.key] = gain.PerAxis() ? json{GainValue(c, gain, 0), GainValue(c, gain, 1), GainValue(c, gain, 2)}
                                    : json(GainValue(c, gain, -1));
@@ -48,6 +49,23 @@ void GainsFrom(const json& in, VehicleControlConfig* c, AuvParams<double>* p) {
   c->hidden = in.at("hidden"); c->nn_enabled = in.at("nn_enabled");
   c->robust_enabled = in.at("robust_enabled");
   p->m11 = in.at("m11"); p->m55 = in.at("m55"); p->m66 = in.at("m66");
+}
+
+/// The adversary window's start from O4's inputs (absent in certificates written before it).
+std::optional<double> WindowStart(const json& in) {
+  if (!in.contains("window_start") || in.at("window_start").is_null()) return std::nullopt;
+  return in.at("window_start").get<double>();
+}
+
+/// arccosh(exp(V_env(t0) / min k_p)): the envelope of §5.8 at t0, with α(V̄), bounds ‖e‖ for
+/// every t ≥ t0 (V_env decreases when V̄ ≥ c/α, and Σ k_p ln cosh e_k ≤ V bounds ‖e‖ by the
+/// single-axis value since ln cosh √s is concave in s) [m].
+template <class I>
+I WindowErrorBound(const lyapunov::BoundInputs<I>& bi, const lyapunov::SemiGlobalBounds<I>& b, double t0) {
+  const I v_env = lyapunov::CalcEnvelope(I(b.v_bar), b.alpha, b.c, t0);
+  const I kp_min = min(min(bi.kp[0], bi.kp[1]), bi.kp[2]);
+  // V_env decreases from V̄ towards c/α only when V̄ ≥ c/α, which a certified level gives.
+  return lyapunov::CalcEnvelopeErrorBound(max(v_env, b.c / b.alpha), kp_min);
 }
 
 struct O4Result {
@@ -92,6 +110,7 @@ O4Result Compute(const json& in) {
     claims.e_inf = std::array<IntervalClaim, 3>{Pair(b.e_inf[0]), Pair(b.e_inf[1]), Pair(b.e_inf[2])};
     claims.e_inf_at_v_bar = std::array<IntervalClaim, 3>{Pair(b.e_inf_at_v_bar[0]), Pair(b.e_inf_at_v_bar[1]),
                                                          Pair(b.e_inf_at_v_bar[2])};
+    if (const auto t0 = WindowStart(in)) claims.e_bound_window = Pair(WindowErrorBound(bi, b, *t0));
     r.verdict = enabled ? Verdict::kProved : Verdict::kInconclusive;
   }
   r.claims = claims.ToJson();
@@ -218,6 +237,7 @@ std::vector<std::string> CrossCheckO4InArb(const json& inputs, const json& store
                       claims.e_inf_at_v_bar ? std::optional<IntervalClaim>((*claims.e_inf_at_v_bar)[k]) : std::nullopt,
                       b.e_inf_at_v_bar[k]);
       }
+      if (const auto t0 = WindowStart(inputs)) inside("e_bound_window", claims.e_bound_window, WindowErrorBound(bi, b, *t0));
     }
   }
   if (evaluated != nullptr) *evaluated += count;

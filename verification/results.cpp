@@ -153,6 +153,7 @@ json O4Claims::ToJson() const {
     j["e_inf_at_v_bar"] = {(*e_inf_at_v_bar)[0].ToJson(), (*e_inf_at_v_bar)[1].ToJson(),
                            (*e_inf_at_v_bar)[2].ToJson()};
   }
+  if (e_bound_window) j["e_bound_window"] = e_bound_window->ToJson();
   return j;
 }
 
@@ -184,6 +185,7 @@ O4Claims O4Claims::FromJson(const json& j) {
                                                     IntervalClaim::FromJson(e.at(1)),
                                                     IntervalClaim::FromJson(e.at(2))};
   }
+  if (j.contains("e_bound_window")) c.e_bound_window = IntervalClaim::FromJson(j.at("e_bound_window"));
   return c;
 }
 

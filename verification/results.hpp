@@ -123,6 +123,10 @@ struct O4Claims {
   std::optional<std::array<IntervalClaim, 3>> e_inf;        ///< e_∞,k [m], from α(V̄*)
   /// e_∞,k from α(V̄) instead (the looser bound before §5.8's argument) [m].
   std::optional<std::array<IntervalClaim, 3>> e_inf_at_v_bar;
+  /// The bound on max_i ‖e_i(t)‖ over the adversary window [T_h − T_w, T_h]: the envelope's
+  /// arccosh(exp(V_env(T_h − T_w)/min k_p)), V_env decreasing, so it holds over the whole
+  /// window (docs/theory.md §5.8) [m]. Only with a level and a window in the inputs.
+  std::optional<IntervalClaim> e_bound_window;
   /// Whether the ultimate bounds (α … e_inf) are present.
   bool HasUltimateBounds() const { return e_inf.has_value() && r_inf.has_value(); }
   nlohmann::json ToJson() const;  ///< its JSON form

@@ -55,7 +55,8 @@ endfunction()
 
 report_test(report_unit_tests
   SOURCES gnuplot_test.cpp staging_dir_test.cpp text_test.cpp report_write_test.cpp report_cli_test.cpp
-          tune_figure_test.cpp campaign_section_test.cpp disturbance_figure_test.cpp run_refutation_test.cpp)
+          tune_figure_test.cpp campaign_section_test.cpp disturbance_figure_test.cpp run_refutation_test.cpp
+          window_meeting_test.cpp)
 # One fixture per executable: catch_discover_tests takes one value per property.
 report_test(report_artifact_tests
   SOURCES report_output_test.cpp report_browser_test.cpp

@@ -218,6 +218,38 @@ TEST_CASE("O4 with the NN off: W = V = 0 declared, c, alpha and V_bar0 without w
   }
 }
 
+TEST_CASE("O4's e_bound_window is the envelope's error bound at the adversary window's start, re-checked in Arb",
+          "[verification][o4]") {
+  const Scenario sc = LoadScenarioFile(std::string(AUVFORM_SOURCE_DIR) + "/scenarios/semi_global.yaml");
+  VerificationInputs in = MakeVerificationInputs(sc.fleet, sc.formation, sc.integrator.theta_max);
+  // Without a window no claim.
+  CHECK_FALSE(RunO4(in.groups.at(0), false).claims.contains("e_bound_window"));
+  SetWindowStart(&in, 74.0);
+  const Obligation o = RunO4(in.groups.at(0), false);
+  REQUIRE(o.claims.contains("e_bound_window"));
+  // The same number in double: V_env(t0) = V_bar e^{-alpha t0} + c/alpha (1 - e^{-alpha t0}),
+  // e = arccosh(exp(V_env / min k_p)).
+  const double v_bar = o.claims.at("v_bar").get<double>();
+  const double alpha = o.claims.at("alpha")[0].get<double>(), c = o.claims.at("c")[1].get<double>();
+  const double v_env = v_bar * std::exp(-alpha * 74.0) + c / alpha * (1.0 - std::exp(-alpha * 74.0));
+  const double kp = in.groups.at(0).gains.kp.minCoeff();
+  const double expect = std::acosh(std::exp(v_env / kp));
+  const double lo = o.claims.at("e_bound_window")[0].get<double>(), hi = o.claims.at("e_bound_window")[1].get<double>();
+  CHECK(lo <= hi);
+  CHECK(hi == Approx(expect).epsilon(1e-6));
+  // A later window start gives a smaller bound (the envelope decreases), never below the
+  // envelope's limit's.
+  SetWindowStart(&in, 300.0);
+  const Obligation later = RunO4(in.groups.at(0), false);
+  CHECK(later.claims.at("e_bound_window")[1].get<double>() < hi);
+  CHECK(later.claims.at("e_bound_window")[1].get<double>() >= o.claims.at("e_inf_at_v_bar")[0][0].get<double>() * 0.999);
+  CHECK(CrossCheckO4InArb(o.inputs, o.claims).empty());
+  json narrowed = o.claims;
+  narrowed["e_bound_window"][1] = lo * 0.5;
+  narrowed["e_bound_window"][0] = lo * 0.5;
+  CHECK_FALSE(CrossCheckO4InArb(o.inputs, narrowed).empty());
+}
+
 TEST_CASE("O7 level agrees with a dense sampling of the dV/dt >= 0 set", "[verification][o7]") {
   const auto& g = DefaultInputs().groups[0];
   const std::vector<Obligation> o7 = RunO7(g, BnbOptions{});
