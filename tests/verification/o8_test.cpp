@@ -208,6 +208,7 @@ TEST_CASE("the drive's e_dot range is the joint bound of the level set where sma
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   double largest = 0.0;
+  long outside = 0, inside_level_set = 0;
   for (int n = 0; n < 200000; ++n) {
     double r[3], e[3], used = 0.0;
     for (int k = 0; k < 3; ++k) {
@@ -218,10 +219,12 @@ TEST_CASE("the drive's e_dot range is the joint bound of the level set where sma
     if (used > 1.0) continue;
     double ed[3];
     for (int k = 0; k < 3; ++k) ed[k] = r[k] - lam * std::tanh(e[k]);
-    CHECK(std::hypot(ed[0], ed[1]) <= d[5].upper());
-    CHECK(std::fabs(ed[2]) <= d[6].upper());
+    ++inside_level_set;
+    outside += std::hypot(ed[0], ed[1]) > d[5].upper() || std::fabs(ed[2]) > d[6].upper();
     largest = std::max(largest, std::sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]));
   }
+  CHECK(inside_level_set > 1000);
+  CHECK(outside == 0);
   CHECK(largest <= joint);
   CHECK(largest >= 0.98 * joint);
 }
