@@ -133,6 +133,13 @@ void Integrate(const AdversarialSystem<T>& sys, const std::vector<SelectedChanne
       } else {
         objective->Add(n, CalcSquaredFormationError(sys, t, *y));
       }
+      if constexpr (std::is_same<T, double>::value) {
+        if (diagnostics) {
+          for (const double e2 : CalcSquaredVehicleErrors(sys, t, *y)) {
+            diagnostics->window_max_error = std::max(diagnostics->window_max_error, std::sqrt(e2));
+          }
+        }
+      }
     }
     if (n == n_to) break;
     if constexpr (std::is_same<T, double>::value) {

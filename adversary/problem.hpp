@@ -74,6 +74,8 @@ struct WitnessRun {
   /// a follower): the sampled size of what the §5 hypothesis asks ρ to cover [N].
   std::vector<double> needed_rho_lower_bound;
   double max_abs_theta{0.0};       ///< [rad]
+  /// max over the window's steps and the vehicles of ‖e_i‖, what O4's e_bound_window bounds [m].
+  double window_max_error{0.0};
   /// max over steps and selected channels of |τ_w,k| / d̄_k (≤ 1 when the bounds hold).
   double max_bound_ratio{0.0};
   long steps{0};                   ///< steps integrated

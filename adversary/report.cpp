@@ -126,6 +126,7 @@ Json WitnessJson(const AdversaryProblem& problem, const SearchReport& r, const W
           {"sidecar", c.witness_json},
           {"saturated", w.saturated},
           {"max_abs_theta", w.max_abs_theta},
+          {"window_max_error", w.window_max_error},
           {"max_bound_ratio", w.max_bound_ratio},
           {"bounds_respected", w.max_bound_ratio <= 1.0},
           {"vehicles", per_vehicle},

@@ -142,6 +142,16 @@ int Adversary(const AdversaryArgs& args) {
   const WitnessRun& witness = outcome.witness;
   const O6Result& o6 = outcome.o6;
   PrintSummary(problem, report, witness, o6);
+  const WindowBoundMeeting& wb = outcome.window;
+  if (wb.has_bound) {
+    std::printf("window bound: max_i |e_i| over [%g, %g] s: found %.4g m, O4's e_bound_window %.4g m (bound/found %.3g, "
+                "O4's derivation %s; verify decides its hypotheses)%s\n",
+                wb.window_start, wb.horizon, wb.found, wb.bound, wb.found > 0.0 ? wb.bound / wb.found : NAN,
+                wb.derivation_proved ? "PROVED" : "INCONCLUSIVE", wb.found > wb.bound ? " — BEYOND THE BOUND" : "");
+  } else {
+    std::printf("window bound: max_i |e_i| over [%g, %g] s: found %.4g m; no O4 window bound (%s)\n", wb.window_start,
+                wb.horizon, wb.found, wb.reason.c_str());
+  }
   std::printf("wrote %s/adversary.json, %s/worst_disturbance.csv (+ .json sidecar)%s\n",
               args.out.c_str(), args.out.c_str(),
               report.ipopt_log.empty() ? "" : (", " + args.out + "/ipopt.log").c_str());

@@ -100,7 +100,7 @@ AdversaryResult Adversary(const py::object& scenario, const py::object& out_dir,
     }
     r.outcome = FinishAdversary(dir, *sc, problem, s, r.report);
     ParseCsv(WitnessCsv(problem, r.report.best_p), &r);
-    r.json = AdversaryJson(problem, s, r.report, r.outcome.witness, r.outcome.o6, AdversaryContext(*sc)).dump();
+    r.json = FinishedAdversaryJson(*sc, problem, s, r.report, r.outcome).dump();
     return false;
   });
   if (interrupted) RaiseKeyboardInterrupt("adversary interrupted" + (dir.empty() ? "" : ": partial " + dir + "/adversary.json written"));

@@ -1,9 +1,13 @@
 #include "run/adversary_run.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "adversary/witness.hpp"
+#include "run/certificate_run.hpp"
+#include "verification/obligations.hpp"
+#include "verification/results.hpp"
 #include "common/atomic_file.hpp"
 #include "common/version.hpp"
 #include "scenario/scenario_adversary.hpp"
@@ -30,18 +34,71 @@ ReportContext AdversaryContext(const Scenario& sc) {
                        "worst_disturbance.csv", "worst_disturbance.json"};
 }
 
+WindowBoundMeeting MeetAdversaryWindow(const Scenario& sc, const AdversaryProblem& problem, const WitnessRun& witness) {
+  WindowBoundMeeting m;
+  m.horizon = problem.config().horizon;
+  m.window_start = m.horizon - problem.config().window;
+  m.found = witness.window_max_error;
+  if (sc.controller != ControllerKind::kFormation) {
+    m.reason = "not a formation scenario";
+    return m;
+  }
+  verification::VerificationInputs in = ScenarioVerificationInputs(sc);
+  verification::SetWindowStart(&in, m.window_start);
+  m.has_bound = true;
+  m.derivation_proved = true;
+  for (const verification::VehicleGroup& g : in.groups) {
+    const verification::Obligation o4 = verification::RunO4(g, false);
+    const verification::O4Claims c = verification::O4Claims::FromJson(o4.claims);
+    if (!c.e_bound_window) {
+      m.has_bound = false;
+      m.reason = o4.id + ": no certified level {V <= V_bar}" +
+                 (c.criterion != Tribool::kTrue ? " (c >= min lambda * min k_p)" : std::string());
+      return m;
+    }
+    m.bound = std::max(m.bound, c.e_bound_window->hi);
+    m.derivation_proved = m.derivation_proved && o4.verdict == Verdict::kProved;
+  }
+  return m;
+}
+
+nlohmann::ordered_json WindowBoundMeeting::ToJson() const {
+  nlohmann::ordered_json j;
+  j["window"] = {window_start, horizon};
+  j["found_max_error"] = found;
+  j["bound"] = has_bound ? nlohmann::ordered_json(bound) : nlohmann::ordered_json(nullptr);
+  if (!has_bound) {
+    j["reason"] = reason;
+    return j;
+  }
+  j["bound_over_found"] = found > 0.0 ? nlohmann::ordered_json(bound / found) : nlohmann::ordered_json(nullptr);
+  j["beyond"] = found > bound;
+  j["derivation"] = derivation_proved ? "PROVED" : "INCONCLUSIVE";
+  j["hypotheses"] = "not decided here: `auvform verify` decides H_sat, A_rho, A_NN and A0; the bound is "
+                    "certified only where verify's O4 is PROVED";
+  return j;
+}
+
+nlohmann::ordered_json FinishedAdversaryJson(const Scenario& sc, const AdversaryProblem& problem,
+                                             const SearchSettings& settings, const SearchReport& report,
+                                             const AdversaryOutcome& outcome) {
+  nlohmann::ordered_json j = AdversaryJson(problem, settings, report, outcome.witness, outcome.o6, AdversaryContext(sc));
+  j["window_bound"] = outcome.window.ToJson();
+  return j;
+}
+
 AdversaryOutcome FinishAdversary(const std::string& dir, const Scenario& sc, const AdversaryProblem& problem,
                                  const SearchSettings& settings, const SearchReport& report) {
   AdversaryOutcome out;
   out.witness = problem.RunWitness(report.best_p);
   out.o6 = EvaluateO6(problem, report.best_p, out.witness);
+  out.window = MeetAdversaryWindow(sc, problem, out.witness);
   if (dir.empty()) return out;
   WriteFileAtomic(dir + "/worst_disturbance.csv", WitnessCsv(problem, report.best_p));
   const WitnessInfo info{sc.name, sc.hash, OptimizerName(report.best_method), out.witness.J};
   WriteFileAtomic(dir + "/worst_disturbance.json", WitnessSidecar(problem, report.best_p, info).dump(2) + "\n");
   if (!report.ipopt_log.empty()) WriteFileAtomic(dir + "/ipopt.log", report.ipopt_log);
-  WriteFileAtomic(dir + "/adversary.json",
-                  AdversaryJson(problem, settings, report, out.witness, out.o6, AdversaryContext(sc)).dump(2) + "\n");
+  WriteFileAtomic(dir + "/adversary.json", FinishedAdversaryJson(sc, problem, settings, report, out).dump(2) + "\n");
   return out;
 }
 

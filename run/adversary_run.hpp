@@ -4,6 +4,8 @@
 /// files a finished or an interrupted worst-case search writes, its progress line, and the
 /// re-simulation of a witness. Shared by the CLI and the Python module.
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
 
@@ -15,10 +17,28 @@
 
 namespace auvform {
 
+/// O4's e_bound_window for the search's window against the witness's largest ‖e_i‖ there.
+struct WindowBoundMeeting {
+  double window_start{0.0}, horizon{0.0};  ///< the window [s]
+  double found{0.0};                       ///< max_i ‖e_i‖ of the witness over the window [m]
+  bool has_bound{false};                   ///< every group's O4 derives a window bound
+  double bound{0.0};                       ///< the largest over the groups [m]
+  /// O4's own verdict before its hypotheses, of every group PROVED: the bound is then the
+  /// theorem's for these gains; `verify` decides the hypotheses it rests on.
+  bool derivation_proved{false};
+  std::string reason;                      ///< why there is no bound, when none
+  nlohmann::ordered_json ToJson() const;   ///< adversary.json's "window_bound"
+};
+
+/// The meeting of a finished search on `scenario` (O4 derived with the problem's window).
+WindowBoundMeeting MeetAdversaryWindow(const Scenario& scenario, const adversary::AdversaryProblem& problem,
+                                       const adversary::WitnessRun& witness);
+
 /// The witness run and O6 of a finished search.
 struct AdversaryOutcome {
   adversary::WitnessRun witness;  ///< the best point re-simulated
   adversary::O6Result o6;         ///< obligation O6 on it
+  WindowBoundMeeting window;      ///< O4's window bound against the witness
 };
 
 /// The settings of a search with `config`'s starts, budget, seed, iterations and gradient
@@ -30,6 +50,11 @@ adversary::SearchSettings AdversarySettings(const adversary::AdversaryConfig& co
 
 /// adversary.json's origin fields for `scenario` (file names worst_disturbance.csv/.json).
 adversary::ReportContext AdversaryContext(const Scenario& scenario);
+
+/// adversary.json of a finished search: AdversaryJson with the outcome's `window_bound`.
+nlohmann::ordered_json FinishedAdversaryJson(const Scenario& scenario, const adversary::AdversaryProblem& problem,
+                                             const adversary::SearchSettings& settings,
+                                             const adversary::SearchReport& report, const AdversaryOutcome& outcome);
 
 /// Runs the witness and O6 of a finished search and writes DIR/worst_disturbance.csv, its
 /// .json sidecar, DIR/ipopt.log (when Ipopt logged) and DIR/adversary.json atomically; DIR

@@ -69,6 +69,19 @@ TEST_CASE("adversary writes its outputs and replay reproduces the witness") {
     CHECK(j[key].is_number());
   }
   CHECK(j["O6"]["verdict"] == "INCONCLUSIVE");
+  // The window bound: the paper's gains derive no level (c >= min lambda min k_p), so there is
+  // no bound, but the witness's largest |e_i| over [2.5, 3] s is there, consistent with its J
+  // (the mean over the window of the sum over 2 vehicles of |e_i|^2).
+  const auto& wb = j["window_bound"];
+  CHECK(wb["window"] == nlohmann::json::array({2.5, 3.0}));
+  CHECK(wb["bound"].is_null());
+  CHECK_THAT(wb["reason"].get<std::string>(), Contains("no certified level"));
+  const double found = wb["found_max_error"].get<double>();
+  CHECK(found > 0.0);
+  CHECK(j["witness"]["J"].get<double>() <= 2.0 * found * found * (1.0 + 1e-12));
+  CHECK(j["witness"]["window_max_error"].get<double>() == found);
+  CHECK_THAT(run.out, Contains("window bound: max_i |e_i| over [2.5, 3] s: found") &&
+                          Contains("no O4 window bound"));
   CHECK(j["gradient_check_max_rel_error"].get<double>() < 1e-6);
   CHECK(j["config"]["decision_variables"] == 2 * 2 * 3);
   const std::string csv = dir / "out/worst_disturbance.csv";
@@ -100,6 +113,53 @@ TEST_CASE("adversary writes its outputs and replay reproduces the witness") {
     CHECK(bad.exit_code == 2);
     CHECK_THAT(bad.err, Contains("worst_disturbance.json:1:1: cannot open the witness sidecar"));
   }
+}
+
+TEST_CASE("with a certified level the adversary compares its worst case with O4's e_bound_window") {
+  // One vehicle on a slow line with gains whose §5 criterion holds (NN off): O4 derives a level
+  // and the window bound; the worst case of a short search stays below it.
+  TempDir dir;
+  const std::string scenario = dir / "level.yaml";
+  test::WriteText(scenario, R"(name: adversary_level
+seed: 1
+controller: formation
+integrator: {method: rk4, dt: 0.01, t_final: 3}
+reference: {type: line, start: [0, 0, 10], velocity: [0.15, 0, 0]}
+defaults:
+  disturbance:
+    bound: [15, 5, 5, 2, 2]
+    u: {type: sinusoids, offset: 10, terms: [{amplitude: 5, frequency: 0.2, phase: 0}]}
+  control: {kp: 20, kd: 45, lambda: 0.3, hidden: 0, nn: false, rho_max: 21, epsilon: 0.0005,
+            kappa_rho: 0.00001, gamma_rho: 100000}
+vehicles:
+  - name: leader
+    control: {leader: reference, offset: [0, 0, 0]}
+    initial: {slot_offset: [-0.99, 0.005, 0.002], velocity: [0.15, 0, 0, 0, 0]}
+adversary:
+  start: 2
+  horizon: 3
+  knot_dt: 0.5
+  window: 0.5
+  channels: [u]
+  starts: 1
+  budget: 2
+  max_iter: 4
+)");
+  const auto run = RunAuvform("adversary '" + scenario + "' --out '" + dir.path() + "/out'", dir);
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const auto j = nlohmann::json::parse(test::ReadText(dir / "out/adversary.json"));
+  const auto& wb = j["window_bound"];
+  INFO(wb.dump());
+  REQUIRE(wb["bound"].is_number());
+  const double bound = wb["bound"].get<double>(), found = wb["found_max_error"].get<double>();
+  CHECK(found > 0.0);
+  CHECK(wb["bound_over_found"].get<double>() == Approx(bound / found));
+  CHECK(wb["beyond"] == (found > bound));
+  CHECK(wb["beyond"] == false);
+  CHECK(wb["derivation"] == "PROVED");
+  CHECK_THAT(wb["hypotheses"].get<std::string>(), Contains("auvform verify"));
+  CHECK_THAT(run.out, Contains("O4's e_bound_window") && Contains("O4's derivation PROVED"));
 }
 
 TEST_CASE("the --optimizer option runs one method at the wall-time budget") {
