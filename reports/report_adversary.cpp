@@ -5,9 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <memory>
-#include <string>
 
 #include "scenario/scenario_adversary.hpp"
 #include "common/version.hpp"
@@ -59,30 +57,6 @@ std::vector<double> SquaredErrors(const TrajectoryRecorder& rec, std::size_t row
   return out;
 }
 
-/// max_i ‖e_i‖ over the output samples with t in [t0, t1] of a recorded run [m].
-double WindowMaxError(const TrajectoryRecorder& rec, std::size_t rows, double t0, double t1) {
-  const auto& cols = rec.columns();
-  const std::size_t width = cols.size();
-  std::map<std::string, std::vector<std::size_t>> per_vehicle;  // NAME -> its e columns
-  for (std::size_t c = 0; c < width; ++c) {
-    const std::string& name = cols[c];
-    const std::size_t dot = name.find(".e_");
-    if (dot == std::string::npos || name.find("[m]") == std::string::npos) continue;
-    per_vehicle[name.substr(0, dot)].push_back(c);
-  }
-  double most = 0.0;
-  for (std::size_t r = 0; r < rows; ++r) {
-    const double t = rec.data()[r * width];
-    if (t < t0 - 1e-9 || t > t1 + 1e-9) continue;
-    for (const auto& [vehicle, columns] : per_vehicle) {
-      double sum = 0.0;
-      for (std::size_t c : columns) sum += rec.data()[r * width + c] * rec.data()[r * width + c];
-      most = std::max(most, std::sqrt(sum));
-    }
-  }
-  return most;
-}
-
 /// The nominal and worst time series for the figure: the witness re-simulated to T_h.
 void FillSeries(const ReportData& data, const adv::AdversaryProblem& problem, const Eigen::VectorXd& p,
                 AdversarySection* out) {
@@ -117,8 +91,6 @@ void FillSeries(const ReportData& data, const adv::AdversaryProblem& problem, co
   out->attack_start = problem.config().start;
   out->horizon = problem.config().horizon;
   out->window_start = problem.config().horizon - problem.config().window;
-  out->worst_window_max_error = WindowMaxError(worst, rows, out->window_start, out->horizon);
-  out->nominal_window_max_error = WindowMaxError(nominal, rows, out->window_start, out->horizon);
 }
 
 void Search(const ReportOptions& options, ReportData* data) {
@@ -169,6 +141,7 @@ void Search(const ReportOptions& options, ReportData* data) {
                                                 {sc.name, sc.hash, adv::OptimizerName(search.best_method), witness.J})
                                 .dump(2) + "\n";
   FillSeries(*data, problem, search.best_p, &section);
+  section.worst_window_max_error = witness.window_max_error;
   data->adversary = std::move(section);
 }
 

@@ -159,8 +159,7 @@ TightnessRow CollectWindowTightness(const ReportData& data) {
                               ? MeetWindowBound(CertificateObligations(data, verification::recipe::kO4UltimateBound), found)
                               : WindowMeeting{MeetingKind::kNoBound, 0.0, found, "none: verification did not run"};
   row.bound = m.text;
-  row.found = Num(found) + " m in [" + Num(a.window_start) + ", " + Num(a.horizon) + "] s (worst case found; nominal " +
-              Num(a.nominal_window_max_error) + " m)";
+  row.found = Num(found) + " m in [" + Num(a.window_start) + ", " + Num(a.horizon) + "] s (worst case found)";
   if (m.kind != MeetingKind::kNoBound && found > 0.0) {
     row.ratio = found / m.bound;
     row.found += ", bound / found = " + Num(m.bound / found);

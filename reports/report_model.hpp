@@ -69,9 +69,9 @@ struct AdversarySection {
   std::vector<int> channel_kinds;                ///< its channel 0..4 = u, v, w, q, r
   std::vector<double> nominal_error, worst_error;  ///< Σ_i ‖e_i‖² [m²]
   double window_start{0.0}, horizon{0.0}, attack_start{0.0};  ///< [s]
-  /// max_i ‖e_i(t)‖ over the output samples of the window [T_h − T_w, T_h]: of the worst case
-  /// found and of the nominal run [m] (what O4's e_bound_window bounds).
-  double worst_window_max_error{0.0}, nominal_window_max_error{0.0};
+  /// max_i ‖e_i(t)‖ of the worst case found over the window's steps [T_h − T_w, T_h]
+  /// (WitnessRun::window_max_error, as adversary.json's; what O4's e_bound_window bounds) [m].
+  double worst_window_max_error{0.0};
 };
 
 struct StageTiming {

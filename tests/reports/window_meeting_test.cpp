@@ -52,7 +52,6 @@ ReportData Data(Verdict verdict, double bound, double found) {
   d.adversary->window_start = 74.0;
   d.adversary->horizon = 80.0;
   d.adversary->worst_window_max_error = found;
-  d.adversary->nominal_window_max_error = 0.5 * found;
   return d;
 }
 
