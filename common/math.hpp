@@ -108,7 +108,7 @@ inline double LogCosh(double x) {
 template <class I, std::enable_if_t<IsInterval<I>::value, int> = 0>
 I LogCosh(const I& x) {
   const I ax = auvform::abs(x);
-  const I ln2 = auvform::log(I(2.0));
+  static const I ln2 = auvform::log(I(2.0));  // the same enclosure each call, formed once
   I r = ax + auvform::log1p(auvform::exp(I(-2.0) * ax)) - ln2;
   return I(std::max(0.0, r.lower()), r.upper());
 }

@@ -61,7 +61,8 @@ auvform_cmake_generator_options() {
 
 # Configures AUVFORM_BUILD_DIR (CMake) when it has no cache yet; later arguments are extra
 # CMake options (e.g. -DAUVFORM_BUILD_TESTS=ON). An existing tree keeps its generator, and
-# is re-configured only when one of the options differs from its cache.
+# is re-configured only when one of the options differs from its cache or its build files
+# are missing (a configure that failed).
 auvform_configure() {
   local log="${AUVFORM_BUILD_DIR}/build.log" what="${AUVFORM_CONFIGURE_WHAT:-Release}"
   local -a gen=() extra=("$@")
@@ -74,6 +75,8 @@ auvform_configure() {
       key="${opt#-D}"; value="${key#*=}"; key="${key%%=*}"; key="${key%%:*}"
       grep -q -E "^${key}(:[A-Z]+)?=${value}\$" "${cache}" || stale=1
     done
+    # A configure that failed part-way leaves a cache but no build files: configure again.
+    [[ -f "${AUVFORM_BUILD_DIR}/build.ninja" || -f "${AUVFORM_BUILD_DIR}/Makefile" ]] || stale=1
     [[ ${stale} -eq 0 ]] && return 0
   else
     mapfile -t gen < <(auvform_cmake_generator_options)

@@ -67,9 +67,14 @@ Eigen::Matrix<I, R, C> IntersectAll(const Eigen::Matrix<I, R, C>& a, const Eigen
 template <class I>
 Mat3<I> EncloseGram(const std::vector<I>& b);
 
+/// Entry (i, i) of EncloseGram(b), bit for bit, at a ninth of the cost: the torque bound
+/// needs one diagonal entry, ‖T₁(:,i)‖².
+template <class I>
+I EncloseGramDiagonal(const std::vector<I>& b, int i);
+
 /// Enclosure of Σ_j w_j |J_jk| + n·‖J(:,k)‖₂ over an attitude box, for weights w ≥ 0 and
 /// n ≥ 0: the sup of |τ_c,k| over τ_ζ,c ∈ box(w) ⊕ ball(n) (theory §4, O3). The norm is
-/// taken from EncloseGram (‖J(:,k)‖² = ℓ_k² P_ii), not from the identity P = I.
+/// taken from EncloseGramDiagonal (‖J(:,k)‖² = ℓ_k² P_ii), not from the identity P = I.
 template <class I>
 I EncloseTorqueBound(const std::vector<I>& b, int k, double L, const Vec3<I>& w, const I& n);
 

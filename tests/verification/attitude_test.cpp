@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "common/arb_interval.hpp"
 #include "tests/common/rc_support.hpp"
 #include "verification/attitude.hpp"
 
@@ -65,6 +66,30 @@ TEST_CASE("torque-bound and Gram enclosures contain the floating values", "[veri
       }
     }
   }, 500);
+}
+
+/// EncloseGramDiagonal(b, i) against EncloseGram(b)(i, i), endpoint for endpoint.
+template <class I>
+bool DiagonalIsGramEntry(const std::vector<I>& box) {
+  const Mat3<I> gram = EncloseGram(box);
+  for (int i = 0; i < 3; ++i) {
+    const I d = EncloseGramDiagonal(box, i);
+    if (!(d.lower() == gram(i, i).lower() && d.upper() == gram(i, i).upper())) return false;
+  }
+  return true;
+}
+
+TEST_CASE("the Gram diagonal alone equals the full Gram enclosure's entry bit for bit", "[verification][attitude]") {
+  test::FixedProp("both arithmetics", [] {
+    const double theta = *Uniform(-1.5, 1.5), psi = *Uniform(-3.2, 3.2);
+    const double h = std::pow(10.0, *Uniform(-9.0, 0.0));
+    RC_ASSERT(DiagonalIsGramEntry<Interval>({Interval(theta - h, theta + h), Interval(psi - 2 * h, psi + 2 * h)}));
+    RC_ASSERT(DiagonalIsGramEntry<ArbInterval>(
+        {ArbInterval(theta - h, theta + h), ArbInterval(psi - 2 * h, psi + 2 * h)}));
+  }, 300);
+  // The entries are not all equal: a comparison of the wrong entry would fail.
+  const Box box{Interval(0.3, 0.5), Interval(1.0, 1.4)};
+  CHECK(EncloseGramDiagonal(box, 0).upper() != EncloseGramDiagonal(box, 2).upper());
 }
 
 TEST_CASE("the mean-value form shrinks quadratically at a maximum", "[verification][attitude]") {
