@@ -98,6 +98,7 @@ ArbInterval AtPoint(BallFn f, double x) {
 
 /// An increasing f on [a.lower, a.upper]; `at_minus_inf`/`at_plus_inf` are its limits.
 ArbInterval Increasing(const ArbInterval& a, BallFn f, double at_minus_inf, double at_plus_inf) {
+  if (a.lower() == a.upper() && std::isfinite(a.lower())) return AtPoint(f, a.lower());  // one ball, both ends
   const double lo = std::isinf(a.lower()) ? at_minus_inf : AtPoint(f, a.lower()).lower();
   const double hi = std::isinf(a.upper()) ? at_plus_inf : AtPoint(f, a.upper()).upper();
   return ArbInterval::Raw(lo, hi);
@@ -158,7 +159,13 @@ SinCos SinCosOver(const ArbInterval& a) {
     if (cache.lo[i] == a.lower() && cache.hi[i] == a.upper()) return cache.value[i];
   }
   Arb in, s[2], c[2];
+  const bool point = a.lower() == a.upper();  // one ball serves both ends
   for (int e = 0; e < 2; ++e) {
+    if (e == 1 && point) {
+      arb_set(s[1].v, s[0].v);
+      arb_set(c[1].v, c[0].v);
+      break;
+    }
     arb_set_d(in.v, e == 0 ? a.lower() : a.upper());
     arb_sin_cos(s[e].v, c[e].v, in.v, kFnPrec);
   }
