@@ -87,8 +87,8 @@ vehicles:
 # iterations (about 17 s; the budget is counted in iterations, so an idle and a busy machine
 # give the same witness), the baselines at Ipopt's simulations: about 70 s in all. 40
 # iterations per start reach 0.4210 m^2 (dual infeasibility 0.012). Not converged: one start
-# of 1,500 iterations (330 s) ends at 0.4272 m^2, dual infeasibility 2e-5 against Ipopt's
-# tolerance 1e-7 (docs/theory.md 7.4). Nelder-Mead cannot start at 820 variables within the
+# of 1,500 iterations from this disturbance (330-520 s) ends at 0.4112 m^2, dual infeasibility
+# 5.3e-6 against Ipopt's tolerance 1e-7 (docs/theory.md 7.4). Nelder-Mead cannot start at 820 variables within the
 # baselines' budget (its first simplex alone takes 821 simulations). The former default
 # (surge only on [68, 80] s, 52 variables, one start of 15 iterations) found 0.2922 m^2.
 adversary:
