@@ -6,10 +6,12 @@
 
 #include <string>
 
-#include "scenario/node_reader.hpp"
 #include "adversary/config.hpp"
+#include "scenario/scenario_error.hpp"
 
 namespace auvform {
+
+class NodeReader;  // scenario/node_reader.hpp (yaml-cpp stays out of the files that include this one)
 
 struct Scenario;
 

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "scenario/node_reader.hpp"
-
 namespace auvform {
+
+class NodeReader;  // scenario/node_reader.hpp (yaml-cpp stays out of the files that include this one)
 
 /// The design parameters `tune` may change, in its order (kp, kd, lambda: all three axes):
 /// the gains of controller/gains.hpp that tune's solve or its L grid changes.
