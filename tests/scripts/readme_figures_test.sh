@@ -2,7 +2,8 @@
 # scripts/readme-figures: the README's cheap figures (simulate, lyapunov, verify and
 # check-certificate of the shipped scenarios) agree with a fresh run of this build's auvform;
 # a stale figure planted in a copy of the README fails the check with its id, the quoted and
-# the fresh value, and --fill writes the fresh value back; an unknown tag is refused. Also:
+# the fresh value, and --fill writes the fresh value back; a quoted output line planted wrong
+# is named with its run; an unknown tag is refused. Also:
 # every docs/theory.md#anchor the README links to names a heading of docs/theory.md.
 #   tests/scripts/readme_figures_test.sh ROOT AUVFORM_BINARY
 set -euo pipefail
@@ -46,6 +47,16 @@ grep -q ' 1 stale$' <<<"${out}" || fail "planted stale figure: summary does not 
 "${script}" --fill --only cheap --readme "${copy}" --runs "${scratch}/runs" --reuse >/dev/null 2>&1 \
   || fail "--fill on the planted copy failed"
 cmp -s "${copy}" "${root}/README.md" || fail "--fill did not restore the README: $(diff "${root}/README.md" "${copy}" | head)"
+
+# A quoted output line planted wrong: the check names the run and the line it lacks.
+quote='<!-- out check_certificate -->`certificate accepted`'
+grep -qF "${quote}" "${root}/README.md" || fail "the README has no ${quote} to plant into"
+sed "0,/<!-- out check_certificate -->\`certificate accepted\`/s//<!-- out check_certificate -->\`certificate approved\`/" \
+  "${root}/README.md" >"${copy}"
+check_copy 1 "planted stale quote"
+grep -qF "STALE  out check_certificate (README line" <<<"${out}" || fail "planted stale quote: not named: ${out}"
+grep -qF "certificate approved" <<<"${out}" || fail "planted stale quote: the missing line is not shown: ${out}"
+[[ "$(grep -c '^STALE' <<<"${out}")" -eq 1 ]] || fail "planted stale quote: other lines reported stale: ${out}"
 
 # An unknown figure id is a malformed README (exit 2), named.
 sed "0,/${tag}/s//<!-- fig simulate.no_such_figure -->/" "${root}/README.md" >"${copy}"
