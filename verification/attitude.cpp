@@ -14,37 +14,20 @@ int SourceColumn(int k) { return k == 0 ? 0 : k == 1 ? 2 : 1; }
 }  // namespace
 
 template <class I>
-Mat3<I> EncloseGram(const std::vector<I>& b) {
+I EncloseGramEntry(const std::vector<I>& b, int i, int j) {
+  // (AᵀC)(i, j) as Eigen's coefficient-wise product and sum evaluates it (its order of the
+  // three additions depends on the scalar type).
+  auto entry = [i, j](const Mat3<I>& a, const Mat3<I>& c) { return a.col(i).cwiseProduct(c.col(j)).sum(); };
   const Mat3<I> t1 = CalcRotationT1(b[0], b[1]);
-  const Mat3<I> natural = t1.transpose() * t1;
+  const I natural = entry(t1, t1);
   const std::vector<I> m = MidBox(b);
   const Mat3<I> t1m = CalcRotationT1(m[0], m[1]);
   const Mat3<I> dth = CalcRotationT1DTheta(b[0], b[1]);
   const Mat3<I> dps = CalcRotationT1DPsi(b[0], b[1]);
-  // ∂P = ∂T₁ᵀ T₁ + T₁ᵀ ∂T₁, evaluated over the box.
-  const Mat3<I> dp_th = dth.transpose() * t1 + t1.transpose() * dth;
-  const Mat3<I> dp_ps = dps.transpose() * t1 + t1.transpose() * dps;
+  const I dp_th = entry(dth, t1) + entry(t1, dth);
+  const I dp_ps = entry(dps, t1) + entry(t1, dps);
   const I d_th = b[0] - m[0], d_ps = b[1] - m[1];
-  const Mat3<I> mean_value = t1m.transpose() * t1m + dp_th * d_th + dp_ps * d_ps;
-  return IntersectAll(natural, mean_value);
-}
-
-template <class I>
-I EncloseGramDiagonal(const std::vector<I>& b, int i) {
-  // Entry (i, i) of each product of EncloseGram, without the other eight: the same
-  // coefficient-wise product and sum Eigen's small product evaluates (its order of the
-  // three additions depends on the scalar type; tested bit for bit in both arithmetics).
-  auto dot = [i](const Mat3<I>& a, const Mat3<I>& c) { return a.col(i).cwiseProduct(c.col(i)).sum(); };
-  const Mat3<I> t1 = CalcRotationT1(b[0], b[1]);
-  const I natural = dot(t1, t1);
-  const std::vector<I> m = MidBox(b);
-  const Mat3<I> t1m = CalcRotationT1(m[0], m[1]);
-  const Mat3<I> dth = CalcRotationT1DTheta(b[0], b[1]);
-  const Mat3<I> dps = CalcRotationT1DPsi(b[0], b[1]);
-  const I dp_th = dot(dth, t1) + dot(t1, dth);
-  const I dp_ps = dot(dps, t1) + dot(t1, dps);
-  const I d_th = b[0] - m[0], d_ps = b[1] - m[1];
-  const I mean_value = dot(t1m, t1m) + dp_th * d_th + dp_ps * d_ps;
+  const I mean_value = entry(t1m, t1m) + dp_th * d_th + dp_ps * d_ps;
   return Intersect(natural, mean_value);
 }
 
@@ -81,13 +64,12 @@ I EncloseTorqueBound(const std::vector<I>& b, int k, double L, const Vec3<I>& w,
   const I smooth = Intersect(smooth_natural, smooth_mv);
   const int i = SourceColumn(k);
   const I scale = k == 0 ? I(1.0) : I(L);
-  const I norm = scale * sqrt(EncloseGramDiagonal(b, i));
+  const I norm = scale * sqrt(EncloseGramEntry(b, i, i));
   return smooth + rest + n * norm;
 }
 
 #define AUVFORM_INSTANTIATE_ATTITUDE(I)                                                    \
-  template Mat3<I> EncloseGram<I>(const std::vector<I>&);                                 \
-  template I EncloseGramDiagonal<I>(const std::vector<I>&, int);                           \
+  template I EncloseGramEntry<I>(const std::vector<I>&, int, int);                         \
   template I EncloseTorqueBound<I>(const std::vector<I>&, int, double, const Vec3<I>&, const I&);
 AUVFORM_FOR_EACH_INTERVAL(AUVFORM_INSTANTIATE_ATTITUDE)
 #undef AUVFORM_INSTANTIATE_ATTITUDE

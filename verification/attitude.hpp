@@ -52,29 +52,16 @@ std::vector<I> MidBox(const std::vector<I>& b) {
   return {I(SplitPoint(b[0].lower(), b[0].upper())), I(SplitPoint(b[1].lower(), b[1].upper()))};
 }
 
-/// Elementwise intersection of two enclosures of the same matrix.
-template <class I, int R, int C>
-Eigen::Matrix<I, R, C> IntersectAll(const Eigen::Matrix<I, R, C>& a, const Eigen::Matrix<I, R, C>& b) {
-  Eigen::Matrix<I, R, C> out;
-  for (int i = 0; i < R; ++i) {
-    for (int j = 0; j < C; ++j) out(i, j) = Intersect(a(i, j), b(i, j));
-  }
-  return out;
-}
-
-/// Enclosure of the Gram matrix P = T₁ᵀT₁ over an attitude box (natural ∩ mean value).
-/// Instantiated for Interval and ArbInterval (the checker's second arithmetic).
+/// Entry (i, j) of the Gram matrix P = T₁ᵀT₁ over an attitude box, natural ∩ mean value
+/// (∂P = ∂T₁ᵀT₁ + T₁ᵀ∂T₁ over the box), without the other eight entries. Each sum is the one
+/// Eigen's small product forms for that entry (tested bit for bit against the matrix
+/// expressions). Instantiated for Interval and ArbInterval (the checker's second arithmetic).
 template <class I>
-Mat3<I> EncloseGram(const std::vector<I>& b);
-
-/// Entry (i, i) of EncloseGram(b), bit for bit, at a ninth of the cost: the torque bound
-/// needs one diagonal entry, ‖T₁(:,i)‖².
-template <class I>
-I EncloseGramDiagonal(const std::vector<I>& b, int i);
+I EncloseGramEntry(const std::vector<I>& b, int i, int j);
 
 /// Enclosure of Σ_j w_j |J_jk| + n·‖J(:,k)‖₂ over an attitude box, for weights w ≥ 0 and
 /// n ≥ 0: the sup of |τ_c,k| over τ_ζ,c ∈ box(w) ⊕ ball(n) (theory §4, O3). The norm is
-/// taken from EncloseGramDiagonal (‖J(:,k)‖² = ℓ_k² P_ii), not from the identity P = I.
+/// taken from EncloseGramEntry (‖J(:,k)‖² = ℓ_k² P_ii), not from the identity P = I.
 template <class I>
 I EncloseTorqueBound(const std::vector<I>& b, int k, double L, const Vec3<I>& w, const I& n);
 

@@ -55,41 +55,63 @@ TEST_CASE("torque-bound and Gram enclosures contain the floating values", "[veri
     const double value = TorqueBound(t, p, k, L, w, n);
     RC_ASSERT(f.lower() <= value * (1 + 1e-13) + 1e-12);
     RC_ASSERT(value * (1 - 1e-13) - 1e-12 <= f.upper());
-    const Mat3<Interval> gram = EncloseGram(box);
     const Mat3<double> t1 = CalcRotationT1(t, p);
     const Mat3<double> g = t1.transpose() * t1;
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
-        RC_ASSERT(gram(i, j).lower() <= g(i, j) + 1e-15);
-        RC_ASSERT(g(i, j) - 1e-15 <= gram(i, j).upper());
-        RC_ASSERT(gram(i, j).contains(i == j ? 1.0 : 0.0));
+        const Interval gram = EncloseGramEntry(box, i, j);
+        RC_ASSERT(gram.lower() <= g(i, j) + 1e-15);
+        RC_ASSERT(g(i, j) - 1e-15 <= gram.upper());
+        RC_ASSERT(gram.contains(i == j ? 1.0 : 0.0));
       }
     }
   }, 500);
 }
 
-/// EncloseGramDiagonal(b, i) against EncloseGram(b)(i, i), endpoint for endpoint.
+/// The Gram enclosure as matrix expressions (natural ∩ mean value, every entry at once): the
+/// reference EncloseGramEntry is held to, endpoint for endpoint.
 template <class I>
-bool DiagonalIsGramEntry(const std::vector<I>& box) {
-  const Mat3<I> gram = EncloseGram(box);
+Mat3<I> GramByMatrices(const std::vector<I>& b) {
+  const Mat3<I> t1 = CalcRotationT1(b[0], b[1]);
+  const Mat3<I> natural = t1.transpose() * t1;
+  const std::vector<I> m = MidBox(b);
+  const Mat3<I> t1m = CalcRotationT1(m[0], m[1]);
+  const Mat3<I> dth = CalcRotationT1DTheta(b[0], b[1]);
+  const Mat3<I> dps = CalcRotationT1DPsi(b[0], b[1]);
+  const Mat3<I> dp_th = dth.transpose() * t1 + t1.transpose() * dth;
+  const Mat3<I> dp_ps = dps.transpose() * t1 + t1.transpose() * dps;
+  const Mat3<I> mean_value = t1m.transpose() * t1m + dp_th * (b[0] - m[0]) + dp_ps * (b[1] - m[1]);
+  Mat3<I> out;
   for (int i = 0; i < 3; ++i) {
-    const I d = EncloseGramDiagonal(box, i);
-    if (!(d.lower() == gram(i, i).lower() && d.upper() == gram(i, i).upper())) return false;
+    for (int j = 0; j < 3; ++j) out(i, j) = Intersect(natural(i, j), mean_value(i, j));
+  }
+  return out;
+}
+
+template <class I>
+bool EntriesAreTheMatrix(const std::vector<I>& box) {
+  const Mat3<I> gram = GramByMatrices(box);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const I e = EncloseGramEntry(box, i, j);
+      if (!(e.lower() == gram(i, j).lower() && e.upper() == gram(i, j).upper())) return false;
+    }
   }
   return true;
 }
 
-TEST_CASE("the Gram diagonal alone equals the full Gram enclosure's entry bit for bit", "[verification][attitude]") {
+TEST_CASE("each Gram entry alone equals the matrix expressions' entry bit for bit", "[verification][attitude]") {
   test::FixedProp("both arithmetics", [] {
     const double theta = *Uniform(-1.5, 1.5), psi = *Uniform(-3.2, 3.2);
     const double h = std::pow(10.0, *Uniform(-9.0, 0.0));
-    RC_ASSERT(DiagonalIsGramEntry<Interval>({Interval(theta - h, theta + h), Interval(psi - 2 * h, psi + 2 * h)}));
-    RC_ASSERT(DiagonalIsGramEntry<ArbInterval>(
+    RC_ASSERT(EntriesAreTheMatrix<Interval>({Interval(theta - h, theta + h), Interval(psi - 2 * h, psi + 2 * h)}));
+    RC_ASSERT(EntriesAreTheMatrix<ArbInterval>(
         {ArbInterval(theta - h, theta + h), ArbInterval(psi - 2 * h, psi + 2 * h)}));
   }, 300);
   // The entries are not all equal: a comparison of the wrong entry would fail.
   const Box box{Interval(0.3, 0.5), Interval(1.0, 1.4)};
-  CHECK(EncloseGramDiagonal(box, 0).upper() != EncloseGramDiagonal(box, 2).upper());
+  CHECK(EncloseGramEntry(box, 0, 0).upper() != EncloseGramEntry(box, 2, 2).upper());
+  CHECK(EncloseGramEntry(box, 0, 1).upper() != EncloseGramEntry(box, 1, 1).upper());
 }
 
 TEST_CASE("the mean-value form shrinks quadratically at a maximum", "[verification][attitude]") {
