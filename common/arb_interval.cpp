@@ -159,15 +159,14 @@ SinCos SinCosOver(const ArbInterval& a) {
     if (cache.lo[i] == a.lower() && cache.hi[i] == a.upper()) return cache.value[i];
   }
   Arb in, s[2], c[2];
-  const bool point = a.lower() == a.upper();  // one ball serves both ends
-  for (int e = 0; e < 2; ++e) {
-    if (e == 1 && point) {
-      arb_set(s[1].v, s[0].v);
-      arb_set(c[1].v, c[0].v);
-      break;
-    }
+  const int ends = a.lower() == a.upper() ? 1 : 2;  // a point: one ball serves both ends
+  for (int e = 0; e < ends; ++e) {
     arb_set_d(in.v, e == 0 ? a.lower() : a.upper());
     arb_sin_cos(s[e].v, c[e].v, in.v, kFnPrec);
+  }
+  if (ends == 1) {
+    arb_set(s[1].v, s[0].v);
+    arb_set(c[1].v, c[0].v);
   }
   const Multiples m = HalfPiMultiples(a.lower(), a.upper());
   auto hull = [&](Arb (&f)[2], int max_residue) {
