@@ -91,8 +91,12 @@ TEST_CASE("the Pareto front keeps the non-dominated points that count, sorted by
 
 TEST_CASE("A0 is a constraint: a certified point whose run leaves the envelope loses to one that stays",
           "[tuning]") {
-  // L frozen at 0.7 m: the certified solve over the rest is one Ipopt run per branch.
-  const Scenario sc = LoadScenarioText(ReplaceFirst(ShortDefaultText(), "    L: 1 ", "    L: 0.7 ") + "\ntune:\n  freeze: [L]\n",
+  // L frozen at 0.7 m: no L scan. One start (the scenario's values) per branch: the
+  // certified optimum below is the scenario start's end, which wins the default three-start
+  // solve too (the two spread starts cost two thirds of it and change no value the test
+  // uses). The outer search's own solves have one start whatever the scenario says.
+  const Scenario sc = LoadScenarioText(ReplaceFirst(ShortDefaultText(), "    L: 1 ", "    L: 0.7 ") +
+                                           "\ntune:\n  freeze: [L]\n  starts: 1\n",
                                        "short_default.yaml");
   OuterSearch search(sc, 0.0);
   CHECK(search.names() == std::vector<std::string>{"kp", "kd", "lambda", "epsilon"});
@@ -107,7 +111,11 @@ TEST_CASE("A0 is a constraint: a certified point whose run leaves the envelope l
   REQUIRE(s.certified);
   REQUIRE(s.run_failed);  // the pitch guard stops the run
   CHECK_THAT(s.run_error, Catch::Matchers::Contains("theta_max"));
-  const SearchOutcome o = search.Minimise(1.0, {leaves, keeps}, 0, 1, 4);
+  // A budget of 2 new evaluations: `keeps`, then one Sbplx step from the best start (its
+  // first call is the start itself, cached). With 4, the two further steps were points with
+  // no feasible certified solve (Ipopt's slowest ends, most of the search's time), which
+  // only the penalty ordering tested above ranks.
+  const SearchOutcome o = search.Minimise(1.0, {leaves, keeps}, 0, 1, 2);
   REQUIRE(o.best >= 0);
   const Candidate& best = search.evaluated()[static_cast<std::size_t>(o.best)];
   for (const Candidate& c : search.evaluated()) {
@@ -118,7 +126,9 @@ TEST_CASE("A0 is a constraint: a certified point whose run leaves the envelope l
     }
   }
   REQUIRE(best.counts());
-  CHECK(o.evaluations <= 1 + 4);  // `leaves` was cached
+  // `leaves` was cached: `keeps` alone used one of the 2, so Sbplx ran and spent the other.
+  CHECK(o.evaluations == 2);
+  CHECK(o.status == "MAXEVAL_REACHED");
   // Re-run and re-certify the chosen gains from scratch: they stay in the envelope, and
   // O4 certifies the e_inf the candidate carries.
   const Scenario tuned = search.TunedScenario(best);

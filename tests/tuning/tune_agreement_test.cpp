@@ -38,7 +38,9 @@ struct Verified {
   verification::Obligation nn_budget;
 };
 
-Verified VerifyFromScratch(const Scenario& sc, const TuneResult& r) {
+/// Without O3 (`with_o3` false) `o3` stays empty: O4's e_∞, V̄* and α(V̄*) do not depend on
+/// O3's verdicts (they only decide O4's), and O4.nn_budget does not read O3.
+Verified VerifyFromScratch(const Scenario& sc, const TuneResult& r, bool with_o3 = true) {
   Scenario tuned = sc;
   tuned.formation.vehicles = r.tuned;
   const auto in = verification::MakeVerificationInputs(tuned.fleet, tuned.formation, tuned.integrator.theta_max);
@@ -47,7 +49,7 @@ Verified VerifyFromScratch(const Scenario& sc, const TuneResult& r) {
   Verified v;
   verification::BnbOptions bnb;
   bnb.time_budget = 2.0;
-  v.o3 = verification::RunO3(in, group, bnb);
+  if (with_o3) v.o3 = verification::RunO3(in, group, bnb);
   bool joint_proved = true;
   for (const auto& o : v.o3) {
     if (o.recipe == verification::recipe::kO3Joint) joint_proved = joint_proved && o.verdict == Verdict::kProved;
@@ -177,9 +179,13 @@ TEST_CASE("tune's constraint model agrees with O3, O4 and O4.nn_budget at its op
     CHECK(GapsOf(x, wrong, v).budget_row > 1e-6);
     wrong = at;
     wrong.m2 *= 0.99;  // the k_d rate row's inertia bound: the solve's rate no longer O4's
-    const TuneResult re = SolveAtL(sc, wrong);
+    // Solved from the model's optimum (a warm start, about a third of the time of a start
+    // from the scenario's values): it must move to the optimum of the wrong row. Re-verified
+    // by O4 from scratch; O3, whose sups this check does not read, is left out.
+    const TuneResult re = SolveAtL(sc, wrong, &r);
     REQUIRE((re.solved && re.feasible));
-    const Gaps shifted = GapsOf(PointOf(re), wrong, VerifyFromScratch(sc, re));
+    CHECK(re.winning_start == "warm");
+    const Gaps shifted = GapsOf(PointOf(re), wrong, VerifyFromScratch(sc, re, false));
     WARN("m2 scaled by 0.99: gaps e_inf " << shifted.e_inf << ", rate " << shifted.rate);
     CHECK(std::max(shifted.e_inf, shifted.rate) > 1e-4);
   }

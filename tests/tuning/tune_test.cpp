@@ -1,9 +1,9 @@
 /// @file
 /// auvform tune (tuning/tune.hpp). A case whose optimum is known in closed form: only k_p
-/// free, the pitch-torque bound binding. Frozen parameters stay as they were. Impossible
-/// limits give the hand-checkable infeasibility argument. The tuned scenario re-verifies
-/// as the solve claims. Bad `tune:` sections are rejected with file:line:col. The CLI
-/// writes tune.json, and tuned.yaml only when a configuration exists.
+/// free, the pitch-torque bound binding. Frozen parameters stay as they were, and the tuned
+/// scenario re-verifies as the solve claims (one test: one solve). Impossible limits give
+/// the hand-checkable infeasibility argument. Bad `tune:` sections are rejected with
+/// file:line:col. The CLI writes tune.json, and tuned.yaml only when a configuration exists.
 
 #include <catch2/catch.hpp>
 
@@ -59,7 +59,10 @@ const TunedParameter& Param(const TuneResult& r, const std::string& name, int ax
 
 using namespace tune_test_file;  // NOLINT(build/namespaces)
 
-TEST_CASE("tune reaches a closed-form optimum and keeps frozen parameters", "[tuning]") {
+TEST_CASE("tune reaches a closed-form optimum, keeps frozen parameters and its tuned scenario re-verifies",
+          "[tuning]") {
+  // One solve (three starts per branch, the slow part) for both halves: the optimum, then its
+  // re-verification from the tuned scenario text.
   const Scenario sc = LoadScenarioText(KpOnlyText(), "kp_only.yaml");
   const TuneResult r = RunTune(sc, 0.0);
   INFO(r.ipopt_status << " " << r.infeasibility);
@@ -85,29 +88,8 @@ TEST_CASE("tune reaches a closed-form optimum and keeps frozen parameters", "[tu
     CHECK(s.slack >= -1e-7);
     if (s.name == "sat_q") CHECK(std::fabs(s.slack) < 1e-7);
   }
-}
-
-TEST_CASE("tune's budgeted worst-case search starts from the scenario's own disturbance", "[tuning]") {
-  Scenario sc = LoadScenarioFile(test::SourcePath("scenarios/paper_default.yaml"));
-  sc.adversary.start = 2.0;  // a short search: surge of every vehicle on [2, 3] s
-  sc.adversary.horizon = 3.0;
-  sc.adversary.knot_dt = 0.5;
-  sc.adversary.window = 0.5;
-  sc.adversary.channels = {0};
-  for (const int max_iter : {1, 3}) {
-    INFO("max_iter " << max_iter);
-    const BudgetedAdversary a = RunBudgetedAdversary(sc, 30.0, max_iter);
-    REQUIRE(a.ran);
-    CHECK(a.nominal_j > 0.0);
-    CHECK(a.j_star >= a.nominal_j);  // a worst case never below the scenario's own
-    CHECK(a.max_iter == max_iter);
-  }
-}
-
-TEST_CASE("the tuned scenario re-verifies as the solve claims", "[tuning]") {
-  const Scenario sc = LoadScenarioText(KpOnlyText(), "kp_only.yaml");
-  const TuneResult r = RunTune(sc, 0.0);
-  REQUIRE((r.solved && r.feasible));
+  // The tuned scenario re-verifies as the solve claims: verify, from scratch on tuned.yaml's
+  // text, proves O3.joint and certifies an e_inf no larger than the solve's.
   const std::string text = TunedScenarioText(sc, r);
   CHECK(text.find("# tuned by auvform tune, was [30, 30, 30]") != std::string::npos);
   const Scenario tuned = LoadScenarioText(text, "tuned.yaml");
@@ -130,8 +112,28 @@ TEST_CASE("the tuned scenario re-verifies as the solve claims", "[tuning]") {
   CHECK(saw_o4);
 }
 
+TEST_CASE("tune's budgeted worst-case search starts from the scenario's own disturbance", "[tuning]") {
+  Scenario sc = LoadScenarioFile(test::SourcePath("scenarios/paper_default.yaml"));
+  sc.adversary.start = 2.0;  // a short search: surge of every vehicle on [2, 3] s
+  sc.adversary.horizon = 3.0;
+  sc.adversary.knot_dt = 0.5;
+  sc.adversary.window = 0.5;
+  sc.adversary.channels = {0};
+  for (const int max_iter : {1, 3}) {
+    INFO("max_iter " << max_iter);
+    const BudgetedAdversary a = RunBudgetedAdversary(sc, 30.0, max_iter);
+    REQUIRE(a.ran);
+    CHECK(a.nominal_j > 0.0);
+    CHECK(a.j_star >= a.nominal_j);  // a worst case never below the scenario's own
+    CHECK(a.max_iter == max_iter);
+  }
+}
+
 TEST_CASE("impossible torque limits give the infeasibility argument and no tuned scenario", "[tuning]") {
-  std::string t = KpOnlyText();
+  // One start per branch: the saturation argument rules out every point of the ranges, so
+  // no start ends feasible, and the argument is read from the ranges and limits, not from
+  // where Ipopt ended.
+  std::string t = KpOnlyText() + "  starts: 1\n";
   t = ReplaceFirst(t, "limits: {tau_u: 3000, tau_q: 1500, tau_r: 1500}", "limits: {tau_u: 3000, tau_q: 20, tau_r: 1500}");
   const Scenario sc = LoadScenarioText(t, "tiny_q.yaml");
   const TuneResult r = RunTune(sc, 0.0);
