@@ -1,7 +1,7 @@
 /// @file
 /// The outer search of auvform tune (tuning/search.hpp): the objective's ordering, the
 /// Pareto filter, A0 as a constraint on a short run of the default scenario (its
-/// certified optimum leaves the attitude envelope at t = 2.1 s), the candidate's certified
+/// certified optimum leaves the attitude envelope before the run ends), the candidate's certified
 /// e_inf against O4 on its tuned scenario, and the CLI's --objective tracking and --sweep
 /// (its figure and table: tests/reports/tune_figure_test.cpp).
 
@@ -101,7 +101,7 @@ TEST_CASE("A0 is a constraint: a certified point whose run leaves the envelope l
   OuterSearch search(sc, 0.0);
   CHECK(search.names() == std::vector<std::string>{"kp", "kd", "lambda", "epsilon"});
   // The point of the certified solve (k_p ≈ 57, k_d ≈ 28, λ ≈ 8.7, ϵ = 0.05): its run
-  // reaches the pitch guard at t ≈ 2.2 s. And one that keeps the envelope (k_p = 29.2,
+  // reaches the pitch guard before the run ends. And one that keeps the envelope (k_p = 29.2,
   // k_d = 27.4, λ = 10, ϵ = 0.144, from a tracking run on this scenario; the start-state
   // budget of O4.nn_budget is a constraint of the solve, which rules out k_d = 48 there).
   const TuneResult full = RunTune(sc, 0.0);
