@@ -251,6 +251,10 @@ void SetOptions(Ipopt::IpoptApplication& app, const Options& o) {
   Ipopt::OptionsList& list = *app.Options();
   list.SetStringValue("sb", "yes");  // no banner on the terminal
   list.SetIntegerValue("print_level", 0);
+  // MUMPS reserves 100 % more than its estimated workspace (Ipopt's default: 1000 %). The
+  // factorization is the same; a solve that needs more grows it and refactorizes. Large
+  // blocks cost a fresh mapping each under AddressSanitizer: 15 % of the tuning tests' time.
+  list.SetIntegerValue("mumps_mem_percent", 100);
   list.SetStringValue("hessian_approximation", "limited-memory");
   list.SetIntegerValue("limited_memory_max_history", o.lbfgs_memory);
   list.SetIntegerValue("max_iter", o.max_iter);
